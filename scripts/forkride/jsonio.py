@@ -1,0 +1,82 @@
+"""Deterministic, atomic result files: JSON with sorted keys and fixed float precision, CSV."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+SCHEMA_VERSION = 1
+#: Significant digits kept in result files: far below any physical uncertainty here, far above
+#: floating-point noise, so results are byte-identical across runs on the same inputs.
+SIGNIFICANT_DIGITS = 10
+
+
+def _clean(obj):
+    if isinstance(obj, dict):
+        return {str(k): _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return [_clean(v) for v in obj.tolist()]
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        x = float(obj)
+        if not math.isfinite(x):
+            return None
+        return float(f"{x:.{SIGNIFICANT_DIGITS}g}")
+    if isinstance(obj, Path):
+        return obj.as_posix()
+    return obj
+
+
+def atomic_write_text(path: str | Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename.
+
+    A run killed mid-way never leaves a partial file under the final name.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def dumps(obj) -> str:
+    """Serialise ``obj`` deterministically (sorted keys, fixed precision, NaN -> null)."""
+    return json.dumps(_clean(obj), sort_keys=True, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+
+
+def write_json(path: str | Path, obj: dict, *, schema: str | None = None) -> None:
+    """Write a result record; adds ``schema_version`` (and ``schema`` name if given)."""
+    obj = dict(obj)
+    obj.setdefault("schema_version", SCHEMA_VERSION)
+    if schema is not None:
+        obj.setdefault("schema", schema)
+    atomic_write_text(path, dumps(obj))
+
+
+def read_json(path: str | Path) -> dict:
+    with open(path, encoding="utf-8") as fh:
+        return json.load(fh)
+
+
+def write_csv(path: str | Path, frame) -> None:
+    """Write a pandas DataFrame with fixed float formatting and no index."""
+    text = frame.to_csv(index=False, float_format=f"%.{SIGNIFICANT_DIGITS}g", lineterminator="\n")
+    atomic_write_text(path, text)

@@ -1,0 +1,49 @@
+"""The record every reader returns."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class AccelerationRecord:
+    """One accelerometer channel as measured, in SI units.
+
+    Attributes
+    ----------
+    t : ndarray
+        Time in s, strictly increasing, uniformly sampled.
+    a : ndarray
+        Acceleration in m/s^2 as measured (specific force, AC-coupled if the sensor is).
+    fs : float
+        Sample rate in Hz.
+    source : str
+        Path of the file the record came from.
+    fmt : str
+        Format detected: ``"delimited"``, ``"pulse"``, ``"uff58"``, ``"uff58b"`` or ``"synthetic"``.
+    channel : str
+        Channel name or description from the file, empty if none.
+    unit_in_file : str
+        The unit found in (or given for) the file, e.g. ``"g"``.
+    scale_to_si : float
+        Factor applied to the file's values to get m/s^2 (1.0 when none was needed).
+    meta : dict
+        Other header information (str -> str), kept for provenance.
+    """
+
+    t: np.ndarray
+    a: np.ndarray
+    fs: float
+    source: str = ""
+    fmt: str = ""
+    channel: str = ""
+    unit_in_file: str = "m/s^2"
+    scale_to_si: float = 1.0
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def duration(self) -> float:
+        """Record length in s."""
+        return float(self.t[-1] - self.t[0]) if len(self.t) else 0.0

@@ -1,0 +1,540 @@
+"""Report figures: one function per figure, consistent styling, deterministic vector SVG.
+
+Every function takes the result tables of the pipeline (pandas DataFrames with the column names
+of the results contract) and writes exactly one SVG file. Styling is applied through a local
+``rc_context`` so importing this module changes no global matplotlib state, and no pyplot
+figure manager is involved (safe in parallel jobs, no display needed).
+
+Determinism: the SVG hash salt is fixed (clip-path and glyph ids), the ``Date`` metadata is
+dropped and text is converted to paths, so the same inputs give byte-identical files and the
+PDF renderer needs no font of its own to draw the figures exactly as matplotlib laid them out.
+Supplier text is drawn with mathtext parsing switched off, so a ``$`` in a manufacturer's name
+is printed, not interpreted.
+
+Colours: :func:`supplier_colors` assigns each supplier a fixed colour from its position in the
+sorted list of suppliers; the report uses the same mapping for its table swatches, so a supplier
+has one colour in every figure and table. The paper's reference tires are always dark grey,
+dashed.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+REFERENCE = "_reference"
+REFERENCE_LABEL = "Reference (Table 1)"
+REFERENCE_COLOR = "#3a3a3a"
+
+#: Colour-blind-safe qualitative palette (Okabe & Ito 2008, plus Tol's muted set for more
+#: than eight suppliers); cycled with line styles beyond that.
+PALETTE = (
+    "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#882255", "#117733",
+    "#999933", "#AA4499", "#44AA99", "#332288",
+)
+LINESTYLES = ("-", "--", "-.", ":")
+
+#: EU Directive 2002/44/EC whole-body daily exposure A(8): action and limit values [m/s^2].
+EU_ACTION_M_S2 = 0.5
+EU_LIMIT_M_S2 = 1.15
+
+#: Print width of a full-width figure on A4 with 18 mm margins, in inches.
+FULL_WIDTH_IN = 6.6
+#: Points kept per trace after min/max decimation: far above what a printed line resolves,
+#: far below the 40 000 samples of a 20 s record at 2 kHz.
+MAX_POINTS = 2400
+
+STYLE = {
+    "svg.hashsalt": "forkride",
+    "svg.fonttype": "path",
+    "svg.image_inline": True,
+    "path.simplify": True,
+    "text.parse_math": False,
+    "font.family": "DejaVu Sans",
+    "font.size": 8.5,
+    "axes.titlesize": 9.5,
+    "axes.titleweight": "bold",
+    "axes.titlelocation": "left",
+    "axes.labelsize": 8.5,
+    "axes.linewidth": 0.7,
+    "axes.edgecolor": "#444444",
+    "axes.labelcolor": "#222222",
+    "axes.grid": True,
+    "axes.axisbelow": True,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "grid.color": "#dddddd",
+    "grid.linewidth": 0.5,
+    "xtick.labelsize": 7.5,
+    "ytick.labelsize": 7.5,
+    "xtick.color": "#333333",
+    "ytick.color": "#333333",
+    "xtick.major.width": 0.6,
+    "ytick.major.width": 0.6,
+    "legend.fontsize": 7.5,
+    "legend.frameon": False,
+    "lines.linewidth": 1.0,
+    "figure.dpi": 100,
+    "savefig.bbox": None,
+}
+
+A_UNIT = "m/s²"
+
+
+# --------------------------------------------------------------------------------------------
+# helpers
+
+
+def supplier_colors(suppliers) -> dict[str, tuple[str, str]]:
+    """Colour and line style per supplier: ``{supplier: (colour, linestyle)}``.
+
+    Deterministic from the sorted set of supplier ids; the reference is dark grey, dashed.
+    """
+    out = {}
+    ordinary = sorted({s for s in suppliers if s != REFERENCE})
+    for i, s in enumerate(ordinary):
+        out[s] = (PALETTE[i % len(PALETTE)], LINESTYLES[(i // len(PALETTE)) % len(LINESTYLES)])
+    out[REFERENCE] = (REFERENCE_COLOR, "--")
+    return out
+
+
+def display_name(supplier: str) -> str:
+    """Label used in figures for a supplier id."""
+    return REFERENCE_LABEL if supplier == REFERENCE else str(supplier)
+
+
+def _short(text: str, n: int = 32) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= n else text[: n - 1] + "…"
+
+
+def decimate_minmax(x, y, max_points: int = MAX_POINTS):
+    """Reduce a long trace to per-bin minimum and maximum, keeping every peak visible.
+
+    The printed line is indistinguishable from the full trace (each bin is far narrower than the
+    line width at print size) but the SVG stays small and fast to render.
+    """
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    n = x.size
+    if n <= max_points:
+        return x, y
+    n_bins = max_points // 2
+    edges = np.linspace(0, n, n_bins + 1).astype(int)
+    xs, ys = [], []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        if hi <= lo:
+            continue
+        seg = y[lo:hi]
+        finite = np.isfinite(seg)
+        if not finite.any():
+            continue
+        i_min = lo + int(np.nanargmin(seg))
+        i_max = lo + int(np.nanargmax(seg))
+        for i in sorted((i_min, i_max)):
+            xs.append(x[i])
+            ys.append(y[i])
+    return np.asarray(xs), np.asarray(ys)
+
+
+def _new_figure(width_in: float = FULL_WIDTH_IN, height_in: float = 2.6, nrows: int = 1,
+                sharex: bool = True):
+    fig = Figure(figsize=(width_in, height_in), layout="constrained")
+    fig.get_layout_engine().set(h_pad=0.04, w_pad=0.04, hspace=0.02, wspace=0.02)
+    axes = fig.subplots(nrows, 1, sharex=sharex, squeeze=False)[:, 0]
+    return fig, axes
+
+
+def _save(fig: Figure, path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")
+    fig.savefig(tmp, format="svg", metadata={"Date": None, "Creator": "forkride"})
+    tmp.replace(path)
+    return path
+
+
+def _empty_message(ax, message: str) -> None:
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.grid(False)
+    for side in ("left", "bottom"):
+        ax.spines[side].set_visible(False)
+    ax.text(0.5, 0.5, message, transform=ax.transAxes, ha="center", va="center",
+            fontsize=10, color="#777777")
+
+
+def _col(frame: pd.DataFrame, name: str) -> np.ndarray:
+    return pd.to_numeric(frame[name], errors="coerce").to_numpy(dtype=float)
+
+
+def _has_data(frame: pd.DataFrame | None, cols) -> bool:
+    if frame is None or len(frame) == 0:
+        return False
+    if any(c not in frame.columns for c in cols):
+        return False
+    return bool(np.isfinite(_col(frame, cols[-1])).any())
+
+
+def _shade_band(ax, band_hz) -> None:
+    if band_hz is None:
+        return
+    lo, hi = band_hz
+    ax.axvspan(lo, hi, color="#f2c14e", alpha=0.22, lw=0, zorder=0)
+    ax.text((lo + hi) / 2, 0.98, f"{lo:g}–{hi:g} Hz", transform=ax.get_xaxis_transform(),
+            ha="center", va="top", fontsize=7, color="#8a6d1a")
+
+
+def _spectrum_xlim(frames, band_hz) -> float:
+    """Upper frequency of a spectrum plot: the band and the body modes, not the wheel hop tail."""
+    top = 30.0
+    if band_hz is not None:
+        top = max(top, 2 * band_hz[1])
+    fmax = max((float(np.nanmax(_col(f, "f_hz"))) for f in frames if _has_data(f, ["f_hz"])),
+               default=top)
+    return min(top, fmax)
+
+
+# --------------------------------------------------------------------------------------------
+# per supplier
+
+
+def bounce_overlay(trace: pd.DataFrame, path, *, title: str, nrmse: float | None = None):
+    """Measured versus simulated drop-test acceleration at the probe (paper Figs 4-5).
+
+    Parameters
+    ----------
+    trace : DataFrame with ``t_s`` [s], ``measured_m_s2``, ``simulated_m_s2`` [m/s^2];
+        may be empty (no accepted drop), then the figure says so.
+    path : output SVG path.
+    title : figure title.
+    nrmse : normalised r.m.s. error of the waveform fit, printed in the legend when given.
+    """
+    cols = ["t_s", "measured_m_s2"]
+    with matplotlib.rc_context(STYLE):
+        fig, (ax,) = _new_figure(height_in=2.5)
+        ax.set_title(title)
+        if not _has_data(trace, cols):
+            _empty_message(ax, "no accepted drop")
+        else:
+            t = _col(trace, "t_s")
+            ax.plot(*decimate_minmax(t, _col(trace, "measured_m_s2")), color="#0072B2", lw=0.9,
+                    label="measured")
+            if "simulated_m_s2" in trace.columns and np.isfinite(_col(trace, "simulated_m_s2")).any():
+                label = "simulated (Eq. 1-2)"
+                if nrmse is not None and math.isfinite(nrmse):
+                    label += f", NRMSE {nrmse:.3f}"
+                ax.plot(*decimate_minmax(t, _col(trace, "simulated_m_s2")), color="#D55E00",
+                        lw=0.9, ls="--", label=label)
+            ax.set_xlim(float(np.nanmin(t)), float(np.nanmax(t)))
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel(f"acceleration [{A_UNIT}]")
+            ax.legend(loc="upper right")
+        return _save(fig, path)
+
+
+def ride_time_history(ts: pd.DataFrame, path, *, title: str):
+    """Body centre-of-mass and driver's seat vertical acceleration versus time (Figs 8-9).
+
+    Parameters
+    ----------
+    ts : DataFrame with ``t_s`` [s], ``body_com_acc_m_s2``, ``seat_acc_m_s2`` and optionally
+        ``seat_acc_weighted_m_s2`` [m/s^2] (ISO 2631-1 W_k weighted).
+    """
+    with matplotlib.rc_context(STYLE):
+        fig, axes = _new_figure(height_in=3.6, nrows=2)
+        axes[0].set_title(title)
+        if not _has_data(ts, ["t_s", "body_com_acc_m_s2"]):
+            _empty_message(axes[0], "not evaluated")
+            _empty_message(axes[1], "")
+            return _save(fig, path)
+        t = _col(ts, "t_s")
+        axes[0].plot(*decimate_minmax(t, _col(ts, "body_com_acc_m_s2")), color="#0072B2", lw=0.7,
+                     label="body centre of mass")
+        axes[0].set_ylabel(f"CoM [{A_UNIT}]")
+        if "seat_acc_m_s2" in ts.columns:
+            axes[1].plot(*decimate_minmax(t, _col(ts, "seat_acc_m_s2")), color="#009E73", lw=0.7,
+                         label="seat, unweighted")
+        if "seat_acc_weighted_m_s2" in ts.columns:
+            axes[1].plot(*decimate_minmax(t, _col(ts, "seat_acc_weighted_m_s2")), color="#D55E00",
+                         lw=0.7, label="seat, W_k weighted")
+        axes[1].set_ylabel(f"seat [{A_UNIT}]")
+        axes[1].set_xlabel("time [s]")
+        axes[1].set_xlim(float(np.nanmin(t)), float(np.nanmax(t)))
+        for ax in axes:
+            ax.legend(loc="upper right", ncol=2)
+        return _save(fig, path)
+
+
+def ride_spectrum(spec: pd.DataFrame, path, *, title: str, band_hz=(2.5, 5.5)):
+    """Amplitude spectrum of body CoM and seat acceleration with the comfort band shaded
+    (paper Figs 10-11).
+
+    Parameters
+    ----------
+    spec : DataFrame with ``f_hz`` [Hz], ``com_amplitude_m_s2`` and ``seat_amplitude_m_s2``
+        (single-sided amplitude [m/s^2]).
+    band_hz : (low, high) band to shade [Hz]; ``None`` for none.
+    """
+    with matplotlib.rc_context(STYLE):
+        fig, (ax,) = _new_figure(height_in=2.6)
+        ax.set_title(title)
+        if not _has_data(spec, ["f_hz", "com_amplitude_m_s2"]):
+            _empty_message(ax, "not evaluated")
+            return _save(fig, path)
+        f = _col(spec, "f_hz")
+        top = _spectrum_xlim([spec], band_hz)
+        _shade_band(ax, band_hz)
+        keep = f <= top * 1.02
+        for col, colour, label in (("com_amplitude_m_s2", "#0072B2", "body centre of mass"),
+                                   ("seat_amplitude_m_s2", "#D55E00", "seat")):
+            if col in spec.columns:
+                y = _col(spec, col)[keep]
+                ax.plot(f[keep], y, color=colour, lw=0.9, label=label,
+                        marker="o" if keep.sum() <= 80 else None, ms=2.2)
+        ax.set_xlim(0, top)
+        ax.set_ylim(bottom=0)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel(f"amplitude [{A_UNIT}]")
+        ax.legend(loc="upper right", bbox_to_anchor=(1.0, 0.9))
+        return _save(fig, path)
+
+
+# --------------------------------------------------------------------------------------------
+# comparisons
+
+
+def spectra_overlay(spectra: dict[str, pd.DataFrame], path, *, title: str, band_hz=(2.5, 5.5),
+                    column: str = "seat_amplitude_m_s2"):
+    """Spectra of all suppliers on one axis, one colour per supplier, band shaded.
+
+    Parameters
+    ----------
+    spectra : ``{supplier: DataFrame with f_hz and column}``; ``_reference`` is drawn dashed grey.
+    column : amplitude column to plot [m/s^2].
+    """
+    colors = supplier_colors(spectra)
+    order = sorted(spectra, key=lambda s: (s == REFERENCE, s))
+    with matplotlib.rc_context(STYLE):
+        n = len(order)
+        fig, (ax,) = _new_figure(height_in=3.0 if n <= 12 else 3.6)
+        ax.set_title(title)
+        usable = [s for s in order if _has_data(spectra[s], ["f_hz", column])]
+        if not usable:
+            _empty_message(ax, "no evaluated supplier")
+            return _save(fig, path)
+        top = _spectrum_xlim([spectra[s] for s in usable], band_hz)
+        _shade_band(ax, band_hz)
+        for s in usable:
+            frame = spectra[s]
+            f = _col(frame, "f_hz")
+            keep = f <= top * 1.02
+            colour, ls = colors[s]
+            ax.plot(f[keep], _col(frame, column)[keep], color=colour, ls=ls,
+                    lw=1.1 if s == REFERENCE else 0.9, label=_short(display_name(s), 24),
+                    zorder=3 if s == REFERENCE else 2)
+        ax.set_xlim(0, top)
+        ax.set_ylim(bottom=0)
+        ax.set_xlabel("frequency [Hz]")
+        where = "seat" if column.startswith("seat") else "body centre of mass"
+        ax.set_ylabel(f"{where} amplitude [{A_UNIT}]")
+        ncol = 1 if len(usable) <= 8 else (2 if len(usable) <= 20 else 4)
+        if len(usable) <= 8:
+            ax.legend(loc="upper right", bbox_to_anchor=(1.0, 0.9), ncol=ncol)
+        else:
+            fig.legend(loc="outside lower center", ncol=max(ncol, 4), fontsize=6.5)
+        return _save(fig, path)
+
+
+def aw_by_supplier(comparison: pd.DataFrame, path):
+    """Seat a_w per supplier and load case with the EU action and limit values.
+
+    Parameters
+    ----------
+    comparison : the comparison table (``supplier``, ``case``, ``a_w_seat_m_s2`` [m/s^2],
+        ``status``); suppliers are ordered by their mean a_w over the load cases (best on top),
+        the reference row last-but-ranked among them with a hatched bar.
+    """
+    frame = comparison.copy()
+    if "status" in frame.columns:
+        frame = frame[frame["status"].fillna("evaluated").astype(str) == "evaluated"]
+    frame["a_w"] = pd.to_numeric(frame.get("a_w_seat_m_s2"), errors="coerce")
+    frame = frame[np.isfinite(frame["a_w"])]
+    cases = list(dict.fromkeys(comparison["case"].astype(str))) if len(comparison) else []
+    with matplotlib.rc_context(STYLE):
+        if frame.empty:
+            fig, (ax,) = _new_figure(height_in=2.2)
+            ax.set_title("Seat a_w per supplier and load case")
+            _empty_message(ax, "no evaluated supplier")
+            return _save(fig, path)
+        mean = frame.groupby("supplier")["a_w"].mean().sort_values(kind="stable")
+        suppliers = list(mean.index)
+        n = len(suppliers)
+        height = min(max(1.6 + 0.24 * n * max(len(cases), 1) * 0.6, 2.4), 9.2)
+        fig, (ax,) = _new_figure(height_in=height, sharex=False)
+        ax.set_title("Seat a_w per supplier and load case (ISO 2631-1, W_k)")
+        case_colours = ("#0072B2", "#E69F00", "#009E73", "#CC79A7")
+        bar_h = 0.8 / max(len(cases), 1)
+        y0 = np.arange(n)
+        pivot = frame.pivot_table(index="supplier", columns="case", values="a_w", aggfunc="first")
+        for j, case in enumerate(cases):
+            vals = pivot.reindex(index=suppliers).get(case)
+            if vals is None:
+                continue
+            yy = y0 - 0.4 + bar_h * (j + 0.5)
+            v = vals.to_numpy(dtype=float)
+            ok = np.isfinite(v)
+            bars = ax.barh(yy[ok], v[ok], height=bar_h * 0.92, color=case_colours[j % 4],
+                           label=case, zorder=2)
+            for bar, s in zip(bars, np.asarray(suppliers)[ok]):
+                if s == REFERENCE:
+                    bar.set_hatch("////")
+                    bar.set_edgecolor("white")
+            if n <= 20:
+                for yv, xv in zip(yy[ok], v[ok]):
+                    ax.text(xv, yv, f" {xv:.3f}", va="center", ha="left", fontsize=6.3,
+                            color="#333333")
+        ax.set_yticks(y0, [_short(display_name(s), 26) for s in suppliers],
+                      fontsize=7.5 if n <= 20 else 6)
+        for tick, s in zip(ax.get_yticklabels(), suppliers):
+            tick.set_color(supplier_colors(suppliers)[s][0])
+        ax.invert_yaxis()
+        ax.grid(axis="y", visible=False)
+        vmax = float(frame["a_w"].max())
+        xmax = max(vmax * 1.18, EU_ACTION_M_S2 * 1.12)
+        for value, label, colour in ((EU_ACTION_M_S2, "EU action value 0.5", "#b8860b"),
+                                     (EU_LIMIT_M_S2, "EU limit value 1.15", "#b22222")):
+            if value <= xmax * 1.05 or label.startswith("EU action"):
+                ax.axvline(value, color=colour, lw=1.0, ls="--", zorder=3)
+                ax.text(value, 1.0, f" {label}", transform=ax.get_xaxis_transform(),
+                        color=colour, fontsize=6.8, ha="left", va="bottom", clip_on=False)
+                xmax = max(xmax, value * 1.02)
+        ax.set_xlim(0, xmax * 1.08)
+        ax.set_xlabel(f"seat a_w [{A_UNIT}]  (A(8) = a_w for 8 h daily exposure)")
+        ax.legend(title="load case", loc="lower right", title_fontsize=7)
+        ax.set_title(ax.get_title(), pad=12)
+        return _save(fig, path)
+
+
+def _kc_grid(kc: dict):
+    k = np.asarray(kc["k_n_per_m"], dtype=float)
+    c = np.asarray(kc["c_n_s_per_m"], dtype=float)
+    aw = np.asarray(kc["a_w"], dtype=float)
+    axes = kc.get("a_w_axes") or kc.get("axes")
+    if axes is not None and list(axes)[:2] == ["c_n_s_per_m", "k_n_per_m"]:
+        aw = aw.T
+    elif aw.shape == (c.size, k.size) and aw.shape != (k.size, c.size):
+        aw = aw.T
+    if aw.shape != (k.size, c.size):
+        raise ValueError(f"kc_map: a_w has shape {aw.shape}, expected ({k.size}, {c.size}) "
+                         "for (k_n_per_m, c_n_s_per_m)")
+    return k, c, aw  # aw[i, j] at k[i], c[j]
+
+
+def kc_map(kc: dict, path, *, markers: list[dict]):
+    """Seat a_w over tire stiffness k and damping c, with suppliers' tires marked.
+
+    Parameters
+    ----------
+    kc : ``parametric.json["kc_map"]``: ``k_n_per_m`` [N/m], ``c_n_s_per_m`` [N s/m] axes and
+        ``a_w`` [m/s^2] with ``a_w[i][j]`` at ``k_n_per_m[i]``, ``c_n_s_per_m[j]`` (the
+        transpose is recognised by shape, or by an ``a_w_axes`` entry). Optional ``case``/
+        ``label`` text for the title.
+    markers : ``[{"label", "k_n_per_m", "c_n_s_per_m"}]``, optionally with ``supplier`` (for its
+        colour) and ``position`` (``front`` circle, ``rear`` square).
+    """
+    k, c, aw = _kc_grid(kc)
+    with matplotlib.rc_context(STYLE):
+        fig, (ax,) = _new_figure(height_in=4.2, sharex=False)
+        what = kc.get("label") or kc.get("case")
+        ax.set_title("Seat a_w over tire stiffness and damping" + (f" ({what})" if what else ""))
+        K, C = np.meshgrid(k / 1e6, c / 1e3, indexing="ij")
+        finite = aw[np.isfinite(aw)]
+        if finite.size == 0:
+            _empty_message(ax, "no comfort map")
+            return _save(fig, path)
+        levels = np.linspace(float(finite.min()), float(finite.max()), 12)
+        if levels[0] == levels[-1]:
+            levels = np.array([levels[0] * 0.99, levels[0] * 1.01 + 1e-9])
+        cf = ax.contourf(K, C, aw, levels=levels, cmap="viridis_r")
+        # Contour lines through the plot's own levels, labelled; the EU action value in bold.
+        cs = ax.contour(K, C, aw, levels=levels[1:-1:2], colors="white", linewidths=0.4,
+                        alpha=0.8)
+        ax.clabel(cs, fmt="%.2f", fontsize=6, inline=True)
+        if finite.min() < EU_ACTION_M_S2 < finite.max():
+            ca = ax.contour(K, C, aw, levels=[EU_ACTION_M_S2], colors="#b22222", linewidths=1.4)
+            ax.clabel(ca, fmt="0.5 (EU action)", fontsize=6.5, inline=True)
+        cb = fig.colorbar(cf, ax=ax, pad=0.01, fraction=0.05)
+        cb.set_label(f"seat a_w [{A_UNIT}]")
+        cb.ax.tick_params(labelsize=7)
+        ax.grid(False)
+        suppliers = [m.get("supplier", m.get("label", "")) for m in markers]
+        colors = supplier_colors(suppliers)
+        annotate = len(markers) <= 16
+        for m, s in zip(markers, suppliers):
+            pos = str(m.get("position") or "").lower()
+            label = str(m.get("label", ""))
+            if not pos:
+                pos = "rear" if label.lower().endswith("rear") else "front"
+            colour = colors.get(s, (REFERENCE_COLOR, "-"))[0]
+            ax.plot(m["k_n_per_m"] / 1e6, m["c_n_s_per_m"] / 1e3, ls="none",
+                    marker="s" if pos == "rear" else "o", ms=6.5 if annotate else 4.5,
+                    mfc=colour, mec="white", mew=0.9, zorder=5)
+            if annotate:
+                ax.annotate(_short(label, 28), (m["k_n_per_m"] / 1e6, m["c_n_s_per_m"] / 1e3),
+                            xytext=(5, 4), textcoords="offset points", fontsize=6.5,
+                            color="black", zorder=6,
+                            bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
+                                  "alpha": 0.75})
+        ax.plot([], [], ls="none", marker="o", mfc="#777777", mec="white", label="front tire")
+        ax.plot([], [], ls="none", marker="s", mfc="#777777", mec="white", label="rear tire")
+        ax.legend(loc="upper right", frameon=True, facecolor="white", framealpha=0.85,
+                  edgecolor="none")
+        ax.set_xlim(k.min() / 1e6, k.max() / 1e6)
+        ax.set_ylim(c.min() / 1e3, c.max() / 1e3)
+        ax.set_xlabel("tire stiffness k [MN/m]")
+        ax.set_ylabel("tire damping c [kN·s/m]")
+        return _save(fig, path)
+
+
+def _factor_label(name: str, label_unit: str) -> str:
+    try:
+        value = float(name)
+    except (TypeError, ValueError):
+        text = str(name)
+    else:
+        text = f"{value:,.4g}" if abs(value) >= 1e4 else f"{value:g}"
+    return f"{text} {label_unit}".strip()
+
+
+def parametric_sweep(frame: pd.DataFrame, path, *, title: str, label_unit: str):
+    """Acceleration time histories for a sweep of one tire parameter (paper Figs 12-13).
+
+    Parameters
+    ----------
+    frame : DataFrame with ``t_s`` [s] and one acceleration column [m/s^2] per swept value,
+        named by the value (e.g. the factor on the reference tire, ``"0.5"``).
+    label_unit : appended to each column name in the legend (e.g. ``"× k_ref"``).
+    """
+    columns = [c for c in frame.columns if c != "t_s"] if frame is not None else []
+    with matplotlib.rc_context(STYLE):
+        fig, (ax,) = _new_figure(height_in=2.8)
+        ax.set_title(title)
+        if not columns or not _has_data(frame, ["t_s", columns[0]]):
+            _empty_message(ax, "no sweep")
+            return _save(fig, path)
+        t = _col(frame, "t_s")
+        seq = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9")
+        for i, col in enumerate(columns):
+            ax.plot(*decimate_minmax(t, _col(frame, col)), color=seq[i % len(seq)], lw=0.7,
+                    alpha=0.9, label=_factor_label(col, label_unit))
+        ax.set_xlim(float(np.nanmin(t)), float(np.nanmax(t)))
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel(f"body CoM acceleration [{A_UNIT}]")
+        ax.legend(loc="upper right", ncol=min(len(columns), 4))
+        return _save(fig, path)

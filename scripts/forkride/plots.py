@@ -26,6 +26,7 @@ import matplotlib
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 REFERENCE = "_reference"
 REFERENCE_LABEL = "Reference (Table 1)"
@@ -159,6 +160,14 @@ def _save(fig: Figure, path) -> Path:
     return path
 
 
+def _legend_above(ax, ncol: int = 2) -> None:
+    """Legend in the strip above the axes, right-aligned: never over the data."""
+    handles, labels = ax.get_legend_handles_labels()
+    if handles:
+        ax.legend(handles, labels, loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=ncol,
+                  borderaxespad=0.15, handlelength=1.8, columnspacing=1.2)
+
+
 def _empty_message(ax, message: str) -> None:
     ax.set_xticks([])
     ax.set_yticks([])
@@ -234,7 +243,7 @@ def bounce_overlay(trace: pd.DataFrame, path, *, title: str, nrmse: float | None
             ax.set_xlim(float(np.nanmin(t)), float(np.nanmax(t)))
             ax.set_xlabel("time [s]")
             ax.set_ylabel(f"acceleration [{A_UNIT}]")
-            ax.legend(loc="upper right")
+            _legend_above(ax)
         return _save(fig, path)
 
 
@@ -267,7 +276,7 @@ def ride_time_history(ts: pd.DataFrame, path, *, title: str):
         axes[1].set_xlabel("time [s]")
         axes[1].set_xlim(float(np.nanmin(t)), float(np.nanmax(t)))
         for ax in axes:
-            ax.legend(loc="upper right", ncol=2)
+            _legend_above(ax)
         return _save(fig, path)
 
 
@@ -377,7 +386,7 @@ def aw_by_supplier(comparison: pd.DataFrame, path):
         n = len(suppliers)
         height = min(max(1.6 + 0.24 * n * max(len(cases), 1) * 0.6, 2.4), 9.2)
         fig, (ax,) = _new_figure(height_in=height, sharex=False)
-        ax.set_title("Seat a_w per supplier and load case (ISO 2631-1, W_k)")
+        ax.set_title("Seat a_w per supplier and load case (ISO 2631-1, W_k)", pad=14)
         case_colours = ("#0072B2", "#E69F00", "#009E73", "#CC79A7")
         bar_h = 0.8 / max(len(cases), 1)
         y0 = np.arange(n)
@@ -415,9 +424,9 @@ def aw_by_supplier(comparison: pd.DataFrame, path):
                         color=colour, fontsize=6.8, ha="left", va="bottom", clip_on=False)
                 xmax = max(xmax, value * 1.02)
         ax.set_xlim(0, xmax * 1.08)
-        ax.set_xlabel(f"seat a_w [{A_UNIT}]  (A(8) = a_w for 8 h daily exposure)")
-        ax.legend(title="load case", loc="lower right", title_fontsize=7)
-        ax.set_title(ax.get_title(), pad=12)
+        ax.set_xlabel(f"seat a_w [{A_UNIT}]   (load case bars; A(8) = a_w at 8 h daily exposure)")
+        fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center",
+                   ncol=max(len(cases), 1), title=None)
         return _save(fig, path)
 
 
@@ -458,14 +467,16 @@ def kc_map(kc: dict, path, *, markers: list[dict]):
         if finite.size == 0:
             _empty_message(ax, "no comfort map")
             return _save(fig, path)
-        levels = np.linspace(float(finite.min()), float(finite.max()), 12)
-        if levels[0] == levels[-1]:
-            levels = np.array([levels[0] * 0.99, levels[0] * 1.01 + 1e-9])
+        lo, hi = float(finite.min()), float(finite.max())
+        if hi <= lo:
+            lo, hi = lo * 0.99, lo * 1.01 + 1e-9
+        levels = MaxNLocator(nbins=12).tick_values(lo, hi)
+        levels = levels[(levels >= lo - (levels[1] - levels[0])) & (levels <= hi + (levels[1] - levels[0]))]
         cf = ax.contourf(K, C, aw, levels=levels, cmap="viridis_r")
         # Contour lines through the plot's own levels, labelled; the EU action value in bold.
         cs = ax.contour(K, C, aw, levels=levels[1:-1:2], colors="white", linewidths=0.4,
                         alpha=0.8)
-        ax.clabel(cs, fmt="%.2f", fontsize=6, inline=True)
+        ax.clabel(cs, fmt="%g", fontsize=6, inline=True)
         if finite.min() < EU_ACTION_M_S2 < finite.max():
             ca = ax.contour(K, C, aw, levels=[EU_ACTION_M_S2], colors="#b22222", linewidths=1.4)
             ax.clabel(ca, fmt="0.5 (EU action)", fontsize=6.5, inline=True)
@@ -536,5 +547,5 @@ def parametric_sweep(frame: pd.DataFrame, path, *, title: str, label_unit: str):
         ax.set_xlim(float(np.nanmin(t)), float(np.nanmax(t)))
         ax.set_xlabel("time [s]")
         ax.set_ylabel(f"body CoM acceleration [{A_UNIT}]")
-        ax.legend(loc="upper right", ncol=min(len(columns), 4))
+        _legend_above(ax, ncol=min(len(columns), 4))
         return _save(fig, path)

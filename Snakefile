@@ -1,0 +1,32 @@
+# forkride: supplier drop-test exports in raw_data/ -> ISO 2631-1 ride comfort comparison PDF in reports/.
+from snakemake.utils import min_version, validate
+
+
+min_version("9.0")
+
+
+configfile: "config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/identify.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/compare.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    input:
+        "reports/forkride-report.pdf",
+    default_target: True
+
+
+onsuccess:
+    print_rejection_summary()
+
+
+onerror:
+    print_rejection_summary()

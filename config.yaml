@@ -1,0 +1,92 @@
+# forkride study configuration. Every key is described, defaulted and bounded in
+# workflow/schemas/config.schema.yaml; the README lists them all.
+
+# Where supplier folders live (one folder per supplier, each with a supplier.yaml).
+raw_data: raw_data
+
+# Fail the run on the first rejected file or manifest instead of quarantining it.
+strict: false
+
+# Exports larger than this are refused before they are read.
+max_file_mb: 64
+
+# Drop-test protocol the suppliers were asked to follow; departures are flagged, not refused.
+protocol:
+  drop_height_m: 0.25
+  drop_height_tolerance_m: 0.05
+  mass_tolerance_rel: 0.25
+  natural_frequency_band_hz: [5.0, 200.0]   # outside: the fit is refused (units or sensitivity wrong)
+  sanity_band_hz: [15.0, 60.0]              # outside: the fit is flagged
+  max_ci_rel: 0.10                          # 95 % CI half-width / value above this: flagged
+  max_repeat_spread_rel: 0.10               # std / mean of repeat drops above this: flagged
+  max_nrmse: 0.15                           # waveform fit NRMSE above this: flagged
+
+# The paper's Table 1 tires: the reference row of the report, and the stand-in for a position
+# a supplier did not test.
+reference_tires:
+  manufacturer: "Reference (paper Table 1)"
+  front:
+    model: "7.00-12"
+    diameter_m: 0.640
+    mass_kg: 58.1
+    k_n_per_m: 2052917.617
+    c_n_s_per_m: 2497.282
+  rear:
+    model: "6.00-9"
+    diameter_m: 0.510
+    mass_kg: 30.0
+    k_n_per_m: 1570032.172
+    c_n_s_per_m: 1661.452
+
+# The truck (paper Table 3, TCM 25). Values the paper does not give are marked below.
+vehicle:
+  name: "TCM 25 counterbalance truck"
+  wheelbase_m: 1.354            # NOT in the paper: implied by the 1.472 s rear delay at 0.92 m/s
+  seat_behind_front_axle_m: 0.75  # NOT in the paper: driver's seat reference point along the body
+  mount:                        # NOT in the paper: body-to-axle stiffness/damping (no suspension)
+    k_front_n_per_m: 1.0e+8
+    k_rear_n_per_m: 1.0e+8
+    c_front_n_s_per_m: 2.0e+4
+    c_rear_n_s_per_m: 2.0e+4
+  load_cases:
+    unloaded:
+      label: "No load"
+      body_mass_kg: 3720.0
+      cog_behind_front_axle_m: 0.52
+      pitch_inertia_kg_m2: 1738.294
+    loaded:
+      label: "1,130 kg load"
+      body_mass_kg: 4850.0
+      cog_behind_front_axle_m: 0.18
+      pitch_inertia_kg_m2: 2266.324
+
+# The obstacle track (paper section 3 and Eq. 16).
+road:
+  model: eq16                 # eq16 (as printed) | pulse (from geometry) | rolling (wheel-centre path)
+  harmonics: 200
+  bar_height_m: 0.0045
+  bar_width_m: 0.025
+  bar_spacing_m: 0.7995       # 2 pi / 7.23 rad/s x 0.92 m/s
+  speed_m_per_s: 0.92
+
+# Simulation and analysis.
+analysis:
+  duration_s: 20.0
+  fs_hz: 2000.0
+  solver: steady_state        # steady_state (periodic, frequency domain) | from_rest (matrix exponential)
+  comfort_band_hz: [2.5, 5.5]
+  peak_band_hz: [4.0, 5.0]
+  daily_exposure_h: 8.0
+
+# Parametric study (paper Figs 12-13) and the k x c comfort map.
+parametric:
+  stiffness_factors: [0.5, 1.0, 1.5]
+  damping_factors: [0.5, 1.0, 1.5]
+  map_points: 60
+  map_k_range_n_per_m: [0.5e+6, 4.0e+6]
+  map_c_range_n_s_per_m: [0.5e+3, 4.0e+3]
+
+report:
+  title: "Solid tire ride comfort comparison"
+  organisation: ""
+  prepared_by: ""

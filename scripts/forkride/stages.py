@@ -1,0 +1,145 @@
+"""Pipeline stages as plain functions: one call per Snakemake job, no Snakemake import.
+
+Each stage turns result records of the previous one into its own record. Bad supplier input
+never raises out of a stage (unless ``strict``): it becomes a ``rejected`` entry with its reason,
+and the other files and suppliers go on.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import pandas as pd
+
+from forkride.errors import InputError
+
+log = logging.getLogger("forkride")
+
+TRACE_COLUMNS = ["t_s", "measured_m_s2", "simulated_m_s2"]
+
+
+class StrictModeError(RuntimeError):
+    """Raised instead of quarantining bad input when config ``strict: true``."""
+
+
+def reference_tire(reference_tires: dict, position: str) -> dict:
+    """The paper's Table 1 tire of ``position`` in the form the ride model takes."""
+    ref = reference_tires[position]
+    return {"k_n_per_m": float(ref["k_n_per_m"]), "c_n_s_per_m": float(ref["c_n_s_per_m"]),
+            "mass_kg": float(ref["mass_kg"]), "diameter_m": float(ref["diameter_m"]),
+            "model": ref["model"], "source": "reference"}
+
+
+def fit_position(manifest: dict, position: str, *, reference_tires: dict, protocol: dict,
+                 max_file_bytes: int, strict: bool = False) -> tuple[dict, pd.DataFrame]:
+    """Identify one supplier's tire at ``position`` from all its repeat drops.
+
+    Parameters
+    ----------
+    manifest : dict
+        The supplier's ``results/manifests/<supplier>.json`` record.
+    position : {"front", "rear"}
+    reference_tires, protocol : dict
+        config.yaml sections.
+    max_file_bytes : int
+        Size cap passed to the readers.
+    strict : bool
+        Raise :class:`StrictModeError` on the first rejected item instead of recording it.
+
+    Returns
+    -------
+    record : dict
+        The ``results/fits/<supplier>/<position>.json`` record (see the README's output section).
+    trace : DataFrame
+        Measured and re-simulated bounce of the first accepted drop (paper Figs 4-5).
+    """
+    from forkride import identify, readers
+    from forkride.quality import fit_flags
+
+    supplier = manifest["supplier"]
+    base = {"supplier": supplier, "position": position, "drops": [], "combined": {},
+            "recommended": {}, "flags": [], "validation": {}}
+    empty_trace = pd.DataFrame(columns=TRACE_COLUMNS)
+
+    if manifest["status"] != "accepted":
+        if strict:
+            raise StrictModeError(manifest["reason"])
+        return {**base, "status": "rejected", "reason": f"manifest rejected: {manifest['reason']}",
+                "tire": None}, empty_trace
+    spec = manifest["positions"].get(position)
+    if spec is None:
+        return {**base, "status": "reference",
+                "reason": f"{position} tire not tested by the supplier: reference tire of paper Table 1 used",
+                "tire": reference_tire(reference_tires, position)}, empty_trace
+
+    drops, accepted = [], []
+    for f in spec["files"]:
+        drop = {"path": f["path"] or f["name"], "sha256": f["sha256"], "status": f["status"],
+                "reason": f["reason"]}
+        if f["status"] == "accepted":
+            try:
+                rec = readers.read(f["path"], fs_hz=spec["fs_hz"], units=spec["units"], max_bytes=max_file_bytes)
+                result = identify.identify_record(rec, mass_kg=spec["mass_kg"], drop_height_m=spec["drop_height_m"])
+            except InputError as exc:
+                drop.update(status="rejected", reason=str(exc))
+            else:
+                drop.update(fmt=rec.fmt, fs_hz=rec.fs, unit_in_file=rec.unit_in_file, result=result)
+                accepted.append((rec, drop))
+        if drop["status"] == "rejected":
+            log.warning("rejected %s: %s", drop["path"], drop["reason"])
+            if strict:
+                raise StrictModeError(drop["reason"])
+        drops.append(drop)
+
+    if not accepted:
+        return {**base, "status": "rejected", "drops": drops, "tire": None,
+                "reason": f"no accepted drop for the {position} tire"}, empty_trace
+
+    combined = identify.combine_drops([d["result"] for _, d in accepted])
+    rec_kc = combined["recommended"]
+    tire = {"k_n_per_m": float(rec_kc["k"]), "c_n_s_per_m": float(rec_kc["c"]),
+            "mass_kg": float(spec["mass_kg"]), "diameter_m": float(spec["diameter_m"]),
+            "model": f"{spec['model']} {spec['size']}", "source": "fitted"}
+    flags = fit_flags(tire=tire, spec=spec, combined=combined, drops=[d for _, d in accepted],
+                      protocol=protocol, reference_mass_kg=float(reference_tires[position]["mass_kg"]))
+    first_rec, first_drop = accepted[0]
+    val = identify.validation_trace(first_rec, spec["mass_kg"], spec["drop_height_m"], tire["k_n_per_m"],
+                                    tire["c_n_s_per_m"])
+    trace = pd.DataFrame({"t_s": val["t"], "measured_m_s2": val["measured"], "simulated_m_s2": val["simulated"]})
+    return {**base, "status": "fitted", "reason": "", "drops": drops, "tire": tire, "combined": combined,
+            "recommended": rec_kc, "flags": flags,
+            "validation": {"path": first_drop["path"], "nrmse": val["nrmse"]}}, trace
+
+
+def ride_case(fits: dict, case: str, *, vehicle: dict, road: dict, analysis: dict, supplier: str) -> dict:
+    """Simulate one supplier's tires on the truck for load case ``case``.
+
+    Parameters
+    ----------
+    fits : dict
+        ``{"front": fit record, "rear": fit record}`` from :func:`fit_position` (for the reference
+        pseudo-supplier, records with status ``reference``).
+
+    Returns
+    -------
+    dict
+        ``{"record": ride JSON record, "timeseries", "spectrum", "third_octave": DataFrame or None}``.
+    """
+    from forkride import ride
+
+    record = {"supplier": supplier, "case": case, "front": fits["front"]["tire"], "rear": fits["rear"]["tire"]}
+    missing = [pos for pos in ("front", "rear") if fits[pos]["tire"] is None]
+    if missing:
+        reasons = "; ".join(fits[pos]["reason"] for pos in missing)
+        return {"record": {**record, "status": "skipped", "reason": f"not evaluated: {reasons}", "metrics": {}},
+                "timeseries": None, "spectrum": None, "third_octave": None}
+    out = ride.run_load_case(vehicle, case, fits["front"]["tire"], fits["rear"]["tire"], road, analysis)
+    return {"record": {**record, "status": "evaluated", "reason": "", "metrics": out["metrics"]},
+            "timeseries": out["timeseries"], "spectrum": out["spectrum"], "third_octave": out["third_octave"]}
+
+
+def configure_logging(path: str) -> None:
+    """Send the ``forkride`` logger (and warnings) of one job to its Snakemake log file."""
+    logging.basicConfig(filename=path, filemode="w", level=logging.INFO,
+                        format="%(levelname)s %(name)s: %(message)s", force=True)
+    logging.captureWarnings(True)

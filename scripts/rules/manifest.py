@@ -1,0 +1,10 @@
+"""Rule manifest: validate one supplier.yaml (or record why it is rejected)."""
+
+from forkride.jsonio import write_json
+from forkride.manifest import manifest_record
+from forkride.stages import configure_logging
+
+configure_logging(snakemake.log[0])
+record = manifest_record(snakemake.params.folder, snakemake.params.schema,
+                         max_file_bytes=snakemake.params.max_file_bytes)
+write_json(snakemake.output[0], record, schema="forkride.manifest")

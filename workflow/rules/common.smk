@@ -1,0 +1,90 @@
+# Supplier discovery, wildcard constraints and input functions. Manifests are read here, at
+# DAG-build time, so each job's inputs are exactly the files it reads: touching one supplier's
+# export re-runs only that supplier's jobs and the aggregates.
+import json
+from pathlib import Path
+
+from forkride.manifest import MANIFEST_NAME, POSITIONS, discover_suppliers, load_manifest
+from forkride.errors import InputError
+
+
+RAW = Path(config.get("raw_data", "raw_data"))
+SUPPLIER_SCHEMA = workflow.source_path("../schemas/supplier.schema.yaml")
+MAX_FILE_BYTES = int(config.get("max_file_mb", 64) * 2**20)
+STRICT = bool(config.get("strict", False))
+CASES = sorted(config["vehicle"]["load_cases"])
+REFERENCE = "_reference"
+
+SUPPLIERS, REFUSED_FOLDERS = discover_suppliers(RAW)
+MANIFESTS = {}
+for _s in SUPPLIERS:
+    try:
+        MANIFESTS[_s] = load_manifest(RAW / _s, SUPPLIER_SCHEMA, max_file_bytes=MAX_FILE_BYTES)
+    except InputError as _exc:
+        MANIFESTS[_s] = _exc
+if STRICT:
+    _problems = [f["reason"] for f in REFUSED_FOLDERS] + [
+        str(m) for m in MANIFESTS.values() if isinstance(m, InputError)
+    ]
+    _problems += [
+        f"{f.path or f.name}: {f.reason}"
+        for m in MANIFESTS.values()
+        if not isinstance(m, InputError)
+        for spec in m.positions.values()
+        for f in spec.files
+        if f.status == "rejected"
+    ]
+    if _problems:
+        raise WorkflowError("strict: true and bad supplier input:\n  " + "\n  ".join(_problems))
+
+
+wildcard_constraints:
+    supplier="[a-z0-9][a-z0-9_-]*",
+    position="front|rear",
+    case="|".join(CASES),
+
+
+def manifest_input(wildcards):
+    path = RAW / wildcards.supplier / MANIFEST_NAME
+    return [str(path)] if path.is_file() else []
+
+
+def position_exports(wildcards):
+    """The accepted export files of one supplier's tire position."""
+    m = MANIFESTS.get(wildcards.supplier)
+    if m is None or isinstance(m, InputError) or wildcards.position not in m.positions:
+        return []
+    return [f.path for f in m.positions[wildcards.position].accepted]
+
+
+def all_inputs():
+    """Every supplier file the run reads (for provenance)."""
+    files = []
+    for s in SUPPLIERS:
+        files += manifest_input(type("W", (), {"supplier": s}))
+        m = MANIFESTS[s]
+        if not isinstance(m, InputError):
+            files += [f.path for spec in m.positions.values() for f in spec.accepted]
+    return files
+
+
+def fit_inputs(wildcards):
+    if wildcards.supplier == REFERENCE:
+        return []
+    return expand(
+        "results/fits/{supplier}/{position}.json",
+        supplier=wildcards.supplier,
+        position=POSITIONS,
+    )
+
+
+def print_rejection_summary():
+    path = Path("results/quality.json")
+    if not path.is_file():
+        return
+    q = json.loads(path.read_text(encoding="utf-8"))
+    rejected = [i for i in q["items"] if i["status"] == "rejected"]
+    flagged = [i for i in q["items"] if i["status"] == "flagged"]
+    print(f"forkride: {len(rejected)} item(s) rejected, {len(flagged)} flagged (see results/quality.json)")
+    for item in rejected:
+        print(f"  rejected {item['item']}: {item['reason']}")

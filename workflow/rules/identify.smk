@@ -1,0 +1,47 @@
+# Stage 1: supplier manifests and tire identification (paper section 2, Eq. 1-7).
+
+
+rule manifest:
+    input:
+        manifest_input,
+    output:
+        "results/manifests/{supplier}.json",
+    log:
+        "logs/manifest/{supplier}.log",
+    params:
+        folder=lambda wc: str(RAW / wc.supplier),
+        schema=SUPPLIER_SCHEMA,
+        max_file_bytes=MAX_FILE_BYTES,
+    localrule: True
+    script:
+        "../../scripts/rules/manifest.py"
+
+
+rule fit_tire:
+    input:
+        manifest="results/manifests/{supplier}.json",
+        exports=position_exports,
+    output:
+        fit="results/fits/{supplier}/{position}.json",
+        trace="results/fits/{supplier}/{position}_bounce.csv",
+        figure=report(
+            "results/fits/{supplier}/{position}_bounce.svg",
+            caption="../report/bounce.rst",
+            category="Tire identification",
+            labels={"supplier": "{supplier}", "position": "{position}"},
+        ),
+    log:
+        "logs/fit/{supplier}/{position}.log",
+    benchmark:
+        "results/benchmarks/fit/{supplier}/{position}.tsv"
+    params:
+        reference_tires=config["reference_tires"],
+        protocol=config["protocol"],
+        max_file_bytes=MAX_FILE_BYTES,
+        strict=STRICT,
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../../scripts/rules/fit_tire.py"

@@ -1,0 +1,40 @@
+# Stage 4: the PDF comparison report (jinja2 HTML + CSS -> WeasyPrint).
+
+
+rule report:
+    input:
+        comparison="results/comparison.json",
+        table="results/comparison.csv",
+        quality="results/quality.json",
+        provenance="results/provenance.json",
+        parametric="results/parametric/parametric.json",
+        figures=rules.figures.output,
+        fits=expand(
+            "results/fits/{supplier}/{position}_bounce.svg",
+            supplier=SUPPLIERS,
+            position=POSITIONS,
+        ),
+        rides=expand(
+            "results/ride/{supplier}/{case}_{kind}.svg",
+            supplier=SUPPLIERS + [REFERENCE],
+            case=CASES,
+            kind=["time", "spectrum"],
+        ),
+        template=workflow.source_path("../templates/report.html.j2"),
+        stylesheet=workflow.source_path("../templates/report.css"),
+    output:
+        pdf=report(
+            "reports/forkride-report.pdf",
+            caption="../report/pdf.rst",
+            category="Report",
+        ),
+    log:
+        "logs/report.log",
+    benchmark:
+        "results/benchmarks/report.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    script:
+        "../../scripts/rules/render_report.py"

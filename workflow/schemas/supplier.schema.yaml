@@ -1,0 +1,82 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: supplier.yaml
+description: >
+  One supplier's drop-test submission: raw_data/<supplier-id>/supplier.yaml. File names are relative
+  to the supplier's folder and may not leave it.
+type: object
+additionalProperties: false
+required: [manufacturer, positions]
+properties:
+  manufacturer:
+    type: string
+    description: Tire manufacturer's name as it should appear in the report.
+    minLength: 1
+    maxLength: 120
+  contact:
+    type: string
+    description: Optional contact at the supplier (free text, shown escaped).
+    maxLength: 200
+    default: ""
+  notes:
+    type: string
+    description: Optional notes from the supplier (free text, shown escaped).
+    maxLength: 2000
+    default: ""
+  positions:
+    type: object
+    description: Tested tires by axle position; at least one of front, rear.
+    additionalProperties: false
+    minProperties: 1
+    properties:
+      front: {$ref: "#/$defs/position"}
+      rear: {$ref: "#/$defs/position"}
+$defs:
+  position:
+    type: object
+    additionalProperties: false
+    required: [model, size, mass_kg, drop_height_m, files]
+    properties:
+      model:
+        type: string
+        description: Tire model (trade name).
+        minLength: 1
+        maxLength: 120
+      size:
+        type: string
+        description: Tire size designation, e.g. 7.00-12.
+        minLength: 1
+        maxLength: 40
+      diameter_m:
+        type: number
+        description: Outer diameter of the tire in m (used by the rolling-wheel road model).
+        exclusiveMinimum: 0.1
+        maximum: 2.0
+        default: 0.6
+      mass_kg:
+        type: number
+        description: Dropped mass including wheel and fixture, kg.
+        exclusiveMinimum: 0
+        maximum: 1000
+      drop_height_m:
+        type: number
+        description: Drop height, lowest point of the tire to the ground, m.
+        exclusiveMinimum: 0
+        maximum: 2.0
+      fs_hz:
+        type: number
+        description: Sample rate for exports that carry neither a time column nor a rate (Hz).
+        minimum: 100
+        maximum: 1000000
+      units:
+        type: string
+        description: Acceleration unit for exports whose header does not say.
+        enum: ["m/s^2", "g", "mm/s^2"]
+      files:
+        type: array
+        description: Export files of repeat drops of this tire (relative to the supplier folder).
+        minItems: 1
+        maxItems: 50
+        items:
+          type: string
+          minLength: 1
+          maxLength: 200

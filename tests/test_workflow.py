@@ -1,0 +1,87 @@
+"""The workflow end to end on a temporary copy of the demo data: outputs, incremental re-runs,
+byte-identical results, and the same results through a cluster executor."""
+
+import json
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+
+from workflow_utils import REPO, copy_repo, differing, planned_jobs, result_files, snakemake
+
+pytestmark = pytest.mark.slow
+
+DEMO = sorted(p.name for p in (REPO / "raw_data").iterdir() if (p / "supplier.yaml").is_file())
+
+
+@pytest.fixture(scope="module")
+def local_run(tmp_path_factory):
+    work = copy_repo(tmp_path_factory.mktemp("local") / "forkride")
+    res = snakemake(work, "--cores", "2")
+    assert res.returncode == 0, res.stderr[-4000:]
+    return work, res
+
+
+def test_demo_has_enough_suppliers_and_formats():
+    assert len(DEMO) >= 5
+    size = sum(p.stat().st_size for p in (REPO / "raw_data").rglob("*") if p.is_file())
+    assert size <= 15 * 2**20
+
+
+def test_every_supplier_has_results(local_run):
+    work, _ = local_run
+    for s in DEMO:
+        for pos in ("front", "rear"):
+            fit = json.loads((work / f"results/fits/{s}/{pos}.json").read_text())
+            assert fit["status"] in ("fitted", "reference")
+            assert (work / f"results/fits/{s}/{pos}_bounce.svg").stat().st_size > 1000
+        for case in ("unloaded", "loaded"):
+            ride = json.loads((work / f"results/ride/{s}/{case}.json").read_text())
+            assert ride["status"] == "evaluated"
+    summary = json.loads((work / "results/comparison.json").read_text())
+    assert sorted(summary["ranking"]) == sorted(DEMO + ["_reference"])
+    assert (work / "reports/forkride-report.pdf").stat().st_size > 10000
+
+
+def test_table1_supplier_recovers_table1(local_run):
+    """The supplier that tested the paper's Table 1 tires gets Table 1 back (2 % k, 8 % c)."""
+    work, _ = local_run
+    table1 = {"front": (2.053e6, 2497.0), "rear": (1.570e6, 1661.0)}
+    for pos, (k, c) in table1.items():
+        tire = json.loads((work / f"results/fits/tablone/{pos}.json").read_text())["tire"]
+        assert tire["k_n_per_m"] == pytest.approx(k, rel=0.02)
+        assert tire["c_n_s_per_m"] == pytest.approx(c, rel=0.08)
+
+
+def test_nothing_to_do_after_a_run(local_run):
+    work, _ = local_run
+    assert planned_jobs(work) == []
+
+
+def test_touching_one_export_reruns_only_that_supplier(local_run):
+    work, _ = local_run
+    export = sorted((work / "raw_data" / "softgrip").glob("front_*"))[0]
+    later = export.stat().st_mtime + 60
+    os.utime(export, (later, later))
+    jobs = planned_jobs(work)
+    per_supplier = {(rule, wc) for rule, wc in jobs if "supplier=" in wc}
+    assert per_supplier == {("fit_tire", "supplier=softgrip, position=front"),
+                            ("ride", "supplier=softgrip, case=loaded"),
+                            ("ride", "supplier=softgrip, case=unloaded")}
+    aggregates = {rule for rule, wc in jobs if "supplier=" not in wc}
+    assert aggregates == {"all", "compare", "figures", "provenance", "report"}
+
+
+def test_cluster_executor_gives_identical_results(local_run, tmp_path):
+    """Through snakemake-executor-plugin-cluster-generic with a stand-in submit script; also a
+    second, independent run: every result file and the PDF must be byte-identical."""
+    work, _ = local_run
+    other = copy_repo(tmp_path / "forkride")
+    submit = other / "tests" / "data" / "fake_submit.sh"
+    res = snakemake(other, "--executor", "cluster-generic", "--cluster-generic-submit-cmd", str(submit),
+                    "--jobs", "2", "--latency-wait", "5")
+    assert res.returncode == 0, res.stderr[-4000:]
+    files = result_files(other)
+    assert files == result_files(work)
+    assert differing(work, other, files) == []

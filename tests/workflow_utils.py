@@ -1,0 +1,64 @@
+"""Helpers for tests that run the workflow on a temporary copy of the repository."""
+
+from __future__ import annotations
+
+import filecmp
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+_IGNORE = shutil.ignore_patterns(".git", ".venv", "results", "logs", ".snakemake", "*.pdf", "__pycache__",
+                                 ".pytest_cache", "*.egg-info", "docs")
+
+
+def copy_repo(dest: Path, *, raw_data: bool = True) -> Path:
+    """Copy the workflow, config and (optionally) the demo data to ``dest``."""
+    shutil.copytree(REPO, dest, ignore=_IGNORE, symlinks=True)
+    if not raw_data:
+        shutil.rmtree(dest / "raw_data")
+        (dest / "raw_data").mkdir()
+    return dest
+
+
+def snakemake(workdir: Path, *args: str, timeout: float = 900) -> subprocess.CompletedProcess:
+    env = dict(os.environ, MPLBACKEND="Agg", SOURCE_DATE_EPOCH="1765584000", PYTHONHASHSEED="0")
+    return subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=workdir, env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def planned_jobs(workdir: Path, *targets: str) -> list[tuple[str, str]]:
+    """(rule, wildcards) of every job a dry-run would run."""
+    res = snakemake(workdir, "--dry-run", "--cores", "1", *targets)
+    assert res.returncode == 0, res.stderr
+    jobs, rule = [], None
+    for line in (res.stdout + res.stderr).splitlines():
+        m = re.match(r"^(?:local)?rule (\w+):", line.strip())
+        if m:
+            if rule is not None:
+                jobs.append((rule, ""))
+            rule = m.group(1)
+            continue
+        m = re.match(r"^wildcards: (.*)$", line.strip())
+        if m and rule is not None:
+            jobs.append((rule, m.group(1)))
+            rule = None
+        elif line.strip().startswith("resources:") and rule is not None:
+            jobs.append((rule, ""))
+            rule = None
+    if rule is not None:
+        jobs.append((rule, ""))
+    return sorted(set(jobs))
+
+
+def result_files(workdir: Path) -> list[Path]:
+    files = [p for p in (workdir / "results").rglob("*") if p.is_file() and "benchmarks" not in p.parts]
+    files += list((workdir / "reports").glob("*.pdf"))
+    return sorted(p.relative_to(workdir) for p in files)
+
+
+def differing(a: Path, b: Path, files: list[Path]) -> list[str]:
+    return [str(f) for f in files if not filecmp.cmp(a / f, b / f, shallow=False)]

@@ -1,7 +1,6 @@
 # forkride: supplier drop-test exports in raw_data/ -> ISO 2631-1 ride comfort comparison PDF in reports/.
 from snakemake.utils import min_version, validate
 
-
 min_version("9.0")
 
 
@@ -19,9 +18,9 @@ include: "workflow/rules/report.smk"
 
 
 rule all:
+    default_target: True
     input:
         "reports/forkride-report.pdf",
-    default_target: True
 
 
 onsuccess:

@@ -5,5 +5,5 @@ from forkride.provenance import provenance_record
 from forkride.stages import configure_logging
 
 configure_logging(snakemake.log[0])
-write_json(snakemake.output[0], provenance_record(snakemake.input.exports, snakemake.input.config),
+write_json(snakemake.output[0], provenance_record(snakemake.input.exports, snakemake.input.config[0]),
            schema="forkride.provenance")

@@ -4,9 +4,13 @@
 import json
 from pathlib import Path
 
-from forkride.manifest import MANIFEST_NAME, POSITIONS, discover_suppliers, load_manifest
+from forkride.manifest import (
+    MANIFEST_NAME,
+    POSITIONS,
+    discover_suppliers,
+    load_manifest,
+)
 from forkride.errors import InputError
-
 
 RAW = Path(config.get("raw_data", "raw_data"))
 SUPPLIER_SCHEMA = workflow.source_path("../schemas/supplier.schema.yaml")
@@ -19,7 +23,9 @@ SUPPLIERS, REFUSED_FOLDERS = discover_suppliers(RAW)
 MANIFESTS = {}
 for _s in SUPPLIERS:
     try:
-        MANIFESTS[_s] = load_manifest(RAW / _s, SUPPLIER_SCHEMA, max_file_bytes=MAX_FILE_BYTES)
+        MANIFESTS[_s] = load_manifest(
+            RAW / _s, SUPPLIER_SCHEMA, max_file_bytes=MAX_FILE_BYTES
+        )
     except InputError as _exc:
         MANIFESTS[_s] = _exc
 if STRICT:
@@ -35,7 +41,9 @@ if STRICT:
         if f.status == "rejected"
     ]
     if _problems:
-        raise WorkflowError("strict: true and bad supplier input:\n  " + "\n  ".join(_problems))
+        raise WorkflowError(
+            "strict: true and bad supplier input:\n  " + "\n  ".join(_problems)
+        )
 
 
 wildcard_constraints:
@@ -85,6 +93,8 @@ def print_rejection_summary():
     q = json.loads(path.read_text(encoding="utf-8"))
     rejected = [i for i in q["items"] if i["status"] == "rejected"]
     flagged = [i for i in q["items"] if i["status"] == "flagged"]
-    print(f"forkride: {len(rejected)} item(s) rejected, {len(flagged)} flagged (see results/quality.json)")
+    print(
+        f"forkride: {len(rejected)} item(s) rejected, {len(flagged)} flagged (see results/quality.json)"
+    )
     for item in rejected:
         print(f"  rejected {item['item']}: {item['reason']}")

@@ -24,11 +24,13 @@ rule compare:
         quality="results/quality.json",
     log:
         "logs/compare.log",
+    localrule: True
+    conda:
+        "../envs/forkride.yaml"
     params:
         refused_folders=REFUSED_FOLDERS,
         config=config,
         cases=CASES,
-    localrule: True
     script:
         "../../scripts/rules/compare.py"
 
@@ -36,12 +38,14 @@ rule compare:
 rule provenance:
     input:
         exports=all_inputs(),
-        config=workflow.source_path("../../config.yaml"),
+        config=workflow.configfiles,
     output:
         "results/provenance.json",
     log:
         "logs/provenance.log",
     localrule: True
+    conda:
+        "../envs/forkride.yaml"
     script:
         "../../scripts/rules/provenance.py"
 
@@ -85,11 +89,13 @@ rule figures:
         ),
     log:
         "logs/figures.log",
-    params:
-        cases=CASES,
+    conda:
+        "../envs/forkride.yaml"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
+    params:
+        cases=CASES,
     script:
         "../../scripts/rules/figures.py"

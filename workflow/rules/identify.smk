@@ -8,11 +8,13 @@ rule manifest:
         "results/manifests/{supplier}.json",
     log:
         "logs/manifest/{supplier}.log",
+    localrule: True
+    conda:
+        "../envs/forkride.yaml"
     params:
         folder=lambda wc: str(RAW / wc.supplier),
         schema=SUPPLIER_SCHEMA,
         max_file_bytes=MAX_FILE_BYTES,
-    localrule: True
     script:
         "../../scripts/rules/manifest.py"
 
@@ -34,14 +36,16 @@ rule fit_tire:
         "logs/fit/{supplier}/{position}.log",
     benchmark:
         "results/benchmarks/fit/{supplier}/{position}.tsv"
+    conda:
+        "../envs/forkride.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
     params:
         reference_tires=config["reference_tires"],
         protocol=config["protocol"],
         max_file_bytes=MAX_FILE_BYTES,
         strict=STRICT,
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=10,
     script:
         "../../scripts/rules/fit_tire.py"

@@ -6,9 +6,11 @@ rule reference_fit:
         fit="results/fits/_reference/{position}.json",
     log:
         "logs/fit/_reference/{position}.log",
+    localrule: True
+    conda:
+        "../envs/forkride.yaml"
     params:
         reference_tires=config["reference_tires"],
-    localrule: True
     script:
         "../../scripts/rules/reference_fit.py"
 
@@ -26,7 +28,11 @@ rule ride:
             "results/ride/{supplier}/{case}_time.svg",
             caption="../report/time.rst",
             category="Ride simulation",
-            labels={"supplier": "{supplier}", "case": "{case}", "figure": "time history"},
+            labels={
+                "supplier": "{supplier}",
+                "case": "{case}",
+                "figure": "time history",
+            },
         ),
         spectrum_figure=report(
             "results/ride/{supplier}/{case}_spectrum.svg",
@@ -38,14 +44,16 @@ rule ride:
         "logs/ride/{supplier}/{case}.log",
     benchmark:
         "results/benchmarks/ride/{supplier}/{case}.tsv"
-    params:
-        vehicle=config["vehicle"],
-        road=config["road"],
-        analysis=config["analysis"],
+    conda:
+        "../envs/forkride.yaml"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
+    params:
+        vehicle=config["vehicle"],
+        road=config["road"],
+        analysis=config["analysis"],
     script:
         "../../scripts/rules/ride.py"
 
@@ -59,15 +67,17 @@ rule parametric:
         "logs/parametric.log",
     benchmark:
         "results/benchmarks/parametric.tsv"
+    conda:
+        "../envs/forkride.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
     params:
         vehicle=config["vehicle"],
         reference_tires=config["reference_tires"],
         road=config["road"],
         analysis=config["analysis"],
         parametric=config["parametric"],
-    threads: 1
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
         "../../scripts/rules/parametric.py"

@@ -1,4 +1,0 @@
-# One workstation:  snakemake --profile profiles/local
-cores: 2
-printshellcmds: false
-rerun-incomplete: true

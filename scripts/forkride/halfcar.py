@@ -1,0 +1,333 @@
+"""The 4-DOF half-car of a solid-tired forklift (paper section 3, Eq. 8-15, Table 3).
+
+Coordinates ``x = [theta, x_b, x_wf, x_wr]`` (paper Eq. 15): body pitch (rad, positive when the rear
+rises: the body point at a distance ``l`` behind the centre of mass moves by ``x_b + l theta``, which is
+the sign convention of Eq. 9), body vertical displacement at the centre of mass, front and rear wheel
+vertical displacements (m, up positive), all measured from static equilibrium.
+
+The paper does not give the body-to-axle (mount) stiffness and damping nor the wheelbase: they are
+explicit parameters here. A forklift has no suspension, so the mounts are stiff; :func:`rigid_mount`
+gives the limit of infinitely stiff mounts, in which each wheel moves with the body point above it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+#: Standard gravity, m/s^2 (static tire loads only: the dynamics are about static equilibrium).
+G = 9.80665
+
+
+@dataclass(frozen=True)
+class HalfCarParams:
+    """Parameters of the half-car (paper Table 2 symbols, Table 3 values), SI units.
+
+    Attributes
+    ----------
+    body_mass_kg : float
+        ``m_b``, truck body mass (Table 3: 3720 kg unloaded, 4850 kg with 1130 kg load).
+    pitch_inertia_kg_m2 : float
+        ``I``, body pitch moment of inertia about the centre of mass (Table 3).
+    cog_behind_front_axle_m : float
+        ``l_f``, centre of mass behind the front wheel centre (Table 3: 0.52 m / 0.18 m).
+    wheelbase_m : float
+        ``l_f + l_r``. Not in the paper; 1.354 m is implied by the 1.472 s rear delay at 0.92 m/s.
+    front_wheel_mass_kg, rear_wheel_mass_kg : float
+        ``m_wf``, ``m_wr``, wheel plus tire (Table 1).
+    k_wf, c_wf, k_wr, c_wr : float
+        Tire stiffness (N/m) and damping (N s/m), front and rear (Table 1).
+    k_bf, k_br, c_bf, c_br : float
+        Body-to-axle (mount) stiffness (N/m) and damping (N s/m). Not in the paper.
+    seat_behind_front_axle_m : float
+        Driver's seat reference point along the body, behind the front wheel centre. Not in the paper.
+    """
+
+    body_mass_kg: float
+    pitch_inertia_kg_m2: float
+    cog_behind_front_axle_m: float
+    wheelbase_m: float
+    front_wheel_mass_kg: float
+    rear_wheel_mass_kg: float
+    k_wf: float
+    c_wf: float
+    k_wr: float
+    c_wr: float
+    k_bf: float
+    k_br: float
+    c_bf: float
+    c_br: float
+    seat_behind_front_axle_m: float
+
+    def __post_init__(self):
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if not isinstance(v, (int, float, np.floating, np.integer)) or not math.isfinite(v):
+                raise ValueError(f"The parameter '{f.name}' must be a finite number, got {v!r}.")
+        positive = ("body_mass_kg", "pitch_inertia_kg_m2", "wheelbase_m", "front_wheel_mass_kg",
+                    "rear_wheel_mass_kg", "k_wf", "k_wr", "k_bf", "k_br")
+        for name in positive:
+            if getattr(self, name) <= 0:
+                raise ValueError(f"The parameter '{name}' must be > 0, got {getattr(self, name)!r}.")
+        for name in ("c_wf", "c_wr", "c_bf", "c_br"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"The parameter '{name}' must be >= 0, got {getattr(self, name)!r}.")
+        L = self.wheelbase_m
+        if not 0.0 < self.cog_behind_front_axle_m < L:
+            raise ValueError(
+                f"The parameter 'cog_behind_front_axle_m' must lie inside the wheelbase, "
+                f"0 < value < {L} m (wheelbase_m), got {self.cog_behind_front_axle_m!r}.")
+        if not 0.0 <= self.seat_behind_front_axle_m <= L:
+            raise ValueError(
+                f"The parameter 'seat_behind_front_axle_m' must lie on the wheelbase, "
+                f"0 <= value <= {L} m (wheelbase_m), got {self.seat_behind_front_axle_m!r}.")
+
+    @property
+    def l_f(self) -> float:
+        """Centre of mass to front wheel centre, m."""
+        return float(self.cog_behind_front_axle_m)
+
+    @property
+    def l_r(self) -> float:
+        """Centre of mass to rear wheel centre, m."""
+        return float(self.wheelbase_m - self.cog_behind_front_axle_m)
+
+    @property
+    def seat_offset_m(self) -> float:
+        """Seat point behind the centre of mass, m (negative: ahead of it)."""
+        return float(self.seat_behind_front_axle_m - self.cog_behind_front_axle_m)
+
+    def with_tires(self, *, k_wf=None, c_wf=None, k_wr=None, c_wr=None) -> "HalfCarParams":
+        """Copy with some tire constants replaced (parametric study)."""
+        from dataclasses import replace
+
+        new = {k: v for k, v in dict(k_wf=k_wf, c_wf=c_wf, k_wr=k_wr, c_wr=c_wr).items() if v is not None}
+        return replace(self, **new)
+
+
+def params_from_config(vehicle: dict, load_case: str, front: dict, rear: dict) -> HalfCarParams:
+    """Build :class:`HalfCarParams` from the ``vehicle`` section of the study config and two tires.
+
+    Parameters
+    ----------
+    vehicle : dict
+        ``wheelbase_m``, ``seat_behind_front_axle_m``, ``mount`` (``k_front_n_per_m``,
+        ``k_rear_n_per_m``, ``c_front_n_s_per_m``, ``c_rear_n_s_per_m``) and ``load_cases``
+        (name -> ``body_mass_kg``, ``cog_behind_front_axle_m``, ``pitch_inertia_kg_m2``).
+    load_case : str
+        Key of ``vehicle["load_cases"]`` (e.g. ``"unloaded"``, ``"loaded"``).
+    front, rear : dict
+        Tires: ``k_n_per_m``, ``c_n_s_per_m``, ``mass_kg`` (wheel plus tire, paper Table 1).
+
+    Returns
+    -------
+    HalfCarParams
+    """
+    cases = vehicle.get("load_cases", {})
+    if load_case not in cases:
+        raise ValueError(f"The parameter 'load_case' must be one of {sorted(cases)}, got {load_case!r}.")
+    case = cases[load_case]
+    mount = vehicle["mount"]
+    return HalfCarParams(
+        body_mass_kg=float(case["body_mass_kg"]),
+        pitch_inertia_kg_m2=float(case["pitch_inertia_kg_m2"]),
+        cog_behind_front_axle_m=float(case["cog_behind_front_axle_m"]),
+        wheelbase_m=float(vehicle["wheelbase_m"]),
+        front_wheel_mass_kg=float(front["mass_kg"]),
+        rear_wheel_mass_kg=float(rear["mass_kg"]),
+        k_wf=float(front["k_n_per_m"]), c_wf=float(front["c_n_s_per_m"]),
+        k_wr=float(rear["k_n_per_m"]), c_wr=float(rear["c_n_s_per_m"]),
+        k_bf=float(mount["k_front_n_per_m"]), k_br=float(mount["k_rear_n_per_m"]),
+        c_bf=float(mount["c_front_n_s_per_m"]), c_br=float(mount["c_rear_n_s_per_m"]),
+        seat_behind_front_axle_m=float(vehicle["seat_behind_front_axle_m"]),
+    )
+
+
+def paper_matrices(p: HalfCarParams) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Mass, damping, stiffness and input matrices exactly as printed in paper Eq. 15.
+
+    Returns
+    -------
+    M, C, K : ndarray, shape (4, 4)
+    b : ndarray, shape (4, 4)
+        Input matrix for ``u = [x_rf', x_rr', x_rf, x_rr]`` (Eq. 15), so that
+        ``M x'' + C x' + K x = b u`` (Eq. 8-11).
+    """
+    lf, lr = p.l_f, p.l_r
+    M = np.diag([p.pitch_inertia_kg_m2, p.body_mass_kg, p.front_wheel_mass_kg, p.rear_wheel_mass_kg])
+
+    def _mat(bf, br, wf, wr):
+        return np.array([
+            [bf * lf**2 + br * lr**2, -bf * lf + br * lr, bf * lf, -br * lr],
+            [-bf * lf + br * lr, bf + br, -bf, -br],
+            [bf * lf, -bf, bf + wf, 0.0],
+            [-br * lr, -br, 0.0, br + wr],
+        ])
+
+    C = _mat(p.c_bf, p.c_br, p.c_wf, p.c_wr)
+    K = _mat(p.k_bf, p.k_br, p.k_wf, p.k_wr)
+    b = np.array([
+        [0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0],
+        [p.c_wf, 0.0, p.k_wf, 0.0],
+        [0.0, p.c_wr, 0.0, p.k_wr],
+    ])
+    return M, C, K, b
+
+
+def paper_state_space(p: HalfCarParams) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """First-order form of paper Eq. 12-14.
+
+    Returns
+    -------
+    A_bar, B_bar : ndarray, shape (8, 8)
+        ``A_bar = [[C, M], [M, 0]]``, ``B_bar = [[K, 0], [0, -M]]`` (Eq. 12-13).
+    A : ndarray, shape (8, 8)
+        ``-A_bar^-1 B_bar`` (Eq. 14), state ``Y = [x, x']``.
+    B : ndarray, shape (8, 4)
+        ``A_bar^-1 [b; 0]`` (Eq. 14).
+    """
+    M, C, K, b = paper_matrices(p)
+    Z = np.zeros((4, 4))
+    A_bar = np.block([[C, M], [M, Z]])
+    B_bar = np.block([[K, Z], [Z, -M]])
+    A = -np.linalg.solve(A_bar, B_bar)
+    B = np.linalg.solve(A_bar, np.vstack([b, Z]))
+    return A_bar, B_bar, A, B
+
+
+@dataclass(frozen=True, eq=False)
+class Model:
+    """A linear second-order model ``M q'' + C q' + K q = b [r'; r]`` with physical map ``x = T q``.
+
+    Attributes
+    ----------
+    M, C, K : ndarray, shape (n, n)
+    b : ndarray, shape (n, 4)
+        Input matrix for ``[x_rf', x_rr', x_rf, x_rr]`` (paper Eq. 15 ordering).
+    T : ndarray, shape (4, n)
+        Maps generalised coordinates ``q`` to ``[theta, x_b, x_wf, x_wr]``.
+    params : HalfCarParams
+    rigid : bool
+        True for the rigid-mount limit (n = 2), False for the paper's 4-DOF model (n = 4).
+    """
+
+    M: np.ndarray
+    C: np.ndarray
+    K: np.ndarray
+    b: np.ndarray
+    T: np.ndarray
+    params: HalfCarParams
+    rigid: bool
+
+    @property
+    def n(self) -> int:
+        return self.M.shape[0]
+
+
+def four_dof(p: HalfCarParams) -> Model:
+    """The paper's 4-DOF half-car (Eq. 8-15)."""
+    M, C, K, b = paper_matrices(p)
+    return Model(M, C, K, b, np.eye(4), p, False)
+
+
+def rigid_mount(p: HalfCarParams) -> Model:
+    """Limit of infinitely stiff body-to-axle mounts: a 2-DOF (pitch, bounce) rigid truck on its tires.
+
+    Notes
+    -----
+    With ``k_bf, k_br -> inf`` the wheels follow the body: ``x_wf = x_b - l_f theta``,
+    ``x_wr = x_b + l_r theta``, i.e. ``x = T q`` with ``q = [theta, x_b]``. The constrained model is
+    ``T' M T q'' + T' C_t T q' + T' K_t T q = T' b u`` where ``C_t, K_t`` hold the tire terms only
+    (the mount terms of Eq. 15 vanish on the constraint).
+    """
+    lf, lr = p.l_f, p.l_r
+    T = np.array([[1.0, 0.0], [0.0, 1.0], [-lf, 1.0], [lr, 1.0]])
+    M, _, _, b = paper_matrices(p)
+    Ct = np.diag([0.0, 0.0, p.c_wf, p.c_wr])
+    Kt = np.diag([0.0, 0.0, p.k_wf, p.k_wr])
+    return Model(T.T @ M @ T, T.T @ Ct @ T, T.T @ Kt @ T, T.T @ b, T, p, True)
+
+
+def build(p: HalfCarParams, rigid: bool = False) -> Model:
+    """The 4-DOF model, or its rigid-mount limit when ``rigid``."""
+    return rigid_mount(p) if rigid else four_dof(p)
+
+
+def state_matrices(model: Model) -> tuple[np.ndarray, np.ndarray]:
+    """``s' = A s + B [r'; r]`` with ``s = [q, q']`` (equivalent to Eq. 14 for the 4-DOF model)."""
+    n = model.n
+    Minv = np.linalg.inv(model.M)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ model.K, -Minv @ model.C]])
+    B = np.vstack([np.zeros((n, 4)), Minv @ model.b])
+    return A, B
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One vibration mode: natural frequency, damping ratio, shape on ``[theta, x_b, x_wf, x_wr]``."""
+
+    natural_frequency_hz: float
+    damped_frequency_hz: float
+    damping_ratio: float
+    shape: tuple
+
+
+def modes(model: Model) -> list[Mode]:
+    """Damped modes of the model from the eigenvalues of its state matrix (Eq. 14).
+
+    Returns the underdamped modes (one per complex-conjugate pair) sorted by natural frequency.
+    Shapes are the displacement part of the eigenvector mapped to physical coordinates and scaled to
+    unit largest component (complex, as a tuple of complex numbers).
+    """
+    A, _ = state_matrices(model)
+    lam, V = np.linalg.eig(A)
+    out = []
+    for i in np.argsort(np.abs(lam)):
+        if lam[i].imag <= 0:
+            continue
+        wn = abs(lam[i])
+        shape = model.T @ V[: model.n, i]
+        shape = shape / shape[np.argmax(np.abs(shape))]
+        out.append(Mode(float(wn / (2 * np.pi)), float(lam[i].imag / (2 * np.pi)),
+                        float(-lam[i].real / wn), tuple(complex(v) for v in shape)))
+    return out
+
+
+def static_tire_loads_n(p: HalfCarParams) -> tuple[float, float]:
+    """Static front and rear tire loads (N): body weight split by the lever rule plus wheel weight."""
+    L = p.wheelbase_m
+    return (p.body_mass_kg * G * p.l_r / L + p.front_wheel_mass_kg * G,
+            p.body_mass_kg * G * p.l_f / L + p.rear_wheel_mass_kg * G)
+
+
+def outputs(p: HalfCarParams, x, xd, xdd, r, rd) -> dict:
+    """Physical outputs from physical motions and road input (works on time series or phasors).
+
+    Parameters
+    ----------
+    p : HalfCarParams
+    x, xd, xdd : array_like, shape (4, ...)
+        ``[theta, x_b, x_wf, x_wr]`` and its first two time derivatives.
+    r, rd : array_like, shape (2, ...)
+        Road displacement under the front and rear tire and its rate.
+
+    Returns
+    -------
+    dict
+        ``body_com_acc`` (m/s^2, Figs 8-9), ``seat_acc`` (m/s^2, vertical acceleration of the body point
+        ``seat_offset_m`` behind the centre of mass, so pitch contributes), ``x_wf``, ``x_wr`` (m),
+        ``tire_force_front``, ``tire_force_rear`` (N, dynamic part, compression positive:
+        ``k_w (r - x_w) + c_w (r' - x_w')``).
+    """
+    d = p.seat_offset_m
+    return {
+        "body_com_acc": xdd[1],
+        "seat_acc": xdd[1] + d * xdd[0],
+        "x_wf": x[2],
+        "x_wr": x[3],
+        "tire_force_front": p.k_wf * (r[0] - x[2]) + p.c_wf * (rd[0] - xd[2]),
+        "tire_force_rear": p.k_wr * (r[1] - x[3]) + p.c_wr * (rd[1] - xd[3]),
+    }

@@ -1,0 +1,112 @@
+"""Parametric study of the tires' influence (paper section 4, Figs 12-13) and k x c comfort maps.
+
+The comfort map evaluates the exact periodic steady state harmonic by harmonic: for each design point
+and harmonic the 4 x 4 complex system of Eq. 15 is solved in one batched ``np.linalg.solve``, and the
+weighted r.m.s. follows from Parseval, ``a_w = sqrt(1/2 sum |W(f_n) A_n|^2)``, with no time series.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from forkride import halfcar, iso2631
+from forkride.solvers import harmonic_solve
+
+
+def _check_factors(name, factors):
+    f = np.asarray(factors, dtype=float)
+    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
+        raise ValueError(f"The parameter '{name}' must be a non-empty list of numbers > 0, got {factors!r}.")
+    return f
+
+
+def scaled_tires(p: halfcar.HalfCarParams, k_factor: float = 1.0, c_factor: float = 1.0):
+    """Both tires' stiffness and/or damping scaled by one factor (paper section 4: "for both the front
+    and the rear tires")."""
+    return p.with_tires(k_wf=p.k_wf * k_factor, k_wr=p.k_wr * k_factor,
+                        c_wf=p.c_wf * c_factor, c_wr=p.c_wr * c_factor)
+
+
+def point_harmonics(model: halfcar.Model, Q, omegas, offset_m: float) -> np.ndarray:
+    """Complex acceleration amplitudes of the body point ``offset_m`` behind the centre of mass.
+
+    ``Q`` (..., N, n) generalised amplitudes from :func:`forkride.solvers.harmonic_solve`.
+    """
+    X = Q @ model.T.T  # (..., N, 4) physical
+    return -(omegas**2) * (X[..., 1] + offset_m * X[..., 0])
+
+
+def harmonic_a_w(A, omegas, weighting: str = "Wk") -> np.ndarray:
+    """Weighted r.m.s. of a periodic signal from its complex harmonic amplitudes (Parseval).
+
+    ``a_w = sqrt(1/2 sum_n |W(f_n)|^2 |A_n|^2)`` over the last axis; ISO 2631-1 clause 6.4.1 Eq. 1
+    for a periodic steady state.
+    """
+    W = np.abs(iso2631.weighting_response(np.asarray(omegas) / (2 * np.pi), weighting))
+    return np.sqrt(0.5 * np.sum((W * np.abs(A)) ** 2, axis=-1))
+
+
+def kc_map(p: halfcar.HalfCarParams, road, k_front_n_per_m, c_front_n_s_per_m,
+           weighting: str = "Wk", rigid: bool = False, chunk_points: int = 500) -> dict:
+    """Seat a_w of the periodic steady state over a grid of tire stiffness and damping.
+
+    Parameters
+    ----------
+    p : HalfCarParams
+        The truck and its reference tires.
+    road : HarmonicRoad
+    k_front_n_per_m, c_front_n_s_per_m : array_like
+        Grid axes: the *front* tire's stiffness and damping. The rear tire is scaled by the same
+        factor (``k_wr = k * k_wr0 / k_wf0``, likewise c), as the paper's sweeps scale both tires.
+    weighting : str
+    rigid : bool
+        Use the rigid-mount limit model.
+    chunk_points : int
+        Design points per batched solve (bounds memory: points x harmonics x 16 complex numbers).
+
+    Returns
+    -------
+    dict
+        ``k_n_per_m`` (nk,), ``c_n_s_per_m`` (nc,), ``k_rear_n_per_m``, ``c_rear_n_s_per_m``,
+        ``a_w_m_s2`` (nk, nc) seat weighted r.m.s., ``com_a_w_m_s2`` (nk, nc) at the centre of mass.
+    """
+    k = np.asarray(k_front_n_per_m, dtype=float).ravel()
+    c = np.asarray(c_front_n_s_per_m, dtype=float).ravel()
+    if k.size == 0 or np.any(~np.isfinite(k)) or np.any(k <= 0):
+        raise ValueError("The parameter 'k_front_n_per_m' must hold finite stiffnesses > 0 N/m.")
+    if c.size == 0 or np.any(~np.isfinite(c)) or np.any(c < 0):
+        raise ValueError("The parameter 'c_front_n_s_per_m' must hold finite dampings >= 0 N s/m.")
+    rk, rc = p.k_wr / p.k_wf, p.c_wr / p.c_wf if p.c_wf > 0 else 1.0
+    # The tire constants enter M, C, K, b linearly: build the batch as base + k * dK + c * dC.
+    unit = replace(p, k_wf=1.0, k_wr=rk, c_wf=1.0, c_wr=rc)
+    zero_k = halfcar.build(replace(p, k_wf=1e-300, k_wr=1e-300, c_wf=0.0, c_wr=0.0), rigid)
+    m_unit = halfcar.build(unit, rigid)
+    m_zero_c = halfcar.build(replace(unit, c_wf=0.0, c_wr=0.0), rigid)
+    m_zero_k = halfcar.build(replace(unit, k_wf=1e-300, k_wr=1e-300), rigid)
+    dK, db_k = m_unit.K - m_zero_k.K, m_unit.b - m_zero_k.b
+    dC, db_c = m_unit.C - m_zero_c.C, m_unit.b - m_zero_c.b
+    K0, C0, M = zero_k.K, zero_k.C, zero_k.M
+    kk, cc = np.meshgrid(k, c, indexing="ij")
+    kf, cf = kk.ravel(), cc.ravel()
+    P = road.phasors()
+    w = road.omegas
+    d = p.seat_offset_m
+    seat = np.empty(kf.size)
+    com = np.empty(kf.size)
+    for s in range(0, kf.size, chunk_points):  # bounded memory; each chunk is one batched solve
+        ks, cs = kf[s:s + chunk_points, None, None], cf[s:s + chunk_points, None, None]
+        Kb = K0 + ks * dK
+        Cb = C0 + cs * dC
+        bb = ks * db_k + cs * db_c
+        Q = harmonic_solve(M, Cb, Kb, bb, w, P)
+        seat[s:s + chunk_points] = harmonic_a_w(point_harmonics(zero_k, Q, w, d), w, weighting)
+        com[s:s + chunk_points] = harmonic_a_w(point_harmonics(zero_k, Q, w, 0.0), w, weighting)
+    return {
+        "k_n_per_m": k, "c_n_s_per_m": c,
+        "k_rear_n_per_m": k * rk, "c_rear_n_s_per_m": c * rc,
+        "a_w_m_s2": seat.reshape(kk.shape), "com_a_w_m_s2": com.reshape(kk.shape),
+        "weighting": weighting,
+        "rear_scaling": "rear tire scaled with the front by the same factor (reference rear/front ratio)",
+    }

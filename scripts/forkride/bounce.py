@@ -1,0 +1,344 @@
+"""Drop-test physics of a solid tire on its wheel and the drop-record synthesiser.
+
+The wheel is a point mass ``m`` on a linear spring ``k`` and dashpot ``c`` (paper section 2, Fig. 1):
+free flight (Eq. 1) alternates with contacts (Eq. 2) solved in closed form (Eq. 3). A contact ends
+when the wheel centre returns to the height of first touch, ``x = 0`` (the paper's end-of-contact
+rule), and the wheel then flies off with the speed it has at that instant.
+
+The synthesiser adds what a piezoelectric accelerometer and its data logger do to that motion:
+it senses specific force ``x'' + g``, is AC-coupled (a first-order high-pass), adds noise, samples
+with an integrating anti-alias front end and quantises.
+
+References
+----------
+.. [1] Riding comfort simulation and analysis of solid tire equipped forklift truck (seed paper),
+   section 2, Eq. 1-7, Table 1.
+.. [2] M. Nagurka, S. Huang, "A mass-spring-damper model of a bouncing ball", Int. J. Engng Ed. 22
+   (2006) 393-401.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal
+from scipy.constants import g as STANDARD_GRAVITY
+from scipy.optimize import brentq
+
+from forkride.records import AccelerationRecord
+
+#: Quantisation step of the synthetic logger: 24-bit converter over +-200 g, in m/s^2.
+ADC_STEP_M_PER_S2 = 2 * 200 * STANDARD_GRAVITY / 2**24
+
+#: Rebound speed below which the wheel is taken to be at rest, m/s. Flights of such rebounds last
+#: 2 v / g < 0.2 ms, far below anything an accelerometer export resolves.
+REST_SPEED_M_PER_S = 1e-3
+
+UNIT_SCALE = {"m/s^2": 1.0, "g": STANDARD_GRAVITY, "mm/s^2": 1e-3}
+
+
+def _check_tire(k_n_per_m, c_n_s_per_m, mass_kg):
+    if not k_n_per_m > 0:
+        raise ValueError("The parameter 'k_n_per_m' must be positive.")
+    if not c_n_s_per_m >= 0:
+        raise ValueError("The parameter 'c_n_s_per_m' cannot be negative.")
+    if not mass_kg > 0:
+        raise ValueError("The parameter 'mass_kg' must be positive.")
+    zeta = c_n_s_per_m / (2.0 * np.sqrt(k_n_per_m * mass_kg))
+    if zeta >= 1.0:
+        raise ValueError(f"Damping ratio {zeta:.3g} >= 1: an overdamped tire does not bounce.")
+
+
+def natural_frequency_hz(k_n_per_m, mass_kg):
+    """Undamped natural frequency ``sqrt(k / m) / (2 pi)`` in Hz."""
+    return float(np.sqrt(k_n_per_m / mass_kg) / (2.0 * np.pi))
+
+
+def contact_state(tau_s, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg):
+    """Position and velocity during a contact, paper Eq. 3 and its derivative.
+
+    Parameters
+    ----------
+    tau_s : array_like
+        Time since touchdown, s.
+    v0_m_per_s : array_like
+        Touchdown speed (positive, downward motion), m/s; broadcast against ``tau_s``.
+    k_n_per_m, c_n_s_per_m, mass_kg : float
+        Tire stiffness (N/m), damping (N s/m) and dropped mass (kg).
+
+    Returns
+    -------
+    x, v : ndarray
+        Height of the wheel centre above first touch (m, negative in contact) and its velocity (m/s).
+
+    Notes
+    -----
+    With ``sigma = c / 2m``, ``omega_d = sqrt(k/m - sigma^2)`` and ``delta = m g / k`` (Eq. 3)::
+
+        x = exp(-sigma t) [delta cos(omega_d t) + (sigma delta - v0) / omega_d sin(omega_d t)] - delta
+    """
+    tau = np.asarray(tau_s, dtype=float)
+    v0 = np.asarray(v0_m_per_s, dtype=float)
+    sigma = c_n_s_per_m / (2.0 * mass_kg)
+    omega_d = np.sqrt(k_n_per_m / mass_kg - sigma**2)
+    delta = mass_kg * STANDARD_GRAVITY / k_n_per_m
+    a_cos = delta
+    b_sin = (sigma * delta - v0) / omega_d
+    e = np.exp(-sigma * tau)
+    cs, sn = np.cos(omega_d * tau), np.sin(omega_d * tau)
+    x = e * (a_cos * cs + b_sin * sn) - delta
+    v = e * ((omega_d * b_sin - sigma * a_cos) * cs - (sigma * b_sin + omega_d * a_cos) * sn)
+    return x, v
+
+
+def contact_time(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg):
+    """Duration of one contact under the paper's end-of-contact rule (x returns to 0).
+
+    Parameters
+    ----------
+    v0_m_per_s : float
+        Touchdown speed, m/s (>= 0).
+    k_n_per_m, c_n_s_per_m, mass_kg : float
+        Tire stiffness, damping and dropped mass.
+
+    Returns
+    -------
+    float
+        Contact time in s, or ``inf`` if the wheel never returns to ``x = 0`` (it comes to rest).
+
+    Notes
+    -----
+    Without gravity the contact lasts ``pi / omega_d``, which Eq. 5-6 assume; with gravity the
+    wheel oscillates about ``-m g / k`` and spends longer below ``x = 0``, more so at low speed.
+    """
+    _check_tire(k_n_per_m, c_n_s_per_m, mass_kg)
+    sigma = c_n_s_per_m / (2.0 * mass_kg)
+    omega_d = np.sqrt(k_n_per_m / mass_kg - sigma**2)
+    # The first return to x = 0, if any, happens within one damped period: later maxima are lower.
+    tau = np.linspace(0.0, 2.0 * np.pi / omega_d, 257)[1:]
+    x, _ = contact_state(tau, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg)
+    up = np.nonzero(x >= 0.0)[0]
+    if len(up) == 0:
+        return float("inf")
+    i = int(up[0])
+    lo = tau[i - 1] if i > 0 else tau[0] * 1e-6
+    if i == 0:
+        return float(tau[0])
+
+    def f(s):
+        return float(contact_state(s, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg)[0])
+
+    return float(brentq(f, lo, tau[i], xtol=1e-13, rtol=1e-13))
+
+
+def restitution(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg):
+    """Coefficient of restitution ``|v1 / v0|`` of one contact, paper Eq. 4, with gravity.
+
+    Returns 0 if the wheel does not leave the ground.
+    """
+    dt = contact_time(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg)
+    if not np.isfinite(dt) or v0_m_per_s <= 0:
+        return 0.0
+    _, v1 = contact_state(dt, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg)
+    return float(abs(v1) / v0_m_per_s)
+
+
+def restitution_no_gravity(k_n_per_m, c_n_s_per_m, mass_kg):
+    """Restitution without gravity, paper Eq. 5 with ``dT = pi / omega_d``.
+
+    ``eps = exp(-pi zeta / sqrt(1 - zeta^2))``, ``zeta = c / (2 sqrt(k m))``.
+    """
+    _check_tire(k_n_per_m, c_n_s_per_m, mass_kg)
+    zeta = c_n_s_per_m / (2.0 * np.sqrt(k_n_per_m * mass_kg))
+    return float(np.exp(-np.pi * zeta / np.sqrt(1.0 - zeta**2)))
+
+
+@dataclass(frozen=True)
+class DropKinematics:
+    """Event list of one drop: every contact's touchdown time and speed, duration and rebound.
+
+    The last contact has ``contact_time_s = inf``: the wheel stays on the ground (at rest).
+    """
+
+    k: float
+    c: float
+    mass: float
+    t_release: float
+    t_touch: np.ndarray
+    v_touch: np.ndarray
+    contact_time_s: np.ndarray
+    v_rebound: np.ndarray
+
+    @property
+    def n_bounces(self) -> int:
+        """Number of contacts the wheel leaves again (rebounds)."""
+        return int(np.sum(np.isfinite(self.contact_time_s)))
+
+
+def simulate_kinematics(k_n_per_m, c_n_s_per_m, mass_kg, drop_height_m, *, t_release_s=0.0,
+                        max_impacts=10_000):
+    """Flight and contact sequence of a tire released from rest (paper Eq. 1-3).
+
+    Parameters
+    ----------
+    k_n_per_m, c_n_s_per_m, mass_kg : float
+        Tire stiffness, damping and dropped mass.
+    drop_height_m : float
+        Height of the lowest point of the tire above the ground at release, m.
+    t_release_s : float
+        Time of release, s.
+    max_impacts : int
+        Safety bound on the number of contacts.
+
+    Returns
+    -------
+    DropKinematics
+    """
+    _check_tire(k_n_per_m, c_n_s_per_m, mass_kg)
+    if not drop_height_m > 0:
+        raise ValueError("The parameter 'drop_height_m' must be positive.")
+    g = STANDARD_GRAVITY
+    t = t_release_s + np.sqrt(2.0 * drop_height_m / g)
+    v = np.sqrt(2.0 * g * drop_height_m)
+    tt, vt, dts, vr = [], [], [], []
+    for _ in range(max_impacts):
+        tt.append(t)
+        vt.append(v)
+        dt = contact_time(v, k_n_per_m, c_n_s_per_m, mass_kg) if v > REST_SPEED_M_PER_S else np.inf
+        if not np.isfinite(dt):
+            dts.append(np.inf)
+            vr.append(0.0)
+            break
+        v1 = float(contact_state(dt, v, k_n_per_m, c_n_s_per_m, mass_kg)[1])
+        dts.append(dt)
+        vr.append(v1)
+        t = t + dt + 2.0 * v1 / g
+        v = v1
+    else:  # pragma: no cover - only for absurd parameters
+        dts[-1] = np.inf
+    return DropKinematics(float(k_n_per_m), float(c_n_s_per_m), float(mass_kg), float(t_release_s),
+                          np.array(tt), np.array(vt), np.array(dts), np.array(vr))
+
+
+def velocity(t_s, kin: DropKinematics):
+    """Vertical velocity of the wheel centre at times ``t_s`` (m/s, up positive).
+
+    Held at rest before release, free fall (Eq. 1) between contacts, Eq. 3 in contact.
+    """
+    t = np.asarray(t_s, dtype=float)
+    g = STANDARD_GRAVITY
+    out = np.zeros_like(t)
+    i = np.searchsorted(kin.t_touch, t, side="right") - 1
+    falling = (i < 0) & (t > kin.t_release)
+    out[falling] = -g * (t[falling] - kin.t_release)
+    ii = np.clip(i, 0, None)
+    tau = t - kin.t_touch[ii]
+    in_contact = (i >= 0) & (tau < kin.contact_time_s[ii])
+    if np.any(in_contact):
+        _, v = contact_state(tau[in_contact], kin.v_touch[ii[in_contact]], kin.k, kin.c, kin.mass)
+        out[in_contact] = v
+    flying = (i >= 0) & ~in_contact
+    if np.any(flying):
+        j = ii[flying]
+        out[flying] = kin.v_rebound[j] - g * (tau[flying] - kin.contact_time_s[j])
+    return out
+
+
+def specific_force(t_s, kin: DropKinematics):
+    """Specific force ``x'' + g`` the accelerometer senses at ``t_s``, m/s^2 (unsampled).
+
+    ``g`` while held, 0 in free flight, ``-(c x' + k x) / m`` in contact (Eq. 2).
+    """
+    t = np.asarray(t_s, dtype=float)
+    out = np.where(t < kin.t_release, STANDARD_GRAVITY, 0.0)
+    i = np.searchsorted(kin.t_touch, t, side="right") - 1
+    ii = np.clip(i, 0, None)
+    tau = t - kin.t_touch[ii]
+    in_contact = (i >= 0) & (tau < kin.contact_time_s[ii])
+    x, v = contact_state(tau[in_contact], kin.v_touch[ii[in_contact]], kin.k, kin.c, kin.mass)
+    out[in_contact] = -(kin.c * v + kin.k * x) / kin.mass
+    return out
+
+
+def sampled_specific_force(t_s, fs_hz, kin: DropKinematics):
+    """Specific force averaged over each sample interval ``[t - 1/2fs, t + 1/2fs]``, m/s^2.
+
+    The average of ``x'' + g`` is ``(x'(t+) - x'(t-)) fs + g``: exact, and continuous in the
+    touchdown time, as an integrating anti-alias front end would give.
+    """
+    t = np.asarray(t_s, dtype=float)
+    half = 0.5 / fs_hz
+    edges = velocity(np.concatenate([t - half, t[-1:] + half]), kin)
+    return np.diff(edges) * fs_hz + STANDARD_GRAVITY
+
+
+def highpass_sos(highpass_hz, fs_hz):
+    """First-order high-pass of an AC-coupled (CCLD/IEPE) input, as second-order sections."""
+    return signal.butter(1, highpass_hz, btype="highpass", fs=fs_hz, output="sos")
+
+
+def sensor_chain(specific_force_m_per_s2, fs_hz, highpass_hz):
+    """What an AC-coupled accelerometer reports for a sampled specific force.
+
+    The record starts with the wheel held at rest (``+g``), where a high-pass has settled to 0; so
+    ``g`` is removed before filtering from a zero state. ``highpass_hz`` of None or 0: DC-coupled.
+    """
+    s = np.asarray(specific_force_m_per_s2, dtype=float)
+    if not highpass_hz:
+        return s.copy()
+    return signal.sosfilt(highpass_sos(highpass_hz, fs_hz), s - STANDARD_GRAVITY)
+
+
+def synthesise(k_n_per_m, c_n_s_per_m, mass_kg, drop_height_m, *, fs_hz=25600, duration_s=2.5,
+               noise_rms=0.0, highpass_hz=0.7, units="m/s^2", pre_trigger_s=0.05, seed=0,
+               source="synthetic") -> AccelerationRecord:
+    """Synthesise the accelerometer record of one drop test.
+
+    Parameters
+    ----------
+    k_n_per_m, c_n_s_per_m, mass_kg : float
+        Tire stiffness (N/m), damping (N s/m), dropped mass incl. wheel (kg); paper Table 1 gives
+        2.053e6, 2497, 58.1 (front) and 1.570e6, 1661, 30.0 (rear).
+    drop_height_m : float
+        Lowest point of the tire above the ground at release, m (paper: 0.25).
+    fs_hz : float
+        Sample rate, Hz.
+    duration_s : float
+        Record length, s.
+    noise_rms : float
+        White measurement noise, m/s^2 r.m.s.
+    highpass_hz : float or None
+        Corner of the AC coupling (first order), Hz; None or 0 for DC coupling. B&K LAN-XI offers
+        0.7 Hz among others (UNCONFIRMED default, see the domain notes).
+    units : {"m/s^2", "g", "mm/s^2"}
+        Unit the record claims to have been exported in (values stay in m/s^2).
+    pre_trigger_s : float
+        Time from the start of the record to the release, s.
+    seed : int
+        Seed of the noise generator.
+    source : str
+        Recorded as the record's source.
+
+    Returns
+    -------
+    AccelerationRecord
+        ``fmt = "synthetic"``; ``meta`` holds the true parameters.
+    """
+    if units not in UNIT_SCALE:
+        raise ValueError(f"Unknown unit {units!r}; use one of {sorted(UNIT_SCALE)}.")
+    if not fs_hz > 0 or not duration_s > 0:
+        raise ValueError("The parameters 'fs_hz' and 'duration_s' must be positive.")
+    kin = simulate_kinematics(k_n_per_m, c_n_s_per_m, mass_kg, drop_height_m, t_release_s=pre_trigger_s)
+    n = int(round(duration_s * fs_hz))
+    t = np.arange(n) / fs_hz
+    a = sensor_chain(sampled_specific_force(t, fs_hz, kin), fs_hz, highpass_hz)
+    if noise_rms:
+        a = a + np.random.default_rng(seed).normal(0.0, noise_rms, n)
+    a = np.round(a / ADC_STEP_M_PER_S2) * ADC_STEP_M_PER_S2
+    meta = {"k_n_per_m": repr(float(k_n_per_m)), "c_n_s_per_m": repr(float(c_n_s_per_m)),
+            "mass_kg": repr(float(mass_kg)), "drop_height_m": repr(float(drop_height_m)),
+            "highpass_hz": repr(highpass_hz), "noise_rms": repr(float(noise_rms)),
+            "t_release_s": repr(float(pre_trigger_s)), "seed": str(seed)}
+    return AccelerationRecord(t=t, a=a, fs=float(fs_hz), source=str(source), fmt="synthetic",
+                              channel="Z", unit_in_file=units, scale_to_si=UNIT_SCALE[units], meta=meta)

@@ -1,0 +1,265 @@
+"""Tire identification from drop-test records: the public API of the pipeline and the CLI.
+
+:func:`identify_record` segments the impacts (:mod:`forkride.identify_segment`), runs the three
+methods side by side (:mod:`forkride.identify_methods`: ``paper`` = seed paper Eq. 5-7,
+``impacts`` = flight-time restitution with the exact contact model, ``waveform`` = least squares
+of the sensor signal) and recommends one; :func:`combine_drops` merges repeat drops of one tire;
+:func:`validation_trace` gives the data of the paper's Figs 4-5. Results are plain JSON-able
+dicts in SI units.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.constants import g as STANDARD_GRAVITY
+
+from forkride import bounce
+from forkride.errors import InputError
+from forkride.identify_methods import eq5_damping, eq6_stiffness, impacts_method, paper_method, waveform_method
+from forkride.identify_segment import find_impacts
+
+#: Fitted natural frequencies outside this band are refused (units, sensitivity or filtering
+#: wrong); the domain notes give 15-60 Hz as the plausible band for these wheels.
+NATURAL_FREQUENCY_BAND_HZ = (5.0, 200.0)
+#: The waveform fit is trusted when its NRMSE and CI half-widths (relative) are below these.
+MAX_NRMSE = 0.15
+MAX_CI_REL = 0.10
+#: Ratio band of waveform impact speeds to flight-time speeds outside which the acceleration
+#: scale (units, sensitivity) is wrong: a g/m/s^2 mix-up gives 9.8.
+SPEED_RATIO_BAND = (0.5, 2.0)
+METHODS = ("waveform", "impacts", "paper")
+
+
+def _impact_speeds(impacts, drop_height_m):
+    """Touchdown speed per impact: from the drop height for the first, flight times after."""
+    v = [float(np.sqrt(2.0 * STANDARD_GRAVITY * drop_height_m))]
+    for imp in impacts[:-1]:
+        v.append(imp["rebound_speed_m_per_s"] if imp["rebound_speed_m_per_s"] else v[-1])
+    return v
+
+
+def _check_inputs(source, mass_kg, drop_height_m):
+    if not (np.isfinite(mass_kg) and mass_kg > 0):
+        raise InputError(source, "mass", f"must be a positive number of kg, got {mass_kg!r}")
+    if not (np.isfinite(drop_height_m) and drop_height_m > 0):
+        raise InputError(source, "drop height", f"must be a positive number of m, got {drop_height_m!r}")
+
+
+def _check_fn(source, k, mass_kg, method):
+    fn = bounce.natural_frequency_hz(k, mass_kg)
+    lo, hi = NATURAL_FREQUENCY_BAND_HZ
+    if not lo <= fn <= hi:
+        raise InputError(source, "natural frequency", f"{fn:.4g} Hz from the {method} fit is outside "
+                         f"{lo:g}-{hi:g} Hz: check units, sensitivity, filtering or the mass")
+    return fn
+
+
+def identify_record(record, mass_kg, drop_height_m) -> dict:
+    """Identify tire stiffness and damping from one drop record by three methods.
+
+    Parameters
+    ----------
+    record : AccelerationRecord
+        The measured record (m/s^2 as measured, AC- or DC-coupled).
+    mass_kg : float
+        Dropped mass including the wheel, kg.
+    drop_height_m : float
+        Lowest point of the tire above the ground at release, m.
+
+    Returns
+    -------
+    dict
+        ``source``; ``methods`` with ``paper``, ``impacts``, ``waveform`` (each k [N/m], c [N s/m],
+        eps, contact_time_s, n_bounces, ...; waveform adds k_ci95, c_ci95, nrmse; a method that
+        failed has ``error`` instead); ``recommended`` (k, c, method, reason);
+        ``natural_frequency_hz`` of the recommended k; ``impacts`` (start_s, end_s,
+        contact_time_s, flight_time_s, rebound_speed_m_per_s, peak_m_per_s2); ``n_bounces``.
+
+    Raises
+    ------
+    InputError
+        Clipped impacts, fewer than two impacts, natural frequency outside 5-200 Hz, an
+        acceleration scale inconsistent with the flight times, or no method succeeding.
+    """
+    src = record.source
+    _check_inputs(src, mass_kg, drop_height_m)
+    impacts = find_impacts(record)
+    methods = {}
+    try:
+        methods["paper"] = paper_method(impacts, mass_kg, drop_height_m)
+    except (ValueError, FloatingPointError) as exc:
+        methods["paper"] = {"error": str(exc)}
+    try:
+        methods["impacts"] = impacts_method(impacts, mass_kg, drop_height_m, record.fs)
+    except (ValueError, FloatingPointError) as exc:
+        methods["impacts"] = {"error": str(exc)}
+    start = next((methods[m] for m in ("impacts", "paper") if "k" in methods[m]), None)
+    if start is None:
+        dt = impacts[0]["contact_time_s"]
+        start = {"k": eq6_stiffness(0.7, dt, mass_kg), "c": eq5_damping(0.7, dt, mass_kg)}
+    fn0 = bounce.natural_frequency_hz(start["k"], mass_kg)
+    if not 0.5 * NATURAL_FREQUENCY_BAND_HZ[0] <= fn0 <= 2.0 * NATURAL_FREQUENCY_BAND_HZ[1]:
+        _check_fn(src, start["k"], mass_kg, "contact-time")
+    v0 = _impact_speeds(impacts, drop_height_m)
+    try:
+        c_start = min(start["c"], 0.9 * 2.0 * np.sqrt(start["k"] * mass_kg))
+        wf = waveform_method(record, impacts, mass_kg, start["k"], c_start, v0)
+        methods["waveform"] = wf
+    except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:
+        methods["waveform"] = {"error": str(exc)}
+    wf = methods["waveform"]
+    if "k" in wf and len(wf["impact_speed_m_per_s"]) > 1:
+        ratio = float(np.median(np.asarray(wf["impact_speed_m_per_s"][1:]) /
+                                np.asarray(v0[1:len(wf["impact_speed_m_per_s"])])))
+        wf["speed_ratio_to_flight_times"] = ratio
+        if not SPEED_RATIO_BAND[0] <= ratio <= SPEED_RATIO_BAND[1]:
+            raise InputError(src, "acceleration scale", f"impact speeds from the signal are {ratio:.3g} "
+                             "times those from the flight times: wrong units or sensitivity")
+    rec = _recommend(methods)
+    if rec is None:
+        raise InputError(src, "fit", "no identification method succeeded: "
+                         + "; ".join(f"{m}: {methods[m].get('error', '')}" for m in METHODS))
+    fn = _check_fn(src, rec["k"], mass_kg, rec["method"])
+    public = [{k: v for k, v in imp.items() if k not in ("i0", "i1")} for imp in impacts]
+    return {"source": src, "mass_kg": float(mass_kg), "drop_height_m": float(drop_height_m),
+            "fs_hz": float(record.fs), "unit_in_file": record.unit_in_file, "methods": methods,
+            "recommended": rec, "natural_frequency_hz": fn, "impacts": public,
+            "n_bounces": len(impacts)}
+
+
+def _recommend(methods):
+    wf = methods.get("waveform", {})
+    if "k" in wf:
+        ci_k = (wf["k_ci95"][1] - wf["k_ci95"][0]) / (2 * wf["k"])
+        ci_c = (wf["c_ci95"][1] - wf["c_ci95"][0]) / (2 * wf["c"])
+        if wf["nrmse"] <= MAX_NRMSE and ci_k <= MAX_CI_REL and ci_c <= MAX_CI_REL and wf["converged"]:
+            return {"k": wf["k"], "c": wf["c"], "method": "waveform",
+                    "reason": f"waveform fit over {wf['n_used']} impacts: NRMSE {wf['nrmse']:.3g}, "
+                              f"95 % CI +-{100 * ci_k:.2g} % (k), +-{100 * ci_c:.2g} % (c); it uses "
+                              "the whole pulse shape, not only its edges"}
+        why = f"waveform fit not trusted (NRMSE {wf['nrmse']:.3g}, CI +-{100 * ci_k:.2g} % k, " \
+              f"+-{100 * ci_c:.2g} % c)"
+    else:
+        why = "waveform fit failed"
+    if "k" in methods.get("impacts", {}):
+        m = methods["impacts"]
+        return {"k": m["k"], "c": m["c"], "method": "impacts",
+                "reason": f"{why}; flight-time restitution over {m['n_used']} impacts with the exact "
+                          "contact model"}
+    if "k" in methods.get("paper", {}):
+        m = methods["paper"]
+        return {"k": m["k"], "c": m["c"], "method": "paper",
+                "reason": f"{why}; impacts method failed; paper Eq. 5-7 (ill-conditioned in n)"}
+    return None
+
+
+def combine_drops(results: list[dict]) -> dict:
+    """Combine repeat drops of one tire.
+
+    Parameters
+    ----------
+    results : list of dict
+        Outputs of :func:`identify_record` for the same tire.
+
+    Returns
+    -------
+    dict
+        ``n_drops``, ``sources``; ``methods``: per method ``k_mean``, ``k_std``, ``c_mean``,
+        ``c_std``, ``count`` (std with ddof=1, 0 for one drop); ``recommended``: k, c (means of
+        the chosen method), k_std, c_std, count, ``k_spread_rel``/``c_spread_rel`` (std / mean),
+        ``method`` and ``reason``. The method is the one recommended for most drops (ties go
+        to waveform, then impacts, then paper).
+    """
+    if not results:
+        raise ValueError("The parameter 'results' must hold at least one drop.")
+    per = {}
+    for m in METHODS:
+        ks = np.array([r["methods"][m]["k"] for r in results if "k" in r["methods"].get(m, {})])
+        cs = np.array([r["methods"][m]["c"] for r in results if "k" in r["methods"].get(m, {})])
+        if len(ks):
+            per[m] = {"k_mean": float(ks.mean()), "c_mean": float(cs.mean()), "count": int(len(ks)),
+                      "k_std": float(ks.std(ddof=1)) if len(ks) > 1 else 0.0,
+                      "c_std": float(cs.std(ddof=1)) if len(cs) > 1 else 0.0}
+    votes = [r["recommended"]["method"] for r in results]
+    method = max(METHODS, key=lambda m: (votes.count(m), -METHODS.index(m)))
+    if method not in per:  # pragma: no cover - a recommended method always has values
+        method = next(m for m in METHODS if m in per)
+    s = per[method]
+    rec = {"k": s["k_mean"], "c": s["c_mean"], "k_std": s["k_std"], "c_std": s["c_std"],
+           "count": s["count"], "method": method,
+           "k_spread_rel": s["k_std"] / s["k_mean"], "c_spread_rel": s["c_std"] / s["c_mean"],
+           "reason": f"{votes.count(method)} of {len(results)} drops recommend {method}; "
+                     f"mean of its {s['count']} fits"}
+    return {"n_drops": len(results), "sources": [r.get("source", "") for r in results],
+            "methods": per, "recommended": rec}
+
+
+def validation_trace(record, mass_kg, drop_height_m, k, c) -> dict:
+    """Measured record and the record re-synthesised from fitted k and c (paper Figs 4-5).
+
+    The simulation uses the same sensor chain as :func:`forkride.bounce.synthesise`: specific
+    force, sample averaging, a first-order high-pass at the corner estimated by the waveform fit
+    (DC-coupled if that is below 0.01 Hz). It is aligned on the first touchdown found in the
+    record and released from the height that gives the first impact speed fitted there (the
+    stated ``drop_height_m`` if the waveform fit is unavailable).
+
+    Returns
+    -------
+    dict
+        ``t`` (s), ``measured`` and ``simulated`` (m/s^2), ``nrmse`` (r.m.s. difference / range
+        of the measured record), ``highpass_hz``, ``drop_height_effective_m``.
+    """
+    src = record.source
+    _check_inputs(src, mass_kg, drop_height_m)
+    impacts = find_impacts(record)
+    t_touch = impacts[0]["start_s"]
+    h = float(drop_height_m)
+    hp = 0.0
+    try:
+        wf = waveform_method(record, impacts, mass_kg, k, c, _impact_speeds(impacts, drop_height_m))
+        t_touch = wf["touchdown_s"][0]
+        h = wf["impact_speed_m_per_s"][0] ** 2 / (2.0 * STANDARD_GRAVITY)
+        hp = wf["highpass_hz_estimate"]
+    except (ValueError, np.linalg.LinAlgError):
+        pass
+    hp = hp if hp >= 0.01 else 0.0
+    fs = float(record.fs)
+    t = np.asarray(record.t, dtype=float)
+    t_rel = t_touch - np.sqrt(2.0 * h / STANDARD_GRAVITY)
+    kin = bounce.simulate_kinematics(k, c, mass_kg, h, t_release_s=t_rel)
+    # start the sensor chain at rest before the release, even if the record starts later
+    n_pre = max(0, int(np.ceil((t[0] - t_rel) * fs)) + 1)
+    t_ext = np.concatenate([t[0] - np.arange(n_pre, 0, -1) / fs, t])
+    sim = bounce.sensor_chain(bounce.sampled_specific_force(t_ext, fs, kin), fs, hp)[n_pre:]
+    meas = np.asarray(record.a, dtype=float)
+    if not hp:  # DC-coupled: the measured record carries +g at rest, the model too
+        pass
+    nrmse = float(np.sqrt(np.mean((meas - sim) ** 2)) / (np.max(meas) - np.min(meas)))
+    return {"t": t, "measured": meas, "simulated": sim, "nrmse": nrmse, "highpass_hz": hp,
+            "drop_height_effective_m": h, "k": float(k), "c": float(c), "mass_kg": float(mass_kg)}
+
+
+def format_text(result: dict) -> str:
+    """Human-readable summary of :func:`identify_record` for ``forkride fit``."""
+    lines = [f"{result['source']}: {result['n_bounces']} impacts, m = {result['mass_kg']:g} kg, "
+             f"h0 = {result['drop_height_m']:g} m, fs = {result['fs_hz']:g} Hz",
+             f"{'method':<9} {'k [MN/m]':>9} {'c [kN s/m]':>11} {'eps':>6} {'dT [ms]':>8} {'n':>3}  notes"]
+    for m in ("paper", "impacts", "waveform"):
+        r = result["methods"].get(m, {})
+        if "k" not in r:
+            lines.append(f"{m:<9} failed: {r.get('error', '')}")
+            continue
+        note = ""
+        if m == "waveform":
+            note = (f"k 95% CI [{r['k_ci95'][0] / 1e6:.4f}, {r['k_ci95'][1] / 1e6:.4f}] MN/m, "
+                    f"c 95% CI [{r['c_ci95'][0] / 1e3:.4f}, {r['c_ci95'][1] / 1e3:.4f}] kN s/m, "
+                    f"NRMSE {r['nrmse']:.4f}")
+        elif m == "impacts":
+            note = f"{r['n_used']} impacts used"
+        lines.append(f"{m:<9} {r['k'] / 1e6:9.4f} {r['c'] / 1e3:11.4f} {r['eps']:6.3f} "
+                     f"{1e3 * r['contact_time_s']:8.3f} {r['n_bounces']:3d}  {note}")
+    rec = result["recommended"]
+    lines.append(f"recommended: k = {rec['k'] / 1e6:.4f} MN/m, c = {rec['c'] / 1e3:.4f} kN s/m "
+                 f"({rec['method']}; {rec['reason']})")
+    lines.append(f"natural frequency sqrt(k/m)/2pi = {result['natural_frequency_hz']:.2f} Hz")
+    return "\n".join(lines) + "\n"

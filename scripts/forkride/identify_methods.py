@@ -1,0 +1,277 @@
+"""The three tire-identification methods, each from a segmented drop record.
+
+- :func:`paper_method`: the seed paper's Eq. 5-7 from the contact time and the number of bounces;
+- :func:`impacts_method`: restitution from successive flight times and per-impact contact times,
+  matched to the exact contact model (gravity, end-of-contact rule x = 0) by robust least squares;
+- :func:`waveform_method`: nonlinear least squares of the modelled sensor signal against the
+  measured one over the first impacts, insensitive to the AC-coupled baseline.
+
+All take and return SI units.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.constants import g as STANDARD_GRAVITY
+from scipy.optimize import brentq, least_squares
+
+from forkride import bounce
+
+#: Two-sided 95 % normal quantile for the confidence intervals.
+Z95 = 1.959963984540054
+#: Impacts whose positive lobe is below this fraction of the first are left out of the fits:
+#: their edges and flight times are too uncertain against noise and baseline.
+MIN_PEAK_FRACTION = 0.10
+#: Most impacts used by the waveform fit: the first ones carry nearly all the information.
+WAVEFORM_MAX_IMPACTS = 6
+#: Margins of the waveform windows around each contact, s.
+WAVEFORM_MARGIN_S = 1.5e-3
+#: Assumed relative uncertainty of the stated drop height (enters the first impact only).
+DROP_HEIGHT_REL_SD = 0.04
+
+
+def eq5_damping(eps, contact_time_s, mass_kg):
+    """Damping from restitution and contact time, paper Eq. 5 solved for c: ``c = -2 m ln(eps) / dT``."""
+    return float(-2.0 * mass_kg * np.log(eps) / contact_time_s)
+
+
+def eq6_stiffness(eps, contact_time_s, mass_kg):
+    """Stiffness, paper Eq. 6: ``k = m (pi / dT)^2 [1 + (ln eps / pi)^2]``."""
+    return float(mass_kg * (np.pi / contact_time_s) ** 2 * (1.0 + (np.log(eps) / np.pi) ** 2))
+
+
+def eq7_restitution(contact_time_s, n_bounces, drop_height_m):
+    """Restitution from contact time and bounce count: paper Eq. 7 solved for eps.
+
+    ``dT = eps^n sqrt(h0 / g (pi^2 + ln^2 eps))``; the right side grows monotonically from 0 to
+    ``pi sqrt(h0 / g)`` on (0, 1), so the root is unique when it exists.
+
+    Raises
+    ------
+    ValueError
+        If no eps in (0, 1) satisfies Eq. 7 for these values.
+    """
+    n = float(n_bounces)
+
+    def f(eps):
+        return eps**n * np.sqrt(drop_height_m / STANDARD_GRAVITY * (np.pi**2 + np.log(eps) ** 2)) \
+            - contact_time_s
+
+    lo, hi = 1e-12, 1.0 - 1e-12
+    if f(lo) * f(hi) > 0:
+        raise ValueError(f"Eq. 7 has no solution for dT = {contact_time_s:.4g} s, n = {n_bounces}, "
+                         f"h0 = {drop_height_m:.4g} m.")
+    return float(brentq(f, lo, hi, xtol=1e-14))
+
+
+def paper_method(impacts, mass_kg, drop_height_m):
+    """The seed paper's identification (section 2, Eq. 5-7), as published.
+
+    ``dT`` is the contact time of the first impact (the paper assumes all are equal; the first is
+    the best resolved) and ``n`` the number of impacts found. Eq. 7 gives eps, Eq. 5 c, Eq. 6 k.
+    """
+    dt = impacts[0]["contact_time_s"]
+    n = len(impacts)
+    eps = eq7_restitution(dt, n, drop_height_m)
+    return {"k": eq6_stiffness(eps, dt, mass_kg), "c": eq5_damping(eps, dt, mass_kg), "eps": eps,
+            "contact_time_s": dt, "n_bounces": n,
+            "assumptions": "Eq. 7: bouncing stops when the rebound height eps^2n h0 reaches m g / k"}
+
+
+def _usable(impacts):
+    """Indices of impacts with a measured rebound whose next touchdown is well resolved."""
+    p0 = impacts[0]["peak_m_per_s2"]
+    out = []
+    for i, imp in enumerate(impacts[:-1]):
+        if imp["flight_time_s"] is None or imp["flight_time_s"] <= 0:
+            break
+        if imp["peak_m_per_s2"] < MIN_PEAK_FRACTION * p0 or impacts[i + 1]["peak_m_per_s2"] < MIN_PEAK_FRACTION * p0:
+            break
+        out.append(i)
+    return out
+
+
+def impacts_method(impacts, mass_kg, drop_height_m, fs_hz):
+    """Restitution from flight times and contact times per impact, combined robustly.
+
+    Per impact ``i`` the touchdown speed is ``g t_f,i-1 / 2`` (``sqrt(2 g h0)`` for the first), the
+    restitution ``eps_i = t_f,i / t_f,i-1`` and the contact time ``dT_i`` is measured. One (k, c)
+    is fitted to all of them with the exact contact model (gravity and the end-of-contact rule
+    x = 0 included, where Eq. 5-6 neglect gravity) by least squares with a soft-L1 loss, each
+    residual scaled by its timing uncertainty (half a sample at each edge).
+    """
+    use = _usable(impacts)
+    if not use:
+        raise ValueError("no impact with a measured rebound")
+    g = STANDARD_GRAVITY
+    sig_t = np.sqrt(2.0) * 0.5 / fs_hz / np.sqrt(3.0)  # two edges, each uniform within one sample
+    v_in, eps, dts, s_eps = [], [], [], []
+    for i in use:
+        tf = impacts[i]["flight_time_s"]
+        if i == 0:
+            vi = np.sqrt(2.0 * g * drop_height_m)
+            rel = np.hypot(sig_t / tf, 0.5 * DROP_HEIGHT_REL_SD)
+        else:
+            tprev = impacts[i - 1]["flight_time_s"]
+            vi = 0.5 * g * tprev
+            rel = sig_t * np.hypot(1.0 / tf, 1.0 / tprev)
+        e = 0.5 * g * tf / vi
+        v_in.append(vi)
+        eps.append(e)
+        dts.append(impacts[i]["contact_time_s"])
+        s_eps.append(max(rel * e, 1e-4))
+    v_in, eps, dts, s_eps = map(np.asarray, (v_in, eps, dts, s_eps))
+    e0 = float(np.clip(np.median(eps), 0.05, 0.98))
+    k0 = eq6_stiffness(e0, dts[0], mass_kg)
+    c0 = eq5_damping(e0, dts[0], mass_kg)
+
+    def resid(p):
+        k, c = np.exp(p)
+        try:
+            mt = np.array([bounce.contact_time(v, k, c, mass_kg) for v in v_in])
+            me = np.array([bounce.restitution(v, k, c, mass_kg) for v in v_in])
+        except ValueError:  # overdamped trial point
+            return np.full(2 * len(v_in), 1e3)
+        mt = np.where(np.isfinite(mt), mt, 10.0 * dts)
+        return np.concatenate([(mt - dts) / sig_t, (me - eps) / s_eps])
+
+    sol = least_squares(resid, np.log([k0, c0]), loss="soft_l1", f_scale=3.0, x_scale=1.0,
+                        diff_step=1e-7, xtol=1e-12, ftol=1e-12)
+    k, c = map(float, np.exp(sol.x))
+    return {"k": k, "c": c, "eps": float(np.median(eps)), "eps_per_impact": eps.tolist(),
+            "contact_time_s": float(dts[0]), "contact_time_per_impact_s": dts.tolist(),
+            "n_bounces": len(impacts), "n_used": len(use), "converged": bool(sol.success)}
+
+
+# --------------------------------------------------------------------------------------------- #
+# waveform
+
+
+def _liftoff(v0, k, c, m):
+    """Contact time (x returns to 0) by Newton's method from ``pi / omega_d``; NaN if none."""
+    sigma = c / (2.0 * m)
+    wd = np.sqrt(k / m - sigma**2)
+    tau = np.pi / wd
+    for _ in range(8):
+        x, v = bounce.contact_state(tau, v0, k, c, m)
+        if v <= 0:
+            return float(bounce.contact_time(v0, k, c, m))
+        step = x / v
+        tau -= step
+        if abs(step) < 1e-12:
+            break
+    return float(tau)
+
+
+def _single_contact_velocity(t, t0, v0, k, c, m):
+    """Velocity around one contact: falling at ``v0`` into touchdown at ``t0``, flying off after."""
+    g = STANDARD_GRAVITY
+    tau = t - t0
+    out = -v0 - g * tau
+    dt = _liftoff(v0, k, c, m)
+    inc = (tau >= 0) & (tau < dt) if np.isfinite(dt) else tau >= 0
+    _, v = bounce.contact_state(tau[inc], v0, k, c, m)
+    out[inc] = v
+    if np.isfinite(dt):
+        v1 = float(bounce.contact_state(dt, v0, k, c, m)[1])
+        after = tau >= dt
+        out[after] = v1 - g * (tau[after] - dt)
+    return out
+
+
+def waveform_method(record, impacts, mass_kg, k0, c0, v0_list):
+    """Least-squares fit of the modelled sensor signal over the first impacts.
+
+    Model per window around impact ``i``: the sample-averaged specific force of one contact
+    (paper Eq. 2-3) with touchdown time ``t0_i`` and speed ``v_i`` free, shared k and c, plus
+    ``b0 + b1 t + b2 W(t)`` with ``W`` the running integral of the modelled specific force.
+    The linear terms (eliminated by variable projection) absorb any AC coupling to first order:
+    a high-pass of corner ``w_c`` subtracts ``w_c W`` from a pulse, and the baseline entering
+    the window is smooth. ``-b2 / 2 pi`` is thus an estimate of a first-order high-pass corner.
+
+    Returns
+    -------
+    dict
+        k, c, 95 % CIs (from the Jacobian at the solution), eps and contact time of the first
+        impact at its fitted speed, NRMSE (r.m.s. residual / range of the fitted samples),
+        fitted touchdown times and speeds, high-pass estimate.
+    """
+    fs = float(record.fs)
+    t_all = np.asarray(record.t, dtype=float)
+    y_all = np.asarray(record.a, dtype=float)
+    p0 = impacts[0]["peak_m_per_s2"]
+    idx = [i for i in range(min(len(impacts) - 1, WAVEFORM_MAX_IMPACTS))
+           if impacts[i]["peak_m_per_s2"] >= MIN_PEAK_FRACTION * p0]
+    if not idx:
+        raise ValueError("no impact strong enough for the waveform fit")
+    margin = int(WAVEFORM_MARGIN_S * fs)
+    wins = []
+    for i in idx:
+        lo = impacts[i]["i0"] - margin
+        hi = impacts[i]["i1"] + margin
+        if i > 0:
+            lo = max(lo, (impacts[i - 1]["i1"] + impacts[i]["i0"]) // 2)
+        if i + 1 < len(impacts):
+            hi = min(hi, (impacts[i]["i1"] + impacts[i + 1]["i0"]) // 2)
+        lo, hi = max(lo, 0), min(hi, len(y_all))
+        t = t_all[lo:hi]
+        edges = np.concatenate([t - 0.5 / fs, t[-1:] + 0.5 / fs])
+        tc = 0.5 * (t[0] + t[-1])
+        wins.append((t, y_all[lo:hi], edges, tc))
+    nw = len(wins)
+    t0_init = np.array([impacts[i]["start_s"] for i in idx])
+    v_init = np.array([v0_list[i] for i in idx])
+    g = STANDARD_GRAVITY
+
+    def model(p):
+        k, c = np.exp(p[0]), np.exp(p[1])
+        out = []
+        for j, (t, y, edges, tc) in enumerate(wins):
+            t0 = t0_init[j] + p[2 + j] / fs
+            v0 = v_init[j] * np.exp(p[2 + nw + j])
+            ve = _single_contact_velocity(edges, t0, v0, k, c, mass_kg)
+            s = np.diff(ve) * fs + g
+            w = ve[1:] + g * (edges[1:] - tc)
+            basis = np.column_stack([np.ones_like(t), (t - tc) * fs * 1e-3, w])
+            beta = np.linalg.lstsq(basis, y - s, rcond=None)[0]
+            out.append((y - s - basis @ beta, beta))
+        return out
+
+    def resid(p):
+        try:
+            return np.concatenate([r for r, _ in model(p)])
+        except (ValueError, FloatingPointError):
+            return np.full(sum(len(w[0]) for w in wins), 1e6)
+
+    x0 = np.concatenate([np.log([k0, c0]), np.zeros(nw), np.zeros(nw)])
+    sol = least_squares(resid, x0, x_scale="jac", diff_step=1e-7, xtol=1e-10, ftol=1e-12,
+                        max_nfev=200)
+    parts = model(sol.x)
+    r = np.concatenate([q for q, _ in parts])
+    y_fit = np.concatenate([w[1] for w in wins])
+    n_obs, n_par = len(r), len(sol.x) + 3 * nw
+    s2 = float(r @ r) / max(1, n_obs - n_par)
+    jac = sol.jac
+    try:
+        cov = s2 * np.linalg.inv(jac.T @ jac)
+        sd = np.sqrt(np.clip(np.diag(cov)[:2], 0.0, None))
+    except np.linalg.LinAlgError:
+        sd = np.array([np.inf, np.inf])
+    k, c = map(float, np.exp(sol.x[:2]))
+    t0_fit = t0_init + sol.x[2:2 + nw] / fs
+    v_fit = v_init * np.exp(sol.x[2 + nw:])
+    hp_est = float(np.median([-b[2] for _, b in parts]) / (2.0 * np.pi))
+    try:
+        eps = bounce.restitution(v_fit[0], k, c, mass_kg)
+        dt = bounce.contact_time(v_fit[0], k, c, mass_kg)
+    except ValueError:
+        eps, dt = float("nan"), float("nan")
+    return {"k": k, "c": c,
+            "k_ci95": [k * float(np.exp(-Z95 * sd[0])), k * float(np.exp(Z95 * sd[0]))],
+            "c_ci95": [c * float(np.exp(-Z95 * sd[1])), c * float(np.exp(Z95 * sd[1]))],
+            "eps": eps, "contact_time_s": dt, "n_bounces": len(impacts), "n_used": nw,
+            "nrmse": float(np.sqrt(np.mean(r**2)) / (np.max(y_fit) - np.min(y_fit))),
+            "residual_rms_m_per_s2": float(np.sqrt(np.mean(r**2))),
+            "touchdown_s": t0_fit.tolist(), "impact_speed_m_per_s": v_fit.tolist(),
+            "highpass_hz_estimate": max(0.0, hp_est), "converged": bool(sol.success),
+            "n_evaluations": int(sol.nfev)}

@@ -1,0 +1,175 @@
+"""Impact segmentation of a drop-test record, robust to the AC-coupled baseline.
+
+An AC-coupled accelerometer reads about -1 g at release and its baseline steps at every impact
+(domain notes, section 2). Impacts are found against a running-median baseline; each impact's
+touchdown and lift-off are change points located to a sample: at touchdown the signal leaves a
+flat flight level with a jump ``c v0 / m`` and a ramp, at lift-off it jumps back from the tensile
+``-c v1 / m`` to the flight level (paper Eq. 2-3).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.constants import g as STANDARD_GRAVITY
+from scipy.ndimage import median_filter
+
+from forkride.errors import InputError
+
+#: Block length of the baseline estimate, s: shorter than the 10-25 ms contacts' spacing, so a
+#: 9-block running median (90 ms) ignores any single contact.
+BASELINE_BLOCK_S = 0.010
+BASELINE_BLOCKS = 9
+#: An impact's positive lobe must exceed this fraction of the largest one and this many noise sigmas.
+PEAK_FRACTION = 0.03
+PEAK_SIGMAS = 8.0
+#: Samples equal to an impact's maximum (to this relative tolerance) in a row that mark clipping.
+CLIP_RUN = 3
+CLIP_REL_TOL = 1e-9
+#: Edge windows of the change-point fits, s.
+EDGE_FLAT_S = 1.0e-3
+EDGE_RAMP_S = 1.0e-3
+
+
+def baseline(a, fs_hz):
+    """Slowly varying baseline of the record: running median of block medians, interpolated."""
+    n = len(a)
+    lb = max(1, int(round(BASELINE_BLOCK_S * fs_hz)))
+    nb = n // lb
+    if nb < 3:
+        return np.full(n, np.median(a))
+    blocks = np.median(a[: nb * lb].reshape(nb, lb), axis=1)
+    smooth = median_filter(blocks, size=min(BASELINE_BLOCKS, nb | 1), mode="nearest")
+    centres = (np.arange(nb) + 0.5) * lb
+    return np.interp(np.arange(n), centres, smooth)
+
+
+def noise_sigma(d):
+    """Robust white-noise r.m.s. from the median absolute first difference."""
+    dd = np.diff(d)
+    return float(1.4826 * np.median(np.abs(dd - np.median(dd))) / np.sqrt(2.0))
+
+
+def _change_point(y, lo, hi, cand, flat_after):
+    """Index ``j`` in ``cand`` splitting ``y[lo:hi]`` into a constant and a quadratic part.
+
+    ``flat_after=False``: constant on ``[lo, j)``, quadratic on ``[j, hi)`` (touchdown just before
+    sample ``j``); ``flat_after=True``: quadratic on ``[lo, j)``, constant on ``[j, hi)``
+    (lift-off). The window is fixed, so the squared errors of all splits compare like with like.
+    """
+    lo, hi = max(0, lo), min(len(y), hi)
+    best, best_j = np.inf, None
+    for j in cand:
+        if not lo + 2 <= j <= hi - 2:
+            continue
+        q, f = (y[lo:j], y[j:hi]) if flat_after else (y[j:hi], y[lo:j])
+        if len(q) < 4:
+            continue
+        v = np.vander(np.arange(len(q), dtype=float), 3)
+        coef = np.linalg.lstsq(v, q, rcond=None)[0]
+        sse = float(np.sum((q - v @ coef) ** 2) + np.sum((f - f.mean()) ** 2))
+        if sse < best:
+            best, best_j = sse, j
+    return best_j
+
+
+def find_impacts(record):
+    """Segment the impacts of a drop record.
+
+    Parameters
+    ----------
+    record : AccelerationRecord
+        The measured record (m/s^2, as measured).
+
+    Returns
+    -------
+    list of dict
+        One per impact, in time order: ``start_s``, ``end_s`` (touchdown and lift-off, s, at the
+        boundary between samples), ``contact_time_s``, ``flight_time_s`` (to the next touchdown;
+        None for the last), ``rebound_speed_m_per_s`` (``g t_f / 2``; None for the last),
+        ``peak_m_per_s2`` (above baseline), and ``i0``/``i1`` sample indices of the contact.
+
+    Raises
+    ------
+    InputError
+        Clipped (flat-topped) impacts; fewer than two impacts.
+    """
+    a = np.asarray(record.a, dtype=float)
+    fs = float(record.fs)
+    t = np.asarray(record.t, dtype=float)
+    src = record.source
+    d = a - baseline(a, fs)
+    sigma = noise_sigma(d)
+    top = float(np.max(d))
+    thr = max(PEAK_FRACTION * top, PEAK_SIGMAS * sigma)
+    above = d > thr
+    if not np.any(above):
+        raise InputError(src, "impacts", "no impact found in the record")
+    edges = np.diff(above.astype(np.int8))
+    rises = list(np.nonzero(edges == 1)[0] + 1)
+    falls = list(np.nonzero(edges == -1)[0] + 1)
+    if above[0]:
+        rises = [0] + rises
+    if above[-1]:
+        falls = falls + [len(a)]
+    # merge lobes split by noise near the threshold (gaps far shorter than any flight)
+    gap = max(2, int(0.5e-3 * fs))
+    lobes = []
+    for r, f in zip(rises, falls):
+        if lobes and r - lobes[-1][1] <= gap:
+            lobes[-1][1] = f
+        else:
+            lobes.append([r, f])
+    flat_len = max(4, int(EDGE_FLAT_S * fs))
+    impacts = []
+    for k, (r, f) in enumerate(lobes):
+        seg = a[r:f]
+        peak_i = r + int(np.argmax(seg))
+        amax = a[peak_i]
+        run = np.abs(seg - amax) <= CLIP_REL_TOL * max(abs(amax), 1.0)
+        if _longest_run(run) >= CLIP_RUN:
+            raise InputError(src, "impacts", f"impact at {t[peak_i]:.4f} s is clipped (flat top at "
+                             f"{amax:.6g} m/s^2): the input range was exceeded")
+        lobe_len = f - r
+        ramp_len = max(5, min(int(EDGE_RAMP_S * fs), lobe_len // 4))
+        prev_end = impacts[-1]["i1"] if impacts else 0
+        lo = max(prev_end + 2, r - ramp_len - flat_len)
+        i0 = _change_point(d, lo, r + ramp_len, range(max(lo + 2, r - ramp_len), r + 1), flat_after=False)
+        # lift-off: after the lobe the signal goes negative (tension, decreasing) and jumps back to
+        # the flight level, so the jump follows the minimum of the lightly smoothed signal
+        nxt = lobes[k + 1][0] if k + 1 < len(lobes) else len(a)
+        hi_end = min(nxt - 2, f + max(lobe_len // 2, 8))
+        w = max(1, int(1e-4 * fs))
+        sm = np.convolve(d[f:hi_end + w], np.ones(w) / w, mode="same") if hi_end > f else d[f:f + 1]
+        jmin = f + int(np.argmin(sm[: max(1, hi_end - f)]))
+        half = max(3, ramp_len // 2)
+        i1 = _change_point(d, jmin - ramp_len, min(nxt - 1, jmin + flat_len),
+                           range(jmin - half, jmin + half + 1), flat_after=True)
+        if i0 is None or i1 is None:
+            continue
+        impacts.append({"i0": int(i0), "i1": int(i1), "peak_m_per_s2": float(d[peak_i])})
+    if len(impacts) < 2:
+        raise InputError(src, "impacts", f"{len(impacts)} impact(s) found; at least two are needed "
+                         "(is this a drop-test record?)")
+    dt = 1.0 / fs
+    out = []
+    for k, imp in enumerate(impacts):
+        # boundaries lie between samples: the change occurs half a sample before index i
+        start = t[imp["i0"]] - 0.5 * dt
+        end = t[imp["i1"]] - 0.5 * dt
+        row = {"start_s": float(start), "end_s": float(end), "contact_time_s": float(end - start),
+               "peak_m_per_s2": imp["peak_m_per_s2"], "i0": imp["i0"], "i1": imp["i1"],
+               "flight_time_s": None, "rebound_speed_m_per_s": None}
+        if k + 1 < len(impacts):
+            tf = float(t[impacts[k + 1]["i0"]] - 0.5 * dt - end)
+            row["flight_time_s"] = tf
+            row["rebound_speed_m_per_s"] = 0.5 * STANDARD_GRAVITY * tf
+        out.append(row)
+    return out
+
+
+def _longest_run(mask):
+    if not np.any(mask):
+        return 0
+    m = np.concatenate([[0], mask.astype(np.int8), [0]])
+    d = np.diff(m)
+    return int(np.max(np.nonzero(d == -1)[0] - np.nonzero(d == 1)[0]))

@@ -410,8 +410,9 @@ def aw_by_supplier(comparison: pd.DataFrame, path):
                             color="#333333")
         ax.set_yticks(y0, [_short(display_name(s), 26) for s in suppliers],
                       fontsize=7.5 if n <= 20 else 6)
+        palette = supplier_colors(comparison["supplier"].astype(str))
         for tick, s in zip(ax.get_yticklabels(), suppliers):
-            tick.set_color(supplier_colors(suppliers)[s][0])
+            tick.set_color(palette[s][0])
         ax.invert_yaxis()
         ax.grid(axis="y", visible=False)
         vmax = float(frame["a_w"].max())
@@ -455,7 +456,8 @@ def kc_map(kc: dict, path, *, markers: list[dict]):
         transpose is recognised by shape, or by an ``a_w_axes`` entry). Optional ``case``/
         ``label`` text for the title.
     markers : ``[{"label", "k_n_per_m", "c_n_s_per_m"}]``, optionally with ``supplier`` (for its
-        colour) and ``position`` (``front`` circle, ``rear`` square).
+        colour), ``color`` (overrides it, so the caller can keep one colour per supplier across
+        figures) and ``position`` (``front`` circle, ``rear`` square).
     """
     k, c, aw = _kc_grid(kc)
     with matplotlib.rc_context(STYLE):
@@ -492,7 +494,7 @@ def kc_map(kc: dict, path, *, markers: list[dict]):
             label = str(m.get("label", ""))
             if not pos:
                 pos = "rear" if label.lower().endswith("rear") else "front"
-            colour = colors.get(s, (REFERENCE_COLOR, "-"))[0]
+            colour = m.get("color") or colors.get(s, (REFERENCE_COLOR, "-"))[0]
             ax.plot(m["k_n_per_m"] / 1e6, m["c_n_s_per_m"] / 1e3, ls="none",
                     marker="s" if pos == "rear" else "o", ms=6.5 if annotate else 4.5,
                     mfc=colour, mec="white", mew=0.9, zorder=5)
@@ -549,3 +551,68 @@ def parametric_sweep(frame: pd.DataFrame, path, *, title: str, label_unit: str):
         ax.set_ylabel(f"body CoM acceleration [{A_UNIT}]")
         _legend_above(ax, ncol=min(len(columns), 4))
         return _save(fig, path)
+
+
+# --------------------------------------------------------------------------------------------
+# the comparison figures of one run
+
+
+def tire_markers(comparison: pd.DataFrame) -> list[dict]:
+    """k x c map markers for every evaluated supplier's front and rear tire, coloured as elsewhere."""
+    colors = supplier_colors(comparison["supplier"].astype(str))
+    markers = []
+    seen = set()
+    for row in comparison.to_dict("records"):
+        sid = str(row["supplier"])
+        for pos in ("front", "rear"):
+            k, c = row.get(f"k_{pos}_n_per_m"), row.get(f"c_{pos}_n_s_per_m")
+            try:
+                k, c = float(k), float(c)
+            except (TypeError, ValueError):
+                continue
+            if not (math.isfinite(k) and math.isfinite(c)) or (sid, pos) in seen:
+                continue
+            seen.add((sid, pos))
+            markers.append({"label": f"{display_name(sid)} {pos}", "supplier": sid, "position": pos,
+                            "k_n_per_m": k, "c_n_s_per_m": c, "color": colors[sid][0]})
+    return markers
+
+
+def comparison_figures(*, comparison: pd.DataFrame, parametric: dict, stiffness: pd.DataFrame,
+                       damping: pd.DataFrame, spectra: dict[str, dict[str, pd.DataFrame]],
+                       outputs: dict, case_labels: dict | None = None, band_hz=(2.5, 5.5)) -> None:
+    """All comparison figures of a run (the ``figures`` rule).
+
+    Parameters
+    ----------
+    comparison : comparison.csv as a DataFrame.
+    parametric : parametric.json (its ``kc_map`` is drawn).
+    stiffness, damping : the sweep tables (paper Figs 12-13).
+    spectra : ``{case: {supplier: spectrum DataFrame}}``.
+    outputs : ``{"spectra_<case>": path, "aw_by_supplier", "kc_map", "parametric_stiffness",
+        "parametric_damping": path}``; figures without an output path are skipped.
+    case_labels : printable load-case names (config ``vehicle.load_cases.<case>.label``).
+    """
+    case_labels = case_labels or {}
+    everyone = sorted(set(comparison["supplier"].astype(str)) | {s for d in spectra.values() for s in d})
+    for case, frames in spectra.items():
+        path = outputs.get(f"spectra_{case}")
+        if path is None:
+            continue
+        # Every supplier of the run is a key (empty frames are not drawn) so colours match the
+        # other figures.
+        full = {s: frames.get(s, pd.DataFrame(columns=["f_hz", "seat_amplitude_m_s2"])) for s in everyone}
+        spectra_overlay(full, path, title=f"Seat acceleration spectra, {case_labels.get(case, case)}",
+                        band_hz=band_hz)
+    if outputs.get("aw_by_supplier"):
+        aw_by_supplier(comparison, outputs["aw_by_supplier"])
+    if outputs.get("kc_map"):
+        kc_map(parametric["kc_map"], outputs["kc_map"], markers=tire_markers(comparison))
+    if outputs.get("parametric_stiffness"):
+        parametric_sweep(stiffness, outputs["parametric_stiffness"],
+                         title="Stiffness of both tires varied, damping as Table 1 (paper Fig. 12)",
+                         label_unit="× k")
+    if outputs.get("parametric_damping"):
+        parametric_sweep(damping, outputs["parametric_damping"],
+                         title="Damping of both tires varied, stiffness as Table 1 (paper Fig. 13)",
+                         label_unit="× c")

@@ -1,0 +1,454 @@
+"""The PDF comparison report: result files in, one reproducible, self-contained PDF out.
+
+:func:`build_context` reads only the pipeline's result files (see the README's output section)
+and turns them into plain data for the template; :func:`render_report` renders
+``workflow/templates/report.html.j2`` + ``report.css`` with WeasyPrint.
+
+Safety: supplier text (manufacturer, notes, model names, file names, reasons) reaches the page
+only through jinja2 autoescaping, never into a ``style`` attribute or a URL. The only URLs in the
+document are the result figures, and the fetcher of :func:`make_url_fetcher` serves nothing else: no
+network, no ``data:``, no file outside the run's results and figures folders (symlinks are
+resolved before the check).
+
+Reproducibility: the PDF's dates come from ``SOURCE_DATE_EPOCH`` (argument, environment, or the
+run's provenance record), its file identifier from the document content; the figures are
+deterministic SVG (:mod:`forkride.plots`). Two renders of the same results are byte-identical.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import hashlib
+import math
+import mimetypes
+import os
+from pathlib import Path
+from urllib.parse import unquote, urlsplit
+from urllib.request import url2pathname
+
+import jinja2
+
+from forkride import jsonio, plots
+
+REFERENCE = plots.REFERENCE
+METHODS = ("paper", "impacts", "waveform")
+METHOD_LABELS = {
+    "paper": "Paper (Eq. 5-7: contact time, bounce count)",
+    "impacts": "Impacts (flight-time restitution, per-impact contact)",
+    "waveform": "Waveform least squares (Eq. 1-3 + sensor model)",
+}
+#: Per-case metrics of the comparison table, in report order: (column, label, unit, digits).
+CASE_METRICS = (
+    ("a_w_seat_m_s2", "Seat a_w (W_k)", "m/s²", 3),
+    ("a_w_com_m_s2", "Body CoM a_w (W_k)", "m/s²", 3),
+    ("vdv_seat_m_s1_75", "Seat VDV", "m/s^1.75", 3),
+    ("mtvv_seat_m_s2", "Seat MTVV (τ = 1 s)", "m/s²", 3),
+    ("crest_factor", "Seat crest factor", "–", 2),
+    ("peak_com_m_s2", "Peak CoM spectral magnitude in the peak band", "m/s²", 3),
+    ("peak_com_hz", "Frequency of that peak", "Hz", 2),
+    ("comfort_reaction", "Comfort reaction (ISO 2631-1 Annex C)", "", None),
+    ("hours_to_action", "Daily driving to the EU action value (0.5 m/s²)", "h", 1),
+    ("hours_to_limit", "Daily driving to the EU limit value (1.15 m/s²)", "h", 1),
+    ("rank", "Rank in this load case", "", 0),
+)
+#: Columns of comparison.csv / comparison.json rows (the results contract).
+COMPARISON_COLUMNS = (
+    "supplier", "manufacturer", "status", "reason", "case", "front_model", "rear_model", "front_source",
+    "rear_source", "k_front_n_per_m", "c_front_n_s_per_m", "k_rear_n_per_m", "c_rear_n_s_per_m",
+    "a_w_seat_m_s2", "a_w_com_m_s2", "vdv_seat_m_s1_75", "mtvv_seat_m_s2", "crest_factor", "peak_com_m_s2",
+    "peak_com_hz", "comfort_reaction", "hours_to_action", "hours_to_limit", "rank",
+)
+FIGURE_SUFFIXES = {".svg": "image/svg+xml", ".png": "image/png"}
+TEMPLATE_NAME = "report.html.j2"
+STYLESHEET_NAME = "report.css"
+
+
+def default_template_dir() -> Path:
+    """``workflow/templates`` of the repository this package is installed from."""
+    return Path(__file__).resolve().parents[2] / "workflow" / "templates"
+
+
+# --------------------------------------------------------------------------------------------
+# URL fetcher
+
+
+def make_url_fetcher(roots):
+    """A WeasyPrint URL fetcher that serves only figure files under ``roots``.
+
+    Every request is recorded in ``.requested`` and every refusal in ``.refused`` (tests and the
+    log use them). Refused: any scheme but ``file`` (so no network and no ``data:``), a host
+    part, a path that does not resolve (after following symlinks) to an existing ``.svg`` or
+    ``.png`` file inside one of ``roots``.
+    """
+    from weasyprint.urls import URLFetcher
+
+    class ResultsOnlyFetcher(URLFetcher):
+        def __init__(self, roots):
+            super().__init__(timeout=1, allowed_protocols={"file"}, allow_redirects=False)
+            self.roots = [Path(r).resolve() for r in roots]
+            self.requested: list[str] = []
+            self.refused: list[str] = []
+
+        def allowed_path(self, url: str) -> Path | None:
+            parts = urlsplit(url)
+            if parts.scheme.lower() != "file" or parts.netloc not in ("", "localhost"):
+                return None
+            try:
+                path = Path(url2pathname(unquote(parts.path))).resolve(strict=True)
+            except (OSError, RuntimeError, ValueError):
+                return None
+            if path.suffix.lower() not in FIGURE_SUFFIXES or not path.is_file():
+                return None
+            if not any(path.is_relative_to(root) for root in self.roots):
+                return None
+            return path
+
+        def fetch(self, url, headers=None):
+            from weasyprint.urls import URLFetcherResponse
+
+            self.requested.append(url)
+            path = self.allowed_path(url)
+            if path is None:
+                self.refused.append(url)
+                raise ValueError(f"refused by the report's URL fetcher: {url[:200]}")
+            return URLFetcherResponse(path.as_uri(), body=path.read_bytes(),
+                                      headers={"Content-Type": FIGURE_SUFFIXES[path.suffix.lower()]})
+
+    return ResultsOnlyFetcher(roots)
+
+
+# --------------------------------------------------------------------------------------------
+# formatting (jinja filters)
+
+
+def _is_num(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def fmt_num(x, digits: int = 3, dash: str = "–") -> str:
+    if isinstance(x, str):
+        try:
+            x = float(x)
+        except ValueError:
+            return x or dash
+    if not _is_num(x):
+        return dash
+    return f"{x:,.{digits}f}"
+
+
+def fmt_scaled(x, scale: float, digits: int = 3) -> str:
+    return fmt_num(x / scale, digits) if _is_num(x) else "–"
+
+
+def fmt_pct(x, digits: int = 1) -> str:
+    return f"{100 * x:.{digits}f} %" if _is_num(x) else "–"
+
+
+def fmt_hours(x) -> str:
+    if not _is_num(x):
+        return "–"
+    if x >= 1000:
+        return "> 1000"
+    return f"{x:.1f}" if x < 100 else f"{x:.0f}"
+
+
+def fmt_ci(ci, scale: float = 1.0, digits: int = 3) -> str:
+    if not isinstance(ci, (list, tuple)) or len(ci) != 2 or not all(_is_num(v) for v in ci):
+        return "–"
+    return f"{ci[0] / scale:.{digits}f} – {ci[1] / scale:.{digits}f}"
+
+
+def fmt_date(epoch) -> str:
+    if epoch is None:
+        return "date not recorded"
+    return dt.datetime.fromtimestamp(int(epoch), dt.UTC).strftime("%d %B %Y")
+
+
+def basename(path) -> str:
+    return str(path or "").replace("\\", "/").rstrip("/").rsplit("/", 1)[-1]
+
+
+# --------------------------------------------------------------------------------------------
+# reading the results
+
+
+def _read(path: Path, default=None):
+    return jsonio.read_json(path) if path.is_file() else default
+
+
+def _first(d: dict, *keys, default=None):
+    for k in keys:
+        if isinstance(d, dict) and d.get(k) is not None:
+            return d[k]
+    return default
+
+
+def _flatten(obj, prefix: str = "") -> list[tuple[str, str]]:
+    if isinstance(obj, dict):
+        out = []
+        for k in sorted(obj):
+            out += _flatten(obj[k], f"{prefix}.{k}" if prefix else str(k))
+        return out
+    if isinstance(obj, list) and all(not isinstance(v, (dict, list)) for v in obj):
+        return [(prefix, ", ".join(f"{v:g}" if _is_num(v) else str(v) for v in obj))]
+    if isinstance(obj, list):
+        out = []
+        for i, v in enumerate(obj):
+            out += _flatten(v, f"{prefix}[{i}]")
+        return out
+    return [(prefix, f"{obj:g}" if _is_num(obj) else ("" if obj is None else str(obj)))]
+
+
+def _method_rows(fit: dict) -> list[dict]:
+    """The three identification methods side by side, combined over repeat drops."""
+    combined = (fit.get("combined") or {}).get("methods") or {}
+    drops = [d for d in fit.get("drops") or [] if d.get("status") == "accepted" and d.get("result")]
+    recommended = (fit.get("recommended") or {}).get("method")
+    names = list(METHODS) + sorted(set(combined) - set(METHODS))
+    rows = []
+    for name in names:
+        stats = combined.get(name) or {}
+        per_drop = [(d["result"].get("methods") or {}).get(name) or {} for d in drops]
+        per_drop = [p for p in per_drop if p]
+        if not stats and not per_drop:
+            continue
+        k = _first(stats, "k_mean", "k")
+        c = _first(stats, "c_mean", "c")
+        if k is None and per_drop:
+            ks = [p["k"] for p in per_drop if _is_num(p.get("k"))]
+            k = sum(ks) / len(ks) if ks else None
+        if c is None and per_drop:
+            cs = [p["c"] for p in per_drop if _is_num(p.get("c"))]
+            c = sum(cs) / len(cs) if cs else None
+        k_std, c_std = stats.get("k_std"), stats.get("c_std")
+        k_ci = _first(stats, "k_ci95")
+        c_ci = _first(stats, "c_ci95")
+        if k_ci is None and len(per_drop) == 1:
+            k_ci, c_ci = per_drop[0].get("k_ci95"), per_drop[0].get("c_ci95")
+        nrmse = [p["nrmse"] for p in per_drop if _is_num(p.get("nrmse"))]
+        eps = _first(stats, "eps_mean", "eps")
+        if eps is None:
+            e = [_first(p, "eps", "epsilon") for p in per_drop]
+            e = [v for v in e if _is_num(v)]
+            eps = sum(e) / len(e) if e else None
+        rows.append({
+            "name": name, "label": METHOD_LABELS.get(name, name), "recommended": name == recommended,
+            "k": k, "c": c, "eps": eps,
+            "k_spread": k_std / abs(k) if _is_num(k_std) and _is_num(k) and k else None,
+            "c_spread": c_std / abs(c) if _is_num(c_std) and _is_num(c) and c else None,
+            "count": _first(stats, "count", default=len(per_drop)),
+            "k_ci": k_ci, "c_ci": c_ci,
+            "nrmse": max(nrmse) if nrmse else stats.get("nrmse"),
+        })
+    return rows
+
+
+def _drop_rows(fit: dict) -> list[dict]:
+    method = (fit.get("recommended") or {}).get("method")
+    rows = []
+    for d in fit.get("drops") or []:
+        methods = (d.get("result") or {}).get("methods") or {}
+        rec = methods.get(method) or {}
+        wf = methods.get("waveform") or {}
+        paper = methods.get("paper") or {}
+        rows.append({
+            "file": basename(d.get("path")), "status": d.get("status", ""), "reason": d.get("reason") or "",
+            "fmt": d.get("fmt") or "", "fs_hz": d.get("fs_hz"), "unit": d.get("unit_in_file") or "",
+            "k": rec.get("k"), "c": rec.get("c"), "k_ci": wf.get("k_ci95"), "c_ci": wf.get("c_ci95"),
+            "nrmse": wf.get("nrmse"),
+            "contact_s": _first(paper, "contact_time_s", "dT_s", "dt_s", "contact_s", "dT"),
+            "n": _first(paper, "n", "n_bounces", "bounces"),
+        })
+    return rows
+
+
+def _figure(path: Path, base: Path) -> str | None:
+    """Relative URL of a non-empty figure file, or None."""
+    if not path.is_file() or path.stat().st_size == 0:
+        return None
+    try:
+        return path.resolve().relative_to(base.resolve()).as_posix()
+    except ValueError:
+        return path.resolve().as_uri()
+
+
+def build_context(results_dir, config: dict, *, figures_dir=None, source_date_epoch=None) -> dict:
+    """Everything the template shows, as plain data, from the result files of one run."""
+    results = Path(results_dir)
+    figures = Path(figures_dir) if figures_dir is not None else results / "figures"
+    comparison = _read(results / "comparison.json", {}) or {}
+    quality = _read(results / "quality.json", {"items": []}) or {"items": []}
+    provenance = _read(results / "provenance.json", {}) or {}
+    if source_date_epoch is None:
+        source_date_epoch = os.environ.get("SOURCE_DATE_EPOCH") or provenance.get("source_date_epoch")
+    source_date_epoch = int(source_date_epoch) if source_date_epoch not in (None, "") else None
+
+    cases = list(config["vehicle"]["load_cases"])
+    case_labels = {c: config["vehicle"]["load_cases"][c].get("label", c) for c in cases}
+    rows = comparison.get("rows") or []
+    ranking = [str(s) for s in comparison.get("ranking") or []]
+    ranked_ids = [s for s in ranking if s != REFERENCE]
+    verdicts = comparison.get("verdicts") or {}
+    by_key = {(r["supplier"], r["case"]): r for r in rows}
+
+    manifests = {}
+    for p in sorted((results / "manifests").glob("*.json")):
+        m = _read(p)
+        manifests[m.get("supplier", p.stem)] = m
+    ids = sorted({r["supplier"] for r in rows} | set(manifests) | set(ranking))
+    palette = plots.supplier_colors(ids)
+    ordinary = [s for s in ranking if s != REFERENCE] + sorted(
+        s for s in ids if s not in ranking and s != REFERENCE)
+
+    ref_cfg = config.get("reference_tires", {})
+    suppliers = []
+    for sid in ordinary + [REFERENCE]:
+        manifest = manifests.get(sid, {})
+        case_rows = {c: {col: by_key.get((sid, c), {}).get(col) for col in COMPARISON_COLUMNS}
+                     for c in cases}
+        any_row = next((r for r in case_rows.values() if r["supplier"] is not None), {})
+        if sid == REFERENCE and not any_row:
+            continue
+        aws = [case_rows[c].get("a_w_seat_m_s2") for c in cases]
+        positions = []
+        for pos in ("front", "rear"):
+            fit = _read(results / "fits" / sid / f"{pos}.json", {}) or {}
+            spec = (manifest.get("positions") or {}).get(pos) or {}
+            tire = fit.get("tire") or {}
+            if sid == REFERENCE:
+                tire = tire or ref_cfg.get(pos, {})
+            positions.append({
+                "position": pos, "fit": fit, "spec": spec, "tire": tire,
+                "status": fit.get("status") or ("reference" if sid == REFERENCE else "missing"),
+                "reason": fit.get("reason") or "",
+                "model": tire.get("model") or any_row.get(f"{pos}_model") or spec.get("model") or "",
+                "methods": _method_rows(fit), "drops": _drop_rows(fit),
+                "flags": fit.get("flags") or [], "recommended": fit.get("recommended") or {},
+                "nrmse": (fit.get("validation") or {}).get("nrmse"),
+                "bounce_figure": _figure(results / "fits" / sid / f"{pos}_bounce.svg", results),
+            })
+        ride = {}
+        for c in cases:
+            rec = _read(results / "ride" / sid / f"{c}.json", {}) or {}
+            ride[c] = {
+                "status": rec.get("status") or case_rows[c].get("status") or "",
+                "reason": rec.get("reason") or case_rows[c].get("reason") or "",
+                "time_figure": _figure(results / "ride" / sid / f"{c}_time.svg", results),
+                "spectrum_figure": _figure(results / "ride" / sid / f"{c}_spectrum.svg", results),
+            }
+        ranked = sid in ranked_ids
+        suppliers.append({
+            "id": sid, "anchor": "s-" + sid.strip("_"),
+            "is_reference": sid == REFERENCE,
+            "name": (ref_cfg.get("manufacturer") or plots.REFERENCE_LABEL) if sid == REFERENCE
+            else (manifest.get("manufacturer") or any_row.get("manufacturer") or sid),
+            "notes": manifest.get("notes") or "",
+            "manifest_status": manifest.get("status", ""), "manifest_reason": manifest.get("reason", ""),
+            "color": palette.get(sid, (plots.REFERENCE_COLOR, "-"))[0],
+            "rank": ranked_ids.index(sid) + 1 if ranked else None,
+            "status": any_row.get("status", "") or manifest.get("status", ""),
+            "reason": any_row.get("reason", "") or manifest.get("reason", ""),
+            "verdict": verdicts.get(sid, ""),
+            "rows": case_rows, "positions": positions, "ride": ride,
+            "mean_aw": (sum(aws) / len(aws)) if aws and all(_is_num(a) for a in aws) else None,
+            "used_reference": [p["position"] for p in positions
+                               if sid != REFERENCE and (p["status"] == "reference"
+                                                        or p["tire"].get("source") == "reference")],
+        })
+
+    fig = {}
+    for c in cases:
+        fig[f"spectra_{c}"] = _figure(figures / f"spectra_overlay_{c}.svg", results)
+    for name in ("aw_by_supplier", "kc_map", "parametric_stiffness", "parametric_damping"):
+        fig[name] = _figure(figures / f"{name}.svg", results)
+
+    ranked = sorted((s for s in suppliers if s["rank"] is not None), key=lambda s: s["rank"])
+    summary = list(ranked)
+    reference = next((s for s in suppliers if s["is_reference"]), None)
+    if reference is not None:
+        # The reference row sits where its own mean a_w would rank it, without a rank number.
+        at = next((i for i, s in enumerate(summary) if _is_num(reference["mean_aw"]) and _is_num(s["mean_aw"])
+                   and s["mean_aw"] > reference["mean_aw"]), len(summary))
+        summary.insert(at, reference)
+    unranked = [s for s in suppliers if s["rank"] is None and not s["is_reference"]]
+
+    items = quality.get("items") or []
+    return {
+        "title": config.get("report", {}).get("title") or "Solid tire ride comfort comparison",
+        "organisation": config.get("report", {}).get("organisation") or "",
+        "prepared_by": config.get("report", {}).get("prepared_by") or "",
+        "date": fmt_date(source_date_epoch),
+        "source_date_epoch": source_date_epoch,
+        "created_iso": (dt.datetime.fromtimestamp(source_date_epoch, dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
+                        if source_date_epoch is not None else None),
+        "config": config, "config_flat": _flatten(config),
+        "cases": cases, "case_labels": case_labels, "case_metrics": CASE_METRICS,
+        "suppliers": suppliers,
+        "ranked": ranked, "summary": summary + unranked, "unranked": unranked, "reference": reference,
+        "n_suppliers": len([s for s in suppliers if not s["is_reference"]]),
+        "figures": fig,
+        "quality_items": sorted(items, key=lambda i: (i.get("status") != "rejected",
+                                                      i.get("status") != "flagged",
+                                                      str(i.get("supplier")), str(i.get("item")))),
+        "rejected_count": quality.get("rejected_count", sum(i.get("status") == "rejected" for i in items)),
+        "flagged_count": quality.get("flagged_count", sum(i.get("status") == "flagged" for i in items)),
+        "provenance": provenance,
+        "commit": str(provenance.get("commit") or "unknown"),
+        "eu_action": plots.EU_ACTION_M_S2, "eu_limit": plots.EU_LIMIT_M_S2,
+    }
+
+
+# --------------------------------------------------------------------------------------------
+# rendering
+
+
+def _environment(template_dir: Path) -> jinja2.Environment:
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(template_dir)), autoescape=True,
+                             undefined=jinja2.ChainableUndefined, trim_blocks=True, lstrip_blocks=True)
+    env.filters.update(num=fmt_num, scaled=fmt_scaled, pct=fmt_pct, hours=fmt_hours, ci=fmt_ci,
+                       basename=basename)
+    env.tests["number"] = _is_num
+    return env
+
+
+def render_html(context: dict, template_dir=None) -> str:
+    """The report as an HTML string (autoescaped)."""
+    env = _environment(Path(template_dir) if template_dir else default_template_dir())
+    return env.get_template(TEMPLATE_NAME).render(**context)
+
+
+def render_report(results_dir, config: dict, out_pdf, *, figures_dir=None, source_date_epoch=None,
+                  template_dir=None, url_fetcher=None) -> Path:
+    """Render the comparison report of one run to ``out_pdf``.
+
+    Parameters
+    ----------
+    results_dir : the run's ``results/`` folder (the only data read).
+    config : the study configuration (config.yaml as loaded).
+    out_pdf : output path; written through a temporary file and a rename.
+    figures_dir : the comparison figures (default ``results_dir/figures``).
+    source_date_epoch : seconds since 1970 for the report's date and PDF metadata; default the
+        ``SOURCE_DATE_EPOCH`` environment variable, then the run's provenance record.
+    template_dir : folder of ``report.html.j2`` and ``report.css`` (default the repository's).
+    url_fetcher : a fetcher from :func:`make_url_fetcher` (default: one limited to the results and
+        figures folders).
+    """
+    import weasyprint
+
+    results = Path(results_dir).resolve()
+    figures = Path(figures_dir).resolve() if figures_dir is not None else results / "figures"
+    template_dir = Path(template_dir) if template_dir else default_template_dir()
+    context = build_context(results, config, figures_dir=figures, source_date_epoch=source_date_epoch)
+    html = render_html(context, template_dir)
+    fetcher = url_fetcher or make_url_fetcher([results, figures])
+    css = weasyprint.CSS(string=(template_dir / STYLESHEET_NAME).read_text(encoding="utf-8"),
+                         url_fetcher=fetcher)
+    document = weasyprint.HTML(string=html, base_url=results.as_uri() + "/", url_fetcher=fetcher)
+    identifier = hashlib.sha256(html.encode("utf-8")).hexdigest()[:32].encode("ascii")
+    pdf = document.write_pdf(stylesheets=[css], pdf_identifier=identifier, uncompressed_pdf=False)
+    out = Path(out_pdf)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.tmp")
+    tmp.write_bytes(pdf)
+    tmp.replace(out)
+    return out

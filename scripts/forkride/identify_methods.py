@@ -154,9 +154,9 @@ def _liftoff(v0, k, c, m):
     tau = np.pi / wd
     for _ in range(8):
         x, v = bounce.contact_state(tau, v0, k, c, m)
-        if v <= 0:
+        if not v > 1e-9 * v0:  # not rising through x = 0 here: bracket the root instead
             return float(bounce.contact_time(v0, k, c, m))
-        step = x / v
+        step = float(x / v)
         tau -= step
         if abs(step) < 1e-12:
             break

@@ -15,13 +15,17 @@ from scipy.ndimage import median_filter
 
 from forkride.errors import InputError
 
-#: Block length of the baseline estimate, s: shorter than the 10-25 ms contacts' spacing, so a
-#: 9-block running median (90 ms) ignores any single contact.
+#: Block length of the baseline estimate, s, and the running median over blocks: 310 ms, so
+#: that contacts (10-25 ms for these wheels, up to about 100 ms for a 5 Hz tire) stay a minority
+#: of every window and the median follows the flight level.
 BASELINE_BLOCK_S = 0.010
-BASELINE_BLOCKS = 9
+BASELINE_BLOCKS = 31
 #: An impact's positive lobe must exceed this fraction of the largest one and this many noise sigmas.
 PEAK_FRACTION = 0.03
 PEAK_SIGMAS = 8.0
+#: Shortest positive lobe taken for an impact, s: a 200 Hz tire's contact lasts 2.5 ms, its
+#: positive lobe about 2 ms; shorter excursions are noise or baseline wiggles.
+MIN_LOBE_S = 1.0e-3
 #: Samples equal to an impact's maximum (to this relative tolerance) in a row that mark clipping.
 CLIP_RUN = 3
 CLIP_REL_TOL = 1e-9
@@ -119,6 +123,9 @@ def find_impacts(record):
             lobes[-1][1] = f
         else:
             lobes.append([r, f])
+    lobes = [lb for lb in lobes if lb[1] - lb[0] >= MIN_LOBE_S * fs]
+    if not lobes:
+        raise InputError(src, "impacts", "no impact found in the record")
     flat_len = max(4, int(EDGE_FLAT_S * fs))
     impacts = []
     for k, (r, f) in enumerate(lobes):

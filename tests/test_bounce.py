@@ -1,0 +1,124 @@
+"""Drop physics (paper Eq. 1-3) and the synthesiser against analytic values and an ODE solver."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from forkride import bounce
+from forkride.bounce import STANDARD_GRAVITY as G
+
+# Paper Table 1 (front, rear): mass kg, k N/m, c N s/m
+FRONT = (58.1, 2.053e6, 2497.0)
+REAR = (30.0, 1.570e6, 1661.0)
+V_025 = np.sqrt(2 * G * 0.25)
+
+
+def _ode_contact(m, k, c, v0):
+    """Contact of Eq. 2 integrated numerically until x returns to 0 (independent of Eq. 3)."""
+
+    def rhs(t, y):
+        return [y[1], -(c * y[1] + k * y[0]) / m - G]
+
+    def back(t, y):
+        return y[0]
+
+    back.terminal, back.direction = True, 1
+    sol = solve_ivp(rhs, (0, 1.0), [0.0, -v0], events=back, rtol=1e-11, atol=1e-14, first_step=1e-7)
+    return sol.t_events[0][0], sol.y_events[0][0][1]
+
+
+@pytest.mark.parametrize("m,k,c", [FRONT, REAR, (30.0, 3e6, 900.0), (58.1, 1e6, 3500.0)])
+def test_contact_time_and_restitution_match_ode(m, k, c):
+    t_ode, v1_ode = _ode_contact(m, k, c, V_025)
+    assert bounce.contact_time(V_025, k, c, m) == pytest.approx(t_ode, rel=1e-7)
+    assert bounce.restitution(V_025, k, c, m) == pytest.approx(v1_ode / V_025, rel=1e-7)
+
+
+def test_eq3_satisfies_eq2_and_initial_conditions():
+    m, k, c = FRONT
+    tau = np.linspace(0, 0.016, 4001)
+    x, v = bounce.contact_state(tau, 2.0, k, c, m)
+    assert x[0] == pytest.approx(0.0, abs=1e-15)
+    assert v[0] == pytest.approx(-2.0, rel=1e-12)
+    acc = np.gradient(v, tau)
+    resid = m * acc[1:-1] + c * v[1:-1] + k * x[1:-1] + m * G
+    assert np.max(np.abs(resid)) < 1e-4 * m * np.max(np.abs(acc))
+
+
+def test_table1_implied_contact_time_and_restitution():
+    # domain notes: Table 1 implies about 16.8 ms / 13.8 ms and eps about 0.70 / 0.68 (Eq. 5-6)
+    for (m, k, c), dt, eps in [(FRONT, 16.8e-3, 0.70), (REAR, 13.8e-3, 0.68)]:
+        wd = np.sqrt(k / m - (c / (2 * m)) ** 2)
+        assert np.pi / wd == pytest.approx(dt, abs=0.05e-3)
+        assert bounce.restitution_no_gravity(k, c, m) == pytest.approx(eps, abs=0.006)
+
+
+def test_gravity_free_limit_at_high_speed():
+    # at impact speeds where m g / k << v0 / omega_d, Eq. 5's assumption holds
+    m, k, c = FRONT
+    wd = np.sqrt(k / m - (c / (2 * m)) ** 2)
+    assert bounce.contact_time(1000.0, k, c, m) == pytest.approx(np.pi / wd, rel=2e-4)
+    assert bounce.restitution(1000.0, k, c, m) == pytest.approx(bounce.restitution_no_gravity(k, c, m),
+                                                                rel=2e-4)
+
+
+def test_gravity_lengthens_contact_at_low_speed():
+    m, k, c = FRONT
+    wd = np.sqrt(k / m - (c / (2 * m)) ** 2)
+    assert bounce.contact_time(V_025, k, c, m) > 1.01 * np.pi / wd
+    assert bounce.contact_time(1e-4, k, c, m) == np.inf  # too slow to leave the ground
+
+
+def test_kinematics_flight_times_and_first_touchdown():
+    m, k, c = REAR
+    kin = bounce.simulate_kinematics(k, c, m, 0.25, t_release_s=0.1)
+    assert kin.t_touch[0] == pytest.approx(0.1 + np.sqrt(2 * 0.25 / G), rel=1e-12)
+    assert kin.v_touch[0] == pytest.approx(V_025, rel=1e-12)
+    flights = kin.t_touch[1:] - kin.t_touch[:-1] - kin.contact_time_s[:-1]
+    np.testing.assert_allclose(flights, 2 * kin.v_rebound[:-1] / G, rtol=1e-10)
+    np.testing.assert_allclose(kin.v_touch[1:], kin.v_rebound[:-1], rtol=1e-12)
+    assert np.isinf(kin.contact_time_s[-1]) and 3 <= kin.n_bounces < 30
+
+
+def test_specific_force_levels_and_contact_impulse():
+    m, k, c = FRONT
+    kin = bounce.simulate_kinematics(k, c, m, 0.25, t_release_s=0.05)
+    assert bounce.specific_force(np.array([0.01]), kin)[0] == pytest.approx(G)  # held: +1 g
+    assert bounce.specific_force(np.array([0.1]), kin)[0] == 0.0  # free flight
+    t0, dt = kin.t_touch[0], kin.contact_time_s[0]
+    just = bounce.specific_force(np.array([t0 + 1e-9]), kin)[0]
+    assert just == pytest.approx(c * V_025 / m, rel=1e-4)  # the dashpot's jump at touchdown
+    # integral of specific force over a contact = velocity change + g dT (momentum); 0 in flight
+    fs = 1e6
+    tt = np.arange(t0 - 1e-3, t0 + dt + 1e-3, 1 / fs)
+    s = bounce.sampled_specific_force(tt, fs, kin)
+    assert np.sum(s) / fs == pytest.approx(kin.v_touch[0] + kin.v_rebound[0] + G * dt, rel=1e-5)
+
+
+def test_synthesise_ac_coupling_quantisation_noise_units():
+    m, k, c = FRONT
+    fs, hp = 25600, 0.7
+    r = bounce.synthesise(k, c, m, 0.25, fs_hz=fs, highpass_hz=hp, pre_trigger_s=0.05)
+    assert r.fs == fs and len(r.t) == int(2.5 * fs) and r.fmt == "synthetic"
+    # before release the settled high-pass reads 0; at release -1 g decaying with the corner
+    i = int(0.15 * fs)
+    assert abs(r.a[int(0.02 * fs)]) < 1e-3
+    assert r.a[i] == pytest.approx(-G * np.exp(-2 * np.pi * hp * (r.t[i] - 0.05)), rel=2e-3)
+    q = r.a / bounce.ADC_STEP_M_PER_S2
+    np.testing.assert_allclose(q, np.round(q), atol=1e-6)
+    peak = r.a.max()
+    assert 20 * G < peak < 70 * G  # domain notes: peaks 30-70 g (front wheel at 0.25 m ~ 37 g)
+    noisy = bounce.synthesise(k, c, m, 0.25, fs_hz=fs, noise_rms=2.0, seed=3, units="g")
+    assert np.std(noisy.a - r.a) == pytest.approx(2.0, rel=0.02)
+    assert noisy.unit_in_file == "g" and noisy.scale_to_si == G
+    dc = bounce.synthesise(k, c, m, 0.25, fs_hz=fs, highpass_hz=None)
+    assert dc.a[int(0.02 * fs)] == pytest.approx(G, abs=1e-3) and abs(dc.a[i]) < 1e-3
+
+
+def test_bad_parameters_raise():
+    with pytest.raises(ValueError, match="overdamped"):
+        bounce.contact_time(1.0, 1e6, 2 * np.sqrt(1e6 * 30) * 1.01, 30.0)
+    with pytest.raises(ValueError, match="k_n_per_m"):
+        bounce.simulate_kinematics(-1.0, 100.0, 30.0, 0.25)
+    with pytest.raises(ValueError, match="Unknown unit"):
+        bounce.synthesise(1e6, 1000.0, 30.0, 0.25, units="V")

@@ -5,9 +5,11 @@ of the results contract) and writes exactly one SVG file. Styling is applied thr
 ``rc_context`` so importing this module changes no global matplotlib state, and no pyplot
 figure manager is involved (safe in parallel jobs, no display needed).
 
-Determinism: the SVG hash salt is fixed (clip-path and glyph ids), the ``Date`` metadata is
-dropped and text is converted to paths, so the same inputs give byte-identical files and the
-PDF renderer needs no font of its own to draw the figures exactly as matplotlib laid them out.
+Determinism: the SVG hash salt is fixed (clip-path ids), the ``Date`` metadata is dropped, so the
+same inputs give byte-identical files. Text stays text (``svg.fonttype: none``) in DejaVu Sans,
+the family of the report itself: WeasyPrint draws it with the same font matplotlib measured it
+with, the PDF embeds one font subset instead of thousands of glyph paths (about 30 % faster to
+render, smaller files) and the figure text is searchable in the PDF.
 Supplier text is drawn with mathtext parsing switched off, so a ``$`` in a manufacturer's name
 is printed, not interpreted.
 
@@ -48,11 +50,11 @@ EU_LIMIT_M_S2 = 1.15
 FULL_WIDTH_IN = 6.6
 #: Points kept per trace after min/max decimation: far above what a printed line resolves,
 #: far below the 40 000 samples of a 20 s record at 2 kHz.
-MAX_POINTS = 2400
+MAX_POINTS = 1200
 
 STYLE = {
     "svg.hashsalt": "forkride",
-    "svg.fonttype": "path",
+    "svg.fonttype": "none",
     "svg.image_inline": True,
     "path.simplify": True,
     "text.parse_math": False,
@@ -367,14 +369,16 @@ def aw_by_supplier(comparison: pd.DataFrame, path):
     ----------
     comparison : the comparison table (``supplier``, ``case``, ``a_w_seat_m_s2`` [m/s^2],
         ``status``); suppliers are ordered by their mean a_w over the load cases (best on top),
-        the reference row last-but-ranked among them with a hatched bar.
+        the reference row among them with hatched bars.
     """
     frame = comparison.copy()
+    if "supplier" not in frame.columns or "a_w_seat_m_s2" not in frame.columns:
+        frame = pd.DataFrame(columns=["supplier", "case", "a_w_seat_m_s2"])
     if "status" in frame.columns:
         frame = frame[frame["status"].fillna("evaluated").astype(str) == "evaluated"]
     frame["a_w"] = pd.to_numeric(frame.get("a_w_seat_m_s2"), errors="coerce")
     frame = frame[np.isfinite(frame["a_w"])]
-    cases = list(dict.fromkeys(comparison["case"].astype(str))) if len(comparison) else []
+    cases = list(dict.fromkeys(frame["case"].astype(str))) if len(frame) else []
     with matplotlib.rc_context(STYLE):
         if frame.empty:
             fig, (ax,) = _new_figure(height_in=2.2)
@@ -410,7 +414,7 @@ def aw_by_supplier(comparison: pd.DataFrame, path):
                             color="#333333")
         ax.set_yticks(y0, [_short(display_name(s), 26) for s in suppliers],
                       fontsize=7.5 if n <= 20 else 6)
-        palette = supplier_colors(comparison["supplier"].astype(str))
+        palette = supplier_colors(comparison["supplier"].astype(str))  # all suppliers, as elsewhere
         for tick, s in zip(ax.get_yticklabels(), suppliers):
             tick.set_color(palette[s][0])
         ax.invert_yaxis()
@@ -461,7 +465,7 @@ def kc_map(kc: dict, path, *, markers: list[dict]):
     """
     k, c, aw = _kc_grid(kc)
     with matplotlib.rc_context(STYLE):
-        fig, (ax,) = _new_figure(height_in=4.2, sharex=False)
+        fig, (ax,) = _new_figure(height_in=4.6, sharex=False)
         what = kc.get("label") or kc.get("case")
         ax.set_title("Seat a_w over tire stiffness and damping" + (f" ({what})" if what else ""))
         K, C = np.meshgrid(k / 1e6, c / 1e3, indexing="ij")
@@ -486,28 +490,30 @@ def kc_map(kc: dict, path, *, markers: list[dict]):
         cb.set_label(f"seat a_w [{A_UNIT}]")
         cb.ax.tick_params(labelsize=7)
         ax.grid(False)
-        suppliers = [m.get("supplier", m.get("label", "")) for m in markers]
+        suppliers = [str(m.get("supplier", m.get("label", ""))) for m in markers]
         colors = supplier_colors(suppliers)
-        annotate = len(markers) <= 16
+        # Colour says the supplier, shape the position; a legend (not per-marker text, which
+        # collides when tires cluster) names the suppliers.
+        legend_entries = {}
         for m, s in zip(markers, suppliers):
             pos = str(m.get("position") or "").lower()
-            label = str(m.get("label", ""))
             if not pos:
-                pos = "rear" if label.lower().endswith("rear") else "front"
+                pos = "rear" if str(m.get("label", "")).lower().endswith("rear") else "front"
             colour = m.get("color") or colors.get(s, (REFERENCE_COLOR, "-"))[0]
             ax.plot(m["k_n_per_m"] / 1e6, m["c_n_s_per_m"] / 1e3, ls="none",
-                    marker="s" if pos == "rear" else "o", ms=6.5 if annotate else 4.5,
-                    mfc=colour, mec="white", mew=0.9, zorder=5)
-            if annotate:
-                ax.annotate(_short(label, 28), (m["k_n_per_m"] / 1e6, m["c_n_s_per_m"] / 1e3),
-                            xytext=(5, 4), textcoords="offset points", fontsize=6.5,
-                            color="black", zorder=6,
-                            bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
-                                  "alpha": 0.75})
-        ax.plot([], [], ls="none", marker="o", mfc="#777777", mec="white", label="front tire")
-        ax.plot([], [], ls="none", marker="s", mfc="#777777", mec="white", label="rear tire")
-        ax.legend(loc="upper right", frameon=True, facecolor="white", framealpha=0.85,
-                  edgecolor="none")
+                    marker="s" if pos == "rear" else "o", ms=6 if len(markers) <= 24 else 4.5,
+                    mfc=colour, mec="white", mew=0.8, zorder=5)
+            legend_entries.setdefault(s, colour)
+        from matplotlib.lines import Line2D
+
+        handles = [Line2D([], [], ls="none", marker="o", mfc="#777777", mec="white", label="front tire"),
+                   Line2D([], [], ls="none", marker="s", mfc="#777777", mec="white", label="rear tire")]
+        if len(legend_entries) <= 16:
+            handles += [Line2D([], [], ls="none", marker="o", mfc=colour, mec="white", ms=6,
+                               label=_short(display_name(s), 24))
+                        for s, colour in sorted(legend_entries.items(), key=lambda kv: (kv[0] == REFERENCE, kv[0]))]
+        fig.legend(handles=handles, loc="outside lower center", ncol=min(len(handles), 4),
+                   fontsize=7)
         ax.set_xlim(k.min() / 1e6, k.max() / 1e6)
         ax.set_ylim(c.min() / 1e3, c.max() / 1e3)
         ax.set_xlabel("tire stiffness k [MN/m]")
@@ -559,6 +565,8 @@ def parametric_sweep(frame: pd.DataFrame, path, *, title: str, label_unit: str):
 
 def tire_markers(comparison: pd.DataFrame) -> list[dict]:
     """k x c map markers for every evaluated supplier's front and rear tire, coloured as elsewhere."""
+    if "supplier" not in comparison.columns:
+        return []
     colors = supplier_colors(comparison["supplier"].astype(str))
     markers = []
     seen = set()
@@ -594,7 +602,8 @@ def comparison_figures(*, comparison: pd.DataFrame, parametric: dict, stiffness:
     case_labels : printable load-case names (config ``vehicle.load_cases.<case>.label``).
     """
     case_labels = case_labels or {}
-    everyone = sorted(set(comparison["supplier"].astype(str)) | {s for d in spectra.values() for s in d})
+    listed = set(comparison["supplier"].astype(str)) if "supplier" in comparison.columns else set()
+    everyone = sorted(listed | {s for d in spectra.values() for s in d})
     for case, frames in spectra.items():
         path = outputs.get(f"spectra_{case}")
         if path is None:

@@ -445,7 +445,18 @@ def render_report(results_dir, config: dict, out_pdf, *, figures_dir=None, sourc
                          url_fetcher=fetcher)
     document = weasyprint.HTML(string=html, base_url=results.as_uri() + "/", url_fetcher=fetcher)
     identifier = hashlib.sha256(html.encode("utf-8")).hexdigest()[:32].encode("ascii")
-    pdf = document.write_pdf(stylesheets=[css], pdf_identifier=identifier, uncompressed_pdf=False)
+    # The font subsetter stamps each embedded font with "now" unless SOURCE_DATE_EPOCH is set:
+    # pin it for the duration of the render (to the report's date, or 0 if it has none).
+    epoch = context["source_date_epoch"]
+    saved = os.environ.get("SOURCE_DATE_EPOCH")
+    os.environ["SOURCE_DATE_EPOCH"] = str(epoch if epoch is not None else 0)
+    try:
+        pdf = document.write_pdf(stylesheets=[css], pdf_identifier=identifier, uncompressed_pdf=False)
+    finally:
+        if saved is None:
+            del os.environ["SOURCE_DATE_EPOCH"]
+        else:
+            os.environ["SOURCE_DATE_EPOCH"] = saved
     out = Path(out_pdf)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".{out.name}.tmp")

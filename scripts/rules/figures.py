@@ -1,0 +1,37 @@
+"""Rule figures: the comparison figures of the report (spectra overlay, a_w, k x c map, sweeps)."""
+
+from pathlib import Path
+
+import pandas as pd
+
+from forkride import plots
+from forkride.jsonio import read_json
+from forkride.stages import configure_logging
+
+
+def read_table(path) -> pd.DataFrame:
+    """A result CSV; a skipped job's empty file reads as an empty frame."""
+    try:
+        return pd.read_csv(path)
+    except pd.errors.EmptyDataError:
+        return pd.DataFrame()
+
+
+configure_logging(snakemake.log[0])
+inp, out, cfg = snakemake.input, snakemake.output, snakemake.config
+cases = list(snakemake.params.cases)
+spectra = {case: {} for case in cases}
+for f in inp.spectra:
+    path = Path(f)
+    case = path.name.removesuffix("_spectrum.csv")
+    if case in spectra:
+        spectra[case][path.parent.name] = read_table(path)
+outputs = {"aw_by_supplier": out.aw, "kc_map": out.kc_map, "parametric_stiffness": out.stiffness,
+           "parametric_damping": out.damping}
+for f in out.overlays:
+    outputs[f"spectra_{Path(f).stem.removeprefix('spectra_overlay_')}"] = f
+plots.comparison_figures(
+    comparison=read_table(inp.comparison), parametric=read_json(inp.parametric),
+    stiffness=read_table(inp.stiffness), damping=read_table(inp.damping), spectra=spectra, outputs=outputs,
+    case_labels={c: cfg["vehicle"]["load_cases"][c].get("label", c) for c in cases},
+    band_hz=tuple(cfg["analysis"]["comfort_band_hz"]))

@@ -1,0 +1,878 @@
+# Expected outcome of every item of the bad-input corpus, keyed by the item as it appears in
+# results/quality.json (raw_data: raw_data). Written by make_corpus.py; do not edit by hand.
+# stage: where it must be refused (reader: forkride.readers.read; identify:
+# forkride.identify.identify_record; reference: manifest file check; manifest: load_manifest;
+# folder: supplier discovery); accepted/flagged items must keep their results.
+# reason: a substring of the reason; field: the InputError field.
+# test_time: made by make_corpus.install() (symlinks, sparse files), not committed.
+cases:
+  raw_data/zz-bad-files/front_good.csv:
+    case: zz-bad-files:front_good.csv
+    supplier: zz-bad-files
+    status: accepted
+    reason: ''
+    stage: accepted
+    format: delimited
+    what: 'good delimited export (rate in the header): must still be fitted'
+    file: front_good.csv
+    position: front
+  raw_data/zz-bad-files/rear_good.uff:
+    case: zz-bad-files:rear_good.uff
+    supplier: zz-bad-files
+    status: accepted
+    reason: ''
+    stage: accepted
+    format: uff58b
+    what: 'good UFF 58b export: must still be fitted'
+    file: rear_good.uff
+    position: rear
+  raw_data/zz-bad-files/empty.csv:
+    case: zz-bad-files:empty.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: empty file
+    stage: reader
+    format: delimited
+    what: zero bytes
+    field: file
+    file: empty.csv
+    position: front
+  raw_data/zz-bad-files/blank.csv:
+    case: zz-bad-files:blank.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: white space only
+    stage: reader
+    format: delimited
+    what: only blank lines
+    field: file
+    file: blank.csv
+    position: front
+  raw_data/zz-bad-files/header_only.csv:
+    case: zz-bad-files:header_only.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: no numeric data rows
+    stage: reader
+    format: delimited
+    what: 'truncated after the header: no data'
+    field: data
+    file: header_only.csv
+    position: front
+  raw_data/zz-bad-files/truncated_row.csv:
+    case: zz-bad-files:truncated_row.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: data row
+    stage: reader
+    format: delimited
+    what: 'transfer cut off in the middle of a row: last row has no value'
+    field: acceleration
+    file: truncated_row.csv
+    position: front
+  raw_data/zz-bad-files/garbage.csv:
+    case: zz-bad-files:garbage.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: NUL bytes
+    stage: reader
+    format: delimited
+    what: random binary bytes with a .csv name
+    field: encoding
+    file: garbage.csv
+    position: front
+  raw_data/zz-bad-files/latin1.csv:
+    case: zz-bad-files:latin1.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: not UTF-8
+    stage: reader
+    format: delimited
+    what: Windows-1252/Latin-1 text (ü, ²) instead of UTF-8
+    field: encoding
+    file: latin1.csv
+    position: front
+  raw_data/zz-bad-files/utf16.csv:
+    case: zz-bad-files:utf16.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: NUL bytes
+    stage: reader
+    format: delimited
+    what: UTF-16 text export (as some Windows tools save it)
+    field: encoding
+    file: utf16.csv
+    position: front
+  raw_data/zz-bad-files/nan.csv:
+    case: zz-bad-files:nan.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: NaN or infinite
+    stage: reader
+    format: delimited
+    what: NaN in the acceleration column (logger dropout)
+    field: acceleration
+    file: nan.csv
+    position: front
+  raw_data/zz-bad-files/inf.csv:
+    case: zz-bad-files:inf.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: NaN or infinite
+    stage: reader
+    format: delimited
+    what: '''inf'' in a tab-separated export'
+    field: acceleration
+    file: inf.csv
+    position: front
+  raw_data/zz-bad-files/non_monotonic.csv:
+    case: zz-bad-files:non_monotonic.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: non-monotonic time
+    stage: reader
+    format: delimited
+    what: 'two rows swapped: time goes backwards'
+    field: time
+    file: non_monotonic.csv
+    position: front
+  raw_data/zz-bad-files/gap.csv:
+    case: zz-bad-files:gap.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: non-uniform sampling
+    stage: reader
+    format: delimited
+    what: 50 ms of samples missing (time column jumps)
+    field: time
+    file: gap.csv
+    position: front
+  raw_data/zz-bad-files/rate_conflict.csv:
+    case: zz-bad-files:rate_conflict.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: the time column
+    stage: reader
+    format: delimited
+    what: header says 2500 Hz, the time column 2000 Hz
+    field: sample rate
+    file: rate_conflict.csv
+    position: front
+  raw_data/zz-bad-files/absurd_rate.csv:
+    case: zz-bad-files:absurd_rate.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: outside 100 Hz
+    stage: reader
+    format: delimited
+    what: header announces a 2 GHz sample rate, no time column
+    field: sample rate
+    file: absurd_rate.csv
+    position: front
+  raw_data/zz-bad-files/unknown_unit.csv:
+    case: zz-bad-files:unknown_unit.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: unknown acceleration unit
+    stage: reader
+    format: delimited
+    what: acceleration in ft/s^2
+    field: units
+    file: unknown_unit.csv
+    position: front
+  raw_data/zz-bad-files/no_unit.csv:
+    case: zz-bad-files:no_unit.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: does not state the acceleration unit
+    stage: reader
+    format: delimited
+    what: no unit anywhere, none in the manifest
+    field: units
+    file: no_unit.csv
+    position: front
+  raw_data/zz-bad-files/time_in_hours.csv:
+    case: zz-bad-files:time_in_hours.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: unknown time unit
+    stage: reader
+    format: delimited
+    what: time column in hours
+    field: time
+    file: time_in_hours.csv
+    position: front
+  raw_data/zz-bad-files/interrupted.csv:
+    case: zz-bad-files:interrupted.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: non-numeric or malformed row
+    stage: reader
+    format: delimited
+    what: a logger message in the middle of the data
+    field: data
+    file: interrupted.csv
+    position: front
+  raw_data/zz-bad-files/not_an_export.csv:
+    case: zz-bad-files:not_an_export.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: no numeric data rows
+    stage: reader
+    format: delimited
+    what: an HTML login page saved instead of the export
+    field: data
+    file: not_an_export.csv
+    position: front
+  raw_data/zz-bad-files/clipped.csv:
+    case: zz-bad-files:clipped.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: clipped
+    stage: identify
+    format: delimited
+    what: 'input range exceeded: impacts flat-topped at 55 % of the true peak'
+    field: impacts
+    file: clipped.csv
+    position: front
+  raw_data/zz-bad-files/units_g_but_si.csv:
+    case: zz-bad-files:units_g_but_si.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: wrong units
+    stage: identify
+    format: delimited
+    what: header says g, values are m/s^2 (9.81 times too large)
+    field: acceleration scale
+    file: units_g_but_si.csv
+    position: front
+  raw_data/zz-bad-files/pulse_overrun.txt:
+    case: zz-bad-files:pulse_overrun.txt
+    supplier: zz-bad-files
+    status: rejected
+    reason: overloaded
+    stage: reader
+    format: pulse
+    what: 'Overrun: True (overload during the drop)'
+    field: Overrun
+    file: pulse_overrun.txt
+    position: front
+  raw_data/zz-bad-files/pulse_truncated.txt:
+    case: zz-bad-files:pulse_truncated.txt
+    supplier: zz-bad-files
+    status: rejected
+    reason: the file has
+    stage: reader
+    format: pulse
+    what: second half of the rows missing
+    field: X-Axis size
+    file: pulse_truncated.txt
+    position: front
+  raw_data/zz-bad-files/pulse_absurd_size.txt:
+    case: zz-bad-files:pulse_absurd_size.txt
+    supplier: zz-bad-files
+    status: rejected
+    reason: cannot be in a file
+    stage: reader
+    format: pulse
+    what: header announces 9e11 samples
+    field: X-Axis size
+    file: pulse_absurd_size.txt
+    position: front
+  raw_data/zz-bad-files/pulse_volts.txt:
+    case: zz-bad-files:pulse_volts.txt
+    supplier: zz-bad-files
+    status: rejected
+    reason: unknown acceleration unit
+    stage: reader
+    format: pulse
+    what: uncalibrated channel exported in volts
+    field: units
+    file: pulse_volts.txt
+    position: front
+  raw_data/zz-bad-files/pulse_slow.txt:
+    case: zz-bad-files:pulse_slow.txt
+    supplier: zz-bad-files
+    status: rejected
+    reason: outside 100 Hz
+    stage: reader
+    format: pulse
+    what: 'X-Axis delta 0.05 s: a 20 Hz sample rate'
+    field: sample rate
+    file: pulse_slow.txt
+    position: front
+  raw_data/zz-bad-files/pulse_nan.txt:
+    case: zz-bad-files:pulse_nan.txt
+    supplier: zz-bad-files
+    status: rejected
+    reason: NaN or infinite
+    stage: reader
+    format: pulse
+    what: NaN sample in a PULSE export
+    field: acceleration
+    file: pulse_nan.txt
+    position: front
+  raw_data/zz-bad-files/pulse_non_monotonic.txt:
+    case: zz-bad-files:pulse_non_monotonic.txt
+    supplier: zz-bad-files
+    status: rejected
+    reason: non-monotonic time
+    stage: reader
+    format: pulse
+    what: two rows swapped
+    field: time
+    file: pulse_non_monotonic.txt
+    position: front
+  raw_data/zz-bad-files/pulse_no_impact.txt:
+    case: zz-bad-files:pulse_no_impact.txt
+    supplier: zz-bad-files
+    status: rejected
+    reason: no impact
+    stage: identify
+    format: pulse
+    what: 'trigger fired but the wheel was never released: noise only'
+    field: impacts
+    file: pulse_no_impact.txt
+    position: front
+  raw_data/zz-bad-files/pulse_garbage.txt:
+    case: zz-bad-files:pulse_garbage.txt
+    supplier: zz-bad-files
+    status: rejected
+    reason: not UTF-8
+    stage: reader
+    format: pulse
+    what: PULSE header followed by binary noise
+    field: encoding
+    file: pulse_garbage.txt
+    position: front
+  raw_data/zz-bad-files/uff_truncated.uff:
+    case: zz-bad-files:uff_truncated.uff
+    supplier: zz-bad-files
+    status: rejected
+    reason: &id001
+    - cannot be in a file
+    - truncated
+    - the file has
+    stage: reader
+    format: uff58
+    what: file cut in half during transfer
+    field: num_pts
+    file: uff_truncated.uff
+    position: rear
+  raw_data/zz-bad-files/uff_absurd_size.uff:
+    case: zz-bad-files:uff_absurd_size.uff
+    supplier: zz-bad-files
+    status: rejected
+    reason: cannot be in a file
+    stage: reader
+    format: uff58
+    what: record 7 announces 2e9 samples
+    field: num_pts
+    file: uff_absurd_size.uff
+    position: rear
+  raw_data/zz-bad-files/uff_displacement.uff:
+    case: zz-bad-files:uff_displacement.uff
+    supplier: zz-bad-files
+    status: rejected
+    reason: not acceleration
+    stage: reader
+    format: uff58
+    what: ordinate is displacement (spec data type 8)
+    field: ordinate_spec_data_type
+    file: uff_displacement.uff
+    position: rear
+  raw_data/zz-bad-files/uff_slow.uff:
+    case: zz-bad-files:uff_slow.uff
+    supplier: zz-bad-files
+    status: rejected
+    reason: outside 100 Hz
+    stage: reader
+    format: uff58
+    what: 'abscissa increment 0.05 s: 20 Hz'
+    field: sample rate
+    file: uff_slow.uff
+    position: rear
+  raw_data/zz-bad-files/uff_frf.uff:
+    case: zz-bad-files:uff_frf.uff
+    supplier: zz-bad-files
+    status: rejected
+    reason: no dataset 58 time
+    stage: reader
+    format: uff58
+    what: function type 4 (frequency response), not a time record
+    field: func_type
+    file: uff_frf.uff
+    position: rear
+  raw_data/zz-bad-files/uff_nan.uff:
+    case: zz-bad-files:uff_nan.uff
+    supplier: zz-bad-files
+    status: rejected
+    reason: NaN or infinite
+    stage: reader
+    format: uff58
+    what: NaN written into the ASCII data
+    field: acceleration
+    file: uff_nan.uff
+    position: rear
+  raw_data/zz-bad-files/uff_clipped.uff:
+    case: zz-bad-files:uff_clipped.uff
+    supplier: zz-bad-files
+    status: rejected
+    reason: clipped
+    stage: identify
+    format: uff58
+    what: impacts flat-topped at 60 % (input range exceeded)
+    field: impacts
+    file: uff_clipped.uff
+    position: rear
+  raw_data/zz-bad-files/uffb_truncated.uff:
+    case: zz-bad-files:uffb_truncated.uff
+    supplier: zz-bad-files
+    status: rejected
+    reason: *id001
+    stage: reader
+    format: uff58b
+    what: binary data cut in half
+    field: num_pts
+    file: uffb_truncated.uff
+    position: rear
+  raw_data/zz-bad-files/uffb_absurd_size.uff:
+    case: zz-bad-files:uffb_absurd_size.uff
+    supplier: zz-bad-files
+    status: rejected
+    reason: cannot be in a file
+    stage: reader
+    format: uff58b
+    what: record 7 announces 1e9 samples
+    field: num_pts
+    file: uffb_absurd_size.uff
+    position: rear
+  raw_data/zz-bad-files/uffb_nan.uff:
+    case: zz-bad-files:uffb_nan.uff
+    supplier: zz-bad-files
+    status: rejected
+    reason: NaN or infinite
+    stage: reader
+    format: uff58b
+    what: NaN double in the binary data
+    field: acceleration
+    file: uffb_nan.uff
+    position: rear
+  raw_data/zz-bad-files/uffb_garbage.uff:
+    case: zz-bad-files:uffb_garbage.uff
+    supplier: zz-bad-files
+    status: rejected
+    reason: truncated or malformed
+    stage: reader
+    format: uff58b
+    what: 58b marker followed by random bytes
+    field: UFF header
+    file: uffb_garbage.uff
+    position: rear
+  raw_data/zz-bad-files/uffb_single_impact.uff:
+    case: zz-bad-files:uffb_single_impact.uff
+    supplier: zz-bad-files
+    status: rejected
+    reason: 1 impact(s) found
+    stage: identify
+    format: uff58b
+    what: 'recording stopped 0.4 s after release: one impact only'
+    field: impacts
+    file: uffb_single_impact.uff
+    position: rear
+  raw_data/zz-bad-files/rear_units_conflict.csv:
+    case: zz-bad-files:rear_units_conflict.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: but 'm/s^2' was given
+    stage: reader
+    format: delimited
+    what: file says g, the manifest says m/s^2 for the rear tire
+    field: units
+    file: rear_units_conflict.csv
+    position: rear
+  raw_data/zz-bad-files/front_good_copy.csv:
+    case: zz-bad-files:front_good_copy.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: duplicate of
+    stage: reference
+    format: reference
+    what: the good front export again under another name
+    file: front_good_copy.csv
+    position: front
+  raw_data/zz-bad-files/a_folder:
+    case: zz-bad-files:a_folder
+    supplier: zz-bad-files
+    status: rejected
+    reason: not a regular file
+    stage: reference
+    format: reference
+    what: a folder named as an export
+    file: a_folder
+    position: front
+  raw_data/zz-bad-files/missing.csv:
+    case: zz-bad-files:missing.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: file not found
+    stage: reference
+    format: reference
+    what: named in the manifest, never sent
+    file: missing.csv
+    position: front
+  raw_data/zz-bad-files/<img src=x onerror=alert(1)>.csv:
+    case: zz-bad-files:<img src=x onerror=alert(1)>.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: file not found
+    stage: reference
+    format: reference
+    what: hostile file name (must appear escaped)
+    file: <img src=x onerror=alert(1)>.csv
+    position: front
+  ../tablone/front_drop1.csv:
+    case: zz-bad-files:../tablone/front_drop1.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: '''..'''
+    stage: reference
+    format: reference
+    what: another supplier's file
+    file: ../tablone/front_drop1.csv
+    position: front
+  ../../../bait/secret.csv:
+    case: zz-bad-files:../../../bait/secret.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: '''..'''
+    stage: reference
+    format: reference
+    what: climbs out of the repository to a bait file
+    file: ../../../bait/secret.csv
+    position: front
+  /etc/passwd:
+    case: zz-bad-files:/etc/passwd
+    supplier: zz-bad-files
+    status: rejected
+    reason: absolute paths
+    stage: reference
+    format: reference
+    what: absolute path
+    file: /etc/passwd
+    position: front
+  C:\exports\front_drop1.csv:
+    case: zz-bad-files:C:\exports\front_drop1.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: absolute paths
+    stage: reference
+    format: reference
+    what: Windows absolute path
+    file: C:\exports\front_drop1.csv
+    position: front
+  raw_data/zz-bad-files/link_out.csv:
+    case: zz-bad-files:link_out.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: symlink leads outside
+    stage: reference
+    format: reference
+    what: symlink to a valid export outside the data folder (made at install)
+    file: link_out.csv
+    position: front
+    test_time: true
+  raw_data/zz-bad-files/huge.csv:
+    case: zz-bad-files:huge.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: above the 64 MiB cap
+    stage: reference
+    format: reference
+    what: sparse file of 65 MiB (made at install)
+    file: huge.csv
+    position: front
+    test_time: true
+  raw_data/zz-m-missing-field/supplier.yaml:
+    case: zz-m-missing-field
+    supplier: zz-m-missing-field
+    status: rejected
+    reason: '''manufacturer'' is a required'
+    stage: manifest
+    format: manifest
+    what: manufacturer missing
+    field: (top level)
+  raw_data/zz-m-missing-files/supplier.yaml:
+    case: zz-m-missing-files
+    supplier: zz-m-missing-files
+    status: rejected
+    reason: '''files'' is a required'
+    stage: manifest
+    format: manifest
+    what: position without files
+    field: positions.front
+  raw_data/zz-m-extra-field/supplier.yaml:
+    case: zz-m-extra-field
+    supplier: zz-m-extra-field
+    status: rejected
+    reason: Additional properties are not allowed
+    stage: manifest
+    format: manifest
+    what: unknown top-level field
+    field: (top level)
+  raw_data/zz-m-extra-position-field/supplier.yaml:
+    case: zz-m-extra-position-field
+    supplier: zz-m-extra-position-field
+    status: rejected
+    reason: Additional properties are not allowed
+    stage: manifest
+    format: manifest
+    what: unknown field in a position
+    field: positions.front
+  raw_data/zz-m-wrong-type/supplier.yaml:
+    case: zz-m-wrong-type
+    supplier: zz-m-wrong-type
+    status: rejected
+    reason: is not of type 'number'
+    stage: manifest
+    format: manifest
+    what: mass as text with unit
+    field: positions.front.mass_kg
+  raw_data/zz-m-files-not-list/supplier.yaml:
+    case: zz-m-files-not-list
+    supplier: zz-m-files-not-list
+    status: rejected
+    reason: is not of type 'array'
+    stage: manifest
+    format: manifest
+    what: files as a string, not a list
+    field: positions.front.files
+  raw_data/zz-m-negative-mass/supplier.yaml:
+    case: zz-m-negative-mass
+    supplier: zz-m-negative-mass
+    status: rejected
+    reason: less than or equal to the minimum
+    stage: manifest
+    format: manifest
+    what: negative mass
+    field: positions.front.mass_kg
+  raw_data/zz-m-unknown-position/supplier.yaml:
+    case: zz-m-unknown-position
+    supplier: zz-m-unknown-position
+    status: rejected
+    reason: '''middle'' was unexpected'
+    stage: manifest
+    format: manifest
+    what: position 'middle'
+    field: positions
+  raw_data/zz-m-no-positions/supplier.yaml:
+    case: zz-m-no-positions
+    supplier: zz-m-no-positions
+    status: rejected
+    reason: should be non-empty
+    stage: manifest
+    format: manifest
+    what: no tested tire at all
+    field: positions
+  raw_data/zz-m-bad-units/supplier.yaml:
+    case: zz-m-bad-units
+    supplier: zz-m-bad-units
+    status: rejected
+    reason: is not one of
+    stage: manifest
+    format: manifest
+    what: manifest unit not in the allowed list
+    field: positions.front.units
+  raw_data/zz-m-python-tag/supplier.yaml:
+    case: zz-m-python-tag
+    supplier: zz-m-python-tag
+    status: rejected
+    reason: could not determine a constructor
+    stage: manifest
+    format: manifest
+    what: '!!python/object/apply tag (code execution if loaded unsafely)'
+    field: YAML
+  raw_data/zz-m-custom-tag/supplier.yaml:
+    case: zz-m-custom-tag
+    supplier: zz-m-custom-tag
+    status: rejected
+    reason: could not determine a constructor
+    stage: manifest
+    format: manifest
+    what: custom !include tag
+    field: YAML
+  raw_data/zz-m-duplicate-key/supplier.yaml:
+    case: zz-m-duplicate-key
+    supplier: zz-m-duplicate-key
+    status: rejected
+    reason: duplicate key
+    stage: manifest
+    format: manifest
+    what: manufacturer given twice
+    field: YAML
+  raw_data/zz-m-not-utf8/supplier.yaml:
+    case: zz-m-not-utf8
+    supplier: zz-m-not-utf8
+    status: rejected
+    reason: not UTF-8
+    stage: manifest
+    format: manifest
+    what: Latin-1 manifest
+    field: encoding
+  raw_data/zz-m-binary/supplier.yaml:
+    case: zz-m-binary
+    supplier: zz-m-binary
+    status: rejected
+    reason: not UTF-8
+    stage: manifest
+    format: manifest
+    what: a PNG image saved as supplier.yaml
+    field: encoding
+  raw_data/zz-m-empty/supplier.yaml:
+    case: zz-m-empty
+    supplier: zz-m-empty
+    status: rejected
+    reason: expected a mapping
+    stage: manifest
+    format: manifest
+    what: empty manifest
+    field: supplier.yaml
+  raw_data/zz-m-list/supplier.yaml:
+    case: zz-m-list
+    supplier: zz-m-list
+    status: rejected
+    reason: expected a mapping
+    stage: manifest
+    format: manifest
+    what: a YAML list, not a mapping
+    field: supplier.yaml
+  raw_data/zz-m-unclosed/supplier.yaml:
+    case: zz-m-unclosed
+    supplier: zz-m-unclosed
+    status: rejected
+    reason: only plain YAML
+    stage: manifest
+    format: manifest
+    what: YAML syntax error
+    field: YAML
+  raw_data/zz-m-alias-bomb/supplier.yaml:
+    case: zz-m-alias-bomb
+    supplier: zz-m-alias-bomb
+    status: rejected
+    reason:
+    - alias
+    - anchor
+    - is not of type 'string'
+    stage: manifest
+    format: manifest
+    what: 'YAML alias expansion (''billion laughs'', 10^7 strings from a few hundred bytes): must be refused quickly and in
+      little memory'
+  raw_data/zz-m-no-manifest/supplier.yaml:
+    case: zz-m-no-manifest
+    supplier: zz-m-no-manifest
+    status: rejected
+    reason: manifest not found
+    stage: manifest
+    format: manifest
+    what: exports sent without a supplier.yaml
+    field: supplier.yaml
+  raw_data/zz-m-symlink-manifest/supplier.yaml:
+    case: zz-m-symlink-manifest
+    supplier: zz-m-symlink-manifest
+    status: rejected
+    reason: symlink leading outside
+    stage: manifest
+    format: manifest
+    what: supplier.yaml is a symlink to a bait file outside (made at install)
+    field: supplier.yaml
+    test_time: true
+  raw_data/zz-m-oversized/supplier.yaml:
+    case: zz-m-oversized
+    supplier: zz-m-oversized
+    status: rejected
+    reason: manifest larger than
+    stage: manifest
+    format: manifest
+    what: a 300 KiB supplier.yaml (made at install)
+    field: supplier.yaml
+    test_time: true
+  raw_data/zz-hostile-html/supplier.yaml:
+    case: zz-hostile-html
+    supplier: zz-hostile-html
+    status: accepted
+    reason: ''
+    stage: manifest
+    format: manifest
+    what: 'hostile HTML/CSS/template text in the manifest: accepted, shown escaped, nothing fetched'
+  raw_data/zz-hostile-html/front_drop1.uff:
+    case: zz-hostile-html:front_drop1.uff
+    supplier: zz-hostile-html
+    status: accepted
+    reason: ''
+    stage: accepted
+    format: uff58b
+    what: good export of a hostile supplier
+    file: front_drop1.uff
+    position: front
+  raw_data/zz-hostile-css/supplier.yaml:
+    case: zz-hostile-css
+    supplier: zz-hostile-css
+    status: accepted
+    reason: ''
+    stage: manifest
+    format: manifest
+    what: 'hostile HTML/CSS/template text in the manifest: accepted, shown escaped, nothing fetched'
+  raw_data/zz-hostile-css/front_drop1.uff:
+    case: zz-hostile-css:front_drop1.uff
+    supplier: zz-hostile-css
+    status: accepted
+    reason: ''
+    stage: accepted
+    format: uff58b
+    what: good export of a hostile supplier
+    file: front_drop1.uff
+    position: front
+  raw_data/ACME Tyres & Co:
+    case: ACME Tyres & Co
+    supplier: ACME Tyres & Co
+    status: rejected
+    reason: not a safe slug
+    stage: folder
+    format: manifest
+    what: supplier folder name with capitals, spaces and '&'
+  raw_data/zz-linked-supplier:
+    case: zz-linked-supplier
+    supplier: zz-linked-supplier
+    status: rejected
+    reason: symlink leading outside
+    stage: folder
+    format: manifest
+    what: supplier folder is a symlink to a bait folder outside the data folder (made at install)
+    test_time: true
+  raw_data/zz-flag-protocol/supplier.yaml:
+    case: zz-flag-protocol
+    supplier: zz-flag-protocol
+    status: accepted
+    reason: ''
+    stage: manifest
+    format: manifest
+    what: manifest of a supplier off the protocol
+  raw_data/zz-flag-protocol/front_drop1.uff:
+    case: zz-flag-protocol:front_drop1.uff
+    supplier: zz-flag-protocol
+    status: accepted
+    reason: ''
+    stage: accepted
+    format: uff58b
+    what: good export, 80 kg dropped from 0.40 m
+    file: front_drop1.uff
+    position: front
+  zz-flag-protocol front tire:
+    case: zz-flag-protocol:flagged
+    supplier: zz-flag-protocol
+    status: flagged
+    reason: departs from the protocol
+    stage: flagged
+    format: uff58b
+    what: drop height 0.40 m against the protocol 0.25 m
+    position: front

@@ -1,0 +1,678 @@
+"""Write the bad-and-hostile supplier corpus of tests/bad_inputs/ (seeded, reproducible).
+
+    python tests/bad_inputs/make_corpus.py            # re-create suppliers/ and expected.yaml
+    python tests/bad_inputs/make_corpus.py --install RAW_DATA --bait DIR
+                                                      # drop the corpus into a raw_data/ folder
+
+Realistic drop records come from :func:`forkride.bounce.synthesise` and are written by the
+:mod:`forkride.exports` writers (the same code paths as the demo suppliers), then corrupted. The
+committed result is ``suppliers/<supplier-id>/`` (folders ready to be copied into ``raw_data/``)
+and ``expected.yaml``: for every item the status and reason the pipeline must give it, keyed by
+the item as it appears in ``results/quality.json``.
+
+Some cases cannot live in git portably and are made by :func:`install` when the corpus is
+copied into a ``raw_data/`` folder: symlinks leading outside (to bait files in ``bait``), a sparse
+file above the size cap and an oversized manifest. ``expected.yaml`` marks them ``test_time``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import os
+import shutil
+import struct
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from forkride import bounce, exports
+
+HERE = Path(__file__).resolve().parent
+SUPPLIERS = HERE / "suppliers"
+EXPECTED = HERE / "expected.yaml"
+SEED = 20261213
+MAX_CORPUS_BYTES = 3 * 2**20
+
+# Paper Table 1 tires: (k N/m, c N s/m, mass kg)
+TIRE = {"front": (2.053e6, 2497.0, 58.1), "rear": (1.570e6, 1661.0, 30.0)}
+DROP_HEIGHT_M = 0.25
+#: Good records: low sample rate and short, to keep the corpus small (still a clean identification).
+GOOD_FS = 6400
+GOOD_S = 1.3
+#: Records that fail in the reader: shorter and slower still (the reader never gets to the physics).
+READER_FS = 2000
+READER_S = 0.6
+#: Size cap of config.yaml max_file_mb (MiB) that the test-time oversized file exceeds.
+MAX_FILE_MB = 64
+
+BAD = "zz-bad-files"
+#: A truncated UFF file may be refused by its size check or by counting the values read.
+TRUNCATED = ["cannot be in a file", "truncated", "the file has"]
+
+
+# --------------------------------------------------------------------------------------------- #
+# records
+
+
+def record(pos="front", *, fs=GOOD_FS, duration=GOOD_S, seed=0, k_factor=1.0, c_factor=1.0, mass=None,
+           height=DROP_HEIGHT_M, noise=0.5, pre_trigger=0.05):
+    k, c, m = TIRE[pos]
+    rec = bounce.synthesise(k * k_factor, c * c_factor, m if mass is None else mass, height, fs_hz=fs,
+                            duration_s=duration, noise_rms=noise, highpass_hz=0.7, seed=seed,
+                            pre_trigger_s=pre_trigger)
+    return dataclasses.replace(rec, channel=f"{pos} wheel Z")
+
+
+def with_a(rec, a):
+    return dataclasses.replace(rec, a=np.asarray(a, dtype=float))
+
+
+def _lines(path: Path) -> list[str]:
+    return path.read_text(encoding="utf-8").splitlines()
+
+
+def _write_lines(path: Path, lines: list[str]) -> None:
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def _uff_header_lines(path: Path) -> tuple[list[bytes], int]:
+    """The 13 header lines of a one-set UFF 58 file (as bytes) and the offset of the data."""
+    raw = path.read_bytes()
+    lines, pos = [], 0
+    for _ in range(13):
+        end = raw.index(b"\n", pos)
+        lines.append(raw[pos:end + 1])
+        pos = end + 1
+    return lines, pos
+
+
+def _patch_uff_line(path: Path, index: int, old: str, new: str) -> None:
+    """Replace ``old`` by ``new`` (same width) in header line ``index`` of a UFF file."""
+    assert len(old) == len(new), (old, new)
+    lines, pos = _uff_header_lines(path)
+    line = lines[index].decode("ascii")
+    assert old in line, (path, index, line, old)
+    lines[index] = line.replace(old, new, 1).encode("ascii")
+    path.write_bytes(b"".join(lines) + path.read_bytes()[pos:])
+
+
+def _uff_num_pts_field(path: Path) -> str:
+    lines, _ = _uff_header_lines(path)
+    return lines[8].decode("ascii")[10:20]  # record 7: I10 ord_data_type, I10 num_pts, ...
+
+
+# --------------------------------------------------------------------------------------------- #
+# the cases
+
+
+@dataclasses.dataclass
+class Case:
+    supplier: str
+    stage: str          # reader | identify | reference | manifest | folder | accepted | flagged
+    reason: str | list  # substring the reason must contain (or a list of alternatives)
+    fmt: str = ""       # delimited | pulse | uff58 | uff58b | manifest | reference
+    file: str = ""      # file name in the supplier folder (export cases)
+    position: str = ""  # for exports: the manifest position listing it
+    field: str = ""     # InputError.field expected (manifest and reader cases)
+    status: str = "rejected"
+    what: str = ""
+    test_time: bool = False
+    item: str = ""      # the results/quality.json item (set below)
+    id: str = ""        # short name of the case (set below)
+
+
+CASES: list[Case] = []
+
+
+def case(**kw) -> Case:
+    c = Case(**kw)
+    if not c.item:
+        if c.stage in ("manifest",):
+            c.item = f"raw_data/{c.supplier}/supplier.yaml"
+        elif c.stage == "folder":
+            c.item = f"raw_data/{c.supplier}"
+        elif c.stage == "flagged":
+            c.item = f"{c.supplier} {c.position} tire"
+        elif c.stage == "reference" and c.field == "path-less":
+            c.item = c.file
+        else:
+            c.item = f"raw_data/{c.supplier}/{c.file}"
+    if not c.id:
+        c.id = c.supplier if c.stage in ("manifest", "folder") else f"{c.supplier}:{c.file or c.stage}"
+    assert all(x.item != c.item and x.id != c.id for x in CASES), c.item
+    CASES.append(c)
+    return c
+
+
+def write_bad_files(folder: Path, rng: np.random.Generator) -> dict:
+    """The supplier whose manifest lists one good and many bad exports per position."""
+    folder.mkdir(parents=True)
+    front, rear = [], []
+
+    def add(pos, name, **kw):
+        (front if pos == "front" else rear).append(name)
+        return case(supplier=BAD, file=name, position=pos, **kw)
+
+    def seed():
+        return int(rng.integers(2**31))
+
+    # --- the good files: the supplier still gets its fit from them
+    good_front = record("front", seed=seed())
+    exports.write_delimited(folder / "front_good.csv", good_front, time_column=False)
+    add("front", "front_good.csv", stage="accepted", status="accepted", reason="", fmt="delimited",
+        what="good delimited export (rate in the header): must still be fitted")
+    good_rear = record("rear", seed=seed())
+    exports.write_uff(folder / "rear_good.uff", good_rear, binary=True)
+    add("rear", "rear_good.uff", stage="accepted", status="accepted", reason="", fmt="uff58b",
+        what="good UFF 58b export: must still be fitted")
+
+    short = record("front", fs=READER_FS, duration=READER_S, seed=seed())
+    p = folder
+
+    # --- delimited text
+    (p / "empty.csv").write_bytes(b"")
+    add("front", "empty.csv", stage="reader", fmt="delimited", field="file", reason="empty file",
+        what="zero bytes")
+    (p / "blank.csv").write_text("\n  \n\t\n\n", encoding="utf-8")
+    add("front", "blank.csv", stage="reader", fmt="delimited", field="file", reason="white space only",
+        what="only blank lines")
+    exports.write_delimited(p / "header_only.csv", short)
+    _write_lines(p / "header_only.csv", _lines(p / "header_only.csv")[:4])
+    add("front", "header_only.csv", stage="reader", fmt="delimited", field="data",
+        reason="no numeric data rows", what="truncated after the header: no data")
+    exports.write_delimited(p / "truncated_row.csv", short)
+    text = (p / "truncated_row.csv").read_text(encoding="utf-8")
+    cut = text.index("\n", len(text) // 2) + 1
+    row = text[cut:text.index("\n", cut)]
+    (p / "truncated_row.csv").write_text(text[:cut] + row.split(",")[0] + ",", encoding="utf-8")
+    add("front", "truncated_row.csv", stage="reader", fmt="delimited", field="acceleration",
+        reason="data row", what="transfer cut off in the middle of a row: last row has no value")
+    (p / "garbage.csv").write_bytes(rng.integers(0, 256, 6000, dtype=np.uint8).tobytes())
+    add("front", "garbage.csv", stage="reader", fmt="delimited", field="encoding", reason="NUL bytes",
+        what="random binary bytes with a .csv name")
+    exports.write_delimited(p / "latin1.csv", short, header_lines=["Fallversuch Vorderrad", "Kanal;Z",
+                                                                    "Sample rate;2000 Hz"],
+                            delimiter=";", decimal=",", units="m/s^2")
+    text = (p / "latin1.csv").read_text(encoding="utf-8").replace("Acceleration [m/s^2]",
+                                                                   "Beschleunigung [m/s²]")
+    (p / "latin1.csv").write_bytes(text.replace("Fallversuch", "Fallprüfung").encode("latin-1"))
+    add("front", "latin1.csv", stage="reader", fmt="delimited", field="encoding", reason="not UTF-8",
+        what="Windows-1252/Latin-1 text (ü, ²) instead of UTF-8")
+    exports.write_delimited(p / "utf16.csv", record("front", fs=READER_FS, duration=0.3, seed=seed()))
+    (p / "utf16.csv").write_bytes((p / "utf16.csv").read_text(encoding="utf-8").encode("utf-16"))
+    add("front", "utf16.csv", stage="reader", fmt="delimited", field="encoding", reason="NUL bytes",
+        what="UTF-16 text export (as some Windows tools save it)")
+    a = short.a.copy()
+    a[700] = np.nan
+    exports.write_delimited(p / "nan.csv", with_a(short, a))
+    add("front", "nan.csv", stage="reader", fmt="delimited", field="acceleration", reason="NaN or infinite",
+        what="NaN in the acceleration column (logger dropout)")
+    a = short.a.copy()
+    a[300] = np.inf
+    exports.write_delimited(p / "inf.csv", with_a(short, a), delimiter="\t")
+    add("front", "inf.csv", stage="reader", fmt="delimited", field="acceleration", reason="NaN or infinite",
+        what="'inf' in a tab-separated export")
+    exports.write_delimited(p / "non_monotonic.csv", short)
+    lines = _lines(p / "non_monotonic.csv")
+    lines[400], lines[401] = lines[401], lines[400]
+    _write_lines(p / "non_monotonic.csv", lines)
+    add("front", "non_monotonic.csv", stage="reader", fmt="delimited", field="time",
+        reason="non-monotonic time", what="two rows swapped: time goes backwards")
+    t = short.t.copy()
+    t[600:] += 0.05
+    exports.write_delimited(p / "gap.csv", dataclasses.replace(short, t=t))
+    add("front", "gap.csv", stage="reader", fmt="delimited", field="time", reason="non-uniform sampling",
+        what="50 ms of samples missing (time column jumps)")
+    exports.write_delimited(p / "rate_conflict.csv", short, header_lines=["Drop test export",
+                                                                           "Sample rate,2500 Hz"])
+    add("front", "rate_conflict.csv", stage="reader", fmt="delimited", field="sample rate",
+        reason="the time column", what="header says 2500 Hz, the time column 2000 Hz")
+    exports.write_delimited(p / "absurd_rate.csv", short, time_column=False,
+                            header_lines=["Drop test export", "Sample rate,2e9 Hz"])
+    add("front", "absurd_rate.csv", stage="reader", fmt="delimited", field="sample rate",
+        reason="outside 100 Hz", what="header announces a 2 GHz sample rate, no time column")
+    exports.write_delimited(p / "unknown_unit.csv", short)
+    text = (p / "unknown_unit.csv").read_text(encoding="utf-8")
+    (p / "unknown_unit.csv").write_text(text.replace("[m/s^2]", "[ft/s^2]"), encoding="utf-8")
+    add("front", "unknown_unit.csv", stage="reader", fmt="delimited", field="units",
+        reason="unknown acceleration unit", what="acceleration in ft/s^2")
+    exports.write_delimited(p / "no_unit.csv", short)
+    text = (p / "no_unit.csv").read_text(encoding="utf-8")
+    (p / "no_unit.csv").write_text(text.replace("Acceleration [m/s^2]", "Acceleration"), encoding="utf-8")
+    add("front", "no_unit.csv", stage="reader", fmt="delimited", field="units",
+        reason="does not state the acceleration unit", what="no unit anywhere, none in the manifest")
+    exports.write_delimited(p / "time_in_hours.csv", short)
+    text = (p / "time_in_hours.csv").read_text(encoding="utf-8")
+    (p / "time_in_hours.csv").write_text(text.replace("Time [s]", "Time [h]"), encoding="utf-8")
+    add("front", "time_in_hours.csv", stage="reader", fmt="delimited", field="time",
+        reason="unknown time unit", what="time column in hours")
+    exports.write_delimited(p / "interrupted.csv", short)
+    lines = _lines(p / "interrupted.csv")
+    lines.insert(600, "*** buffer overflow, 312 samples lost ***")
+    _write_lines(p / "interrupted.csv", lines)
+    add("front", "interrupted.csv", stage="reader", fmt="delimited", field="data",
+        reason="non-numeric or malformed row", what="a logger message in the middle of the data")
+    (p / "not_an_export.csv").write_text(
+        "<!DOCTYPE html>\n<html><head><title>Login</title></head>\n<body>Session expired, please log in"
+        "</body></html>\n", encoding="utf-8")
+    add("front", "not_an_export.csv", stage="reader", fmt="delimited", field="data",
+        reason="no numeric data rows", what="an HTML login page saved instead of the export")
+    # physics: the reader accepts them, the identification must not
+    full = record("front", seed=seed())
+    exports.write_delimited(p / "clipped.csv", with_a(full, np.minimum(full.a, 0.55 * full.a.max())),
+                            time_column=False)
+    add("front", "clipped.csv", stage="identify", fmt="delimited", field="impacts", reason="clipped",
+        what="input range exceeded: impacts flat-topped at 55 % of the true peak")
+    exports.write_delimited(p / "units_g_but_si.csv", full, time_column=False)
+    text = (p / "units_g_but_si.csv").read_text(encoding="utf-8")
+    (p / "units_g_but_si.csv").write_text(text.replace("[m/s^2]", "[g]"), encoding="utf-8")
+    add("front", "units_g_but_si.csv", stage="identify", fmt="delimited", field="acceleration scale",
+        reason="wrong units", what="header says g, values are m/s^2 (9.81 times too large)")
+
+    # --- B&K PULSE ASCII
+    exports.write_pulse(p / "pulse_overrun.txt", short, overrun=True)
+    add("front", "pulse_overrun.txt", stage="reader", fmt="pulse", field="Overrun", reason="overloaded",
+        what="Overrun: True (overload during the drop)")
+    exports.write_pulse(p / "pulse_truncated.txt", short)
+    lines = _lines(p / "pulse_truncated.txt")
+    _write_lines(p / "pulse_truncated.txt", lines[:len(lines) // 2])
+    add("front", "pulse_truncated.txt", stage="reader", fmt="pulse", field="X-Axis size",
+        reason="the file has", what="second half of the rows missing")
+    exports.write_pulse(p / "pulse_absurd_size.txt", short)
+    text = (p / "pulse_absurd_size.txt").read_text(encoding="utf-8")
+    (p / "pulse_absurd_size.txt").write_text(
+        text.replace(f"X-Axis size:\t{len(short.a)}", "X-Axis size:\t900000000000"), encoding="utf-8")
+    add("front", "pulse_absurd_size.txt", stage="reader", fmt="pulse", field="X-Axis size",
+        reason="cannot be in a file", what="header announces 9e11 samples")
+    exports.write_pulse(p / "pulse_volts.txt", short)
+    text = (p / "pulse_volts.txt").read_text(encoding="utf-8")
+    (p / "pulse_volts.txt").write_text(text.replace("SignalUnit:\tm/s^2", "SignalUnit:\tV"),
+                                       encoding="utf-8")
+    add("front", "pulse_volts.txt", stage="reader", fmt="pulse", field="units",
+        reason="unknown acceleration unit", what="uncalibrated channel exported in volts")
+    exports.write_pulse(p / "pulse_slow.txt", short)
+    text = (p / "pulse_slow.txt").read_text(encoding="utf-8")
+    (p / "pulse_slow.txt").write_text(text.replace("X-Axis delta:\t0.0005", "X-Axis delta:\t0.05"),
+                                      encoding="utf-8")
+    add("front", "pulse_slow.txt", stage="reader", fmt="pulse", field="sample rate",
+        reason="outside 100 Hz", what="X-Axis delta 0.05 s: a 20 Hz sample rate")
+    a = short.a.copy()
+    a[500] = np.nan
+    exports.write_pulse(p / "pulse_nan.txt", with_a(short, a))
+    add("front", "pulse_nan.txt", stage="reader", fmt="pulse", field="acceleration", reason="NaN or infinite",
+        what="NaN sample in a PULSE export")
+    exports.write_pulse(p / "pulse_non_monotonic.txt", short)
+    lines = _lines(p / "pulse_non_monotonic.txt")
+    i = 12 + 250
+    lines[i], lines[i + 1] = lines[i + 1], lines[i]
+    _write_lines(p / "pulse_non_monotonic.txt", lines)
+    add("front", "pulse_non_monotonic.txt", stage="reader", fmt="pulse", field="time",
+        reason="non-monotonic time", what="two rows swapped")
+    rest = record("front", duration=0.5, pre_trigger=30.0, seed=seed(), noise=1.0)
+    exports.write_pulse(p / "pulse_no_impact.txt", rest)
+    add("front", "pulse_no_impact.txt", stage="identify", fmt="pulse", field="impacts",
+        reason="no impact", what="trigger fired but the wheel was never released: noise only")
+    garbage = b"Header Size:\t11\nX-Axis size:\t1000\n" + bytes(rng.integers(1, 256, 3000, dtype=np.uint8))
+    (p / "pulse_garbage.txt").write_bytes(garbage)
+    add("front", "pulse_garbage.txt", stage="reader", fmt="pulse", field="encoding", reason="not UTF-8",
+        what="PULSE header followed by binary noise")
+
+    # --- UFF 58 ASCII
+    short_r = record("rear", fs=READER_FS, duration=0.3, seed=seed())
+    exports.write_uff(p / "uff_truncated.uff", short_r)
+    raw = (p / "uff_truncated.uff").read_bytes()
+    (p / "uff_truncated.uff").write_bytes(raw[:len(raw) // 2])
+    add("rear", "uff_truncated.uff", stage="reader", fmt="uff58", field="num_pts", reason=TRUNCATED, what="file cut in half during transfer")
+    exports.write_uff(p / "uff_absurd_size.uff", short_r)
+    old = _uff_num_pts_field(p / "uff_absurd_size.uff")
+    _patch_uff_line(p / "uff_absurd_size.uff", 8, old, f"{2_000_000_000:>10d}")
+    add("rear", "uff_absurd_size.uff", stage="reader", fmt="uff58", field="num_pts",
+        reason="cannot be in a file", what="record 7 announces 2e9 samples")
+    exports.write_uff(p / "uff_displacement.uff", short_r)
+    _patch_uff_line(p / "uff_displacement.uff", 10, "        12    0", "         8    0")
+    add("rear", "uff_displacement.uff", stage="reader", fmt="uff58", field="ordinate_spec_data_type",
+        reason="not acceleration", what="ordinate is displacement (spec data type 8)")
+    exports.write_uff(p / "uff_slow.uff", short_r)
+    _patch_uff_line(p / "uff_slow.uff", 8, "5.00000e-04", "5.00000e-02")
+    add("rear", "uff_slow.uff", stage="reader", fmt="uff58", field="sample rate", reason="outside 100 Hz",
+        what="abscissa increment 0.05 s: 20 Hz")
+    exports.write_uff(p / "uff_frf.uff", short_r)
+    _patch_uff_line(p / "uff_frf.uff", 7, "    1         0", "    4         0")
+    add("rear", "uff_frf.uff", stage="reader", fmt="uff58", field="func_type", reason="no dataset 58 time",
+        what="function type 4 (frequency response), not a time record")
+    exports.write_uff(p / "uff_nan.uff", short_r)
+    raw = (p / "uff_nan.uff").read_bytes()
+    _, pos = _uff_header_lines(p / "uff_nan.uff")
+    data = raw[pos:].decode("ascii")
+    first = data.split()[3]
+    data = data.replace(first, "NaN".rjust(len(first)), 1)
+    (p / "uff_nan.uff").write_bytes(raw[:pos] + data.encode("ascii"))
+    add("rear", "uff_nan.uff", stage="reader", fmt="uff58", field="acceleration", reason="NaN or infinite",
+        what="NaN written into the ASCII data")
+    full_r = record("rear", seed=seed())
+    clip_r = dataclasses.replace(full_r, t=full_r.t[:int(0.7 * GOOD_FS)],
+                                 a=np.minimum(full_r.a, 0.6 * full_r.a.max())[:int(0.7 * GOOD_FS)])
+    exports.write_uff(p / "uff_clipped.uff", clip_r)
+    add("rear", "uff_clipped.uff", stage="identify", fmt="uff58", field="impacts", reason="clipped",
+        what="impacts flat-topped at 60 % (input range exceeded)")
+
+    # --- UFF 58b binary
+    exports.write_uff(p / "uffb_truncated.uff", short_r, binary=True)
+    raw = (p / "uffb_truncated.uff").read_bytes()
+    (p / "uffb_truncated.uff").write_bytes(raw[:len(raw) - 8 * (len(short_r.a) // 2)])
+    add("rear", "uffb_truncated.uff", stage="reader", fmt="uff58b", field="num_pts", reason=TRUNCATED, what="binary data cut in half")
+    exports.write_uff(p / "uffb_absurd_size.uff", short_r, binary=True)
+    old = _uff_num_pts_field(p / "uffb_absurd_size.uff")
+    _patch_uff_line(p / "uffb_absurd_size.uff", 8, old, f"{999_999_999:>10d}")
+    add("rear", "uffb_absurd_size.uff", stage="reader", fmt="uff58b", field="num_pts",
+        reason="cannot be in a file", what="record 7 announces 1e9 samples")
+    exports.write_uff(p / "uffb_nan.uff", short_r, binary=True)
+    raw = bytearray((p / "uffb_nan.uff").read_bytes())
+    _, pos = _uff_header_lines(p / "uffb_nan.uff")
+    raw[pos + 8 * 100:pos + 8 * 101] = struct.pack("<d", float("nan"))
+    (p / "uffb_nan.uff").write_bytes(bytes(raw))
+    add("rear", "uffb_nan.uff", stage="reader", fmt="uff58b", field="acceleration", reason="NaN or infinite",
+        what="NaN double in the binary data")
+    exports.write_uff(p / "uffb_garbage.uff", short_r, binary=True)
+    raw = (p / "uffb_garbage.uff").read_bytes()
+    head, _ = _uff_header_lines(p / "uffb_garbage.uff")
+    (p / "uffb_garbage.uff").write_bytes(b"".join(head[:2]) + bytes(rng.integers(0, 256, 900, dtype=np.uint8)))
+    add("rear", "uffb_garbage.uff", stage="reader", fmt="uff58b", field="UFF header",
+        reason="truncated or malformed", what="58b marker followed by random bytes")
+    single = record("rear", duration=0.4, seed=seed())
+    exports.write_uff(p / "uffb_single_impact.uff", single, binary=True)
+    add("rear", "uffb_single_impact.uff", stage="identify", fmt="uff58b", field="impacts",
+        reason="1 impact(s) found", what="recording stopped 0.4 s after release: one impact only")
+    exports.write_delimited(p / "rear_units_conflict.csv", short_r, units="g")
+    add("rear", "rear_units_conflict.csv", stage="reader", fmt="delimited", field="units",
+        reason="but 'm/s^2' was given", what="file says g, the manifest says m/s^2 for the rear tire")
+
+    # --- references refused before any reading
+    shutil.copyfile(p / "front_good.csv", p / "front_good_copy.csv")
+    add("front", "front_good_copy.csv", stage="reference", fmt="reference", reason="duplicate of",
+        what="the good front export again under another name")
+    (p / "a_folder").mkdir()
+    (p / "a_folder" / "README.txt").write_text("exports follow\n", encoding="utf-8")
+    add("front", "a_folder", stage="reference", fmt="reference", reason="not a regular file",
+        what="a folder named as an export")
+    add("front", "missing.csv", stage="reference", fmt="reference", reason="file not found",
+        what="named in the manifest, never sent")
+    add("front", "<img src=x onerror=alert(1)>.csv", stage="reference", fmt="reference",
+        reason="file not found", what="hostile file name (must appear escaped)")
+    for name, reason, what in [
+        ("../tablone/front_drop1.csv", "'..'", "another supplier's file"),
+        ("../../../bait/secret.csv", "'..'", "climbs out of the repository to a bait file"),
+        ("/etc/passwd", "absolute paths", "absolute path"),
+        ("C:\\exports\\front_drop1.csv", "absolute paths", "Windows absolute path"),
+    ]:
+        add("front", name, stage="reference", fmt="reference", field="path-less", reason=reason, what=what)
+    add("front", "link_out.csv", stage="reference", fmt="reference", reason="symlink leads outside",
+        what="symlink to a valid export outside the data folder (made at install)", test_time=True)
+    add("front", "huge.csv", stage="reference", fmt="reference", reason=f"above the {MAX_FILE_MB} MiB cap",
+        what=f"sparse file of {MAX_FILE_MB + 1} MiB (made at install)", test_time=True)
+
+    manifest = {
+        "manufacturer": "Broken Exports Ltd",
+        "notes": "One good drop per position; every other file is broken in one way.",
+        "positions": {
+            "front": {"model": "BX One", "size": "7.00-12", "mass_kg": TIRE["front"][2],
+                      "drop_height_m": DROP_HEIGHT_M, "files": front},
+            "rear": {"model": "BX One", "size": "6.00-9", "mass_kg": TIRE["rear"][2],
+                     "drop_height_m": DROP_HEIGHT_M, "units": "m/s^2", "files": rear},
+        },
+    }
+    (folder / "supplier.yaml").write_text(yaml.safe_dump(manifest, sort_keys=False, allow_unicode=True),
+                                          encoding="utf-8")
+    return manifest
+
+
+#: Nesting of the committed alias bomb: 10^7 strings (the real attack uses 9 levels; tests make it).
+ALIAS_BOMB_LEVELS = 7
+
+
+def alias_bomb(levels: int) -> str:
+    """A manifest whose notes expand, through YAML aliases, to ``10 ** levels`` strings."""
+    lines = ["manufacturer: Laughing Tyres", "notes:", "  - &l0 [" + ", ".join(["lol"] * 10) + "]"]
+    lines += [f"  - &l{i} [" + ", ".join([f"*l{i - 1}"] * 10) + "]" for i in range(1, levels)]
+    return "\n".join(lines) + "\n" + GOOD_POSITION
+
+
+GOOD_POSITION = """\
+positions:
+  front:
+    model: Plain
+    size: 7.00-12
+    mass_kg: 58.1
+    drop_height_m: 0.25
+    files: [front_drop1.uff]
+"""
+
+
+def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
+    """Suppliers whose manifest is bad: each is rejected as a whole, nothing of it is read."""
+
+    def supplier(sid, text: str | bytes, *, reason, field, what, export=False, test_time=False):
+        d = root / sid
+        d.mkdir(parents=True)
+        if text is not None:
+            data = text.encode("utf-8") if isinstance(text, str) else text
+            (d / "supplier.yaml").write_bytes(data)
+        if export:
+            rec = record("front", fs=READER_FS, duration=0.2, seed=int(rng.integers(2**31)))
+            exports.write_uff(d / "front_drop1.uff", rec, binary=True)
+        case(supplier=sid, stage="manifest", fmt="manifest", reason=reason, field=field, what=what,
+             test_time=test_time)
+
+    supplier("zz-m-missing-field", GOOD_POSITION, field="(top level)", reason="'manufacturer' is a required",
+             what="manufacturer missing")
+    supplier("zz-m-missing-files", "manufacturer: Nofiles\n" + GOOD_POSITION.replace(
+        "    files: [front_drop1.uff]\n", ""), field="positions.front", reason="'files' is a required",
+        what="position without files")
+    supplier("zz-m-extra-field", "manufacturer: Extra\nwebsite: http://127.0.0.1:9/\n" + GOOD_POSITION,
+             field="(top level)", reason="Additional properties are not allowed",
+             what="unknown top-level field")
+    supplier("zz-m-extra-position-field", "manufacturer: Extra\n" + GOOD_POSITION.replace(
+        "    size: 7.00-12\n", "    size: 7.00-12\n    pressure_bar: 9\n"), field="positions.front",
+        reason="Additional properties are not allowed", what="unknown field in a position")
+    supplier("zz-m-wrong-type", "manufacturer: Typo\n" + GOOD_POSITION.replace("58.1", "'58.1 kg'"),
+             field="positions.front.mass_kg", reason="is not of type 'number'", what="mass as text with unit")
+    supplier("zz-m-files-not-list", "manufacturer: Typo\n" + GOOD_POSITION.replace(
+        "[front_drop1.uff]", "front_drop1.uff"), field="positions.front.files",
+        reason="is not of type 'array'", what="files as a string, not a list")
+    supplier("zz-m-negative-mass", "manufacturer: Typo\n" + GOOD_POSITION.replace("58.1", "-58.1"),
+             field="positions.front.mass_kg", reason="less than or equal to the minimum",
+             what="negative mass")
+    supplier("zz-m-unknown-position", "manufacturer: Middle\n" + GOOD_POSITION.replace("front:", "middle:"),
+             field="positions", reason="'middle' was unexpected", what="position 'middle'")
+    supplier("zz-m-no-positions", "manufacturer: Nothing\npositions: {}\n", field="positions",
+             reason="should be non-empty", what="no tested tire at all")
+    supplier("zz-m-bad-units", "manufacturer: Units\n" + GOOD_POSITION.replace(
+        "    files:", "    units: furlong/s^2\n    files:"), field="positions.front.units",
+        reason="is not one of", what="manifest unit not in the allowed list")
+    supplier("zz-m-python-tag", "manufacturer: !!python/object/apply:os.system ['touch PWNED']\n"
+             + GOOD_POSITION, field="YAML", reason="could not determine a constructor",
+             what="!!python/object/apply tag (code execution if loaded unsafely)")
+    supplier("zz-m-custom-tag", "manufacturer: !include /etc/passwd\n" + GOOD_POSITION, field="YAML",
+             reason="could not determine a constructor", what="custom !include tag")
+    supplier("zz-m-duplicate-key", "manufacturer: First\nmanufacturer: Second\n" + GOOD_POSITION,
+             field="YAML", reason="duplicate key", what="manufacturer given twice")
+    supplier("zz-m-not-utf8", ("manufacturer: Gummiwerk Müller\nnotes: Prüfstand 2\n" + GOOD_POSITION)
+             .encode("latin-1"), field="encoding", reason="not UTF-8", what="Latin-1 manifest")
+    supplier("zz-m-binary", b"\x89PNG\r\n\x1a\n" + bytes(rng.integers(0, 256, 400, dtype=np.uint8)),
+             field="encoding", reason="not UTF-8", what="a PNG image saved as supplier.yaml")
+    supplier("zz-m-empty", b"", field="supplier.yaml", reason="expected a mapping", what="empty manifest")
+    supplier("zz-m-list", "- manufacturer: Listy\n- positions: {}\n", field="supplier.yaml",
+             reason="expected a mapping", what="a YAML list, not a mapping")
+    supplier("zz-m-unclosed", "manufacturer: [unclosed\n" + GOOD_POSITION, field="YAML",
+             reason="only plain YAML", what="YAML syntax error")
+    supplier("zz-m-alias-bomb", alias_bomb(ALIAS_BOMB_LEVELS), field="",
+             reason=["alias", "anchor", "is not of type 'string'"],
+             what=f"YAML alias expansion ('billion laughs', 10^{ALIAS_BOMB_LEVELS} strings from a few hundred "
+                  "bytes): must be refused quickly and in little memory")
+    supplier("zz-m-no-manifest", None, export=True, field="supplier.yaml", reason="manifest not found",
+             what="exports sent without a supplier.yaml")
+    supplier("zz-m-symlink-manifest", None, field="supplier.yaml", reason="symlink leading outside",
+             what="supplier.yaml is a symlink to a bait file outside (made at install)", test_time=True)
+    supplier("zz-m-oversized", None, field="supplier.yaml", reason="manifest larger than",
+             what="a 300 KiB supplier.yaml (made at install)", test_time=True)
+
+
+HOSTILE_HTML = {
+    "manufacturer": '<script>alert("forkride")</script>Evil Tyres <b>&amp;</b> Co',
+    "contact": '<a href="http://127.0.0.1:9/phish">Call us</a> <img src="file:///etc/passwd">',
+    "notes": ('Drops on the steel plate. <img src="file:///etc/passwd"> '
+              '<iframe src="file:///etc/hostname"></iframe> '
+              '<link rel="stylesheet" href="http://127.0.0.1:9/evil.css"> '
+              '<object data="http://127.0.0.1:9/x.svg"></object> '
+              '<svg onload="alert(1)"><image href="file:///etc/passwd"/></svg>'),
+}
+HOSTILE_CSS = {
+    "manufacturer": 'Style</td></tr></table><style>*{background:url(http://127.0.0.1:9/x.png)}</style>',
+    "contact": "javascript:alert(1)",
+    "notes": ('div { background-image: url("file:///etc/passwd") } '
+              '@import url(http://127.0.0.1:9/a.css); '
+              '<div style="background:url(http://127.0.0.1:9/y.png)">styled</div> '
+              '{{ 7*7 }} {% if true %}jinja-ran{% endif %} ${7*7} '
+              '\\"><p>broken out</p>'),
+}
+
+
+def write_hostile(root: Path, rng: np.random.Generator) -> None:
+    """Suppliers with good exports and hostile text: analysed, ranked, shown escaped."""
+    for sid, text, kf, cf, model in [
+        ("zz-hostile-html", HOSTILE_HTML, 1.1, 0.95, '<b>Bold</b> "Q" & <i>Co</i>'),
+        ("zz-hostile-css", HOSTILE_CSS, 0.9, 1.1, "url(http://127.0.0.1:9/m.png)"),
+    ]:
+        d = root / sid
+        d.mkdir(parents=True)
+        rec = record("front", seed=int(rng.integers(2**31)), k_factor=kf, c_factor=cf)
+        exports.write_uff(d / "front_drop1.uff", rec, binary=True)
+        manifest = {**text, "positions": {"front": {
+            "model": model, "size": '7.00-12"><script>x()</script>', "mass_kg": TIRE["front"][2],
+            "drop_height_m": DROP_HEIGHT_M, "files": ["front_drop1.uff"]}}}
+        (d / "supplier.yaml").write_text(yaml.safe_dump(manifest, sort_keys=False, allow_unicode=True,
+                                                        width=10_000), encoding="utf-8")
+        case(supplier=sid, stage="manifest", fmt="manifest", status="accepted", reason="",
+             what="hostile HTML/CSS/template text in the manifest: accepted, shown escaped, nothing fetched")
+        case(supplier=sid, file="front_drop1.uff", position="front", stage="accepted", status="accepted",
+             fmt="uff58b", reason="", what="good export of a hostile supplier")
+
+    # an unsafe folder name: refused as a whole, its (good) manifest is never read
+    sid = "ACME Tyres & Co"
+    d = root / sid
+    d.mkdir(parents=True)
+    exports.write_uff(d / "front_drop1.uff", record("front", fs=READER_FS, duration=0.3,
+                                                    seed=int(rng.integers(2**31))), binary=True)
+    (d / "supplier.yaml").write_text("manufacturer: ACME\n" + GOOD_POSITION, encoding="utf-8")
+    case(supplier=sid, stage="folder", fmt="manifest", reason="not a safe slug",
+         what="supplier folder name with capitals, spaces and '&'")
+    case(supplier="zz-linked-supplier", stage="folder", fmt="manifest", reason="symlink leading outside",
+         what="supplier folder is a symlink to a bait folder outside the data folder (made at install)",
+         test_time=True)
+
+    # plausibility: a good export from a drop that departs from the protocol is flagged, not refused
+    sid = "zz-flag-protocol"
+    d = root / sid
+    d.mkdir(parents=True)
+    rec = record("front", seed=int(rng.integers(2**31)), height=0.40)
+    exports.write_uff(d / "front_drop1.uff", rec, binary=True)
+    manifest = {"manufacturer": "Offprotocol Rubber", "notes": "Dropped from 0.40 m.",
+                "positions": {"front": {"model": "OP", "size": "7.00-12", "mass_kg": TIRE["front"][2],
+                                        "drop_height_m": 0.40, "files": ["front_drop1.uff"]}}}
+    (d / "supplier.yaml").write_text(yaml.safe_dump(manifest, sort_keys=False), encoding="utf-8")
+    case(supplier=sid, stage="manifest", fmt="manifest", status="accepted", reason="",
+         what="manifest of a supplier off the protocol")
+    case(supplier=sid, file="front_drop1.uff", position="front", stage="accepted", status="accepted",
+         fmt="uff58b", reason="", what="good export, 80 kg dropped from 0.40 m")
+    case(supplier=sid, position="front", stage="flagged", status="flagged", fmt="uff58b",
+         reason="departs from the protocol", what="drop height 0.40 m against the protocol 0.25 m")
+
+
+def build() -> None:
+    if SUPPLIERS.exists():
+        shutil.rmtree(SUPPLIERS)
+    SUPPLIERS.mkdir(parents=True)
+    rng = np.random.default_rng(SEED)
+    CASES.clear()
+    write_bad_files(SUPPLIERS / BAD, rng)
+    write_manifest_cases(SUPPLIERS, rng)
+    write_hostile(SUPPLIERS, rng)
+    size = sum(f.stat().st_size for f in SUPPLIERS.rglob("*") if f.is_file())
+    if size > MAX_CORPUS_BYTES:
+        raise SystemExit(f"corpus is {size} bytes, above {MAX_CORPUS_BYTES}")
+    expected = {}
+    for c in CASES:
+        entry = {"case": c.id, "supplier": c.supplier, "status": c.status, "reason": c.reason,
+                 "stage": c.stage, "format": c.fmt, "what": c.what}
+        if c.field and c.field != "path-less":
+            entry["field"] = c.field
+        if c.file:
+            entry["file"] = c.file
+        if c.position:
+            entry["position"] = c.position
+        if c.test_time:
+            entry["test_time"] = True
+        expected[c.item] = entry
+    header = ("# Expected outcome of every item of the bad-input corpus, keyed by the item as it appears in\n"
+              "# results/quality.json (raw_data: raw_data). Written by make_corpus.py; do not edit by hand.\n"
+              "# stage: where it must be refused (reader: forkride.readers.read; identify:\n"
+              "# forkride.identify.identify_record; reference: manifest file check; manifest: load_manifest;\n"
+              "# folder: supplier discovery); accepted/flagged items must keep their results.\n"
+              "# reason: a substring of the reason; field: the InputError field.\n"
+              "# test_time: made by make_corpus.install() (symlinks, sparse files), not committed.\n")
+    EXPECTED.write_text(header + yaml.safe_dump({"cases": expected}, sort_keys=False, allow_unicode=True,
+                                                width=120), encoding="utf-8")
+
+
+def load_expected() -> dict:
+    """item -> expected entry, from expected.yaml."""
+    return yaml.safe_load(EXPECTED.read_text(encoding="utf-8"))["cases"]
+
+
+def install(raw_data: str | Path, bait: str | Path, *, max_file_mb: int = MAX_FILE_MB) -> list[Path]:
+    """Copy the corpus into ``raw_data`` and make the test-time cases; returns the bait files.
+
+    ``bait`` is a folder outside ``raw_data`` (and outside the repository copy) holding files the
+    pipeline must never open: the targets of the symlinks leading out.
+    """
+    raw_data, bait = Path(raw_data), Path(bait)
+    raw_data.mkdir(parents=True, exist_ok=True)
+    for d in sorted(SUPPLIERS.iterdir()):
+        shutil.copytree(d, raw_data / d.name, symlinks=True)
+    bait.mkdir(parents=True, exist_ok=True)
+    secret = bait / "secret.csv"
+    shutil.copyfile(SUPPLIERS / BAD / "front_good.csv", secret)  # a valid export: following the link works
+    (raw_data / BAD / "link_out.csv").symlink_to(secret)
+    with open(raw_data / BAD / "huge.csv", "wb") as fh:
+        fh.truncate((max_file_mb + 1) * 2**20)  # sparse: no disk used
+    manifest = bait / "supplier.yaml"
+    manifest.write_text("manufacturer: Bait manifest\n" + GOOD_POSITION, encoding="utf-8")
+    (raw_data / "zz-m-symlink-manifest" / "supplier.yaml").symlink_to(manifest)
+    with open(raw_data / "zz-m-oversized" / "supplier.yaml", "wb") as fh:
+        fh.write(("manufacturer: Big\n" + GOOD_POSITION).encode("utf-8"))
+        fh.truncate(300 * 1024)
+    linked = bait / "linked-supplier"
+    linked.mkdir(exist_ok=True)
+    (linked / "supplier.yaml").write_text("manufacturer: Bait supplier\n" + GOOD_POSITION, encoding="utf-8")
+    shutil.copyfile(secret, linked / "front_drop1.uff")
+    (raw_data / "zz-linked-supplier").symlink_to(linked, target_is_directory=True)
+    return sorted(p for p in bait.rglob("*") if p.is_file())
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--install", type=Path, metavar="RAW_DATA", help="copy the corpus into this raw_data folder")
+    ap.add_argument("--bait", type=Path, help="folder outside RAW_DATA for the symlink targets (with --install)")
+    args = ap.parse_args(argv)
+    if args.install:
+        if not args.bait:
+            ap.error("--install needs --bait")
+        install(args.install, args.bait)
+    else:
+        build()
+
+
+if __name__ == "__main__":
+    main()

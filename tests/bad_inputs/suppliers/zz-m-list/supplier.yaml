@@ -1,0 +1,2 @@
+- manufacturer: Listy
+- positions: {}

@@ -40,7 +40,7 @@ PALETTE = (
     "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#882255", "#117733",
     "#999933", "#AA4499", "#44AA99", "#332288",
 )
-LINESTYLES = ("-", "--", "-.", ":")
+LINESTYLES = ("-", "--", "-.", ":", (0, (6, 1.5, 1, 1.5, 1, 1.5)))
 
 #: EU Directive 2002/44/EC whole-body daily exposure A(8): action and limit values [m/s^2].
 EU_ACTION_M_S2 = 0.5

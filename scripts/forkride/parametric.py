@@ -7,15 +7,14 @@ weighted r.m.s. follows from Parseval, ``a_w = sqrt(1/2 sum |W(f_n) A_n|^2)``, w
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 
 from forkride import halfcar, iso2631
 from forkride.solvers import harmonic_solve
 
 
-def _check_factors(name, factors):
+def check_factors(name, factors) -> np.ndarray:
+    """Sweep factors as an array; ValueError naming ``name`` unless all are finite and > 0."""
     f = np.asarray(factors, dtype=float)
     if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
         raise ValueError(f"The parameter '{name}' must be a non-empty list of numbers > 0, got {factors!r}.")
@@ -78,16 +77,24 @@ def kc_map(p: halfcar.HalfCarParams, road, k_front_n_per_m, c_front_n_s_per_m,
         raise ValueError("The parameter 'k_front_n_per_m' must hold finite stiffnesses > 0 N/m.")
     if c.size == 0 or np.any(~np.isfinite(c)) or np.any(c < 0):
         raise ValueError("The parameter 'c_front_n_s_per_m' must hold finite dampings >= 0 N s/m.")
-    rk, rc = p.k_wr / p.k_wf, p.c_wr / p.c_wf if p.c_wf > 0 else 1.0
-    # The tire constants enter M, C, K, b linearly: build the batch as base + k * dK + c * dC.
-    unit = replace(p, k_wf=1.0, k_wr=rk, c_wf=1.0, c_wr=rc)
-    zero_k = halfcar.build(replace(p, k_wf=1e-300, k_wr=1e-300, c_wf=0.0, c_wr=0.0), rigid)
-    m_unit = halfcar.build(unit, rigid)
-    m_zero_c = halfcar.build(replace(unit, c_wf=0.0, c_wr=0.0), rigid)
-    m_zero_k = halfcar.build(replace(unit, k_wf=1e-300, k_wr=1e-300), rigid)
-    dK, db_k = m_unit.K - m_zero_k.K, m_unit.b - m_zero_k.b
-    dC, db_c = m_unit.C - m_zero_c.C, m_unit.b - m_zero_c.b
-    K0, C0, M = zero_k.K, zero_k.C, zero_k.M
+    rk = p.k_wr / p.k_wf
+    rc = p.c_wr / p.c_wf if p.c_wf > 0 else 1.0
+    # The tires act on the wheel coordinates only: K = K_0 + T' diag(0, 0, k_wf, k_wr) T (Eq. 15), and
+    # likewise C and b, so the batch is K_0 + k dK with K_0 the reference model minus its tire terms.
+    ref = halfcar.build(p, rigid)
+    T = ref.T
+    Ef, Er = np.zeros((4, 4)), np.zeros((4, 4))
+    Ef[2, 2] = Er[3, 3] = 1.0
+    dKf, dKr = T.T @ Ef @ T, T.T @ Er @ T
+    K0 = ref.K - (p.k_wf * dKf + p.k_wr * dKr)
+    C0 = ref.C - (p.c_wf * dKf + p.c_wr * dKr)
+    M = ref.M
+    dK = dKf + rk * dKr
+    dC = dKf + rc * dKr
+    bk, bc = np.zeros((4, 4)), np.zeros((4, 4))  # columns: [r_f', r_r', r_f, r_r]
+    bk[2, 2], bk[3, 3] = 1.0, rk
+    bc[2, 0], bc[3, 1] = 1.0, rc
+    db_k, db_c = T.T @ bk, T.T @ bc
     kk, cc = np.meshgrid(k, c, indexing="ij")
     kf, cf = kk.ravel(), cc.ravel()
     P = road.phasors()
@@ -101,8 +108,8 @@ def kc_map(p: halfcar.HalfCarParams, road, k_front_n_per_m, c_front_n_s_per_m,
         Cb = C0 + cs * dC
         bb = ks * db_k + cs * db_c
         Q = harmonic_solve(M, Cb, Kb, bb, w, P)
-        seat[s:s + chunk_points] = harmonic_a_w(point_harmonics(zero_k, Q, w, d), w, weighting)
-        com[s:s + chunk_points] = harmonic_a_w(point_harmonics(zero_k, Q, w, 0.0), w, weighting)
+        seat[s:s + chunk_points] = harmonic_a_w(point_harmonics(ref, Q, w, d), w, weighting)
+        com[s:s + chunk_points] = harmonic_a_w(point_harmonics(ref, Q, w, 0.0), w, weighting)
     return {
         "k_n_per_m": k, "c_n_s_per_m": c,
         "k_rear_n_per_m": k * rk, "c_rear_n_s_per_m": c * rc,

@@ -221,19 +221,23 @@ def parametric_study(vehicle: dict, front: dict, rear: dict, road: dict, analysi
     p = halfcar.params_from_config(vehicle, load_case, front, rear)
     rd = road_mod.from_config(road, p.wheelbase_m, front, rear)
     t = np.arange(a["n"]) / a["fs"]
-    kf = parametric._check_factors("parametric.stiffness_factors", parametric_cfg.get("stiffness_factors", [0.5, 1, 1.5]))
-    cf = parametric._check_factors("parametric.damping_factors", parametric_cfg.get("damping_factors", [0.5, 1, 1.5]))
-    ks, ksum = _sweep(p, rd, t, a["solver"], kf, "k", a["rigid"])
-    cs, csum = _sweep(p, rd, t, a["solver"], cf, "c", a["rigid"])
+    kf = parametric.check_factors("parametric.stiffness_factors",
+                                  parametric_cfg.get("stiffness_factors", [0.5, 1.0, 1.5]))
+    cf = parametric.check_factors("parametric.damping_factors",
+                                  parametric_cfg.get("damping_factors", [0.5, 1.0, 1.5]))
     n = int(parametric_cfg.get("map_points", 60))
     if n < 2:
         raise ValueError(f"The parameter 'parametric.map_points' must be an integer >= 2, got {n!r}.")
     klo, khi = (float(v) for v in parametric_cfg.get("map_k_range_n_per_m", (0.5e6, 4.0e6)))
     clo, chi = (float(v) for v in parametric_cfg.get("map_c_range_n_s_per_m", (0.5e3, 4.0e3)))
     if not 0 < klo < khi:
-        raise ValueError(f"The parameter 'parametric.map_k_range_n_per_m' must satisfy 0 < lo < hi, got {[klo, khi]}.")
+        raise ValueError(f"The parameter 'parametric.map_k_range_n_per_m' must satisfy 0 < lo < hi, "
+                         f"got {[klo, khi]}.")
     if not 0 <= clo < chi:
-        raise ValueError(f"The parameter 'parametric.map_c_range_n_s_per_m' must satisfy 0 <= lo < hi, got {[clo, chi]}.")
+        raise ValueError(f"The parameter 'parametric.map_c_range_n_s_per_m' must satisfy 0 <= lo < hi, "
+                         f"got {[clo, chi]}.")
+    ks, ksum = _sweep(p, rd, t, a["solver"], kf, "k", a["rigid"])
+    cs, csum = _sweep(p, rd, t, a["solver"], cf, "c", a["rigid"])
     kc = parametric.kc_map(p, rd, np.linspace(klo, khi, n), np.linspace(clo, chi, n), rigid=a["rigid"])
     kc["load_case"] = load_case
     return {"stiffness_sweep": ks, "damping_sweep": cs, "stiffness_summary": ksum,

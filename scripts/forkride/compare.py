@@ -18,19 +18,18 @@ COLUMNS = [
 
 
 def _metric_columns(metrics: dict) -> dict:
-    """Map the ride model's metrics record onto the comparison columns."""
-    seat, com = metrics["seat"], metrics["com"]
+    """Map the ride model's metrics record (:func:`forkride.ride.run_load_case`) onto the columns."""
     return {
-        "a_w_seat_m_s2": seat["a_w_m_s2"],
-        "a_w_com_m_s2": com["a_w_m_s2"],
-        "vdv_seat_m_s1_75": seat["vdv_m_s1_75"],
-        "mtvv_seat_m_s2": seat["mtvv_m_s2"],
-        "crest_factor": seat["crest_factor"],
-        "peak_com_m_s2": com["peak_band_magnitude_m_s2"],
-        "peak_com_hz": com["peak_band_frequency_hz"],
-        "comfort_reaction": seat["comfort_reaction"],
-        "hours_to_action": seat["hours_to_action"],
-        "hours_to_limit": seat["hours_to_limit"],
+        "a_w_seat_m_s2": metrics["a_w_m_s2"],
+        "a_w_com_m_s2": metrics["com_a_w_m_s2"],
+        "vdv_seat_m_s1_75": metrics["vdv_m_s175"],
+        "mtvv_seat_m_s2": metrics["mtvv_m_s2"],
+        "crest_factor": metrics["crest_factor"],
+        "peak_com_m_s2": metrics["com_band_peak_m_s2"],
+        "peak_com_hz": metrics["com_band_peak_hz"],
+        "comfort_reaction": metrics["comfort_reaction"],
+        "hours_to_action": metrics["hours_to_action_value"],
+        "hours_to_limit": metrics["hours_to_limit_value"],
     }
 
 

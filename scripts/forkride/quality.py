@@ -64,11 +64,11 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
         if nrmse is not None and nrmse > max_nrmse:
             flags.append(_flag("poor_fit", f"{name}: waveform fit NRMSE {nrmse:.3f} above {max_nrmse:g}"))
     spread_max = protocol["max_repeat_spread_rel"]
-    method = combined.get("recommended", {}).get("method")
-    stats = combined.get("methods", {}).get(method, {}) if method else {}
-    for key, label in (("k", "stiffness"), ("c", "damping")):
-        mean, std = stats.get(f"{key}_mean"), stats.get(f"{key}_std")
-        if mean and std is not None and stats.get("count", 0) >= 2 and std / abs(mean) > spread_max:
-            flags.append(_flag("repeat_spread", f"repeat drops disagree: {label} spread "
-                                                f"{std / abs(mean):.1%} above {spread_max:.0%}"))
+    rec = combined.get("recommended", {})
+    if rec.get("count", 0) >= 2:
+        for key, label in (("k", "stiffness"), ("c", "damping")):
+            spread = rec.get(f"{key}_spread_rel")
+            if spread is not None and spread > spread_max:
+                flags.append(_flag("repeat_spread", f"repeat drops disagree: {label} spread "
+                                                    f"{spread:.1%} above {spread_max:.0%}"))
     return flags

@@ -82,6 +82,12 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
                 result = identify.identify_record(rec, mass_kg=spec["mass_kg"], drop_height_m=spec["drop_height_m"])
             except InputError as exc:
                 drop.update(status="rejected", reason=str(exc))
+            except Exception as exc:  # noqa: BLE001 - one unreadable file must not cost the others
+                if strict:
+                    raise
+                log.exception("analysis of %s failed", f["path"])
+                drop.update(status="rejected",
+                            reason=f"{f['path']}: analysis: could not be analysed ({type(exc).__name__}: {exc})")
             else:
                 drop.update(fmt=rec.fmt, fs_hz=rec.fs, unit_in_file=rec.unit_in_file, result=result)
                 accepted.append((rec, drop))

@@ -17,7 +17,8 @@ SUPPLIER_SCHEMA = workflow.source_path("../schemas/supplier.schema.yaml")
 MAX_FILE_BYTES = int(config.get("max_file_mb", 64) * 2**20)
 STRICT = bool(config.get("strict", False))
 CASES = sorted(config["vehicle"]["load_cases"])
-REFERENCE = "_reference"
+REFERENCE = "_reference"  # the paper's Table 1 tires as a pseudo-supplier
+SUPPLIER_ID = "[a-z0-9][a-z0-9_-]*"
 
 SUPPLIERS, REFUSED_FOLDERS = discover_suppliers(RAW)
 MANIFESTS = {}
@@ -47,7 +48,7 @@ if STRICT:
 
 
 wildcard_constraints:
-    supplier="[a-z0-9][a-z0-9_-]*",
+    supplier="_reference|[a-z0-9][a-z0-9_-]*",
     position="front|rear",
     case="|".join(CASES),
 

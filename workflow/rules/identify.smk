@@ -8,6 +8,8 @@ rule manifest:
         "results/manifests/{supplier}.json",
     log:
         "logs/manifest/{supplier}.log",
+    wildcard_constraints:
+        supplier=SUPPLIER_ID,
     localrule: True
     conda:
         "../envs/forkride.yaml"
@@ -36,6 +38,8 @@ rule fit_tire:
         "logs/fit/{supplier}/{position}.log",
     benchmark:
         "results/benchmarks/fit/{supplier}/{position}.tsv"
+    wildcard_constraints:
+        supplier=SUPPLIER_ID,
     conda:
         "../envs/forkride.yaml"
     threads: 1

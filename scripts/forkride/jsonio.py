@@ -15,6 +15,9 @@ SCHEMA_VERSION = 1
 #: floating-point noise, so results are byte-identical across runs on the same inputs.
 SIGNIFICANT_DIGITS = 10
 
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
 
 def _clean(obj):
     if isinstance(obj, dict):
@@ -46,6 +49,7 @@ def atomic_write_text(path: str | Path, text: str) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
+        os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp creates 0600; results are ordinary files
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
             fh.write(text)
             fh.flush()

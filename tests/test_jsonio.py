@@ -1,0 +1,40 @@
+"""Result files: deterministic serialisation and atomic writes."""
+
+import json
+import os
+import stat
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from forkride import jsonio
+
+
+def test_dumps_is_deterministic_and_rounds():
+    a = {"b": np.float64(1 / 3), "a": [np.int64(2), np.nan, np.inf], "c": np.array([0.1 + 0.2])}
+    b = dict(reversed(list(a.items())))
+    assert jsonio.dumps(a) == jsonio.dumps(b)
+    data = json.loads(jsonio.dumps(a))
+    assert data == {"a": [2, None, None], "b": 0.3333333333, "c": [0.3]}
+
+
+def test_atomic_write_leaves_no_partial_file(tmp_path, monkeypatch):
+    target = tmp_path / "out.json"
+    jsonio.write_json(target, {"x": 1})
+    mode = stat.S_IMODE(target.stat().st_mode)
+    assert mode == 0o666 & ~jsonio._UMASK
+
+    def boom(*_):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(os, "replace", boom)
+    with pytest.raises(KeyboardInterrupt):
+        jsonio.write_json(target, {"x": 2})
+    assert json.loads(target.read_text())["x"] == 1  # the old complete file stays
+    assert [p.name for p in tmp_path.iterdir()] == ["out.json"]
+
+
+def test_csv_fixed_format(tmp_path):
+    jsonio.write_csv(tmp_path / "t.csv", pd.DataFrame({"t_s": [0.0, 1 / 3], "n": [1, 2]}))
+    assert (tmp_path / "t.csv").read_text() == "t_s,n\n0,1\n0.3333333333,2\n"

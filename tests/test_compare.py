@@ -1,0 +1,91 @@
+"""Comparison table, ranking, verdicts, data-quality items and plausibility flags."""
+
+import math
+
+import pytest
+
+from forkride import compare
+from forkride.quality import fit_flags
+
+PROTOCOL = {"drop_height_m": 0.25, "drop_height_tolerance_m": 0.05, "mass_tolerance_rel": 0.25,
+            "sanity_band_hz": [15.0, 60.0], "max_ci_rel": 0.10, "max_repeat_spread_rel": 0.10,
+            "max_nrmse": 0.15}
+
+
+def _tire(k, c=2000.0, source="fitted"):
+    return {"k_n_per_m": k, "c_n_s_per_m": c, "mass_kg": 58.1, "diameter_m": 0.64, "model": "M", "source": source}
+
+
+def _metrics(aw):
+    return {"a_w_m_s2": aw, "com_a_w_m_s2": aw / 2, "vdv_m_s175": 3 * aw, "mtvv_m_s2": 1.2 * aw,
+            "crest_factor": 2.0, "com_band_peak_m_s2": 1.0, "com_band_peak_hz": 4.6,
+            "comfort_reaction": "fairly uncomfortable", "hours_to_action_value": 8 * (0.5 / aw) ** 2,
+            "hours_to_limit_value": 8 * (1.15 / aw) ** 2}
+
+
+@pytest.fixture
+def study():
+    manifests = {s: {"manufacturer": s.upper(), "manifest_path": f"raw_data/{s}/supplier.yaml",
+                     "status": "accepted", "reason": "", "positions": {}} for s in ("aa", "bb", "cc")}
+    aw = {("aa", "unloaded"): 0.9, ("aa", "loaded"): 1.1, ("bb", "unloaded"): 0.8, ("bb", "loaded"): 1.3,
+          ("_reference", "unloaded"): 1.0, ("_reference", "loaded"): 1.0}
+    fits, rides = {}, {}
+    for s in ("aa", "bb", "cc", "_reference"):
+        for pos in ("front", "rear"):
+            src = "reference" if s == "_reference" or (s == "bb" and pos == "rear") else "fitted"
+            fits[(s, pos)] = {"status": src if s != "cc" else "rejected", "reason": "bad file" if s == "cc" else "",
+                              "tire": None if s == "cc" else _tire(2e6, source=src), "drops": [], "flags": []}
+        for case in ("unloaded", "loaded"):
+            if s == "cc":
+                rides[(s, case)] = {"status": "skipped", "reason": "not evaluated: bad file", "metrics": {}}
+            else:
+                rides[(s, case)] = {"status": "evaluated", "reason": "", "metrics": _metrics(aw[(s, case)])}
+    return manifests, fits, rides
+
+
+def test_ranking_by_mean_seat_aw(study):
+    table = compare.comparison_rows(*study, "Reference")
+    # means: aa 1.0, bb 1.05, reference 1.0 -> tie broken by id: _reference before aa
+    assert compare.ranking(table) == ["_reference", "aa", "bb"]
+    unloaded = table[table.case == "unloaded"].set_index("supplier")
+    assert unloaded.loc["bb", "rank"] == 1 and unloaded.loc["aa", "rank"] == 2
+    assert math.isnan(unloaded.loc["cc", "a_w_seat_m_s2"]) and unloaded.loc["cc", "status"] == "skipped"
+    assert unloaded.loc["_reference", "manufacturer"] == "Reference"
+    assert unloaded.loc["aa", "hours_to_action"] == pytest.approx(8 * (0.5 / 0.9) ** 2)
+
+
+def test_verdicts_name_rank_reference_and_untested_position(study):
+    table = compare.comparison_rows(*study, "Reference")
+    order = compare.ranking(table)
+    v = compare.verdicts(table, order, {"unloaded": "No load", "loaded": "Loaded"})
+    assert v["aa"].startswith("AA ranks 2 of 3.")
+    assert "-10% against the reference tires" in v["aa"]  # 0.9 vs 1.0 unloaded
+    assert "rear tire is the reference tire" in v["bb"]
+    assert v["cc"].startswith("CC is not ranked: not evaluated: bad file")
+
+
+def test_quality_items_list_every_rejection_and_flag():
+    fits = {("aa", "front"): {"status": "rejected", "reason": "no accepted drop", "flags": [],
+                              "drops": [{"path": "raw_data/aa/f1.csv", "status": "rejected", "reason": "NaN"}]},
+            ("aa", "rear"): {"status": "fitted", "reason": "", "drops": [],
+                             "flags": [{"code": "mass", "message": "mass far off"}]}}
+    man = {"aa": {"manifest_path": "raw_data/aa/supplier.yaml", "status": "accepted", "reason": ""}}
+    q = compare.quality_items(man, fits, [{"supplier": "Bad Id", "item": "raw_data/Bad Id", "reason": "slug"}])
+    assert q["rejected_count"] == 3 and q["flagged_count"] == 1
+    assert {i["item"] for i in q["items"] if i["status"] == "rejected"} == {
+        "raw_data/Bad Id", "raw_data/aa/f1.csv", "aa front tire"}
+
+
+def test_fit_flags():
+    k = (2 * math.pi * 70.0) ** 2 * 58.1  # 70 Hz: outside the 15-60 Hz sanity band
+    wf = {"k": k, "c": 2000.0, "k_ci95": [0.7 * k, 1.3 * k], "c_ci95": [1990.0, 2010.0], "nrmse": 0.3}
+    flags = fit_flags(tire=_tire(k), spec={"mass_kg": 90.0, "drop_height_m": 0.40},
+                      combined={"recommended": {"count": 3, "k_spread_rel": 0.2, "c_spread_rel": 0.01}},
+                      drops=[{"path": "d1.csv", "result": {"methods": {"waveform": wf}}}],
+                      protocol=PROTOCOL, reference_mass_kg=58.1)
+    codes = sorted(f["code"] for f in flags)
+    assert codes == ["drop_height", "mass", "natural_frequency", "poor_fit", "repeat_spread", "wide_ci"]
+    clean = fit_flags(tire=_tire(2.053e6), spec={"mass_kg": 58.1, "drop_height_m": 0.25},
+                      combined={"recommended": {"count": 1}}, drops=[], protocol=PROTOCOL,
+                      reference_mass_kg=58.1)
+    assert clean == []

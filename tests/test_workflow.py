@@ -16,11 +16,8 @@ DEMO = sorted(p.name for p in (REPO / "raw_data").iterdir() if (p / "supplier.ya
 
 
 @pytest.fixture(scope="module")
-def local_run(tmp_path_factory):
-    work = copy_repo(tmp_path_factory.mktemp("local") / "forkride")
-    res = snakemake(work, "--cores", "2")
-    assert res.returncode == 0, res.stderr[-4000:]
-    return work, res
+def local_run(demo_run):
+    return demo_run
 
 
 def test_demo_has_enough_suppliers_and_formats():
@@ -30,7 +27,7 @@ def test_demo_has_enough_suppliers_and_formats():
 
 
 def test_every_supplier_has_results(local_run):
-    work, _ = local_run
+    work = local_run
     for s in DEMO:
         for pos in ("front", "rear"):
             fit = json.loads((work / f"results/fits/{s}/{pos}.json").read_text())
@@ -46,7 +43,7 @@ def test_every_supplier_has_results(local_run):
 
 def test_table1_supplier_recovers_table1(local_run):
     """The supplier that tested the paper's Table 1 tires gets Table 1 back (2 % k, 8 % c)."""
-    work, _ = local_run
+    work = local_run
     table1 = {"front": (2.053e6, 2497.0), "rear": (1.570e6, 1661.0)}
     for pos, (k, c) in table1.items():
         tire = json.loads((work / f"results/fits/tablone/{pos}.json").read_text())["tire"]
@@ -55,12 +52,12 @@ def test_table1_supplier_recovers_table1(local_run):
 
 
 def test_nothing_to_do_after_a_run(local_run):
-    work, _ = local_run
+    work = local_run
     assert planned_jobs(work) == []
 
 
 def test_touching_one_export_reruns_only_that_supplier(local_run):
-    work, _ = local_run
+    work = local_run
     export = sorted((work / "raw_data" / "softgrip").glob("front_*"))[0]
     later = export.stat().st_mtime + 60
     os.utime(export, (later, later))
@@ -76,7 +73,7 @@ def test_touching_one_export_reruns_only_that_supplier(local_run):
 def test_cluster_executor_gives_identical_results(local_run, tmp_path):
     """Through snakemake-executor-plugin-cluster-generic with a stand-in submit script; also a
     second, independent run: every result file and the PDF must be byte-identical."""
-    work, _ = local_run
+    work = local_run
     other = copy_repo(tmp_path / "forkride")
     submit = other / "tests" / "data" / "fake_submit.sh"
     res = snakemake(other, "--executor", "cluster-generic", "--cluster-generic-submit-cmd", str(submit),

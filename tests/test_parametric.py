@@ -97,3 +97,14 @@ def test_bad_parametric_config(key, value, match):
     with pytest.raises(ValueError, match=match):
         ride.parametric_study(CFG["vehicle"], TIRES["front"], TIRES["rear"], CFG["road"], SHORT,
                               {**SMALL, key: value})
+
+
+@pytest.mark.parametrize("rigid", [False, True])
+def test_condensed_map_equals_batched_full_solve(rigid):
+    p = halfcar.params_from_config(CFG["vehicle"], "loaded", TIRES["front"], TIRES["rear"])
+    rd = road.eq16(80)
+    k, c = np.linspace(0.5e6, 4e6, 7), np.linspace(0.0, 4e3, 5)
+    a = parametric.kc_map(p, rd, k, c, rigid=rigid, method="condensed")
+    b = parametric.kc_map(p, rd, k, c, rigid=rigid, method="solve", chunk_points=8)
+    np.testing.assert_allclose(a["a_w_m_s2"], b["a_w_m_s2"], rtol=1e-9)
+    np.testing.assert_allclose(a["com_a_w_m_s2"], b["com_a_w_m_s2"], rtol=1e-9)

@@ -152,18 +152,20 @@ def test_discretise_zoh_matches_scipy_cont2discrete():
     assert not B1.any()
 
 
-def test_sampled_and_harmonic_from_rest_agree_for_a_smooth_input():
+@pytest.mark.parametrize("delay,rear_on_at_delay", [(10.0, True), (1.472, False)])
+def test_sampled_and_harmonic_from_rest_agree_for_a_smooth_input(delay, rear_on_at_delay):
     """Two different exact methods on one input: a few low harmonics sampled finely (FOH error ~h^2).
 
-    The rear starts after the window: a held input cannot represent the step of its switch-on.
+    No switch-on inside the window except at t = 0: a held input cannot represent a step.
     """
     m = model()
-    rd = road.eq16(5, delay_s=10.0)
+    rd = road.eq16(5, delay_s=delay)
     fs = 4000.0
     t = np.arange(int(3 * fs)) / fs
-    a = solvers.from_rest_harmonic(m, rd, t)
-    r = a["r"]
-    b = solvers.from_rest_sampled(m, r, fs, rd=a["rd"])
+    a = solvers.from_rest_harmonic(m, rd, t, rear_on_at_delay=rear_on_at_delay)
+    if not rear_on_at_delay:
+        np.testing.assert_allclose(a["r"], rd.evaluate(t)[0], atol=1e-15)
+    b = solvers.from_rest_sampled(m, a["r"], fs, rd=a["rd"])
     err = np.abs(a["xdd"][1] - b["xdd"][1]).max() / np.abs(a["xdd"][1]).max()
     assert err < 1e-5
 

@@ -47,8 +47,40 @@ def harmonic_a_w(A, omegas, weighting: str = "Wk") -> np.ndarray:
     return np.sqrt(0.5 * np.sum((W * np.abs(A)) ** 2, axis=-1))
 
 
+def _condensed_body_solve(M, K0, C0, dK, dC, f, w, k, c):
+    """Body amplitudes ``[theta, x_b]`` with the wheel coordinates condensed out exactly.
+
+    ``Z = K0 + k dK - w^2 M + j w (C0 + c dC)``; coordinates 2.. (the wheels of the 4-DOF model) couple
+    only to the body (their block of Eq. 15 is diagonal), so ``x_W = (f_W - Z_WB x_B) / diag(Z_WW)``
+    and the 2 x 2 Schur complement is solved in closed form, elementwise over points and harmonics.
+    Shapes: k, c (P, 1); w (N,); f (P, N, n). Returns (P, N, 2).
+    """
+    n = M.shape[0]
+    iw = 1j * w
+
+    def Z(i, j):
+        z = K0[i, j] - w**2 * M[i, j] + iw * C0[i, j]
+        if dK[i, j] == 0.0 and dC[i, j] == 0.0:
+            return z  # entries the tires do not touch stay (N,): broadcast, not recomputed per point
+        return z + k * dK[i, j] + iw * (c * dC[i, j])
+
+    S = [[Z(a, b) for b in range(2)] for a in range(2)]
+    g = [f[..., 0], f[..., 1]]
+    for j in range(2, n):
+        zjj = Z(j, j)
+        zbj = [Z(0, j), Z(1, j)]
+        zjb = [Z(j, 0), Z(j, 1)]
+        for a in range(2):
+            g[a] = g[a] - zbj[a] * f[..., j] / zjj
+            for b in range(2):
+                S[a][b] = S[a][b] - zbj[a] * zjb[b] / zjj
+    det = S[0][0] * S[1][1] - S[0][1] * S[1][0]
+    return np.stack([(g[0] * S[1][1] - S[0][1] * g[1]) / det, (S[0][0] * g[1] - S[1][0] * g[0]) / det], axis=-1)
+
+
 def kc_map(p: halfcar.HalfCarParams, road, k_front_n_per_m, c_front_n_s_per_m,
-           weighting: str = "Wk", rigid: bool = False, chunk_points: int = 500) -> dict:
+           weighting: str = "Wk", rigid: bool = False, method: str = "condensed",
+           chunk_points: int = 250) -> dict:
     """Seat a_w of the periodic steady state over a grid of tire stiffness and damping.
 
     Parameters
@@ -62,8 +94,13 @@ def kc_map(p: halfcar.HalfCarParams, road, k_front_n_per_m, c_front_n_s_per_m,
     weighting : str
     rigid : bool
         Use the rigid-mount limit model.
+    method : {"condensed", "solve"}
+        ``"solve"``: one batched ``np.linalg.solve`` of the full n x n system of Eq. 15 per point and
+        harmonic. ``"condensed"`` (default): the same equations with the wheel coordinates eliminated
+        exactly and the 2 x 2 body system solved in closed form, elementwise; identical to rounding
+        and several times faster (no per-matrix overhead).
     chunk_points : int
-        Design points per batched solve (bounds memory: points x harmonics x 16 complex numbers).
+        Design points per batch (bounds memory: points x harmonics x a few complex arrays).
 
     Returns
     -------
@@ -77,6 +114,8 @@ def kc_map(p: halfcar.HalfCarParams, road, k_front_n_per_m, c_front_n_s_per_m,
         raise ValueError("The parameter 'k_front_n_per_m' must hold finite stiffnesses > 0 N/m.")
     if c.size == 0 or np.any(~np.isfinite(c)) or np.any(c < 0):
         raise ValueError("The parameter 'c_front_n_s_per_m' must hold finite dampings >= 0 N s/m.")
+    if method not in ("condensed", "solve"):
+        raise ValueError(f"The parameter 'method' must be 'condensed' or 'solve', got {method!r}.")
     rk = p.k_wr / p.k_wf
     rc = p.c_wr / p.c_wf if p.c_wf > 0 else 1.0
     # The tires act on the wheel coordinates only: K = K_0 + T' diag(0, 0, k_wf, k_wr) T (Eq. 15), and
@@ -99,17 +138,23 @@ def kc_map(p: halfcar.HalfCarParams, road, k_front_n_per_m, c_front_n_s_per_m,
     kf, cf = kk.ravel(), cc.ravel()
     P = road.phasors()
     w = road.omegas
+    U = np.concatenate([1j * w[:, None] * P, P], axis=-1)  # (N, 4)
+    fk, fc = U @ db_k.T, U @ db_c.T  # (N, n) force per unit k and per unit c
     d = p.seat_offset_m
     seat = np.empty(kf.size)
     com = np.empty(kf.size)
-    for s in range(0, kf.size, chunk_points):  # bounded memory; each chunk is one batched solve
-        ks, cs = kf[s:s + chunk_points, None, None], cf[s:s + chunk_points, None, None]
-        Kb = K0 + ks * dK
-        Cb = C0 + cs * dC
-        bb = ks * db_k + cs * db_c
-        Q = harmonic_solve(M, Cb, Kb, bb, w, P)
-        seat[s:s + chunk_points] = harmonic_a_w(point_harmonics(ref, Q, w, d), w, weighting)
-        com[s:s + chunk_points] = harmonic_a_w(point_harmonics(ref, Q, w, 0.0), w, weighting)
+    for s in range(0, kf.size, chunk_points):  # bounded memory; each chunk is one vectorised solve
+        ks, cs = kf[s:s + chunk_points, None], cf[s:s + chunk_points, None]
+        if method == "condensed":
+            f = ks[..., None] * fk + cs[..., None] * fc
+            X = _condensed_body_solve(M, K0, C0, dK, dC, f, w, ks, cs)  # (P, N, 2)
+        else:
+            Q = harmonic_solve(M, C0 + cs[..., None] * dC, K0 + ks[..., None] * dK,
+                               ks[..., None] * db_k + cs[..., None] * db_c, w, P)
+            X = Q[..., :2]
+        # rows 0, 1 of T are [theta, x_b] in both models
+        seat[s:s + chunk_points] = harmonic_a_w(-(w**2) * (X[..., 1] + d * X[..., 0]), w, weighting)
+        com[s:s + chunk_points] = harmonic_a_w(-(w**2) * X[..., 1], w, weighting)
     return {
         "k_n_per_m": k, "c_n_s_per_m": c,
         "k_rear_n_per_m": k * rk, "c_rear_n_s_per_m": c * rc,

@@ -124,11 +124,13 @@ def _modal(A):
     return lam, V, np.linalg.inv(V)
 
 
-def from_rest_harmonic(model: Model, road, t) -> dict:
+def from_rest_harmonic(model: Model, road, t, rear_on_at_delay: bool = True) -> dict:
     """Response from rest to the harmonic road, the front switched on at t = 0 and the rear at its delay.
 
-    Each wheel's input is zero before its start time ``t_c`` (0 front, ``road.delay_s`` rear, as a
-    transport delay with zero initial output) and ``mean + Re sum R_n exp(j w_n (t - t_c))`` after.
+    Each wheel's input is zero before its start time ``t_c`` and ``mean + Re sum R_n exp(j w_n (t - d_c))``
+    after, with ``d_c`` = 0 front, ``road.delay_s`` rear. By default the rear starts at ``t_c = d_c``
+    (the rear wheel reaches the first bar one wheelbase later: a transport delay with zero initial
+    output); ``rear_on_at_delay=False`` starts both at t = 0 (a truck set going on an endless track).
     The system is at rest at static equilibrium before t = 0. The switch-on step is treated like every
     edge of the pulse train: the tire damper passes the impulse ``c_w dr``, so ``q`` and
     ``q' - M^-1 B_c r`` are continuous (``B_c``: the damper columns of b) and the wheel starts with
@@ -156,11 +158,14 @@ def from_rest_harmonic(model: Model, road, t) -> dict:
     qdd = np.zeros_like(q)
     r = np.zeros((2, t.size))
     rd = np.zeros_like(r)
-    for c, t0 in enumerate((0.0, road.delay_s)):
+    delays = (0.0, road.delay_s)
+    starts = (0.0, road.delay_s if rear_on_at_delay else 0.0)
+    for c, t0 in enumerate(starts):
         on = t >= t0
         tau = t[on] - t0
+        coeffs = road.coeffs[c] * np.exp(-1j * w * (delays[c] - t0))  # phase at the start time
         P = np.zeros((w.size, 2), dtype=complex)
-        P[:, c] = road.coeffs[c]
+        P[:, c] = coeffs
         mean = np.zeros(2)
         mean[c] = road.mean_m[c]
         Q = harmonic_solve(model.M, model.C, model.K, model.b, w, P)
@@ -168,7 +173,7 @@ def from_rest_harmonic(model: Model, road, t) -> dict:
         q0 = _static(model, mean)
         qp = qp + q0[:, None]
         s_p0 = np.concatenate([Q.sum(axis=0).real + q0, (1j * w[:, None] * Q).sum(axis=0).real])
-        r_start = (road.coeffs[c].sum()).real + road.mean_m[c]
+        r_start = coeffs.sum().real + road.mean_m[c]
         s_start = np.concatenate([np.zeros(n), G[:, c] * r_start])
         coef = Vinv @ (s_start - s_p0)
         Ex = np.exp(np.outer(lam, tau)) * coef[:, None]
@@ -178,8 +183,8 @@ def from_rest_harmonic(model: Model, road, t) -> dict:
         qd[:, on] += qdp + s_tr[n:].real
         qdd[:, on] += qddp + sd_tr[n:].real
         E = exp_basis(w, tau)
-        r[c, on] = (road.coeffs[c] @ E).real + road.mean_m[c]
-        rd[c, on] = ((1j * w * road.coeffs[c]) @ E).real
+        r[c, on] = (coeffs @ E).real + road.mean_m[c]
+        rd[c, on] = ((1j * w * coeffs) @ E).real
     x, xd, xdd = _physical(model, q, qd, qdd)
     return {"x": x, "xd": xd, "xdd": xdd, "r": r, "rd": rd}
 
@@ -250,7 +255,7 @@ def from_rest_sampled(model: Model, r, fs: float, hold: str = "foh", rd=None) ->
     if r.shape[0] != 2 or r.shape[1] < 2:
         raise ValueError(f"The parameter 'r' must have shape (2, nt >= 2), got {r.shape}.")
     h = 1.0 / fs
-    n = model.n
+    n = model.n  # at rest on a level road before t = 0 (xi = 0); the first sample is r(0+)
     A, _ = state_matrices(model)
     Minv = np.linalg.inv(model.M)
     Bc, Bk = model.b[:, :2], model.b[:, 2:]
@@ -258,24 +263,29 @@ def from_rest_sampled(model: Model, r, fs: float, hold: str = "foh", rd=None) ->
     Bxi = np.vstack([G, Minv @ (Bk - model.C @ G)])
     Ad, B0, B1 = discretise(A, Bxi, h, hold)
     lam, V, Vinv = _modal(A)
-    phi = np.exp(lam * h)
-    xi0 = np.zeros(2 * n)  # at rest on a level road before t = 0; the first sample is r(0+)
-    drive = Vinv @ (B0 @ r[:, :-1] + B1 @ r[:, 1:])  # (2n, nt-1)
-    z0 = Vinv @ xi0
-    z = np.empty((2 * n, r.shape[1]), dtype=complex)
-    z[:, 0] = z0
-    for i in range(2 * n):  # one first-order filter per mode (2n = 8), not per sample
-        z[i, 1:], _ = scipy.signal.lfilter([1.0], [1.0, -phi[i]], drive[i], zi=[phi[i] * z0[i]])
-    xi = (V @ z).real
+    # A real system's modes come in conjugate pairs: run one of each pair and take 2 Re(.)
+    keep = lam.imag > 0
+    real_modes = lam.imag == 0
+    weight = np.where(real_modes, 1.0, 2.0)[keep | real_modes]
+    sel = np.flatnonzero(keep | real_modes)
+    phi = np.exp(lam[sel] * h)
+    # Real-valued matrix products (a complex-by-real product bypasses BLAS); xi[0] = 0.
+    VB0, VB1 = Vinv[sel] @ B0, Vinv[sel] @ B1
+    r0, r1 = r[:, :-1], r[:, 1:]
+    drive = (VB0.real @ r0 + VB1.real @ r1) + 1j * (VB0.imag @ r0 + VB1.imag @ r1)  # (modes, nt-1)
+    z = np.empty((sel.size, r.shape[1]), dtype=complex)
+    z[:, 0] = 0.0
+    for i in range(sel.size):  # one first-order filter per mode (4 here), not per sample
+        z[i, 1:] = scipy.signal.lfilter([1.0], [1.0, -phi[i]], drive[i])
+    xi = ((V[:, sel] * weight) @ z).real
     if rd is None:
         if hold == "foh":
             rd = np.gradient(r, h, axis=1)
         else:
             rd = np.zeros_like(r)
     rd = np.asarray(rd, dtype=float)
-    xid = A @ xi + Bxi @ r
     q = xi[:n]
     qd = xi[n:] + G @ r
-    qdd = xid[n:] + G @ rd
+    qdd = A[n:] @ xi + Bxi[n:] @ r + G @ rd
     x, xd, xdd = _physical(model, q, qd, qdd)
     return {"x": x, "xd": xd, "xdd": xdd, "r": r, "rd": rd}

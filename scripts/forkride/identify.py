@@ -16,7 +16,7 @@ from scipy.constants import g as STANDARD_GRAVITY
 from forkride import bounce
 from forkride.errors import InputError
 from forkride.identify_methods import eq5_damping, eq6_stiffness, impacts_method, paper_method, waveform_method
-from forkride.identify_segment import find_impacts
+from forkride.identify_segment import find_impacts, free_fall_highpass_hz
 
 #: Fitted natural frequencies outside this band are refused (units, sensitivity or filtering
 #: wrong); the domain notes give 15-60 Hz as the plausible band for these wheels.
@@ -27,6 +27,9 @@ MAX_CI_REL = 0.10
 #: Ratio band of waveform impact speeds to flight-time speeds outside which the acceleration
 #: scale (units, sensitivity) is wrong: a g/m/s^2 mix-up gives 9.8.
 SPEED_RATIO_BAND = (0.5, 2.0)
+#: Wider band for the check before any fit, from pulse areas: the high-pass takes a share of a long
+#: pulse's area (about 2 pi f_c dT / 2), so only a gross scale error is refused there.
+AREA_RATIO_BAND = (0.25, 4.0)
 METHODS = ("waveform", "impacts", "paper")
 
 
@@ -43,6 +46,25 @@ def _check_inputs(source, mass_kg, drop_height_m):
         raise InputError(source, "mass", f"must be a positive number of kg, got {mass_kg!r}")
     if not (np.isfinite(drop_height_m) and drop_height_m > 0):
         raise InputError(source, "drop height", f"must be a positive number of m, got {drop_height_m!r}")
+
+
+def _check_scale(source, impacts):
+    """Refuse a record whose pulse areas disagree with its flight times (units, sensitivity).
+
+    The area of a contact pulse is ``v_in + v_out + g dT`` (Eq. 2 integrated); the speeds follow
+    independently from the flight times before and after, ``v = g t_f / 2``.
+    """
+    ratios = []
+    for i in range(1, min(len(impacts) - 1, 4)):
+        tf0, tf1 = impacts[i - 1]["flight_time_s"], impacts[i]["flight_time_s"]
+        if tf0 and tf1:
+            expect = 0.5 * STANDARD_GRAVITY * (tf0 + tf1) + STANDARD_GRAVITY * impacts[i]["contact_time_s"]
+            ratios.append(impacts[i]["area"] / expect)
+    if ratios:
+        ratio = float(np.median(ratios))
+        if not AREA_RATIO_BAND[0] <= ratio <= AREA_RATIO_BAND[1]:
+            raise InputError(source, "acceleration scale", f"impact speeds from the signal are {ratio:.3g} "
+                             "times those from the flight times: wrong units or sensitivity")
 
 
 def _check_fn(source, k, mass_kg, method):
@@ -84,6 +106,7 @@ def identify_record(record, mass_kg, drop_height_m) -> dict:
     src = record.source
     _check_inputs(src, mass_kg, drop_height_m)
     impacts = find_impacts(record)
+    _check_scale(src, impacts)
     methods = {}
     try:
         methods["paper"] = paper_method(impacts, mass_kg, drop_height_m)
@@ -120,8 +143,10 @@ def identify_record(record, mass_kg, drop_height_m) -> dict:
         raise InputError(src, "fit", "no identification method succeeded: "
                          + "; ".join(f"{m}: {methods[m].get('error', '')}" for m in METHODS))
     fn = _check_fn(src, rec["k"], mass_kg, rec["method"])
-    public = [{k: v for k, v in imp.items() if k not in ("i0", "i1")} for imp in impacts]
+    public = [{k: v for k, v in imp.items() if k not in ("i0", "i1", "area")} for imp in impacts]
+    hp = free_fall_highpass_hz(record, impacts[0]["start_s"], drop_height_m)
     return {"source": src, "mass_kg": float(mass_kg), "drop_height_m": float(drop_height_m),
+            "highpass_hz_free_fall": hp if np.isfinite(hp) else None,
             "fs_hz": float(record.fs), "unit_in_file": record.unit_in_file, "methods": methods,
             "recommended": rec, "natural_frequency_hz": fn, "impacts": public,
             "n_bounces": len(impacts)}
@@ -198,31 +223,23 @@ def validation_trace(record, mass_kg, drop_height_m, k, c) -> dict:
     """Measured record and the record re-synthesised from fitted k and c (paper Figs 4-5).
 
     The simulation uses the same sensor chain as :func:`forkride.bounce.synthesise`: specific
-    force, sample averaging, a first-order high-pass at the corner estimated by the waveform fit
-    (DC-coupled if that is below 0.01 Hz). It is aligned on the first touchdown found in the
-    record and released from the height that gives the first impact speed fitted there (the
-    stated ``drop_height_m`` if the waveform fit is unavailable).
+    force, sample averaging, a first-order high-pass at the corner read from the first free fall
+    (DC-coupled if below 0.01 Hz or if the sensor reads 0 in flight). It is released from
+    ``drop_height_m`` and aligned on the first touchdown found in the record.
 
     Returns
     -------
     dict
         ``t`` (s), ``measured`` and ``simulated`` (m/s^2), ``nrmse`` (r.m.s. difference / range
-        of the measured record), ``highpass_hz``, ``drop_height_effective_m``.
+        of the measured record), ``highpass_hz`` (the corner used), ``k``, ``c``, ``mass_kg``.
     """
     src = record.source
     _check_inputs(src, mass_kg, drop_height_m)
     impacts = find_impacts(record)
     t_touch = impacts[0]["start_s"]
     h = float(drop_height_m)
-    hp = 0.0
-    try:
-        wf = waveform_method(record, impacts, mass_kg, k, c, _impact_speeds(impacts, drop_height_m))
-        t_touch = wf["touchdown_s"][0]
-        h = wf["impact_speed_m_per_s"][0] ** 2 / (2.0 * STANDARD_GRAVITY)
-        hp = wf["highpass_hz_estimate"]
-    except (ValueError, np.linalg.LinAlgError):
-        pass
-    hp = hp if hp >= 0.01 else 0.0
+    hp = free_fall_highpass_hz(record, t_touch, h)
+    hp = hp if np.isfinite(hp) and hp >= 0.01 else 0.0
     fs = float(record.fs)
     t = np.asarray(record.t, dtype=float)
     t_rel = t_touch - np.sqrt(2.0 * h / STANDARD_GRAVITY)
@@ -232,11 +249,9 @@ def validation_trace(record, mass_kg, drop_height_m, k, c) -> dict:
     t_ext = np.concatenate([t[0] - np.arange(n_pre, 0, -1) / fs, t])
     sim = bounce.sensor_chain(bounce.sampled_specific_force(t_ext, fs, kin), fs, hp)[n_pre:]
     meas = np.asarray(record.a, dtype=float)
-    if not hp:  # DC-coupled: the measured record carries +g at rest, the model too
-        pass
     nrmse = float(np.sqrt(np.mean((meas - sim) ** 2)) / (np.max(meas) - np.min(meas)))
     return {"t": t, "measured": meas, "simulated": sim, "nrmse": nrmse, "highpass_hz": hp,
-            "drop_height_effective_m": h, "k": float(k), "c": float(c), "mass_kg": float(mass_kg)}
+            "k": float(k), "c": float(c), "mass_kg": float(mass_kg)}
 
 
 def format_text(result: dict) -> str:

@@ -244,14 +244,24 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list):
             return np.full(sum(len(w[0]) for w in wins), 1e6)
 
     x0 = np.concatenate([np.log([k0, c0]), np.zeros(nw), np.zeros(nw)])
-    sol = least_squares(resid, x0, x_scale="jac", diff_step=1e-7, xtol=1e-10, ftol=1e-12,
-                        max_nfev=200)
+    # Levenberg-Marquardt (MINPACK, QR-based): for a tall Jacobian of ~1e4 x 14 it is much
+    # cheaper per iteration than the SVD of the trust-region solver
+    sol = least_squares(resid, x0, method="lm", x_scale="jac", diff_step=1e-7, xtol=1e-10, ftol=1e-12,
+                        max_nfev=60 * len(x0))
     parts = model(sol.x)
     r = np.concatenate([q for q, _ in parts])
     y_fit = np.concatenate([w[1] for w in wins])
     n_obs, n_par = len(r), len(sol.x) + 3 * nw
     s2 = float(r @ r) / max(1, n_obs - n_par)
-    jac = sol.jac
+    # Jacobian for the covariance by forward differences at the solution, with steps far above
+    # rounding (1e-4 in log k, log c, log v; 1e-3 sample in touchdown time): the solver's last
+    # Jacobian can hold a stale zero column when a touchdown sits on a sample edge.
+    steps = np.concatenate([[1e-4, 1e-4], np.full(nw, 1e-3), np.full(nw, 1e-4)])
+    jac = np.empty((len(r), len(sol.x)))
+    for j, h in enumerate(steps):
+        e = np.zeros(len(sol.x))
+        e[j] = h
+        jac[:, j] = (resid(sol.x + e) - r) / h
     try:
         cov = s2 * np.linalg.inv(jac.T @ jac)
         sd = np.sqrt(np.clip(np.diag(cov)[:2], 0.0, None))

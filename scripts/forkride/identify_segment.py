@@ -153,7 +153,10 @@ def find_impacts(record):
                            range(jmin - half, jmin + half + 1), flat_after=True)
         if i0 is None or i1 is None:
             continue
-        impacts.append({"i0": int(i0), "i1": int(i1), "peak_m_per_s2": float(d[peak_i])})
+        # integral of the pulse above the flight level before it: v_in + v_out + g dT (Eq. 2)
+        level = float(np.mean(a[max(0, i0 - flat_len):i0])) if i0 > 0 else 0.0
+        area = float(np.sum(a[i0:i1]) - level * (i1 - i0)) / fs
+        impacts.append({"i0": int(i0), "i1": int(i1), "peak_m_per_s2": float(d[peak_i]), "area": area})
     if len(impacts) < 2:
         raise InputError(src, "impacts", f"{len(impacts)} impact(s) found; at least two are needed "
                          "(is this a drop-test record?)")
@@ -165,6 +168,7 @@ def find_impacts(record):
         end = t[imp["i1"]] - 0.5 * dt
         row = {"start_s": float(start), "end_s": float(end), "contact_time_s": float(end - start),
                "peak_m_per_s2": imp["peak_m_per_s2"], "i0": imp["i0"], "i1": imp["i1"],
+               "area": imp["area"],
                "flight_time_s": None, "rebound_speed_m_per_s": None}
         if k + 1 < len(impacts):
             tf = float(t[impacts[k + 1]["i0"]] - 0.5 * dt - end)
@@ -180,3 +184,26 @@ def _longest_run(mask):
     m = np.concatenate([[0], mask.astype(np.int8), [0]])
     d = np.diff(m)
     return int(np.max(np.nonzero(d == -1)[0] - np.nonzero(d == 1)[0]))
+
+
+def free_fall_highpass_hz(record, touchdown_s, drop_height_m):
+    """High-pass corner from the reading during the first free fall, Hz (0: DC-coupled).
+
+    An AC-coupled sensor released at ``t_r`` reads ``-g exp(-2 pi f_c (t - t_r))`` until the first
+    touchdown (first-order coupling, settled before release); a DC-coupled one reads 0. The
+    release time follows from the touchdown and the drop height, ``t_r = t_1 - sqrt(2 h / g)``.
+    """
+    g = STANDARD_GRAVITY
+    t = np.asarray(record.t, dtype=float)
+    t_r = touchdown_s - np.sqrt(2.0 * drop_height_m / g)
+    sel = (t > t_r + 5e-3) & (t < touchdown_s - 2e-3)
+    if np.count_nonzero(sel) < 16:
+        return float("nan")
+    tau, y = t[sel] - t_r, np.asarray(record.a, dtype=float)[sel]
+    if np.mean(y) > -0.5 * g:
+        return 0.0
+    from scipy.optimize import minimize_scalar
+
+    sol = minimize_scalar(lambda w: float(np.sum((y + g * np.exp(-w * tau)) ** 2)),
+                          bounds=(0.0, 2.0 * np.pi * 50.0), method="bounded", options={"xatol": 1e-6})
+    return float(sol.x / (2.0 * np.pi))

@@ -216,7 +216,10 @@ def _number(text: str) -> float:
 
 
 def _numeric_layout(line: str):
-    """(delimiter, decimal, n fields) if ``line`` is a row of numbers, else None."""
+    """(delimiter, decimal, n fields) if ``line`` is a row of numbers, else None.
+
+    The decimal is None when no field has a fractional part ("0;0"), which fits either symbol.
+    """
     s = line.strip()
     if not s:
         return None
@@ -227,9 +230,11 @@ def _numeric_layout(line: str):
                 fields = fields[:-1]  # trailing separator, as some loggers write
             for dec in ((".", ",") if delim != "," else (".",)):
                 try:
-                    [float(f.replace(dec, ".")) if dec == "," else float(f) for f in fields]
+                    [float(f.replace(",", ".")) if dec == "," else float(f) for f in fields]
                 except ValueError:
                     continue
+                if not any(dec in f for f in fields):
+                    dec = None if delim != "," else "."
                 return delim, dec, len(fields)
             return None
     for dec in (".", ","):
@@ -237,8 +242,14 @@ def _numeric_layout(line: str):
             float(s.replace(",", ".") if dec == "," else s)
         except ValueError:
             continue
-        return None if dec == "." and "," in s else (None, dec, 1)
+        if dec == "." and "," in s:
+            return None
+        return None, (dec if dec in s else None), 1
     return None
+
+
+def _same_layout(a, b):
+    return b is not None and a[0] == b[0] and a[2] == b[2] and (a[1] is None or b[1] is None or a[1] == b[1])
 
 
 def _read_delimited(source, text, fs_hz, units) -> AccelerationRecord:
@@ -249,8 +260,12 @@ def _read_delimited(source, text, fs_hz, units) -> AccelerationRecord:
         if lay is None:
             continue
         follow = [ln for ln in lines[i + 1:i + 4] if ln.strip()]
-        if all(_numeric_layout(ln) == lay for ln in follow):
+        if all(_same_layout(lay, _numeric_layout(ln)) for ln in follow):
             start, layout = i, lay
+            if lay[1] is None:  # rows of whole numbers first: take the decimal from later rows
+                decs = (_numeric_layout(ln) for ln in lines[i + 1:i + 2000])
+                dec = next((d[1] for d in decs if d is not None and d[1] is not None), ".")
+                layout = (lay[0], dec, lay[2])
             break
     if start is None:
         if any(_numeric_layout(ln) for ln in lines[:5000]):
@@ -433,13 +448,19 @@ def _read_uff(source, size, head, fmt, units) -> AccelerationRecord:
     # Check the announced size (record 7, field 2) before pyuff allocates and reads it.
     try:
         first = head.split(b"\n", 12)
-        rec7 = first[8].decode("ascii").split()
-        num_pts = int(rec7[1])
+        rec7 = first[8].decode("ascii")
+        num_pts = int(rec7[10:20])  # Format(3I10, 3E13.5): field 2 is columns 11-20
+        n_bytes = int(first[1].decode("ascii").split()[4]) if fmt == "uff58b" else 0
     except (IndexError, ValueError, UnicodeDecodeError):
         raise InputError(source, "UFF header", "dataset 58 header is truncated or malformed") from None
-    min_bytes_per_value = 4 if fmt == "uff58b" else 8  # float32 binary; ASCII E13.5 fields
+    if n_bytes > size:
+        raise InputError(source, "num_pts", f"the header announces {n_bytes} data bytes, the file has "
+                         f"{size} bytes in all: truncated")
+    # narrowest encodings the format allows: float32 in 58b, E13.5 fields in ASCII 58
+    min_bytes_per_value = 4 if fmt == "uff58b" else 13
     if num_pts < 1 or num_pts > MAX_SAMPLES or num_pts * min_bytes_per_value > size:
-        raise InputError(source, "num_pts", f"{num_pts} samples cannot be in a file of {size} bytes")
+        raise InputError(source, "num_pts", f"{num_pts} samples cannot be in a file of {size} bytes "
+                         "(truncated, or a damaged header)")
     import pyuff
 
     try:
@@ -450,8 +471,14 @@ def _read_uff(source, size, head, fmt, units) -> AccelerationRecord:
         sets = [sets]
     time_sets = [s for s in sets if s.get("type") == 58 and s.get("func_type") == 1]
     if not time_sets:
+        if not any(st.get("type") == 58 for st in sets):
+            raise InputError(source, "UFF", "dataset 58 could not be read: the file is truncated or damaged")
         raise InputError(source, "func_type", "no dataset 58 time response (function type 1) in the file")
     ds = time_sets[0]
+    n_read = len(np.atleast_1d(ds.get("data", [])))
+    if n_read != int(ds.get("num_pts", n_read)):
+        raise InputError(source, "num_pts", f"the header announces {ds.get('num_pts')} samples, the file has "
+                         f"{n_read}: truncated")
     if ds.get("abscissa_spec_data_type") not in (17, 0, None):
         raise InputError(source, "abscissa_spec_data_type",
                          f"{ds.get('abscissa_spec_data_type')} is not time (17)")

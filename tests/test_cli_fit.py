@@ -1,0 +1,70 @@
+"""``forkride fit``: text and JSON output against the synthesiser's truth; one-line errors, exit 2."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from forkride import bounce, exports
+from forkride.cli import main
+
+K, C, M = 1.570e6, 1661.0, 30.0  # paper Table 1, rear tire
+FORKRIDE = Path(sys.executable).with_name("forkride")
+
+
+@pytest.fixture(scope="module")
+def rear_csv(tmp_path_factory):
+    rec = bounce.synthesise(K, C, M, 0.25, fs_hz=12800, noise_rms=1.0, highpass_hz=0.7, seed=5)
+    p = tmp_path_factory.mktemp("cli") / "rear.csv"
+    exports.write_delimited(p, rec, delimiter=";", decimal=",", units="g")
+    return p
+
+
+def test_fit_json(rear_csv, capsys):
+    assert main(["fit", str(rear_csv), "--mass", "30", "--drop-height", "0.25", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out["methods"]) == {"paper", "impacts", "waveform"}
+    wf = out["methods"]["waveform"]
+    assert wf["k_ci95"][0] < K < wf["k_ci95"][1] or abs(wf["k"] / K - 1) < 0.005
+    assert {"k", "c", "k_ci95", "c_ci95", "nrmse"} <= set(wf)
+    rec = out["recommended"]
+    assert abs(rec["k"] / K - 1) < 0.02 and abs(rec["c"] / C - 1) < 0.08
+    assert rec["method"] in ("waveform", "impacts", "paper") and rec["reason"]
+    assert out["unit_in_file"] == "g"
+
+
+def test_fit_text(rear_csv, capsys):
+    assert main(["fit", str(rear_csv), "--mass", "30", "--drop-height", "0.25"]) == 0
+    text = capsys.readouterr().out
+    for word in ("paper", "impacts", "waveform", "recommended", "95% CI", "NRMSE", "MN/m"):
+        assert word in text
+    assert "1.57" in text  # k in MN/m
+
+
+def test_fit_bad_file_exit_2_one_line(tmp_path, capsys):
+    bad = tmp_path / "nan.csv"
+    bad.write_text("time [s];acc [g]\n" + "\n".join(f"{i / 1000:.6f};{'nan' if i == 7 else 0.1}" for i in range(50)))
+    assert main(["fit", str(bad), "--mass", "30", "--drop-height", "0.25"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and str(bad) in err and "NaN" in err and "Traceback" not in err
+
+
+def test_fit_wrong_units_exit_2(rear_csv, capsys):
+    # the file says g; claiming m/s^2 as well is a conflict, refused rather than guessed
+    assert main(["fit", str(rear_csv), "--mass", "30", "--drop-height", "0.25", "--units", "m/s^2"]) == 2
+    assert "units" in capsys.readouterr().err
+
+
+def test_console_script_subprocess(rear_csv, tmp_path):
+    ok = subprocess.run([str(FORKRIDE), "fit", str(rear_csv), "--mass", "30", "--drop-height", "0.25", "--json"],
+                        capture_output=True, text=True, timeout=120)
+    assert ok.returncode == 0, ok.stderr
+    assert abs(json.loads(ok.stdout)["recommended"]["k"] / K - 1) < 0.02
+    empty = tmp_path / "empty.txt"
+    empty.write_bytes(b"")
+    bad = subprocess.run([str(FORKRIDE), "fit", str(empty), "--mass", "30", "--drop-height", "0.25"],
+                         capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and bad.stdout == ""
+    assert bad.stderr.strip().count("\n") == 0 and "empty" in bad.stderr and "Traceback" not in bad.stderr

@@ -13,7 +13,7 @@ gives the limit of infinitely stiff mounts, in which each wheel moves with the b
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
@@ -101,8 +101,6 @@ class HalfCarParams:
 
     def with_tires(self, *, k_wf=None, c_wf=None, k_wr=None, c_wr=None) -> "HalfCarParams":
         """Copy with some tire constants replaced (parametric study)."""
-        from dataclasses import replace
-
         new = {k: v for k, v in dict(k_wf=k_wf, c_wf=c_wf, k_wr=k_wr, c_wr=c_wr).items() if v is not None}
         return replace(self, **new)
 

@@ -159,6 +159,6 @@ def kc_map(p: halfcar.HalfCarParams, road, k_front_n_per_m, c_front_n_s_per_m,
         "k_n_per_m": k, "c_n_s_per_m": c,
         "k_rear_n_per_m": k * rk, "c_rear_n_s_per_m": c * rc,
         "a_w_m_s2": seat.reshape(kk.shape), "com_a_w_m_s2": com.reshape(kk.shape),
-        "weighting": weighting,
+        "a_w_axes": ["k_n_per_m", "c_n_s_per_m"], "weighting": weighting,
         "rear_scaling": "rear tire scaled with the front by the same factor (reference rear/front ratio)",
     }

@@ -16,6 +16,8 @@ from forkride import halfcar, iso2631, parametric, spectra, solvers
 from forkride import road as road_mod
 
 SOLVERS = ("steady_state", "from_rest")
+START_FROM_REST = ("at rest at t = 0; front input on at t = 0 (centre of a bar, as Eq. 16's cosine series "
+                   "puts it), rear input on at the rear delay; exact modal transient")
 SPECTRUM_SCALING = "single-sided amplitude, rectangular window, 2|X_k|/N (a sinusoid of amplitude A reads A)"
 
 
@@ -155,6 +157,8 @@ def run_load_case(vehicle: dict, load_case: str, front: dict, rear: dict, road: 
         "damping_ratios": [m.damping_ratio for m in halfcar.modes(model)],
         "choices": {
             "solver": a["solver"], "duration_s": a["duration"], "fs_hz": fs,
+            "start": (START_FROM_REST if a["solver"] == "from_rest" else
+                      "periodic steady state (no start transient), exact per harmonic"),
             "road_model": rd.model, "harmonics": rd.harmonics, "fundamental_hz": rd.omega / (2 * np.pi),
             "rear_delay_s": rd.delay_s, "spectrum_scaling": SPECTRUM_SCALING,
             "weighting": "Wk (exact analog response applied in the frequency domain)",

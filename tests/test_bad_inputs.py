@@ -415,6 +415,7 @@ def corpus_run(tmp_path_factory, clean):
     audit = root / "audit.log"
     run = corpus_runs.snakemake(work, "--cores", "2", scratch=root / "scratch", audit_log=audit)
     run.bait_files = bait_files
+    run.bait_dir = bait
     return run
 
 
@@ -544,19 +545,34 @@ def test_nothing_outside_the_work_copy_read_or_written(corpus_run):
     work = str(corpus_run.work)
     # the hook saw the workflow itself and its jobs (not only the parent process)
     assert len({r["pid"] for r in rows}) > 3
-    pdf = os.path.join(work, "reports", "forkride-report.pdf")
-    assert any(r["write"] and os.path.realpath(r["path"]) == os.path.realpath(pdf) for r in rows) or \
-        any(r["write"] and r["path"].startswith(os.path.join(work, "reports")) for r in rows)
+    assert any(r["write"] and r["path"].startswith(os.path.join(work, "reports") + os.sep) for r in rows)
     # nothing fetched: no URL opened, no connection made
     net = [r for r in rows if r["event"] in ("urllib.Request", "socket.connect", "socket.getaddrinfo")]
     assert net == []
-    # no bait file and no file named by hostile text opened
-    bait = [str(p) for p in corpus_run.bait_files] + [os.path.dirname(str(corpus_run.bait_files[0]))]
+    # no bait file and no file named by hostile text or a refused reference opened
+    bait = str(corpus_run.bait_dir) + os.sep
     opened = [r for r in rows if r["event"] in ("open", "shutil.copyfile")]
-    bad_reads = [r["path"] for r in opened
-                 if any(os.path.realpath(r["path"]).startswith(b) or r["path"].startswith(b) for b in bait)
-                 or r["path"] in FORBIDDEN_READS]
+    bad_reads = sorted({r["path"] for r in opened if (r["path"] + os.sep).startswith(bait)
+                        or os.path.realpath(r["path"]).startswith(bait) or r["path"] in FORBIDDEN_READS})
     assert bad_reads == []
+    # reads outside the work copy: only the Python installation, the package, fonts and the system
+    import forkride
+
+    read_roots = [work, str(corpus_run.scratch), sys.prefix, sys.base_prefix,
+                  str(Path(forkride.__file__).resolve().parents[1]), "/proc", "/sys", "/dev", "/usr", "/etc"]
+    outside = sorted({r["path"] for r in opened if r["path"].startswith("/")
+                      and not any((r["path"] + os.sep).startswith(root.rstrip(os.sep) + os.sep) for root in read_roots)})
+    assert outside == []
+    # nothing of a refused supplier folder is read, and of a rejected manifest only the manifest
+    raw = os.path.join(work, "raw_data")
+    for e in EXPECTED.values():
+        if e["status"] != "rejected" or e["stage"] not in ("folder", "manifest"):
+            continue
+        folder = os.path.join(raw, e["supplier"]) + os.sep
+        allowed_name = {"manifest": {"supplier.yaml"}, "folder": set()}[e["stage"]]
+        touched = sorted({r["path"] for r in opened if r["path"].startswith(folder)
+                          and os.path.basename(r["path"]) not in allowed_name})
+        assert touched == [], e["supplier"]
     # writes only inside the work copy's output folders and the run's scratch (TMPDIR, caches)
     allowed = [os.path.join(work, d) + os.sep for d in corpus_runs.OUTPUT_DIRS]
     allowed += [str(corpus_run.scratch) + os.sep, "/dev/null"]

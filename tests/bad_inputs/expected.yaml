@@ -593,6 +593,14 @@ cases:
     file: huge.csv
     position: front
     test_time: true
+  raw_data/zz-bad-files/supplier.yaml:
+    case: zz-bad-files
+    supplier: zz-bad-files
+    status: accepted
+    reason: ''
+    stage: manifest
+    format: manifest
+    what: 'a valid manifest listing bad files: accepted, the files are refused one by one'
   raw_data/zz-m-missing-field/supplier.yaml:
     case: zz-m-missing-field
     supplier: zz-m-missing-field

@@ -425,6 +425,8 @@ def write_bad_files(folder: Path, rng: np.random.Generator) -> dict:
     }
     (folder / "supplier.yaml").write_text(yaml.safe_dump(manifest, sort_keys=False, allow_unicode=True),
                                           encoding="utf-8")
+    case(supplier=BAD, stage="manifest", fmt="manifest", status="accepted", reason="",
+         what="a valid manifest listing bad files: accepted, the files are refused one by one")
     return manifest
 
 

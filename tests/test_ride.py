@@ -85,3 +85,19 @@ def test_bad_config_values(section, key, value, match):
 def test_unknown_load_case():
     with pytest.raises(ValueError, match="load_case"):
         ride.run_load_case(CFG["vehicle"], "overloaded", TIRES["front"], TIRES["rear"], CFG["road"], SHORT)
+
+
+def test_rolling_road_is_continuous_with_bounded_slope():
+    """A rigid wheel's centre path has no step: its rate stays below v x the slope at first contact,
+    a / (R - h); the truncated rectangle's rate is far larger (it grows with the harmonics)."""
+    rate = {}
+    for model in ("pulse", "rolling"):
+        r = ride.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"],
+                               {**CFG["road"], "model": model}, SHORT)
+        z = r["timeseries"]["road_front_m"].to_numpy()
+        rate[model] = np.abs(np.diff(z)).max() * SHORT["fs_hz"]
+        assert r["metrics"]["choices"]["road_model"] == model
+    h, R, v = CFG["road"]["bar_height_m"], TIRES["front"]["diameter_m"] / 2, CFG["road"]["speed_m_per_s"]
+    a = np.sqrt(2 * R * h - h * h)
+    assert rate["rolling"] < 1.1 * v * a / (R - h)
+    assert rate["pulse"] > 10 * v * a / (R - h)

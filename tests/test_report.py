@@ -3,8 +3,9 @@
 The report is rendered from synthetic result files that follow the results contract
 (:func:`write_results`, also used by ``benchmarks/bench_report.py``). Their numbers are chosen,
 not computed, so the tests assert against known values: the ranking by mean seat a_w is
-``bolt-rubber`` (0.465), ``acme-tyres`` (0.573), ``hostile-co`` (0.680); the reference row
-(0.525) sits between the first two; ``broken-co``'s manifest is rejected; ``hostile-co`` did not
+``bolt-rubber`` (0.465), ``_reference`` (0.525), ``acme-tyres`` (0.573), ``hostile-co`` (0.680),
+the reference row ranked with the suppliers as the comparison does; ``broken-co``'s manifest is
+rejected; ``hostile-co`` did not
 test a rear tire (the reference tire stands in) and its texts try HTML, script and CSS url().
 """
 
@@ -33,7 +34,8 @@ SUPPLIERS = [
     ("hostile-co", HOSTILE_NAME, 0.700, 0.660),
 ]
 REFERENCE_AW = (0.550, 0.500)
-EXPECTED_RANKING = ["bolt-rubber", "acme-tyres", "hostile-co"]
+#: As the comparison ranks them: the reference row is ranked with the suppliers.
+EXPECTED_RANKING = ["bolt-rubber", "_reference", "acme-tyres", "hostile-co"]
 REJECTED = ("broken-co", "supplier.yaml: field 'positions': required property missing")
 
 
@@ -223,7 +225,7 @@ def write_results(root, suppliers=None, *, config=None, figures=True) -> dict:
             r["rank"] = n
     mean = {}
     for r in rows:
-        if r["status"] == "evaluated" and r["supplier"] != plots.REFERENCE:
+        if r["status"] == "evaluated":
             mean.setdefault(r["supplier"], []).append(r["a_w_seat_m_s2"])
     ranking = sorted(mean, key=lambda s: sum(mean[s]) / len(mean[s]))
     verdicts = {s: f"Verdict for {s}: mean seat a_w {sum(v) / len(v):.3f} m/s²." for s, v in mean.items()}
@@ -321,7 +323,8 @@ def test_ranking_in_the_pdf_agrees_with_the_comparison(rendered):
     # rejected supplier last.
     assert order == ["bolt-rubber", plots.REFERENCE, "acme-tyres", "hostile-co", "broken-co"]
     for rank, sid in enumerate(EXPECTED_RANKING, 1):
-        assert re.search(rf"\b{rank}\b[^A-Za-z]*mean", table), rank
+        assert re.search(rf"\b{rank}\b[^A-Za-z]*(ref\.)?[^A-Za-z]*mean", table), rank
+    assert "rank 3 of 4" in rendered["text"]  # acme-tyres' section, numbered as the comparison ranks
     assert "mean 0.465" in table and "mean 0.573" in table and "mean 0.680" in table and "mean 0.525" in table
     cover = rendered["pages"][0]
     assert "most comfortable ride" in cover.lower() and "Bolt Rubber Ltd." in cover

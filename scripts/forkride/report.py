@@ -199,6 +199,12 @@ def _flatten(obj, prefix: str = "") -> list[tuple[str, str]]:
     return [(prefix, f"{obj:g}" if _is_num(obj) else ("" if obj is None else str(obj)))]
 
 
+def _envelope(intervals) -> list | None:
+    """From the lowest lower to the highest upper bound of the given intervals."""
+    ok = [ci for ci in intervals if isinstance(ci, (list, tuple)) and len(ci) == 2 and all(_is_num(v) for v in ci)]
+    return [min(ci[0] for ci in ok), max(ci[1] for ci in ok)] if ok else None
+
+
 def _method_rows(fit: dict) -> list[dict]:
     """The three identification methods side by side, combined over repeat drops."""
     combined = (fit.get("combined") or {}).get("methods") or {}
@@ -223,17 +229,21 @@ def _method_rows(fit: dict) -> list[dict]:
         k_std, c_std = stats.get("k_std"), stats.get("c_std")
         k_ci = _first(stats, "k_ci95")
         c_ci = _first(stats, "c_ci95")
-        if k_ci is None and len(per_drop) == 1:
-            k_ci, c_ci = per_drop[0].get("k_ci95"), per_drop[0].get("c_ci95")
+        if k_ci is None:
+            k_ci = _envelope([p.get("k_ci95") for p in per_drop])
+        if c_ci is None:
+            c_ci = _envelope([p.get("c_ci95") for p in per_drop])
         nrmse = [p["nrmse"] for p in per_drop if _is_num(p.get("nrmse"))]
         eps = _first(stats, "eps_mean", "eps")
         if eps is None:
             e = [_first(p, "eps", "epsilon") for p in per_drop]
             e = [v for v in e if _is_num(v)]
             eps = sum(e) / len(e) if e else None
+        dts = [_first(p, "contact_time_s", "dT_s") for p in per_drop]
+        dts = [v for v in dts if _is_num(v)]
         rows.append({
             "name": name, "label": METHOD_LABELS.get(name, name), "recommended": name == recommended,
-            "k": k, "c": c, "eps": eps,
+            "k": k, "c": c, "eps": eps, "contact_s": sum(dts) / len(dts) if dts else None,
             "k_spread": k_std / abs(k) if _is_num(k_std) and _is_num(k) and k else None,
             "c_spread": c_std / abs(c) if _is_num(c_std) and _is_num(c) and c else None,
             "count": _first(stats, "count", default=len(per_drop)),
@@ -287,7 +297,6 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
     case_labels = {c: config["vehicle"]["load_cases"][c].get("label", c) for c in cases}
     rows = comparison.get("rows") or []
     ranking = [str(s) for s in comparison.get("ranking") or []]
-    ranked_ids = [s for s in ranking if s != REFERENCE]
     verdicts = comparison.get("verdicts") or {}
     by_key = {(r["supplier"], r["case"]): r for r in rows}
 
@@ -336,7 +345,7 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
                 "time_figure": _figure(results / "ride" / sid / f"{c}_time.svg", results),
                 "spectrum_figure": _figure(results / "ride" / sid / f"{c}_spectrum.svg", results),
             }
-        ranked = sid in ranked_ids
+        ranked = sid in ranking
         suppliers.append({
             "id": sid, "anchor": "s-" + sid.strip("_"),
             "is_reference": sid == REFERENCE,
@@ -345,7 +354,7 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
             "notes": manifest.get("notes") or "",
             "manifest_status": manifest.get("status", ""), "manifest_reason": manifest.get("reason", ""),
             "color": palette.get(sid, (plots.REFERENCE_COLOR, "-"))[0],
-            "rank": ranked_ids.index(sid) + 1 if ranked else None,
+            "rank": ranking.index(sid) + 1 if ranked else None,
             "status": any_row.get("status", "") or manifest.get("status", ""),
             "reason": any_row.get("reason", "") or manifest.get("reason", ""),
             "verdict": verdicts.get(sid, ""),
@@ -362,11 +371,13 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
     for name in ("aw_by_supplier", "kc_map", "parametric_stiffness", "parametric_damping"):
         fig[name] = _figure(figures / f"{name}.svg", results)
 
-    ranked = sorted((s for s in suppliers if s["rank"] is not None), key=lambda s: s["rank"])
-    summary = list(ranked)
+    # Ranks are the comparison's (the reference row is ranked with the suppliers when the
+    # comparison ranks it); a reference row the comparison left unranked sits where its mean a_w
+    # puts it, without a number.
+    summary = sorted((s for s in suppliers if s["rank"] is not None), key=lambda s: s["rank"])
+    ranked = [s for s in summary if not s["is_reference"]]
     reference = next((s for s in suppliers if s["is_reference"]), None)
-    if reference is not None:
-        # The reference row sits where its own mean a_w would rank it, without a rank number.
+    if reference is not None and reference["rank"] is None:
         at = next((i for i, s in enumerate(summary) if _is_num(reference["mean_aw"]) and _is_num(s["mean_aw"])
                    and s["mean_aw"] > reference["mean_aw"]), len(summary))
         summary.insert(at, reference)
@@ -386,6 +397,7 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
         "suppliers": suppliers,
         "ranked": ranked, "summary": summary + unranked, "unranked": unranked, "reference": reference,
         "n_suppliers": len([s for s in suppliers if not s["is_reference"]]),
+        "n_ranked": len(ranking),
         "figures": fig,
         "quality_items": sorted(items, key=lambda i: (i.get("status") != "rejected",
                                                       i.get("status") != "flagged",

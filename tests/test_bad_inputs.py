@@ -359,6 +359,20 @@ def test_cli_fit_bad_file_one_line_exit_2(corpus, bad_manifest, item, e, capsys)
     assert out == ""
 
 
+@pytest.mark.parametrize("item, e", [p for p in _by_stage("accepted") if p.values[1]["supplier"] == BAD])
+def test_cli_fit_good_file_of_the_corpus(corpus, bad_manifest, item, e, capsys):
+    from forkride import cli
+
+    raw, _, _ = corpus
+    spec = _position(bad_manifest, e)
+    args = ["fit", str(raw / BAD / e["file"]), "--mass", str(spec.mass_kg), "--drop-height", str(spec.drop_height_m)]
+    if spec.units:
+        args += ["--units", spec.units]
+    assert cli.main(args) == 0
+    out, err = capsys.readouterr()
+    assert out and err == ""
+
+
 def test_cli_console_script_bad_files(corpus):
     """The installed ``forkride`` command: exit status 2, one line on stderr, no traceback."""
     raw, _, _ = corpus

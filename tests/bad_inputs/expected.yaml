@@ -491,6 +491,16 @@ cases:
     field: units
     file: rear_units_conflict.csv
     position: rear
+  raw_data/zz-bad-files/front_ends_mid_bounce.csv:
+    case: zz-bad-files:front_ends_mid_bounce.csv
+    supplier: zz-bad-files
+    status: accepted
+    reason: ''
+    stage: accepted
+    format: delimited
+    what: 'good record 1.0 s long that ends during a bounce: accepted (never a crash)'
+    file: front_ends_mid_bounce.csv
+    position: front
   raw_data/zz-bad-files/front_good_copy.csv:
     case: zz-bad-files:front_good_copy.csv
     supplier: zz-bad-files

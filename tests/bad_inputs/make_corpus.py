@@ -389,6 +389,13 @@ def write_bad_files(folder: Path, rng: np.random.Generator) -> dict:
     add("rear", "rear_units_conflict.csv", stage="reader", fmt="delimited", field="units",
         reason="but 'm/s^2' was given", what="file says g, the manifest says m/s^2 for the rear tire")
 
+    # a valid record that ends during a late, small bounce: the complete impacts must still be used,
+    # and the identification must never crash on it (its own seed: the other files stay as they are)
+    cut = record("front", duration=1.0, seed=SEED + 1)
+    exports.write_delimited(p / "front_ends_mid_bounce.csv", cut, time_column=False)
+    add("front", "front_ends_mid_bounce.csv", stage="accepted", status="accepted", reason="", fmt="delimited",
+        what="good record 1.0 s long that ends during a bounce: accepted (never a crash)")
+
     # --- references refused before any reading
     shutil.copyfile(p / "front_good.csv", p / "front_good_copy.csv")
     add("front", "front_good_copy.csv", stage="reference", fmt="reference", reason="duplicate of",

@@ -37,6 +37,7 @@ positions:
     - pulse_non_monotonic.txt
     - pulse_no_impact.txt
     - pulse_garbage.txt
+    - front_ends_mid_bounce.csv
     - front_good_copy.csv
     - a_folder
     - missing.csv

@@ -73,9 +73,11 @@ def exp_basis(omegas, tau) -> np.ndarray:
     return E
 
 
-def _series(Q, omegas, tau):
-    """Real time series of ``Re sum Q_n exp(j w_n tau)`` and its two derivatives, shape (n, nt)."""
-    E = exp_basis(omegas, tau)
+def _series(Q, omegas, E):
+    """Real time series of ``Re sum Q_n exp(j w_n tau)`` and its two derivatives, shape (n, nt).
+
+    ``E = exp_basis(omegas, tau)``, shared with the road input's series.
+    """
     jw = 1j * omegas[:, None]
     q = (Q.T @ E).real
     qd = ((jw * Q).T @ E).real
@@ -111,12 +113,15 @@ def steady_state(model: Model, road, t) -> dict:
     """
     t = np.asarray(t, dtype=float)
     P = road.phasors()
-    Q = harmonic_solve(model.M, model.C, model.K, model.b, road.omegas, P)
-    q, qd, qdd = _series(Q, road.omegas, t)
+    w = road.omegas
+    Q = harmonic_solve(model.M, model.C, model.K, model.b, w, P)
+    E = exp_basis(w, t)
+    q, qd, qdd = _series(Q, w, E)
     q = q + _static(model, road.mean_m)[:, None]
-    r, rd = road.evaluate(t)
+    r = (P.T @ E).real + road.mean_m[:, None]
+    rd = ((1j * w[:, None] * P).T @ E).real
     x, xd, xdd = _physical(model, q, qd, qdd)
-    return {"x": x, "xd": xd, "xdd": xdd, "r": r, "rd": rd, "Q": Q, "omegas": road.omegas}
+    return {"x": x, "xd": xd, "xdd": xdd, "r": r, "rd": rd, "Q": Q, "omegas": w}
 
 
 def _modal(A):
@@ -169,7 +174,8 @@ def from_rest_harmonic(model: Model, road, t, rear_on_at_delay: bool = True) -> 
         mean = np.zeros(2)
         mean[c] = road.mean_m[c]
         Q = harmonic_solve(model.M, model.C, model.K, model.b, w, P)
-        qp, qdp, qddp = _series(Q, w, tau)
+        E = exp_basis(w, tau)
+        qp, qdp, qddp = _series(Q, w, E)
         q0 = _static(model, mean)
         qp = qp + q0[:, None]
         s_p0 = np.concatenate([Q.sum(axis=0).real + q0, (1j * w[:, None] * Q).sum(axis=0).real])
@@ -182,7 +188,6 @@ def from_rest_harmonic(model: Model, road, t, rear_on_at_delay: bool = True) -> 
         q[:, on] += qp + s_tr[:n].real
         qd[:, on] += qdp + s_tr[n:].real
         qdd[:, on] += qddp + sd_tr[n:].real
-        E = exp_basis(w, tau)
         r[c, on] = (coeffs @ E).real + road.mean_m[c]
         rd[c, on] = ((1j * w * coeffs) @ E).real
     x, xd, xdd = _physical(model, q, qd, qdd)

@@ -76,10 +76,12 @@ def test_acceptance_grid_recommended_within_tolerance(tmp_path, i):
     assert _rel(r["c"], c) < C_TOL, (r, c)
     assert r["method"] == "waveform"
     wf = res["methods"]["waveform"]
-    assert wf["k_ci95"][0] < wf["k"] < wf["k_ci95"][1]
+    assert wf["k_ci95"][1] - wf["k_ci95"][0] < 0.01 * k and wf["c_ci95"][1] - wf["c_ci95"][0] < 0.1 * c
     assert 0 <= wf["nrmse"] < 0.02
-    # the high-pass corner seen through the fit's baseline terms: a rough diagnostic
-    assert wf["highpass_hz_estimate"] == pytest.approx(hp, abs=0.3)
+    assert wf["residual_rms_m_per_s2"] == pytest.approx(noise, rel=0.1, abs=0.01)  # residual = noise
+    # the AC-coupling corner read from the first free fall (-g exp(-2 pi f_c t))
+    assert res["highpass_hz_free_fall"] == pytest.approx(hp, rel=0.05)
+    assert wf["highpass_hz_modelled"] == res["highpass_hz_free_fall"]
     # the flight-time method is also far better than 2 % / 8 % on clean synthetic data
     assert _rel(res["methods"]["impacts"]["k"], k) < K_TOL and _rel(res["methods"]["impacts"]["c"], c) < C_TOL
 
@@ -233,7 +235,7 @@ def test_validation_trace_figs_4_5(front):
     assert good["nrmse"] < 0.01
     # aligned: the peaks of measured and simulated fall within two samples of each other
     assert abs(int(np.argmax(good["measured"])) - int(np.argmax(good["simulated"]))) <= 2
-    assert good["highpass_hz"] == pytest.approx(0.7, rel=0.35)
+    assert good["highpass_hz"] == pytest.approx(0.7, rel=0.02)
     # a tire 30 % stiffer does not reproduce the record
     bad = identify.validation_trace(rec, m, 0.25, 1.3 * k, c)
     assert bad["nrmse"] > 5 * good["nrmse"]

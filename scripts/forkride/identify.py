@@ -95,7 +95,9 @@ def identify_record(record, mass_kg, drop_height_m) -> dict:
         eps, contact_time_s, n_bounces, ...; waveform adds k_ci95, c_ci95, nrmse; a method that
         failed has ``error`` instead); ``recommended`` (k, c, method, reason);
         ``natural_frequency_hz`` of the recommended k; ``impacts`` (start_s, end_s,
-        contact_time_s, flight_time_s, rebound_speed_m_per_s, peak_m_per_s2); ``n_bounces``.
+        contact_time_s, flight_time_s, rebound_speed_m_per_s, peak_m_per_s2); ``n_bounces``;
+        ``highpass_hz_free_fall``, the AC-coupling corner read from the first free fall (0 if
+        DC-coupled, None if the release is not in the record), which the waveform fit models.
 
     Raises
     ------
@@ -124,9 +126,11 @@ def identify_record(record, mass_kg, drop_height_m) -> dict:
     if not 0.5 * NATURAL_FREQUENCY_BAND_HZ[0] <= fn0 <= 2.0 * NATURAL_FREQUENCY_BAND_HZ[1]:
         _check_fn(src, start["k"], mass_kg, "contact-time")
     v0 = _impact_speeds(impacts, drop_height_m)
+    hp = free_fall_highpass_hz(record, impacts[0]["start_s"], drop_height_m)
     try:
         c_start = min(start["c"], 0.9 * 2.0 * np.sqrt(start["k"] * mass_kg))
-        wf = waveform_method(record, impacts, mass_kg, start["k"], c_start, v0)
+        wf = waveform_method(record, impacts, mass_kg, start["k"], c_start, v0,
+                             highpass_hz=hp if np.isfinite(hp) and hp >= 0.01 else None)
         methods["waveform"] = wf
     except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:
         methods["waveform"] = {"error": str(exc)}
@@ -144,7 +148,6 @@ def identify_record(record, mass_kg, drop_height_m) -> dict:
                          + "; ".join(f"{m}: {methods[m].get('error', '')}" for m in METHODS))
     fn = _check_fn(src, rec["k"], mass_kg, rec["method"])
     public = [{k: v for k, v in imp.items() if k not in ("i0", "i1", "area")} for imp in impacts]
-    hp = free_fall_highpass_hz(record, impacts[0]["start_s"], drop_height_m)
     return {"source": src, "mass_kg": float(mass_kg), "drop_height_m": float(drop_height_m),
             "highpass_hz_free_fall": hp if np.isfinite(hp) else None,
             "fs_hz": float(record.fs), "unit_in_file": record.unit_in_file, "methods": methods,
@@ -277,4 +280,8 @@ def format_text(result: dict) -> str:
     lines.append(f"recommended: k = {rec['k'] / 1e6:.4f} MN/m, c = {rec['c'] / 1e3:.4f} kN s/m "
                  f"({rec['method']}; {rec['reason']})")
     lines.append(f"natural frequency sqrt(k/m)/2pi = {result['natural_frequency_hz']:.2f} Hz")
+    hp = result.get("highpass_hz_free_fall")
+    if hp is not None:
+        lines.append("sensor coupling: DC" if hp == 0 else f"sensor coupling: AC, high-pass {hp:.3g} Hz "
+                     "(from the first free fall)")
     return "\n".join(lines) + "\n"

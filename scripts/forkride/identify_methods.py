@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.constants import g as STANDARD_GRAVITY
+from scipy import signal
 from scipy.optimize import brentq, least_squares
 
 from forkride import bounce
@@ -179,15 +180,17 @@ def _single_contact_velocity(t, t0, v0, k, c, m):
     return out
 
 
-def waveform_method(record, impacts, mass_kg, k0, c0, v0_list):
+def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None):
     """Least-squares fit of the modelled sensor signal over the first impacts.
 
     Model per window around impact ``i``: the sample-averaged specific force of one contact
-    (paper Eq. 2-3) with touchdown time ``t0_i`` and speed ``v_i`` free, shared k and c, plus
-    ``b0 + b1 t + b2 W(t)`` with ``W`` the running integral of the modelled specific force.
-    The linear terms (eliminated by variable projection) absorb any AC coupling to first order:
-    a high-pass of corner ``w_c`` subtracts ``w_c W`` from a pulse, and the baseline entering
-    the window is smooth. ``-b2 / 2 pi`` is thus an estimate of a first-order high-pass corner.
+    (paper Eq. 2-3) with touchdown time ``t0_i`` and speed ``v_i`` free, shared k and c, passed
+    through the first-order high-pass of the sensor chain (corner ``highpass_hz``, e.g. from the
+    free fall; none if None or 0), plus ``b0 + b1 t + b2 t^2 + b3 W(t)`` with ``W`` the running
+    integral of the modelled specific force. The linear terms (eliminated by variable
+    projection) take the baseline the window inherits (a decaying exponential for a first-order
+    coupling) and, to first order, any coupling the filter does not model: a high-pass of corner
+    ``w_c`` subtracts ``w_c W`` from a pulse. ``-b3 / 2 pi`` is thus the corner left unmodelled.
 
     Returns
     -------
@@ -222,6 +225,7 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list):
     t0_init = np.array([impacts[i]["start_s"] for i in idx])
     v_init = np.array([v0_list[i] for i in idx])
     g = STANDARD_GRAVITY
+    sos = bounce.highpass_sos(highpass_hz, fs) if highpass_hz else None
 
     def model(p):
         k, c = np.exp(p[0]), np.exp(p[1])
@@ -232,7 +236,10 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list):
             ve = _single_contact_velocity(edges, t0, v0, k, c, mass_kg)
             s = np.diff(ve) * fs + g
             w = ve[1:] + g * (edges[1:] - tc)
-            basis = np.column_stack([np.ones_like(t), (t - tc) * fs * 1e-3, w])
+            if sos is not None:  # the window starts in flight (s = 0): a zero filter state is exact
+                s = signal.sosfilt(sos, s)
+            u = (t - tc) * fs * 1e-3
+            basis = np.column_stack([np.ones_like(t), u, u * u, w])
             beta = np.linalg.lstsq(basis, y - s, rcond=None)[0]
             out.append((y - s - basis @ beta, beta))
         return out
@@ -251,7 +258,7 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list):
     parts = model(sol.x)
     r = np.concatenate([q for q, _ in parts])
     y_fit = np.concatenate([w[1] for w in wins])
-    n_obs, n_par = len(r), len(sol.x) + 3 * nw
+    n_obs, n_par = len(r), len(sol.x) + 4 * nw
     s2 = float(r @ r) / max(1, n_obs - n_par)
     # Jacobian for the covariance by forward differences at the solution, with steps far above
     # rounding (1e-4 in log k, log c, log v; 1e-3 sample in touchdown time): the solver's last
@@ -270,7 +277,7 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list):
     k, c = map(float, np.exp(sol.x[:2]))
     t0_fit = t0_init + sol.x[2:2 + nw] / fs
     v_fit = v_init * np.exp(sol.x[2 + nw:])
-    hp_est = float(np.median([-b[2] for _, b in parts]) / (2.0 * np.pi))
+    hp_est = float(np.median([-b[3] for _, b in parts]) / (2.0 * np.pi))
     try:
         eps = bounce.restitution(v_fit[0], k, c, mass_kg)
         dt = bounce.contact_time(v_fit[0], k, c, mass_kg)
@@ -283,5 +290,6 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list):
             "nrmse": float(np.sqrt(np.mean(r**2)) / (np.max(y_fit) - np.min(y_fit))),
             "residual_rms_m_per_s2": float(np.sqrt(np.mean(r**2))),
             "touchdown_s": t0_fit.tolist(), "impact_speed_m_per_s": v_fit.tolist(),
-            "highpass_hz_estimate": max(0.0, hp_est), "converged": bool(sol.success),
+            "highpass_hz_modelled": float(highpass_hz or 0.0),
+            "highpass_hz_unmodelled": hp_est, "converged": bool(sol.success),
             "n_evaluations": int(sol.nfev)}

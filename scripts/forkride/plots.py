@@ -22,6 +22,7 @@ dashed.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import matplotlib
@@ -51,6 +52,8 @@ FULL_WIDTH_IN = 6.6
 #: Points kept per trace after min/max decimation: far above what a printed line resolves,
 #: far below the 40 000 samples of a 20 s record at 2 kHz.
 MAX_POINTS = 1200
+#: Time window of the parametric sweep figures [s]: about five bar passes at the paper's speed.
+SWEEP_WINDOW_S = 4.0
 
 STYLE = {
     "svg.hashsalt": "forkride",
@@ -390,7 +393,7 @@ def aw_by_supplier(comparison: pd.DataFrame, path):
         n = len(suppliers)
         height = min(max(1.6 + 0.24 * n * max(len(cases), 1) * 0.6, 2.4), 9.2)
         fig, (ax,) = _new_figure(height_in=height, sharex=False)
-        ax.set_title("Seat a_w per supplier and load case (ISO 2631-1, W_k)", pad=14)
+        ax.set_title("Seat a_w per supplier and load case (ISO 2631-1, W_k)")
         case_colours = ("#0072B2", "#E69F00", "#009E73", "#CC79A7")
         bar_h = 0.8 / max(len(cases), 1)
         y0 = np.arange(n)
@@ -421,17 +424,15 @@ def aw_by_supplier(comparison: pd.DataFrame, path):
         ax.grid(axis="y", visible=False)
         vmax = float(frame["a_w"].max())
         xmax = max(vmax * 1.18, EU_ACTION_M_S2 * 1.12)
-        for value, label, colour in ((EU_ACTION_M_S2, "EU action value 0.5", "#b8860b"),
-                                     (EU_LIMIT_M_S2, "EU limit value 1.15", "#b22222")):
-            if value <= xmax * 1.05 or label.startswith("EU action"):
-                ax.axvline(value, color=colour, lw=1.0, ls="--", zorder=3)
-                ax.text(value, 1.0, f" {label}", transform=ax.get_xaxis_transform(),
-                        color=colour, fontsize=6.8, ha="left", va="bottom", clip_on=False)
+        for value, label, colour in ((EU_ACTION_M_S2, "EU action value 0.5 m/s²", "#b8860b"),
+                                     (EU_LIMIT_M_S2, "EU limit value 1.15 m/s²", "#b22222")):
+            if value <= xmax * 1.05 or value == EU_ACTION_M_S2:
+                ax.axvline(value, color=colour, lw=1.0, ls="--", zorder=3, label=label)
                 xmax = max(xmax, value * 1.02)
         ax.set_xlim(0, xmax * 1.08)
         ax.set_xlabel(f"seat a_w [{A_UNIT}]   (load case bars; A(8) = a_w at 8 h daily exposure)")
         fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center",
-                   ncol=max(len(cases), 1), title=None)
+                   ncol=len(ax.get_legend_handles_labels()[0]), title=None)
         return _save(fig, path)
 
 
@@ -466,7 +467,7 @@ def kc_map(kc: dict, path, *, markers: list[dict]):
     k, c, aw = _kc_grid(kc)
     with matplotlib.rc_context(STYLE):
         fig, (ax,) = _new_figure(height_in=4.6, sharex=False)
-        what = kc.get("label") or kc.get("case")
+        what = kc.get("label") or kc.get("case") or kc.get("load_case")
         ax.set_title("Seat a_w over tire stiffness and damping" + (f" ({what})" if what else ""))
         K, C = np.meshgrid(k / 1e6, c / 1e3, indexing="ij")
         finite = aw[np.isfinite(aw)]
@@ -476,22 +477,39 @@ def kc_map(kc: dict, path, *, markers: list[dict]):
         lo, hi = float(finite.min()), float(finite.max())
         if hi <= lo:
             lo, hi = lo * 0.99, lo * 1.01 + 1e-9
-        levels = MaxNLocator(nbins=12).tick_values(lo, hi)
-        levels = levels[(levels >= lo - (levels[1] - levels[0])) & (levels <= hi + (levels[1] - levels[0]))]
-        cf = ax.contourf(K, C, aw, levels=levels, cmap="viridis_r")
-        # Contour lines through the plot's own levels, labelled; the EU action value in bold.
-        cs = ax.contour(K, C, aw, levels=levels[1:-1:2], colors="white", linewidths=0.4,
-                        alpha=0.8)
-        ax.clabel(cs, fmt="%g", fontsize=6, inline=True)
-        if finite.min() < EU_ACTION_M_S2 < finite.max():
+        if lo > 0 and hi / lo > 4:
+            # a_w spans decades near the wheel-hop corner of the map: geometric levels keep the
+            # comfortable region (where the tires are) resolved.
+            levels = np.geomspace(lo, hi, 14)
+            norm = matplotlib.colors.LogNorm(vmin=lo, vmax=hi)
+        else:
+            levels = MaxNLocator(nbins=12).tick_values(lo, hi)
+            step = levels[1] - levels[0]
+            levels = levels[(levels >= lo - step) & (levels <= hi + step)]
+            norm = None
+        cf = ax.contourf(K, C, aw, levels=levels, cmap="viridis_r", norm=norm)
+        # Contour lines through every other level, labelled; the EU action value in red.
+        cs = ax.contour(K, C, aw, levels=levels[1:-1:2], colors="white", linewidths=0.4, alpha=0.8)
+        ax.clabel(cs, fmt=lambda v: f"{v:.2g}", fontsize=6, inline=True)
+        if lo < EU_ACTION_M_S2 < hi:
             ca = ax.contour(K, C, aw, levels=[EU_ACTION_M_S2], colors="#b22222", linewidths=1.4)
-            ax.clabel(ca, fmt="0.5 (EU action)", fontsize=6.5, inline=True)
+            ax.clabel(ca, fmt=lambda v: "0.5 (EU action)", fontsize=6.5, inline=True)
         cb = fig.colorbar(cf, ax=ax, pad=0.01, fraction=0.05)
         cb.set_label(f"seat a_w [{A_UNIT}]")
         cb.ax.tick_params(labelsize=7)
+        if norm is not None:
+            ticks = [v for v in (0.2, 0.3, 0.5, 1, 2, 3, 5, 10, 20, 30, 50, 100) if lo <= v <= hi]
+            cb.set_ticks(ticks, labels=[f"{v:g}" for v in ticks])
         ax.grid(False)
         suppliers = [str(m.get("supplier", m.get("label", ""))) for m in markers]
         colors = supplier_colors(suppliers)
+        # The map's axes are the front tire; the rear tire moves with it at a fixed ratio. A rear
+        # tire is marked where a front tire of the same relative stiffness and damping would be.
+        rear_k, rear_c, scaled = 1.0, 1.0, False
+        if kc.get("k_rear_n_per_m") is not None and kc.get("c_rear_n_s_per_m") is not None:
+            rear_k = float(k[0]) / float(np.asarray(kc["k_rear_n_per_m"], dtype=float)[0])
+            rear_c = float(c[0]) / float(np.asarray(kc["c_rear_n_s_per_m"], dtype=float)[0])
+            scaled = True
         # Colour says the supplier, shape the position; a legend (not per-marker text, which
         # collides when tires cluster) names the suppliers.
         legend_entries = {}
@@ -500,14 +518,18 @@ def kc_map(kc: dict, path, *, markers: list[dict]):
             if not pos:
                 pos = "rear" if str(m.get("label", "")).lower().endswith("rear") else "front"
             colour = m.get("color") or colors.get(s, (REFERENCE_COLOR, "-"))[0]
-            ax.plot(m["k_n_per_m"] / 1e6, m["c_n_s_per_m"] / 1e3, ls="none",
+            km, cm = float(m["k_n_per_m"]), float(m["c_n_s_per_m"])
+            if pos == "rear":
+                km, cm = km * rear_k, cm * rear_c
+            ax.plot(km / 1e6, cm / 1e3, ls="none",
                     marker="s" if pos == "rear" else "o", ms=6 if len(markers) <= 24 else 4.5,
                     mfc=colour, mec="white", mew=0.8, zorder=5)
             legend_entries.setdefault(s, colour)
         from matplotlib.lines import Line2D
 
         handles = [Line2D([], [], ls="none", marker="o", mfc="#777777", mec="white", label="front tire"),
-                   Line2D([], [], ls="none", marker="s", mfc="#777777", mec="white", label="rear tire")]
+                   Line2D([], [], ls="none", marker="s", mfc="#777777", mec="white",
+                          label="rear tire (front-equivalent)" if scaled else "rear tire")]
         if len(legend_entries) <= 16:
             handles += [Line2D([], [], ls="none", marker="o", mfc=colour, mec="white", ms=6,
                                label=_short(display_name(s), 24))
@@ -516,18 +538,26 @@ def kc_map(kc: dict, path, *, markers: list[dict]):
                    fontsize=7)
         ax.set_xlim(k.min() / 1e6, k.max() / 1e6)
         ax.set_ylim(c.min() / 1e3, c.max() / 1e3)
-        ax.set_xlabel("tire stiffness k [MN/m]")
-        ax.set_ylabel("tire damping c [kN·s/m]")
+        if scaled:
+            ax.set_xlabel("front tire stiffness k [MN/m]  (rear tire scaled with it)")
+            ax.set_ylabel("front tire damping c [kN·s/m]")
+        else:
+            ax.set_xlabel("tire stiffness k [MN/m]")
+            ax.set_ylabel("tire damping c [kN·s/m]")
         return _save(fig, path)
 
 
 def _factor_label(name: str, label_unit: str) -> str:
+    """Legend text of a sweep column: ``"0.5"`` or ``"com_acc_kx0.5_m_s2"`` -> ``"0.5 × k"``."""
+    text = str(name)
     try:
-        value = float(name)
-    except (TypeError, ValueError):
-        text = str(name)
-    else:
-        text = f"{value:,.4g}" if abs(value) >= 1e4 else f"{value:g}"
+        value = float(text)
+    except ValueError:
+        m = re.search(r"x(\d+(?:\.\d+)?(?:e[-+]?\d+)?)", text)
+        if m is None:
+            return f"{text} {label_unit}".strip()
+        value = float(m.group(1))
+    text = f"{value:,.4g}" if abs(value) >= 1e4 else f"{value:g}"
     return f"{text} {label_unit}".strip()
 
 
@@ -548,14 +578,21 @@ def parametric_sweep(frame: pd.DataFrame, path, *, title: str, label_unit: str):
             _empty_message(ax, "no sweep")
             return _save(fig, path)
         t = _col(frame, "t_s")
+        t0, t1 = float(np.nanmin(t)), float(np.nanmax(t))
+        if t1 - t0 > SWEEP_WINDOW_S * 1.5:
+            # Several overlaid traces of a long record are unreadable: show the last few seconds
+            # (the periodic steady state, also for a response from rest) and say so.
+            t0 = t1 - SWEEP_WINDOW_S
+            ax.set_title(f"{title} (last {SWEEP_WINDOW_S:g} s)")
+        keep = t >= t0
         seq = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9")
         for i, col in enumerate(columns):
-            ax.plot(*decimate_minmax(t, _col(frame, col)), color=seq[i % len(seq)], lw=0.7,
+            ax.plot(*decimate_minmax(t[keep], _col(frame, col)[keep]), color=seq[i % len(seq)], lw=0.8,
                     alpha=0.9, label=_factor_label(col, label_unit))
-        ax.set_xlim(float(np.nanmin(t)), float(np.nanmax(t)))
+        ax.set_xlim(t0, t1)
         ax.set_xlabel("time [s]")
         ax.set_ylabel(f"body CoM acceleration [{A_UNIT}]")
-        _legend_above(ax, ncol=min(len(columns), 4))
+        fig.legend(loc="outside lower center", ncol=min(len(columns), 6))
         return _save(fig, path)
 
 
@@ -614,9 +651,17 @@ def comparison_figures(*, comparison: pd.DataFrame, parametric: dict, stiffness:
         spectra_overlay(full, path, title=f"Seat acceleration spectra, {case_labels.get(case, case)}",
                         band_hz=band_hz)
     if outputs.get("aw_by_supplier"):
-        aw_by_supplier(comparison, outputs["aw_by_supplier"])
+        ordered = comparison
+        if case_labels and "case" in comparison.columns:
+            rank = {c: i for i, c in enumerate(case_labels)}
+            ordered = comparison.sort_values("case", key=lambda col: col.map(rank).fillna(len(rank)),
+                                             kind="stable")
+        aw_by_supplier(ordered, outputs["aw_by_supplier"])
     if outputs.get("kc_map"):
-        kc_map(parametric["kc_map"], outputs["kc_map"], markers=tire_markers(comparison))
+        kc = dict(parametric["kc_map"])
+        if kc.get("load_case") in case_labels:
+            kc.setdefault("label", case_labels[kc["load_case"]])
+        kc_map(kc, outputs["kc_map"], markers=tire_markers(comparison))
     if outputs.get("parametric_stiffness"):
         parametric_sweep(stiffness, outputs["parametric_stiffness"],
                          title="Stiffness of both tires varied, damping as Table 1 (paper Fig. 12)",

@@ -52,6 +52,7 @@ def test_good_manifest(tmp_path, supplier_schema):
         (GOOD + "manufacturer: Other\n", "YAML"),
         ("- a\n- b\n", "supplier.yaml"),
         ("manufacturer: [unclosed\n", "YAML"),
+        (GOOD.replace("Acme Tyres", "&a Acme").replace("model: Cushion", "model: *a"), "YAML"),
     ],
 )
 def test_bad_manifest_is_refused_with_field(tmp_path, supplier_schema, text, field):

@@ -95,7 +95,14 @@ class Manifest:
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):
-    """Safe loader that refuses duplicate mapping keys (PyYAML keeps the last one silently)."""
+    """Safe loader that refuses duplicate mapping keys (PyYAML keeps the last one silently) and
+    aliases (a manifest needs none, and nested aliases expand exponentially: "billion laughs")."""
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.events.AliasEvent):
+            mark = self.peek_event().start_mark
+            raise yaml.composer.ComposerError(None, None, "YAML aliases (*name) are not allowed", mark)
+        return super().compose_node(parent, index)
 
 
 def _construct_mapping(loader, node, deep=False):

@@ -133,3 +133,26 @@ def test_evaluate_record_is_json_safe_and_names_the_file():
     low = AccelerationRecord(t=t[::5], a=t[::5] * 0, fs=100.0, source="slow.csv")
     with pytest.raises(InputError, match=r"slow.csv: acceleration: .*'fs' must be >= 200 Hz"):
         iso2631.evaluate_record(low)
+
+
+@pytest.mark.parametrize("weighting", ["Wk", "Wd"])
+@pytest.mark.parametrize("fs", [1000.0, 2000.0])
+def test_prewarped_biquads_track_the_analytic_weighting(weighting, fs):
+    import scipy.signal
+
+    f = 10 ** (np.arange(-3, 20) / 10)  # 0.5-80 Hz one-third-octave centres
+    _, h = scipy.signal.sosfreqz(iso2631.weighting_sos(weighting, fs), worN=f, fs=fs)
+    dev_db = 20 * np.log10(np.abs(h) / np.abs(iso2631.weighting_response(f, weighting)))
+    assert np.abs(dev_db).max() < 0.15
+    # and the time-domain path agrees with the exact one on a tone
+    t = np.arange(int(30 * fs)) / fs
+    x = np.sin(2 * np.pi * 6.31 * t)
+    mid = t > 15
+    y_sos = iso2631.apply_weighting(x, fs, weighting, method="sos")[mid]
+    y_fft = iso2631.apply_weighting(x, fs, weighting)[mid]
+    assert np.sqrt(np.mean(y_sos**2)) == pytest.approx(np.sqrt(np.mean(y_fft**2)), rel=1e-3)
+
+
+def test_biquads_refuse_low_sample_rates():
+    with pytest.raises(ValueError, match=r"'fs' must be >= 1000 Hz for the biquad realisation"):
+        iso2631.weighting_sos("Wk", 500.0)

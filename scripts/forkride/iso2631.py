@@ -71,6 +71,10 @@ EU_ACTION_VDV_M_S175 = 9.1
 EU_LIMIT_VDV_M_S175 = 21.0
 EU_REFERENCE_H = 8.0
 
+#: Lowest sample rate for the pre-warped biquad realisation (domain notes section 5, ISO 8041-1
+#: clause 5.6): at 1 kHz it stays within 0.12 dB of the analytic weighting up to 80 Hz.
+SOS_MIN_FS_HZ = 1000.0
+
 #: Decay time allowed for the weighting's impulse response in the zero padding, s. The slowest pole is
 #: the 0.4 Hz Butterworth high-pass (decay rate 2 pi 0.4 / sqrt(2) = 1.78 1/s): 12 s leaves < 1e-9.
 PAD_S = 12.0
@@ -118,6 +122,40 @@ def weighting_response(f, weighting: str = "Wk") -> np.ndarray:
     return h
 
 
+def weighting_sos(weighting: str, fs: float) -> np.ndarray:
+    """Second-order sections of the weighting by a bilinear transform pre-warped per section.
+
+    Each factor of :func:`weighting_response` becomes one biquad, pre-warped at its own corner
+    frequency (the upward step at the geometric mean of f5 and f6), so the digital sections match
+    the analog ones where their shape changes. For streaming use; :func:`apply_weighting` defaults
+    to the exact frequency-domain realisation.
+
+    Returns
+    -------
+    sos : ndarray, shape (n_sections, 6)
+        For ``scipy.signal.sosfilt`` (causal; never ``sosfiltfilt``, which squares the magnitude).
+    """
+    W = _weighting(weighting)
+    if not (np.isfinite(fs) and fs >= SOS_MIN_FS_HZ):
+        raise ValueError(f"The parameter 'fs' must be >= {SOS_MIN_FS_HZ:g} Hz for the biquad realisation "
+                         f"of {weighting} (ISO 8041 tolerance), got {fs!r}.")
+    w1, w2, w3, w4 = (2 * np.pi * v for v in (W.f1, W.f2, W.f3, W.f4))
+    q = Q_BUTTERWORTH
+    sections = [([1.0, 0.0, 0.0], [1.0, w1 / q, w1**2], w1),
+                ([0.0, 0.0, w2**2], [1.0, w2 / q, w2**2], w2),
+                ([0.0, W.gain * w4**2 / w3, W.gain * w4**2], [1.0, w4 / W.q4, w4**2], w4)]
+    if W.f5 is not None:
+        w5, w6 = 2 * np.pi * W.f5, 2 * np.pi * W.f6
+        # (w5/w6)^2 (1 + s/(Q5 w5) + (s/w5)^2) / (1 + s/(Q6 w6) + (s/w6)^2), both monic in s
+        sections.append(([1.0, w5 / W.q5, w5**2], [1.0, w6 / W.q6, w6**2], math.sqrt(w5 * w6)))
+    rows = []
+    for b, a, w0 in sections:
+        # pre-warp: s = w0 / tan(w0 / 2 fs) (z - 1) / (z + 1) maps w0 exactly
+        bz, az = scipy.signal.bilinear(b, a, fs=w0 / math.tan(w0 / (2 * fs)) / 2)
+        rows.append(np.concatenate([bz / az[0], az / az[0]]))
+    return np.array(rows)
+
+
 def _check_record(a, fs, weighting):
     a = np.asarray(a, dtype=float)
     if a.ndim != 1 or a.size < 2:
@@ -131,7 +169,7 @@ def _check_record(a, fs, weighting):
     return a
 
 
-def apply_weighting(a, fs: float, weighting: str = "Wk") -> np.ndarray:
+def apply_weighting(a, fs: float, weighting: str = "Wk", method: str = "fft") -> np.ndarray:
     """Frequency-weighted acceleration ``a_w(t)`` (ISO 2631-1 clause 6.3, Annex A).
 
     Parameters
@@ -141,6 +179,9 @@ def apply_weighting(a, fs: float, weighting: str = "Wk") -> np.ndarray:
     fs : float
         Sample rate, Hz (>= :func:`min_sample_rate_hz`).
     weighting : {"Wk", "Wd"}
+    method : {"fft", "sos"}
+        ``"fft"`` (default): exact, see Notes. ``"sos"``: the pre-warped biquads of
+        :func:`weighting_sos` (fs >= 1 kHz), after the same mean removal.
 
     Notes
     -----
@@ -151,6 +192,10 @@ def apply_weighting(a, fs: float, weighting: str = "Wk") -> np.ndarray:
     causal and not zero-phase (``filtfilt`` would square the magnitude).
     """
     a = _check_record(a, fs, weighting)
+    if method == "sos":
+        return scipy.signal.sosfilt(weighting_sos(weighting, fs), a - a.mean())
+    if method != "fft":
+        raise ValueError(f"The parameter 'method' must be 'fft' or 'sos', got {method!r}.")
     n = a.size
     nfft = scipy.fft.next_fast_len(n + int(math.ceil(PAD_S * fs)), real=True)
     X = np.fft.rfft(a - a.mean(), nfft)

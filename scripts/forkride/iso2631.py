@@ -361,7 +361,8 @@ def format_text(result: dict) -> str:
         f"crest factor      {result['crest_factor']:.2f}"
         + ("" if result["basic_method_adequate"] else "   (basic method not adequate: see MTVV/VDV)"),
         f"comfort (Annex C) {result['comfort_reaction']}",
-        f"A({result['exposure_hours']:g} h -> 8)     {result['a8_m_s2']:.4f} m/s^2 (k = {result['health_k']:g})",
+        f"{'A(8), ' + format(result['exposure_hours'], 'g') + ' h/day':18s}{result['a8_m_s2']:.4f} m/s^2 "
+        f"(EU 2002/44/EC, k = {result['health_k']:g})",
         f"EU action value   {EU_ACTION_A8_M_S2} m/s^2 reached after {_fmt_hours(result['hours_to_action_value'])}",
         f"EU limit value    {EU_LIMIT_A8_M_S2} m/s^2 reached after {_fmt_hours(result['hours_to_limit_value'])}",
     ]

@@ -239,3 +239,29 @@ def test_validation_trace_figs_4_5(front):
     # a tire 30 % stiffer does not reproduce the record
     bad = identify.validation_trace(rec, m, 0.25, 1.3 * k, c)
     assert bad["nrmse"] > 5 * good["nrmse"]
+
+
+@pytest.mark.parametrize("case", ["dc_coupled", "hp_7hz", "starts_after_release", "stated_height_wrong"])
+def test_sensor_chain_variants(case):
+    m, k, c = 58.1, 2.053e6, 2497.0
+    hp = {"dc_coupled": None, "hp_7hz": 7.0}.get(case, 0.7)
+    rec = bounce.synthesise(k, c, m, 0.25, fs_hz=25600, noise_rms=1.0, highpass_hz=hp, seed=11)
+    h_stated = 0.30 if case == "stated_height_wrong" else 0.25
+    if case == "starts_after_release":
+        n0 = int(0.15 * rec.fs)  # released at 0.05 s: the record misses the release step
+        rec = dataclasses.replace(rec, t=rec.t[n0:], a=rec.a[n0:])
+    res = identify.identify_record(rec, m, h_stated)
+    r = res["recommended"]
+    assert _rel(r["k"], k) < K_TOL and _rel(r["c"], c) < C_TOL
+    assert res["highpass_hz_free_fall"] == pytest.approx(hp or 0.0, rel=0.05, abs=1e-3)
+    if case == "starts_after_release":
+        assert res["drop_height_from_record_m"] is None
+    else:
+        assert res["drop_height_from_record_m"] == pytest.approx(0.25, rel=0.02)
+
+
+def test_inverted_sensor_refused(front):
+    m, k, c, rec = front
+    with pytest.raises(InputError) as exc:
+        identify.identify_record(dataclasses.replace(rec, a=-rec.a), m, 0.25)
+    assert exc.value.field == "polarity"

@@ -69,7 +69,7 @@ def write_delimited(path, record: AccelerationRecord, *, delimiter=",", decimal=
         fs = f"{record.fs:.{DIGITS}g}".replace(".", decimal)
         header_lines = ["Drop test export", f"Channel{delimiter}{record.channel or 'Z'}",
                         f"Sample rate{delimiter}{fs} Hz"]
-    names = ([f"Time [s]"] if time_column else []) + [f"Acceleration [{units}]"]
+    names = (["Time [s]"] if time_column else []) + [f"Acceleration [{units}]"]
     lines = list(header_lines) + [delimiter.join(names)]
     if time_column:
         t = _fmt(np.asarray(record.t, dtype=float), decimal)

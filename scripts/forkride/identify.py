@@ -16,7 +16,7 @@ from scipy.constants import g as STANDARD_GRAVITY
 from forkride import bounce
 from forkride.errors import InputError
 from forkride.identify_methods import eq5_damping, eq6_stiffness, impacts_method, paper_method, waveform_method
-from forkride.identify_segment import find_impacts, free_fall_highpass_hz
+from forkride.identify_segment import find_impacts, free_fall_highpass_hz, release_time
 
 #: Fitted natural frequencies outside this band are refused (units, sensitivity or filtering
 #: wrong); the domain notes give 15-60 Hz as the plausible band for these wheels.
@@ -97,7 +97,9 @@ def identify_record(record, mass_kg, drop_height_m) -> dict:
         ``natural_frequency_hz`` of the recommended k; ``impacts`` (start_s, end_s,
         contact_time_s, flight_time_s, rebound_speed_m_per_s, peak_m_per_s2); ``n_bounces``;
         ``highpass_hz_free_fall``, the AC-coupling corner read from the first free fall (0 if
-        DC-coupled, None if the release is not in the record), which the waveform fit models.
+        DC-coupled, None if the free fall is not in the record), which the waveform fit models;
+        ``drop_height_from_record_m``, ``g t^2 / 2`` from the release seen in the record to the
+        first touchdown (None if the record starts after the release).
 
     Raises
     ------
@@ -148,7 +150,10 @@ def identify_record(record, mass_kg, drop_height_m) -> dict:
                          + "; ".join(f"{m}: {methods[m].get('error', '')}" for m in METHODS))
     fn = _check_fn(src, rec["k"], mass_kg, rec["method"])
     public = [{k: v for k, v in imp.items() if k not in ("i0", "i1", "area")} for imp in impacts]
+    t_r = release_time(record, impacts[0]["start_s"])
+    h_rec = None if t_r is None else 0.5 * STANDARD_GRAVITY * (impacts[0]["start_s"] - t_r) ** 2
     return {"source": src, "mass_kg": float(mass_kg), "drop_height_m": float(drop_height_m),
+            "drop_height_from_record_m": h_rec,
             "highpass_hz_free_fall": hp if np.isfinite(hp) else None,
             "fs_hz": float(record.fs), "unit_in_file": record.unit_in_file, "methods": methods,
             "recommended": rec, "natural_frequency_hz": fn, "impacts": public,
@@ -280,6 +285,11 @@ def format_text(result: dict) -> str:
     lines.append(f"recommended: k = {rec['k'] / 1e6:.4f} MN/m, c = {rec['c'] / 1e3:.4f} kN s/m "
                  f"({rec['method']}; {rec['reason']})")
     lines.append(f"natural frequency sqrt(k/m)/2pi = {result['natural_frequency_hz']:.2f} Hz")
+    h_rec = result.get("drop_height_from_record_m")
+    if h_rec is not None:
+        warn = "  (differs from the stated height by more than 10 %)" \
+            if abs(h_rec / result["drop_height_m"] - 1) > 0.1 else ""
+        lines.append(f"drop height from release to first touchdown in the record: {h_rec:.3f} m{warn}")
     hp = result.get("highpass_hz_free_fall")
     if hp is not None:
         lines.append("sensor coupling: DC" if hp == 0 else f"sensor coupling: AC, high-pass {hp:.3g} Hz "

@@ -104,6 +104,9 @@ def find_impacts(record):
     d = a - baseline(a, fs)
     sigma = noise_sigma(d)
     top = float(np.max(d))
+    if -float(np.min(d)) > 2.0 * top:
+        raise InputError(src, "polarity", "the impacts point downwards: sensor mounted upside down or "
+                         "sign inverted in the export (contact pulses must be positive)")
     thr = max(PEAK_FRACTION * top, PEAK_SIGMAS * sigma)
     above = d > thr
     if not np.any(above):
@@ -186,24 +189,54 @@ def _longest_run(mask):
     return int(np.max(np.nonzero(d == -1)[0] - np.nonzero(d == 1)[0]))
 
 
+def release_time(record, touchdown_s):
+    """Time of release if the record shows it, else None.
+
+    At release the reading drops by 1 g (the specific force goes from +g to 0), whether the
+    sensor is DC- or AC-coupled. The record must hold at least 10 ms before the drop.
+    """
+    g = STANDARD_GRAVITY
+    fs = float(record.fs)
+    t = np.asarray(record.t, dtype=float)
+    a = np.asarray(record.a, dtype=float)
+    n_lead = int(0.01 * fs)
+    i_end = int(np.searchsorted(t, touchdown_s - 2e-3))
+    if i_end <= 2 * n_lead:
+        return None
+    w = max(1, int(2e-4 * fs))
+    sm = np.convolve(a[:i_end], np.ones(w) / w, mode="same")
+    level = float(np.median(a[:n_lead]))
+    below = np.nonzero(sm[n_lead:] < level - 0.5 * g)[0]
+    if len(below) == 0:
+        return None
+    j = n_lead + int(below[0])
+    return float(t[j])
+
+
 def free_fall_highpass_hz(record, touchdown_s, drop_height_m):
     """High-pass corner from the reading during the first free fall, Hz (0: DC-coupled).
 
     An AC-coupled sensor released at ``t_r`` reads ``-g exp(-2 pi f_c (t - t_r))`` until the first
     touchdown (first-order coupling, settled before release); a DC-coupled one reads 0. The
-    release time follows from the touchdown and the drop height, ``t_r = t_1 - sqrt(2 h / g)``.
+    release is taken from the record (:func:`release_time`) or, if the record starts later,
+    from the touchdown and the drop height, ``t_r = t_1 - sqrt(2 h / g)``. Returns NaN if the
+    free fall in the record is too short.
     """
     g = STANDARD_GRAVITY
     t = np.asarray(record.t, dtype=float)
-    t_r = touchdown_s - np.sqrt(2.0 * drop_height_m / g)
-    sel = (t > t_r + 5e-3) & (t < touchdown_s - 2e-3)
+    t_r = release_time(record, touchdown_s)
+    if t_r is None:
+        t_r = touchdown_s - np.sqrt(2.0 * drop_height_m / g)
+    sel = (t > t_r + 2e-3) & (t < touchdown_s - 2e-3)
     if np.count_nonzero(sel) < 16:
         return float("nan")
     tau, y = t[sel] - t_r, np.asarray(record.a, dtype=float)[sel]
-    if np.mean(y) > -0.5 * g:
-        return 0.0
     from scipy.optimize import minimize_scalar
 
+    w_max = 2.0 * np.pi * 50.0
     sol = minimize_scalar(lambda w: float(np.sum((y + g * np.exp(-w * tau)) ** 2)),
-                          bounds=(0.0, 2.0 * np.pi * 50.0), method="bounded", options={"xatol": 1e-6})
+                          bounds=(0.0, w_max), method="bounded", options={"xatol": 1e-6})
+    # a DC-coupled sensor reads 0 in flight: the decay runs to the bound of the search
+    if sol.x > 0.98 * w_max or abs(np.mean(y)) < 0.05 * g and np.std(y) < 0.1 * g:
+        return 0.0
     return float(sol.x / (2.0 * np.pi))

@@ -101,3 +101,23 @@ def test_rolling_road_is_continuous_with_bounded_slope():
     a = np.sqrt(2 * R * h - h * h)
     assert rate["rolling"] < 1.1 * v * a / (R - h)
     assert rate["pulse"] > 10 * v * a / (R - h)
+
+
+def test_rigid_mount_option_uses_the_two_dof_limit():
+    """Rigid mounts: each wheel moves with the body point above it, x_wf'' = x_b'' - l_f theta''."""
+    r = ride.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"],
+                           {**CFG["road"], "harmonics": 20}, {**SHORT, "rigid_mount": True})
+    m = r["metrics"]
+    assert m["choices"]["rigid_mount"] is True
+    assert len(m["natural_frequencies_hz"]) == 2  # pitch and bounce only
+    p = halfcar.params_from_config(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"])
+    ts = r["timeseries"]
+    com, seat = ts["body_com_acc_m_s2"].to_numpy(), ts["seat_acc_m_s2"].to_numpy()
+    theta_dd = (seat - com) / p.seat_offset_m
+    fs = SHORT["fs_hz"]
+    for col, lever in (("x_wf_m", -p.l_f), ("x_wr_m", p.l_r)):
+        x = ts[col].to_numpy()
+        xdd = (x[2:] - 2 * x[1:-1] + x[:-2]) * fs**2  # 20 harmonics (23 Hz) at 1 kHz: error ~0.2 %
+        expect = (com + lever * theta_dd)[1:-1]
+        assert np.abs(xdd - expect).max() < 0.01 * np.abs(expect).max()
+    assert 4.0 <= m["com_peak_hz"] <= 5.0

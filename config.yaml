@@ -77,6 +77,7 @@ analysis:
   comfort_band_hz: [2.5, 5.5]
   peak_band_hz: [4.0, 5.0]
   daily_exposure_h: 8.0
+  rigid_mount: false           # true: body bolted to the axles (the limit of stiff mounts)
 
 # Parametric study (paper Figs 12-13) and the k x c comfort map.
 parametric:

@@ -116,6 +116,7 @@ properties:
       comfort_band_hz: {$ref: "#/$defs/band", description: "Band whose r.m.s. is reported (paper: 2.5-5.5 Hz, neck and lumbar resonances).", default: [2.5, 5.5]}
       peak_band_hz: {$ref: "#/$defs/band", description: "Band of the paper's spectral peak (4-5 Hz).", default: [4.0, 5.0]}
       daily_exposure_h: {type: number, description: Daily driving time for A(8) in hours., default: 8.0, exclusiveMinimum: 0, maximum: 24}
+      rigid_mount: {type: boolean, description: "Use the rigid-mount limit (body bolted to the axles) instead of the mount stiffness and damping of vehicle.mount.", default: false}
   parametric:
     type: object
     description: Parametric study (paper Figs 12-13) and the k x c comfort map.

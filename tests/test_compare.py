@@ -70,8 +70,13 @@ def test_quality_items_list_every_rejection_and_flag():
             ("aa", "rear"): {"status": "fitted", "reason": "", "drops": [],
                              "flags": [{"code": "mass", "message": "mass far off"}]}}
     man = {"aa": {"manifest_path": "raw_data/aa/supplier.yaml", "status": "accepted", "reason": ""}}
-    q = compare.quality_items(man, fits, [{"supplier": "Bad Id", "item": "raw_data/Bad Id", "reason": "slug"}])
-    assert q["rejected_count"] == 3 and q["flagged_count"] == 1
+    rides = {("aa", "loaded"): {"metrics": {"wheel_lift_off": True, "min_tire_force_front_n": 900.0,
+                                             "min_tire_force_rear_n": -2300.0}},
+             ("aa", "unloaded"): {"metrics": {"wheel_lift_off": False}}}
+    q = compare.quality_items(man, fits, [{"supplier": "Bad Id", "item": "raw_data/Bad Id", "reason": "slug"}],
+                              rides)
+    assert q["rejected_count"] == 3 and q["flagged_count"] == 2
+    assert any("-2.3 kN" in i["reason"] for i in q["items"] if i["kind"] == "model validity")
     assert {i["item"] for i in q["items"] if i["status"] == "rejected"} == {
         "raw_data/Bad Id", "raw_data/aa/f1.csv", "aa front tire"}
 

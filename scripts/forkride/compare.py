@@ -123,8 +123,12 @@ def verdicts(table: pd.DataFrame, order: list[str], case_labels: dict, action_va
     return out
 
 
-def quality_items(manifests: dict, fits: dict, refused_folders: list[dict]) -> dict:
-    """Every input item with its status (accepted, rejected, flagged) and reason."""
+def quality_items(manifests: dict, fits: dict, refused_folders: list[dict], rides: dict | None = None) -> dict:
+    """Every input item with its status (accepted, rejected, flagged) and reason.
+
+    Ride results are flagged where the linear tire model leaves its range: a tire force that goes
+    tensile means the real wheel would lift off the floor.
+    """
     items = [{"supplier": r["supplier"], "item": r["item"], "kind": "supplier folder",
               "status": "rejected", "reason": r["reason"]} for r in refused_folders]
     for supplier, man in sorted(manifests.items()):
@@ -142,6 +146,14 @@ def quality_items(manifests: dict, fits: dict, refused_folders: list[dict]) -> d
         for flag in fit.get("flags", []):
             items.append({"supplier": supplier, "item": f"{supplier} {pos} tire", "kind": "plausibility",
                           "status": "flagged", "reason": flag["message"]})
+    for (supplier, case), ride in sorted((rides or {}).items()):
+        m = ride.get("metrics") or {}
+        if m.get("wheel_lift_off"):
+            low = min(m["min_tire_force_front_n"], m["min_tire_force_rear_n"])
+            items.append({"supplier": supplier, "item": f"{supplier} ride, {case}", "kind": "model validity",
+                          "status": "flagged",
+                          "reason": f"tire force goes tensile (minimum {low / 1000:.1f} kN): the wheel would "
+                                    "lift off, beyond the linear tire model"})
     return {"items": items,
             "rejected_count": sum(i["status"] == "rejected" for i in items),
             "flagged_count": sum(i["status"] == "flagged" for i in items)}

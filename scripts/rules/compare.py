@@ -23,5 +23,5 @@ write_json(snakemake.output.summary, {
     "cases": p.cases,
     "config": cfg,
 }, schema="forkride.comparison")
-write_json(snakemake.output.quality, compare.quality_items(manifests, fits, p.refused_folders),
+write_json(snakemake.output.quality, compare.quality_items(manifests, fits, p.refused_folders, rides),
            schema="forkride.quality")

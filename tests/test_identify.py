@@ -265,3 +265,23 @@ def test_inverted_sensor_refused(front):
     with pytest.raises(InputError) as exc:
         identify.identify_record(dataclasses.replace(rec, a=-rec.a), m, 0.25)
     assert exc.value.field == "polarity"
+
+
+def test_record_ending_mid_contact_is_still_fitted(front):
+    m, k, c, rec = front
+    kin = bounce.simulate_kinematics(k, c, m, 0.25, t_release_s=0.05)
+    n = int((kin.t_touch[4] + 0.3 * kin.contact_time_s[4]) * rec.fs)  # cut inside the 5th contact
+    res = identify.identify_record(dataclasses.replace(rec, t=rec.t[:n], a=rec.a[:n]), m, 0.25)
+    assert _rel(res["recommended"]["k"], k) < K_TOL and _rel(res["recommended"]["c"], c) < C_TOL
+    assert res["n_bounces"] == 4
+
+
+def test_paper_method_reports_its_sensitivity_to_n():
+    h0, eps, m = 0.25, 0.7, 58.1
+    dt = eps**8 * np.sqrt(h0 / G * (np.pi**2 + np.log(eps) ** 2))
+    out = paper_method([{"contact_time_s": dt}] * 8, m, h0)
+    e7 = eq7_restitution(dt, 7, h0)
+    e9 = eq7_restitution(dt, 9, h0)
+    assert e7 < eps < e9  # fewer bounces counted -> lower restitution -> more damping
+    assert out["c_n_minus_1"] == pytest.approx(eq5_damping(e7, dt, m)) and out["c_n_minus_1"] > out["c"] > out["c_n_plus_1"]
+    assert out["k_n_plus_1"] == pytest.approx(eq6_stiffness(e9, dt, m))

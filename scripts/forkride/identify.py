@@ -279,6 +279,9 @@ def format_text(result: dict) -> str:
                     f"NRMSE {r['nrmse']:.4f}")
         elif m == "impacts":
             note = f"{r['n_used']} impacts used"
+        elif m == "paper" and np.isfinite(r.get("c_n_minus_1", np.nan)):
+            note = (f"with n-1 / n+1: c {r['c_n_minus_1'] / 1e3:.3f} / {r['c_n_plus_1'] / 1e3:.3f} kN s/m "
+                    "(Eq. 7 is ill-conditioned in n)")
         lines.append(f"{m:<9} {r['k'] / 1e6:9.4f} {r['c'] / 1e3:11.4f} {r['eps']:6.3f} "
                      f"{1e3 * r['contact_time_s']:8.3f} {r['n_bounces']:3d}  {note}")
     rec = result["recommended"]

@@ -74,8 +74,20 @@ def paper_method(impacts, mass_kg, drop_height_m):
     dt = impacts[0]["contact_time_s"]
     n = len(impacts)
     eps = eq7_restitution(dt, n, drop_height_m)
+    # n is a count that depends on where the last, smallest bounce is still seen: show what one
+    # bounce more or less does to the result
+    spread = {}
+    for nn in (n - 1, n + 1):
+        try:
+            e = eq7_restitution(dt, nn, drop_height_m) if nn >= 1 else float("nan")
+        except ValueError:
+            e = float("nan")
+        spread[nn] = (eq6_stiffness(e, dt, mass_kg), eq5_damping(e, dt, mass_kg)) if np.isfinite(e) \
+            else (float("nan"), float("nan"))
     return {"k": eq6_stiffness(eps, dt, mass_kg), "c": eq5_damping(eps, dt, mass_kg), "eps": eps,
             "contact_time_s": dt, "n_bounces": n,
+            "k_n_minus_1": spread[n - 1][0], "k_n_plus_1": spread[n + 1][0],
+            "c_n_minus_1": spread[n - 1][1], "c_n_plus_1": spread[n + 1][1],
             "assumptions": "Eq. 7: bouncing stops when the rebound height eps^2n h0 reaches m g / k"}
 
 

@@ -148,6 +148,8 @@ def find_impacts(record):
         # the flight level, so the jump follows the minimum of the lightly smoothed signal
         nxt = lobes[k + 1][0] if k + 1 < len(lobes) else len(a)
         hi_end = min(nxt - 2, f + max(lobe_len // 2, 8))
+        if hi_end - f < 4:  # the record ends (or the next lobe starts) before this lift-off
+            continue
         w = max(1, int(1e-4 * fs))
         sm = np.convolve(d[f:hi_end + w], np.ones(w) / w, mode="same") if hi_end > f else d[f:f + 1]
         jmin = f + int(np.argmin(sm[: max(1, hi_end - f)]))

@@ -234,3 +234,25 @@ def test_missing_file(tmp_path):
 
 def test_too_few_samples(tmp_path):
     _refused(_csv(tmp_path, _rows(n=5)), "acceleration")
+
+
+def _variant_text(rec, kind):
+    g = [f"{v:.9g}" for v in rec.a / G]
+    t = [f"{v:.9g}" for v in rec.t]
+    comma = [f"{ti};{ai}".replace(".", ",") for ti, ai in zip(t, g)]
+    return {
+        "crlf_bom_quoted": "\ufeff\"Time [s]\";\"Acc [g]\"\r\n" + "\r\n".join(comma) + "\r\n",
+        "whitespace": "time [s]   acc [g]\n" + "\n".join(f"{ti}   {ai}" for ti, ai in zip(t, g)) + "\n",
+        "index_column": "Index;Time [s];Acc [g]\n" + "\n".join(f"{i};{r}" for i, r in enumerate(comma)) + "\n",
+        "rate_in_khz": "Sample rate: 51.2 kHz\nAcc [g]\n" + "\n".join(g) + "\n",
+        "step_in_header": "dt = 1.953125e-5 s\nUnit: g\n" + "\n".join(g) + "\n",
+        "trailing_separator": "Time [s];Acc [g];\n" + "\n".join(r + ";" for r in comma) + "\n",
+    }[kind]
+
+
+@pytest.mark.parametrize("kind", ["crlf_bom_quoted", "whitespace", "index_column", "rate_in_khz",
+                                  "step_in_header", "trailing_separator"])
+def test_delimited_variants(tmp_path, rec, kind):
+    p = tmp_path / f"{kind}.txt"
+    p.write_bytes(_variant_text(rec, kind).encode("utf-8"))
+    _same(readers.read(p), rec, "delimited", "g", atol=1e-5)

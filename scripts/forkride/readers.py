@@ -2,7 +2,7 @@
 
 Formats (domain notes, section 3), chosen by content, not by file extension:
 
-- ``delimited``: comma, semicolon or tab separated text; header lines before the data; decimal
+- ``delimited``: comma, semicolon, tab (or white-space) separated text; header lines; decimal
   comma; a time column, or a sample rate in the header or from the caller; units in the header;
 - ``pulse``: B&K PULSE LabShop ASCII, ``Key:<TAB>Value`` header then ``index<TAB>x<TAB>y`` rows;
 - ``uff58`` / ``uff58b``: UFF dataset 58 time records, ASCII or binary, through pyuff.
@@ -237,6 +237,15 @@ def _numeric_layout(line: str):
                     dec = None if delim != "," else "."
                 return delim, dec, len(fields)
             return None
+    if len(s.split()) > 1:  # white-space separated columns, as some loggers write
+        fields = s.split()
+        for dec in (".", ","):
+            try:
+                [float(f.replace(",", ".")) if dec == "," else float(f) for f in fields]
+            except ValueError:
+                continue
+            return " ", (dec if any(dec in f for f in fields) else None), len(fields)
+        return None
     for dec in (".", ","):
         try:
             float(s.replace(",", ".") if dec == "," else s)
@@ -279,7 +288,16 @@ def _read_delimited(source, text, fs_hz, units) -> AccelerationRecord:
     names = []
     if header:
         last = header[-1]
-        parts = [p.strip() for p in (last.split(delim) if delim else [last])]
+        if delim == " ":  # "time [s]  acc [g]": a unit in brackets belongs to the name before it
+            parts = []
+            for tok in last.split():
+                if parts and tok[:1] in "[(":
+                    parts[-1] += " " + tok
+                else:
+                    parts.append(tok)
+        else:
+            parts = last.split(delim) if delim else [last]
+        parts = [p.strip().strip('"').strip("'").strip() for p in parts]
         if len(parts) >= ncol and not _UNIT_KEY.match(last):
             names = parts[:ncol]
     meta = {"header": "\n".join(header)[:4000]}
@@ -335,7 +353,8 @@ def _read_delimited(source, text, fs_hz, units) -> AccelerationRecord:
     import pandas as pd
 
     try:
-        frame = pd.read_csv(io.StringIO(body), sep=delim if delim else ";", decimal=dec, header=None,
+        sep = r"\s+" if delim == " " else delim if delim else ";"
+        frame = pd.read_csv(io.StringIO(body), sep=sep, decimal=dec, header=None,
                             dtype=float, engine="c", skip_blank_lines=True, comment=None,
                             usecols=range(ncol))
     except (ValueError, pd.errors.ParserError) as exc:

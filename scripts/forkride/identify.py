@@ -198,7 +198,8 @@ def combine_drops(results: list[dict]) -> dict:
     -------
     dict
         ``n_drops``, ``sources``; ``methods``: per method ``k_mean``, ``k_std``, ``c_mean``,
-        ``c_std``, ``count`` (std with ddof=1, 0 for one drop); ``recommended``: k, c (means of
+        ``c_std``, ``count`` (std with ddof=1, 0 for one drop), ``eps_mean``,
+        ``contact_time_s_mean``; ``recommended``: k, c (means of
         the chosen method), k_std, c_std, count, ``k_spread_rel``/``c_spread_rel`` (std / mean),
         ``method`` and ``reason``. The method is the one recommended for most drops (ties go
         to waveform, then impacts, then paper).
@@ -207,10 +208,13 @@ def combine_drops(results: list[dict]) -> dict:
         raise ValueError("The parameter 'results' must hold at least one drop.")
     per = {}
     for m in METHODS:
-        ks = np.array([r["methods"][m]["k"] for r in results if "k" in r["methods"].get(m, {})])
-        cs = np.array([r["methods"][m]["c"] for r in results if "k" in r["methods"].get(m, {})])
+        ok = [r["methods"][m] for r in results if "k" in r["methods"].get(m, {})]
+        ks = np.array([q["k"] for q in ok])
+        cs = np.array([q["c"] for q in ok])
         if len(ks):
             per[m] = {"k_mean": float(ks.mean()), "c_mean": float(cs.mean()), "count": int(len(ks)),
+                      "eps_mean": float(np.nanmean([q["eps"] for q in ok])),
+                      "contact_time_s_mean": float(np.nanmean([q["contact_time_s"] for q in ok])),
                       "k_std": float(ks.std(ddof=1)) if len(ks) > 1 else 0.0,
                       "c_std": float(cs.std(ddof=1)) if len(cs) > 1 else 0.0}
     votes = [r["recommended"]["method"] for r in results]

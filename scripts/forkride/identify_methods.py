@@ -232,35 +232,41 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None)
         t = t_all[lo:hi]
         edges = np.concatenate([t - 0.5 / fs, t[-1:] + 0.5 / fs])
         tc = 0.5 * (t[0] + t[-1])
-        wins.append((t, y_all[lo:hi], edges, tc))
+        u = (t - tc) * fs * 1e-3
+        # orthonormal basis of the fixed baseline terms 1, t, t^2, factored once per window
+        q0 = np.linalg.qr(np.column_stack([np.ones_like(u), u, u * u]))[0]
+        wins.append((t, y_all[lo:hi], edges, tc, q0))
     nw = len(wins)
     t0_init = np.array([impacts[i]["start_s"] for i in idx])
     v_init = np.array([v0_list[i] for i in idx])
     g = STANDARD_GRAVITY
-    sos = bounce.highpass_sos(highpass_hz, fs) if highpass_hz else None
+    ba = signal.sos2tf(bounce.highpass_sos(highpass_hz, fs)) if highpass_hz else None
 
     def model(p):
         k, c = np.exp(p[0]), np.exp(p[1])
         out = []
-        for j, (t, y, edges, tc) in enumerate(wins):
+        for j, (t, y, edges, tc, q0) in enumerate(wins):
             t0 = t0_init[j] + p[2 + j] / fs
             v0 = v_init[j] * np.exp(p[2 + nw + j])
             ve = _single_contact_velocity(edges, t0, v0, k, c, mass_kg)
             s = np.diff(ve) * fs + g
             w = ve[1:] + g * (edges[1:] - tc)
-            if sos is not None:  # the window starts in flight (s = 0): a zero filter state is exact
-                s = signal.sosfilt(sos, s)
-            u = (t - tc) * fs * 1e-3
-            basis = np.column_stack([np.ones_like(t), u, u * u, w])
-            beta = np.linalg.lstsq(basis, y - s, rcond=None)[0]
-            out.append((y - s - basis @ beta, beta))
+            if ba is not None:  # the window starts in flight (s = 0): a zero filter state is exact
+                s = signal.lfilter(ba[0], ba[1], s)
+            # variable projection: remove the fixed baseline terms, then the W term
+            r = y - s
+            r = r - q0 @ (q0.T @ r)
+            w0 = w - q0 @ (q0.T @ w)
+            ww = float(w0 @ w0)
+            b_w = float(w0 @ r) / ww if ww > 0 else 0.0
+            out.append((r - b_w * w0, b_w))
         return out
 
     def resid(p):
         try:
             return np.concatenate([r for r, _ in model(p)])
         except (ValueError, FloatingPointError):
-            return np.full(sum(len(w[0]) for w in wins), 1e6)
+            return np.full(sum(len(win[0]) for win in wins), 1e6)
 
     x0 = np.concatenate([np.log([k0, c0]), np.zeros(nw), np.zeros(nw)])
     # Levenberg-Marquardt (MINPACK, QR-based): for a tall Jacobian of ~1e4 x 14 it is much
@@ -269,7 +275,7 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None)
                         max_nfev=60 * len(x0))
     parts = model(sol.x)
     r = np.concatenate([q for q, _ in parts])
-    y_fit = np.concatenate([w[1] for w in wins])
+    y_fit = np.concatenate([win[1] for win in wins])
     n_obs, n_par = len(r), len(sol.x) + 4 * nw
     s2 = float(r @ r) / max(1, n_obs - n_par)
     # Jacobian for the covariance by forward differences at the solution, with steps far above
@@ -289,7 +295,9 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None)
     k, c = map(float, np.exp(sol.x[:2]))
     t0_fit = t0_init + sol.x[2:2 + nw] / fs
     v_fit = v_init * np.exp(sol.x[2 + nw:])
-    hp_est = float(np.median([-b[3] for _, b in parts]) / (2.0 * np.pi))
+    # the W coefficient is taken after the baseline terms are projected out: for a corner far
+    # below 1 / window length this is still the unmodelled -w_c to first order
+    hp_est = float(np.median([-b for _, b in parts]) / (2.0 * np.pi))
     try:
         eps = bounce.restitution(v_fit[0], k, c, mass_kg)
         dt = bounce.contact_time(v_fit[0], k, c, mass_kg)

@@ -83,7 +83,7 @@ def test_spectrum_and_overlay_shade_the_band(tmp_path, ride_frames):
     _, spec = ride_frames
     plots.ride_spectrum(spec, tmp_path / "s.svg", title="spectrum", band_hz=(2.5, 5.5))
     labels = _texts(tmp_path / "s.svg")
-    assert "2.5–5.5 Hz" in labels and "frequency [Hz]" in labels and "amplitude [m/s²]" in labels
+    assert "2.5–5.5 Hz band" in labels and "frequency [Hz]" in labels and "amplitude [m/s²]" in labels
     spectra = {"acme": spec, plots.REFERENCE: spec * 1.1, "rejected-co": pd.DataFrame()}
     plots.spectra_overlay(spectra, tmp_path / "o.svg", title="overlay")
     labels = _texts(tmp_path / "o.svg")

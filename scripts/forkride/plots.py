@@ -47,8 +47,10 @@ LINESTYLES = ("-", "--", "-.", ":", (0, (6, 1.5, 1, 1.5, 1, 1.5)))
 EU_ACTION_M_S2 = 0.5
 EU_LIMIT_M_S2 = 1.15
 
-#: Print width of a full-width figure on A4 with 18 mm margins, in inches.
+#: Print width of a full-width figure on A4 with 17 mm margins, in inches; the half-width
+#: figures (drop tests, spectra) are printed two side by side (front/rear, unloaded/loaded).
 FULL_WIDTH_IN = 6.6
+HALF_WIDTH_IN = 3.25
 #: Points kept per trace after min/max decimation: far above what a printed line resolves,
 #: far below the 40 000 samples of a 20 s record at 2 kHz.
 MAX_POINTS = 1200
@@ -57,6 +59,11 @@ SWEEP_WINDOW_S = 4.0
 
 STYLE = {
     "svg.hashsalt": "forkride",
+    # No tick marks (the grid carries the scale): a third fewer SVG elements to draw.
+    "xtick.major.size": 0,
+    "ytick.major.size": 0,
+    "xtick.major.pad": 3,
+    "ytick.major.pad": 3,
     "svg.fonttype": "none",
     "svg.image_inline": True,
     "path.simplify": True,
@@ -199,9 +206,8 @@ def _shade_band(ax, band_hz) -> None:
     if band_hz is None:
         return
     lo, hi = band_hz
-    ax.axvspan(lo, hi, color="#f2c14e", alpha=0.22, lw=0, zorder=0)
-    ax.text((lo + hi) / 2, 0.98, f"{lo:g}–{hi:g} Hz", transform=ax.get_xaxis_transform(),
-            ha="center", va="top", fontsize=7, color="#8a6d1a")
+    # Named in the legend, not on the plot: the spectral peaks rise through the band.
+    ax.axvspan(lo, hi, color="#f2c14e", alpha=0.28, lw=0, zorder=0, label=f"{lo:g}–{hi:g} Hz band")
 
 
 def _spectrum_xlim(frames, band_hz) -> float:
@@ -231,7 +237,7 @@ def bounce_overlay(trace: pd.DataFrame, path, *, title: str, nrmse: float | None
     """
     cols = ["t_s", "measured_m_s2"]
     with matplotlib.rc_context(STYLE):
-        fig, (ax,) = _new_figure(height_in=2.5)
+        fig, (ax,) = _new_figure(width_in=HALF_WIDTH_IN, height_in=2.45)
         ax.set_title(title)
         if not _has_data(trace, cols):
             _empty_message(ax, "no accepted drop")
@@ -248,7 +254,8 @@ def bounce_overlay(trace: pd.DataFrame, path, *, title: str, nrmse: float | None
             ax.set_xlim(float(np.nanmin(t)), float(np.nanmax(t)))
             ax.set_xlabel("time [s]")
             ax.set_ylabel(f"acceleration [{A_UNIT}]")
-            _legend_above(ax)
+            # The bounces decay: the upper right corner is free.
+            ax.legend(loc="upper right", fontsize=6.8, handlelength=1.6)
         return _save(fig, path)
 
 
@@ -261,7 +268,7 @@ def ride_time_history(ts: pd.DataFrame, path, *, title: str):
         ``seat_acc_weighted_m_s2`` [m/s^2] (ISO 2631-1 W_k weighted).
     """
     with matplotlib.rc_context(STYLE):
-        fig, axes = _new_figure(height_in=3.6, nrows=2)
+        fig, axes = _new_figure(height_in=3.2, nrows=2)
         axes[0].set_title(title)
         if not _has_data(ts, ["t_s", "body_com_acc_m_s2"]):
             _empty_message(axes[0], "not evaluated")
@@ -296,7 +303,7 @@ def ride_spectrum(spec: pd.DataFrame, path, *, title: str, band_hz=(2.5, 5.5)):
     band_hz : (low, high) band to shade [Hz]; ``None`` for none.
     """
     with matplotlib.rc_context(STYLE):
-        fig, (ax,) = _new_figure(height_in=2.6)
+        fig, (ax,) = _new_figure(width_in=HALF_WIDTH_IN, height_in=2.45)
         ax.set_title(title)
         if not _has_data(spec, ["f_hz", "com_amplitude_m_s2"]):
             _empty_message(ax, "not evaluated")
@@ -315,7 +322,7 @@ def ride_spectrum(spec: pd.DataFrame, path, *, title: str, band_hz=(2.5, 5.5)):
         ax.set_ylim(bottom=0)
         ax.set_xlabel("frequency [Hz]")
         ax.set_ylabel(f"amplitude [{A_UNIT}]")
-        ax.legend(loc="upper right", bbox_to_anchor=(1.0, 0.9))
+        ax.legend(loc="upper right", bbox_to_anchor=(1.0, 0.9), fontsize=6.8, handlelength=1.6)
         return _save(fig, path)
 
 

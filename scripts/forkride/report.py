@@ -359,6 +359,8 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
             "reason": any_row.get("reason", "") or manifest.get("reason", ""),
             "verdict": verdicts.get(sid, ""),
             "rows": case_rows, "positions": positions, "ride": ride,
+            "evaluated_cases": [c for c in cases if ride[c]["status"] == "evaluated"
+                                or (not ride[c]["status"] and ride[c]["spectrum_figure"])],
             "mean_aw": (sum(aws) / len(aws)) if aws and all(_is_num(a) for a in aws) else None,
             "used_reference": [p["position"] for p in positions
                                if sid != REFERENCE and (p["status"] == "reference"

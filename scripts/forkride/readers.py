@@ -189,6 +189,16 @@ def read(path, *, fs_hz=None, units=None, max_bytes=64 * 2**20) -> AccelerationR
     fmt = _detect(head)
     if fmt.startswith("uff"):
         return _read_uff(source, size, head, fmt, units)
+    if fmt == "pulse":
+        # encoding first (the more specific fault); a character cut by the end of the head is fine
+        if b"\x00" in head:
+            _decode(source, head)
+        try:
+            head.decode("utf-8-sig")
+        except UnicodeDecodeError as exc:
+            if len(head) == size or exc.start < len(head) - 4:
+                raise InputError(source, "encoding", f"not UTF-8 text (byte {exc.start})") from None
+        _check_pulse_size(source, head.decode("utf-8", errors="replace"), size)
     with open(path, "rb") as fh:
         text = _decode(source, fh.read())
     if not text.strip():
@@ -392,6 +402,16 @@ def _read_delimited(source, text, fs_hz, units) -> AccelerationRecord:
 
 # --------------------------------------------------------------------------------------------- #
 # B&K PULSE LabShop ASCII
+
+def _check_pulse_size(source, head_text, size):
+    """Refuse an ``X-Axis size`` the file cannot hold, from the header alone, before reading data."""
+    m = re.search(r"^X-Axis size:\t?\s*([0-9]+)\s*$", head_text, flags=re.M)
+    if m:
+        n = int(m.group(1))
+        # each row "i<TAB>x<TAB>y\n" takes at least 6 bytes
+        if n > MAX_SAMPLES or n * 6 > size:
+            raise InputError(source, "X-Axis size", f"{n} samples cannot be in a file of {size} bytes")
+
 
 def _read_pulse(source, text, units) -> AccelerationRecord:
     lines = text.splitlines()

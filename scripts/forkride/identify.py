@@ -104,8 +104,9 @@ def identify_record(record, mass_kg, drop_height_m) -> dict:
     Raises
     ------
     InputError
-        Clipped impacts, fewer than two impacts, natural frequency outside 5-200 Hz, an
-        acceleration scale inconsistent with the flight times, or no method succeeding.
+        Clipped impacts, downward (inverted) pulses, fewer than two impacts, natural frequency
+        outside 5-200 Hz, an acceleration scale inconsistent with the flight times (units or
+        sensitivity wrong), bad mass or drop height, or no method succeeding.
     """
     src = record.source
     _check_inputs(src, mass_kg, drop_height_m)

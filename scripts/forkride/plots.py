@@ -237,7 +237,7 @@ def bounce_overlay(trace: pd.DataFrame, path, *, title: str, nrmse: float | None
     """
     cols = ["t_s", "measured_m_s2"]
     with matplotlib.rc_context(STYLE):
-        fig, (ax,) = _new_figure(width_in=HALF_WIDTH_IN, height_in=2.45)
+        fig, (ax,) = _new_figure(width_in=HALF_WIDTH_IN, height_in=2.2)
         ax.set_title(title)
         if not _has_data(trace, cols):
             _empty_message(ax, "no accepted drop")
@@ -303,7 +303,7 @@ def ride_spectrum(spec: pd.DataFrame, path, *, title: str, band_hz=(2.5, 5.5)):
     band_hz : (low, high) band to shade [Hz]; ``None`` for none.
     """
     with matplotlib.rc_context(STYLE):
-        fig, (ax,) = _new_figure(width_in=HALF_WIDTH_IN, height_in=2.45)
+        fig, (ax,) = _new_figure(width_in=HALF_WIDTH_IN, height_in=2.2)
         ax.set_title(title)
         if not _has_data(spec, ["f_hz", "com_amplitude_m_s2"]):
             _empty_message(ax, "not evaluated")

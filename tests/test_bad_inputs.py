@@ -129,6 +129,7 @@ def test_corpus_is_reproduced_by_its_script(tmp_path, monkeypatch):
     """The committed files are exactly what the seeded script writes."""
     monkeypatch.setattr(make_corpus, "SUPPLIERS", tmp_path / "suppliers")
     monkeypatch.setattr(make_corpus, "EXPECTED", tmp_path / "expected.yaml")
+    monkeypatch.setattr(make_corpus, "README", tmp_path / "README.md")
     make_corpus.build()
     committed = CORPUS / "suppliers"
     new = sorted(p.relative_to(tmp_path / "suppliers") for p in (tmp_path / "suppliers").rglob("*") if p.is_file())
@@ -137,6 +138,7 @@ def test_corpus_is_reproduced_by_its_script(tmp_path, monkeypatch):
     changed = [str(p) for p in new if (tmp_path / "suppliers" / p).read_bytes() != (committed / p).read_bytes()]
     assert changed == []
     assert (tmp_path / "expected.yaml").read_bytes() == (CORPUS / "expected.yaml").read_bytes()
+    assert (tmp_path / "README.md").read_bytes() == (CORPUS / "README.md").read_bytes()
 
 
 # --------------------------------------------------------------------------------------------- #

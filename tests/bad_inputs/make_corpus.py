@@ -32,6 +32,7 @@ from forkride import bounce, exports
 HERE = Path(__file__).resolve().parent
 SUPPLIERS = HERE / "suppliers"
 EXPECTED = HERE / "expected.yaml"
+README = HERE / "README.md"
 SEED = 20261213
 MAX_CORPUS_BYTES = 3 * 2**20
 
@@ -633,6 +634,43 @@ def build() -> None:
               "# test_time: made by make_corpus.install() (symlinks, sparse files), not committed.\n")
     EXPECTED.write_text(header + yaml.safe_dump({"cases": expected}, sort_keys=False, allow_unicode=True,
                                                 width=120), encoding="utf-8")
+    README.write_text(readme(), encoding="utf-8")
+
+
+def _cell(text) -> str:
+    if isinstance(text, list):
+        text = " / ".join(text)
+    return str(text).replace("|", "\\|").replace("<", "&lt;").replace(">", "&gt;") or "–"
+
+
+def readme() -> str:
+    """tests/bad_inputs/README.md: what the corpus holds and what each item must give."""
+    lines = [
+        "# Bad and hostile supplier input",
+        "",
+        "Supplier folders ready to be copied into `raw_data/`, each item with the outcome the pipeline must give",
+        "it (`expected.yaml`). Everything here is written by `make_corpus.py` (seeded); re-create it with",
+        "`python tests/bad_inputs/make_corpus.py`, and copy it into a data folder, with the cases that cannot live",
+        "in git (symlinks leading out, sparse oversized files), with",
+        "`python tests/bad_inputs/make_corpus.py --install RAW_DATA --bait DIR` (DIR outside RAW_DATA).",
+        "",
+        "`tests/test_bad_inputs.py` puts every item through the piece that must refuse it and runs the whole",
+        "workflow over the demo suppliers plus this corpus; `tests/test_interrupt.py` kills a run and resumes it.",
+        "",
+        f"{sum(c.status == 'rejected' for c in CASES)} rejected, "
+        f"{sum(c.status == 'flagged' for c in CASES)} flagged and {sum(c.status == 'accepted' for c in CASES)} "
+        "accepted items. Stage: where the item must be stopped (reader: `forkride.readers.read`; identify:",
+        "`forkride.identify.identify_record`; reference: the manifest's file check; manifest:",
+        "`forkride.manifest.load_manifest`; folder: supplier discovery). *: made at install time.",
+        "",
+        "| item | format | stage | expected | reason contains | case |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for c in CASES:
+        item = c.item.replace("|", "\\|")
+        lines.append(f"| `{item}`{'*' if c.test_time else ''} | {c.fmt} | {c.stage} | {c.status} | "
+                     f"{_cell(c.reason)} | {_cell(c.what)} |")
+    return "\n".join(lines) + "\n"
 
 
 def load_expected() -> dict:

@@ -148,3 +148,18 @@ def test_hostile_labels_are_drawn_literally(tmp_path, ride_frames):
     raw = (tmp_path / "h.svg").read_text()
     assert "<script>" not in raw  # escaped as SVG text
     assert "$x^2$" in _texts(tmp_path / "h.svg")  # mathtext off: the dollar signs are printed
+
+
+def test_long_titles_are_shrunk_or_wrapped_not_clipped(tmp_path, ride_frames):
+    _, spec = ride_frames
+    title = "a-rather-long-supplier-name: acceleration spectrum, 1,130 kg load"
+    plots.ride_spectrum(spec, tmp_path / "t.svg", title=title)
+    root = ET.parse(tmp_path / "t.svg").getroot()
+    drawn = [el for el in root.iter(f"{SVG}text") if "supplier" in "".join(el.itertext())
+             or "load" in "".join(el.itertext())]
+    text = " ".join(" ".join(el.itertext()) for el in drawn)
+    assert "a-rather-long-supplier-name:" in text and "1,130 kg load" in text
+    # wrapped: the two halves are two lines (two text elements), none clipped at the edge
+    lines = ["".join(el.itertext()) for el in drawn]
+    assert any("supplier-name" in t and "kg load" not in t for t in lines)
+    assert any("kg load" in t and "supplier-name" not in t for t in lines)

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 import re
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -180,6 +181,21 @@ def _legend_above(ax, ncol: int = 2) -> None:
                   borderaxespad=0.15, handlelength=1.8, columnspacing=1.2)
 
 
+def _set_title(ax, title: str, width_in: float) -> None:
+    """Left-aligned title, shrunk (then wrapped) to fit the figure width; never clipped."""
+    avail = width_in - 0.55  # the y tick labels and axis label take the left margin
+    size = float(STYLE["axes.titlesize"])
+
+    def width(text, fs):  # DejaVu Sans Bold averages about 0.62 em per character
+        return max((len(line) for line in text.split("\n")), default=0) * 0.62 * fs / 72
+
+    while size > 7.5 and width(title, size) > avail:
+        size -= 0.5
+    if width(title, size) > avail:
+        title = textwrap.fill(title, max(int(avail / (0.62 * size / 72)), 10))
+    ax.set_title(title, fontsize=size)
+
+
 def _empty_message(ax, message: str) -> None:
     ax.set_xticks([])
     ax.set_yticks([])
@@ -238,7 +254,7 @@ def bounce_overlay(trace: pd.DataFrame, path, *, title: str, nrmse: float | None
     cols = ["t_s", "measured_m_s2"]
     with matplotlib.rc_context(STYLE):
         fig, (ax,) = _new_figure(width_in=HALF_WIDTH_IN, height_in=2.2)
-        ax.set_title(title)
+        _set_title(ax, title, HALF_WIDTH_IN)
         if not _has_data(trace, cols):
             _empty_message(ax, "no accepted drop")
         else:
@@ -269,7 +285,7 @@ def ride_time_history(ts: pd.DataFrame, path, *, title: str):
     """
     with matplotlib.rc_context(STYLE):
         fig, axes = _new_figure(height_in=3.2, nrows=2)
-        axes[0].set_title(title)
+        _set_title(axes[0], title, FULL_WIDTH_IN - 2.2)  # the legend shares the strip
         if not _has_data(ts, ["t_s", "body_com_acc_m_s2"]):
             _empty_message(axes[0], "not evaluated")
             _empty_message(axes[1], "")
@@ -304,7 +320,7 @@ def ride_spectrum(spec: pd.DataFrame, path, *, title: str, band_hz=(2.5, 5.5)):
     """
     with matplotlib.rc_context(STYLE):
         fig, (ax,) = _new_figure(width_in=HALF_WIDTH_IN, height_in=2.2)
-        ax.set_title(title)
+        _set_title(ax, title, HALF_WIDTH_IN)
         if not _has_data(spec, ["f_hz", "com_amplitude_m_s2"]):
             _empty_message(ax, "not evaluated")
             return _save(fig, path)

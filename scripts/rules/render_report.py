@@ -9,6 +9,7 @@ from forkride.stages import configure_logging
 
 configure_logging(snakemake.log[0])
 log = logging.getLogger("forkride")
+logging.getLogger("fontTools").setLevel(logging.WARNING)  # one line per subset table otherwise
 results = Path(snakemake.input.comparison).parent
 template_dir = Path(snakemake.input.template).parent if "template" in snakemake.input.keys() else None
 fetcher = report.make_url_fetcher([results])

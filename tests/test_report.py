@@ -437,17 +437,37 @@ def test_two_renders_are_byte_identical_and_dates_follow_source_date_epoch(rende
     assert again.read_bytes() == rendered["pdf"].read_bytes()
     meta = rendered["reader"].metadata
     assert meta.title == rendered["config"]["report"]["title"]
-    assert meta["/CreationDate"].startswith("D:20260101000000")
-    later = report.render_report(rendered["results"], rendered["config"], tmp_path / "later.pdf",
-                                 source_date_epoch=EPOCH + 86400 * 40)
-    assert PdfReader(later).metadata["/CreationDate"].startswith("D:20260210")
-    assert "10 February 2026" in _squash(PdfReader(later).pages[0].extract_text())
+    assert meta["/CreationDate"].startswith("D:20260101000000")  # the run's SOURCE_DATE_EPOCH
+    assert "01 January 2026" in rendered["pages"][0]
 
 
-def test_missing_figures_and_unknown_fit_fields_do_not_break_the_report(tmp_path):
+def test_missing_figures_do_not_break_the_report_and_the_date_can_be_given(tmp_path, monkeypatch):
+    monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
     results = tmp_path / "results"
     config = write_results(results, suppliers=SUPPLIERS[:1], figures=False)
-    pdf = report.render_report(results, config, tmp_path / "r.pdf")
-    text = _squash(" ".join(p.extract_text() for p in PdfReader(pdf).pages))
+    pdf = report.render_report(results, config, tmp_path / "r.pdf", source_date_epoch=EPOCH + 86400 * 40)
+    reader = PdfReader(pdf)
+    text = _squash(" ".join(p.extract_text() for p in reader.pages))
     assert "figure not available" in text
     assert "Acme Tyres GmbH" in text
+    assert reader.metadata["/CreationDate"].startswith("D:20260210")
+    assert "10 February 2026" in text
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", str(EPOCH + 86400))
+    assert report.build_context(results, config)["date"] == "02 January 2026"
+
+
+def test_a_reference_row_left_unranked_sits_where_its_mean_puts_it(tmp_path):
+    results = tmp_path / "results"
+    config = write_results(results, figures=False)
+    comparison = jsonio.read_json(results / "comparison.json")
+    comparison["ranking"] = [s for s in comparison["ranking"] if s != plots.REFERENCE]
+    jsonio.write_json(results / "comparison.json", comparison)
+    ctx = report.build_context(results, config)
+    assert [s["id"] for s in ctx["summary"]] == ["bolt-rubber", plots.REFERENCE, "acme-tyres", "hostile-co",
+                                                 "broken-co"]
+    ranks = {s["id"]: s["rank"] for s in ctx["summary"]}
+    assert ranks == {"bolt-rubber": 1, plots.REFERENCE: None, "acme-tyres": 2, "hostile-co": 3, "broken-co": None}
+    assert ctx["suppliers"][-1]["is_reference"]  # its section comes last
+    # the per-supplier colours are the figures' colours
+    colours = plots.supplier_colors([r["supplier"] for r in comparison["rows"]])
+    assert all(s["color"] == colours[s["id"]][0] for s in ctx["suppliers"])

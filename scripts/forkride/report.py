@@ -293,7 +293,7 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
         source_date_epoch = os.environ.get("SOURCE_DATE_EPOCH") or provenance.get("source_date_epoch")
     source_date_epoch = int(source_date_epoch) if source_date_epoch not in (None, "") else None
 
-    cases = list(config["vehicle"]["load_cases"])
+    cases = plots.case_order(config["vehicle"]["load_cases"])
     case_labels = {c: config["vehicle"]["load_cases"][c].get("label", c) for c in cases}
     rows = comparison.get("rows") or []
     ranking = [str(s) for s in comparison.get("ranking") or []]

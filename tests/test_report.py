@@ -24,7 +24,8 @@ REPO = Path(__file__).resolve().parents[1]
 
 HOSTILE_NAME = '<script>alert("x")</script>Hostile & Co'
 HOSTILE_NOTES = ('<img src="file:///etc/passwd"> <style>body{background:url(http://198.51.100.7/x.png)}</style> '
-                 'div { background: url("file:///etc/shadow") } <a href="http://198.51.100.7/">link</a>')
+                 'div { background: url("file:///etc/shadow") } <a href="http://198.51.100.7/">link</a> '
+                 '<link rel="stylesheet" href="file:///etc/passwd"> ' + "A" * 400)
 HOSTILE_MODEL = '<img src="http://198.51.100.7/m.png">SX-9'
 
 #: (supplier, manufacturer, seat a_w unloaded, seat a_w loaded); the reference last.
@@ -471,3 +472,9 @@ def test_a_reference_row_left_unranked_sits_where_its_mean_puts_it(tmp_path):
     # the per-supplier colours are the figures' colours
     colours = plots.supplier_colors([r["supplier"] for r in comparison["rows"]])
     assert all(s["color"] == colours[s["id"]][0] for s in ctx["suppliers"])
+
+
+def test_no_comparison_no_report(tmp_path):
+    with pytest.raises(FileNotFoundError, match="comparison.json"):
+        report.render_report(tmp_path, load_config(), tmp_path / "r.pdf")
+    assert not (tmp_path / "r.pdf").exists()

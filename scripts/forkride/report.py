@@ -286,6 +286,9 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
     """Everything the template shows, as plain data, from the result files of one run."""
     results = Path(results_dir)
     figures = Path(figures_dir) if figures_dir is not None else results / "figures"
+    if not (results / "comparison.json").is_file():
+        raise FileNotFoundError(f"{results / 'comparison.json'}: no comparison table, nothing to report "
+                                "(run the pipeline first)")
     comparison = _read(results / "comparison.json", {}) or {}
     quality = _read(results / "quality.json", {"items": []}) or {"items": []}
     provenance = _read(results / "provenance.json", {}) or {}

@@ -599,11 +599,16 @@ def test_nothing_outside_the_work_copy_read_or_written(corpus_run):
     assert not list(corpus_run.work.rglob("PWNED"))
 
 
-@pytest.mark.slow
-def test_strict_run_fails_naming_the_reasons(tmp_path, clean):
+def _strict_copy(tmp_path) -> Path:
     work = corpus_runs.make_copy(tmp_path / "forkride")
     make_corpus.install(work / "raw_data", tmp_path / "bait", max_file_mb=CONFIG["max_file_mb"])
-    run = corpus_runs.snakemake(work, "--cores", "2", "--config", "strict=true", scratch=tmp_path / "scratch",
+    return work
+
+
+@pytest.mark.slow
+def test_strict_run_fails_naming_the_reasons(tmp_path):
+    work = _strict_copy(tmp_path)
+    run = corpus_runs.snakemake(work, "--cores", "2", "--config", "strict=True", scratch=tmp_path / "scratch",
                                 timeout=300)
     assert run.returncode != 0
     assert run.seconds < 120, f"strict run took {run.seconds:.0f} s to fail"
@@ -613,10 +618,23 @@ def test_strict_run_fails_naming_the_reasons(tmp_path, clean):
         if e["status"] == "rejected" and e["stage"] in ("manifest", "reference", "folder"):
             reasons = e["reason"] if isinstance(e["reason"], list) else [e["reason"]]
             if not any(squash(r) in out for r in reasons):
-                missing.append(f"{item}: {e['reason']!r}")
+                missing.append(f"{item}: reason {e['reason']!r}")
+            elif squash(item) not in out:
+                missing.append(f"{item}: not named")
     assert missing == []
     assert not (work / "reports" / "forkride-report.pdf").exists()
+    assert not (work / "results" / "quality.json").exists()
     print(f"\nstrict run failed after {run.seconds:.0f} s")
+
+
+@pytest.mark.slow
+def test_strict_true_spelt_as_in_yaml_on_the_command_line(tmp_path):
+    """``--config strict=true`` (YAML spelling, as in config.yaml) must mean strict, not a config error."""
+    work = _strict_copy(tmp_path)
+    run = corpus_runs.snakemake(work, "--cores", "2", "--config", "strict=true", scratch=tmp_path / "scratch",
+                                timeout=300)
+    assert run.returncode != 0
+    assert "strict: true and bad supplier input" in run.output, run.output[-3000:]
 
 
 @pytest.mark.slow
@@ -630,8 +648,8 @@ def test_strict_run_fails_on_a_file_the_reader_refuses(tmp_path):
     (folder / "supplier.yaml").write_text(yaml.safe_dump({"manufacturer": "Strict", "positions": {"front": {
         "model": "S", "size": "7.00-12", "mass_kg": 58.1, "drop_height_m": 0.25,
         "files": ["front_good.csv", "nan.csv"]}}}), encoding="utf-8")
-    run = corpus_runs.snakemake(work, "--cores", "1", "--config", "strict=true",
-                                "results/fits/zz-strict/front.json", scratch=tmp_path / "scratch", timeout=300)
+    run = corpus_runs.snakemake(work, "--cores", "1", "results/fits/zz-strict/front.json", "--config", "strict=True",
+                                scratch=tmp_path / "scratch", timeout=300)
     assert run.returncode != 0
     log = (work / "logs" / "fit" / "zz-strict" / "front.log")
     text = run.output + (log.read_text(encoding="utf-8") if log.is_file() else "")

@@ -73,7 +73,14 @@ def test_killed_run_resumes_to_identical_results(tmp_path_factory):
     n, killed_at = _kill_mid_way(work, root / "scratch")
     # make sure the kill really happened mid-way: something is missing
     assert not (work / "reports" / "forkride-report.pdf").exists()
+    problems = []
     res = corpus_runs.snakemake(work, "--cores", "2", scratch=root / "scratch")
+    if res.returncode != 0 and "LockException" in res.output:
+        # plain re-start refused by the lock the killed run left; check the rest after an unlock
+        problems.append("starting again after SIGKILL fails: the killed run's lock in .snakemake/locks is not "
+                        "cleared (a plain `snakemake` must resume)")
+        corpus_runs.snakemake(work, "--unlock", scratch=root / "scratch")
+        res = corpus_runs.snakemake(work, "--cores", "2", scratch=root / "scratch")
     total = time.monotonic() - t0
     assert res.returncode == 0, res.stderr[-4000:]
     print(f"\nkilled after {killed_at:.1f} s with {n} result files; resumed, {total:.0f} s in all")
@@ -93,3 +100,4 @@ def test_killed_run_resumes_to_identical_results(tmp_path_factory):
     # and nothing is left for Snakemake to do
     dry = corpus_runs.snakemake(work, "--dry-run", "--cores", "1", scratch=root / "scratch")
     assert dry.returncode == 0 and "Nothing to be done" in dry.output, dry.output[-2000:]
+    assert problems == []

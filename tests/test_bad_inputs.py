@@ -49,6 +49,8 @@ make_corpus = _load("make_corpus")
 corpus_runs = _load("corpus_runs")
 
 EXPECTED = make_corpus.load_expected()
+#: The items of the workflow runs (variants of other cases are checked by the unit tests only).
+IN_WORKFLOW = {item: e for item, e in EXPECTED.items() if not e.get("unit_only")}
 BAD = make_corpus.BAD
 
 
@@ -427,7 +429,7 @@ def corpus_run(tmp_path_factory, clean):
     root = tmp_path_factory.mktemp("with-corpus")
     work = corpus_runs.make_copy(root / "forkride")
     bait = root / "bait"
-    bait_files = make_corpus.install(work / "raw_data", bait, max_file_mb=CONFIG["max_file_mb"])
+    bait_files = make_corpus.install(work / "raw_data", bait, max_file_mb=CONFIG["max_file_mb"], workflow=True)
     audit = root / "audit.log"
     run = corpus_runs.snakemake(work, "--cores", "2", scratch=root / "scratch", audit_log=audit)
     run.bait_files = bait_files
@@ -484,7 +486,7 @@ def test_every_bad_item_in_quality_json_with_its_reason(corpus_run):
     for q in quality["items"]:
         items.setdefault(q["item"], []).append(q)
     problems = []
-    for item, e in EXPECTED.items():
+    for item, e in IN_WORKFLOW.items():
         got = items.get(item, [])
         if not got:
             problems.append(f"{item}: missing")
@@ -521,7 +523,7 @@ def test_every_bad_item_listed_in_the_pdf_and_hostile_text_escaped(corpus_run):
     for q in quality["items"]:
         if q["status"] == "accepted":
             continue
-        e = EXPECTED.get(q["item"])
+        e = IN_WORKFLOW.get(q["item"])
         if e is not None and e["status"] == q["status"] and e["status"] == "rejected":
             assert reason_ok(reason_only(q["reason"], q["item"]), e["reason"]), q
         names = {q["item"], q["item"].removeprefix("raw_data/")}
@@ -529,7 +531,7 @@ def test_every_bad_item_listed_in_the_pdf_and_hostile_text_escaped(corpus_run):
             missing.append(f"{q['item']}: item not in the PDF")
         elif squash(reason_only(q["reason"], q["item"])) not in flat:
             missing.append(f"{q['item']}: reason {q['reason']!r} not in the PDF")
-    for item, e in EXPECTED.items():
+    for item, e in IN_WORKFLOW.items():
         if e["status"] != "accepted" and not any(q["item"] == item for q in quality["items"]):
             missing.append(f"{item}: not in quality.json")
     assert missing == []
@@ -581,7 +583,7 @@ def test_nothing_outside_the_work_copy_read_or_written(corpus_run):
     assert outside == []
     # nothing of a refused supplier folder is read, and of a rejected manifest only the manifest
     raw = os.path.join(work, "raw_data")
-    for e in EXPECTED.values():
+    for e in IN_WORKFLOW.values():
         if e["status"] != "rejected" or e["stage"] not in ("folder", "manifest"):
             continue
         folder = os.path.join(raw, e["supplier"]) + os.sep
@@ -601,7 +603,7 @@ def test_nothing_outside_the_work_copy_read_or_written(corpus_run):
 
 def _strict_copy(tmp_path) -> Path:
     work = corpus_runs.make_copy(tmp_path / "forkride")
-    make_corpus.install(work / "raw_data", tmp_path / "bait", max_file_mb=CONFIG["max_file_mb"])
+    make_corpus.install(work / "raw_data", tmp_path / "bait", max_file_mb=CONFIG["max_file_mb"], workflow=True)
     return work
 
 
@@ -614,7 +616,7 @@ def test_strict_run_fails_naming_the_reasons(tmp_path):
     assert run.seconds < 120, f"strict run took {run.seconds:.0f} s to fail"
     out = squash(run.output)
     missing = []
-    for item, e in EXPECTED.items():
+    for item, e in IN_WORKFLOW.items():
         if e["status"] == "rejected" and e["stage"] in ("manifest", "reference", "folder"):
             reasons = e["reason"] if isinstance(e["reason"], list) else [e["reason"]]
             if not any(squash(r) in out for r in reasons):

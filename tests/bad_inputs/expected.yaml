@@ -5,6 +5,7 @@
 # folder: supplier discovery); accepted/flagged items must keep their results.
 # reason: a substring of the reason; field: the InputError field.
 # test_time: made by make_corpus.install() (symlinks, sparse files), not committed.
+# unit_only: a variant of another case, left out of workflow runs (install(workflow=True)).
 cases:
   raw_data/zz-bad-files/front_good.csv:
     case: zz-bad-files:front_good.csv
@@ -629,6 +630,7 @@ cases:
     format: manifest
     what: position without files
     field: positions.front
+    unit_only: true
   raw_data/zz-m-extra-field/supplier.yaml:
     case: zz-m-extra-field
     supplier: zz-m-extra-field
@@ -647,6 +649,7 @@ cases:
     format: manifest
     what: unknown field in a position
     field: positions.front
+    unit_only: true
   raw_data/zz-m-wrong-type/supplier.yaml:
     case: zz-m-wrong-type
     supplier: zz-m-wrong-type
@@ -665,6 +668,7 @@ cases:
     format: manifest
     what: files as a string, not a list
     field: positions.front.files
+    unit_only: true
   raw_data/zz-m-negative-mass/supplier.yaml:
     case: zz-m-negative-mass
     supplier: zz-m-negative-mass
@@ -674,6 +678,7 @@ cases:
     format: manifest
     what: negative mass
     field: positions.front.mass_kg
+    unit_only: true
   raw_data/zz-m-unknown-position/supplier.yaml:
     case: zz-m-unknown-position
     supplier: zz-m-unknown-position
@@ -764,6 +769,7 @@ cases:
     format: manifest
     what: a YAML list, not a mapping
     field: supplier.yaml
+    unit_only: true
   raw_data/zz-m-unclosed/supplier.yaml:
     case: zz-m-unclosed
     supplier: zz-m-unclosed

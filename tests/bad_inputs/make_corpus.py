@@ -120,6 +120,7 @@ class Case:
     status: str = "rejected"
     what: str = ""
     test_time: bool = False
+    unit_only: bool = False  # a variant of another case: unit tests only, not installed for workflow runs
     item: str = ""      # the results/quality.json item (set below)
     id: str = ""        # short name of the case (set below)
 
@@ -463,7 +464,7 @@ positions:
 def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
     """Suppliers whose manifest is bad: each is rejected as a whole, nothing of it is read."""
 
-    def supplier(sid, text: str | bytes, *, reason, field, what, export=False, test_time=False):
+    def supplier(sid, text: str | bytes, *, reason, field, what, export=False, test_time=False, unit_only=False):
         d = root / sid
         d.mkdir(parents=True)
         if text is not None:
@@ -473,27 +474,27 @@ def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
             rec = record("front", fs=READER_FS, duration=0.2, seed=int(rng.integers(2**31)))
             exports.write_uff(d / "front_drop1.uff", rec, binary=True)
         case(supplier=sid, stage="manifest", fmt="manifest", reason=reason, field=field, what=what,
-             test_time=test_time)
+             test_time=test_time, unit_only=unit_only)
 
     supplier("zz-m-missing-field", GOOD_POSITION, field="(top level)", reason="'manufacturer' is a required",
              what="manufacturer missing")
     supplier("zz-m-missing-files", "manufacturer: Nofiles\n" + GOOD_POSITION.replace(
         "    files: [front_drop1.uff]\n", ""), field="positions.front", reason="'files' is a required",
-        what="position without files")
+        what="position without files", unit_only=True)
     supplier("zz-m-extra-field", "manufacturer: Extra\nwebsite: http://127.0.0.1:9/\n" + GOOD_POSITION,
              field="(top level)", reason="Additional properties are not allowed",
              what="unknown top-level field")
     supplier("zz-m-extra-position-field", "manufacturer: Extra\n" + GOOD_POSITION.replace(
         "    size: 7.00-12\n", "    size: 7.00-12\n    pressure_bar: 9\n"), field="positions.front",
-        reason="Additional properties are not allowed", what="unknown field in a position")
+        reason="Additional properties are not allowed", what="unknown field in a position", unit_only=True)
     supplier("zz-m-wrong-type", "manufacturer: Typo\n" + GOOD_POSITION.replace("58.1", "'58.1 kg'"),
              field="positions.front.mass_kg", reason="is not of type 'number'", what="mass as text with unit")
     supplier("zz-m-files-not-list", "manufacturer: Typo\n" + GOOD_POSITION.replace(
         "[front_drop1.uff]", "front_drop1.uff"), field="positions.front.files",
-        reason="is not of type 'array'", what="files as a string, not a list")
+        reason="is not of type 'array'", what="files as a string, not a list", unit_only=True)
     supplier("zz-m-negative-mass", "manufacturer: Typo\n" + GOOD_POSITION.replace("58.1", "-58.1"),
              field="positions.front.mass_kg", reason="less than or equal to the minimum",
-             what="negative mass")
+             what="negative mass", unit_only=True)
     supplier("zz-m-unknown-position", "manufacturer: Middle\n" + GOOD_POSITION.replace("front:", "middle:"),
              field="positions", reason="'middle' was unexpected", what="position 'middle'")
     supplier("zz-m-no-positions", "manufacturer: Nothing\npositions: {}\n", field="positions",
@@ -514,7 +515,7 @@ def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
              field="encoding", reason="not UTF-8", what="a PNG image saved as supplier.yaml")
     supplier("zz-m-empty", b"", field="supplier.yaml", reason="expected a mapping", what="empty manifest")
     supplier("zz-m-list", "- manufacturer: Listy\n- positions: {}\n", field="supplier.yaml",
-             reason="expected a mapping", what="a YAML list, not a mapping")
+             reason="expected a mapping", what="a YAML list, not a mapping", unit_only=True)
     supplier("zz-m-unclosed", "manufacturer: [unclosed\n" + GOOD_POSITION, field="YAML",
              reason="only plain YAML", what="YAML syntax error")
     supplier("zz-m-alias-bomb", alias_bomb(ALIAS_BOMB_LEVELS), field="",
@@ -624,6 +625,8 @@ def build() -> None:
             entry["position"] = c.position
         if c.test_time:
             entry["test_time"] = True
+        if c.unit_only:
+            entry["unit_only"] = True
         expected[c.item] = entry
     header = ("# Expected outcome of every item of the bad-input corpus, keyed by the item as it appears in\n"
               "# results/quality.json (raw_data: raw_data). Written by make_corpus.py; do not edit by hand.\n"
@@ -631,7 +634,8 @@ def build() -> None:
               "# forkride.identify.identify_record; reference: manifest file check; manifest: load_manifest;\n"
               "# folder: supplier discovery); accepted/flagged items must keep their results.\n"
               "# reason: a substring of the reason; field: the InputError field.\n"
-              "# test_time: made by make_corpus.install() (symlinks, sparse files), not committed.\n")
+              "# test_time: made by make_corpus.install() (symlinks, sparse files), not committed.\n"
+              "# unit_only: a variant of another case, left out of workflow runs (install(workflow=True)).\n")
     EXPECTED.write_text(header + yaml.safe_dump({"cases": expected}, sort_keys=False, allow_unicode=True,
                                                 width=120), encoding="utf-8")
     README.write_text(readme(), encoding="utf-8")
@@ -659,7 +663,7 @@ def readme() -> str:
         "",
         f"{sum(c.status == 'rejected' for c in CASES)} rejected, "
         f"{sum(c.status == 'flagged' for c in CASES)} flagged and {sum(c.status == 'accepted' for c in CASES)} "
-        "accepted items. Stage: where the item must be stopped (reader: `forkride.readers.read`; identify:",
+        "accepted items (unit only: variants left out of the workflow runs). Stage: where the item must be stopped (reader: `forkride.readers.read`; identify:",
         "`forkride.identify.identify_record`; reference: the manifest's file check; manifest:",
         "`forkride.manifest.load_manifest`; folder: supplier discovery). *: made at install time.",
         "",
@@ -668,7 +672,8 @@ def readme() -> str:
     ]
     for c in CASES:
         item = c.item.replace("|", "\\|")
-        lines.append(f"| `{item}`{'*' if c.test_time else ''} | {c.fmt} | {c.stage} | {c.status} | "
+        note = " (unit only)" if c.unit_only else ""
+        lines.append(f"| `{item}`{'*' if c.test_time else ''} | {c.fmt} | {c.stage}{note} | {c.status} | "
                      f"{_cell(c.reason)} | {_cell(c.what)} |")
     return "\n".join(lines) + "\n"
 
@@ -678,16 +683,20 @@ def load_expected() -> dict:
     return yaml.safe_load(EXPECTED.read_text(encoding="utf-8"))["cases"]
 
 
-def install(raw_data: str | Path, bait: str | Path, *, max_file_mb: int = MAX_FILE_MB) -> list[Path]:
+def install(raw_data: str | Path, bait: str | Path, *, max_file_mb: int = MAX_FILE_MB,
+            workflow: bool = False) -> list[Path]:
     """Copy the corpus into ``raw_data`` and make the test-time cases; returns the bait files.
 
     ``bait`` is a folder outside ``raw_data`` (and outside the repository copy) holding files the
-    pipeline must never open: the targets of the symlinks leading out.
+    pipeline must never open: the targets of the symlinks leading out. ``workflow``: leave out the
+    ``unit_only`` variants (each rejected supplier costs a whole-workflow run several jobs).
     """
     raw_data, bait = Path(raw_data), Path(bait)
     raw_data.mkdir(parents=True, exist_ok=True)
+    skip = {e["supplier"] for e in load_expected().values() if e.get("unit_only")} if workflow else set()
     for d in sorted(SUPPLIERS.iterdir()):
-        shutil.copytree(d, raw_data / d.name, symlinks=True)
+        if d.name not in skip:
+            shutil.copytree(d, raw_data / d.name, symlinks=True)
     bait.mkdir(parents=True, exist_ok=True)
     secret = bait / "secret.csv"
     shutil.copyfile(SUPPLIERS / BAD / "front_good.csv", secret)  # a valid export: following the link works
@@ -716,7 +725,7 @@ def main(argv=None) -> None:
     if args.install:
         if not args.bait:
             ap.error("--install needs --bait")
-        install(args.install, args.bait)
+        install(args.install, args.bait, workflow=True)
     else:
         build()
 

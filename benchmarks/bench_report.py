@@ -29,13 +29,15 @@ LIMIT_DEMO_S = 15.0
 LIMIT_50_S = 60.0
 
 
-def _render(results: Path, config: dict, out: Path) -> tuple[float, int]:
+def _render(results: Path, config: dict, out: Path) -> tuple[float, float, int]:
+    """Wall-clock and CPU seconds of one render, and its page count (CPU time shows the cost
+    when other jobs share the machine)."""
     from pypdf import PdfReader
 
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     report.render_report(results, config, out)
-    elapsed = time.perf_counter() - start
-    return elapsed, len(PdfReader(out).pages)
+    elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
+    return elapsed, cpu, len(PdfReader(out).pages)
 
 
 def _fifty(root: Path) -> tuple[Path, dict]:
@@ -85,14 +87,15 @@ def main(argv: list[str]) -> int:
             demo = tmp / "demo"
             config = write_results(demo)
             label = "3 synthetic suppliers (no pipeline results found)"
-        elapsed, pages = _render(demo, config, tmp / "demo.pdf")
+        elapsed, cpu, pages = _render(demo, config, tmp / "demo.pdf")
         ok &= elapsed <= LIMIT_DEMO_S
-        print(f"report, {label}: {elapsed:.1f} s, {pages} pages (limit {LIMIT_DEMO_S:.0f} s)")
+        print(f"report, {label}: {elapsed:.1f} s ({cpu:.1f} s CPU), {pages} pages (limit {LIMIT_DEMO_S:.0f} s)")
 
         big, config = _fifty(tmp)
-        elapsed, pages = _render(big, config, tmp / "fifty.pdf")
+        elapsed, cpu, pages = _render(big, config, tmp / "fifty.pdf")
         ok &= elapsed <= LIMIT_50_S
-        print(f"report, 50 synthetic suppliers: {elapsed:.1f} s, {pages} pages (limit {LIMIT_50_S:.0f} s)")
+        print(f"report, 50 synthetic suppliers: {elapsed:.1f} s ({cpu:.1f} s CPU), {pages} pages "
+              f"(limit {LIMIT_50_S:.0f} s)")
     return 0 if ok else 1
 
 

@@ -54,7 +54,7 @@ FULL_WIDTH_IN = 6.6
 HALF_WIDTH_IN = 3.25
 #: Points kept per trace after min/max decimation: far above what a printed line resolves,
 #: far below the 40 000 samples of a 20 s record at 2 kHz.
-MAX_POINTS = 1200
+MAX_POINTS = 800
 #: Time window of the parametric sweep figures [s]: about five bar passes at the paper's speed.
 SWEEP_WINDOW_S = 4.0
 

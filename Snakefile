@@ -7,6 +7,11 @@ min_version("9.0")
 configfile: "config.yaml"
 
 
+# `--config strict=true` arrives as a string: Snakemake reads only True and False as booleans.
+if str(config.get("strict")).lower() in ("true", "false"):
+    config["strict"] = str(config["strict"]).lower() == "true"
+
+
 validate(config, "workflow/schemas/config.schema.yaml")
 
 

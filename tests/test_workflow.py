@@ -77,7 +77,7 @@ def test_cluster_executor_gives_identical_results(local_run, tmp_path):
     other = copy_repo(tmp_path / "forkride")
     submit = other / "tests" / "data" / "fake_submit.sh"
     res = snakemake(other, "--executor", "cluster-generic", "--cluster-generic-submit-cmd", str(submit),
-                    "--jobs", "2", "--latency-wait", "5")
+                    "--jobs", "2", "--latency-wait", "5", "--seconds-between-status-checks", "1")
     assert res.returncode == 0, res.stderr[-4000:]
     files = result_files(other)
     assert files == result_files(work)

@@ -5,6 +5,6 @@ from forkride.manifest import manifest_record
 from forkride.stages import configure_logging
 
 configure_logging(snakemake.log[0])
-record = manifest_record(snakemake.params.folder, snakemake.params.schema,
+record = manifest_record(snakemake.params.folder, snakemake.input.schema,
                          max_file_bytes=snakemake.params.max_file_bytes)
 write_json(snakemake.output[0], record, schema="forkride.manifest")

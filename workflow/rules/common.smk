@@ -2,6 +2,7 @@
 # DAG-build time, so each job's inputs are exactly the files it reads: touching one supplier's
 # export re-runs only that supplier's jobs and the aggregates.
 import json
+import os
 from pathlib import Path
 
 from forkride.manifest import (
@@ -13,7 +14,10 @@ from forkride.manifest import (
 from forkride.errors import InputError
 
 RAW = Path(config.get("raw_data", "raw_data"))
-SUPPLIER_SCHEMA = workflow.source_path("../schemas/supplier.schema.yaml")
+# relative to the working directory: a path that stays the same between runs (the source cache's does not)
+SUPPLIER_SCHEMA = os.path.relpath(
+    os.path.join(workflow.basedir, "workflow", "schemas", "supplier.schema.yaml")
+)
 MAX_FILE_BYTES = int(config.get("max_file_mb", 64) * 2**20)
 STRICT = bool(config.get("strict", False))
 CASES = sorted(config["vehicle"]["load_cases"])
@@ -30,7 +34,7 @@ for _s in SUPPLIERS:
     except InputError as _exc:
         MANIFESTS[_s] = _exc
 if STRICT:
-    _problems = [f["reason"] for f in REFUSED_FOLDERS] + [
+    _problems = [f"{f['item']}: {f['reason']}" for f in REFUSED_FOLDERS] + [
         str(m) for m in MANIFESTS.values() if isinstance(m, InputError)
     ]
     _problems += [
@@ -53,9 +57,19 @@ wildcard_constraints:
     case="|".join(CASES),
 
 
+def readable_manifest(supplier):
+    """The supplier's manifest path, or None if missing or a symlink leading out of its folder
+    (such a manifest is never read, not even to check its modification time)."""
+    folder = RAW / supplier
+    path = folder / MANIFEST_NAME
+    if not path.is_file() or not path.resolve().is_relative_to(folder.resolve()):
+        return None
+    return str(path)
+
+
 def manifest_input(wildcards):
-    path = RAW / wildcards.supplier / MANIFEST_NAME
-    return [str(path)] if path.is_file() else []
+    path = readable_manifest(wildcards.supplier)
+    return [path] if path else []
 
 
 def position_exports(wildcards):
@@ -70,7 +84,7 @@ def all_inputs():
     """Every supplier file the run reads (for provenance)."""
     files = []
     for s in SUPPLIERS:
-        files += manifest_input(type("W", (), {"supplier": s}))
+        files += [readable_manifest(s)] if readable_manifest(s) else []
         m = MANIFESTS[s]
         if not isinstance(m, InputError):
             files += [f.path for spec in m.positions.values() for f in spec.accepted]

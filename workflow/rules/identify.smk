@@ -3,7 +3,8 @@
 
 rule manifest:
     input:
-        manifest_input,
+        manifest=manifest_input,
+        schema=SUPPLIER_SCHEMA,
     output:
         "results/manifests/{supplier}.json",
     log:
@@ -15,7 +16,6 @@ rule manifest:
         "../envs/forkride.yaml"
     params:
         folder=lambda wc: str(RAW / wc.supplier),
-        schema=SUPPLIER_SCHEMA,
         max_file_bytes=MAX_FILE_BYTES,
     script:
         "../../scripts/rules/manifest.py"

@@ -22,8 +22,12 @@ def test_dumps_is_deterministic_and_rounds():
 def test_atomic_write_leaves_no_partial_file(tmp_path, monkeypatch):
     target = tmp_path / "out.json"
     jsonio.write_json(target, {"x": 1})
-    mode = stat.S_IMODE(target.stat().st_mode)
-    assert mode == 0o666 & ~jsonio._UMASK
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE(target.stat().st_mode) == 0o666 & ~umask  # an ordinary file, not 0600
+    (tmp_path / ".out.json.partial").write_text("{ stale")  # left by a killed run
+    jsonio.write_json(target, {"x": 1})
+    assert [p.name for p in tmp_path.iterdir()] == ["out.json"]
 
     def boom(*_):
         raise KeyboardInterrupt

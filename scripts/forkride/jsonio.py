@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -14,9 +13,6 @@ SCHEMA_VERSION = 1
 #: Significant digits kept in result files: far below any physical uncertainty here, far above
 #: floating-point noise, so results are byte-identical across runs on the same inputs.
 SIGNIFICANT_DIGITS = 10
-
-_UMASK = os.umask(0)
-os.umask(_UMASK)
 
 
 def _clean(obj):
@@ -41,23 +37,23 @@ def _clean(obj):
 
 
 def atomic_write_text(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename.
+    """Write ``text`` to ``path`` through a temporary sibling and a rename.
 
-    A run killed mid-way never leaves a partial file under the final name.
+    A run killed mid-way never leaves a partial file under the final name. The temporary name is
+    fixed (``.<name>.partial``), so the job that re-makes the output after an interrupted run
+    overwrites and consumes any stale one instead of leaving it behind.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    tmp = path.with_name(f".{path.name}.partial")
     try:
-        os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp creates 0600; results are ordinary files
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
+        with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
             fh.write(text)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
     except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        tmp.unlink(missing_ok=True)
         raise
 
 

@@ -56,16 +56,22 @@ def test_nothing_to_do_after_a_run(local_run):
     assert planned_jobs(work) == []
 
 
-def test_touching_one_export_reruns_only_that_supplier(local_run):
+def test_changing_one_export_reruns_only_that_supplier(local_run):
+    """A supplier re-sends one export: only that tire position, its rides and the aggregates re-run.
+
+    Snakemake skips an input whose modification time is newer but whose content is unchanged, so
+    the export's content changes here (a trailing blank line, which the reader ignores).
+    """
     work = local_run
-    export = sorted((work / "raw_data" / "softgrip").glob("front_*"))[0]
+    export = work / "raw_data" / "tablone" / "front_drop1.csv"
+    export.write_text(export.read_text() + "\n")
     later = export.stat().st_mtime + 60
     os.utime(export, (later, later))
     jobs = planned_jobs(work)
     per_supplier = {(rule, wc) for rule, wc in jobs if "supplier=" in wc}
-    assert per_supplier == {("fit_tire", "supplier=softgrip, position=front"),
-                            ("ride", "supplier=softgrip, case=loaded"),
-                            ("ride", "supplier=softgrip, case=unloaded")}
+    assert per_supplier == {("fit_tire", "supplier=tablone, position=front"),
+                            ("ride", "supplier=tablone, case=loaded"),
+                            ("ride", "supplier=tablone, case=unloaded")}
     aggregates = {rule for rule, wc in jobs if "supplier=" not in wc}
     assert aggregates == {"all", "compare", "figures", "provenance", "report"}
 

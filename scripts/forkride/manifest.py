@@ -87,7 +87,10 @@ class Manifest:
                     "drop_height_m": spec.drop_height_m,
                     "fs_hz": spec.fs_hz,
                     "units": spec.units,
-                    "files": [vars(f) for f in spec.files],
+                    # content hashes are recorded by the jobs that read the files (and in
+                    # provenance): a manifest record must not go stale when an export changes
+                    "files": [{"name": f.name, "path": f.path, "status": f.status, "reason": f.reason}
+                              for f in spec.files],
                 }
                 for pos, spec in sorted(self.positions.items())
             },

@@ -54,6 +54,7 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
         Measured and re-simulated bounce of the first accepted drop (paper Figs 4-5).
     """
     from forkride import identify, readers
+    from forkride.manifest import sha256_file
     from forkride.quality import fit_flags
 
     supplier = manifest["supplier"]
@@ -74,10 +75,10 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
 
     drops, accepted = [], []
     for f in spec["files"]:
-        drop = {"path": f["path"] or f["name"], "sha256": f["sha256"], "status": f["status"],
-                "reason": f["reason"]}
+        drop = {"path": f["path"] or f["name"], "sha256": "", "status": f["status"], "reason": f["reason"]}
         if f["status"] == "accepted":
             try:
+                drop["sha256"] = sha256_file(f["path"])
                 rec = readers.read(f["path"], fs_hz=spec["fs_hz"], units=spec["units"], max_bytes=max_file_bytes)
                 result = identify.identify_record(rec, mass_kg=spec["mass_kg"], drop_height_m=spec["drop_height_m"])
             except InputError as exc:

@@ -369,6 +369,9 @@ def test_supplier_sections_have_fits_metrics_and_reference_note(rendered):
     assert "Waveform least squares" in text and "Paper (Eq. 5-7" in text and "Impacts" in text
     assert "Overrun: True (overloaded record)" in text
     assert "repeat drops disagree" in text
+    # the flag is repeated in hostile-co's own section, next to its results
+    section = next(p for p in rendered["pages"] if "Hostile & Co" in p and "Supplier notes" in p)
+    assert "repeat drops disagree" in section
     assert "fairly uncomfortable" in text and "a little uncomfortable" in text
 
 

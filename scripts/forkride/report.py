@@ -313,6 +313,11 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
         s for s in ids if s not in ranking and s != REFERENCE)
 
     ref_cfg = config.get("reference_tires", {})
+    items = quality.get("items") or []
+    warnings = {}
+    for item in items:
+        if item.get("status") in ("flagged", "rejected"):
+            warnings.setdefault(str(item.get("supplier")), []).append(item)
     suppliers = []
     for sid in ordinary + [REFERENCE]:
         manifest = manifests.get(sid, {})
@@ -362,6 +367,8 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
             "reason": any_row.get("reason", "") or manifest.get("reason", ""),
             "verdict": verdicts.get(sid, ""),
             "rows": case_rows, "positions": positions, "ride": ride,
+            "warnings": sorted(warnings.get(sid, []), key=lambda i: (i.get("status") != "rejected",
+                                                                     str(i.get("item")))),
             "evaluated_cases": [c for c in cases if ride[c]["status"] == "evaluated"
                                 or (not ride[c]["status"] and ride[c]["spectrum_figure"])],
             "mean_aw": (sum(aws) / len(aws)) if aws and all(_is_num(a) for a in aws) else None,
@@ -388,7 +395,6 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
         summary.insert(at, reference)
     unranked = [s for s in suppliers if s["rank"] is None and not s["is_reference"]]
 
-    items = quality.get("items") or []
     return {
         "title": config.get("report", {}).get("title") or "Solid tire ride comfort comparison",
         "organisation": config.get("report", {}).get("organisation") or "",

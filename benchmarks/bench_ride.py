@@ -57,6 +57,22 @@ def body_acc_from_xi(m, A, Bxi, xi, r):
     return (A @ xi + Bxi @ r)[m.n + 1]
 
 
+def ode_rhs(m, rd):
+    """First-order right-hand side of M x'' + C x' + K x = b u(t) for the harmonic road (solve_ivp)."""
+    n = m.n
+    Minv = np.linalg.inv(m.M)
+    w = rd.omegas
+    P = rd.phasors()
+
+    def rhs(tt, s):
+        e = np.exp(1j * w * tt)
+        rr = (P.T @ e).real + rd.mean_m
+        rdot = ((1j * w[:, None] * P).T @ e).real
+        return np.concatenate([s[n:], Minv @ (m.b @ np.concatenate([rdot, rr]) - m.C @ s[n:] - m.K @ s[:n])])
+
+    return rhs
+
+
 def response_from_rest(p, rd, fs=2000.0, duration=20.0):
     m = halfcar.four_dof(p)
     t = np.arange(int(round(duration * fs))) / fs
@@ -74,17 +90,9 @@ def response_from_rest(p, rd, fs=2000.0, duration=20.0):
     lsim_acc = body_acc_from_xi(m, A, Bxi, xl.T, r)
 
     n = m.n
-    Minv = np.linalg.inv(m.M)
-    w = rd.omegas
-    P = rd.phasors()
+    rhs = ode_rhs(m, rd)
 
-    def rhs(tt, s):
-        e = np.exp(1j * w * tt)
-        rr = (P.T @ e).real + rd.mean_m
-        rdot = ((1j * w[:, None] * P).T @ e).real
-        return np.concatenate([s[n:], Minv @ (m.b @ np.concatenate([rdot, rr]) - m.C @ s[n:] - m.K @ s[:n])])
-
-    r0 = (P.sum(axis=0)).real + rd.mean_m
+    r0 = (rd.phasors().sum(axis=0)).real + rd.mean_m
     s0 = np.concatenate([np.zeros(n), G @ r0])  # the switch-on step passes the damper impulse
     t0 = time.perf_counter()
     sol = scipy.integrate.solve_ivp(rhs, (0, t[-1]), s0, method="RK45", t_eval=t, rtol=1e-8, atol=1e-12)
@@ -138,15 +146,7 @@ def map_a_w(p, rd, n=100):
         a_lsim = np.sqrt(np.mean(aw[t > settle] ** 2))
         times["lsim"] += time.perf_counter() - t0
         n_ = m.n
-        Minv = np.linalg.inv(m.M)
-        w = rd.omegas
-        P = rd.phasors()
-
-        def rhs(tt, s):
-            e = np.exp(1j * w * tt)
-            rr = (P.T @ e).real + rd.mean_m
-            rdot = ((1j * w[:, None] * P).T @ e).real
-            return np.concatenate([s[n_:], Minv @ (m.b @ np.concatenate([rdot, rr]) - m.C @ s[n_:] - m.K @ s[:n_])])
+        rhs = ode_rhs(m, rd)
 
         exact = kc["a_w_m_s2"][i, j]
         errs["lsim"].append(abs(a_lsim - exact) / exact)

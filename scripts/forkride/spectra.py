@@ -58,6 +58,16 @@ def psd(x, fs: float, segment_s: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
                               detrend="constant", scaling="density")
 
 
+def _one_sided_power(x, fs: float) -> tuple[np.ndarray, np.ndarray]:
+    """Frequencies and one-sided periodogram power per line; the lines sum to the mean square."""
+    n = x.size
+    p = np.abs(np.fft.rfft(x)) ** 2 / n**2
+    p[1:] *= 2.0
+    if n % 2 == 0:
+        p[-1] /= 2.0  # the Nyquist line has no negative-frequency twin
+    return np.fft.rfftfreq(n, 1.0 / fs), p
+
+
 def third_octave_rms(x, fs: float, bands=THIRD_OCTAVE_BANDS) -> tuple[np.ndarray, np.ndarray]:
     """R.m.s. of ``x`` in one-third-octave bands (ideal rectangular bands, from the periodogram).
 
@@ -72,13 +82,7 @@ def third_octave_rms(x, fs: float, bands=THIRD_OCTAVE_BANDS) -> tuple[np.ndarray
         Band r.m.s. (unit of x); 0 for bands above Nyquist.
     """
     x = _check(x, fs)
-    n = x.size
-    X = np.fft.rfft(x)
-    p = np.abs(X) ** 2 / n**2
-    p[1:] *= 2.0
-    if n % 2 == 0:
-        p[-1] /= 2.0
-    f = np.fft.rfftfreq(n, 1.0 / fs)
+    f, p = _one_sided_power(x, fs)
     idx = np.asarray(bands, dtype=float)
     fc = 10.0 ** (idx / 10.0)
     lo, hi = 10.0 ** ((idx - 0.5) / 10.0), 10.0 ** ((idx + 0.5) / 10.0)
@@ -97,13 +101,7 @@ def band_rms(x, fs: float, band_hz) -> float:
     lo, hi = float(band_hz[0]), float(band_hz[1])
     if not 0 <= lo < hi:
         raise ValueError(f"The parameter 'band_hz' must satisfy 0 <= f_lo < f_hi, got {band_hz!r}.")
-    n = x.size
-    X = np.fft.rfft(x)
-    p = np.abs(X) ** 2 / n**2
-    p[1:] *= 2.0
-    if n % 2 == 0:
-        p[-1] /= 2.0
-    f = np.fft.rfftfreq(n, 1.0 / fs)
+    f, p = _one_sided_power(x, fs)
     sel = (f >= lo) & (f < hi) & (f > 0)
     return float(np.sqrt(p[sel].sum()))
 

@@ -22,6 +22,8 @@ _PATH_EVENTS = {
     "os.remove": 0, "os.rmdir": 0, "os.mkdir": 0, "os.truncate": 0, "os.chmod": 0, "os.utime": 0,
     "shutil.rmtree": 0, "os.symlink": 1, "os.link": 1,
 }
+#: Events whose last argument is a directory file descriptor the path is relative to (or None/-1).
+_DIR_FD_EVENTS = {"os.remove", "os.rmdir", "os.mkdir"}
 
 
 def _text(value) -> str:
@@ -60,7 +62,12 @@ def _install(log_path: str) -> None:
                 emit("os.rename", os.fspath(args[0]), "", True)
                 emit("os.rename", os.fspath(args[1]), "", True)
             elif event in _PATH_EVENTS:
-                emit(event, os.fspath(args[_PATH_EVENTS[event]]), "", True)
+                path = os.fspath(args[_PATH_EVENTS[event]])
+                dir_fd = args[-1] if event in _DIR_FD_EVENTS else None
+                if isinstance(dir_fd, int) and dir_fd >= 0 and not os.path.isabs(path):
+                    # shutil.rmtree removes by names relative to an open directory, not to the cwd
+                    path = os.path.join(os.readlink(f"/proc/self/fd/{dir_fd}"), path)
+                emit(event, path, "", True)
             elif event == "shutil.copyfile":
                 emit("shutil.copyfile", os.fspath(args[0]), "read", False)
                 emit("shutil.copyfile", os.fspath(args[1]), "write", True)

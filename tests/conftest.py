@@ -19,12 +19,17 @@ def supplier_schema(repo) -> Path:
 def demo_run(tmp_path_factory):
     """One complete workflow run on a temporary copy of the repository and its demo data.
 
-    Shared by the slow end-to-end tests: returns the copy's path. Tests may read its outputs and
-    run dry-runs in it; a test that changes inputs must restore what it relies on itself.
+    Shared by all slow end-to-end tests (the robustness tests use the same run): returns the copy's
+    path. Tests may read its outputs and run dry-runs in it; a test that changes an input restores it.
     """
-    from workflow_utils import copy_repo, snakemake
+    import importlib.util
+    import sys
 
-    work = copy_repo(tmp_path_factory.mktemp("demo-run") / "forkride")
-    res = snakemake(work, "--cores", "2")
-    assert res.returncode == 0, res.stderr[-4000:]
-    return work
+    name = "forkride_tests_corpus_runs"  # the module the robustness tests load: its run is cached
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, REPO / "tests" / "bad_inputs" / "corpus_runs.py")
+        sys.modules[name] = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(sys.modules[name])
+    run = sys.modules[name].clean_run(tmp_path_factory)
+    assert run.returncode == 0, run.stderr[-4000:]
+    return run.work

@@ -38,6 +38,8 @@ MAX_BYTES = int(CONFIG["max_file_mb"] * 2**20)
 
 
 def _load(name: str):
+    if f"forkride_tests_{name}" in sys.modules:  # one module, so one shared clean run, per process
+        return sys.modules[f"forkride_tests_{name}"]
     spec = importlib.util.spec_from_file_location(f"forkride_tests_{name}", CORPUS / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = module

@@ -64,10 +64,15 @@ def test_changing_one_export_reruns_only_that_supplier(local_run):
     """
     work = local_run
     export = work / "raw_data" / "tablone" / "front_drop1.csv"
-    export.write_text(export.read_text() + "\n")
-    later = export.stat().st_mtime + 60
-    os.utime(export, (later, later))
-    jobs = planned_jobs(work)
+    original = export.read_bytes()
+    try:
+        export.write_bytes(original + b"\n")
+        later = export.stat().st_mtime + 60
+        os.utime(export, (later, later))
+        jobs = planned_jobs(work)
+    finally:
+        export.write_bytes(original)
+    assert planned_jobs(work) == []  # the same content again: nothing to do
     per_supplier = {(rule, wc) for rule, wc in jobs if "supplier=" in wc}
     assert per_supplier == {("fit_tire", "supplier=tablone, position=front"),
                             ("ride", "supplier=tablone, case=loaded"),

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import os
 import shutil
 import struct
 from pathlib import Path
@@ -55,6 +54,12 @@ TRUNCATED = ["cannot be in a file", "truncated", "the file has"]
 
 # --------------------------------------------------------------------------------------------- #
 # records
+
+
+def _edited_export(path, record, old: str, new: str) -> None:
+    """A good delimited export with one piece of its header text replaced."""
+    exports.write_delimited(path, record)
+    path.write_text(path.read_text(encoding="utf-8").replace(old, new), encoding="utf-8")
 
 
 def record(pos="front", *, fs=GOOD_FS, duration=GOOD_S, seed=0, k_factor=1.0, c_factor=1.0, mass=None,
@@ -235,19 +240,13 @@ def write_bad_files(folder: Path, rng: np.random.Generator) -> dict:
                             header_lines=["Drop test export", "Sample rate,2e9 Hz"])
     add("front", "absurd_rate.csv", stage="reader", fmt="delimited", field="sample rate",
         reason="outside 100 Hz", what="header announces a 2 GHz sample rate, no time column")
-    exports.write_delimited(p / "unknown_unit.csv", short)
-    text = (p / "unknown_unit.csv").read_text(encoding="utf-8")
-    (p / "unknown_unit.csv").write_text(text.replace("[m/s^2]", "[ft/s^2]"), encoding="utf-8")
+    _edited_export(p / "unknown_unit.csv", short, "[m/s^2]", "[ft/s^2]")
     add("front", "unknown_unit.csv", stage="reader", fmt="delimited", field="units",
         reason="unknown acceleration unit", what="acceleration in ft/s^2")
-    exports.write_delimited(p / "no_unit.csv", short)
-    text = (p / "no_unit.csv").read_text(encoding="utf-8")
-    (p / "no_unit.csv").write_text(text.replace("Acceleration [m/s^2]", "Acceleration"), encoding="utf-8")
+    _edited_export(p / "no_unit.csv", short, "Acceleration [m/s^2]", "Acceleration")
     add("front", "no_unit.csv", stage="reader", fmt="delimited", field="units",
         reason="does not state the acceleration unit", what="no unit anywhere, none in the manifest")
-    exports.write_delimited(p / "time_in_hours.csv", short)
-    text = (p / "time_in_hours.csv").read_text(encoding="utf-8")
-    (p / "time_in_hours.csv").write_text(text.replace("Time [s]", "Time [h]"), encoding="utf-8")
+    _edited_export(p / "time_in_hours.csv", short, "Time [s]", "Time [h]")
     add("front", "time_in_hours.csv", stage="reader", fmt="delimited", field="time",
         reason="unknown time unit", what="time column in hours")
     exports.write_delimited(p / "interrupted.csv", short)

@@ -704,6 +704,9 @@ def install(raw_data: str | Path, bait: str | Path, *, max_file_mb: int = MAX_FI
         fh.truncate((max_file_mb + 1) * 2**20)  # sparse: no disk used
     manifest = bait / "supplier.yaml"
     manifest.write_text("manufacturer: Bait manifest\n" + GOOD_POSITION, encoding="utf-8")
+    # these two folders hold nothing git keeps (a symlink out, a manifest made here): create them
+    for name in ("zz-m-symlink-manifest", "zz-m-oversized"):
+        (raw_data / name).mkdir(exist_ok=True)
     (raw_data / "zz-m-symlink-manifest" / "supplier.yaml").symlink_to(manifest)
     with open(raw_data / "zz-m-oversized" / "supplier.yaml", "wb") as fh:
         fh.write(("manufacturer: Big\n" + GOOD_POSITION).encode("utf-8"))

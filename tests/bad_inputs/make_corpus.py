@@ -56,9 +56,9 @@ TRUNCATED = ["cannot be in a file", "truncated", "the file has"]
 # records
 
 
-def _edited_export(path, record, old: str, new: str) -> None:
-    """A good delimited export with one piece of its header text replaced."""
-    exports.write_delimited(path, record)
+def _edited_export(path, record, old: str, new: str, writer=exports.write_delimited) -> None:
+    """A good export (delimited unless ``writer`` says otherwise) with one piece of its header replaced."""
+    writer(path, record)
     path.write_text(path.read_text(encoding="utf-8").replace(old, new), encoding="utf-8")
 
 
@@ -281,22 +281,14 @@ def write_bad_files(folder: Path, rng: np.random.Generator) -> dict:
     _write_lines(p / "pulse_truncated.txt", lines[:len(lines) // 2])
     add("front", "pulse_truncated.txt", stage="reader", fmt="pulse", field="X-Axis size",
         reason="the file has", what="second half of the rows missing")
-    exports.write_pulse(p / "pulse_absurd_size.txt", short)
-    text = (p / "pulse_absurd_size.txt").read_text(encoding="utf-8")
-    (p / "pulse_absurd_size.txt").write_text(
-        text.replace(f"X-Axis size:\t{len(short.a)}", "X-Axis size:\t900000000000"), encoding="utf-8")
+    _edited_export(p / "pulse_absurd_size.txt", short, f"X-Axis size:\t{len(short.a)}",
+                   "X-Axis size:\t900000000000", exports.write_pulse)
     add("front", "pulse_absurd_size.txt", stage="reader", fmt="pulse", field="X-Axis size",
         reason="cannot be in a file", what="header announces 9e11 samples")
-    exports.write_pulse(p / "pulse_volts.txt", short)
-    text = (p / "pulse_volts.txt").read_text(encoding="utf-8")
-    (p / "pulse_volts.txt").write_text(text.replace("SignalUnit:\tm/s^2", "SignalUnit:\tV"),
-                                       encoding="utf-8")
+    _edited_export(p / "pulse_volts.txt", short, "SignalUnit:\tm/s^2", "SignalUnit:\tV", exports.write_pulse)
     add("front", "pulse_volts.txt", stage="reader", fmt="pulse", field="units",
         reason="unknown acceleration unit", what="uncalibrated channel exported in volts")
-    exports.write_pulse(p / "pulse_slow.txt", short)
-    text = (p / "pulse_slow.txt").read_text(encoding="utf-8")
-    (p / "pulse_slow.txt").write_text(text.replace("X-Axis delta:\t0.0005", "X-Axis delta:\t0.05"),
-                                      encoding="utf-8")
+    _edited_export(p / "pulse_slow.txt", short, "X-Axis delta:\t0.0005", "X-Axis delta:\t0.05", exports.write_pulse)
     add("front", "pulse_slow.txt", stage="reader", fmt="pulse", field="sample rate",
         reason="outside 100 Hz", what="X-Axis delta 0.05 s: a 20 Hz sample rate")
     a = short.a.copy()

@@ -23,7 +23,9 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import numpy as np  # noqa: E402
 
-from forkride import bounce, exports, identify, readers  # noqa: E402
+from forkride import exports, identify
+from forkride.identify import bounce
+from forkride.exports import readers  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 

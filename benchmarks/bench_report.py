@@ -22,7 +22,8 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tests"))
 
-from forkride import plots, report  # noqa: E402
+from forkride.report import figures
+from forkride.report import render  # noqa: E402
 from test_report import SUPPLIERS, load_config, write_results  # noqa: E402
 
 LIMIT_DEMO_S = 15.0
@@ -35,7 +36,7 @@ def _render(results: Path, config: dict, out: Path) -> tuple[float, float, int]:
     from pypdf import PdfReader
 
     start, cpu = time.perf_counter(), time.process_time()
-    report.render_report(results, config, out)
+    render.render_report(results, config, out)
     elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
     return elapsed, cpu, len(PdfReader(out).pages)
 
@@ -48,22 +49,22 @@ def _fifty(root: Path) -> tuple[Path, dict]:
     big = root / "fifty"
     config = write_results(big, suppliers=suppliers, figures=False)
     sid = SUPPLIERS[0][0]
-    for s, *_ in suppliers + [(plots.REFERENCE,)]:
+    for s, *_ in suppliers + [(figures.REFERENCE,)]:
         for sub in ("fits", "ride"):
             for svg in (small / sub / sid).glob("*.svg"):
-                if s == plots.REFERENCE and sub == "fits":
+                if s == figures.REFERENCE and sub == "fits":
                     continue
                 shutil.copyfile(svg, big / sub / s / svg.name)
     # the comparison figures, for real
     import pandas as pd
 
-    from forkride import jsonio
+    from forkride.pipeline import jsonio
 
     cases = list(config["vehicle"]["load_cases"])
     spectra = {c: {p.parent.name: pd.read_csv(p) for p in sorted((big / "ride").glob(f"*/{c}_spectrum.csv"))}
                for c in cases}
     fig = big / "figures"
-    plots.comparison_figures(
+    figures.comparison_figures(
         comparison=pd.read_csv(big / "comparison.csv"), parametric=jsonio.read_json(big / "parametric" / "parametric.json"),
         stiffness=pd.read_csv(big / "parametric" / "stiffness_sweep.csv"),
         damping=pd.read_csv(big / "parametric" / "damping_sweep.csv"), spectra=spectra,

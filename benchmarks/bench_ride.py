@@ -27,7 +27,11 @@ import scipy.integrate  # noqa: E402
 import scipy.signal  # noqa: E402
 import yaml  # noqa: E402
 
-from forkride import halfcar, iso2631, parametric, road, solvers  # noqa: E402
+from forkride.ride import halfcar
+from forkride.evaluate import iso2631
+from forkride.compare import parametric
+from forkride.ride import road
+from forkride.ride import solvers  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CFG = yaml.safe_load((ROOT / "config.yaml").read_text())

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import yaml
 
-from forkride import ride
+from forkride.ride import cases
 
 ROOT = Path(__file__).resolve().parents[1]
 CFG = yaml.safe_load((ROOT / "config.yaml").read_text())
@@ -28,7 +28,7 @@ def main() -> int:
     print(f"mount k {v['mount']['k_front_n_per_m']:.3g}/{v['mount']['k_rear_n_per_m']:.3g} N/m, "
           f"c {v['mount']['c_front_n_s_per_m']:.3g}/{v['mount']['c_rear_n_s_per_m']:.3g} N s/m, "
           f"wheelbase {v['wheelbase_m']} m, {CFG['road']['harmonics']} harmonics")
-    print(f"scaling: {ride.SPECTRUM_SCALING}")
+    print(f"scaling: {cases.SPECTRUM_SCALING}")
     variants = [
         ("steady_state", CFG["analysis"]["duration_s"], False),
         ("from_rest", CFG["analysis"]["duration_s"], False),
@@ -43,7 +43,7 @@ def main() -> int:
         modes = {}
         for solver, T, rigid in variants:
             analysis = {**CFG["analysis"], "solver": solver, "duration_s": T, "rigid_mount": rigid}
-            res = ride.run_load_case(v, case, TIRES["front"], TIRES["rear"], CFG["road"], analysis)
+            res = cases.run_load_case(v, case, TIRES["front"], TIRES["rear"], CFG["road"], analysis)
             m = res["metrics"]
             spec = res["spectrum"]
             sel = (spec["f_hz"] >= 2.0) & (spec["f_hz"] <= 3.0)
@@ -61,7 +61,7 @@ def main() -> int:
     for case in ("unloaded", "loaded"):
         row = []
         for model in ("eq16", "pulse", "rolling"):
-            res = ride.run_load_case(v, case, TIRES["front"], TIRES["rear"], {**CFG["road"], "model": model},
+            res = cases.run_load_case(v, case, TIRES["front"], TIRES["rear"], {**CFG["road"], "model": model},
                                      CFG["analysis"])
             m = res["metrics"]
             row.append(f"{model} {m['com_peak_m_s2']:.3f}@{m['com_peak_hz']:.2f} Hz, seat a_w {m['a_w_m_s2']:.3f}")

@@ -18,7 +18,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from forkride import bounce, exports
+from forkride import exports
+from forkride.identify import bounce
 
 # (position, k N/m, c N s/m, mass kg, diameter m)
 TABLE1 = {"front": (2.053e6, 2497.0, 58.1, 0.640), "rear": (1.570e6, 1661.0, 30.0, 0.510)}

@@ -25,9 +25,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from forkride import readers
+from forkride.exports import readers
 from forkride.errors import InputError
-from forkride.manifest import discover_suppliers, load_manifest, manifest_record
+from forkride.pipeline.manifest import discover_suppliers, load_manifest, manifest_record
 
 TESTS = Path(__file__).resolve().parent
 REPO = TESTS.parent
@@ -249,7 +249,7 @@ def test_billion_laughs_refused_in_bounded_memory(tmp_path):
         import resource, sys
         resource.setrlimit(resource.RLIMIT_AS, (2**30, 2**30))
         from forkride.errors import InputError
-        from forkride.manifest import load_manifest
+        from forkride.pipeline.manifest import load_manifest
         try:
             load_manifest({str(folder)!r}, {str(SCHEMA)!r})
         except InputError as exc:
@@ -294,7 +294,7 @@ def test_unsafe_and_escaping_supplier_folders_refused(corpus):
 
 @pytest.fixture(scope="module")
 def staged_fits(corpus):
-    from forkride import stages
+    from forkride.pipeline import stages
 
     raw, _, _ = corpus
     cwd = os.getcwd()

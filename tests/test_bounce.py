@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from forkride import bounce
-from forkride.bounce import STANDARD_GRAVITY as G
+from forkride.identify import bounce
+from forkride.identify.bounce import STANDARD_GRAVITY as G
 
 # Paper Table 1 (front, rear): mass kg, k N/m, c N s/m
 FRONT = (58.1, 2.053e6, 2497.0)

@@ -6,9 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from forkride import cli, iso2631
+from forkride import cli
+from forkride.evaluate import iso2631
 
-pytest.importorskip("forkride.readers")
+pytest.importorskip("forkride.exports.readers")
 
 
 @pytest.fixture

@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from forkride import bounce, exports
+from forkride import exports
+from forkride.identify import bounce
 from forkride.cli import main
 
 K, C, M = 1.570e6, 1661.0, 30.0  # paper Table 1, rear tire

@@ -9,7 +9,8 @@ import pytest
 import scipy.linalg
 import yaml
 
-from forkride import halfcar, solvers
+from forkride.ride import halfcar
+from forkride.ride import solvers
 
 CFG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
 TIRES = CFG["reference_tires"]

@@ -5,10 +5,12 @@ import dataclasses
 import numpy as np
 import pytest
 
-from forkride import bounce, exports, identify, readers
+from forkride import exports, identify
+from forkride.identify import bounce
+from forkride.exports import readers
 from forkride.errors import InputError
-from forkride.identify_methods import eq5_damping, eq6_stiffness, eq7_restitution, paper_method
-from forkride.identify_segment import find_impacts
+from forkride.identify.methods import eq5_damping, eq6_stiffness, eq7_restitution, paper_method
+from forkride.identify.segment import find_impacts
 
 G = bounce.STANDARD_GRAVITY
 K_TOL, C_TOL = 0.02, 0.08  # issue 2 acceptance: recommended k within 2 %, c within 8 %
@@ -145,7 +147,7 @@ def front():
 
 
 def test_result_is_json_able_and_complete(front):
-    from forkride.jsonio import dumps
+    from forkride.pipeline.jsonio import dumps
 
     m, k, c, rec = front
     res = identify.identify_record(rec, m, 0.25)

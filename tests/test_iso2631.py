@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from forkride import iso2631
+from forkride.evaluate import iso2631
 from forkride.errors import InputError
-from forkride.records import AccelerationRecord
+from forkride.contracts import AccelerationRecord
 
 # ISO 8041-1:2017 Annex B (domain notes section 5), exact one-third-octave centres 10^(n/10) Hz.
 WK = [(0, 0.4825), (4, 0.6335), (6, 0.9648), (7, 1.039), (8, 1.054), (10, 0.9884), (13, 0.6373),

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from forkride import jsonio
+from forkride.pipeline import jsonio
 
 
 def test_dumps_is_deterministic_and_rounds():

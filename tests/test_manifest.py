@@ -5,7 +5,7 @@ import os
 import pytest
 
 from forkride.errors import InputError
-from forkride.manifest import discover_suppliers, load_manifest, manifest_record
+from forkride.pipeline.manifest import discover_suppliers, load_manifest, manifest_record
 
 GOOD = """\
 manufacturer: Acme Tyres

@@ -7,7 +7,12 @@ import numpy as np
 import pytest
 import yaml
 
-from forkride import halfcar, iso2631, parametric, ride, road, solvers
+from forkride.ride import halfcar
+from forkride.evaluate import iso2631
+from forkride.compare import parametric
+from forkride.ride import cases
+from forkride.ride import road
+from forkride.ride import solvers
 
 CFG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
 TIRES = CFG["reference_tires"]
@@ -17,7 +22,7 @@ SMALL = {**CFG["parametric"], "map_points": 6}
 
 @pytest.fixture(scope="module")
 def study():
-    return ride.parametric_study(CFG["vehicle"], TIRES["front"], TIRES["rear"], CFG["road"], SHORT, SMALL)
+    return cases.parametric_study(CFG["vehicle"], TIRES["front"], TIRES["rear"], CFG["road"], SHORT, SMALL)
 
 
 def test_sweep_tables(study):
@@ -95,7 +100,7 @@ def test_rigid_map_runs_and_differs():
 ])
 def test_bad_parametric_config(key, value, match):
     with pytest.raises(ValueError, match=match):
-        ride.parametric_study(CFG["vehicle"], TIRES["front"], TIRES["rear"], CFG["road"], SHORT,
+        cases.parametric_study(CFG["vehicle"], TIRES["front"], TIRES["rear"], CFG["road"], SHORT,
                               {**SMALL, key: value})
 
 

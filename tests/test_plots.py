@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from forkride import plots
+from forkride.report import figures
 
 SVG = "{http://www.w3.org/2000/svg}"
 
@@ -32,7 +32,7 @@ def ride_frames():
 
 def _comparison():
     rows = []
-    for s, aw in (("acme", 0.62), ("bolt", 0.48), (plots.REFERENCE, 0.55), ("cerium", 0.71)):
+    for s, aw in (("acme", 0.62), ("bolt", 0.48), (figures.REFERENCE, 0.55), ("cerium", 0.71)):
         for case, factor in (("loaded", 0.8), ("unloaded", 1.0)):
             rows.append({"supplier": s, "case": case, "status": "evaluated", "a_w_seat_m_s2": aw * factor,
                          "k_front_n_per_m": 2.0e6 + 1e5 * len(s), "c_front_n_s_per_m": 2500.0,
@@ -44,8 +44,8 @@ def _comparison():
 def test_time_history_is_deterministic_with_units_and_small(tmp_path, ride_frames):
     ts, _ = ride_frames
     a, b = tmp_path / "a.svg", tmp_path / "b.svg"
-    plots.ride_time_history(ts, a, title="acme: no load")
-    plots.ride_time_history(ts, b, title="acme: no load")
+    figures.ride_time_history(ts, a, title="acme: no load")
+    figures.ride_time_history(ts, b, title="acme: no load")
     assert a.read_bytes() == b.read_bytes()
     text = a.read_text()
     assert "<dc:date>" not in text
@@ -60,55 +60,55 @@ def test_decimate_keeps_extremes():
     y = np.sin(x)
     y[54_321] = 7.0
     y[12_345] = -5.0
-    xd, yd = plots.decimate_minmax(x, y, max_points=1000)
+    xd, yd = figures.decimate_minmax(x, y, max_points=1000)
     assert xd.size <= 1000
     assert yd.max() == 7.0 and yd.min() == -5.0
     assert np.all(np.diff(xd) >= 0)
-    short = plots.decimate_minmax(x[:10], y[:10])
+    short = figures.decimate_minmax(x[:10], y[:10])
     assert np.array_equal(short[1], y[:10])
 
 
 def test_bounce_overlay_with_and_without_drops(tmp_path):
     t = np.arange(0, 0.5, 1e-4)
     trace = pd.DataFrame({"t_s": t, "measured_m_s2": np.sin(200 * t), "simulated_m_s2": np.sin(200 * t)})
-    plots.bounce_overlay(trace, tmp_path / "b.svg", title="front tire", nrmse=0.0613)
+    figures.bounce_overlay(trace, tmp_path / "b.svg", title="front tire", nrmse=0.0613)
     labels = _texts(tmp_path / "b.svg")
     assert "NRMSE 0.061" in labels and "time [s]" in labels and "acceleration [m/s²]" in labels
-    plots.bounce_overlay(pd.DataFrame(columns=["t_s", "measured_m_s2", "simulated_m_s2"]),
+    figures.bounce_overlay(pd.DataFrame(columns=["t_s", "measured_m_s2", "simulated_m_s2"]),
                          tmp_path / "e.svg", title="rear tire")
     assert "no accepted drop" in _texts(tmp_path / "e.svg")
 
 
 def test_spectrum_and_overlay_shade_the_band(tmp_path, ride_frames):
     _, spec = ride_frames
-    plots.ride_spectrum(spec, tmp_path / "s.svg", title="spectrum", band_hz=(2.5, 5.5))
+    figures.ride_spectrum(spec, tmp_path / "s.svg", title="spectrum", band_hz=(2.5, 5.5))
     labels = _texts(tmp_path / "s.svg")
     assert "2.5–5.5 Hz band" in labels and "frequency [Hz]" in labels and "amplitude [m/s²]" in labels
-    spectra = {"acme": spec, plots.REFERENCE: spec * 1.1, "rejected-co": pd.DataFrame()}
-    plots.spectra_overlay(spectra, tmp_path / "o.svg", title="overlay")
+    spectra = {"acme": spec, figures.REFERENCE: spec * 1.1, "rejected-co": pd.DataFrame()}
+    figures.spectra_overlay(spectra, tmp_path / "o.svg", title="overlay")
     labels = _texts(tmp_path / "o.svg")
-    assert "acme" in labels and plots.REFERENCE_LABEL in labels and "rejected-co" not in labels
+    assert "acme" in labels and figures.REFERENCE_LABEL in labels and "rejected-co" not in labels
     assert "seat amplitude [m/s²]" in labels
 
 
 def test_supplier_colours_are_stable_and_distinct():
-    c1 = plots.supplier_colors(["b", "a", plots.REFERENCE, "c"])
-    c2 = plots.supplier_colors(["c", "a", "b"])
+    c1 = figures.supplier_colors(["b", "a", figures.REFERENCE, "c"])
+    c2 = figures.supplier_colors(["c", "a", "b"])
     assert c1["a"] == c2["a"] and c1["c"] == c2["c"]
-    assert c1[plots.REFERENCE] == (plots.REFERENCE_COLOR, "--")
-    many = plots.supplier_colors([f"s{i:02d}" for i in range(50)])
+    assert c1[figures.REFERENCE] == (figures.REFERENCE_COLOR, "--")
+    many = figures.supplier_colors([f"s{i:02d}" for i in range(50)])
     assert len(set(many.values())) == 51  # colour x line style distinct for 50 suppliers + reference
 
 
 def test_aw_by_supplier_orders_by_mean_and_draws_eu_values(tmp_path):
     path = tmp_path / "aw.svg"
-    plots.aw_by_supplier(_comparison(), path)
+    figures.aw_by_supplier(_comparison(), path)
     labels = _texts(path)
     assert "EU action value 0.5" in labels and "seat a_w [m/s²]" in labels
     assert "dud" not in labels  # not evaluated: no bar
     order = [m.group(0) for m in re.finditer(r"bolt|Reference \(Table 1\)|acme|cerium", labels)]
     assert order[:4] == ["bolt", "Reference (Table 1)", "acme", "cerium"]
-    plots.aw_by_supplier(pd.DataFrame(), tmp_path / "none.svg")
+    figures.aw_by_supplier(pd.DataFrame(), tmp_path / "none.svg")
     assert "no evaluated supplier" in _texts(tmp_path / "none.svg")
 
 
@@ -116,35 +116,35 @@ def test_kc_map_orientation_markers_and_shape_check(tmp_path):
     k = np.linspace(0.5e6, 4e6, 7)
     c = np.linspace(500, 4000, 5)
     aw = 0.2 + 0.1 * (k[:, None] / 1e6) + 0.0 * c[None, :]
-    markers = plots.tire_markers(_comparison())
-    assert {m["supplier"] for m in markers} == {"acme", "bolt", "cerium", plots.REFERENCE}
-    assert all(m["color"] == plots.supplier_colors(_comparison()["supplier"])[m["supplier"]][0] for m in markers)
-    plots.kc_map({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": aw}, tmp_path / "kc.svg", markers=markers)
+    markers = figures.tire_markers(_comparison())
+    assert {m["supplier"] for m in markers} == {"acme", "bolt", "cerium", figures.REFERENCE}
+    assert all(m["color"] == figures.supplier_colors(_comparison()["supplier"])[m["supplier"]][0] for m in markers)
+    figures.kc_map({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": aw}, tmp_path / "kc.svg", markers=markers)
     labels = _texts(tmp_path / "kc.svg")
     assert "tire stiffness k [MN/m]" in labels and "tire damping c [kN·s/m]" in labels
     assert "seat a_w [m/s²]" in labels and "front tire" in labels and "acme" in labels
     # a_w given as [c][k] is recognised by its shape
-    plots.kc_map({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": aw.T}, tmp_path / "kcT.svg", markers=[])
-    assert plots._kc_grid({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": aw.T})[2].shape == (7, 5)
+    figures.kc_map({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": aw.T}, tmp_path / "kcT.svg", markers=[])
+    assert figures._kc_grid({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": aw.T})[2].shape == (7, 5)
     with pytest.raises(ValueError, match="a_w has shape"):
-        plots.kc_map({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": np.ones((3, 3))}, tmp_path / "x.svg", markers=[])
+        figures.kc_map({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": np.ones((3, 3))}, tmp_path / "x.svg", markers=[])
 
 
 def test_parametric_sweep_labels_each_factor(tmp_path):
     t = np.arange(0, 5, 1e-3)
     frame = pd.DataFrame({"t_s": t, "0.5": np.sin(t), "1": np.sin(2 * t), "1.5": np.sin(3 * t)})
-    plots.parametric_sweep(frame, tmp_path / "p.svg", title="stiffness", label_unit="× k")
+    figures.parametric_sweep(frame, tmp_path / "p.svg", title="stiffness", label_unit="× k")
     labels = _texts(tmp_path / "p.svg")
     assert "0.5 × k" in labels and "1 × k" in labels and "1.5 × k" in labels
     assert "time [s]" in labels and "[m/s²]" in labels
-    plots.parametric_sweep(pd.DataFrame({"t_s": []}), tmp_path / "e.svg", title="empty", label_unit="")
+    figures.parametric_sweep(pd.DataFrame({"t_s": []}), tmp_path / "e.svg", title="empty", label_unit="")
     assert "no sweep" in _texts(tmp_path / "e.svg")
 
 
 def test_hostile_labels_are_drawn_literally(tmp_path, ride_frames):
     _, spec = ride_frames
     name = '<script>$x^2$</script> & "co"'
-    plots.spectra_overlay({name: spec}, tmp_path / "h.svg", title=name)
+    figures.spectra_overlay({name: spec}, tmp_path / "h.svg", title=name)
     raw = (tmp_path / "h.svg").read_text()
     assert "<script>" not in raw  # escaped as SVG text
     assert "$x^2$" in _texts(tmp_path / "h.svg")  # mathtext off: the dollar signs are printed
@@ -153,7 +153,7 @@ def test_hostile_labels_are_drawn_literally(tmp_path, ride_frames):
 def test_long_titles_are_shrunk_or_wrapped_not_clipped(tmp_path, ride_frames):
     _, spec = ride_frames
     title = "a-rather-long-supplier-name: acceleration spectrum, 1,130 kg load"
-    plots.ride_spectrum(spec, tmp_path / "t.svg", title=title)
+    figures.ride_spectrum(spec, tmp_path / "t.svg", title=title)
     root = ET.parse(tmp_path / "t.svg").getroot()
     drawn = [el for el in root.iter(f"{SVG}text") if "supplier" in "".join(el.itertext())
              or "load" in "".join(el.itertext())]
@@ -167,4 +167,4 @@ def test_long_titles_are_shrunk_or_wrapped_not_clipped(tmp_path, ride_frames):
 
 def test_case_order_is_by_body_mass_not_by_key_order():
     cases = {"loaded": {"body_mass_kg": 4850.0}, "unloaded": {"body_mass_kg": 3720.0}}
-    assert plots.case_order(cases) == ["unloaded", "loaded"]
+    assert figures.case_order(cases) == ["unloaded", "loaded"]

@@ -3,7 +3,9 @@
 import numpy as np
 import pytest
 
-from forkride import bounce, exports, readers
+from forkride import exports
+from forkride.identify import bounce
+from forkride.exports import readers
 from forkride.errors import InputError
 
 G = bounce.STANDARD_GRAVITY

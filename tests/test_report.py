@@ -18,7 +18,8 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from forkride import jsonio, plots
+from forkride.pipeline import jsonio
+from forkride.report import figures as plots
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -273,7 +274,7 @@ import re  # noqa: E402
 import pytest  # noqa: E402
 from pypdf import PdfReader  # noqa: E402
 
-from forkride import report  # noqa: E402
+from forkride.report import render  # noqa: E402
 
 EPOCH = 1767225600  # 2026-01-01T00:00:00Z, the fixture's provenance record
 
@@ -287,8 +288,8 @@ def rendered(tmp_path_factory):
     root = tmp_path_factory.mktemp("run")
     results = root / "results"
     config = write_results(results)
-    fetcher = report.make_url_fetcher([results])
-    pdf = report.render_report(results, config, root / "reports" / "forkride-report.pdf", url_fetcher=fetcher)
+    fetcher = render.make_url_fetcher([results])
+    pdf = render.render_report(results, config, root / "reports" / "forkride-report.pdf", url_fetcher=fetcher)
     reader = PdfReader(pdf)
     pages = [_squash(p.extract_text() or "") for p in reader.pages]
     return {"root": root, "results": results, "config": config, "pdf": pdf, "fetcher": fetcher,
@@ -387,7 +388,7 @@ def test_data_quality_and_provenance(rendered):
 
 def test_supplier_text_is_escaped_not_interpreted(rendered):
     results, config = rendered["results"], rendered["config"]
-    html = report.render_html(report.build_context(results, config))
+    html = render.render_html(render.build_context(results, config))
     assert "<script" not in html
     assert "&lt;script&gt;" in html
     assert 'src="file:///etc/passwd"' not in html and "&lt;img src=" in html
@@ -403,7 +404,7 @@ def test_url_fetcher_only_served_the_runs_own_figures(rendered):
     served = set()
     for url in fetcher.requested:
         assert url.startswith("file://"), url
-        path = report.Path(report.url2pathname(report.unquote(report.urlsplit(url).path))).resolve()
+        path = render.Path(render.url2pathname(render.unquote(render.urlsplit(url).path))).resolve()
         assert path.is_relative_to(results), url
         served.add(path)
     figures = {p.resolve() for p in results.rglob("*.svg")}
@@ -422,7 +423,7 @@ def test_url_fetcher_refuses_everything_else(tmp_path):
     outside = tmp_path / "secret.svg"
     outside.write_text("<svg xmlns='http://www.w3.org/2000/svg'/>")
     (inside / "figures" / "link.svg").symlink_to(outside)
-    fetcher = report.make_url_fetcher([inside])
+    fetcher = render.make_url_fetcher([inside])
     assert fetcher.fetch(ok.as_uri()).read().startswith(b"<svg")
     for url in ("http://198.51.100.7/x.svg", "https://example.org/a.svg", "ftp://example.org/a.svg",
                 "data:image/svg+xml,<svg/>", "file:///etc/passwd", outside.as_uri(),
@@ -437,7 +438,7 @@ def test_url_fetcher_refuses_everything_else(tmp_path):
 
 def test_two_renders_are_byte_identical_and_dates_follow_source_date_epoch(rendered, tmp_path, monkeypatch):
     monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
-    again = report.render_report(rendered["results"], rendered["config"], tmp_path / "again.pdf")
+    again = render.render_report(rendered["results"], rendered["config"], tmp_path / "again.pdf")
     assert again.read_bytes() == rendered["pdf"].read_bytes()
     meta = rendered["reader"].metadata
     assert meta.title == rendered["config"]["report"]["title"]
@@ -449,7 +450,7 @@ def test_missing_figures_do_not_break_the_report_and_the_date_can_be_given(tmp_p
     monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
     results = tmp_path / "results"
     config = write_results(results, suppliers=SUPPLIERS[:1], figures=False)
-    pdf = report.render_report(results, config, tmp_path / "r.pdf", source_date_epoch=EPOCH + 86400 * 40)
+    pdf = render.render_report(results, config, tmp_path / "r.pdf", source_date_epoch=EPOCH + 86400 * 40)
     reader = PdfReader(pdf)
     text = _squash(" ".join(p.extract_text() for p in reader.pages))
     assert "figure not available" in text
@@ -457,7 +458,7 @@ def test_missing_figures_do_not_break_the_report_and_the_date_can_be_given(tmp_p
     assert reader.metadata["/CreationDate"].startswith("D:20260210")
     assert "10 February 2026" in text
     monkeypatch.setenv("SOURCE_DATE_EPOCH", str(EPOCH + 86400))
-    assert report.build_context(results, config)["date"] == "02 January 2026"
+    assert render.build_context(results, config)["date"] == "02 January 2026"
 
 
 def test_a_reference_row_left_unranked_sits_where_its_mean_puts_it(tmp_path):
@@ -466,7 +467,7 @@ def test_a_reference_row_left_unranked_sits_where_its_mean_puts_it(tmp_path):
     comparison = jsonio.read_json(results / "comparison.json")
     comparison["ranking"] = [s for s in comparison["ranking"] if s != plots.REFERENCE]
     jsonio.write_json(results / "comparison.json", comparison)
-    ctx = report.build_context(results, config)
+    ctx = render.build_context(results, config)
     assert [s["id"] for s in ctx["summary"]] == ["bolt-rubber", plots.REFERENCE, "acme-tyres", "hostile-co",
                                                  "broken-co"]
     ranks = {s["id"]: s["rank"] for s in ctx["summary"]}
@@ -479,5 +480,5 @@ def test_a_reference_row_left_unranked_sits_where_its_mean_puts_it(tmp_path):
 
 def test_no_comparison_no_report(tmp_path):
     with pytest.raises(FileNotFoundError, match="comparison.json"):
-        report.render_report(tmp_path, load_config(), tmp_path / "r.pdf")
+        render.render_report(tmp_path, load_config(), tmp_path / "r.pdf")
     assert not (tmp_path / "r.pdf").exists()

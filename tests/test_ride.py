@@ -6,7 +6,10 @@ import numpy as np
 import pytest
 import yaml
 
-from forkride import halfcar, iso2631, jsonio, ride
+from forkride.ride import halfcar
+from forkride.evaluate import iso2631
+from forkride.pipeline import jsonio
+from forkride.ride import cases
 
 CFG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
 TIRES = CFG["reference_tires"]
@@ -18,7 +21,7 @@ TS_COLS = ["t_s", "road_front_m", "road_rear_m", "body_com_acc_m_s2", "seat_acc_
 
 @pytest.fixture(scope="module")
 def unloaded():
-    return ride.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"], CFG["road"], SHORT)
+    return cases.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"], CFG["road"], SHORT)
 
 
 def test_contract_columns_and_json(unloaded):
@@ -62,7 +65,7 @@ def test_a_w_of_record_matches_steady_state_parseval(unloaded):
 
 
 def test_from_rest_solver_runs_and_starts_at_rest():
-    r = ride.run_load_case(CFG["vehicle"], "loaded", TIRES["front"], TIRES["rear"], CFG["road"],
+    r = cases.run_load_case(CFG["vehicle"], "loaded", TIRES["front"], TIRES["rear"], CFG["road"],
                            {**SHORT, "solver": "from_rest"})
     ts = r["timeseries"]
     assert ts["road_rear_m"].iloc[:1000].abs().max() == 0.0  # rear starts at its 1.472 s delay
@@ -79,12 +82,12 @@ def test_bad_config_values(section, key, value, match):
     args = {"analysis": dict(SHORT), "road": dict(CFG["road"])}
     args[section][key] = value
     with pytest.raises(ValueError, match=match):
-        ride.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"], args["road"], args["analysis"])
+        cases.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"], args["road"], args["analysis"])
 
 
 def test_unknown_load_case():
     with pytest.raises(ValueError, match="load_case"):
-        ride.run_load_case(CFG["vehicle"], "overloaded", TIRES["front"], TIRES["rear"], CFG["road"], SHORT)
+        cases.run_load_case(CFG["vehicle"], "overloaded", TIRES["front"], TIRES["rear"], CFG["road"], SHORT)
 
 
 def test_rolling_road_is_continuous_with_bounded_slope():
@@ -92,7 +95,7 @@ def test_rolling_road_is_continuous_with_bounded_slope():
     a / (R - h); the truncated rectangle's rate is far larger (it grows with the harmonics)."""
     rate = {}
     for model in ("pulse", "rolling"):
-        r = ride.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"],
+        r = cases.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"],
                                {**CFG["road"], "model": model}, SHORT)
         z = r["timeseries"]["road_front_m"].to_numpy()
         rate[model] = np.abs(np.diff(z)).max() * SHORT["fs_hz"]
@@ -105,7 +108,7 @@ def test_rolling_road_is_continuous_with_bounded_slope():
 
 def test_rigid_mount_option_uses_the_two_dof_limit():
     """Rigid mounts: each wheel moves with the body point above it, x_wf'' = x_b'' - l_f theta''."""
-    r = ride.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"],
+    r = cases.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"],
                            {**CFG["road"], "harmonics": 20}, {**SHORT, "rigid_mount": True})
     m = r["metrics"]
     assert m["choices"]["rigid_mount"] is True

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from forkride import road
+from forkride.ride import road
 
 
 def eq16_printed(t, N):

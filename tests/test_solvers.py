@@ -8,7 +8,9 @@ import scipy.integrate
 import scipy.signal
 import yaml
 
-from forkride import halfcar, road, solvers
+from forkride.ride import halfcar
+from forkride.ride import road
+from forkride.ride import solvers
 
 CFG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
 TIRES = CFG["reference_tires"]

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from forkride import spectra
+from forkride.evaluate import spectra
 
 FS = 500.0
 T = np.arange(int(20 * FS)) / FS

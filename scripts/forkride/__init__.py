@@ -1,16 +1,17 @@
 """forkride: riding comfort of solid-tired forklifts from drop-test exports.
 
-Modules, one physical concept each:
+Subpackages in the order the data flows, raw exports to the PDF:
 
-- :mod:`forkride.readers`   accelerometer exports (delimited text, B&K PULSE ASCII, UFF 58/58b)
-- :mod:`forkride.exports`   writers for the same formats (demo data, round-trip tests)
-- :mod:`forkride.bounce`    drop-test physics and the record synthesiser (paper Eq. 1-3)
-- :mod:`forkride.identify`  impact segmentation and tire identification (paper Eq. 4-7)
-- :mod:`forkride.halfcar`   the 4-DOF half-car (paper Eq. 8-15, Table 3) and its exact solvers
-- :mod:`forkride.road`      obstacle-track inputs (paper Eq. 16 and beyond)
-- :mod:`forkride.spectra`   amplitude spectra, PSD, one-third-octave bands
-- :mod:`forkride.iso2631`   ISO 2631-1 weightings and metrics, EU 2002/44/EC exposure
-- :mod:`forkride.parametric` stiffness/damping sweeps and k x c comfort maps
+- :mod:`forkride.exports`   readers (delimited text, B&K PULSE ASCII, UFF 58/58b) and writers of exports
+- :mod:`forkride.identify`  drop-test physics, impact segmentation, the three identification methods
+- :mod:`forkride.ride`      the 4-DOF half-car (paper Eq. 8-15), road and track inputs, exact solvers
+- :mod:`forkride.evaluate`  ISO 2631-1 weightings and metrics, EU 2002/44/EC exposure, spectra
+- :mod:`forkride.compare`   the comparison table and ranking, the parametric study and k x c maps
+- :mod:`forkride.report`    figures and the rendered PDF
+- :mod:`forkride.pipeline`  workflow glue: manifests, stages, quality, provenance, JSON I/O
+
+Shared by all: :mod:`forkride.contracts` (the records the stages exchange) and
+:mod:`forkride.errors` (the one exception type for bad input). :mod:`forkride.cli` is the command line.
 """
 
 __version__ = "0.1.0"

@@ -10,7 +10,7 @@ import argparse
 import sys
 
 from forkride.errors import InputError
-from forkride.jsonio import dumps
+from forkride.pipeline.jsonio import dumps
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -42,7 +42,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    from forkride import readers
+    from forkride.exports import readers
 
     try:
         record = readers.read(args.file, fs_hz=args.fs, units=args.units)
@@ -52,7 +52,7 @@ def main(argv: list[str] | None = None) -> int:
             result = identify.identify_record(record, mass_kg=args.mass, drop_height_m=args.drop_height)
             text = identify.format_text(result)
         else:
-            from forkride import iso2631
+            from forkride.evaluate import iso2631
 
             result = iso2631.evaluate_record(record, weighting=args.weighting,
                                              exposure_hours=args.exposure_hours)

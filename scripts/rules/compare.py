@@ -3,8 +3,8 @@
 from pathlib import Path
 
 from forkride import compare
-from forkride.jsonio import read_json, write_csv, write_json
-from forkride.stages import configure_logging
+from forkride.pipeline.jsonio import read_json, write_csv, write_json
+from forkride.pipeline.stages import configure_logging
 
 configure_logging(snakemake.log[0])
 inp, p = snakemake.input, snakemake.params

@@ -4,9 +4,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from forkride import plots
-from forkride.jsonio import read_json
-from forkride.stages import configure_logging
+from forkride.report import figures
+from forkride.pipeline.jsonio import read_json
+from forkride.pipeline.stages import configure_logging
 
 
 def read_table(path) -> pd.DataFrame:
@@ -20,7 +20,7 @@ def read_table(path) -> pd.DataFrame:
 configure_logging(snakemake.log[0])
 inp, out, cfg = snakemake.input, snakemake.output, snakemake.config
 load_cases = cfg["vehicle"]["load_cases"]
-cases = [c for c in plots.case_order(load_cases) if c in set(snakemake.params.cases)]
+cases = [c for c in figures.case_order(load_cases) if c in set(snakemake.params.cases)]
 spectra = {case: {} for case in cases}
 for f in inp.spectra:
     path = Path(f)
@@ -31,7 +31,7 @@ outputs = {"aw_by_supplier": out.aw, "kc_map": out.kc_map, "parametric_stiffness
            "parametric_damping": out.damping}
 for f in out.overlays:
     outputs[f"spectra_{Path(f).stem.removeprefix('spectra_overlay_')}"] = f
-plots.comparison_figures(
+figures.comparison_figures(
     comparison=read_table(inp.comparison), parametric=read_json(inp.parametric),
     stiffness=read_table(inp.stiffness), damping=read_table(inp.damping), spectra=spectra, outputs=outputs,
     case_labels={c: load_cases[c].get("label", c) for c in cases},

@@ -1,8 +1,8 @@
 """Rule fit_tire: identify one supplier's tire position from its repeat drops."""
 
-from forkride import plots
-from forkride.jsonio import read_json, write_csv, write_json
-from forkride.stages import configure_logging, fit_position
+from forkride.report import figures
+from forkride.pipeline.jsonio import read_json, write_csv, write_json
+from forkride.pipeline.stages import configure_logging, fit_position
 
 configure_logging(snakemake.log[0])
 p = snakemake.params
@@ -12,4 +12,4 @@ record, trace = fit_position(read_json(snakemake.input.manifest), snakemake.wild
 write_json(snakemake.output.fit, record, schema="forkride.fit")
 write_csv(snakemake.output.trace, trace)
 title = f"{snakemake.wildcards.supplier}: {snakemake.wildcards.position} tire drop test"
-plots.bounce_overlay(trace, snakemake.output.figure, title=title, nrmse=record["validation"].get("nrmse"))
+figures.bounce_overlay(trace, snakemake.output.figure, title=title, nrmse=record["validation"].get("nrmse"))

@@ -1,8 +1,8 @@
 """Rule manifest: validate one supplier.yaml (or record why it is rejected)."""
 
-from forkride.jsonio import write_json
-from forkride.manifest import manifest_record
-from forkride.stages import configure_logging
+from forkride.pipeline.jsonio import write_json
+from forkride.pipeline.manifest import manifest_record
+from forkride.pipeline.stages import configure_logging
 
 configure_logging(snakemake.log[0])
 record = manifest_record(snakemake.params.folder, snakemake.input.schema,

@@ -1,7 +1,7 @@
 """Rule reference_fit: the paper's Table 1 tire as a fit record of the reference pseudo-supplier."""
 
-from forkride.jsonio import write_json
-from forkride.stages import configure_logging, reference_tire
+from forkride.pipeline.jsonio import write_json
+from forkride.pipeline.stages import configure_logging, reference_tire
 
 configure_logging(snakemake.log[0])
 pos = snakemake.wildcards.position

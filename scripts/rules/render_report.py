@@ -4,17 +4,17 @@ import logging
 import time
 from pathlib import Path
 
-from forkride import report
-from forkride.stages import configure_logging
+from forkride.report import render
+from forkride.pipeline.stages import configure_logging
 
 configure_logging(snakemake.log[0])
 log = logging.getLogger("forkride")
 logging.getLogger("fontTools").setLevel(logging.WARNING)  # one line per subset table otherwise
 results = Path(snakemake.input.comparison).parent
 template_dir = Path(snakemake.input.template).parent if "template" in snakemake.input.keys() else None
-fetcher = report.make_url_fetcher([results])
+fetcher = render.make_url_fetcher([results])
 start = time.perf_counter()
-report.render_report(results, dict(snakemake.config), snakemake.output.pdf, template_dir=template_dir,
+render.render_report(results, dict(snakemake.config), snakemake.output.pdf, template_dir=template_dir,
                      url_fetcher=fetcher)
 log.info("rendered %s in %.1f s; %d resources fetched, %d refused", snakemake.output.pdf,
          time.perf_counter() - start, len(fetcher.requested), len(fetcher.refused))

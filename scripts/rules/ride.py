@@ -2,9 +2,9 @@
 
 import pandas as pd
 
-from forkride import plots
-from forkride.jsonio import read_json, write_csv, write_json
-from forkride.stages import configure_logging, ride_case
+from forkride.report import figures
+from forkride.pipeline.jsonio import read_json, write_csv, write_json
+from forkride.pipeline.stages import configure_logging, ride_case
 
 configure_logging(snakemake.log[0])
 p, out, wc = snakemake.params, snakemake.output, snakemake.wildcards
@@ -15,8 +15,8 @@ label = p.vehicle["load_cases"][wc.case]["label"]
 for key, path in (("timeseries", out.timeseries), ("spectrum", out.spectrum), ("third_octave", out.third_octave)):
     write_csv(path, res[key] if res[key] is not None else pd.DataFrame())
 empty = pd.DataFrame()
-plots.ride_time_history(res["timeseries"] if res["timeseries"] is not None else empty, out.time_figure,
+figures.ride_time_history(res["timeseries"] if res["timeseries"] is not None else empty, out.time_figure,
                         title=f"{wc.supplier}: body acceleration, {label}")
-plots.ride_spectrum(res["spectrum"] if res["spectrum"] is not None else empty, out.spectrum_figure,
+figures.ride_spectrum(res["spectrum"] if res["spectrum"] is not None else empty, out.spectrum_figure,
                     title=f"{wc.supplier}: acceleration spectrum, {label}",
                     band_hz=tuple(p.analysis["comfort_band_hz"]))

@@ -1,6 +1,6 @@
 # Expected outcome of every item of the bad-input corpus, keyed by the item as it appears in
 # results/quality.json (raw_data: raw_data). Written by make_corpus.py; do not edit by hand.
-# stage: where it must be refused (reader: forkride.readers.read; identify:
+# stage: where it must be refused (reader: forkride.exports.readers.read; identify:
 # forkride.identify.identify_record; reference: manifest file check; manifest: load_manifest;
 # folder: supplier discovery); accepted/flagged items must keep their results.
 # reason: a substring of the reason; field: the InputError field.

@@ -4,7 +4,7 @@
     python tests/bad_inputs/make_corpus.py --install RAW_DATA --bait DIR
                                                       # drop the corpus into a raw_data/ folder
 
-Realistic drop records come from :func:`forkride.bounce.synthesise` and are written by the
+Realistic drop records come from :func:`forkride.identify.bounce.synthesise` and are written by the
 :mod:`forkride.exports` writers (the same code paths as the demo suppliers), then corrupted. The
 committed result is ``suppliers/<supplier-id>/`` (folders ready to be copied into ``raw_data/``)
 and ``expected.yaml``: for every item the status and reason the pipeline must give it, keyed by
@@ -26,7 +26,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from forkride import bounce, exports
+from forkride import exports
+from forkride.identify import bounce
 
 HERE = Path(__file__).resolve().parent
 SUPPLIERS = HERE / "suppliers"
@@ -621,7 +622,7 @@ def build() -> None:
         expected[c.item] = entry
     header = ("# Expected outcome of every item of the bad-input corpus, keyed by the item as it appears in\n"
               "# results/quality.json (raw_data: raw_data). Written by make_corpus.py; do not edit by hand.\n"
-              "# stage: where it must be refused (reader: forkride.readers.read; identify:\n"
+              "# stage: where it must be refused (reader: forkride.exports.readers.read; identify:\n"
               "# forkride.identify.identify_record; reference: manifest file check; manifest: load_manifest;\n"
               "# folder: supplier discovery); accepted/flagged items must keep their results.\n"
               "# reason: a substring of the reason; field: the InputError field.\n"
@@ -654,9 +655,9 @@ def readme() -> str:
         "",
         f"{sum(c.status == 'rejected' for c in CASES)} rejected, "
         f"{sum(c.status == 'flagged' for c in CASES)} flagged and {sum(c.status == 'accepted' for c in CASES)} "
-        "accepted items (unit only: variants left out of the workflow runs). Stage: where the item must be stopped (reader: `forkride.readers.read`; identify:",
+        "accepted items (unit only: variants left out of the workflow runs). Stage: where the item must be stopped (reader: `forkride.exports.readers.read`; identify:",
         "`forkride.identify.identify_record`; reference: the manifest's file check; manifest:",
-        "`forkride.manifest.load_manifest`; folder: supplier discovery). *: made at install time.",
+        "`forkride.pipeline.manifest.load_manifest`; folder: supplier discovery). *: made at install time.",
         "",
         "| item | format | stage | expected | reason contains | case |",
         "| --- | --- | --- | --- | --- | --- |",

@@ -5,7 +5,7 @@ import json
 import os
 from pathlib import Path
 
-from forkride.manifest import (
+from forkride.pipeline.manifest import (
     MANIFEST_NAME,
     POSITIONS,
     discover_suppliers,

@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from forkride import halfcar, iso2631
-from forkride.solvers import harmonic_solve
+from forkride.ride import halfcar
+from forkride.evaluate import iso2631
+from forkride.ride.solvers import harmonic_solve
 
 
 def check_factors(name, factors) -> np.ndarray:
@@ -31,7 +32,7 @@ def scaled_tires(p: halfcar.HalfCarParams, k_factor: float = 1.0, c_factor: floa
 def point_harmonics(model: halfcar.Model, Q, omegas, offset_m: float) -> np.ndarray:
     """Complex acceleration amplitudes of the body point ``offset_m`` behind the centre of mass.
 
-    ``Q`` (..., N, n) generalised amplitudes from :func:`forkride.solvers.harmonic_solve`.
+    ``Q`` (..., N, n) generalised amplitudes from :func:`forkride.ride.solvers.harmonic_solve`.
     """
     X = Q @ model.T.T  # (..., N, 4) physical
     return -(omegas**2) * (X[..., 1] + offset_m * X[..., 0])

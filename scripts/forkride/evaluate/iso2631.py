@@ -323,7 +323,7 @@ def evaluate(a, fs: float, weighting: str = "Wk", exposure_hours: float = 8.0) -
 
 
 def evaluate_record(record, weighting: str = "Wk", exposure_hours: float = 8.0) -> dict:
-    """:func:`evaluate` for an :class:`forkride.records.AccelerationRecord`; adds its provenance.
+    """:func:`evaluate` for an :class:`forkride.contracts.AccelerationRecord`; adds its provenance.
 
     Raises
     ------

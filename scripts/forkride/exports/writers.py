@@ -1,7 +1,7 @@
 """Writers for every export format the readers accept: demo data and round-trip tests.
 
 Each writer produces what the corresponding instrument software writes (see the domain notes,
-section 3), so a file written here and read back by :func:`forkride.readers.read` exercises the
+section 3), so a file written here and read back by :func:`forkride.exports.readers.read` exercises the
 same code path as a supplier's export.
 """
 
@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from forkride.bounce import UNIT_SCALE
-from forkride.records import AccelerationRecord
+from forkride.identify.bounce import UNIT_SCALE
+from forkride.contracts import AccelerationRecord
 
 #: Significant digits of exported values: 9 keeps 24-bit data and 1/fs time steps exact enough.
 DIGITS = 9

@@ -1,4 +1,4 @@
-"""Accelerometer exports in, one :class:`~forkride.records.AccelerationRecord` out.
+"""Accelerometer exports in, one :class:`~forkride.contracts.AccelerationRecord` out.
 
 Formats (domain notes, section 3), chosen by content, not by file extension:
 
@@ -15,14 +15,14 @@ from __future__ import annotations
 import os
 import re
 
-from forkride.bounce import UNIT_SCALE
+from forkride.identify.bounce import UNIT_SCALE
 from forkride.errors import InputError
-from forkride.readers._common import (FS_RANGE_HZ, FS_SNAP_REL, MAX_SAMPLES, MIN_SAMPLES, _HEAD_BYTES, _check_fs,
+from forkride.exports.readers._common import (FS_RANGE_HZ, FS_SNAP_REL, MAX_SAMPLES, MIN_SAMPLES, _HEAD_BYTES, _check_fs,
                                       canonical_unit, snap_sample_rate)
-from forkride.readers.delimited import _read_delimited
-from forkride.readers.pulse import _check_pulse_size, _read_pulse
-from forkride.readers.uff import _read_uff
-from forkride.records import AccelerationRecord
+from forkride.exports.readers.delimited import _read_delimited
+from forkride.exports.readers.pulse import _check_pulse_size, _read_pulse
+from forkride.exports.readers.uff import _read_uff
+from forkride.contracts import AccelerationRecord
 
 __all__ = ["read", "canonical_unit", "snap_sample_rate", "FS_RANGE_HZ", "FS_SNAP_REL", "MAX_SAMPLES", "MIN_SAMPLES"]
 

@@ -53,9 +53,10 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
     trace : DataFrame
         Measured and re-simulated bounce of the first accepted drop (paper Figs 4-5).
     """
-    from forkride import identify, readers
-    from forkride.manifest import sha256_file
-    from forkride.quality import fit_flags
+    from forkride import identify
+    from forkride.exports import readers
+    from forkride.pipeline.manifest import sha256_file
+    from forkride.pipeline.quality import fit_flags
 
     supplier = manifest["supplier"]
     base = {"supplier": supplier, "position": position, "drops": [], "combined": {},
@@ -132,7 +133,7 @@ def ride_case(fits: dict, case: str, *, vehicle: dict, road: dict, analysis: dic
     dict
         ``{"record": ride JSON record, "timeseries", "spectrum", "third_octave": DataFrame or None}``.
     """
-    from forkride import ride
+    from forkride.ride import cases
 
     record = {"supplier": supplier, "case": case, "front": fits["front"]["tire"], "rear": fits["rear"]["tire"]}
     missing = [pos for pos in ("front", "rear") if fits[pos]["tire"] is None]
@@ -140,7 +141,7 @@ def ride_case(fits: dict, case: str, *, vehicle: dict, road: dict, analysis: dic
         reasons = "; ".join(fits[pos]["reason"] for pos in missing)
         return {"record": {**record, "status": "skipped", "reason": f"not evaluated: {reasons}", "metrics": {}},
                 "timeseries": None, "spectrum": None, "third_octave": None}
-    out = ride.run_load_case(vehicle, case, fits["front"]["tire"], fits["rear"]["tire"], road, analysis)
+    out = cases.run_load_case(vehicle, case, fits["front"]["tire"], fits["rear"]["tire"], road, analysis)
     return {"record": {**record, "status": "evaluated", "reason": "", "metrics": out["metrics"]},
             "timeseries": out["timeseries"], "spectrum": out["spectrum"], "third_octave": out["third_octave"]}
 

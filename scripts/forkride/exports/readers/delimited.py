@@ -7,9 +7,9 @@ import io
 import re
 
 from forkride.errors import InputError
-from forkride.readers._common import (_check_fs, _check_values, _fs_from_time, _make_record, _resolve_unit,
+from forkride.exports.readers._common import (_check_fs, _check_values, _fs_from_time, _make_record, _resolve_unit,
                                       snap_sample_rate)
-from forkride.records import AccelerationRecord
+from forkride.contracts import AccelerationRecord
 
 
 _FS_KEY = re.compile(r"^\s*#?\s*(sample[ _-]?rate|sampling[ _-]?(rate|frequency)|sample[ _-]?frequency|fs)"

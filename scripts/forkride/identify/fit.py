@@ -1,7 +1,7 @@
 """Tire identification from drop-test records: the public API of the pipeline and the CLI.
 
-:func:`identify_record` segments the impacts (:mod:`forkride.identify_segment`), runs the three
-methods side by side (:mod:`forkride.identify_methods`: ``paper`` = seed paper Eq. 5-7,
+:func:`identify_record` segments the impacts (:mod:`forkride.identify.segment`), runs the three
+methods side by side (:mod:`forkride.identify.methods`: ``paper`` = seed paper Eq. 5-7,
 ``impacts`` = flight-time restitution with the exact contact model, ``waveform`` = least squares
 of the sensor signal) and recommends one; :func:`combine_drops` merges repeat drops of one tire;
 :func:`validation_trace` gives the data of the paper's Figs 4-5. Results are plain JSON-able
@@ -13,10 +13,10 @@ from __future__ import annotations
 import numpy as np
 from scipy.constants import g as STANDARD_GRAVITY
 
-from forkride import bounce
+from forkride.identify import bounce
 from forkride.errors import InputError
-from forkride.identify_methods import eq5_damping, eq6_stiffness, impacts_method, paper_method, waveform_method
-from forkride.identify_segment import find_impacts, free_fall_highpass_hz, release_time
+from forkride.identify.methods import eq5_damping, eq6_stiffness, impacts_method, paper_method, waveform_method
+from forkride.identify.segment import find_impacts, free_fall_highpass_hz, release_time
 
 #: Fitted natural frequencies outside this band are refused (units, sensitivity or filtering
 #: wrong); the domain notes give 15-60 Hz as the plausible band for these wheels.
@@ -235,7 +235,7 @@ def combine_drops(results: list[dict]) -> dict:
 def validation_trace(record, mass_kg, drop_height_m, k, c) -> dict:
     """Measured record and the record re-synthesised from fitted k and c (paper Figs 4-5).
 
-    The simulation uses the same sensor chain as :func:`forkride.bounce.synthesise`: specific
+    The simulation uses the same sensor chain as :func:`forkride.identify.bounce.synthesise`: specific
     force, sample averaging, a first-order high-pass at the corner read from the first free fall
     (DC-coupled if below 0.01 Hz or if the sensor reads 0 in flight). It is released from
     ``drop_height_m`` and aligned on the first touchdown found in the record.

@@ -73,7 +73,7 @@ class HarmonicRoad:
         """
         t = np.asarray(t, dtype=float)
         w = self.omegas
-        from forkride.solvers import exp_basis
+        from forkride.ride.solvers import exp_basis
 
         E = exp_basis(w, t)  # (N, nt)
         P = self.phasors()  # (N, 2)

@@ -6,9 +6,9 @@ import io
 import re
 
 from forkride.errors import InputError
-from forkride.readers._common import (MAX_SAMPLES, _check_values, _fs_from_time, _make_record, _resolve_unit,
+from forkride.exports.readers._common import (MAX_SAMPLES, _check_values, _fs_from_time, _make_record, _resolve_unit,
                                       snap_sample_rate)
-from forkride.records import AccelerationRecord
+from forkride.contracts import AccelerationRecord
 
 
 def _check_pulse_size(source, head_text, size):

@@ -1,12 +1,12 @@
 """Exact solvers for the linear time-invariant half-car (paper Eq. 12-15).
 
-The model is ``M q'' + C q' + K q = b [r'; r]`` (:class:`forkride.halfcar.Model`), driven by the
+The model is ``M q'' + C q' + K q = b [r'; r]`` (:class:`forkride.ride.halfcar.Model`), driven by the
 road displacement ``r`` under the front and rear wheel. Three solvers, none a general-purpose ODE
 integrator:
 
 - :func:`harmonic_solve`: complex amplitudes of the response harmonic by harmonic (batched
   ``np.linalg.solve``; leading batch axes on the matrices for parametric maps).
-- :func:`steady_state`: the periodic steady state for a :class:`forkride.road.HarmonicRoad`.
+- :func:`steady_state`: the periodic steady state for a :class:`forkride.ride.road.HarmonicRoad`.
 - :func:`from_rest_harmonic`: the response from rest to a harmonic road switched on at t = 0 (rear at
   its delay): periodic part plus the exact homogeneous transient (modal, ``exp(lambda t)``).
 - :func:`from_rest_sampled`: the response from rest to any sampled road input by exact discretisation
@@ -19,7 +19,7 @@ import numpy as np
 import scipy.linalg
 import scipy.signal
 
-from forkride.halfcar import Model, state_matrices
+from forkride.ride.halfcar import Model, state_matrices
 
 
 def harmonic_solve(M, C, K, b, omegas, R) -> np.ndarray:
@@ -54,7 +54,7 @@ def harmonic_solve(M, C, K, b, omegas, R) -> np.ndarray:
 def exp_basis(omegas, tau) -> np.ndarray:
     """``exp(j w_n tau)``, shape (N, nt).
 
-    For harmonics of one fundamental (``w_n = n w_1``, every road of :mod:`forkride.road`) the rows
+    For harmonics of one fundamental (``w_n = n w_1``, every road of :mod:`forkride.ride.road`) the rows
     follow by complex multiplication, exactly re-anchored every 16 rows so rounding stays ~1e-15;
     that is several times faster than one complex exponential per entry.
     """

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from forkride.errors import InputError
-from forkride.readers._common import (MAX_SAMPLES, _check_values, _fs_from_time, _make_record, _resolve_unit,
+from forkride.exports.readers._common import (MAX_SAMPLES, _check_values, _fs_from_time, _make_record, _resolve_unit,
                                       snap_sample_rate)
-from forkride.records import AccelerationRecord
+from forkride.contracts import AccelerationRecord
 
 
 def _read_uff(source, size, head, fmt, units) -> AccelerationRecord:

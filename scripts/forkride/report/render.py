@@ -12,7 +12,7 @@ resolved before the check).
 
 Reproducibility: the PDF's dates come from ``SOURCE_DATE_EPOCH`` (argument, environment, or the
 run's provenance record), its file identifier from the document content; the figures are
-deterministic SVG (:mod:`forkride.plots`). Two renders of the same results are byte-identical.
+deterministic SVG (:mod:`forkride.report.figures`). Two renders of the same results are byte-identical.
 """
 
 from __future__ import annotations
@@ -28,7 +28,8 @@ from urllib.request import url2pathname
 
 import jinja2
 
-from forkride import jsonio, plots
+from forkride.pipeline import jsonio
+from forkride.report import figures as plots
 
 REFERENCE = plots.REFERENCE
 METHODS = ("paper", "impacts", "waveform")
@@ -65,7 +66,7 @@ STYLESHEET_NAME = "report.css"
 
 def default_template_dir() -> Path:
     """``workflow/templates`` of the repository this package is installed from."""
-    return Path(__file__).resolve().parents[2] / "workflow" / "templates"
+    return Path(__file__).resolve().parents[3] / "workflow" / "templates"
 
 
 # --------------------------------------------------------------------------------------------

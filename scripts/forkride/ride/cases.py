@@ -12,8 +12,12 @@ import math
 import numpy as np
 import pandas as pd
 
-from forkride import halfcar, iso2631, parametric, spectra, solvers
-from forkride import road as road_mod
+from forkride.ride import halfcar
+from forkride.evaluate import iso2631
+from forkride.compare import parametric
+from forkride.evaluate import spectra
+from forkride.ride import solvers
+from forkride.ride import road as road_mod
 
 SOLVERS = ("steady_state", "from_rest")
 START_FROM_REST = ("at rest at t = 0; front input on at t = 0 (centre of a bar, as Eq. 16's cosine series "

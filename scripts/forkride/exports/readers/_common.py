@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from forkride.bounce import UNIT_SCALE
+from forkride.identify.bounce import UNIT_SCALE
 from forkride.errors import InputError
-from forkride.records import AccelerationRecord
+from forkride.contracts import AccelerationRecord
 
 #: Plausible sample rates of a drop-test export, Hz: outside, the header or the time column is wrong.
 FS_RANGE_HZ = (100.0, 1.0e6)
@@ -29,7 +29,7 @@ _UNIT_ALIASES = {
 
 
 def canonical_unit(source, text: str) -> str:
-    """The unit key of :data:`forkride.bounce.UNIT_SCALE` for a unit as spelt in a file."""
+    """The unit key of :data:`forkride.identify.bounce.UNIT_SCALE` for a unit as spelt in a file."""
     key = " ".join(text.strip().strip("[]()").split()).lower()
     if key in _UNIT_ALIASES:
         return _UNIT_ALIASES[key]

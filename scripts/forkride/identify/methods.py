@@ -16,7 +16,7 @@ from scipy.constants import g as STANDARD_GRAVITY
 from scipy import signal
 from scipy.optimize import brentq, least_squares
 
-from forkride import bounce
+from forkride.identify import bounce
 
 #: Two-sided 95 % normal quantile for the confidence intervals.
 Z95 = 1.959963984540054

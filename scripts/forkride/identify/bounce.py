@@ -26,7 +26,7 @@ from scipy import signal
 from scipy.constants import g as STANDARD_GRAVITY
 from scipy.optimize import brentq
 
-from forkride.records import AccelerationRecord
+from forkride.contracts import AccelerationRecord
 
 #: Quantisation step of the synthetic logger: 24-bit converter over +-200 g, in m/s^2.
 ADC_STEP_M_PER_S2 = 2 * 200 * STANDARD_GRAVITY / 2**24

@@ -7,7 +7,7 @@ import subprocess
 from importlib import metadata
 from pathlib import Path
 
-from forkride.manifest import sha256_file
+from forkride.pipeline.manifest import sha256_file
 
 PACKAGES = ("forkride", "numpy", "scipy", "pandas", "matplotlib", "jinja2", "weasyprint", "pyuff",
             "snakemake", "pyyaml", "jsonschema")

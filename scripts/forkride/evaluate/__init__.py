@@ -1,0 +1,5 @@
+"""Evaluation of acceleration histories: ISO 2631-1 metrics and spectra.
+
+- :mod:`forkride.evaluate.iso2631`  weightings, a_w, MTVV, VDV, comfort, EU 2002/44/EC exposure
+- :mod:`forkride.evaluate.spectra`  amplitude spectra, PSD, one-third-octave bands
+"""

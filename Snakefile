@@ -18,6 +18,7 @@ validate(config, "workflow/schemas/config.schema.yaml")
 include: "workflow/rules/common.smk"
 include: "workflow/rules/identify.smk"
 include: "workflow/rules/simulate.smk"
+include: "workflow/rules/robust.smk"
 include: "workflow/rules/compare.smk"
 include: "workflow/rules/report.smk"
 

@@ -87,6 +87,34 @@ parametric:
   map_k_range_n_per_m: [0.5e+6, 4.0e+6]
   map_c_range_n_s_per_m: [0.5e+3, 4.0e+3]
 
+# The ranking model (beyond the paper): tires that can only push (a wheel may leave the floor), a finite
+# test track driven from rest at a range of speeds, and each tire's uncertainty carried by a seeded Monte
+# Carlo to the rank. The paper's periodic model above stays as the paper's study (Figs 8-13).
+ranking:
+  track:
+    bars: 8
+    first_bar_m: 1.0
+    spacing_m: 0.7995
+    bar_height_m: 0.0045
+    bar_width_m: 0.025
+    spacing_jitter_rel: 0.0   # > 0: a new bar layout per Monte Carlo draw
+    run_out_s: 3.0
+    geometry: rolling         # rolling (the tire envelops the 25 mm bar) | point (Eq. 16's view)
+    floor: none               # none | iso8608_a | iso8608_b (a seeded random floor under the bars)
+  speeds_m_per_s: [0.70, 0.75, 0.80, 0.85, 0.92, 0.95, 1.00, 1.05, 1.10, 1.15, 1.20]
+  fs_hz: 1000.0
+  draws: 200
+  seed: 2631
+  tie_probability: 0.8        # tied unless the supplier above is better in at least 80 % of the draws
+  map_points: 12
+  uncertainty:                # relative; see the README for the formula
+    transfer_k_rel: 0.03
+    transfer_c_rel: 0.10
+    single_drop_repeat_k_rel: 0.02
+    single_drop_repeat_c_rel: 0.05
+    reference_k_rel: 0.05
+    reference_c_rel: 0.15
+
 report:
   title: "Solid tire ride comfort comparison"
   organisation: ""

@@ -1,8 +1,9 @@
-"""Rule compare: the comparison table, ranking, verdicts and the data-quality list."""
+"""Rule compare: the comparison table, the robust ranking, verdicts and the data-quality list."""
 
 from pathlib import Path
 
 from forkride import compare
+from forkride.compare.robust import rank_statistics
 from forkride.pipeline.jsonio import read_json, write_csv, write_json
 from forkride.pipeline.stages import configure_logging
 
@@ -11,15 +12,24 @@ inp, p = snakemake.input, snakemake.params
 manifests = {Path(f).stem: read_json(f) for f in inp.manifests}
 fits = {(Path(f).parent.name, Path(f).stem): read_json(f) for f in inp.fits}
 rides = {(Path(f).parent.name, Path(f).stem): read_json(f) for f in inp.rides}
+robust = {Path(f).stem: read_json(f) for f in inp.robust}
 cfg = p.config
-table = compare.comparison_rows(manifests, fits, rides, cfg["reference_tires"]["manufacturer"])
-order = compare.ranking(table)
+stats = rank_statistics(compare.ranked_scores(robust), float(cfg["ranking"]["tie_probability"]))
+table = compare.comparison_rows(manifests, fits, rides, cfg["reference_tires"]["manufacturer"], robust, stats)
 labels = {k: v["label"] for k, v in cfg["vehicle"]["load_cases"].items()}
-write_csv(snakemake.output.table, table)
+write_csv(snakemake.output.table, table.drop(columns=compare.LIST_COLUMNS))
+scores = {s: {k: r["score"][k] for k in ("median_m_s2", "p05_m_s2", "p95_m_s2")}
+          for s, r in robust.items() if r.get("status") == "evaluated"}
 write_json(snakemake.output.summary, {
-    "ranking": order,
+    "ranking": stats["order"],
+    "suppliers": sorted(manifests),
+    "rank_probabilities": stats["rank_probabilities"],
+    "tie_group": stats["tie_group"],
+    "p_better_than_next": stats["p_better_than_next"],
+    "scores": scores,
+    "tie_probability": float(cfg["ranking"]["tie_probability"]),
     "rows": table.astype(object).where(table.notna(), None).to_dict(orient="records"),
-    "verdicts": compare.verdicts(table, order, labels),
+    "verdicts": compare.verdicts(table, stats, labels),
     "cases": p.cases,
     "config": cfg,
 }, schema="forkride.comparison")

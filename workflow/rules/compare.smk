@@ -14,6 +14,7 @@ rule compare:
             supplier=SUPPLIERS + [REFERENCE],
             case=CASES,
         ),
+        robust=expand("results/robust/{supplier}.json", supplier=SUPPLIERS + [REFERENCE]),
     output:
         table=report(
             "results/comparison.csv",

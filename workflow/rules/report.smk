@@ -9,6 +9,8 @@ rule report:
         provenance="results/provenance.json",
         parametric="results/parametric/parametric.json",
         figures=rules.figures.output,
+        robust_figures=rules.robust_figures.output,
+        manifests=expand("results/manifests/{supplier}.json", supplier=SUPPLIERS),
         fits=expand(
             "results/fits/{supplier}/{position}_bounce.svg",
             supplier=SUPPLIERS,

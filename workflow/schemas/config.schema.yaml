@@ -128,6 +128,51 @@ properties:
       map_points: {type: integer, description: Grid points per axis of the k x c comfort map., default: 60, minimum: 2, maximum: 400}
       map_k_range_n_per_m: {$ref: "#/$defs/band", description: Front tire stiffness range of the map (N/m); the rear is scaled in proportion., default: [0.5e+6, 4.0e+6]}
       map_c_range_n_s_per_m: {$ref: "#/$defs/band", description: Front tire damping range of the map (N s/m); the rear is scaled in proportion., default: [0.5e+3, 4.0e+3]}
+  ranking:
+    type: object
+    description: "The ranking model (beyond the paper): tires that can only push, a finite test track driven from rest over a range of speeds, and the tire uncertainty carried by a seeded Monte Carlo to the rank."
+    additionalProperties: false
+    default: {}
+    properties:
+      track:
+        type: object
+        description: The finite obstacle test track (in the manner of EN 13059; its dimensions are not public, so they are stated here).
+        additionalProperties: false
+        default: {}
+        properties:
+          bars: {type: integer, description: Number of flat bars on the track., default: 8, minimum: 1, maximum: 100}
+          first_bar_m: {type: number, description: Flat run-in from the front wheel's start to the first bar's leading edge (m)., default: 1.0, exclusiveMinimum: 0, maximum: 100}
+          spacing_m: {type: number, description: Bar pitch (m; the paper's Eq. 16 implies 0.7995 m)., default: 0.7995, exclusiveMinimum: 0, maximum: 100}
+          bar_height_m: {type: number, description: Bar thickness (m; paper 4.5 mm)., default: 0.0045, exclusiveMinimum: 0, maximum: 0.2}
+          bar_width_m: {type: number, description: Bar length along the track (m; paper 25 mm)., default: 0.025, exclusiveMinimum: 0, maximum: 1}
+          spacing_jitter_rel: {type: number, description: "Standard deviation of each gap between bars relative to the pitch, a new track per Monte Carlo draw (seeded; 0: the exact pitch).", default: 0.0, minimum: 0, exclusiveMaximum: 0.5}
+          run_out_s: {type: number, description: Settling time evaluated after the rear wheel leaves the last bar (s)., default: 3.0, exclusiveMinimum: 0, maximum: 60}
+          geometry: {type: string, enum: [rolling, point], description: "rolling: the wheel-centre path of a rigid wheel of the tire's radius rolling over the bar (the tire envelops a bar far shorter than its contact patch); point: the bar's rectangular profile at one point, as Eq. 16.", default: rolling}
+          floor: {type: string, enum: [none, iso8608_a, iso8608_b], description: "none: a level floor between the bars; iso8608_a / iso8608_b: a seeded ISO 8608 random floor of class A or B under the bars, a new floor per draw (a sensitivity case: industrial floors are smoother).", default: none}
+      speeds_m_per_s:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 30}
+        minItems: 1
+        maxItems: 101
+        description: Truck speeds evaluated (m/s); the ranking uses the median over speeds and load cases.
+        default: [0.70, 0.75, 0.80, 0.85, 0.92, 0.95, 1.00, 1.05, 1.10, 1.15, 1.20]
+      fs_hz: {type: number, description: "Sample rate of the ranking simulations (Hz; >= 1 kHz keeps the ISO weighting in tolerance; the contact solver is exact for the sampled floor at any rate).", default: 1000.0, minimum: 1000, maximum: 20000}
+      draws: {type: integer, description: Monte Carlo draws of the four tire parameters per supplier., default: 200, minimum: 2, maximum: 20000}
+      seed: {type: integer, description: Seed of the Monte Carlo (each supplier draws from its own stream derived from it and its id)., default: 2631, minimum: 0}
+      tie_probability: {type: number, description: "A supplier is tied with the one ranked just above it unless that one is better in at least this share of the paired draws.", default: 0.8, exclusiveMinimum: 0.5, exclusiveMaximum: 1}
+      map_points: {type: integer, description: Grid points per axis of the k x c map on the ranking model (median over speeds and load cases)., default: 12, minimum: 2, maximum: 60}
+      uncertainty:
+        type: object
+        description: "Parts of each tire's standard uncertainty that the exports cannot give (relative); the README's formula combines them with the fit interval, the repeat spread and the method disagreement."
+        additionalProperties: false
+        default: {}
+        properties:
+          transfer_k_rel: {type: number, description: "Carrying the drop test's k to the truck (a 30-60 kg wheel at impact against a 1-3 t axle load).", default: 0.03, minimum: 0, maximum: 1}
+          transfer_c_rel: {type: number, description: "Carrying the drop test's c to the truck (rubber damping depends on frequency and amplitude; the drop test sees the wheel-hop frequency, the ride the body modes).", default: 0.10, minimum: 0, maximum: 1}
+          single_drop_repeat_k_rel: {type: number, description: Repeat spread of k assumed where only one drop was delivered., default: 0.02, minimum: 0, maximum: 1}
+          single_drop_repeat_c_rel: {type: number, description: Repeat spread of c assumed where only one drop was delivered., default: 0.05, minimum: 0, maximum: 1}
+          reference_k_rel: {type: number, description: Uncertainty of the paper's Table 1 k (reference row and stand-in tires)., default: 0.05, minimum: 0, maximum: 1}
+          reference_c_rel: {type: number, description: Uncertainty of the paper's Table 1 c (reference row and stand-in tires)., default: 0.15, minimum: 0, maximum: 1}
   report:
     type: object
     description: Report options.

@@ -6,6 +6,8 @@ import math
 
 import pandas as pd
 
+from forkride.evaluate.iso2631 import EU_ACTION_A8_M_S2, EU_REFERENCE_H
+
 REFERENCE = "_reference"
 
 COLUMNS = [
@@ -13,8 +15,11 @@ COLUMNS = [
     "front_source", "rear_source", "k_front_n_per_m", "c_front_n_s_per_m", "k_rear_n_per_m",
     "c_rear_n_s_per_m", "a_w_seat_m_s2", "a_w_com_m_s2", "vdv_seat_m_s1_75", "mtvv_seat_m_s2",
     "crest_factor", "peak_com_m_s2", "peak_com_hz", "comfort_reaction", "hours_to_action",
-    "hours_to_limit", "rank",
+    "hours_to_limit", "paper_rank", "a_w_seat_median_m_s2", "a_w_seat_p05_m_s2", "a_w_seat_p95_m_s2",
+    "speeds_m_per_s", "lift_off_fraction", "rank", "tie_group",
 ]
+#: Row columns that hold lists: in comparison.json only, not in the CSV (which keeps the scalars).
+LIST_COLUMNS = ["speeds_m_per_s"]
 
 
 def _metric_columns(metrics: dict) -> dict:
@@ -33,8 +38,14 @@ def _metric_columns(metrics: dict) -> dict:
     }
 
 
-def comparison_rows(manifests: dict, fits: dict, rides: dict, reference_name: str) -> pd.DataFrame:
+def comparison_rows(manifests: dict, fits: dict, rides: dict, reference_name: str, robust: dict | None = None,
+                    stats: dict | None = None) -> pd.DataFrame:
     """The comparison table: one row per supplier (and the reference) and load case.
+
+    The paper's periodic model gives the per-case metrics (``a_w_seat_m_s2`` ...) and ``paper_rank``
+    (rank in the load case on that model); the ranking model gives ``a_w_seat_median/p05/p95_m_s2``
+    (of the per-draw median over speeds), ``speeds_m_per_s``, ``lift_off_fraction`` and the supplier's
+    ``rank`` and ``tie_group`` (from ``stats``, :func:`forkride.compare.robust.rank_statistics`).
 
     Parameters
     ----------
@@ -46,7 +57,13 @@ def comparison_rows(manifests: dict, fits: dict, rides: dict, reference_name: st
         (supplier, case) -> ride record.
     reference_name : str
         Name shown for the reference row (config ``reference_tires.manufacturer``).
+    robust : dict, optional
+        supplier -> ``results/robust/<supplier>.json`` record.
+    stats : dict, optional
+        The rank statistics of the ranked suppliers.
     """
+    robust = robust or {}
+    stats = stats or {"order": [], "tie_group": {}}
     rows = []
     for (supplier, case), ride in sorted(rides.items()):
         manufacturer = reference_name if supplier == REFERENCE else manifests[supplier]["manufacturer"]
@@ -66,58 +83,88 @@ def comparison_rows(manifests: dict, fits: dict, rides: dict, reference_name: st
                 row[f"{pos}_model"] = f"{spec['model']} {spec['size']}"
         if ride["status"] == "evaluated":
             row.update(_metric_columns(ride["metrics"]))
+        rob = robust.get(supplier) or {}
+        if rob.get("status") == "evaluated" and case in rob.get("cases", {}):
+            rc = rob["cases"][case]
+            row.update(a_w_seat_median_m_s2=rc["a_w_seat_median_m_s2"], a_w_seat_p05_m_s2=rc["a_w_seat_p05_m_s2"],
+                       a_w_seat_p95_m_s2=rc["a_w_seat_p95_m_s2"], speeds_m_per_s=list(rob["speeds_m_per_s"]),
+                       lift_off_fraction=rc["lift_off_fraction"])
+        elif rob.get("status") == "skipped":
+            row.update(status="skipped", reason=rob.get("reason") or row["reason"])
+        if supplier in stats["order"]:
+            row.update(rank=stats["order"].index(supplier) + 1, tie_group=stats["tie_group"][supplier])
         rows.append(row)
     table = pd.DataFrame(rows, columns=COLUMNS)
-    ok = table["status"] == "evaluated"
-    table["rank"] = pd.NA
+    ok = (table["status"] == "evaluated") & table["a_w_seat_m_s2"].notna()
+    table["paper_rank"] = pd.NA
     for case, grp in table[ok].groupby("case"):
         order = grp.sort_values(["a_w_seat_m_s2", "supplier"]).index
-        table.loc[order, "rank"] = range(1, len(order) + 1)
-    table["rank"] = table["rank"].astype("Int64")
+        table.loc[order, "paper_rank"] = range(1, len(order) + 1)
+    for col in ("paper_rank", "rank", "tie_group"):
+        table[col] = table[col].astype("Int64")
     return table.sort_values(["case", "supplier"]).reset_index(drop=True)
 
 
-def ranking(table: pd.DataFrame) -> list[str]:
-    """Suppliers best first by the mean seat a_w over the load cases.
-
-    Only suppliers evaluated in every load case are ranked; ties break by supplier id.
-    """
-    ok = table[table["status"] == "evaluated"]
-    n_cases = table["case"].nunique()
-    counts = ok.groupby("supplier")["case"].nunique()
-    complete = counts[counts == n_cases].index
-    mean = ok[ok["supplier"].isin(complete)].groupby("supplier")["a_w_seat_m_s2"].mean()
-    return sorted(mean.index, key=lambda s: (round(float(mean[s]), 12), s))
+def ranked_scores(robust: dict) -> dict:
+    """supplier -> per-draw scores of every supplier the ranking model evaluated (the reference excluded)."""
+    return {s: r["score"]["draws_m_s2"] for s, r in sorted(robust.items())
+            if s != REFERENCE and r.get("status") == "evaluated"}
 
 
-def verdicts(table: pd.DataFrame, order: list[str], case_labels: dict, action_value: float = 0.5) -> dict:
-    """One paragraph per supplier: rank, a_w per case against the reference and the EU action value."""
-    ref = table[table["supplier"] == REFERENCE].set_index("case")
+def _robust_case_text(row, ref_row) -> str:
+    med = row["a_w_seat_median_m_s2"]
+    text = (f"seat a_w {med:.2f} m/s² (90 % interval {row['a_w_seat_p05_m_s2']:.2f}-"
+            f"{row['a_w_seat_p95_m_s2']:.2f})")
+    if ref_row is not None and _num(ref_row.get("a_w_seat_median_m_s2")):
+        text += f", {med / ref_row['a_w_seat_median_m_s2'] - 1:+.0%} against the reference tires"
+    lift = row.get("lift_off_fraction")
+    if _num(lift) and lift > 0:
+        text += f", a wheel off the floor {lift:.0%} of the time"
+    hours = EU_REFERENCE_H * (EU_ACTION_A8_M_S2 / med) ** 2 if med > 0 else math.inf
+    text += (f", EU action value ({EU_ACTION_A8_M_S2} m/s²) reached after {hours:.1f} h on this track"
+             if hours < 24 else ", EU action value not reached in a working day")
+    return text
+
+
+def _num(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def verdicts(table: pd.DataFrame, stats: dict, case_labels: dict) -> dict:
+    """One paragraph per supplier: rank and tie group, seat a_w per load case with its interval, lift-off,
+    the reference and the EU action value, on the ranking model."""
+    ref = {r["case"]: r for r in table[table["supplier"] == REFERENCE].to_dict(orient="records")}
+    order = stats["order"]
+    groups = stats["tie_group"]
+    names = {r["supplier"]: r["manufacturer"] for r in table.to_dict(orient="records")}
+    probs = stats.get("rank_probabilities", {})
     out = {}
-    n = len(order)
     for supplier, grp in table.groupby("supplier"):
-        grp = grp.set_index("case")
-        name = grp["manufacturer"].iloc[0]
-        if supplier not in order:
-            reason = next((r for r in grp["reason"] if r), "not evaluated")
+        rows = {r["case"]: r for r in grp.to_dict(orient="records")}
+        name = next(iter(rows.values()))["manufacturer"]
+        if supplier != REFERENCE and supplier not in order:
+            reason = next((r["reason"] for r in rows.values() if r["reason"]), "not evaluated")
             out[supplier] = f"{name} is not ranked: {reason}."
             continue
-        parts = [f"{name} ranks {order.index(supplier) + 1} of {n}."]
-        for case, row in grp.iterrows():
-            aw = row["a_w_seat_m_s2"]
-            text = f"{case_labels.get(case, case)}: seat a_w {aw:.2f} m/s²"
-            if supplier != REFERENCE and case in ref.index and ref.loc[case, "status"] == "evaluated":
-                rel = aw / ref.loc[case, "a_w_seat_m_s2"] - 1
-                text += f" ({rel:+.0%} against the reference tires)"
-            text += f", {row['comfort_reaction']}"
-            hours = row["hours_to_action"]
-            if hours is not None and not (isinstance(hours, float) and math.isnan(hours)):
-                text += (f", EU action value ({action_value} m/s²) reached after {hours:.1f} h of driving"
-                         if hours < 24 else ", EU action value not reached in a working day")
-            parts.append(text + ".")
-        sources = {row[f"{p}_source"] for _, row in grp.iterrows() for p in ("front", "rear")}
+        if supplier == REFERENCE:
+            parts = ["The paper's Table 1 tires (not ranked)."]
+        else:
+            rank = order.index(supplier) + 1
+            parts = [f"{name} ranks {rank} of {len(order)}"]
+            p = probs.get(supplier, [None] * rank)[rank - 1]
+            if _num(p):
+                parts[0] += f" (P(rank {rank}) = {p:.2f})"
+            peers = [names[o] for o in order if o != supplier and groups[o] == groups[supplier]]
+            parts[0] += (f"; indistinguishable from {', '.join(peers)} (tie group {groups[supplier]})." if peers
+                         else "; separated from its neighbours in the ranking.")
+        for case, row in rows.items():
+            if _num(row.get("a_w_seat_median_m_s2")):
+                parts.append(f"{case_labels.get(case, case)}: "
+                             f"{_robust_case_text(row, ref.get(case) if supplier != REFERENCE else None)}.")
+        sources = {row[f"{p}_source"] for row in rows.values() for p in ("front", "rear")}
         if "reference" in sources and supplier != REFERENCE:
-            untested = [p for p in ("front", "rear") if grp[f"{p}_source"].iloc[0] == "reference"]
+            first = next(iter(rows.values()))
+            untested = [p for p in ("front", "rear") if first[f"{p}_source"] == "reference"]
             parts.append(f"Only one position was tested: the {', '.join(untested)} tire is the reference tire.")
         out[supplier] = " ".join(parts)
     return out
@@ -152,8 +199,8 @@ def quality_items(manifests: dict, fits: dict, refused_folders: list[dict], ride
             low = min(m["min_tire_force_front_n"], m["min_tire_force_rear_n"])
             items.append({"supplier": supplier, "item": f"{supplier} ride, {case}", "kind": "model validity",
                           "status": "flagged",
-                          "reason": f"tire force goes tensile (minimum {low / 1000:.1f} kN): the wheel would "
-                                    "lift off, beyond the linear tire model"})
+                          "reason": f"paper model: the linear tire force goes tensile (minimum {low / 1000:.1f} kN), "
+                                    "the wheel would lift off; the ranking model lets it leave the floor"})
     return {"items": items,
             "rejected_count": sum(i["status"] == "rejected" for i in items),
             "flagged_count": sum(i["status"] == "flagged" for i in items)}

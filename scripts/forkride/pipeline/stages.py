@@ -151,3 +151,29 @@ def configure_logging(path: str) -> None:
     logging.basicConfig(filename=path, filemode="w", level=logging.INFO,
                         format="%(levelname)s %(name)s: %(message)s", force=True)
     logging.captureWarnings(True)
+
+
+def robust_supplier(fits: dict, supplier: str, *, vehicle: dict, ranking: dict, rigid: bool = False) -> dict:
+    """The ranking model's Monte Carlo for one supplier's tires (``results/robust/<supplier>.json``).
+
+    Parameters
+    ----------
+    fits : dict
+        ``{"front": fit record, "rear": fit record}``.
+    vehicle, ranking : dict
+        Config sections.
+    rigid : bool
+        Config ``analysis.rigid_mount``.
+    """
+    from forkride.compare import robust
+    from forkride.compare.uncertainty import tire_uncertainty
+
+    missing = [pos for pos in ("front", "rear") if fits[pos]["tire"] is None]
+    if missing:
+        reasons = "; ".join(fits[pos]["reason"] for pos in missing)
+        return {"supplier": supplier, "status": "skipped", "reason": f"not evaluated: {reasons}"}
+    sigmas = {pos: tire_uncertainty(fits[pos], ranking["uncertainty"]) for pos in ("front", "rear")}
+    out = robust.evaluate_supplier(supplier, fits["front"]["tire"], fits["rear"]["tire"], sigmas,
+                                   vehicle=vehicle, ranking=ranking, rigid=rigid)
+    return {**out, "status": "evaluated", "reason": "", "uncertainty": sigmas,
+            "front": fits["front"]["tire"], "rear": fits["rear"]["tire"]}

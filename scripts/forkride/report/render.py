@@ -28,6 +28,7 @@ from urllib.request import url2pathname
 
 import jinja2
 
+from forkride.compare.table import COLUMNS
 from forkride.pipeline import jsonio
 from forkride.report import figures as plots
 
@@ -50,15 +51,10 @@ CASE_METRICS = (
     ("comfort_reaction", "Comfort reaction (ISO 2631-1 Annex C)", "", None),
     ("hours_to_action", "Daily driving to the EU action value (0.5 m/s²)", "h", 1),
     ("hours_to_limit", "Daily driving to the EU limit value (1.15 m/s²)", "h", 1),
-    ("rank", "Rank in this load case", "", 0),
+    ("paper_rank", "Rank in this load case (paper model)", "", 0),
 )
 #: Columns of comparison.csv / comparison.json rows (the results contract).
-COMPARISON_COLUMNS = (
-    "supplier", "manufacturer", "status", "reason", "case", "front_model", "rear_model", "front_source",
-    "rear_source", "k_front_n_per_m", "c_front_n_s_per_m", "k_rear_n_per_m", "c_rear_n_s_per_m",
-    "a_w_seat_m_s2", "a_w_com_m_s2", "vdv_seat_m_s1_75", "mtvv_seat_m_s2", "crest_factor", "peak_com_m_s2",
-    "peak_com_hz", "comfort_reaction", "hours_to_action", "hours_to_limit", "rank",
-)
+COMPARISON_COLUMNS = tuple(COLUMNS)
 FIGURE_SUFFIXES = {".svg": "image/svg+xml", ".png": "image/png"}
 TEMPLATE_NAME = "report.html.j2"
 STYLESHEET_NAME = "report.css"
@@ -304,10 +300,15 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
     verdicts = comparison.get("verdicts") or {}
     by_key = {(r["supplier"], r["case"]): r for r in rows}
 
+    # Only this run's suppliers: a stale manifest of a supplier removed from raw_data/ is never read.
     manifests = {}
-    for p in sorted((results / "manifests").glob("*.json")):
-        m = _read(p)
-        manifests[m.get("supplier", p.stem)] = m
+    for sid in comparison.get("suppliers") or []:
+        m = _read(results / "manifests" / f"{sid}.json")
+        if m is not None:
+            manifests[str(m.get("supplier", sid))] = m
+    groups = comparison.get("tie_group") or {}
+    rank_probs = comparison.get("rank_probabilities") or {}
+    scores = comparison.get("scores") or {}
     ids = sorted({r["supplier"] for r in rows} | set(manifests) | set(ranking))
     palette = plots.supplier_colors(ids)
     ordinary = [s for s in ranking if s != REFERENCE] + sorted(
@@ -327,7 +328,7 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
         any_row = next((r for r in case_rows.values() if r["supplier"] is not None), {})
         if sid == REFERENCE and not any_row:
             continue
-        aws = [case_rows[c].get("a_w_seat_m_s2") for c in cases]
+        robust = _read(results / "robust" / f"{sid}.json", {}) or {}
         positions = []
         for pos in ("front", "rear"):
             fit = _read(results / "fits" / sid / f"{pos}.json", {}) or {}
@@ -355,6 +356,8 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
                 "spectrum_figure": _figure(results / "ride" / sid / f"{c}_spectrum.svg", results),
             }
         ranked = sid in ranking
+        score = scores.get(sid) or {}
+        peers = [p for p in ranking if p != sid and sid in groups and groups.get(p) == groups[sid]]
         suppliers.append({
             "id": sid, "anchor": "s-" + sid.strip("_"),
             "is_reference": sid == REFERENCE,
@@ -372,16 +375,26 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
                                                                      str(i.get("item")))),
             "evaluated_cases": [c for c in cases if ride[c]["status"] == "evaluated"
                                 or (not ride[c]["status"] and ride[c]["spectrum_figure"])],
-            "mean_aw": (sum(aws) / len(aws)) if aws and all(_is_num(a) for a in aws) else None,
+            "mean_aw": score.get("median_m_s2"),
+            "score": score, "tie_group": groups.get(sid), "peers": peers,
+            "rank_probability": (rank_probs.get(sid) or [None] * len(ranking))[ranking.index(sid)]
+            if ranked else None,
+            "uncertainty": robust.get("uncertainty") or {},
+            "lift_off": {c: (robust.get("cases") or {}).get(c, {}).get("lift_off_fraction") for c in cases},
             "used_reference": [p["position"] for p in positions
                                if sid != REFERENCE and (p["status"] == "reference"
                                                         or p["tire"].get("source") == "reference")],
         })
 
+    name_of = {s["id"]: s["name"] for s in suppliers}
+    for s in suppliers:
+        s["peer_names"] = [name_of.get(p, p) for p in s["peers"]]
+
     fig = {}
     for c in cases:
         fig[f"spectra_{c}"] = _figure(figures / f"spectra_overlay_{c}.svg", results)
-    for name in ("aw_by_supplier", "kc_map", "parametric_stiffness", "parametric_damping"):
+    for name in ("aw_by_supplier", "kc_map", "parametric_stiffness", "parametric_damping", "rank_probabilities",
+                 "aw_vs_speed", "robust_kc_map"):
         fig[name] = _figure(figures / f"{name}.svg", results)
 
     # Ranks are the comparison's (the reference row is ranked with the suppliers when the
@@ -419,6 +432,9 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
         "provenance": provenance,
         "commit": str(provenance.get("commit") or "unknown"),
         "eu_action": plots.EU_ACTION_M_S2, "eu_limit": plots.EU_LIMIT_M_S2,
+        "ranking_cfg": config.get("ranking") or {},
+        "tie_probability": comparison.get("tie_probability"),
+        "n_groups": len(set(groups.values())),
     }
 
 

@@ -1,0 +1,239 @@
+"""The robust ranking: tire uncertainty carried by a seeded Monte Carlo to seat a_w, ranks and ties.
+
+For one supplier, :func:`evaluate_supplier` draws the four tire parameters (front and rear k and c)
+from log-normal distributions about the identified values with the relative standard uncertainties of
+:mod:`forkride.compare.uncertainty`, runs every draw at every speed over the finite test track in every
+load case with the unilateral-contact half-car (:mod:`forkride.ride.track_ride`), and evaluates ISO 2631-1
+a_w at the seat over each run's window. A draw's score is the median of its seat a_w over the speeds and
+load cases. Across suppliers, :func:`rank_statistics` gives P(rank r) from the draws and the tie groups.
+
+Tie rule: suppliers are ordered by their median score; a supplier joins the group of the one ranked just
+above it unless that one has the lower score in at least ``tie_probability`` of the paired draws.
+"""
+
+from __future__ import annotations
+
+import zlib
+
+import numpy as np
+
+from forkride.ride import halfcar, track, track_ride
+from forkride.evaluate.batch import apply_weighting_batch, windowed_metrics
+
+#: Runs simulated together (bounds memory: runs x samples x a few arrays).
+CHUNK_RUNS = 400
+
+
+def supplier_seed(seed: int, supplier: str) -> np.random.SeedSequence:
+    """The supplier's own stream: adding or removing another supplier does not change its draws."""
+    return np.random.SeedSequence([int(seed), zlib.crc32(supplier.encode("utf-8"))])
+
+
+def draw_factors(sigmas: dict, draws: int, rng: np.random.Generator) -> dict:
+    """Log-normal factors (median 1) on each tire parameter, shape (draws,) per ``{pos}_{k|c}``."""
+    out = {}
+    for pos in ("front", "rear"):
+        for p in ("k", "c"):
+            out[f"{pos}_{p}"] = np.exp(float(sigmas[pos][f"sigma_{p}_rel"]) * rng.standard_normal(draws))
+    return out
+
+
+def _params(vehicle: dict, case: str, front: dict, rear: dict, f: dict, i: int | None):
+    def scaled(tire, pos):
+        if i is None:
+            return tire
+        return {**tire, "k_n_per_m": tire["k_n_per_m"] * f[f"{pos}_k"][i],
+                "c_n_s_per_m": tire["c_n_s_per_m"] * f[f"{pos}_c"][i]}
+    return halfcar.params_from_config(vehicle, case, scaled(front, "front"), scaled(rear, "rear"))
+
+
+def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt):
+    res = track_ride.simulate_runs(params, spec, speeds, fs, radii, rigid=rigid, edges=edges, floors=floors,
+                                   nt=nt)
+    seat = windowed_metrics(apply_weighting_batch(res.seat_acc, fs, "Wk"), fs, res.window)
+    com = windowed_metrics(apply_weighting_batch(res.com_acc, fs, "Wk"), fs, res.window)
+    nt_ = res.force.shape[-1]
+    inside = (np.arange(nt_) >= res.window[:, 0:1]) & (np.arange(nt_) < res.window[:, 1:2])
+    fmax = np.max(np.where(inside[:, None, :], res.force, 0.0), axis=-1)
+    return {"a_w_seat_m_s2": seat["a_w_m_s2"], "vdv_seat_m_s175": seat["vdv_m_s175"],
+            "max_abs_seat_weighted_m_s2": seat["max_abs_m_s2"], "a_w_com_m_s2": com["a_w_m_s2"],
+            "lift_off_fraction": res.lift_off_fraction(), "max_tire_force_front_n": fmax[:, 0],
+            "max_tire_force_rear_n": fmax[:, 1]}
+
+
+def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, vehicle: dict,
+                      ranking: dict, rigid: bool = False) -> dict:
+    """Monte Carlo of one supplier's tires over the test track at every speed and load case.
+
+    Parameters
+    ----------
+    supplier : str
+    front, rear : dict
+        Tires ``{"k_n_per_m", "c_n_s_per_m", "mass_kg", "diameter_m"}``.
+    sigmas : dict
+        ``{"front": {...}, "rear": {...}}`` from :func:`forkride.compare.uncertainty.tire_uncertainty`.
+    vehicle : dict
+        The ``vehicle`` config section.
+    ranking : dict
+        The ``ranking`` config section (``track``, ``speeds_m_per_s``, ``fs_hz``, ``draws``, ``seed``).
+
+    Returns
+    -------
+    dict
+        ``speeds_m_per_s``; per load case ``nominal`` (the identified tires: metric lists per speed) and
+        ``draws`` (``a_w_seat_m_s2``: draws x speeds, ``lift_off_fraction``: draws x speeds);
+        ``score``: per-draw median seat a_w over speeds and load cases.
+    """
+    spec = track.from_config(ranking["track"])
+    speeds = np.asarray(ranking["speeds_m_per_s"], dtype=float)
+    fs = float(ranking["fs_hz"])
+    D = int(ranking["draws"])
+    rng = np.random.default_rng(supplier_seed(int(ranking["seed"]), supplier))
+    f = draw_factors(sigmas, D, rng)
+    radii = (float(front["diameter_m"]) / 2, float(rear["diameter_m"]) / 2)
+    # per draw: its own track realisation (bar-spacing jitter) and floor, shared by its speeds and cases
+    jitter = spec.spacing_jitter_rel > 0
+    edges_d = [track.bar_edges(spec, rng) for _ in range(D)] if jitter else None
+    floors_d = None
+    L = float(vehicle["wheelbase_m"])
+    if spec.floor != "none":
+        x_max = track.bar_edges(spec)[-1] + spec.spacing_m * (1 + 3 * spec.spacing_jitter_rel) + L + 5.0
+        floors_d = [track.iso8608_profile(x_max, spec.floor, rng) for _ in range(D)]
+    nominal_edges = track.bar_edges(spec)
+    nt = int(np.ceil(max(track.duration_s(spec, v, L, radii) for v in speeds) * fs)) + 1
+    cases = {}
+    for case in sorted(vehicle["load_cases"]):
+        # the nominal runs: identified tires, nominal track (no jitter, flat floor unless configured)
+        nominal_floor = None
+        if spec.floor != "none":
+            nominal_floor = [floors_d[0]] * speeds.size
+        nom = _evaluate([_params(vehicle, case, front, rear, f, None)] * speeds.size, spec, speeds, fs, radii,
+                        rigid, [nominal_edges] * speeds.size, nominal_floor, nt)
+        runs = [(i, s) for i in range(D) for s in range(speeds.size)]
+        aw = np.empty((D, speeds.size))
+        lift = np.empty((D, speeds.size))
+        for lo in range(0, len(runs), CHUNK_RUNS):
+            chunk = runs[lo:lo + CHUNK_RUNS]
+            params = [_params(vehicle, case, front, rear, f, i) for i, _ in chunk]
+            sp = speeds[[s for _, s in chunk]]
+            edges = [edges_d[i] for i, _ in chunk] if jitter else [nominal_edges] * len(chunk)
+            floors = [floors_d[i] for i, _ in chunk] if floors_d is not None else None
+            m = _evaluate(params, spec, sp, fs, radii, rigid, edges, floors, nt)
+            for j, (i, s) in enumerate(chunk):
+                aw[i, s] = m["a_w_seat_m_s2"][j]
+                lift[i, s] = m["lift_off_fraction"][j]
+        per_draw = np.median(aw, axis=1)
+        cases[case] = {
+            "nominal": {k: [float(x) for x in v] for k, v in nom.items()},
+            "draws": {"a_w_seat_m_s2": aw.tolist(), "lift_off_fraction": lift.tolist()},
+            "a_w_seat_median_m_s2": float(np.median(per_draw)),
+            "a_w_seat_p05_m_s2": float(np.percentile(per_draw, 5)),
+            "a_w_seat_p95_m_s2": float(np.percentile(per_draw, 95)),
+            "lift_off_fraction": float(lift.mean()),
+        }
+    all_aw = np.concatenate([np.asarray(c["draws"]["a_w_seat_m_s2"]) for c in cases.values()], axis=1)
+    score = np.median(all_aw, axis=1)
+    return {
+        "supplier": supplier, "speeds_m_per_s": [float(v) for v in speeds], "draws": D,
+        "seed": int(ranking["seed"]), "fs_hz": fs, "geometry": spec.geometry, "floor": spec.floor,
+        "track": {"bar_leading_edges_m": [float(x) for x in nominal_edges], "bar_height_m": spec.height_m,
+                  "bar_width_m": spec.width_m, "run_out_s": spec.run_out_s,
+                  "spacing_jitter_rel": spec.spacing_jitter_rel},
+        "factors": {k: [float(x) for x in v] for k, v in f.items()},
+        "cases": cases,
+        "score": {"draws_m_s2": [float(x) for x in score], "median_m_s2": float(np.median(score)),
+                  "p05_m_s2": float(np.percentile(score, 5)), "p95_m_s2": float(np.percentile(score, 95))},
+    }
+
+
+def rank_statistics(scores: dict, tie_probability: float) -> dict:
+    """P(rank r) and tie groups from paired Monte Carlo draws of each supplier's score.
+
+    Parameters
+    ----------
+    scores : dict
+        supplier -> per-draw scores (lower is better), all of the same length D.
+    tie_probability : float
+        Probability (over the draws) with which the supplier ranked just above must be better for the
+        next one to start a new group.
+
+    Returns
+    -------
+    dict
+        ``order`` (suppliers by median score, ties broken by id), ``rank_probabilities`` (supplier ->
+        list, entry r-1 is P(rank r)), ``tie_group`` (supplier -> group number, groups numbered in rank
+        order from 1), ``p_better_than_next`` (supplier -> P(it beats the next in order), last: None).
+    """
+    if not 0.5 < tie_probability < 1:
+        raise ValueError(f"The parameter 'tie_probability' must lie in (0.5, 1), got {tie_probability!r}.")
+    ids = sorted(scores)
+    if not ids:
+        return {"order": [], "rank_probabilities": {}, "tie_group": {}, "p_better_than_next": {}}
+    S = np.array([np.asarray(scores[s], dtype=float) for s in ids])  # (N, D)
+    N, D = S.shape
+    med = np.median(S, axis=1)
+    order = [ids[i] for i in sorted(range(N), key=lambda i: (round(float(med[i]), 12), ids[i]))]
+    # rank of each supplier in each draw; equal scores share the better rank by id order (stable sort)
+    ranks = np.empty_like(S, dtype=int)
+    ranks[np.argsort(S, axis=0, kind="stable"), np.arange(D)] = np.arange(N)[:, None]
+    probs = {ids[i]: [float(np.mean(ranks[i] == r)) for r in range(N)] for i in range(N)}
+    group, p_next, g = {}, {}, 1
+    for j, s in enumerate(order):
+        if j > 0:
+            prev = order[j - 1]
+            p = float(np.mean(S[ids.index(prev)] < S[ids.index(s)]))
+            p_next[prev] = p
+            if p >= tie_probability:
+                g += 1
+        group[s] = g
+    p_next[order[-1]] = None
+    return {"order": order, "rank_probabilities": probs, "tie_group": group, "p_better_than_next": p_next}
+
+
+def robust_kc_map(front: dict, rear: dict, *, vehicle: dict, ranking: dict, k_range, c_range, points: int,
+                  rigid: bool = False) -> dict:
+    """Seat a_w of the ranking model over a grid of tire stiffness and damping (nominal track, no draws).
+
+    As the paper's map (:func:`forkride.compare.parametric.kc_map`), the axes are the front tire's k and
+    c and the rear tire is scaled by the same factors. Each point is the median of the seat a_w over the
+    speeds and load cases, the ranking's score.
+
+    Returns
+    -------
+    dict
+        ``k_n_per_m`` (nk,), ``c_n_s_per_m`` (nc,), ``a_w`` (nk, nc) score, m/s^2, ``per_case``
+        (case -> (nk, nc) median over speeds), ``lift_off_fraction`` (nk, nc) mean over runs.
+    """
+    spec = track.from_config(ranking["track"])
+    speeds = np.asarray(ranking["speeds_m_per_s"], dtype=float)
+    fs = float(ranking["fs_hz"])
+    k = np.linspace(float(k_range[0]), float(k_range[1]), points)
+    c = np.linspace(float(c_range[0]), float(c_range[1]), points)
+    rk = rear["k_n_per_m"] / front["k_n_per_m"]
+    rc = rear["c_n_s_per_m"] / front["c_n_s_per_m"] if front["c_n_s_per_m"] > 0 else 1.0
+    radii = (float(front["diameter_m"]) / 2, float(rear["diameter_m"]) / 2)
+    L = float(vehicle["wheelbase_m"])
+    nt = int(np.ceil(max(track.duration_s(spec, v, L, radii) for v in speeds) * fs)) + 1
+    edges = track.bar_edges(spec)
+    runs = [(i, j, s) for i in range(points) for j in range(points) for s in range(speeds.size)]
+    per_case, lift = {}, np.zeros((points, points))
+    for case in sorted(vehicle["load_cases"]):
+        aw = np.empty((points, points, speeds.size))
+        for lo in range(0, len(runs), CHUNK_RUNS):
+            chunk = runs[lo:lo + CHUNK_RUNS]
+            params = [halfcar.params_from_config(
+                vehicle, case, {**front, "k_n_per_m": k[i], "c_n_s_per_m": c[j]},
+                {**rear, "k_n_per_m": k[i] * rk, "c_n_s_per_m": c[j] * rc}) for i, j, _ in chunk]
+            m = _evaluate(params, spec, speeds[[s for *_, s in chunk]], fs, radii, rigid, [edges] * len(chunk),
+                          None, nt)
+            for n, (i, j, s) in enumerate(chunk):
+                aw[i, j, s] = m["a_w_seat_m_s2"][n]
+                lift[i, j] += m["lift_off_fraction"][n]
+        per_case[case] = aw
+    allv = np.concatenate(list(per_case.values()), axis=2)
+    return {"k_n_per_m": k.tolist(), "c_n_s_per_m": c.tolist(), "k_rear_n_per_m": (k * rk).tolist(),
+            "c_rear_n_s_per_m": (c * rc).tolist(), "a_w": np.median(allv, axis=2).tolist(),
+            "per_case": {cs: np.median(v, axis=2).tolist() for cs, v in per_case.items()},
+            "lift_off_fraction": (lift / (speeds.size * len(per_case))).tolist(),
+            "a_w_axes": ["k_n_per_m", "c_n_s_per_m"],
+            "score": "median seat a_w over the speeds and load cases (nominal track, no draws)"}

@@ -1,0 +1,94 @@
+"""How well each tire is known: the standard uncertainty of its identified stiffness and damping.
+
+A fit's confidence interval says how well one model matches one record, not how well the tire is known.
+Per tire position, the relative standard uncertainty of k (and likewise c) combines four independent parts
+in quadrature:
+
+    u^2 = u_fit^2 + u_repeat^2 + u_method^2 + u_transfer^2
+
+- ``u_fit``: the recommended method's 95 % confidence half-width / 1.96, relative, root-mean-square over
+  the drops and divided by sqrt(n) (the combined value is the mean of n drops);
+- ``u_repeat``: the coefficient of variation of the repeat drops (sample standard deviation), the
+  reproducibility of one drop; with a single drop it cannot be estimated and the configured
+  ``single_drop_repeat_*_rel`` is used;
+- ``u_method``: the disagreement of the two independent methods (waveform fit and impacts), taken as a
+  rectangular distribution of half-width |x_waveform - x_impacts|: ``|difference| / sqrt(3)``, relative.
+  The paper's Eq. 5-7 is reported but not used here: on the seeded acceptance grid it is biased
+  (k up to 5.7 %, c up to 376 %), so its difference measures its own bias, not the tire;
+- ``u_transfer``: the configured uncertainty of carrying a drop-test Kelvin-Voigt k and c to the truck
+  (a 30-60 kg wheel at impact against a 1-3 t static axle load); it cannot be measured from the exports.
+
+Tires not measured by the supplier (the paper's Table 1 values, reference row or stand-in) get the
+configured ``reference_*_rel``.
+"""
+
+from __future__ import annotations
+
+import math
+
+PARAMETERS = ("k", "c")
+INDEPENDENT_METHODS = ("waveform", "impacts")
+
+
+def _ci_rel(method_result: dict, name: str) -> float | None:
+    ci = method_result.get(f"{name}_ci95")
+    value = method_result.get(name)
+    if not ci or value is None or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in ci):
+        return None
+    return (ci[1] - ci[0]) / 2 / 1.96 / abs(value)
+
+
+def tire_uncertainty(fit: dict, settings: dict) -> dict:
+    """Relative standard uncertainties of one tire position's k and c, with their parts.
+
+    Parameters
+    ----------
+    fit : dict
+        The ``results/fits/<supplier>/<position>.json`` record.
+    settings : dict
+        The ``ranking.uncertainty`` config section: ``transfer_k_rel``, ``transfer_c_rel``,
+        ``single_drop_repeat_k_rel``, ``single_drop_repeat_c_rel``, ``reference_k_rel``,
+        ``reference_c_rel``.
+
+    Returns
+    -------
+    dict
+        ``sigma_k_rel``, ``sigma_c_rel`` and ``parts``: per parameter ``fit``, ``repeat``, ``method``,
+        ``transfer`` (relative), plus ``basis`` (how each part was obtained).
+    """
+    tire = fit.get("tire") or {}
+    if tire.get("source") != "fitted":
+        out = {"parts": {}, "basis": "paper Table 1 values: configured reference uncertainty"}
+        for p in PARAMETERS:
+            out[f"sigma_{p}_rel"] = float(settings[f"reference_{p}_rel"])
+            out["parts"][p] = {"reference": float(settings[f"reference_{p}_rel"])}
+        return out
+    combined = fit["combined"]
+    rec = combined["recommended"]
+    method = rec["method"]
+    drops = [d["result"] for d in fit.get("drops", []) if d.get("status") == "accepted" and "result" in d]
+    n = max(int(rec.get("count") or len(drops) or 1), 1)
+    methods = combined.get("methods", {})
+    out = {"parts": {}, "basis": ""}
+    notes = []
+    for p in PARAMETERS:
+        value = float(rec[p])
+        cis = [_ci_rel(d["methods"].get(method, {}), p) for d in drops]
+        cis = [c for c in cis if c is not None]
+        u_fit = math.sqrt(sum(c * c for c in cis) / len(cis)) / math.sqrt(n) if cis else 0.0
+        if n >= 2:
+            u_rep = float(rec[f"{p}_std"]) / value
+        else:
+            u_rep = float(settings[f"single_drop_repeat_{p}_rel"])
+            if p == "k":
+                notes.append("one drop: configured repeat spread")
+        a, b = (methods.get(m, {}).get(f"{p}_mean") for m in INDEPENDENT_METHODS)
+        u_meth = abs(a - b) / math.sqrt(3) / value if a is not None and b is not None else 0.0
+        if (a is None or b is None) and p == "k":
+            notes.append("one independent method only: no method disagreement")
+        u_tr = float(settings[f"transfer_{p}_rel"])
+        parts = {"fit": u_fit, "repeat": u_rep, "method": u_meth, "transfer": u_tr}
+        out["parts"][p] = parts
+        out[f"sigma_{p}_rel"] = math.sqrt(sum(v * v for v in parts.values()))
+    out["basis"] = "; ".join(notes) or f"{n} drops, {method} method"
+    return out

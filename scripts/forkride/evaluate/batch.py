@@ -1,0 +1,61 @@
+"""ISO 2631-1 metrics of many acceleration records at once, each over its own evaluation window.
+
+The weighting is applied exactly in the frequency domain as in :func:`forkride.evaluate.iso2631.apply_weighting`
+(zero-padded so the circular convolution is the causal linear one), batched over the leading axis.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.fft
+
+from forkride.evaluate.iso2631 import PAD_S, weighting_response
+
+
+def apply_weighting_batch(a, fs: float, weighting: str = "Wk") -> np.ndarray:
+    """Frequency-weighted accelerations of records ``a`` (B, nt), exact analog response.
+
+    Each record's mean is removed first, as in :func:`forkride.evaluate.iso2631.apply_weighting`,
+    with which a single record agrees to rounding.
+    """
+    a = np.atleast_2d(np.asarray(a, dtype=float))
+    n = a.shape[-1]
+    nfft = scipy.fft.next_fast_len(n + int(math.ceil(PAD_S * fs)), real=True)
+    H = weighting_response(np.fft.rfftfreq(nfft, 1.0 / fs), weighting)
+    if nfft % 2 == 0:
+        H[-1] = H[-1].real  # a real signal's Nyquist bin is real
+    X = np.fft.rfft(a - a.mean(axis=-1, keepdims=True), nfft, axis=-1)
+    X *= H
+    return np.fft.irfft(X, nfft, axis=-1)[..., :n]
+
+
+def windowed_metrics(aw, fs: float, window) -> dict:
+    """a_w, VDV and the largest |a_w(t)| of weighted records over per-record windows.
+
+    Parameters
+    ----------
+    aw : ndarray, shape (B, nt)
+        Weighted accelerations, m/s^2.
+    window : ndarray, shape (B, 2)
+        Start and end sample (end exclusive) of each record's window.
+
+    Returns
+    -------
+    dict of ndarray, shape (B,)
+        ``a_w_m_s2`` (r.m.s. over the window, ISO 2631-1 Eq. 1), ``vdv_m_s175`` (Eq. 3, over the window),
+        ``max_abs_m_s2``.
+    """
+    aw = np.atleast_2d(aw)
+    B, nt = aw.shape
+    idx = np.arange(nt)
+    lo, hi = np.asarray(window)[:, 0:1], np.asarray(window)[:, 1:2]
+    inside = (idx >= lo) & (idx < hi)
+    count = inside.sum(axis=1)
+    sq = np.where(inside, aw * aw, 0.0)
+    return {
+        "a_w_m_s2": np.sqrt(sq.sum(axis=1) / count),
+        "vdv_m_s175": (np.sum(sq * sq, axis=1) / fs) ** 0.25,
+        "max_abs_m_s2": np.max(np.where(inside, np.abs(aw), 0.0), axis=1),
+    }

@@ -1,0 +1,84 @@
+"""The ranking model: the half-car with tires that can only push, over the finite test track.
+
+:func:`simulate_runs` takes one half-car per run (the truck and a draw of its tires) and the run's
+speed, builds the floor inputs (:mod:`forkride.ride.track`), solves the unilateral contact exactly
+(:mod:`forkride.ride.contact`) and returns the seat and body accelerations, the tire forces and the
+contact state over each run's evaluation window: a :class:`TrackResponse`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from forkride.ride import contact, halfcar, track
+
+
+@dataclass(frozen=True)
+class TrackResponse:
+    """Response of a batch of runs over the track.
+
+    Attributes
+    ----------
+    seat_acc, com_acc : ndarray, shape (B, nt)
+        Vertical acceleration of the seat point and of the body's centre of mass, m/s^2.
+    force : ndarray, shape (B, 2, nt)
+        Total front and rear tire force, N (compression positive, never negative).
+    in_contact : ndarray of bool, shape (B, 2, nt)
+    window : ndarray, shape (B, 2)
+        Evaluation window per run, samples.
+    fs : float
+    speeds : ndarray, shape (B,)
+    """
+
+    seat_acc: np.ndarray
+    com_acc: np.ndarray
+    force: np.ndarray
+    in_contact: np.ndarray
+    window: np.ndarray
+    fs: float
+    speeds: np.ndarray
+
+    def lift_off_fraction(self) -> np.ndarray:
+        """Share of each run's evaluation window during which any wheel is off the floor."""
+        nt = self.in_contact.shape[-1]
+        idx = np.arange(nt)
+        inside = (idx >= self.window[:, 0:1]) & (idx < self.window[:, 1:2])
+        off = ~np.all(self.in_contact, axis=1)
+        return (off & inside).sum(axis=1) / inside.sum(axis=1)
+
+
+def simulate_runs(params: list, spec: track.TrackSpec, speeds, fs: float, radii, *, rigid: bool = False,
+                  edges=None, floors=None, nt: int | None = None) -> TrackResponse:
+    """Simulate runs over the track, one half-car and one speed per run.
+
+    Parameters
+    ----------
+    params : list of HalfCarParams
+        One per run (a load case and a draw of the tires).
+    spec : TrackSpec
+    speeds : array_like, shape (B,)
+    fs : float
+        Sample rate, Hz.
+    radii : (float, float)
+        Front and rear wheel radii, m.
+    rigid : bool
+        Rigid-mount limit model.
+    edges, floors, nt
+        As :func:`forkride.ride.track.build_runs`.
+    """
+    if len(params) != len(speeds):
+        raise ValueError("The parameters 'params' and 'speeds' must have one entry per run.")
+    p0 = params[0]
+    runs = track.build_runs(spec, speeds, fs, p0.wheelbase_m, radii, edges=edges, floors=floors, nt=nt)
+    models = [halfcar.build(p, rigid) for p in params]
+    cm = contact.from_halfcar(models)
+    T = models[0].T
+    Y = np.stack([T[1] + p.seat_offset_m * T[0] for p in params] if len({p.seat_offset_m for p in params}) > 1
+                 else [T[1] + p0.seat_offset_m * T[0]])[:, None, :]
+    Y = np.concatenate([Y, np.broadcast_to(T[1], Y.shape)], axis=1)  # (B or 1, 2, n): seat, centre of mass
+    res = contact.simulate(cm, runs.r, fs, outputs=Y)
+    return TrackResponse(seat_acc=res.acc[:, 0], com_acc=res.acc[:, 1], force=res.force,
+                         in_contact=res.in_contact, window=runs.window, fs=float(fs), speeds=runs.speeds)
+

@@ -1,0 +1,10 @@
+"""Rule robust: the ranking model's Monte Carlo for one supplier over the test track."""
+
+from forkride.pipeline.jsonio import read_json, write_json
+from forkride.pipeline.stages import configure_logging, robust_supplier
+
+configure_logging(snakemake.log[0])
+p = snakemake.params
+fits = {"front": read_json(snakemake.input.front), "rear": read_json(snakemake.input.rear)}
+record = robust_supplier(fits, snakemake.wildcards.supplier, vehicle=p.vehicle, ranking=p.ranking, rigid=p.rigid)
+write_json(snakemake.output[0], record, schema="forkride.robust")

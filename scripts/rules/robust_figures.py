@@ -1,0 +1,22 @@
+"""Rule robust_figures: P(rank), seat a_w against speed and the k x c map of the ranking model."""
+
+from pathlib import Path
+
+import pandas as pd
+
+from forkride.report import figures, robust_figures
+from forkride.pipeline.jsonio import read_json
+from forkride.pipeline.stages import configure_logging
+
+configure_logging(snakemake.log[0])
+inp, out, p = snakemake.input, snakemake.output, snakemake.params
+comparison = read_json(inp.comparison)
+robust = {Path(f).stem: read_json(f) for f in inp.robust}
+names = {r["supplier"]: r["manufacturer"] for r in comparison["rows"]}
+names[figures.REFERENCE] = figures.REFERENCE_LABEL
+robust_figures.rank_probabilities(comparison["ranking"], comparison["rank_probabilities"], comparison["tie_group"],
+                                  names, out.rank_probabilities)
+robust_figures.aw_vs_speed(robust, list(p.cases), p.case_labels, names, out.aw_vs_speed)
+kc = dict(read_json(inp.kc_map))
+kc["label"] = "ranking model: median over speeds and load cases"
+figures.kc_map(kc, out.kc_map, markers=figures.tire_markers(pd.read_csv(inp.table)))

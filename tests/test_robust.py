@@ -1,0 +1,170 @@
+"""The ranking model's pieces: the test track, batched ISO metrics, tire uncertainty, the tie rule."""
+
+import math
+
+import numpy as np
+import pytest
+
+from forkride.compare import robust, uncertainty
+from forkride.evaluate import iso2631
+from forkride.evaluate.batch import apply_weighting_batch, windowed_metrics
+from forkride.ride import road, track
+
+UNC = {"transfer_k_rel": 0.03, "transfer_c_rel": 0.10, "single_drop_repeat_k_rel": 0.02,
+       "single_drop_repeat_c_rel": 0.05, "reference_k_rel": 0.05, "reference_c_rel": 0.15}
+
+
+def spec(**kw):
+    base = dict(bars=4, first_bar_m=1.0, spacing_m=0.8, height_m=0.0045, width_m=0.025, run_out_s=2.0,
+                geometry="point")
+    return track.TrackSpec(**{**base, **kw})
+
+
+# ------------------------------------------------------------------------------------ track
+
+
+def test_point_track_is_the_bar_profile_and_the_rear_sees_it_a_wheelbase_later():
+    s = spec()
+    fs, v, L = 2000.0, 0.9, 1.354
+    run = track.build_runs(s, [v], fs, L, (0.32, 0.255))
+    t = np.arange(run.r.shape[-1]) / fs
+    x = v * t
+    on_front = np.zeros_like(t, dtype=bool)
+    for e in track.bar_edges(s):
+        on_front |= (x >= e) & (x < e + s.width_m)
+    np.testing.assert_array_equal(run.r[0, 0] > 0, on_front)
+    assert run.r[0, 0].max() == pytest.approx(0.0045)
+    # the rear input is the front one delayed by L / v (to one sample)
+    lag = int(round(L / v * fs))
+    assert np.mean(run.r[0, 1, lag:] == run.r[0, 0, :-lag]) > 0.995
+    # window: from the first bar to run_out_s after the rear leaves the last bar
+    start, end = run.window[0] / fs
+    assert start == pytest.approx((1.0 - s.width_m / 2) / v, abs=1 / fs)
+    last = track.bar_edges(s)[-1]
+    assert end == pytest.approx((last + s.width_m + L) / v + 2.0, abs=3 / fs)
+
+
+def test_rolling_geometry_is_the_rigid_wheel_path():
+    s = spec(geometry="rolling")
+    R = 0.32
+    x = np.linspace(0.5, 1.5, 2001)
+    z = track.bar_height(x, track.bar_edges(s), s, R)
+    expect = road.wheel_centre_lift(x - (1.0 + s.width_m / 2), R, s.height_m, s.width_m)
+    np.testing.assert_allclose(z, expect, atol=1e-15)
+    # it lifts the wheel over sqrt(2 R h - h^2) before and after the bar: longer than the bar
+    assert track.lift_half_length_m(s, R) == pytest.approx(s.width_m / 2 + math.sqrt(2 * R * 0.0045 - 0.0045**2))
+
+
+def test_jitter_is_seeded_and_keeps_bars_apart():
+    s = spec(bars=10, spacing_jitter_rel=0.2)
+    a = track.bar_edges(s, np.random.default_rng(1))
+    b = track.bar_edges(s, np.random.default_rng(1))
+    np.testing.assert_array_equal(a, b)
+    assert np.all(np.diff(a) >= 1.5 * s.width_m)
+    assert not np.allclose(np.diff(a), s.spacing_m)
+
+
+def test_iso8608_floor_has_the_class_psd():
+    rng = np.random.default_rng(3)
+    x, z = track.iso8608_profile(400.0, "iso8608_a", rng, dx_m=0.02)
+    keep = x > track.FLOOR_FADE_M
+    zz = z[keep] - z[keep].mean()
+    f = np.fft.rfftfreq(zz.size, 0.02)
+    P = 2 * np.abs(np.fft.rfft(zz)) ** 2 * 0.02 / zz.size  # one-sided PSD, m^3
+    band = (f > 0.05) & (f < 1.0)
+    # Gd(n) n^2 is flat at Gd(n0) n0^2 for an ISO 8608 profile
+    level = np.median(P[band] * (f[band] / 0.1) ** 2)
+    assert level == pytest.approx(16e-6, rel=0.25)
+
+
+# ------------------------------------------------------------------------- batch ISO metrics
+
+
+def test_batched_weighting_equals_the_single_record_function():
+    rng = np.random.default_rng(0)
+    a = rng.standard_normal((3, 3000))
+    w = apply_weighting_batch(a, 1000.0, "Wk")
+    for i in range(3):
+        np.testing.assert_allclose(w[i], iso2631.apply_weighting(a[i], 1000.0, "Wk"), atol=1e-12)
+
+
+def test_windowed_metrics_of_a_sinusoid():
+    fs, f0, A = 1000.0, 4.0, 1.3
+    t = np.arange(20000) / fs
+    aw = A * np.sin(2 * np.pi * f0 * t)[None, :]
+    win = np.array([[2000, 2000 + 10 * 250]])  # 10 whole periods
+    m = windowed_metrics(aw, fs, win)
+    assert m["a_w_m_s2"][0] == pytest.approx(A / math.sqrt(2), rel=1e-9)
+    # VDV of a sinusoid over T: (3/8 A^4 T)^(1/4)
+    assert m["vdv_m_s175"][0] == pytest.approx((3 / 8 * A**4 * 2.5) ** 0.25, rel=1e-6)
+    assert m["max_abs_m_s2"][0] == pytest.approx(A, rel=1e-4)
+
+
+# ------------------------------------------------------------------------- tire uncertainty
+
+
+def _fit(ks, cs, k_imp, c_imp, ci_rel=0.002):
+    drops = [{"status": "accepted", "result": {"methods": {"waveform": {
+        "k": k, "c": c, "k_ci95": [k * (1 - ci_rel), k * (1 + ci_rel)], "c_ci95": [c * (1 - ci_rel), c * (1 + ci_rel)]}}}}
+        for k, c in zip(ks, cs)]
+    k, c = float(np.mean(ks)), float(np.mean(cs))
+    return {"tire": {"source": "fitted"}, "drops": drops, "combined": {
+        "recommended": {"method": "waveform", "k": k, "c": c, "count": len(ks),
+                        "k_std": float(np.std(ks, ddof=1)) if len(ks) > 1 else 0.0,
+                        "c_std": float(np.std(cs, ddof=1)) if len(cs) > 1 else 0.0},
+        "methods": {"waveform": {"k_mean": k, "c_mean": c}, "impacts": {"k_mean": k_imp, "c_mean": c_imp}}}}
+
+
+def test_uncertainty_combines_the_four_parts_by_the_stated_formula():
+    ks, cs = [2.0e6, 2.1e6], [2500.0, 2400.0]
+    u = uncertainty.tire_uncertainty(_fit(ks, cs, 2.05e6 * 1.03, 2450.0 * 0.9), UNC)
+    k, c = 2.05e6, 2450.0
+    fit_k = 0.002 / 1.96, 0.002 / 1.96  # each drop's half-width relative to its own value
+    u_fit = math.sqrt((fit_k[0] ** 2 + fit_k[1] ** 2) / 2) / math.sqrt(2)
+    u_rep = np.std(ks, ddof=1) / k
+    u_meth = abs(k * 1.03 - k) / math.sqrt(3) / k
+    assert u["sigma_k_rel"] == pytest.approx(math.sqrt(u_fit**2 + u_rep**2 + u_meth**2 + 0.03**2), rel=1e-12)
+    u_rep_c = np.std(cs, ddof=1) / c
+    assert u["parts"]["c"]["repeat"] == pytest.approx(u_rep_c)
+    assert u["parts"]["c"]["method"] == pytest.approx(0.1 / math.sqrt(3))
+
+
+def test_one_drop_uses_the_configured_repeat_spread_and_reference_tires_their_own():
+    u = uncertainty.tire_uncertainty(_fit([2.0e6], [2500.0], 2.0e6, 2500.0), UNC)
+    assert u["parts"]["k"]["repeat"] == 0.02 and u["parts"]["c"]["repeat"] == 0.05
+    ref = uncertainty.tire_uncertainty({"tire": {"source": "reference"}}, UNC)
+    assert (ref["sigma_k_rel"], ref["sigma_c_rel"]) == (0.05, 0.15)
+
+
+# ------------------------------------------------------------------------------ rank and ties
+
+
+def test_rank_probabilities_and_the_tie_rule():
+    rng = np.random.default_rng(7)
+    D = 4000
+    scores = {
+        "a": 1.0 + 0.01 * rng.standard_normal(D),   # clearly best
+        "b": 1.5 + 0.10 * rng.standard_normal(D),   # b and c overlap heavily: tied
+        "c": 1.52 + 0.10 * rng.standard_normal(D),
+        "d": 3.0 + 0.10 * rng.standard_normal(D),   # clearly worst
+    }
+    st = robust.rank_statistics(scores, 0.8)
+    assert st["order"] == ["a", "b", "c", "d"]
+    assert st["tie_group"] == {"a": 1, "b": 2, "c": 2, "d": 3}
+    for s, p in st["rank_probabilities"].items():
+        assert sum(p) == pytest.approx(1.0)
+    assert st["rank_probabilities"]["a"][0] == 1.0
+    # P(b better than c) for two normals 0.02 apart with sd 0.1 each: Phi(0.02 / (0.1 sqrt 2))
+    expect = 0.5 * (1 + math.erf(0.02 / (0.1 * math.sqrt(2)) / math.sqrt(2)))
+    assert st["p_better_than_next"]["b"] == pytest.approx(expect, abs=0.02)
+    assert st["p_better_than_next"]["d"] is None
+    # a stricter threshold cannot split a group; a looser one (0.51) separates b and c? no: P ~ 0.56
+    assert robust.rank_statistics(scores, 0.55)["tie_group"]["c"] == 3
+
+
+def test_supplier_streams_are_independent_of_the_other_suppliers():
+    a = np.random.default_rng(robust.supplier_seed(5, "tablone")).standard_normal(3)
+    b = np.random.default_rng(robust.supplier_seed(5, "tablone")).standard_normal(3)
+    c = np.random.default_rng(robust.supplier_seed(5, "softgrip")).standard_normal(3)
+    np.testing.assert_array_equal(a, b)
+    assert not np.allclose(a, c)

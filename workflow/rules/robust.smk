@@ -1,0 +1,86 @@
+# Stage 2b: the ranking model. Tires that can only push, a finite test track from rest over a range of
+# speeds, and each tire's uncertainty carried by a seeded Monte Carlo (one job per supplier).
+
+
+rule robust:
+    input:
+        front="results/fits/{supplier}/front.json",
+        rear="results/fits/{supplier}/rear.json",
+    output:
+        "results/robust/{supplier}.json",
+    log:
+        "logs/robust/{supplier}.log",
+    benchmark:
+        "results/benchmarks/robust/{supplier}.tsv"
+    conda:
+        "../envs/forkride.yaml"
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=20,
+    params:
+        vehicle=config["vehicle"],
+        ranking=config["ranking"],
+        rigid=config["analysis"]["rigid_mount"],
+    script:
+        "../../scripts/rules/robust.py"
+
+
+rule robust_map:
+    output:
+        "results/parametric/robust_kc_map.json",
+    log:
+        "logs/robust_map.log",
+    benchmark:
+        "results/benchmarks/robust_map.tsv"
+    conda:
+        "../envs/forkride.yaml"
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=20,
+    params:
+        vehicle=config["vehicle"],
+        reference_tires=config["reference_tires"],
+        ranking=config["ranking"],
+        parametric=config["parametric"],
+        rigid=config["analysis"]["rigid_mount"],
+    script:
+        "../../scripts/rules/robust_map.py"
+
+
+rule robust_figures:
+    input:
+        comparison="results/comparison.json",
+        table="results/comparison.csv",
+        robust=expand("results/robust/{supplier}.json", supplier=SUPPLIERS + [REFERENCE]),
+        kc_map="results/parametric/robust_kc_map.json",
+    output:
+        rank_probabilities=report(
+            "results/figures/rank_probabilities.svg",
+            caption="../report/rank_probabilities.rst",
+            category="Ranking",
+        ),
+        aw_vs_speed=report(
+            "results/figures/aw_vs_speed.svg",
+            caption="../report/aw_vs_speed.rst",
+            category="Ranking",
+        ),
+        kc_map=report(
+            "results/figures/robust_kc_map.svg",
+            caption="../report/robust_kc_map.rst",
+            category="Ranking",
+        ),
+    log:
+        "logs/robust_figures.log",
+    conda:
+        "../envs/forkride.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        cases=CASES,
+        case_labels={c: v["label"] for c, v in config["vehicle"]["load_cases"].items()},
+    script:
+        "../../scripts/rules/robust_figures.py"

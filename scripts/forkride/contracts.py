@@ -24,13 +24,17 @@ class AccelerationRecord:
     fmt : str
         Format detected: ``"delimited"``, ``"pulse"``, ``"uff58"``, ``"uff58b"`` or ``"synthetic"``.
     channel : str
-        Channel name or description from the file, empty if none.
+        Name of the channel read, as written in the file (column name, PULSE ``Channel``, UFF
+        dataset 58 ID line), empty if the file names none.
     unit_in_file : str
         The unit found in (or given for) the file, e.g. ``"g"``.
     scale_to_si : float
         Factor applied to the file's values to get m/s^2 (1.0 when none was needed).
     meta : dict
-        Other header information (str -> str), kept for provenance.
+        Other header information (str -> str), kept for provenance; UFF records list the dataset
+        numbers skipped (``skipped_datasets``) and dataset 151's ``uff_program`` and ``uff_date``.
+    channels : tuple of str
+        All channels the file holds, in file order (1-based numbers count in this order).
     """
 
     t: np.ndarray
@@ -42,6 +46,7 @@ class AccelerationRecord:
     unit_in_file: str = "m/s^2"
     scale_to_si: float = 1.0
     meta: dict = field(default_factory=dict)
+    channels: tuple = ()
 
     @property
     def duration(self) -> float:

@@ -71,6 +71,15 @@ $defs:
         type: string
         description: Acceleration unit for exports whose header does not say.
         enum: ["m/s^2", "g", "mm/s^2"]
+      channel:
+        description: >
+          Channel to read from exports holding several (a UFF with several dataset 58 records, a
+          delimited file with several acceleration columns, a PULSE export with several signals):
+          its name as written in the file, or its 1-based number. Needed when a file holds more
+          than one acceleration channel; such a file is refused without it.
+        oneOf:
+          - {type: string, minLength: 1, maxLength: 120}
+          - {type: integer, minimum: 1, maximum: 1000}
       files:
         type: array
         description: Export files of repeat drops of this tire (relative to the supplier folder).

@@ -52,6 +52,7 @@ class PositionSpec:
     fs_hz: float | None
     units: str | None
     files: tuple[ExportFile, ...]
+    channel: str | int | None = None
 
     @property
     def accepted(self) -> tuple[ExportFile, ...]:
@@ -87,6 +88,7 @@ class Manifest:
                     "drop_height_m": spec.drop_height_m,
                     "fs_hz": spec.fs_hz,
                     "units": spec.units,
+                    "channel": spec.channel,
                     # content hashes are recorded by the jobs that read the files (and in
                     # provenance): a manifest record must not go stale when an export changes
                     "files": [{"name": f.name, "path": f.path, "status": f.status, "reason": f.reason}
@@ -264,6 +266,7 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
             fs_hz=float(p["fs_hz"]) if "fs_hz" in p else None,
             units=p.get("units"),
             files=files,
+            channel=p.get("channel"),
         )
     return Manifest(
         supplier=supplier_dir.name,

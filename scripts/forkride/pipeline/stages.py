@@ -22,6 +22,12 @@ class StrictModeError(RuntimeError):
     """Raised instead of quarantining bad input when config ``strict: true``."""
 
 
+def reader_meta(rec) -> dict:
+    """What the reader noted about a record besides its data: datasets skipped, the writing program."""
+    keys = ("skipped_datasets", "uff_program", "uff_date", "unit_from", "channel_number")
+    return {k: rec.meta[k] for k in keys if k in rec.meta}
+
+
 def reference_tire(reference_tires: dict, position: str) -> dict:
     """The paper's Table 1 tire of ``position`` in the form the ride model takes."""
     ref = reference_tires[position]
@@ -80,7 +86,8 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
         if f["status"] == "accepted":
             try:
                 drop["sha256"] = sha256_file(f["path"])
-                rec = readers.read(f["path"], fs_hz=spec["fs_hz"], units=spec["units"], max_bytes=max_file_bytes)
+                rec = readers.read(f["path"], fs_hz=spec["fs_hz"], units=spec["units"], channel=spec["channel"],
+                                   max_bytes=max_file_bytes)
                 result = identify.identify_record(rec, mass_kg=spec["mass_kg"], drop_height_m=spec["drop_height_m"])
             except InputError as exc:
                 drop.update(status="rejected", reason=str(exc))
@@ -91,7 +98,8 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
                 drop.update(status="rejected",
                             reason=f"{f['path']}: analysis: could not be analysed ({type(exc).__name__}: {exc})")
             else:
-                drop.update(fmt=rec.fmt, fs_hz=rec.fs, unit_in_file=rec.unit_in_file, result=result)
+                drop.update(fmt=rec.fmt, fs_hz=rec.fs, unit_in_file=rec.unit_in_file, channel=rec.channel,
+                            channels=list(rec.channels), reader_meta=reader_meta(rec), result=result)
                 accepted.append((rec, drop))
         if drop["status"] == "rejected":
             log.warning("rejected %s: %s", drop["path"], drop["reason"])

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import re
+from dataclasses import dataclass
+from typing import Callable
+
 import numpy as np
 
 from forkride.identify.bounce import UNIT_SCALE
@@ -80,18 +84,98 @@ def _fs_from_time(source, t):
     return snap_sample_rate(1.0 / dt)
 
 
-def _make_record(source, fmt, t0, a_file, fs, unit, channel, meta):
+def _make_record(source, fmt, t0, a_file, fs, unit, channel, meta, channels=()):
     _check_fs(source, fs, "the file")
     scale = UNIT_SCALE[unit]
     a = np.asarray(a_file, dtype=float) * scale
     t = float(t0) + np.arange(len(a)) / fs
     return AccelerationRecord(t=t, a=a, fs=float(fs), source=str(source), fmt=fmt, channel=channel,
-                              unit_in_file=unit, scale_to_si=scale, meta=meta)
+                              unit_in_file=unit, scale_to_si=scale, meta=meta, channels=tuple(channels))
+
+
+def check_fs_agrees(source, fs_file, where, fs_given, given_by="was given"):
+    """Refuse a sample rate given by the caller that disagrees with the one the file states."""
+    if fs_given is not None and abs(float(fs_file) - float(fs_given)) > 1e-3 * float(fs_given):
+        raise InputError(source, "sample rate", f"{where} says {fs_file:.6g} Hz but {float(fs_given):.6g} Hz "
+                         f"{given_by}: they disagree")
+
+
+@dataclass(frozen=True)
+class Channel:
+    """One signal an export holds, loaded on demand.
+
+    ``load()`` returns ``(t0 [s], values as in the file, fs [Hz], unit key, meta, where)`` where
+    ``where`` says where the sample rate came from ("the header", "the time column", "the caller").
+    ``candidate`` is False for signals that are not acceleration (a force reference, an index
+    column): they can be chosen by name but are never picked by default.
+    """
+
+    name: str
+    candidate: bool
+    load: Callable[[], tuple]
+    aliases: tuple = ()
+
+
+class ChannelChoiceError(InputError):
+    """Several acceleration channels and none chosen; ``channels`` lists their names."""
+
+    def __init__(self, source, channels, reason):
+        self.channels = list(channels)
+        super().__init__(source, "channel", reason)
+
+
+def channel_list(channels) -> str:
+    """``1 'ax [g]', 2 'ay [g]'``: channels numbered as ``channel:`` / ``--channel`` count them."""
+    return ", ".join(f"{i} {c.name!r}" for i, c in enumerate(channels, 1))
+
+
+def _plain(name: str) -> str:
+    return " ".join(re.sub(r"[\[(][^\])]*[\])]", " ", name).split()).lower()
+
+
+def select_channel(source, channels, choice) -> int:
+    """Index (0-based) of the channel chosen by ``choice``: a name as written in the file, or a
+    1-based number; None picks the only acceleration channel.
+
+    Raises
+    ------
+    ChannelChoiceError
+        More than one acceleration channel and no choice.
+    InputError
+        ``choice`` names no channel of the file.
+    """
+    if choice is None or str(choice).strip() == "":
+        cand = [i for i, c in enumerate(channels) if c.candidate]
+        if len(cand) == 1:
+            return cand[0]
+        if not cand:
+            return 0  # not acceleration: its own load() says why
+        held = [channels[i] for i in cand]
+        raise ChannelChoiceError(source, [c.name for c in held],
+                                 f"{len(cand)} acceleration channels and none chosen: {channel_list(held)}; "
+                                 "choose one (channel: in supplier.yaml, --channel on the command line) "
+                                 "by name or number")
+    text = str(choice).strip()
+    if re.fullmatch(r"[0-9]+", text):
+        i = int(text)
+        if 1 <= i <= len(channels):
+            return i - 1
+        raise InputError(source, "channel", f"channel number {i} is out of range: the file holds "
+                         f"{len(channels)} channel(s): {channel_list(channels)}")
+    for test in (lambda c: c.name == text, lambda c: text in c.aliases,
+                 lambda c: c.name.lower() == text.lower() or _plain(c.name) == _plain(text)):
+        hits = [i for i, c in enumerate(channels) if test(c)]
+        if len(hits) == 1:
+            return hits[0]
+        if len(hits) > 1:
+            raise InputError(source, "channel", f"channel {text!r} matches {len(hits)} channels: "
+                             f"{channel_list([channels[i] for i in hits])}; choose by number")
+    raise InputError(source, "channel", f"no channel {text!r} in the file; it holds: {channel_list(channels)}")
 
 
 def _resolve_unit(source, in_file, given):
     if in_file and given and canonical_unit(source, in_file) != given:
-        raise InputError(source, "units", f"the file says {in_file!r} but {given!r} was given")
+        raise InputError(source, "units", f"the file says {in_file!r} but {given!r} was given: they disagree")
     if in_file:
         return canonical_unit(source, in_file)
     if given:

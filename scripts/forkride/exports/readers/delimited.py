@@ -7,19 +7,21 @@ import io
 import re
 
 from forkride.errors import InputError
-from forkride.exports.readers._common import (_check_fs, _check_values, _fs_from_time, _make_record, _resolve_unit,
-                                      snap_sample_rate)
-from forkride.contracts import AccelerationRecord
+from forkride.exports.readers._common import (Channel, _check_values, _fs_from_time, _resolve_unit, canonical_unit,
+                                              snap_sample_rate)
 
 
 _FS_KEY = re.compile(r"^\s*#?\s*(sample[ _-]?rate|sampling[ _-]?(rate|frequency)|sample[ _-]?frequency|fs)"
-                     r"\s*(\[\s*(k?hz)\s*\])?\s*[:=;,\t]\s*([-+0-9.,eE]+)\s*(k?hz)?\s*$", re.I)
+                     r"\s*(\[\s*(k?hz)\s*\])?(?:\s*[:=;,\t]\s*|\s+)([-+0-9.,eE]+)\s*(k?hz)?\s*$", re.I)
 _DT_KEY = re.compile(r"^\s*#?\s*(sample[ _-]?interval|delta[ _-]?t|dt|time[ _-]?step)"
-                     r"\s*(\[\s*(m?s)\s*\])?\s*[:=;,\t]\s*([-+0-9.,eE]+)\s*(m?s)?\s*$", re.I)
+                     r"\s*(\[\s*([muµ]?s)\s*\])?(?:\s*[:=;,\t]\s*|\s+)([-+0-9.,eE]+)\s*([muµ]?s)?\s*$", re.I)
 _UNIT_KEY = re.compile(r"^\s*#?\s*(units?|acceleration[ _-]?units?|signal[ _-]?unit|y[ _-]?unit)"
                        r"\s*[:=;,\t]\s*(.+?)\s*$", re.I)
 _BRACKET = re.compile(r"[\[(]([^\])]+)[\])]")
-_TIME_NAMES = re.compile(r"^\s*(time|t|zeit|temps|tiempo|x)\b", re.I)
+_TIME_NAMES = re.compile(r"^\s*(time|t|zeit|temps|tiempo|x)(_s|_ms)?\b", re.I)
+#: Unit written as a column-name suffix, as this project's own result tables do (``seat_acc_m_s2``).
+_SUFFIX_UNIT = {"_m_s2": "m/s^2", "_mm_s2": "mm/s^2", "_g": "g"}
+_INDEX_NAMES = re.compile(r"^\s*(index|idx|sample|samples|nr|no|n|#|point)\s*$", re.I)
 
 
 def _number(text: str) -> float:
@@ -72,7 +74,8 @@ def _same_layout(a, b):
     return b is not None and a[0] == b[0] and a[2] == b[2] and (a[1] is None or b[1] is None or a[1] == b[1])
 
 
-def _read_delimited(source, text, fs_hz, units) -> AccelerationRecord:
+def _read_delimited(source, text, fs_hz, units) -> tuple[list[Channel], dict]:
+    """The signal columns of a delimited export as channels (every column but the time column)."""
     lines = text.splitlines()
     start = layout = None
     for i, line in enumerate(lines[:5000]):
@@ -114,7 +117,7 @@ def _read_delimited(source, text, fs_hz, units) -> AccelerationRecord:
     meta = {"header": "\n".join(header)[:4000]}
 
     # Header values: sample rate, units, decimal symbol
-    fs_header = None
+    rates = []  # (Hz, header line)
     unit_in_file = None
     for ln in header:
         m = _FS_KEY.match(ln)
@@ -122,80 +125,108 @@ def _read_delimited(source, text, fs_hz, units) -> AccelerationRecord:
             v = _number(m.group(5))
             if "k" in ((m.group(4) or "") + (m.group(6) or "")).lower():
                 v *= 1e3
-            fs_header = v
+            rates.append((v, ln.strip()))
             continue
         m = _DT_KEY.match(ln)
         if m:
             v = _number(m.group(4))
-            if ((m.group(3) or "") + (m.group(5) or "")).lower().startswith("m"):
-                v *= 1e-3
+            prefix = ((m.group(3) or "") + (m.group(5) or "")).lower()[:1]
+            v *= {"m": 1e-3, "u": 1e-6, "µ": 1e-6}.get(prefix, 1.0)
             if v > 0:
-                fs_header = 1.0 / v
+                rates.append((1.0 / v, ln.strip()))
             continue
         m = _UNIT_KEY.match(ln)
         if m:
             unit_in_file = m.group(2).split(delim)[0] if delim else m.group(2)
+    fs_header = rates[0][0] if rates else None
+    for v, ln in rates[1:]:
+        if abs(v - fs_header) > 1e-6 * fs_header:
+            raise InputError(source, "sample rate", f"the header states {fs_header:.6g} Hz ({rates[0][1]!r}) and "
+                             f"{v:.6g} Hz ({ln!r}): they disagree")
 
-    # Columns: time column by name or by position, acceleration the last non-time column
+    # Columns: the time column by name (or the first of two or more unnamed ones); every other
+    # column is a channel, an acceleration candidate unless its unit says otherwise
     time_col = None
     if names:
+        lower = [nm.strip().lower() for nm in names]
         for j, nm in enumerate(names):
-            if _TIME_NAMES.match(nm):
+            if _TIME_NAMES.match(nm) and not (lower[j] == "x" and {"y", "z"} <= set(lower)):
                 time_col = j
                 break
     elif ncol >= 2:
         time_col = 0
-    acc_col = ncol - 1 if time_col != ncol - 1 else ncol - 2
-    if names:
-        for j, nm in enumerate(names):
-            if j != time_col and re.search(r"acc|vib|ch|z\b", nm, re.I):
-                acc_col = j
-                break
-        br = _BRACKET.search(names[acc_col])
+    time_scale = 1.0
+    if time_col is not None and names:
+        bt = _BRACKET.search(names[time_col])
+        if bt and bt.group(1).strip().lower() not in ("s", "sec", "ms"):
+            raise InputError(source, "time", f"unknown time unit {bt.group(1)!r}")
+        if (bt and bt.group(1).strip().lower() == "ms") or names[time_col].strip().lower().endswith("_ms"):
+            time_scale = 1e-3
+
+    def column_unit(j):
+        if not names:
+            return unit_in_file, True
+        br = _BRACKET.search(names[j])
         if br:
-            unit_in_file = br.group(1)
-        if time_col is not None:
-            bt = _BRACKET.search(names[time_col])
-            if bt and bt.group(1).strip().lower() not in ("s", "sec", "ms"):
-                raise InputError(source, "time", f"unknown time unit {bt.group(1)!r}")
-    unit = _resolve_unit(source, unit_in_file, units)
+            try:
+                canonical_unit(source, br.group(1))
+            except InputError:
+                return br.group(1), False
+            return br.group(1), True
+        low = names[j].strip().lower()
+        for suffix, unit in _SUFFIX_UNIT.items():
+            if low.endswith(suffix):
+                return unit, True
+        if re.search(r"_(m|n|v|rad|mm|pa|k)$", low):  # a displacement, force, voltage ... column
+            return None, False
+        return unit_in_file, not _INDEX_NAMES.match(names[j])
 
     body = "\n".join(lines[start:])
-    import pandas as pd
+    frame_cache = {}
 
-    try:
-        sep = r"\s+" if delim == " " else delim if delim else ";"
-        frame = pd.read_csv(io.StringIO(body), sep=sep, decimal=dec, header=None,
-                            dtype=float, engine="c", skip_blank_lines=True, comment=None,
-                            usecols=range(ncol))
-    except (ValueError, pd.errors.ParserError) as exc:
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputError(source, "data", f"non-numeric or malformed row ({msg})") from None
-    data = frame.to_numpy()
-    a = data[:, acc_col]
-    _check_values(source, a)
-    if time_col is not None:
-        t = data[:, time_col]
-        if names and _BRACKET.search(names[time_col]) and \
-                _BRACKET.search(names[time_col]).group(1).strip().lower() == "ms":
-            t = t * 1e-3
-        fs = _fs_from_time(source, t)
-        if fs_header is not None and abs(fs - fs_header) > 1e-3 * fs:
-            raise InputError(source, "sample rate", f"header says {fs_header:.6g} Hz, "
-                             f"the time column {fs:.6g} Hz")
-        t0 = t[0]
-        where = "the time column"
-    else:
-        fs = fs_header if fs_header is not None else fs_hz
-        if fs is None:
-            raise InputError(source, "sample rate", "no time column and no sample rate in the header; "
-                             "give it (--fs)")
-        if fs_header is not None and fs_hz is not None and abs(fs_header - fs_hz) > 1e-3 * fs_hz:
-            raise InputError(source, "sample rate", f"header says {fs_header:.6g} Hz but "
-                             f"{float(fs_hz):.6g} Hz was given")
-        fs = snap_sample_rate(float(fs))
-        t0 = 0.0
-        where = "the header" if fs_header is not None else "the caller"
-    _check_fs(source, fs, where)
-    channel = names[acc_col] if names else ""
-    return _make_record(source, "delimited", t0, a, fs, unit, channel, meta)
+    def data():
+        if "d" not in frame_cache:
+            import pandas as pd
+
+            try:
+                sep = r"\s+" if delim == " " else delim if delim else ";"
+                frame = pd.read_csv(io.StringIO(body), sep=sep, decimal=dec, header=None,
+                                    dtype=float, engine="c", skip_blank_lines=True, comment=None,
+                                    usecols=range(ncol))
+            except (ValueError, pd.errors.ParserError) as exc:
+                msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+                raise InputError(source, "data", f"non-numeric or malformed row ({msg})") from None
+            frame_cache["d"] = frame.to_numpy()
+        return frame_cache["d"]
+
+    def loader(j, unit_text):
+        def load():
+            unit = _resolve_unit(source, unit_text, units)
+            d = data()
+            a = d[:, j]
+            _check_values(source, a)
+            if time_col is not None:
+                t = d[:, time_col] * time_scale
+                fs = _fs_from_time(source, t)
+                if fs_header is not None and abs(fs - fs_header) > 1e-3 * fs:
+                    raise InputError(source, "sample rate", f"header says {fs_header:.6g} Hz, "
+                                     f"the time column {fs:.6g} Hz: they disagree")
+                return t[0], a, fs, unit, {}, "the time column"
+            if fs_header is not None:
+                return 0.0, a, snap_sample_rate(float(fs_header)), unit, {}, "the header"
+            if fs_hz is None:
+                raise InputError(source, "sample rate", "no time column and no sample rate in the header; "
+                                 "give it (--fs)")
+            return 0.0, a, snap_sample_rate(float(fs_hz)), unit, {}, "the caller"
+        return load
+
+    channels = []
+    for j in range(ncol):
+        if j == time_col:
+            continue
+        unit_text, candidate = column_unit(j)
+        name = names[j] if names else ("" if ncol - (time_col is not None) == 1 else f"column {j + 1}")
+        channels.append(Channel(name=name, candidate=candidate, load=loader(j, unit_text)))
+    if not channels:
+        raise InputError(source, "data", "only a time column: no signal column")
+    return channels, meta

@@ -1,4 +1,9 @@
-"""B&K PULSE LabShop ASCII exports: ``Key:<TAB>Value`` header, then ``index<TAB>x<TAB>y`` rows."""
+"""B&K PULSE LabShop ASCII exports: ``Key:<TAB>Value`` header, then ``index<TAB>x<TAB>y`` rows.
+
+Several signals sharing one x axis are exported as further y columns (``index<TAB>x<TAB>y1<TAB>y2``);
+their names (``Channel``) and units (``SignalUnit``) are then tab-separated lists in the header,
+one entry per y column (a single unit applies to all).
+"""
 
 from __future__ import annotations
 
@@ -6,9 +11,8 @@ import io
 import re
 
 from forkride.errors import InputError
-from forkride.exports.readers._common import (MAX_SAMPLES, _check_values, _fs_from_time, _make_record, _resolve_unit,
-                                      snap_sample_rate)
-from forkride.contracts import AccelerationRecord
+from forkride.exports.readers._common import (MAX_SAMPLES, Channel, _check_values, _fs_from_time, _resolve_unit,
+                                              snap_sample_rate)
 
 
 def _check_pulse_size(source, head_text, size):
@@ -21,14 +25,14 @@ def _check_pulse_size(source, head_text, size):
             raise InputError(source, "X-Axis size", f"{n} samples cannot be in a file of {size} bytes")
 
 
-def _read_pulse(source, text, units) -> AccelerationRecord:
+def _read_pulse(source, text, units) -> tuple[list[Channel], dict]:
     lines = text.splitlines()
     hdr = {}
     start = None
     for i, ln in enumerate(lines):
         m = re.match(r"^([^\t:]+):\t?(.*)$", ln)
         if m and not re.match(r"^\s*[-+0-9]", ln):
-            hdr[m.group(1).strip()] = m.group(2).strip()
+            hdr[m.group(1).strip()] = m.group(2).strip(" \r\n")
             continue
         if ln.strip():
             start = i
@@ -62,7 +66,6 @@ def _read_pulse(source, text, units) -> AccelerationRecord:
     delta = num("X-Axis delta") * x_scale
     if not delta > 0:
         raise InputError(source, "X-Axis delta", f"must be positive, got {hdr['X-Axis delta']!r}")
-    unit = _resolve_unit(source, hdr.get("SignalUnit", ""), units)
     if start is None:
         raise InputError(source, "data", "no data rows (header only)")
     import pandas as pd
@@ -78,11 +81,33 @@ def _read_pulse(source, text, units) -> AccelerationRecord:
         raise InputError(source, "data", "rows need index, x and y columns")
     if data.shape[0] != int(n_hdr):
         raise InputError(source, "X-Axis size", f"header says {int(n_hdr)} samples, the file has {data.shape[0]}")
-    a = data[:, -1]
-    _check_values(source, a)
-    t = data[:, -2] * x_scale if data.shape[1] >= 3 else None
-    if t is not None:
-        _fs_from_time(source, t)
+    n_y = max(1, data.shape[1] - 2)
+    first_y = data.shape[1] - n_y
+    t = data[:, first_y - 1] * x_scale if first_y >= 2 else None
     fs = snap_sample_rate(1.0 / delta)
     x0 = num("X-Axis first value") * x_scale if "X-Axis first value" in hdr else 0.0
-    return _make_record(source, "pulse", x0, a, fs, unit, hdr.get("Channel", ""), meta)
+
+    def entries(key):
+        vals = [v.strip() for v in hdr.get(key, "").split("\t")]
+        if len(vals) == n_y:
+            return vals
+        if n_y > 1 and len(vals) > 1:
+            raise InputError(source, key, f"{len(vals)} entries for {n_y} signal columns")
+        return [hdr.get(key, "").strip()] * n_y
+
+    names = entries("Channel")
+    if n_y > 1 and len(set(names)) < n_y:
+        names = [f"{nm} ({j + 1})".strip() if nm else f"signal {j + 1}" for j, nm in enumerate(names)]
+    unit_texts = entries("SignalUnit")
+
+    def loader(j):
+        def load():
+            unit = _resolve_unit(source, unit_texts[j], units)
+            a = data[:, first_y + j]
+            _check_values(source, a)
+            if t is not None:
+                _fs_from_time(source, t)
+            return x0, a, fs, unit, {}, "the header"
+        return load
+
+    return [Channel(name=names[j], candidate=True, load=loader(j)) for j in range(n_y)], meta

@@ -26,14 +26,17 @@ def rear_csv(tmp_path_factory):
 def test_fit_json(rear_csv, capsys):
     assert main(["fit", str(rear_csv), "--mass", "30", "--drop-height", "0.25", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out["methods"]) == {"paper", "impacts", "waveform"}
-    wf = out["methods"]["waveform"]
-    assert wf["k_ci95"][0] < K < wf["k_ci95"][1] or abs(wf["k"] / K - 1) < 0.005
-    assert {"k", "c", "k_ci95", "c_ci95", "nrmse"} <= set(wf)
+    assert out["schema_version"] == 1 and out["verdict"] == "PASS" and out["flags"] == []
+    drop = out["drops"][0]
+    assert set(drop["result"]["methods"]) == {"paper", "impacts", "waveform"}
+    wf = drop["result"]["methods"]["waveform"]
+    assert wf["k_ci95_n_per_m"][0] < K < wf["k_ci95_n_per_m"][1] or abs(wf["k_n_per_m"] / K - 1) < 0.005
+    assert {"k_n_per_m", "c_n_s_per_m", "k_ci95_n_per_m", "c_ci95_n_s_per_m", "nrmse"} <= set(wf)
     rec = out["recommended"]
-    assert abs(rec["k"] / K - 1) < 0.02 and abs(rec["c"] / C - 1) < 0.08
+    assert abs(rec["k_n_per_m"] / K - 1) < 0.02 and abs(rec["c_n_s_per_m"] / C - 1) < 0.08
     assert rec["method"] in ("waveform", "impacts", "paper") and rec["reason"]
-    assert out["unit_in_file"] == "g"
+    assert drop["unit_in_file"] == "g" and drop["channel"] == "Acceleration [g]"
+    assert '"k"' not in json.dumps(out) and '"c"' not in json.dumps(out)
 
 
 def test_fit_text(rear_csv, capsys):
@@ -62,7 +65,7 @@ def test_console_script_subprocess(rear_csv, tmp_path):
     ok = subprocess.run([str(FORKRIDE), "fit", str(rear_csv), "--mass", "30", "--drop-height", "0.25", "--json"],
                         capture_output=True, text=True, timeout=120)
     assert ok.returncode == 0, ok.stderr
-    assert abs(json.loads(ok.stdout)["recommended"]["k"] / K - 1) < 0.02
+    assert abs(json.loads(ok.stdout)["recommended"]["k_n_per_m"] / K - 1) < 0.02
     empty = tmp_path / "empty.txt"
     empty.write_bytes(b"")
     bad = subprocess.run([str(FORKRIDE), "fit", str(empty), "--mass", "30", "--drop-height", "0.25"],

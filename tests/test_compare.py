@@ -43,23 +43,57 @@ def study():
     return manifests, fits, rides
 
 
-def test_ranking_by_mean_seat_aw(study):
-    table = compare.comparison_rows(*study, "Reference")
-    # means: aa 1.0, bb 1.05, reference 1.0 -> tie broken by id: _reference before aa
-    assert compare.ranking(table) == ["_reference", "aa", "bb"]
+def _robust(study):
+    """Ranking-model records: aa clearly better than bb in every draw, the reference in between."""
+    import numpy as np
+
+    rng = np.random.default_rng(0)
+    med = {"aa": 1.0, "bb": 1.4, "_reference": 1.2}
+    out = {}
+    for s, m in med.items():
+        draws = m + 0.01 * rng.standard_normal(50)
+        out[s] = {"status": "evaluated", "speeds_m_per_s": [0.8, 1.0],
+                  "cases": {c: {"a_w_seat_median_m_s2": m, "a_w_seat_p05_m_s2": m - 0.1,
+                                "a_w_seat_p95_m_s2": m + 0.1, "lift_off_fraction": 0.25 if s == "bb" else 0.0}
+                            for c in ("unloaded", "loaded")},
+                  "score": {"draws_m_s2": list(draws), "median_m_s2": m, "p05_m_s2": m - 0.1, "p95_m_s2": m + 0.1}}
+    out["cc"] = {"status": "skipped", "reason": "not evaluated: bad file"}
+    return out
+
+
+def test_rank_and_tie_group_come_from_the_ranking_model_paper_rank_from_the_paper_model(study):
+    from forkride.compare.robust import rank_statistics
+
+    robust = _robust(study)
+    stats = rank_statistics(compare.ranked_scores(robust), 0.8)
+    assert stats["order"] == ["aa", "bb"]  # the reference is shown, not ranked
+    table = compare.comparison_rows(*study, "Reference", robust, stats)
     unloaded = table[table.case == "unloaded"].set_index("supplier")
-    assert unloaded.loc["bb", "rank"] == 1 and unloaded.loc["aa", "rank"] == 2
+    # the paper model ranks bb first unloaded (0.8 < 0.9); the ranking model ranks aa first
+    assert unloaded.loc["bb", "paper_rank"] == 1 and unloaded.loc["aa", "paper_rank"] == 2
+    assert unloaded.loc["aa", "rank"] == 1 and unloaded.loc["bb", "rank"] == 2
+    assert unloaded.loc["aa", "tie_group"] == 1 and unloaded.loc["bb", "tie_group"] == 2
+    assert unloaded.loc["bb", "lift_off_fraction"] == 0.25
+    assert unloaded.loc["aa", "speeds_m_per_s"] == [0.8, 1.0]
     assert math.isnan(unloaded.loc["cc", "a_w_seat_m_s2"]) and unloaded.loc["cc", "status"] == "skipped"
     assert unloaded.loc["_reference", "manufacturer"] == "Reference"
     assert unloaded.loc["aa", "hours_to_action"] == pytest.approx(8 * (0.5 / 0.9) ** 2)
 
 
-def test_verdicts_name_rank_reference_and_untested_position(study):
-    table = compare.comparison_rows(*study, "Reference")
-    order = compare.ranking(table)
-    v = compare.verdicts(table, order, {"unloaded": "No load", "loaded": "Loaded"})
-    assert v["aa"].startswith("AA ranks 2 of 3.")
-    assert "-10% against the reference tires" in v["aa"]  # 0.9 vs 1.0 unloaded
+def test_verdicts_name_rank_ties_reference_and_untested_position(study):
+    from forkride.compare.robust import rank_statistics
+
+    robust = _robust(study)
+    robust["bb"]["score"]["draws_m_s2"] = [x - 0.4 for x in robust["bb"]["score"]["draws_m_s2"]]  # now ~1.0
+    stats = rank_statistics(compare.ranked_scores(robust), 0.8)
+    table = compare.comparison_rows(*study, "Reference", robust, stats)
+    v = compare.verdicts(table, stats, {"unloaded": "No load", "loaded": "Loaded"})
+    first = stats["order"][0]
+    other = "bb" if first == "aa" else "aa"
+    assert v[first].startswith(f"{first.upper()} ranks 1 of 2")
+    assert f"indistinguishable from {other.upper()} (tie group 1)" in v[first]
+    assert "-17% against the reference tires" in v["aa"]  # 1.0 vs 1.2
+    assert "a wheel off the floor 25% of the time" in v["bb"]
     assert "rear tire is the reference tire" in v["bb"]
     assert v["cc"].startswith("CC is not ranked: not evaluated: bad file")
 

@@ -36,8 +36,8 @@ SUPPLIERS = [
     ("hostile-co", HOSTILE_NAME, 0.700, 0.660),
 ]
 REFERENCE_AW = (0.550, 0.500)
-#: As the comparison ranks them: the reference row is ranked with the suppliers.
-EXPECTED_RANKING = ["bolt-rubber", "_reference", "acme-tyres", "hostile-co"]
+#: As the comparison ranks them (the ranking model; the reference row is shown, not ranked).
+EXPECTED_RANKING = ["bolt-rubber", "acme-tyres", "hostile-co"]
 REJECTED = ("broken-co", "supplier.yaml: field 'positions': required property missing")
 
 
@@ -229,11 +229,24 @@ def write_results(root, suppliers=None, *, config=None, figures=True) -> dict:
     for r in rows:
         if r["status"] == "evaluated":
             mean.setdefault(r["supplier"], []).append(r["a_w_seat_m_s2"])
-    ranking = sorted(mean, key=lambda s: sum(mean[s]) / len(mean[s]))
+    score = {s: sum(v) / len(v) for s, v in mean.items()}
+    ranking = sorted((s for s in mean if s != plots.REFERENCE), key=score.get)
+    for r in rows:  # the ranking model's columns: here the same numbers as the paper model's
+        if r["status"] == "evaluated":
+            r.update(a_w_seat_median_m_s2=r["a_w_seat_m_s2"], a_w_seat_p05_m_s2=0.9 * r["a_w_seat_m_s2"],
+                     a_w_seat_p95_m_s2=1.1 * r["a_w_seat_m_s2"], lift_off_fraction=0.0,
+                     speeds_m_per_s=[0.8, 1.0])
+            if r["supplier"] in ranking:
+                r.update(rank=ranking.index(r["supplier"]) + 1, tie_group=ranking.index(r["supplier"]) + 1)
     verdicts = {s: f"Verdict for {s}: mean seat a_w {sum(v) / len(v):.3f} m/s²." for s, v in mean.items()}
     verdicts["hostile-co"] = "Worst ride. <b>bold?</b> url(file:///etc/passwd)"
-    jsonio.write_json(root / "comparison.json", {"ranking": ranking, "rows": rows, "verdicts": verdicts,
-                                                 "config": config})
+    jsonio.write_json(root / "comparison.json", {
+        "ranking": ranking, "rows": rows, "verdicts": verdicts, "config": config,
+        "suppliers": sorted([sid for sid, *_ in suppliers] + [bad_id]),
+        "scores": {s: {"median_m_s2": v, "p05_m_s2": 0.9 * v, "p95_m_s2": 1.1 * v} for s, v in score.items()},
+        "tie_group": {s: i + 1 for i, s in enumerate(ranking)},
+        "rank_probabilities": {s: [float(i == j) for j in range(len(ranking))] for i, s in enumerate(ranking)},
+        "tie_probability": 0.8})
     frame = pd.DataFrame(rows)
     jsonio.write_csv(root / "comparison.csv", frame)
     jsonio.write_json(root / "quality.json", {
@@ -297,7 +310,8 @@ def rendered(tmp_path_factory):
 
 
 def _summary_page(pages) -> str:
-    return next(p for p in pages if "1 Summary and ranking" in p and "Verdicts" in p)
+    """The text of chapter 1 (its pages carry the chapter's running header), table then verdicts."""
+    return " ".join(p for p in pages if "1 Summary and ranking" in p and "Contents" not in p)
 
 
 def test_every_supplier_and_the_reference_row_are_in_the_pdf(rendered):
@@ -321,13 +335,13 @@ def test_ranking_in_the_pdf_agrees_with_the_comparison(rendered):
              plots.REFERENCE: "Reference (paper Table 1)", "broken-co": "Broken Co"}
     positions = {sid: table.index(name) for sid, name in names.items()}
     order = sorted(positions, key=positions.get)
-    # Ranked suppliers in ranking order, the reference where its mean a_w (0.525) puts it, the
+    # Ranked suppliers in ranking order, the reference where its score (0.525) puts it, the
     # rejected supplier last.
     assert order == ["bolt-rubber", plots.REFERENCE, "acme-tyres", "hostile-co", "broken-co"]
     for rank, sid in enumerate(EXPECTED_RANKING, 1):
-        assert re.search(rf"\b{rank}\b[^A-Za-z]*(ref\.)?[^A-Za-z]*mean", table), rank
-    assert "rank 3 of 4" in rendered["text"]  # acme-tyres' section, numbered as the comparison ranks
-    assert "mean 0.465" in table and "mean 0.573" in table and "mean 0.680" in table and "mean 0.525" in table
+        assert re.search(rf"\b{rank}\b[^A-Za-z]*group {rank}\b", table), rank
+    assert "rank 2 of 3" in rendered["text"]  # acme-tyres' section, numbered as the comparison ranks
+    assert "0.465" in table and "0.573" in table and "0.680" in table and "0.525" in table
     cover = rendered["pages"][0]
     assert "most comfortable ride" in cover.lower() and "Bolt Rubber Ltd." in cover
 
@@ -465,8 +479,6 @@ def test_a_reference_row_left_unranked_sits_where_its_mean_puts_it(tmp_path):
     results = tmp_path / "results"
     config = write_results(results, figures=False)
     comparison = jsonio.read_json(results / "comparison.json")
-    comparison["ranking"] = [s for s in comparison["ranking"] if s != plots.REFERENCE]
-    jsonio.write_json(results / "comparison.json", comparison)
     ctx = render.build_context(results, config)
     assert [s["id"] for s in ctx["summary"]] == ["bolt-rubber", plots.REFERENCE, "acme-tyres", "hostile-co",
                                                  "broken-co"]

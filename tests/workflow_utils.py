@@ -15,12 +15,29 @@ _IGNORE = shutil.ignore_patterns(".git", ".venv", "results", "logs", ".snakemake
                                  ".pytest_cache", "*.egg-info", "docs")
 
 
-def copy_repo(dest: Path, *, raw_data: bool = True) -> Path:
+#: The ranking model's Monte Carlo in the test copies: the full study's 200 draws x 11 speeds cost
+#: minutes per run; the tests check the workflow's plumbing, and the ranking's numbers are tested
+#: against independent references in tests/test_robust.py and tests/test_contact.py.
+TEST_RANKING = {"draws": 12, "speeds_m_per_s": [0.8, 0.92, 1.1], "map_points": 3}
+
+
+def light_ranking(config_path: Path) -> None:
+    """Shrink the ranking Monte Carlo of a test copy's config.yaml (:data:`TEST_RANKING`)."""
+    import yaml
+
+    cfg = yaml.safe_load(config_path.read_text(encoding="utf-8"))
+    cfg.setdefault("ranking", {}).update(TEST_RANKING)
+    config_path.write_text(yaml.safe_dump(cfg, sort_keys=False, allow_unicode=True), encoding="utf-8")
+
+
+def copy_repo(dest: Path, *, raw_data: bool = True, full_ranking: bool = False) -> Path:
     """Copy the workflow, config and (optionally) the demo data to ``dest``."""
     shutil.copytree(REPO, dest, ignore=_IGNORE, symlinks=True)
     if not raw_data:
         shutil.rmtree(dest / "raw_data")
         (dest / "raw_data").mkdir()
+    if not full_ranking:
+        light_ranking(dest / "config.yaml")
     return dest
 
 

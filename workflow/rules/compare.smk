@@ -14,7 +14,9 @@ rule compare:
             supplier=SUPPLIERS + [REFERENCE],
             case=CASES,
         ),
-        robust=expand("results/robust/{supplier}.json", supplier=SUPPLIERS + [REFERENCE]),
+        robust=expand(
+            "results/robust/{supplier}.json", supplier=SUPPLIERS + [REFERENCE]
+        ),
     output:
         table=report(
             "results/comparison.csv",

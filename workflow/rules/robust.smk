@@ -53,7 +53,9 @@ rule robust_figures:
     input:
         comparison="results/comparison.json",
         table="results/comparison.csv",
-        robust=expand("results/robust/{supplier}.json", supplier=SUPPLIERS + [REFERENCE]),
+        robust=expand(
+            "results/robust/{supplier}.json", supplier=SUPPLIERS + [REFERENCE]
+        ),
         kc_map="results/parametric/robust_kc_map.json",
     output:
         rank_probabilities=report(

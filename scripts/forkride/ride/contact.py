@@ -190,14 +190,13 @@ def from_halfcar(models: Sequence, static_loads=None) -> ContactModel:
 class _System:
     """Per-run matrices of the augmented systems ``z' = F_sigma z`` for all configurations."""
 
-    def __init__(self, model: ContactModel, B: int, h: float):
+    def __init__(self, model: ContactModel, B: int, h: float, O):
         n, m = model.n, model.m
         bc = lambda a: np.broadcast_to(a, (B,) + a.shape[1:])  # noqa: E731
         self.M, self.C0, self.K0, self.W = (bc(model.M), bc(model.C0), bc(model.K0), bc(model.W))
         self.k, self.c, self.P = bc(model.k), bc(model.c), bc(model.static_load)
         self.n, self.m, self.B, self.h = n, m, B, h
         self.N = N = 2 * n + 2 * m + 1
-        self.d_static = self.P / self.k
         nc = 2 ** m
         self.configs = ((np.arange(nc)[:, None] >> np.arange(m)) & 1).astype(bool)  # (nc, m)
         Minv = np.linalg.inv(self.M)
@@ -217,155 +216,194 @@ class _System:
         self.F = F
         self.E = scipy.linalg.expm(F * h)  # (B, nc, N, N)
         self.on = nc - 1
+        # Observations of z: k d (m rows) and the candidate force k d + c d' (m rows).
+        H = np.zeros((B, 2 * m, N))
+        kW = self.k[:, :, None] * self.W
+        cW = self.c[:, :, None] * self.W
+        H[:, :m, :n] = -kW
+        H[:, :m, 2 * n:2 * n + m] = self.k[:, :, None] * np.eye(m)
+        H[:, :m, N - 1] = self.P
+        H[:, m:] = H[:, :m]
+        H[:, m:, n:2 * n] = -cW
+        H[:, m:, 2 * n + m:2 * n + 2 * m] = self.c[:, :, None] * np.eye(m)
+        self.H = H
+        self.HF = np.einsum("bij,bcjk->bcik", H, F)  # time derivative of the observations
+        self.OF = np.einsum("bpn,bcnk->bcpk", O, F[:, :, n:2 * n])  # outputs @ q''
+        # Taylor polynomials of the intra-step solution for root finding: valid if they reproduce E.
+        self.J = None
+        for J in (24, 40, 64):
+            T = np.broadcast_to(np.eye(N), F.shape).copy()
+            for j in range(J, 0, -1):
+                T = np.eye(N) + (F * (h / j)) @ T
+            if np.all(np.abs(T - self.E).max(axis=(2, 3)) <= 1e-13 * np.abs(self.E).max(axis=(2, 3))):
+                self.J = J
+                break
+        if self.J is not None:  # H F^j / j!: observations of the Taylor terms, (B, nc, J+1, 2m, N)
+            HFj = np.empty((B, nc, self.J + 1, 2 * m, N))
+            HFj[:, :, 0] = H[:, None]
+            for j in range(1, self.J + 1):
+                HFj[:, :, j] = (HFj[:, :, j - 1] @ F) / j
+            self.HFj = HFj
 
-    def g(self, z, idx):
-        """Contact functions ``min(k d, k d + c d')`` and ``k d + c d'`` for augmented states z (S, N)."""
-        n, m = self.n, self.m
-        Wq = np.einsum("bmn,bn->bm", self.W[idx], z[:, :n])
-        Wqd = np.einsum("bmn,bn->bm", self.W[idx], z[:, n:2 * n])
-        d = self.d_static[idx] + z[:, 2 * n:2 * n + m] - Wq
-        dd = z[:, 2 * n + m:2 * n + 2 * m] - Wqd
-        kd = self.k[idx] * d
-        f = kd + self.c[idx] * dd
-        return np.minimum(kd, f), f, d, dd
-
-    def g_and_slope(self, z, zdot, idx):
-        n, m = self.n, self.m
-        gmin, f, d, dd = self.g(z, idx)
-        Wqdd = np.einsum("bmn,bn->bm", self.W[idx], zdot[:, n:2 * n])
-        k, c = self.k[idx], self.c[idx]
-        slope = np.where(c * dd >= 0, k * dd, k * dd - c * Wqdd)
-        return gmin, slope
+    def obs(self, z, idx):
+        """``(g, f)``: contact function ``min(k d, k d + c d')`` and candidate force, each (S, m)."""
+        y = np.einsum("sij,sj->si", self.H[idx], z)
+        m = self.m
+        return np.minimum(y[:, :m], y[:, m:]), y[:, m:]
 
 
 def _cidx(sig, m):
-    return (sig.astype(np.int64) << np.arange(m)).sum(axis=1)
+    return sig @ (1 << np.arange(m))
 
 
 def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
-    """Earliest-located zero of g_w on (tau0, h) for runs idx starting at z0 (S, N) at tau0.
+    """Zero of g_w on (tau0, h) for runs idx starting at z0 (S, N) at tau0, in configuration ci.
 
     ``sign0``: sign of g_w on the configuration's side (+1 on, -1 off); g_w(h) is on the other side.
-    Safeguarded Newton on the bracket, falling back to regula falsi (a few times) and bisection.
-    Returns tau and z(tau).
+    The exact intra-step solution is the Taylor series ``z(tau0 + s) = sum_j s^j F^j z0 / j!``
+    (checked against ``expm(F h)`` when the model is set up, else ``expm`` per iterate); its
+    observations are polynomials in s. Safeguarded Newton on the bracket, falling back to regula falsi
+    (a few times) and bisection, to 1e-13 of the step. Returns tau and z(tau).
     """
+    Fm = sysm.F[idx, ci]
+    m = sysm.m
+    S = idx.size
+    if sysm.J is None:
+        return _find_root_expm(sysm, idx, ci, z0, tau0, w, sign0, h)
+    J = sysm.J
+    Hw = sysm.HFj[idx, ci][:, :, [w, m + w]]  # (S, J+1, 2, N): k d, candidate force
+    cf = np.einsum("sjin,sn->sij", Hw, z0) * sign0[:, None, None]  # (S, 2, J+1) polynomials in s
+    dcf = cf[:, :, 1:] * np.arange(1, J + 1)
+
+    powers = np.arange(J + 1)
+    dcf = np.concatenate([dcf, np.zeros((S, 2, 1))], axis=2)
+    both = np.concatenate([cf, dcf], axis=1)  # (S, 4, J+1): kd, f and their slopes
+    r_ = np.arange(S)
+
+    def gfun(s):
+        v = np.einsum("sij,sj->si", both, s[:, None] ** powers)
+        # sign0 = +1: g = min(kd, f); sign0 = -1: -g = max(-kd, -f)
+        pick = np.where(sign0 > 0, v[:, 0] > v[:, 1], v[:, 0] < v[:, 1]).astype(np.int64)
+        return v[r_, pick], v[r_, 2 + pick]
+
+    a = np.zeros(S)
+    b = h - tau0
+    ga = np.maximum(gfun(a)[0], 0.0)
+    gb = np.minimum(gfun(b)[0], 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(ga - gb > 0, a + ga * (b - a) / (ga - gb), 0.5 * (a + b))
+    falsi_count = np.zeros(S, dtype=np.int64)
+    active = np.ones(S, dtype=bool)
+    for _ in range(100):
+        gi, si = gfun(s)
+        pos = gi > 0
+        a = np.where(active & pos, s, a)
+        ga = np.where(active & pos, gi, ga)
+        b = np.where(active & ~pos, s, b)
+        gb = np.where(active & ~pos, gi, gb)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            newton = s - gi / si
+            falsi = a + ga * (b - a) / (ga - gb)
+        ok_n = np.isfinite(newton) & (newton > a) & (newton < b)
+        ok_f = np.isfinite(falsi) & (falsi > a) & (falsi < b) & (falsi_count < 3)
+        new = np.where(ok_n, newton, np.where(ok_f, falsi, 0.5 * (a + b)))
+        falsi_count += ~ok_n & ok_f
+        conv = (ok_n & (np.abs(new - s) < 1e-13 * h)) | (b - a < 1e-13 * h) | (gi == 0)
+        s = np.where(active & (gi != 0), new, s)
+        active &= ~conv
+        if not active.any():
+            break
+    z = np.einsum("sij,sj->si", scipy.linalg.expm(Fm * s[:, None, None]), z0)
+    return tau0 + s, z
+
+
+def _find_root_expm(sysm, idx, ci, z0, tau0, w, sign0, h):
+    """As :func:`_find_root`, evaluating the intra-step solution with ``expm`` (bisection)."""
     Fm = sysm.F[idx, ci]
     a = tau0.copy()
     b = np.full_like(tau0, h)
-    zb = np.einsum("sij,sj->si", scipy.linalg.expm(Fm * (b - tau0)[:, None, None]), z0)
-    gb = sysm.g(zb, idx)[0][:, w] * sign0  # <= 0: past the switch
-    ga = np.maximum(sysm.g(z0, idx)[0][:, w] * sign0, 0.0)  # >= 0 up to rounding
-    tau = np.where(ga - gb > 0, a + ga * (b - a) / (ga - gb), 0.5 * (a + b))
-    active = np.ones(tau.shape, dtype=bool)
-    falsi_count = np.zeros(tau.shape, dtype=np.int64)
-    for _ in range(80):
-        ii = np.flatnonzero(active)
-        if ii.size == 0:
-            break
-        Phi = scipy.linalg.expm(Fm[ii] * (tau[ii] - tau0[ii])[:, None, None])
-        zi = np.einsum("sij,sj->si", Phi, z0[ii])
-        zdot = np.einsum("sij,sj->si", Fm[ii], zi)
-        gi, si = sysm.g_and_slope(zi, zdot, idx[ii])
-        gi, si = gi[:, w] * sign0[ii], si[:, w] * sign0[ii]
-        pos = gi > 0
-        a[ii] = np.where(pos, tau[ii], a[ii])
-        ga[ii] = np.where(pos, gi, ga[ii])
-        b[ii] = np.where(pos, b[ii], tau[ii])
-        gb[ii] = np.where(pos, gb[ii], gi)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            newton = tau[ii] - gi / si
-            falsi = a[ii] + ga[ii] * (b[ii] - a[ii]) / (ga[ii] - gb[ii])
-        lo, hi = a[ii], b[ii]
-        ok_n = np.isfinite(newton) & (newton > lo) & (newton < hi)
-        # regula falsi only while the bracket is wide (it can stall on one side), else bisection
-        ok_f = np.isfinite(falsi) & (falsi > lo) & (falsi < hi) & (falsi_count[ii] < 3)
-        new = np.where(ok_n, newton, np.where(ok_f, falsi, 0.5 * (lo + hi)))
-        falsi_count[ii] += ~ok_n & ok_f
-        step = np.abs(new - tau[ii])
-        tau[ii] = np.where(gi == 0, tau[ii], new)  # an exact zero is kept
-        conv = (ok_n & (step < 1e-13 * h)) | (hi - lo < 1e-13 * h) | (gi == 0)
-        active[ii[conv]] = False
-    Phi = scipy.linalg.expm(Fm * (tau - tau0)[:, None, None])
-    z = np.einsum("sij,sj->si", Phi, z0)
-    return tau, z
+    for _ in range(45):  # bisection to ~3e-14 of the step
+        mid = 0.5 * (a + b)
+        zi = np.einsum("sij,sj->si", scipy.linalg.expm(Fm * (mid - tau0)[:, None, None]), z0)
+        pos = sysm.obs(zi, idx)[0][:, w] * sign0 > 0
+        a = np.where(pos, mid, a)
+        b = np.where(pos, b, mid)
+    tau = 0.5 * (a + b)
+    return tau, np.einsum("sij,sj->si", scipy.linalg.expm(Fm * (tau - tau0)[:, None, None]), z0)
 
 
-class _Stepper:
-    """Exact event-locating step over one sample interval, vectorised over a subset of runs."""
+def _augment(x, r, rd):
+    S = x.shape[0]
+    return np.concatenate([x, np.broadcast_to(r, (S, r.shape[-1])), np.broadcast_to(rd, (S, rd.shape[-1])),
+                           np.ones((S, 1))], axis=1)
 
-    def __init__(self, sysm: _System):
-        self.s = sysm
 
-    def sample(self, idx, x, r, rd):
-        """Contact state (right limit) at a sample for runs idx with state x (S, 2n)."""
-        S = idx.size
-        z = np.empty((S, self.s.N))
-        n, m = self.s.n, self.s.m
-        z[:, :2 * n] = x
-        z[:, 2 * n:2 * n + m] = r
-        z[:, 2 * n + m:2 * n + 2 * m] = rd
-        z[:, -1] = 1.0
-        gmin, f, _, _ = self.s.g(z, idx)
-        sig = gmin > 0
-        return z, sig, np.where(sig, f, 0.0)
+def _step(sysm, idx, z, sig, Ecur, Hg):
+    """Propagate z (S, N) over one step from configuration sig (S, m) with exact event location.
 
-    def step(self, idx, z, sig):
-        """Propagate z (S, N) over one step from configuration sig; returns z at the step's end,
-        the configuration in force at the end (left limit), and the number of switches per run."""
-        sysm, h, m = self.s, self.s.h, self.s.m
-        sig = sig.copy()
-        S = idx.size
-        tau = np.zeros(S)
-        zcur = z.copy()
-        zend = np.empty_like(z)
-        nsw = np.zeros(S, dtype=np.int64)
-        guard = np.zeros((S, m), dtype=bool)
-        pending = np.arange(S)
-        seg = 0
-        while pending.size:
-            ii = pending
-            ci = _cidx(sig[ii], m)
-            if seg == 0:
-                Phi = sysm.E[idx[ii], ci]
-            else:
-                Phi = scipy.linalg.expm(sysm.F[idx[ii], ci] * (h - tau[ii])[:, None, None])
-            ze = np.einsum("sij,sj->si", Phi, zcur[ii])
-            gend = sysm.g(ze, idx[ii])[0]
-            mism = (gend > 0) != sig[ii]
-            tiny = (h - tau[ii]) < 1e-9 * h
-            mism &= ~(guard[ii] & tiny[:, None])
-            if seg >= _MAX_SEGMENTS:
-                mism[:] = False
-            done = ~mism.any(axis=1)
-            zend[ii[done]] = ze[done]
-            pending = ii[~done]
-            if pending.size == 0:
-                break
-            mm = mism[~done]
-            best_tau = np.full(pending.size, np.inf)
-            best_z = np.empty((pending.size, sysm.N))
-            best_w = np.zeros(pending.size, dtype=np.int64)
-            cip = _cidx(sig[pending], m)
-            for w in range(m):
-                jj = np.flatnonzero(mm[:, w])
-                if jj.size == 0:
-                    continue
-                rows = pending[jj]
-                sign0 = np.where(sig[rows, w], 1.0, -1.0)
-                tw, zw = _find_root(sysm, idx[rows], cip[jj], zcur[rows], tau[rows], w, sign0, h)
-                better = tw < best_tau[jj]
-                sel = jj[better]
-                best_tau[sel] = tw[better]
-                best_z[sel] = zw[better]
-                best_w[sel] = w
-            tau[pending] = best_tau
-            zcur[pending] = best_z
-            guard[pending] = False
-            guard[pending, best_w] = True
-            sig[pending, best_w] = ~sig[pending, best_w]
-            nsw[pending] += 1
-            seg += 1
+    ``Ecur = sysm.E[idx, configuration of sig]``, ``Hg = sysm.H[idx]`` (gathered by the caller).
+    Returns z at the step's end, the configuration in force at its end (left limit) and the number of
+    switches inside the step per run.
+    """
+    h, m = sysm.h, sysm.m
+    zend = (Ecur @ z[:, :, None])[:, :, 0]
+    y = np.einsum("sij,sj->si", Hg, zend)
+    mism = (np.minimum(y[:, :m], y[:, m:]) > 0) != sig
+    nsw = np.zeros(idx.size, dtype=np.int64)
+    rows = np.flatnonzero(mism.any(axis=1))
+    if rows.size == 0:
         return zend, sig, nsw
+    sig = sig.copy()
+    S = rows.size
+    tau = np.zeros(S)
+    zcur = z[rows].copy()
+    sg = sig[rows].copy()
+    mm = mism[rows]
+    guard = np.zeros((S, m), dtype=bool)
+    pend = np.arange(S)
+    out = np.empty((S, sysm.N))
+    for seg in range(_MAX_SEGMENTS + 1):
+        if seg > 0:
+            ii = pend
+            cis = _cidx(sg[ii], m)
+            ze = np.einsum("sij,sj->si", scipy.linalg.expm(sysm.F[idx[rows[ii]], cis] * (h - tau[ii])[:, None, None]),
+                           zcur[ii])
+            gend = sysm.obs(ze, idx[rows[ii]])[0]
+            mcur = (gend > 0) != sg[ii]
+            mcur &= ~(guard[ii] & ((h - tau[ii]) < 1e-9 * h)[:, None])
+            if seg == _MAX_SEGMENTS:
+                mcur[:] = False
+            done = ~mcur.any(axis=1)
+            out[ii[done]] = ze[done]
+            pend = ii[~done]
+            mm = mcur[~done]
+            if pend.size == 0:
+                break
+        best_tau = np.full(pend.size, np.inf)
+        best_z = np.empty((pend.size, sysm.N))
+        best_w = np.zeros(pend.size, dtype=np.int64)
+        cip = _cidx(sg[pend], m)
+        for w in range(m):
+            jj = np.flatnonzero(mm[:, w])
+            if jj.size == 0:
+                continue
+            pr = pend[jj]
+            sign0 = np.where(sg[pr, w], 1.0, -1.0)
+            tw, zw = _find_root(sysm, idx[rows[pr]], cip[jj], zcur[pr], tau[pr], w, sign0, h)
+            better = tw < best_tau[jj]
+            sel = jj[better]
+            best_tau[sel] = tw[better]
+            best_z[sel] = zw[better]
+            best_w[sel] = w
+        tau[pend] = best_tau
+        zcur[pend] = best_z
+        guard[pend] = False
+        guard[pend, best_w] = True
+        sg[pend, best_w] = ~sg[pend, best_w]
+        nsw[rows[pend]] += 1
+    zend[rows] = out
+    sig[rows] = sg
+    return zend, sig, nsw
 
 
 def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=None,
@@ -408,9 +446,9 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
     nt = r.shape[2]
     p = O.shape[1]
     h = 1.0 / fs
-    sysm = _System(model, B, h)
-    N = sysm.N
     O = np.broadcast_to(O, (B, p, n))
+    sysm = _System(model, B, h, O)
+    N = sysm.N
 
     # Road padded by linear extrapolation of the last interval; slopes of each interval.
     rp = np.concatenate([r, r[:, :, -1:] + (r[:, :, -1:] - r[:, :, -2:-1]) * np.arange(1, 3)], axis=2)
@@ -464,12 +502,10 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
     Oacc_rd = O @ F_on[:, n:2 * n, 2 * n + m:2 * n + 2 * m]
     Oacc_1 = (O @ F_on[:, n:2 * n, N - 1:])[:, :, 0]
 
-    stepper = _Stepper(sysm)
-    ridx = np.arange(B)
     rsel = (lambda a, ii: a if Br == 1 else a[ii])  # noqa: E731
+    ridx = np.arange(B)
     # Runs with the exact stepper at the start: those not all-on at t = 0+.
-    _, sig0, _ = stepper.sample(ridx, x, np.broadcast_to(rp[:, :, 0], (B, m)),
-                                np.broadcast_to(rdp[:, :, 0], (B, m)))
+    sig0 = sysm.obs(_augment(x, rsel(rp[:, :, 0], ridx), rsel(rdp[:, :, 0], ridx)), ridx)[0] > 0
     general = ~sig0.all(axis=1)
     sig_last = sig0.copy()
     z = (Vinv_s @ x[:, :, None].astype(complex))[:, :, 0]
@@ -483,13 +519,13 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
         rdc = rdp[:, :, k0:k0 + Lc + 1]
         drive = (drv_r @ rc[:, :, :Lc] + drv_rd @ rdc[:, :, :Lc] + drv_1[:, :, None]).transpose(2, 0, 1)
         drive = np.ascontiguousarray(drive)
-        for j in range(Lc):
+        for j in range(Lc):  # speculative all-on propagation, modal: one multiply-add per step
             np.multiply(phi, Zbuf[j], out=Zbuf[j + 1])
             np.add(Zbuf[j + 1], drive[j], out=Zbuf[j + 1])
         Zt = Zbuf[:Lc + 1].transpose(1, 2, 0)
         Zr = np.concatenate([Zt.real, Zt.imag], axis=1)  # (B, 2 ns, Lc + 1)
         Y = Cobs_r @ Zr
-        d = sysm.d_static[:, :, None] + rc - Y[:, :m]
+        d = sysm.P[:, :, None] / sysm.k[:, :, None] + rc - Y[:, :m]
         dd_right = rdc - Y[:, m:2 * m]
         dd_left = rdp[:, :, k0 - 1:k0 + Lc] if k0 > 0 else np.concatenate(
             [rdp[:, :, :1], rdp[:, :, :Lc]], axis=2)
@@ -510,42 +546,81 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
         if keep_states:
             qs[:, :, sl] = Y[:, 2 * m + p:2 * m + p + n, :Lc]
             qds[:, :, sl] = Y[:, 2 * m + p + n:, :Lc]
-        # Exact stepper for the runs that need it in this chunk.
+        zn = Zbuf[Lc].copy()
         need = np.flatnonzero(start < Lc)
         if need.size:
-            xs = x.copy()
-            for j in range(int(start[need].min()), Lc):
-                new = need[(start[need] == j) & ~general[need]]
-                if new.size:  # leaving the speculative all-on solution at its last valid sample
-                    xs[new] = (V_s[new] @ Zbuf[j, new][:, :, None])[:, :, 0].real
-                    sig_last[new] = True
-                ii = need[start[need] <= j]
-                kk = k0 + j
-                zz, sig, f = stepper.sample(ii, xs[ii], rsel(rp[:, :, kk], ii), rsel(rdp[:, :, kk], ii))
-                nsw[ii] += (sig != sig_last[ii]).sum(axis=1)
-                zdot = np.einsum("sij,sj->si", sysm.F[ii, _cidx(sig, m)], zz)
-                acc[ii, :, kk] = np.einsum("spn,sn->sp", O[ii], zdot[:, n:2 * n])
-                force[ii, :, kk] = f
-                contact[ii, :, kk] = sig
+            # Exact event-locating stepper for these runs, from their start sample to the chunk end.
+            st = start[need]
+            S = need.size
+            xs = x[need].copy()
+            entering = ~general[need]
+            sl_ = sig_last[need].copy()
+            sl_[entering] = True
+            buf_acc = np.empty((S, p, Lc))
+            buf_f = np.empty((S, m, Lc))
+            buf_c = np.empty((S, m, Lc), dtype=bool)
+            buf_q = np.empty((S, 2 * n, Lc)) if keep_states else None
+            nsw_l = np.zeros(S, dtype=np.int64)
+            rl = rp[:, :, k0:k0 + Lc + 1] if Br == 1 else rp[need, :, k0:k0 + Lc + 1]
+            rdl = rdp[:, :, k0:k0 + Lc + 1] if Br == 1 else rdp[need, :, k0:k0 + Lc + 1]
+            act = np.zeros(0, dtype=np.int64)
+            zz_all = np.empty((S, N))
+            zz_all[:, -1] = 1.0
+            for j in range(int(st.min()), Lc):
+                new = np.flatnonzero(st == j)
+                if new.size:
+                    ent = new[entering[new]]
+                    if ent.size:  # leave the speculative all-on solution at its last valid sample
+                        b_ = need[ent]
+                        xs[ent] = (V_s[b_] @ Zbuf[j, b_][:, :, None])[:, :, 0].real
+                    act = np.flatnonzero(st <= j)
+                    gidx = need[act]
+                    Hg = sysm.H[gidx]
+                    ci_cur = np.full(act.size, -1)
+                    Ecur = np.empty((act.size, N, N))
+                    OFcur = np.empty((act.size, p, N))
+                    zz = zz_all[act]
+                zz[:, :2 * n] = xs[act]
+                zz[:, 2 * n:2 * n + m] = rl[act, :, j] if Br > 1 else rl[:, :, j]
+                zz[:, 2 * n + m:2 * n + 2 * m] = rdl[act, :, j] if Br > 1 else rdl[:, :, j]
+                y = np.einsum("sij,sj->si", Hg, zz)
+                f = y[:, m:]
+                sig = np.minimum(y[:, :m], f) > 0
+                nsw_l[act] += (sig != sl_[act]).sum(axis=1)
+                ci = _cidx(sig, m)
+                chg = np.flatnonzero(ci != ci_cur)
+                if chg.size:  # configuration changes: refresh the gathered matrices of those runs
+                    Ecur[chg] = sysm.E[gidx[chg], ci[chg]]
+                    OFcur[chg] = sysm.OF[gidx[chg], ci[chg]]
+                    ci_cur = ci
+                buf_acc[act, :, j] = (OFcur @ zz[:, :, None])[:, :, 0]
+                buf_f[act, :, j] = np.where(sig, f, 0.0)
+                buf_c[act, :, j] = sig
                 if keep_states:
-                    qs[ii, :, kk] = xs[ii, :n]
-                    qds[ii, :, kk] = xs[ii, n:]
-                zend, sig_end, ns_i = stepper.step(ii, zz, sig)
-                nsw[ii] += ns_i
-                sig_last[ii] = sig_end
-                xs[ii] = zend[:, :2 * n]
-        # Chunk end: state for the next chunk.
-        zn = Zbuf[Lc].copy()
-        if need.size:
-            x[need] = xs[need]
-            kk = min(k0 + Lc, nt)
-            _, sig_end, _ = stepper.sample(need, xs[need], rsel(rp[:, :, kk], need), rsel(rdp[:, :, kk], need))
+                    buf_q[act, :, j] = xs[act]
+                zend, sig_e, ns_i = _step(sysm, gidx, zz, sig, Ecur, Hg)
+                nsw_l[act] += ns_i
+                sl_[act] = sig_e
+                xs[act] = zend[:, :2 * n]
+            # write back the samples each run spent with the exact stepper
+            mask = np.arange(Lc)[None, :] >= st[:, None]  # (S, Lc)
+            for arr, buf in ((acc, buf_acc), (force, buf_f), (contact, buf_c)):
+                cur = arr[need, :, sl]
+                arr[need, :, sl] = np.where(mask[:, None, :], buf, cur)
+            if keep_states:
+                qs[need, :, sl] = np.where(mask[:, None, :], buf_q[:, :n], qs[need, :, sl])
+                qds[need, :, sl] = np.where(mask[:, None, :], buf_q[:, n:], qds[need, :, sl])
+            # chunk end: back to the speculative all-on solution if every contact is on
+            x[need] = xs
+            kk = k0 + Lc
+            sig_end = sysm.obs(_augment(xs, rsel(rp[:, :, kk], need), rsel(rdp[:, :, kk], need)), need)[0] > 0
+            nsw_l += (sig_end != sl_).sum(axis=1)
+            nsw[need] += nsw_l
+            sig_last[need] = sig_end
             alls = sig_end.all(axis=1)
             general[need] = ~alls
             back = need[alls]
-            nsw[need] += (sig_end != sig_last[need]).sum(axis=1)
-            sig_last[need] = sig_end
-            zn[back] = (Vinv_s[back] @ xs[back][:, :, None].astype(complex))[:, :, 0]
+            zn[back] = (Vinv_s[back] @ xs[alls][:, :, None].astype(complex))[:, :, 0]
             zn[need[~alls]] = 0.0
         z = zn
     off = ~contact.all(axis=1)

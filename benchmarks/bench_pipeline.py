@@ -41,7 +41,7 @@ def job_times(work: Path) -> dict[str, list[float]]:
 
 
 def import_overhead() -> float:
-    code = "import forkride.pipeline.stages, forkride.identify, forkride.ride.cases, forkride.report.figures, pandas"
+    code = "import forkride.pipeline.stages, forkride.identify, forkride.ride.paper, forkride.report.figures, pandas"
     runs = []
     for _ in range(3):
         t0 = time.perf_counter()

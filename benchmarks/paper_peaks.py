@@ -13,7 +13,13 @@ from pathlib import Path
 
 import yaml
 
-from forkride.ride import cases
+from forkride.evaluate import ride as evaluate_ride
+from forkride.ride import paper
+
+
+def run_load_case(vehicle, case, front, rear, road, analysis):
+    """simulate -> evaluate, as the ride job does."""
+    return evaluate_ride.evaluate(paper.simulate(vehicle, case, front, rear, road, analysis), case)
 
 ROOT = Path(__file__).resolve().parents[1]
 CFG = yaml.safe_load((ROOT / "config.yaml").read_text())
@@ -28,7 +34,7 @@ def main() -> int:
     print(f"mount k {v['mount']['k_front_n_per_m']:.3g}/{v['mount']['k_rear_n_per_m']:.3g} N/m, "
           f"c {v['mount']['c_front_n_s_per_m']:.3g}/{v['mount']['c_rear_n_s_per_m']:.3g} N s/m, "
           f"wheelbase {v['wheelbase_m']} m, {CFG['road']['harmonics']} harmonics")
-    print(f"scaling: {cases.SPECTRUM_SCALING}")
+    print(f"scaling: {evaluate_ride.SPECTRUM_SCALING}")
     variants = [
         ("steady_state", CFG["analysis"]["duration_s"], False),
         ("from_rest", CFG["analysis"]["duration_s"], False),
@@ -43,7 +49,7 @@ def main() -> int:
         modes = {}
         for solver, T, rigid in variants:
             analysis = {**CFG["analysis"], "solver": solver, "duration_s": T, "rigid_mount": rigid}
-            res = cases.run_load_case(v, case, TIRES["front"], TIRES["rear"], CFG["road"], analysis)
+            res = run_load_case(v, case, TIRES["front"], TIRES["rear"], CFG["road"], analysis)
             m = res["metrics"]
             spec = res["spectrum"]
             sel = (spec["f_hz"] >= 2.0) & (spec["f_hz"] <= 3.0)
@@ -61,7 +67,7 @@ def main() -> int:
     for case in ("unloaded", "loaded"):
         row = []
         for model in ("eq16", "pulse", "rolling"):
-            res = cases.run_load_case(v, case, TIRES["front"], TIRES["rear"], {**CFG["road"], "model": model},
+            res = run_load_case(v, case, TIRES["front"], TIRES["rear"], {**CFG["road"], "model": model},
                                      CFG["analysis"])
             m = res["metrics"]
             row.append(f"{model} {m['com_peak_m_s2']:.3f}@{m['com_peak_hz']:.2f} Hz, seat a_w {m['a_w_m_s2']:.3f}")

@@ -10,7 +10,6 @@ import yaml
 from forkride.ride import halfcar
 from forkride.evaluate import iso2631
 from forkride.compare import parametric
-from forkride.ride import cases
 from forkride.ride import road
 from forkride.ride import solvers
 
@@ -22,7 +21,7 @@ SMALL = {**CFG["parametric"], "map_points": 6}
 
 @pytest.fixture(scope="module")
 def study():
-    return cases.parametric_study(CFG["vehicle"], TIRES["front"], TIRES["rear"], CFG["road"], SHORT, SMALL)
+    return parametric.parametric_study(CFG["vehicle"], TIRES["front"], TIRES["rear"], CFG["road"], SHORT, SMALL)
 
 
 def test_sweep_tables(study):
@@ -48,7 +47,7 @@ def test_harmonic_a_w_is_parseval_of_the_weighted_lines():
     A = np.array([1.0, 0.5j])
     W = np.abs(iso2631.weighting_response(w / (2 * math.pi), "Wk"))
     expect = math.sqrt((W[0] ** 2 * 1.0 + W[1] ** 2 * 0.25) / 2)
-    assert parametric.harmonic_a_w(A, w) == pytest.approx(expect, rel=1e-12)
+    assert iso2631.harmonic_a_w(A, w) == pytest.approx(expect, rel=1e-12)
 
 
 def test_map_point_equals_weighted_time_series():
@@ -79,7 +78,7 @@ def test_map_equals_models_built_point_by_point(study):
         Q = solvers.harmonic_solve(m.M, m.C, m.K, m.b, rd.omegas, rd.phasors())
         X = Q.T
         seat = -(rd.omegas**2) * (X[1] + q.seat_offset_m * X[0])
-        assert kc["a_w_m_s2"][i, j] == pytest.approx(parametric.harmonic_a_w(seat, rd.omegas), rel=1e-10)
+        assert kc["a_w_m_s2"][i, j] == pytest.approx(iso2631.harmonic_a_w(seat, rd.omegas), rel=1e-10)
     assert kc["a_w_m_s2"].shape == (6, 6)
     np.testing.assert_allclose(kc["k_n_per_m"][[0, -1]], CFG["parametric"]["map_k_range_n_per_m"])
 
@@ -100,7 +99,7 @@ def test_rigid_map_runs_and_differs():
 ])
 def test_bad_parametric_config(key, value, match):
     with pytest.raises(ValueError, match=match):
-        cases.parametric_study(CFG["vehicle"], TIRES["front"], TIRES["rear"], CFG["road"], SHORT,
+        parametric.parametric_study(CFG["vehicle"], TIRES["front"], TIRES["rear"], CFG["road"], SHORT,
                               {**SMALL, key: value})
 
 

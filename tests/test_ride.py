@@ -9,7 +9,13 @@ import yaml
 from forkride.ride import halfcar
 from forkride.evaluate import iso2631
 from forkride.pipeline import jsonio
-from forkride.ride import cases
+from forkride.evaluate import ride as evaluate_ride
+from forkride.ride import paper
+
+
+def run_load_case(vehicle, case, front, rear, road, analysis):
+    """simulate -> evaluate, as the ride job does."""
+    return evaluate_ride.evaluate(paper.simulate(vehicle, case, front, rear, road, analysis), case)
 
 CFG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
 TIRES = CFG["reference_tires"]
@@ -21,7 +27,7 @@ TS_COLS = ["t_s", "road_front_m", "road_rear_m", "body_com_acc_m_s2", "seat_acc_
 
 @pytest.fixture(scope="module")
 def unloaded():
-    return cases.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"], CFG["road"], SHORT)
+    return run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"], CFG["road"], SHORT)
 
 
 def test_contract_columns_and_json(unloaded):
@@ -65,7 +71,7 @@ def test_a_w_of_record_matches_steady_state_parseval(unloaded):
 
 
 def test_from_rest_solver_runs_and_starts_at_rest():
-    r = cases.run_load_case(CFG["vehicle"], "loaded", TIRES["front"], TIRES["rear"], CFG["road"],
+    r = run_load_case(CFG["vehicle"], "loaded", TIRES["front"], TIRES["rear"], CFG["road"],
                            {**SHORT, "solver": "from_rest"})
     ts = r["timeseries"]
     assert ts["road_rear_m"].iloc[:1000].abs().max() == 0.0  # rear starts at its 1.472 s delay
@@ -82,12 +88,12 @@ def test_bad_config_values(section, key, value, match):
     args = {"analysis": dict(SHORT), "road": dict(CFG["road"])}
     args[section][key] = value
     with pytest.raises(ValueError, match=match):
-        cases.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"], args["road"], args["analysis"])
+        run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"], args["road"], args["analysis"])
 
 
 def test_unknown_load_case():
     with pytest.raises(ValueError, match="load_case"):
-        cases.run_load_case(CFG["vehicle"], "overloaded", TIRES["front"], TIRES["rear"], CFG["road"], SHORT)
+        run_load_case(CFG["vehicle"], "overloaded", TIRES["front"], TIRES["rear"], CFG["road"], SHORT)
 
 
 def test_rolling_road_is_continuous_with_bounded_slope():
@@ -95,7 +101,7 @@ def test_rolling_road_is_continuous_with_bounded_slope():
     a / (R - h); the truncated rectangle's rate is far larger (it grows with the harmonics)."""
     rate = {}
     for model in ("pulse", "rolling"):
-        r = cases.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"],
+        r = run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"],
                                {**CFG["road"], "model": model}, SHORT)
         z = r["timeseries"]["road_front_m"].to_numpy()
         rate[model] = np.abs(np.diff(z)).max() * SHORT["fs_hz"]
@@ -108,7 +114,7 @@ def test_rolling_road_is_continuous_with_bounded_slope():
 
 def test_rigid_mount_option_uses_the_two_dof_limit():
     """Rigid mounts: each wheel moves with the body point above it, x_wf'' = x_b'' - l_f theta''."""
-    r = cases.run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"],
+    r = run_load_case(CFG["vehicle"], "unloaded", TIRES["front"], TIRES["rear"],
                            {**CFG["road"], "harmonics": 20}, {**SHORT, "rigid_mount": True})
     m = r["metrics"]
     assert m["choices"]["rigid_mount"] is True

@@ -1,6 +1,6 @@
 """Rule parametric: stiffness and damping sweeps (paper Figs 12-13) and the k x c comfort map."""
 
-from forkride.ride import cases
+from forkride.compare.parametric import parametric_study
 from forkride.pipeline.jsonio import write_csv, write_json
 from forkride.pipeline.stages import configure_logging, reference_tire
 
@@ -8,7 +8,7 @@ configure_logging(snakemake.log[0])
 p = snakemake.params
 front = reference_tire(p.reference_tires, "front")
 rear = reference_tire(p.reference_tires, "rear")
-res = cases.parametric_study(p.vehicle, front, rear, p.road, p.analysis, p.parametric)
+res = parametric_study(p.vehicle, front, rear, p.road, p.analysis, p.parametric)
 write_csv(snakemake.output.stiffness, res["stiffness_sweep"])
 write_csv(snakemake.output.damping, res["damping_sweep"])
 kc = dict(res["kc_map"])

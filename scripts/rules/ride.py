@@ -12,7 +12,8 @@ fits = {"front": read_json(snakemake.input.front), "rear": read_json(snakemake.i
 res = ride_case(fits, wc.case, vehicle=p.vehicle, road=p.road, analysis=p.analysis, supplier=wc.supplier)
 write_json(out.ride, res["record"], schema="forkride.ride")
 label = p.vehicle["load_cases"][wc.case]["label"]
-for key, path in (("timeseries", out.timeseries), ("spectrum", out.spectrum), ("third_octave", out.third_octave)):
+for key, path in (("timeseries", out.timeseries), ("spectrum", out.spectrum), ("third_octave", out.third_octave),
+                  ("psd", out.psd)):
     write_csv(path, res[key] if res[key] is not None else pd.DataFrame())
 empty = pd.DataFrame()
 figures.ride_time_history(res["timeseries"] if res["timeseries"] is not None else empty, out.time_figure,

@@ -24,6 +24,7 @@ rule ride:
         timeseries="results/ride/{supplier}/{case}_timeseries.csv",
         spectrum="results/ride/{supplier}/{case}_spectrum.csv",
         third_octave="results/ride/{supplier}/{case}_thirdoctave.csv",
+        psd="results/ride/{supplier}/{case}_psd.csv",
         time_figure=report(
             "results/ride/{supplier}/{case}_time.svg",
             caption="../report/time.rst",

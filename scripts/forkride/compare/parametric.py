@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from forkride.evaluate.iso2631 import harmonic_a_w
 from forkride.ride import halfcar
-from forkride.evaluate import iso2631
 from forkride.ride.solvers import harmonic_solve
 
 
@@ -27,25 +27,6 @@ def scaled_tires(p: halfcar.HalfCarParams, k_factor: float = 1.0, c_factor: floa
     and the rear tires")."""
     return p.with_tires(k_wf=p.k_wf * k_factor, k_wr=p.k_wr * k_factor,
                         c_wf=p.c_wf * c_factor, c_wr=p.c_wr * c_factor)
-
-
-def point_harmonics(model: halfcar.Model, Q, omegas, offset_m: float) -> np.ndarray:
-    """Complex acceleration amplitudes of the body point ``offset_m`` behind the centre of mass.
-
-    ``Q`` (..., N, n) generalised amplitudes from :func:`forkride.ride.solvers.harmonic_solve`.
-    """
-    X = Q @ model.T.T  # (..., N, 4) physical
-    return -(omegas**2) * (X[..., 1] + offset_m * X[..., 0])
-
-
-def harmonic_a_w(A, omegas, weighting: str = "Wk") -> np.ndarray:
-    """Weighted r.m.s. of a periodic signal from its complex harmonic amplitudes (Parseval).
-
-    ``a_w = sqrt(1/2 sum_n |W(f_n)|^2 |A_n|^2)`` over the last axis; ISO 2631-1 clause 6.4.1 Eq. 1
-    for a periodic steady state.
-    """
-    W = np.abs(iso2631.weighting_response(np.asarray(omegas) / (2 * np.pi), weighting))
-    return np.sqrt(0.5 * np.sum((W * np.abs(A)) ** 2, axis=-1))
 
 
 def _condensed_body_solve(M, K0, C0, dK, dC, f, w, k, c):
@@ -163,3 +144,87 @@ def kc_map(p: halfcar.HalfCarParams, road, k_front_n_per_m, c_front_n_s_per_m,
         "a_w_axes": ["k_n_per_m", "c_n_s_per_m"], "weighting": weighting,
         "rear_scaling": "rear tire scaled with the front by the same factor (reference rear/front ratio)",
     }
+
+
+def _sweep(p, rd, t, solver, factors, kind, rigid):
+    import pandas as pd
+
+    from forkride.ride import solvers
+
+    cols = {"t_s": t}
+    rows = []
+    for fac in factors:  # three factors (paper Figs 12-13): one solve each
+        q = scaled_tires(p, k_factor=fac if kind == "k" else 1.0, c_factor=fac if kind == "c" else 1.0)
+        m = halfcar.build(q, rigid)
+        if solver == "steady_state":
+            sol = solvers.steady_state(m, rd, t)
+            Q = sol["Q"]
+        else:
+            sol = solvers.from_rest_harmonic(m, rd, t)
+            Q = harmonic_solve(m.M, m.C, m.K, m.b, rd.omegas, rd.phasors())
+        out = halfcar.outputs(q, sol["x"], sol["xd"], sol["xdd"], sol["r"], sol["rd"])
+        cols[f"com_acc_{kind}x{fac:g}_m_s2"] = out["body_com_acc"]
+        rows.append({
+            "factor": float(fac),
+            "k_front_n_per_m": q.k_wf, "k_rear_n_per_m": q.k_wr,
+            "c_front_n_s_per_m": q.c_wf, "c_rear_n_s_per_m": q.c_wr,
+            "com_a_w_m_s2": float(harmonic_a_w(halfcar.point_harmonics(m, Q, rd.omegas, 0.0), rd.omegas)),
+            "seat_a_w_m_s2": float(harmonic_a_w(halfcar.point_harmonics(m, Q, rd.omegas, q.seat_offset_m),
+                                                rd.omegas)),
+            "com_peak_abs_m_s2": float(np.max(np.abs(out["body_com_acc"]))),
+        })
+    return pd.DataFrame(cols), pd.DataFrame(rows)
+
+
+def parametric_study(vehicle: dict, front: dict, rear: dict, road: dict, analysis: dict,
+                     parametric_cfg: dict, load_case: str = "unloaded") -> dict:
+    """The paper's tire stiffness and damping sweeps (section 4, Figs 12-13) and a k x c comfort map.
+
+    Parameters
+    ----------
+    vehicle, road, analysis : dict
+        Config sections, as for :func:`forkride.ride.paper.simulate`.
+    front, rear : dict
+        The tires the sweeps start from.
+    parametric_cfg : dict
+        The ``parametric`` config section: ``stiffness_factors``, ``damping_factors``, ``map_points``,
+        ``map_k_range_n_per_m``, ``map_c_range_n_s_per_m``.
+    load_case : str
+        The paper studies the unloaded truck.
+
+    Returns
+    -------
+    dict
+        ``stiffness_sweep``, ``damping_sweep``: DataFrames of t_s and one body CoM acceleration column
+        per factor (both tires scaled together); ``stiffness_summary``, ``damping_summary``: DataFrames
+        of factor, tire constants and steady-state a_w (CoM and seat) per factor; ``kc_map``: dict of
+        ``k_n_per_m``, ``c_n_s_per_m`` (front tire axes; the rear tire scaled by the same factor),
+        ``a_w_m_s2`` seat grid (nk, nc).
+    """
+    from forkride.ride import road as road_mod
+    from forkride.ride.paper import Settings, check_road
+
+    s = Settings.from_config(analysis)
+    check_road(road)
+    p = halfcar.params_from_config(vehicle, load_case, front, rear)
+    rd = road_mod.from_config(road, p.wheelbase_m, front, rear)
+    t = np.arange(s.n) / s.fs
+    kf = check_factors("parametric.stiffness_factors", parametric_cfg["stiffness_factors"])
+    cf = check_factors("parametric.damping_factors", parametric_cfg["damping_factors"])
+    n = int(parametric_cfg["map_points"])
+    if n < 2:
+        raise ValueError(f"The parameter 'parametric.map_points' must be an integer >= 2, got {n!r}.")
+    klo, khi = (float(v) for v in parametric_cfg["map_k_range_n_per_m"])
+    clo, chi = (float(v) for v in parametric_cfg["map_c_range_n_s_per_m"])
+    if not 0 < klo < khi:
+        raise ValueError(f"The parameter 'parametric.map_k_range_n_per_m' must satisfy 0 < lo < hi, "
+                         f"got {[klo, khi]}.")
+    if not 0 <= clo < chi:
+        raise ValueError(f"The parameter 'parametric.map_c_range_n_s_per_m' must satisfy 0 <= lo < hi, "
+                         f"got {[clo, chi]}.")
+    ks, ksum = _sweep(p, rd, t, s.solver, kf, "k", s.rigid)
+    cs, csum = _sweep(p, rd, t, s.solver, cf, "c", s.rigid)
+    kc = kc_map(p, rd, np.linspace(klo, khi, n), np.linspace(clo, chi, n), rigid=s.rigid)
+    kc["load_case"] = load_case
+    return {"stiffness_sweep": ks, "damping_sweep": cs, "stiffness_summary": ksum,
+            "damping_summary": csum, "kc_map": kc}

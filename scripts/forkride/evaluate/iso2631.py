@@ -367,3 +367,13 @@ def format_text(result: dict) -> str:
         f"EU limit value    {EU_LIMIT_A8_M_S2} m/s^2 reached after {_fmt_hours(result['hours_to_limit_value'])}",
     ]
     return "\n".join(lines) + "\n"
+
+
+def harmonic_a_w(A, omegas, weighting: str = "Wk") -> np.ndarray:
+    """Weighted r.m.s. of a periodic signal from its complex harmonic amplitudes (Parseval).
+
+    ``a_w = sqrt(1/2 sum_n |W(f_n)|^2 |A_n|^2)`` over the last axis; ISO 2631-1 clause 6.4.1 Eq. 1
+    for a periodic steady state.
+    """
+    W = np.abs(weighting_response(np.asarray(omegas) / (2 * np.pi), weighting))
+    return np.sqrt(0.5 * np.sum((W * np.abs(A)) ** 2, axis=-1))

@@ -139,19 +139,22 @@ def ride_case(fits: dict, case: str, *, vehicle: dict, road: dict, analysis: dic
     Returns
     -------
     dict
-        ``{"record": ride JSON record, "timeseries", "spectrum", "third_octave": DataFrame or None}``.
+        ``{"record": ride JSON record, "timeseries", "spectrum", "third_octave", "psd": DataFrame or None}``.
     """
-    from forkride.ride import cases
+    from forkride.evaluate import ride as evaluate_ride
+    from forkride.ride import paper
 
     record = {"supplier": supplier, "case": case, "front": fits["front"]["tire"], "rear": fits["rear"]["tire"]}
     missing = [pos for pos in ("front", "rear") if fits[pos]["tire"] is None]
     if missing:
         reasons = "; ".join(fits[pos]["reason"] for pos in missing)
         return {"record": {**record, "status": "skipped", "reason": f"not evaluated: {reasons}", "metrics": {}},
-                "timeseries": None, "spectrum": None, "third_octave": None}
-    out = cases.run_load_case(vehicle, case, fits["front"]["tire"], fits["rear"]["tire"], road, analysis)
+                "timeseries": None, "spectrum": None, "third_octave": None, "psd": None}
+    resp = paper.simulate(vehicle, case, fits["front"]["tire"], fits["rear"]["tire"], road, analysis)
+    out = evaluate_ride.evaluate(resp, case)
     return {"record": {**record, "status": "evaluated", "reason": "", "metrics": out["metrics"]},
-            "timeseries": out["timeseries"], "spectrum": out["spectrum"], "third_octave": out["third_octave"]}
+            "timeseries": out["timeseries"], "spectrum": out["spectrum"], "third_octave": out["third_octave"],
+            "psd": out["psd"]}
 
 
 def configure_logging(path: str) -> None:

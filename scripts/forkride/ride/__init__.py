@@ -3,5 +3,8 @@
 - :mod:`forkride.ride.halfcar`  the 4-DOF half-car and its rigid-mount limit
 - :mod:`forkride.ride.road`     obstacle-track inputs (paper Eq. 16 and beyond)
 - :mod:`forkride.ride.solvers`  exact linear solvers (harmonic, periodic steady state, from rest)
-- :mod:`forkride.ride.cases`    one load case over the track, and the paper's parametric study
+- :mod:`forkride.ride.paper`    the paper's model: one load case over the periodic track -> Response
+- :mod:`forkride.ride.contact`  exact piecewise-linear solver for tires that can only push (batched)
+- :mod:`forkride.ride.track`    the ranking model's finite test track (bars, ISO 8608 floor, geometry)
+- :mod:`forkride.ride.track_ride`  runs of the half-car with push-only tires over that track
 """

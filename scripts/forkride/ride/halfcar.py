@@ -329,3 +329,12 @@ def outputs(p: HalfCarParams, x, xd, xdd, r, rd) -> dict:
         "tire_force_front": p.k_wf * (r[0] - x[2]) + p.c_wf * (rd[0] - xd[2]),
         "tire_force_rear": p.k_wr * (r[1] - x[3]) + p.c_wr * (rd[1] - xd[3]),
     }
+
+
+def point_harmonics(model: Model, Q, omegas, offset_m: float) -> np.ndarray:
+    """Complex acceleration amplitudes of the body point ``offset_m`` behind the centre of mass.
+
+    ``Q`` (..., N, n) generalised amplitudes from :func:`forkride.ride.solvers.harmonic_solve`.
+    """
+    X = Q @ model.T.T  # (..., N, 4) physical
+    return -(omegas**2) * (X[..., 1] + offset_m * X[..., 0])

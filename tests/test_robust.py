@@ -168,3 +168,59 @@ def test_supplier_streams_are_independent_of_the_other_suppliers():
     c = np.random.default_rng(robust.supplier_seed(5, "softgrip")).standard_normal(3)
     np.testing.assert_array_equal(a, b)
     assert not np.allclose(a, c)
+
+
+# --------------------------------------------------------------------- Monte Carlo on real fits
+
+import json  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import yaml  # noqa: E402
+
+from forkride.pipeline.stages import robust_supplier  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+CFG = yaml.safe_load((REPO / "config.yaml").read_text())
+
+
+def _reference_fits():
+    tires = CFG["reference_tires"]
+    return {pos: {"status": "reference", "reason": "", "tire": {**tires[pos], "source": "reference"}}
+            for pos in ("front", "rear")}
+
+
+def test_monte_carlo_is_reproducible_and_each_supplier_has_its_own_stream():
+    rk = {**CFG["ranking"], "draws": 4, "speeds_m_per_s": [0.9, 1.1]}
+    a = robust_supplier(_reference_fits(), "aa", vehicle=CFG["vehicle"], ranking=rk)
+    b = robust_supplier(_reference_fits(), "aa", vehicle=CFG["vehicle"], ranking=rk)
+    c = robust_supplier(_reference_fits(), "bb", vehicle=CFG["vehicle"], ranking=rk)
+    assert json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
+    assert a["factors"] != c["factors"]
+    # the nominal runs do not depend on the draws
+    assert a["cases"]["loaded"]["nominal"] == c["cases"]["loaded"]["nominal"]
+    # uncertainty of the paper's Table 1 tires: the configured reference values
+    assert a["uncertainty"]["front"]["sigma_k_rel"] == CFG["ranking"]["uncertainty"]["reference_k_rel"]
+
+
+@pytest.mark.slow
+def test_tie_groups_survive_a_5_percent_change_of_every_tire_stiffness(demo_run):
+    """The point of the ranking model: k x 0.95 or x 1.05 for every tire does not change the tie groups
+    (reduced Monte Carlo: 40 draws; benchmarks/robust_stability.py runs the full study)."""
+    rk = {**CFG["ranking"], "draws": 40}
+    fits_dir = demo_run / "results" / "fits"
+    groups = {}
+    for scale in (1.0, 0.95, 1.05):
+        scores = {}
+        for folder in sorted(p for p in fits_dir.iterdir() if p.is_dir() and p.name != "_reference"):
+            fits = {pos: json.loads((folder / f"{pos}.json").read_text()) for pos in ("front", "rear")}
+            for f in fits.values():
+                if f.get("tire"):
+                    f["tire"] = {**f["tire"], "k_n_per_m": f["tire"]["k_n_per_m"] * scale}
+            rec = robust_supplier(fits, folder.name, vehicle=CFG["vehicle"], ranking=rk)
+            if rec["status"] == "evaluated":
+                scores[folder.name] = rec["score"]["draws_m_s2"]
+        st = robust.rank_statistics(scores, rk["tie_probability"])
+        groups[scale] = [sorted(s for s in st["order"] if st["tie_group"][s] == g)
+                         for g in sorted(set(st["tie_group"].values()))]
+    assert len(groups[1.0]) >= 2  # the ranking separates something
+    assert groups[0.95] == groups[1.0] == groups[1.05], groups

@@ -20,8 +20,9 @@ import numpy as np
 from forkride.ride import halfcar, track, track_ride
 from forkride.evaluate.batch import apply_weighting_batch, windowed_metrics
 
-#: Runs simulated together (bounds memory: runs x samples x a few arrays).
-CHUNK_RUNS = 400
+#: Runs simulated together (bounds memory: about 60 bytes per run and sample, some 0.9 GB at 1,000 runs
+#: of 15 s at 1 kHz).
+CHUNK_RUNS = 1000
 
 
 def supplier_seed(seed: int, supplier: str) -> np.random.SeedSequence:
@@ -101,30 +102,37 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
         floors_d = [track.iso8608_profile(x_max, spec.floor, rng) for _ in range(D)]
     nominal_edges = track.bar_edges(spec)
     nt = int(np.ceil(max(track.duration_s(spec, v, L, radii) for v in speeds) * fs)) + 1
+    case_ids = sorted(vehicle["load_cases"])
+    # Every run of the supplier in one flat list, (case, draw or None for the identified tires, speed),
+    # simulated in large batches: the solver's cost per time step is shared by the runs of a batch.
+    runs = [(c, None, s) for c in case_ids for s in range(speeds.size)]
+    runs += [(c, i, s) for c in case_ids for i in range(D) for s in range(speeds.size)]
+    params_of = {}
+    results = {}
+    for lo in range(0, len(runs), CHUNK_RUNS):
+        chunk = runs[lo:lo + CHUNK_RUNS]
+        params = []
+        for c, i, _ in chunk:
+            if (c, i) not in params_of:
+                params_of[(c, i)] = _params(vehicle, c, front, rear, f, i)
+            params.append(params_of[(c, i)])
+        sp = speeds[[s for *_, s in chunk]]
+        edges = [edges_d[i] if (jitter and i is not None) else nominal_edges for _, i, _ in chunk]
+        floors = None
+        if floors_d is not None:
+            floors = [floors_d[0 if i is None else i] for _, i, _ in chunk]
+        m = _evaluate(params, spec, sp, fs, radii, rigid, edges, floors, nt)
+        for n, run in enumerate(chunk):
+            results[run] = {k: float(v[n]) for k, v in m.items()}
     cases = {}
-    for case in sorted(vehicle["load_cases"]):
-        # the nominal runs: identified tires, nominal track (no jitter, flat floor unless configured)
-        nominal_floor = None
-        if spec.floor != "none":
-            nominal_floor = [floors_d[0]] * speeds.size
-        nom = _evaluate([_params(vehicle, case, front, rear, f, None)] * speeds.size, spec, speeds, fs, radii,
-                        rigid, [nominal_edges] * speeds.size, nominal_floor, nt)
-        runs = [(i, s) for i in range(D) for s in range(speeds.size)]
-        aw = np.empty((D, speeds.size))
-        lift = np.empty((D, speeds.size))
-        for lo in range(0, len(runs), CHUNK_RUNS):
-            chunk = runs[lo:lo + CHUNK_RUNS]
-            params = [_params(vehicle, case, front, rear, f, i) for i, _ in chunk]
-            sp = speeds[[s for _, s in chunk]]
-            edges = [edges_d[i] for i, _ in chunk] if jitter else [nominal_edges] * len(chunk)
-            floors = [floors_d[i] for i, _ in chunk] if floors_d is not None else None
-            m = _evaluate(params, spec, sp, fs, radii, rigid, edges, floors, nt)
-            for j, (i, s) in enumerate(chunk):
-                aw[i, s] = m["a_w_seat_m_s2"][j]
-                lift[i, s] = m["lift_off_fraction"][j]
+    for case in case_ids:
+        nom = {k: [results[(case, None, s)][k] for s in range(speeds.size)] for k in results[(case, None, 0)]}
+        aw = np.array([[results[(case, i, s)]["a_w_seat_m_s2"] for s in range(speeds.size)] for i in range(D)])
+        lift = np.array([[results[(case, i, s)]["lift_off_fraction"] for s in range(speeds.size)]
+                         for i in range(D)])
         per_draw = np.median(aw, axis=1)
         cases[case] = {
-            "nominal": {k: [float(x) for x in v] for k, v in nom.items()},
+            "nominal": nom,
             "draws": {"a_w_seat_m_s2": aw.tolist(), "lift_off_fraction": lift.tolist()},
             "a_w_seat_median_m_s2": float(np.median(per_draw)),
             "a_w_seat_p05_m_s2": float(np.percentile(per_draw, 5)),
@@ -215,21 +223,21 @@ def robust_kc_map(front: dict, rear: dict, *, vehicle: dict, ranking: dict, k_ra
     L = float(vehicle["wheelbase_m"])
     nt = int(np.ceil(max(track.duration_s(spec, v, L, radii) for v in speeds) * fs)) + 1
     edges = track.bar_edges(spec)
-    runs = [(i, j, s) for i in range(points) for j in range(points) for s in range(speeds.size)]
-    per_case, lift = {}, np.zeros((points, points))
-    for case in sorted(vehicle["load_cases"]):
-        aw = np.empty((points, points, speeds.size))
-        for lo in range(0, len(runs), CHUNK_RUNS):
-            chunk = runs[lo:lo + CHUNK_RUNS]
-            params = [halfcar.params_from_config(
-                vehicle, case, {**front, "k_n_per_m": k[i], "c_n_s_per_m": c[j]},
-                {**rear, "k_n_per_m": k[i] * rk, "c_n_s_per_m": c[j] * rc}) for i, j, _ in chunk]
-            m = _evaluate(params, spec, speeds[[s for *_, s in chunk]], fs, radii, rigid, [edges] * len(chunk),
-                          None, nt)
-            for n, (i, j, s) in enumerate(chunk):
-                aw[i, j, s] = m["a_w_seat_m_s2"][n]
-                lift[i, j] += m["lift_off_fraction"][n]
-        per_case[case] = aw
+    case_ids = sorted(vehicle["load_cases"])
+    runs = [(cs, i, j, s) for cs in case_ids for i in range(points) for j in range(points)
+            for s in range(speeds.size)]
+    per_case = {cs: np.empty((points, points, speeds.size)) for cs in case_ids}
+    lift = np.zeros((points, points))
+    for lo in range(0, len(runs), CHUNK_RUNS):
+        chunk = runs[lo:lo + CHUNK_RUNS]
+        params = [halfcar.params_from_config(
+            vehicle, cs, {**front, "k_n_per_m": k[i], "c_n_s_per_m": c[j]},
+            {**rear, "k_n_per_m": k[i] * rk, "c_n_s_per_m": c[j] * rc}) for cs, i, j, _ in chunk]
+        m = _evaluate(params, spec, speeds[[s for *_, s in chunk]], fs, radii, rigid, [edges] * len(chunk),
+                      None, nt)
+        for n, (cs, i, j, s) in enumerate(chunk):
+            per_case[cs][i, j, s] = m["a_w_seat_m_s2"][n]
+            lift[i, j] += m["lift_off_fraction"][n]
     allv = np.concatenate(list(per_case.values()), axis=2)
     return {"k_n_per_m": k.tolist(), "c_n_s_per_m": c.tolist(), "k_rear_n_per_m": (k * rk).tolist(),
             "c_rear_n_s_per_m": (c * rc).tolist(), "a_w": np.median(allv, axis=2).tolist(),

@@ -18,5 +18,5 @@ robust_figures.rank_probabilities(comparison["ranking"], comparison["rank_probab
                                   names, out.rank_probabilities)
 robust_figures.aw_vs_speed(robust, list(p.cases), p.case_labels, names, out.aw_vs_speed)
 kc = dict(read_json(inp.kc_map))
-kc["label"] = "ranking model: median over speeds and load cases"
+kc["label"] = "ranking model"
 figures.kc_map(kc, out.kc_map, markers=figures.tire_markers(pd.read_csv(inp.table)))

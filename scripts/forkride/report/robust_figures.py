@@ -34,7 +34,11 @@ def rank_probabilities(order: list[str], probabilities: dict, groups: dict, name
             _empty_message(ax, "no supplier ranked")
             return _save(fig, path)
         P = np.array([probabilities[s] for s in order], dtype=float)
-        ax.imshow(P, cmap="Blues", vmin=0.0, vmax=1.0, aspect="auto", interpolation="nearest")
+        # vector cells (pcolormesh), not an embedded raster image: the report fetches no data: URLs
+        ax.pcolormesh(np.arange(n + 1) - 0.5, np.arange(n + 1) - 0.5, P, cmap="Blues", vmin=0.0, vmax=1.0,
+                      edgecolors="white", linewidth=0.5)
+        ax.set_xlim(-0.5, n - 0.5)
+        ax.set_ylim(n - 0.5, -0.5)
         for i in range(n):
             for j in range(n):
                 if P[i, j] >= 0.005:

@@ -27,11 +27,14 @@ Method
 ------
 Each of the ``2^m`` contact configurations is linear. Over an interval the augmented state
 ``z = [q, q', rho, r', 1]`` (``rho`` the road height, ``r'`` the slope of the interval) obeys
-``z' = F_sigma z`` exactly, so ``z(t + tau) = expm(F_sigma tau) z(t)`` (batched ``scipy.linalg.expm``
-over runs and configurations, once per step length; free flight, with a singular stiffness, needs
-nothing special). Inside a step, a switch is found as a sign change of ``g_w`` between the step's
-ends, located by safeguarded Newton iterations on the exact intra-step solution (to ~1e-13 of the
-step), and the rest of the step is propagated exactly in the new configuration.
+``z' = F_sigma z`` exactly, so ``z(t + tau) = expm(F_sigma tau) z(t)``: batched ``scipy.linalg.expm``
+over runs and configurations for the full step; free flight, with a singular stiffness, needs
+nothing special. For ``0 <= tau <= h`` the same exponential is evaluated as its Taylor series
+``sum_j tau^j F^j / j!`` with precomputed terms (24 to 64 of them, accepted only if they reproduce
+``expm(F h)`` to 1e-13; otherwise ``expm`` is called per evaluation). Inside a step, a switch is
+found as a sign change of ``g_w`` between the step's ends, located by safeguarded Newton iterations
+on that exact intra-step solution (``g_w`` is then a polynomial in tau; to ~1e-13 of the step), and
+the rest of the step is propagated exactly in the new configuration.
 
 Scheme: time is processed in chunks. For runs in the all-on configuration, the chunk is first
 propagated speculatively with the all-on exact discretisation in modal coordinates (one complex
@@ -41,6 +44,15 @@ The contact condition is then checked at every sample of the chunk (both one-sid
 before the violation until the chunk's end, and stays with that stepper while any contact is off.
 Switches are detected from the signs of ``g`` at the ends of each step: a contact that separates
 and re-contacts (or the reverse) entirely within one sample interval is not seen.
+
+Energy: the force falls to zero at separation while ``d > 0`` (the damper cancels the spring), so
+the spring energy ``k d^2 / 2`` still in the tire at that instant leaves the model with it (the tire
+is massless); touchdown at ``d = 0`` exchanges nothing. Over a bounce, the drop energy equals the
+damper's ``integral of c d'^2`` plus these separation terms plus the final energy.
+
+Cost: the Python loop runs per sample only while some run of the batch needs the exact stepper
+(some contact off, or a switch in the current chunk); its cost per step is mostly fixed overhead,
+so a batch whose runs lift off at different times pays it for most of the record.
 
 Sample convention
 -----------------
@@ -244,6 +256,17 @@ class _System:
             for j in range(1, self.J + 1):
                 HFj[:, :, j] = (HFj[:, :, j - 1] @ F) / j
             self.HFj = HFj
+            Fj = np.empty((B, nc, self.J + 1, N, N))  # F^j / j!
+            Fj[:, :, 0] = np.eye(N)
+            for j in range(1, self.J + 1):
+                Fj[:, :, j] = (Fj[:, :, j - 1] @ F) / j
+            self.Fj = Fj
+
+    def propagate(self, idx, ci, z, s):
+        """Exact ``expm(F_ci s) z`` for s in [0, h] (Taylor terms when validated, else expm)."""
+        if self.J is None:
+            return np.einsum("sij,sj->si", scipy.linalg.expm(self.F[idx, ci] * s[:, None, None]), z)
+        return np.einsum("sjik,sk,sj->si", self.Fj[idx, ci], z, s[:, None] ** np.arange(self.J + 1))
 
     def obs(self, z, idx):
         """``(g, f)``: contact function ``min(k d, k d + c d')`` and candidate force, each (S, m)."""
@@ -265,7 +288,6 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
     observations are polynomials in s. Safeguarded Newton on the bracket, falling back to regula falsi
     (a few times) and bisection, to 1e-13 of the step. Returns tau and z(tau).
     """
-    Fm = sysm.F[idx, ci]
     m = sysm.m
     S = idx.size
     if sysm.J is None:
@@ -313,8 +335,7 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
         active &= ~conv
         if not active.any():
             break
-    z = np.einsum("sij,sj->si", scipy.linalg.expm(Fm * s[:, None, None]), z0)
-    return tau0 + s, z
+    return tau0 + s, sysm.propagate(idx, ci, z0, s)
 
 
 def _find_root_expm(sysm, idx, ci, z0, tau0, w, sign0, h):
@@ -366,8 +387,7 @@ def _step(sysm, idx, z, sig, Ecur, Hg):
         if seg > 0:
             ii = pend
             cis = _cidx(sg[ii], m)
-            ze = np.einsum("sij,sj->si", scipy.linalg.expm(sysm.F[idx[rows[ii]], cis] * (h - tau[ii])[:, None, None]),
-                           zcur[ii])
+            ze = sysm.propagate(idx[rows[ii]], cis, zcur[ii], h - tau[ii])
             gend = sysm.obs(ze, idx[rows[ii]])[0]
             mcur = (gend > 0) != sg[ii]
             mcur &= ~(guard[ii] & ((h - tau[ii]) < 1e-9 * h)[:, None])
@@ -501,6 +521,11 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
     Oacc_r = O @ F_on[:, n:2 * n, 2 * n:2 * n + m]
     Oacc_rd = O @ F_on[:, n:2 * n, 2 * n + m:2 * n + 2 * m]
     Oacc_1 = (O @ F_on[:, n:2 * n, N - 1:])[:, :, 0]
+    # Road terms as one real GEMM per chunk: inputs u = [r, r', 1] (2m + 1 per sample).
+    D = np.concatenate([drv_r, drv_rd, drv_1[:, :, None]], axis=2)  # (B, ns, 2m+1) complex
+    D_gemm = np.ascontiguousarray(np.stack([D.real, D.imag], axis=-1).transpose(2, 0, 1, 3)).reshape(2 * m + 1, -1)
+    Oin = np.concatenate([Oacc_r, Oacc_rd, Oacc_1[:, :, None]], axis=2)  # (B, p, 2m+1)
+    O_gemm = np.ascontiguousarray(Oin.transpose(2, 0, 1)).reshape(2 * m + 1, -1)
 
     rsel = (lambda a, ii: a if Br == 1 else a[ii])  # noqa: E731
     ridx = np.arange(B)
@@ -517,8 +542,14 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
         Zbuf[0] = z
         rc = rp[:, :, k0:k0 + Lc + 1]
         rdc = rdp[:, :, k0:k0 + Lc + 1]
-        drive = (drv_r @ rc[:, :, :Lc] + drv_rd @ rdc[:, :, :Lc] + drv_1[:, :, None]).transpose(2, 0, 1)
-        drive = np.ascontiguousarray(drive)
+        if Br == 1:
+            U = np.concatenate([rc[0, :, :Lc], rdc[0, :, :Lc], np.ones((1, Lc))], axis=0).T  # (Lc, 2m+1)
+            drive = (U @ D_gemm).reshape(Lc, B, ns, 2).view(np.complex128)[..., 0]
+            acc_road = (U @ O_gemm).reshape(Lc, B, p).transpose(1, 2, 0)
+        else:
+            U = np.concatenate([rc[:, :, :Lc], rdc[:, :, :Lc], np.ones((B, 1, Lc))], axis=1)  # (B, 2m+1, Lc)
+            drive = np.ascontiguousarray(np.einsum("bik,bkj->jbi", D, U))
+            acc_road = Oin @ U
         for j in range(Lc):  # speculative all-on propagation, modal: one multiply-add per step
             np.multiply(phi, Zbuf[j], out=Zbuf[j + 1])
             np.add(Zbuf[j + 1], drive[j], out=Zbuf[j + 1])
@@ -539,8 +570,7 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
         first = np.where(bad.any(axis=1), bad.argmax(axis=1), Lc + 1)
         start = np.where(general, 0, first - 1)  # exact stepper from this sample (Lc: none)
         sl = slice(k0, k0 + Lc)
-        acc[:, :, sl] = (Y[:, 2 * m:2 * m + p, :Lc] + Oacc_r @ rc[:, :, :Lc] + Oacc_rd @ rdc[:, :, :Lc]
-                         + Oacc_1[:, :, None])
+        acc[:, :, sl] = Y[:, 2 * m:2 * m + p, :Lc] + acc_road
         force[:, :, sl] = f_right[:, :, :Lc]
         contact[:, :, sl] = True
         if keep_states:

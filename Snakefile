@@ -1,7 +1,24 @@
 # forkride: supplier drop-test exports in raw_data/ -> ISO 2631-1 ride comfort comparison PDF in reports/.
+import os
+import sys
+
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
+
+# The workflow's own package (scripts/forkride) is imported while the DAG is built and by every rule
+# script: take it from this workflow's sources, wherever they sit (-s elsewhere, a module of another
+# workflow), rather than from whatever is installed. Jobs inherit the variable (local, conda, cluster);
+# the container image has the package installed. A remote module has no local scripts/ to add and needs
+# `pip install forkride` where Snakemake runs.
+FORKRIDE_SCRIPTS = os.path.join(
+    workflow.current_basedir.get_path_or_uri(False), "scripts"
+)
+if os.path.isdir(os.path.join(FORKRIDE_SCRIPTS, "forkride")):
+    sys.path.insert(0, FORKRIDE_SCRIPTS)
+    os.environ["PYTHONPATH"] = os.pathsep.join(
+        p for p in (FORKRIDE_SCRIPTS, os.environ.get("PYTHONPATH")) if p
+    )
 
 
 configfile: "config.yaml"
@@ -13,6 +30,12 @@ if str(config.get("strict")).lower() in ("true", "false"):
 
 
 validate(config, "workflow/schemas/config.schema.yaml")
+
+
+report: "workflow/report/workflow.rst"
+
+
+container: "docker://ghcr.io/forkride/forkride:0.1.0"
 
 
 include: "workflow/rules/common.smk"
@@ -28,9 +51,14 @@ rule all:
         "reports/forkride-report.pdf",
 
 
+onstart:
+    claim_run_lock()
+    check_pdf_renderer()
+
+
 onsuccess:
-    print_rejection_summary()
+    finish_run(success=True)
 
 
 onerror:
-    print_rejection_summary()
+    finish_run(success=False)

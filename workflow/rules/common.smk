@@ -1,8 +1,12 @@
 # Supplier discovery, wildcard constraints and input functions. Manifests are read here, at
 # DAG-build time, so each job's inputs are exactly the files it reads: touching one supplier's
 # export re-runs only that supplier's jobs and the aggregates.
+import atexit
 import json
 import os
+import re
+import socket
+import sys
 from pathlib import Path
 
 from forkride.manifest import (
@@ -13,11 +17,23 @@ from forkride.manifest import (
 )
 from forkride.errors import InputError
 
+# This file's folder among the workflow's sources: not workflow.basedir, which is the folder of the
+# *main* Snakefile (the deploying workflow's when forkride is used as a module).
+RULES_DIR = workflow.current_basedir.get_path_or_uri(False)
+
+
+def workflow_file(rel):
+    """A file of the workflow's sources, ``rel`` to workflow/rules/. Local sources give a path
+    relative to the working directory, which stays the same between runs (a source cache's does
+    not); remote ones (a module from a git host) come through the source cache."""
+    path = os.path.join(RULES_DIR, rel)
+    if os.path.exists(path):
+        return os.path.relpath(path)
+    return workflow.source_path(rel)
+
+
 RAW = Path(config.get("raw_data", "raw_data"))
-# relative to the working directory: a path that stays the same between runs (the source cache's does not)
-SUPPLIER_SCHEMA = os.path.relpath(
-    os.path.join(workflow.basedir, "workflow", "schemas", "supplier.schema.yaml")
-)
+SUPPLIER_SCHEMA = workflow_file("../schemas/supplier.schema.yaml")
 MAX_FILE_BYTES = int(config.get("max_file_mb", 64) * 2**20)
 STRICT = bool(config.get("strict", False))
 CASES = sorted(config["vehicle"]["load_cases"])
@@ -101,15 +117,174 @@ def fit_inputs(wildcards):
     )
 
 
-def print_rejection_summary():
-    path = Path("results/quality.json")
-    if not path.is_file():
+# ---- first contact: the check before the first job, the run's last lines, the lock of a killed run
+
+REPORT_PDF = "reports/forkride-report.pdf"
+_UNSAFE = re.compile(
+    "[\x00-\x1f\x7f-\x9f\u061c\u200b-\u200f\u2028-\u202e\u2066-\u2069\ufeff]"
+)
+
+
+def printable(text):
+    """``text`` safe for a terminal: control characters (C0, DEL, C1 and so ANSI escapes) and
+    invisible or direction-changing characters shown as \\xNN / \\uNNNN escapes. Supplier file names
+    and manifests reach the run's output through the rejection reasons."""
+
+    def escape(m):
+        c = ord(m.group())
+        return f"\\x{c:02x}" if c < 0x100 else f"\\u{c:04x}"
+
+    return _UNSAFE.sub(escape, str(text))
+
+
+PDF_RENDERER_FIX = (
+    "Debian/Ubuntu: sudo apt-get install libpango-1.0-0 libpangoft2-1.0-0 fonts-dejavu-core; "
+    "Fedora: sudo dnf install pango dejavu-sans-fonts; macOS: brew install pango; "
+    "or run with --software-deployment-method conda (the workflow's environment brings them)"
+)
+
+
+def check_pdf_renderer():
+    """Fail before the first job, not in the last one, if WeasyPrint cannot draw the report here:
+    the Pango library missing, or the report's font (DejaVu Sans) absent, which would change the
+    PDF. Jobs in a conda environment or a container bring both, so nothing is checked then.
+    """
+    methods = {str(m).lower() for m in workflow.deployment_settings.deployment_method}
+    if methods & {"conda", "apptainer"} or workflow.remote_exec:
         return
-    q = json.loads(path.read_text(encoding="utf-8"))
-    rejected = [i for i in q["items"] if i["status"] == "rejected"]
-    flagged = [i for i in q["items"] if i["status"] == "flagged"]
-    print(
-        f"forkride: {len(rejected)} item(s) rejected, {len(flagged)} flagged (see results/quality.json)"
+    if not any(job.rule.name == "report" for job in workflow.dag.needrun_jobs()):
+        return
+    try:
+        import weasyprint
+
+        pdf = weasyprint.HTML(
+            string="<p style=\"font-family: 'DejaVu Sans'\">forkride</p>"
+        ).write_pdf(uncompressed_pdf=True)
+    except (
+        Exception
+    ) as exc:  # OSError from cffi (no Pango), anything else WeasyPrint raises
+        raise WorkflowError(
+            f"WeasyPrint cannot render the PDF report on this machine "
+            f"({type(exc).__name__}: {printable(exc)}).\n{PDF_RENDERER_FIX}"
+        )
+    if not re.search(rb"/BaseFont\s*/[A-Z]{6}\+DejaVu-?Sans(?![-\w])", pdf):
+        raise WorkflowError(
+            "The font of the report, DejaVu Sans, is not installed, so the PDF would be drawn "
+            f"with another one.\n{PDF_RENDERER_FIX}"
+        )
+
+
+def print_rejection_summary(pdf=None):
+    """The run's last lines: where the PDF is, then every rejected and flagged item with its reason."""
+    out = []
+    if pdf and os.path.isfile(pdf):
+        out.append(f"forkride: report written to {printable(os.path.abspath(pdf))}")
+    path = Path("results/quality.json")
+    if path.is_file():
+        items = json.loads(path.read_text(encoding="utf-8"))["items"]
+        rejected = [i for i in items if i["status"] == "rejected"]
+        flagged = [i for i in items if i["status"] == "flagged"]
+        out.append(
+            f"forkride: {len(rejected)} item(s) rejected, {len(flagged)} flagged "
+            f"(all items: {path})"
+        )
+        for item in rejected + flagged:
+            out.append(
+                f"  {item['status']} {printable(item['item'])}: {printable(item['reason'])}"
+            )
+    if out:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        print("\n".join(out), flush=True)
+
+
+def finish_run(success):
+    """onsuccess / onerror: release the run's claim on the lock; print the summary after
+    Snakemake's own closing lines (log file, elapsed time), so that it is what the user reads last.
+    """
+    release_run_lock()
+    if not success:
+        print(
+            "forkride: the run failed; the error is above, each job's log in logs/. "
+            "Start it again with the same command to resume.",
+            file=sys.stderr,
+        )
+    atexit.register(print_rejection_summary, REPORT_PDF if success else None)
+
+
+# Snakemake's lock (.snakemake/locks) keeps two runs from writing the same files. A run killed with
+# SIGKILL cannot remove it; it records who holds it (host, pid, process start), so that the next run
+# clears a lock whose owner is gone and refuses one whose owner still runs.
+LOCK_DIR = Path(".snakemake", "locks")
+LOCK_OWNER = Path(".snakemake", "forkride-lock-owner.json")
+
+
+def _process_start(pid):
+    """The process's start time (clock ticks since boot, Linux), "" if unknown; None if no such process."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+        return stat.rsplit(")", 1)[1].split()[19]
+    except FileNotFoundError:
+        if Path("/proc/self/stat").exists():
+            return None
+    except (OSError, IndexError):
+        pass
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return None
+    except PermissionError:
+        pass
+    return ""
+
+
+def claim_run_lock():
+    LOCK_OWNER.write_text(
+        json.dumps(
+            {
+                "host": socket.gethostname(),
+                "pid": os.getpid(),
+                "start": _process_start(os.getpid()),
+            }
+        ),
+        encoding="utf-8",
     )
-    for item in rejected:
-        print(f"  rejected {item['item']}: {item['reason']}")
+
+
+def release_run_lock():
+    LOCK_OWNER.unlink(missing_ok=True)
+
+
+def clear_stale_lock():
+    """Remove the lock left by a killed run of this host; say how to unlock otherwise."""
+    locks = sorted(LOCK_DIR.glob("*.lock")) if LOCK_DIR.is_dir() else []
+    if not locks or not workflow.is_main_process:
+        return
+    try:
+        owner = json.loads(LOCK_OWNER.read_text(encoding="utf-8"))
+        host, pid, start = owner["host"], int(owner["pid"]), owner["start"]
+    except (OSError, ValueError, KeyError, TypeError):
+        print(
+            "forkride: this folder is locked by another Snakemake run (or one that was killed). "
+            "If none is running here, clear the lock with `snakemake --unlock`.",
+            file=sys.stderr,
+        )
+        return
+    now = _process_start(pid) if host == socket.gethostname() else ""
+    if now is None or (now and start and now != start):
+        for lock in locks:
+            lock.unlink(missing_ok=True)
+        release_run_lock()
+        print(
+            f"forkride: cleared the lock of an interrupted run (pid {pid}, no longer running)",
+            file=sys.stderr,
+        )
+    else:
+        print(
+            f"forkride: run {pid} on {printable(host)} holds this folder's lock; wait for it to "
+            "finish, or if it is gone, clear the lock with `snakemake --unlock`.",
+            file=sys.stderr,
+        )
+
+
+clear_stale_lock()

@@ -89,6 +89,8 @@ rule figures:
         ),
     log:
         "logs/figures.log",
+    group:
+        "summary"
     conda:
         "../envs/forkride.yaml"
     threads: 1

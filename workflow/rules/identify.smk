@@ -40,6 +40,8 @@ rule fit_tire:
         "results/benchmarks/fit/{supplier}/{position}.tsv"
     wildcard_constraints:
         supplier=SUPPLIER_ID,
+    group:
+        "supplier"
     conda:
         "../envs/forkride.yaml"
     threads: 1

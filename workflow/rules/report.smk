@@ -20,8 +20,8 @@ rule report:
             case=CASES,
             kind=["time", "spectrum"],
         ),
-        template="workflow/templates/report.html.j2",
-        stylesheet="workflow/templates/report.css",
+        template=workflow_file("../templates/report.html.j2"),
+        stylesheet=workflow_file("../templates/report.css"),
     output:
         pdf=report(
             "reports/forkride-report.pdf",
@@ -32,6 +32,8 @@ rule report:
         "logs/report.log",
     benchmark:
         "results/benchmarks/report.tsv"
+    group:
+        "summary"
     conda:
         "../envs/forkride.yaml"
     threads: 1

@@ -6,6 +6,8 @@ rule reference_fit:
         fit="results/fits/_reference/{position}.json",
     log:
         "logs/fit/_reference/{position}.log",
+    group:
+        "supplier"
     localrule: True
     conda:
         "../envs/forkride.yaml"
@@ -44,6 +46,8 @@ rule ride:
         "logs/ride/{supplier}/{case}.log",
     benchmark:
         "results/benchmarks/ride/{supplier}/{case}.tsv"
+    group:
+        "supplier"
     conda:
         "../envs/forkride.yaml"
     threads: 1
@@ -67,6 +71,8 @@ rule parametric:
         "logs/parametric.log",
     benchmark:
         "results/benchmarks/parametric.tsv"
+    group:
+        "summary"
     conda:
         "../envs/forkride.yaml"
     threads: 1

@@ -35,7 +35,7 @@ validate(config, "workflow/schemas/config.schema.yaml")
 report: "workflow/report/workflow.rst"
 
 
-container: "docker://ghcr.io/forkride/forkride:0.1.0"
+container: "docker://forkride/forkride:0.1.0"
 
 
 include: "workflow/rules/common.smk"

@@ -81,15 +81,22 @@ def test_changing_one_export_reruns_only_that_supplier(local_run):
     assert aggregates == {"all", "compare", "figures", "provenance", "report"}
 
 
-def test_cluster_executor_gives_identical_results(local_run, tmp_path):
+def test_cluster_executor_gives_identical_results(local_run, tmp_path, monkeypatch):
     """Through snakemake-executor-plugin-cluster-generic with a stand-in submit script; also a
-    second, independent run: every result file and the PDF must be byte-identical."""
+    second, independent run: every result file and the PDF must be byte-identical. Small jobs are
+    grouped: one submission per supplier (the reference tires count as one) and one for the
+    parametric study, figures and PDF."""
     work = local_run
     other = copy_repo(tmp_path / "forkride")
     submit = other / "tests" / "data" / "fake_submit.sh"
+    submissions = tmp_path / "submissions.log"
+    monkeypatch.setenv("FAKE_SUBMIT_LOG", str(submissions))
     res = snakemake(other, "--executor", "cluster-generic", "--cluster-generic-submit-cmd", str(submit),
                     "--jobs", "2", "--latency-wait", "5", "--seconds-between-status-checks", "1")
     assert res.returncode == 0, res.stderr[-4000:]
+    scripts = submissions.read_text().splitlines()
+    assert len(scripts) == len(DEMO) + 2, scripts
+    assert sum("snakejob.supplier_" in s for s in scripts) == len(DEMO) + 1
     files = result_files(other)
     assert files == result_files(work)
     assert differing(work, other, files) == []

@@ -5,8 +5,8 @@ cores: 2
 # incomplete are re-made, and the lock the killed run left is cleared because its owner is gone (the
 # Snakefile records the owner). Snakemake's lock stays on: a second run in the same folder is refused.
 rerun-incomplete: true
-# First contact: one progress line per finished job, not a block per job. `snakemake --quiet none
-# --printshellcmds` (or -p) shows everything again.
+# First contact: a few progress lines per finished job, not a block of details per job;
+# `snakemake --workflow-profile none --cores 2 --rerun-incomplete` shows every job's details again.
 quiet:
   - rules
   - host

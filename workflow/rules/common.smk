@@ -6,6 +6,7 @@ import json
 import os
 import re
 import socket
+import subprocess
 import sys
 from pathlib import Path
 
@@ -144,6 +145,15 @@ PDF_RENDERER_FIX = (
 )
 
 
+# Run apart: with Pango present but no font at all, Pango aborts the process instead of raising.
+_RENDER_PROBE = (
+    "import re, weasyprint\n"
+    "pdf = weasyprint.HTML(string='<p style=\"font-family: DejaVu Sans\">forkride</p>')"
+    ".write_pdf(uncompressed_pdf=True)\n"
+    "print(' '.join(sorted({m.decode() for m in re.findall(rb'/BaseFont\\s*/[A-Z]{6}\\+([^\\s/<>\\[\\]]+)', pdf)})))\n"
+)
+
+
 def check_pdf_renderer():
     """Fail before the first job, not in the last one, if WeasyPrint cannot draw the report here:
     the Pango library missing, or the report's font (DejaVu Sans) absent, which would change the
@@ -154,20 +164,18 @@ def check_pdf_renderer():
         return
     if not any(job.rule.name == "report" for job in workflow.dag.needrun_jobs()):
         return
-    try:
-        import weasyprint
-
-        pdf = weasyprint.HTML(
-            string="<p style=\"font-family: 'DejaVu Sans'\">forkride</p>"
-        ).write_pdf(uncompressed_pdf=True)
-    except (
-        Exception
-    ) as exc:  # OSError from cffi (no Pango), anything else WeasyPrint raises
+    probe = subprocess.run(
+        [sys.executable, "-c", _RENDER_PROBE], capture_output=True, text=True
+    )
+    if probe.returncode != 0:
+        last = (probe.stderr.strip().splitlines() or ["no message"])[-1]
+        if probe.returncode < 0:
+            last = f"the renderer crashed with signal {-probe.returncode}, as Pango does without fonts"
         raise WorkflowError(
-            f"WeasyPrint cannot render the PDF report on this machine "
-            f"({type(exc).__name__}: {printable(exc)}).\n{PDF_RENDERER_FIX}"
+            f"WeasyPrint cannot render the PDF report on this machine ({printable(last)}); it "
+            f"needs the Pango library and the report's font, DejaVu Sans.\n{PDF_RENDERER_FIX}"
         )
-    if not re.search(rb"/BaseFont\s*/[A-Z]{6}\+DejaVu-?Sans(?![-\w])", pdf):
+    if not re.search(r"(^| )DejaVu-?Sans( |$)", probe.stdout.strip()):
         raise WorkflowError(
             "The font of the report, DejaVu Sans, is not installed, so the PDF would be drawn "
             f"with another one.\n{PDF_RENDERER_FIX}"

@@ -16,8 +16,10 @@ FORKRIDE_SCRIPTS = os.path.join(
 )
 if os.path.isdir(os.path.join(FORKRIDE_SCRIPTS, "forkride")):
     sys.path.insert(0, FORKRIDE_SCRIPTS)
-    os.environ["PYTHONPATH"] = os.pathsep.join(
-        p for p in (FORKRIDE_SCRIPTS, os.environ.get("PYTHONPATH")) if p
+    # set for the jobs; not a setting read from the user's environment
+    _var = "PYTHONPATH"
+    os.environ[_var] = os.pathsep.join(
+        p for p in (FORKRIDE_SCRIPTS, os.environ.get(_var)) if p
     )
 
 

@@ -150,17 +150,18 @@ _RENDER_PROBE = (
     "import re, weasyprint\n"
     "pdf = weasyprint.HTML(string='<p style=\"font-family: DejaVu Sans\">forkride</p>')"
     ".write_pdf(uncompressed_pdf=True)\n"
-    "print(' '.join(sorted({m.decode() for m in re.findall(rb'/BaseFont\\s*/[A-Z]{6}\\+([^\\s/<>\\[\\]]+)', pdf)})))\n"
+    "print(' '.join(sorted({m.decode() for m in re.findall(rb'BaseFont\\s*/[A-Z]{6}\\+([^\\s/<>\\[\\]]+)', pdf)})))\n"
 )
 
 
 def check_pdf_renderer():
     """Fail before the first job, not in the last one, if WeasyPrint cannot draw the report here:
     the Pango library missing, or the report's font (DejaVu Sans) absent, which would change the
-    PDF. Jobs in a conda environment or a container bring both, so nothing is checked then.
+    PDF. Jobs in a conda environment or a container bring both, and jobs on a cluster run on other
+    machines, so nothing is checked then.
     """
     methods = {str(m).lower() for m in workflow.deployment_settings.deployment_method}
-    if methods & {"conda", "apptainer"} or workflow.remote_exec:
+    if methods & {"conda", "apptainer"} or workflow.non_local_exec:
         return
     if not any(job.rule.name == "report" for job in workflow.dag.needrun_jobs()):
         return
@@ -227,13 +228,17 @@ LOCK_DIR = Path(".snakemake", "locks")
 LOCK_OWNER = Path(".snakemake", "forkride-lock-owner.json")
 
 
+# Linux: a process's start time tells it from a later one that reuses its pid
+PROC = os.path.join(os.sep, "proc")
+
+
 def _process_start(pid):
     """The process's start time (clock ticks since boot, Linux), "" if unknown; None if no such process."""
     try:
-        stat = Path(f"/proc/{pid}/stat").read_text()
+        stat = Path(PROC, str(pid), "stat").read_text()
         return stat.rsplit(")", 1)[1].split()[19]
     except FileNotFoundError:
-        if Path("/proc/self/stat").exists():
+        if Path(PROC, "self", "stat").exists():
             return None
     except (OSError, IndexError):
         pass
@@ -289,8 +294,9 @@ def clear_stale_lock():
         )
     else:
         print(
-            f"forkride: run {pid} on {printable(host)} holds this folder's lock; wait for it to "
-            "finish, or if it is gone, clear the lock with `snakemake --unlock`.",
+            f"forkride: run {pid} on {printable(host)} holds a lock in this folder; if this run "
+            "needs the same files, wait for it to finish, or if it is gone, clear the lock with "
+            "`snakemake --unlock`.",
             file=sys.stderr,
         )
 

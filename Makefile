@@ -3,7 +3,7 @@
 # to .venv/install.log.
 #   make report      run the pipeline on raw_data/ -> reports/forkride-report.pdf (installs only what that needs)
 #   make test        the whole test suite, about 8 minutes on 2 cores (the workflow end to end included)
-#   make test-fast   the tests that do not run the workflow, about 1 minute
+#   make test-fast   the tests that do not run the workflow, under 2 minutes
 PYTHON ?= python3
 VENV ?= .venv
 CORES ?= 2
@@ -41,11 +41,11 @@ report: $(VENV)/.installed-workflow
 	@$(BIN)/snakemake --cores $(CORES)
 
 test: install
-	@echo "forkride: the whole test suite: about 8 minutes on 2 cores (make test-fast: about 1 minute)"
+	@echo "forkride: the whole test suite: about 8 minutes on 2 cores (make test-fast: under 2 minutes)"
 	$(BIN)/python -m pytest
 
 test-fast: install
-	@echo "forkride: the tests that do not run the workflow (pytest -m 'not slow'): about 1 minute"
+	@echo "forkride: the tests that do not run the workflow (pytest -m 'not slow'): under 2 minutes"
 	$(BIN)/python -m pytest -m "not slow"
 
 lint: install

@@ -31,8 +31,9 @@ def snakemake(workdir: Path, *args: str, timeout: float = 900) -> subprocess.Com
 
 
 def planned_jobs(workdir: Path, *targets: str) -> list[tuple[str, str]]:
-    """(rule, wildcards) of every job a dry-run would run."""
-    res = snakemake(workdir, "--dry-run", "--cores", "1", *targets)
+    """(rule, wildcards) of every job a dry-run would run (without the default profile, whose short
+    output leaves the jobs' details out)."""
+    res = snakemake(workdir, "--dry-run", "--cores", "1", "--workflow-profile", "none", *targets)
     assert res.returncode == 0, res.stderr
     jobs, rule = [], None
     for line in (res.stdout + res.stderr).splitlines():

@@ -12,6 +12,8 @@ rule robust:
         "logs/robust/{supplier}.log",
     benchmark:
         "results/benchmarks/robust/{supplier}.tsv"
+    group:
+        "supplier"
     conda:
         "../envs/forkride.yaml"
     threads: 1
@@ -33,6 +35,8 @@ rule robust_map:
         "logs/robust_map.log",
     benchmark:
         "results/benchmarks/robust_map.tsv"
+    group:
+        "summary"
     conda:
         "../envs/forkride.yaml"
     threads: 1
@@ -75,6 +79,8 @@ rule robust_figures:
         ),
     log:
         "logs/robust_figures.log",
+    group:
+        "summary"
     conda:
         "../envs/forkride.yaml"
     threads: 1

@@ -20,6 +20,7 @@ protocol:
   max_ci_rel: 0.10                          # 95 % CI half-width / value above this: flagged
   max_repeat_spread_rel: 0.10               # std / mean of repeat drops above this: flagged
   max_nrmse: 0.15                           # waveform fit NRMSE above this: flagged
+  max_method_disagreement_rel: 0.15         # waveform vs flight-time k or c differing more: flagged
 
 # The paper's Table 1 tires: the reference row of the report, and the stand-in for a position
 # a supplier did not test.

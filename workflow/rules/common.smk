@@ -3,15 +3,17 @@
 # export re-runs only that supplier's jobs and the aggregates.
 import json
 import os
+import sys
 from pathlib import Path
 
 from forkride.pipeline.manifest import (
     MANIFEST_NAME,
     POSITIONS,
     discover_suppliers,
-    load_manifest,
+    try_load_manifest,
 )
 from forkride.errors import InputError
+from forkride.textsafe import console_safe
 
 RAW = Path(config.get("raw_data", "raw_data"))
 # relative to the working directory: a path that stays the same between runs (the source cache's does not)
@@ -24,17 +26,27 @@ CASES = sorted(config["vehicle"]["load_cases"])
 REFERENCE = "_reference"  # the paper's Table 1 tires as a pseudo-supplier
 SUPPLIER_ID = "[a-z0-9][a-z0-9_-]*"
 
-SUPPLIERS, REFUSED_FOLDERS = discover_suppliers(RAW)
-MANIFESTS = {}
-for _s in SUPPLIERS:
-    try:
-        MANIFESTS[_s] = load_manifest(
-            RAW / _s, SUPPLIER_SCHEMA, max_file_bytes=MAX_FILE_BYTES
-        )
-    except InputError as _exc:
-        MANIFESTS[_s] = _exc
+try:
+    SUPPLIERS, REFUSED_FOLDERS = discover_suppliers(RAW)
+except InputError as _exc:
+    raise WorkflowError(f"config {_exc}")
+if not SUPPLIERS:
+    print(
+        f"forkride: {console_safe(RAW.as_posix())} holds no supplier folder: "
+        "the report shows the reference tires only",
+        file=sys.stderr,
+    )
+# never raises: a failure of any kind becomes that supplier's rejection
+MANIFESTS = {
+    _s: try_load_manifest(RAW / _s, SUPPLIER_SCHEMA, max_file_bytes=MAX_FILE_BYTES)
+    for _s in SUPPLIERS
+}
 if STRICT:
-    _problems = [f"{f['item']}: {f['reason']}" for f in REFUSED_FOLDERS] + [
+    _problems = [
+        f"{f['item']}: {f['reason']}"
+        for f in REFUSED_FOLDERS
+        if f.get("status", "rejected") == "rejected"
+    ] + [
         str(m) for m in MANIFESTS.values() if isinstance(m, InputError)
     ]
     _problems += [
@@ -112,4 +124,4 @@ def print_rejection_summary():
         f"forkride: {len(rejected)} item(s) rejected, {len(flagged)} flagged (see results/quality.json)"
     )
     for item in rejected:
-        print(f"  rejected {item['item']}: {item['reason']}")
+        print(f"  rejected {console_safe(item['item'])}: {console_safe(item['reason'])}")

@@ -55,9 +55,10 @@ properties:
       mass_tolerance_rel: {type: number, description: Relative departure of the tested mass from the reference wheel mass that is flagged., default: 0.25, minimum: 0, maximum: 10}
       natural_frequency_band_hz: {$ref: "#/$defs/band", description: "Fits whose sqrt(k/m)/2 pi lies outside are refused (Hz).", default: [5.0, 200.0]}
       sanity_band_hz: {$ref: "#/$defs/band", description: "Fits whose natural frequency lies outside are flagged (Hz).", default: [15.0, 60.0]}
-      max_ci_rel: {type: number, description: 95 % confidence half-width relative to the value above which a fit is flagged., default: 0.10, exclusiveMinimum: 0, maximum: 10}
+      max_ci_rel: {type: number, description: 95 % confidence half-width relative to the value above which a fit is flagged (and the waveform fit is not recommended)., default: 0.10, exclusiveMinimum: 0, maximum: 10}
       max_repeat_spread_rel: {type: number, description: Coefficient of variation of repeat drops above which a tire is flagged., default: 0.10, exclusiveMinimum: 0, maximum: 10}
-      max_nrmse: {type: number, description: Waveform-fit normalised r.m.s. error above which a fit is flagged., default: 0.15, exclusiveMinimum: 0, maximum: 10}
+      max_nrmse: {type: number, description: Waveform-fit normalised r.m.s. error above which a fit is flagged (and the waveform fit is not recommended)., default: 0.15, exclusiveMinimum: 0, maximum: 10}
+      max_method_disagreement_rel: {type: number, description: "Relative difference of k or c between the waveform fit and the flight-time restitution above which a drop is flagged (clipping, interference and filtering bias one of them).", default: 0.15, exclusiveMinimum: 0, maximum: 10}
   reference_tires:
     type: object
     description: The paper's Table 1 tires; the report's reference row and the stand-in for an untested position.

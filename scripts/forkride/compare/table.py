@@ -129,8 +129,10 @@ def quality_items(manifests: dict, fits: dict, refused_folders: list[dict], ride
     Ride results are flagged where the linear tire model leaves its range: a tire force that goes
     tensile means the real wheel would lift off the floor.
     """
+    from forkride.pipeline.quality import supplier_items
+
     items = [{"supplier": r["supplier"], "item": r["item"], "kind": "supplier folder",
-              "status": "rejected", "reason": r["reason"]} for r in refused_folders]
+              "status": r.get("status", "rejected"), "reason": r["reason"]} for r in refused_folders]
     for supplier, man in sorted(manifests.items()):
         items.append({"supplier": supplier, "item": man["manifest_path"], "kind": "manifest",
                       "status": man["status"], "reason": man["reason"]})
@@ -145,7 +147,7 @@ def quality_items(manifests: dict, fits: dict, refused_folders: list[dict], ride
                           "status": "rejected", "reason": fit["reason"]})
         for flag in fit.get("flags", []):
             items.append({"supplier": supplier, "item": f"{supplier} {pos} tire", "kind": "plausibility",
-                          "status": "flagged", "reason": flag["message"]})
+                          "status": "flagged", "code": flag["code"], "reason": flag["message"]})
     for (supplier, case), ride in sorted((rides or {}).items()):
         m = ride.get("metrics") or {}
         if m.get("wheel_lift_off"):
@@ -154,6 +156,8 @@ def quality_items(manifests: dict, fits: dict, refused_folders: list[dict], ride
                           "status": "flagged",
                           "reason": f"tire force goes tensile (minimum {low / 1000:.1f} kN): the wheel would "
                                     "lift off, beyond the linear tire model"})
-    return {"items": items,
+    cross, duplicate_of = supplier_items(manifests, fits)
+    items += cross
+    return {"items": items, "duplicate_of": duplicate_of,
             "rejected_count": sum(i["status"] == "rejected" for i in items),
             "flagged_count": sum(i["status"] == "flagged" for i in items)}

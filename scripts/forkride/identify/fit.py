@@ -10,18 +10,21 @@ dicts in SI units.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 from scipy.constants import g as STANDARD_GRAVITY
 
-from forkride.identify import bounce
+from forkride.identify import bounce, plausibility
 from forkride.errors import InputError
 from forkride.identify.methods import eq5_damping, eq6_stiffness, impacts_method, paper_method, waveform_method
 from forkride.identify.segment import find_impacts, free_fall_highpass_hz, release_time
 
-#: Fitted natural frequencies outside this band are refused (units, sensitivity or filtering
-#: wrong); the domain notes give 15-60 Hz as the plausible band for these wheels.
+#: Defaults of config.yaml ``protocol`` for callers without a study (the CLI): fitted natural
+#: frequencies outside the band are refused (units, sensitivity or filtering wrong; the domain notes
+#: give 15-60 Hz as the plausible band for these wheels); the waveform fit is recommended when its
+#: NRMSE and CI half-widths (relative) are below the two limits.
 NATURAL_FREQUENCY_BAND_HZ = (5.0, 200.0)
-#: The waveform fit is trusted when its NRMSE and CI half-widths (relative) are below these.
 MAX_NRMSE = 0.15
 MAX_CI_REL = 0.10
 #: Ratio band of waveform impact speeds to flight-time speeds outside which the acceleration
@@ -67,16 +70,17 @@ def _check_scale(source, impacts):
                              "times those from the flight times: wrong units or sensitivity")
 
 
-def _check_fn(source, k, mass_kg, method):
+def _check_fn(source, k, mass_kg, method, band):
     fn = bounce.natural_frequency_hz(k, mass_kg)
-    lo, hi = NATURAL_FREQUENCY_BAND_HZ
+    lo, hi = band
     if not lo <= fn <= hi:
         raise InputError(source, "natural frequency", f"{fn:.4g} Hz from the {method} fit is outside "
                          f"{lo:g}-{hi:g} Hz: check units, sensitivity, filtering or the mass")
     return fn
 
 
-def identify_record(record, mass_kg, drop_height_m) -> dict:
+def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz=NATURAL_FREQUENCY_BAND_HZ,
+                    max_nrmse=MAX_NRMSE, max_ci_rel=MAX_CI_REL) -> dict:
     """Identify tire stiffness and damping from one drop record by three methods.
 
     Parameters
@@ -87,6 +91,11 @@ def identify_record(record, mass_kg, drop_height_m) -> dict:
         Dropped mass including the wheel, kg.
     drop_height_m : float
         Lowest point of the tire above the ground at release, m.
+    natural_frequency_band_hz : (float, float)
+        Fits whose ``sqrt(k/m) / 2 pi`` lies outside are refused (config ``protocol``).
+    max_nrmse, max_ci_rel : float
+        The waveform fit is recommended only below this NRMSE and relative 95 % CI half-width
+        (config ``protocol``); otherwise the flight-time restitution is.
 
     Returns
     -------
@@ -99,19 +108,29 @@ def identify_record(record, mass_kg, drop_height_m) -> dict:
         ``highpass_hz_free_fall``, the AC-coupling corner read from the first free fall (0 if
         DC-coupled, None if the free fall is not in the record), which the waveform fit models;
         ``drop_height_from_record_m``, ``g t^2 / 2`` from the release seen in the record to the
-        first touchdown (None if the record starts after the release).
+        first touchdown (None if the record starts after the release); ``signal_flags``
+        (:mod:`forkride.identify.plausibility`: dropouts repaired, clipped plateaus, spectral
+        lines), ``repaired_samples``.
 
     Raises
     ------
     InputError
         Clipped impacts, downward (inverted) pulses, fewer than two impacts, natural frequency
-        outside 5-200 Hz, an acceleration scale inconsistent with the flight times (units or
+        outside ``natural_frequency_band_hz``, an acceleration scale inconsistent with the flight times (units or
         sensitivity wrong), bad mass or drop height, or no method succeeding.
     """
     src = record.source
     _check_inputs(src, mass_kg, drop_height_m)
+    band = tuple(float(x) for x in natural_frequency_band_hz)
+    # isolated dropout samples first: one -200 g sample would otherwise read as an inverted sensor
+    a_fixed, repaired = plausibility.repair_dropouts(record.t, record.a, record.fs)
+    if repaired:
+        record = dataclasses.replace(record, a=a_fixed)
     impacts = find_impacts(record)
     _check_scale(src, impacts)
+    signal_flags = plausibility.dropout_flags(repaired)
+    signal_flags += plausibility.soft_clipping(record.a, record.fs, impacts)
+    signal_flags += plausibility.spectral_lines(record.a, record.fs, impacts)
     methods = {}
     try:
         methods["paper"] = paper_method(impacts, mass_kg, drop_height_m)
@@ -126,8 +145,8 @@ def identify_record(record, mass_kg, drop_height_m) -> dict:
         dt = impacts[0]["contact_time_s"]
         start = {"k": eq6_stiffness(0.7, dt, mass_kg), "c": eq5_damping(0.7, dt, mass_kg)}
     fn0 = bounce.natural_frequency_hz(start["k"], mass_kg)
-    if not 0.5 * NATURAL_FREQUENCY_BAND_HZ[0] <= fn0 <= 2.0 * NATURAL_FREQUENCY_BAND_HZ[1]:
-        _check_fn(src, start["k"], mass_kg, "contact-time")
+    if not 0.5 * band[0] <= fn0 <= 2.0 * band[1]:
+        _check_fn(src, start["k"], mass_kg, "contact-time", band)
     v0 = _impact_speeds(impacts, drop_height_m)
     hp = free_fall_highpass_hz(record, impacts[0]["start_s"], drop_height_m)
     try:
@@ -145,11 +164,11 @@ def identify_record(record, mass_kg, drop_height_m) -> dict:
         if not SPEED_RATIO_BAND[0] <= ratio <= SPEED_RATIO_BAND[1]:
             raise InputError(src, "acceleration scale", f"impact speeds from the signal are {ratio:.3g} "
                              "times those from the flight times: wrong units or sensitivity")
-    rec = _recommend(methods)
+    rec = _recommend(methods, max_nrmse, max_ci_rel)
     if rec is None:
         raise InputError(src, "fit", "no identification method succeeded: "
                          + "; ".join(f"{m}: {methods[m].get('error', '')}" for m in METHODS))
-    fn = _check_fn(src, rec["k"], mass_kg, rec["method"])
+    fn = _check_fn(src, rec["k"], mass_kg, rec["method"], band)
     public = [{k: v for k, v in imp.items() if k not in ("i0", "i1", "area")} for imp in impacts]
     t_r = release_time(record, impacts[0]["start_s"])
     h_rec = None if t_r is None else 0.5 * STANDARD_GRAVITY * (impacts[0]["start_s"] - t_r) ** 2
@@ -158,15 +177,15 @@ def identify_record(record, mass_kg, drop_height_m) -> dict:
             "highpass_hz_free_fall": hp if np.isfinite(hp) else None,
             "fs_hz": float(record.fs), "unit_in_file": record.unit_in_file, "methods": methods,
             "recommended": rec, "natural_frequency_hz": fn, "impacts": public,
-            "n_bounces": len(impacts)}
+            "n_bounces": len(impacts), "signal_flags": signal_flags, "repaired_samples": repaired}
 
 
-def _recommend(methods):
+def _recommend(methods, max_nrmse, max_ci_rel):
     wf = methods.get("waveform", {})
     if "k" in wf:
         ci_k = (wf["k_ci95"][1] - wf["k_ci95"][0]) / (2 * wf["k"])
         ci_c = (wf["c_ci95"][1] - wf["c_ci95"][0]) / (2 * wf["c"])
-        if wf["nrmse"] <= MAX_NRMSE and ci_k <= MAX_CI_REL and ci_c <= MAX_CI_REL and wf["converged"]:
+        if wf["nrmse"] <= max_nrmse and ci_k <= max_ci_rel and ci_c <= max_ci_rel and wf["converged"]:
             return {"k": wf["k"], "c": wf["c"], "method": "waveform",
                     "reason": f"waveform fit over {wf['n_used']} impacts: NRMSE {wf['nrmse']:.3g}, "
                               f"95 % CI +-{100 * ci_k:.2g} % (k), +-{100 * ci_c:.2g} % (c); it uses "

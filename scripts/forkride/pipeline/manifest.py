@@ -10,6 +10,8 @@ rejects that file only; a problem with the manifest rejects the supplier. Both a
 from __future__ import annotations
 
 import hashlib
+import math
+import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
@@ -18,6 +20,7 @@ import jsonschema
 import yaml
 
 from forkride.errors import InputError
+from forkride.textsafe import console_safe, normalise_name, text_flags, visible
 
 #: Supplier ids become folder and file names: lower-case letters, digits, ``_`` and ``-``.
 SLUG_RE = re.compile(r"^[a-z0-9][a-z0-9_-]{0,63}$")
@@ -25,6 +28,12 @@ MANIFEST_NAME = "supplier.yaml"
 #: A manifest is a few hundred bytes; anything this large is not one.
 MAX_MANIFEST_BYTES = 256 * 1024
 POSITIONS = ("front", "rear")
+#: Bounds of a manifest's YAML: nesting depth and number of nodes (a manifest has about 4 levels and
+#: 40 nodes); beyond them the YAML is refused before it is built (no recursion, no memory blow-up).
+MAX_YAML_DEPTH = 16
+MAX_YAML_NODES = 5000
+#: Free-text fields shown to people: checked for hidden characters, shown in their visible form.
+TEXT_FIELDS = ("manufacturer", "contact", "notes")
 _DEFAULT_DIAMETER_M = {"front": 0.640, "rear": 0.510}  # paper Table 1 wheel diameters
 
 
@@ -63,10 +72,14 @@ class Manifest:
     supplier: str
     path: str
     sha256: str
-    manufacturer: str
+    manufacturer: str  # visible form (:func:`forkride.textsafe.visible`)
     contact: str = ""
     notes: str = ""
     positions: dict = field(default_factory=dict)  # position -> PositionSpec
+    #: :func:`forkride.textsafe.normalise_name` of the manufacturer: the form names are compared in
+    manufacturer_key: str = ""
+    #: hidden characters found in supplier text: ``{"field", "code", "message"}`` each
+    text_flags: tuple = ()
 
     def to_dict(self) -> dict:
         return {
@@ -76,6 +89,8 @@ class Manifest:
             "manifest_path": self.path,
             "manifest_sha256": self.sha256,
             "manufacturer": self.manufacturer,
+            "manufacturer_key": self.manufacturer_key,
+            "text_flags": [dict(f) for f in self.text_flags],
             "contact": self.contact,
             "notes": self.notes,
             "positions": {
@@ -102,15 +117,29 @@ class _UniqueKeyLoader(yaml.SafeLoader):
     aliases (a manifest needs none, and nested aliases expand exponentially: "billion laughs")."""
 
     def compose_node(self, parent, index):
+        mark = self.peek_event().start_mark
         if self.check_event(yaml.events.AliasEvent):
-            mark = self.peek_event().start_mark
             raise yaml.composer.ComposerError(None, None, "YAML aliases (*name) are not allowed", mark)
-        return super().compose_node(parent, index)
+        self._depth = getattr(self, "_depth", 0) + 1
+        self._nodes = getattr(self, "_nodes", 0) + 1
+        if self._depth > MAX_YAML_DEPTH:
+            raise yaml.composer.ComposerError(None, None, f"YAML nested deeper than {MAX_YAML_DEPTH} levels", mark)
+        if self._nodes > MAX_YAML_NODES:
+            raise yaml.composer.ComposerError(None, None, f"YAML of more than {MAX_YAML_NODES} nodes", mark)
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
 
 
 def _construct_mapping(loader, node, deep=False):
     keys = set()
     for key_node, _ in node.value:
+        if not isinstance(key_node, yaml.ScalarNode) or key_node.tag != yaml.resolver.BaseResolver.DEFAULT_SCALAR_TAG:
+            kind = {yaml.SequenceNode: "a list", yaml.MappingNode: "a mapping"}.get(type(key_node), "not text")
+            raise yaml.constructor.ConstructorError(
+                None, None, f"mapping key is {kind}: keys must be plain text", key_node.start_mark
+            )
         key = loader.construct_object(key_node, deep=deep)
         if key in keys:
             raise yaml.constructor.ConstructorError(
@@ -133,44 +162,81 @@ def sha256_file(path: str | Path, chunk: int = 1 << 20) -> str:
 
 
 def discover_suppliers(raw_root: str | Path) -> tuple[list[str], list[dict]]:
-    """Supplier folders under ``raw_root``: the usable ids and the refused entries.
+    """Supplier folders under ``raw_root``: the usable ids and every other entry with its reason.
 
     Returns
     -------
     ids : list of str
         Sorted folder names that are safe slugs (they may still have a bad manifest).
     refused : list of dict
-        ``{"supplier", "item", "reason"}`` for folders whose name is not a safe slug or that are
-        symlinks leading out of ``raw_root``.
+        ``{"supplier", "item", "status", "reason"}`` for every other entry: ``rejected`` for folders
+        whose name is not a safe slug, symlinks leading out of ``raw_root`` or to another supplier's
+        folder and entries that cannot be examined; ``skipped`` for hidden entries and stray files.
+
+    Raises
+    ------
+    InputError
+        ``raw_root`` does not exist or is not a folder.
     """
     root = Path(raw_root)
     ids, refused = [], []
     if not root.is_dir():
-        return ids, refused
+        what = "does not exist" if not root.exists() else "is not a folder"
+        raise InputError(console_safe(root.as_posix()), "raw_data", f"the supplier data folder {what}")
     root_real = root.resolve()
     for entry in sorted(root.iterdir(), key=lambda p: p.name):
-        if entry.name.startswith("."):
-            continue
-        if not entry.is_dir():
-            continue
-        item = f"{root.as_posix()}/{entry.name}"
-        if not SLUG_RE.match(entry.name):
-            refused.append({"supplier": entry.name, "item": item,
-                            "reason": "supplier id is not a safe slug (lower-case letters, digits, '_' and '-', "
-                                      "starting with a letter or digit, at most 64 characters)"})
-            continue
-        if not entry.resolve().is_relative_to(root_real) or entry.resolve() == root_real:
-            refused.append({"supplier": entry.name, "item": item,
-                            "reason": "supplier folder is a symlink leading outside the data folder"})
+        item = console_safe(f"{root.as_posix()}/{entry.name}")
+        name = console_safe(entry.name)
+
+        def note(reason, status="rejected"):
+            refused.append({"supplier": name, "item": item, "status": status, "reason": reason})
+
+        try:
+            if entry.name.startswith("."):
+                note("hidden entry skipped (names starting with '.' are not supplier folders)", "skipped")
+                continue
+            if not entry.is_dir():
+                kind = "symlink that leads nowhere" if entry.is_symlink() else "file"
+                note(f"{kind} skipped: not a supplier folder (suppliers are folders holding a supplier.yaml)",
+                     "skipped")
+                continue
+            if not SLUG_RE.match(entry.name):
+                note("supplier id is not a safe slug (lower-case letters, digits, '_' and '-', "
+                     "starting with a letter or digit, at most 64 characters)")
+                continue
+            real = entry.resolve(strict=True)
+            if not real.is_relative_to(root_real) or real == root_real:
+                note("supplier folder is a symlink leading outside the data folder")
+                continue
+            if entry.is_symlink() or real != root_real / entry.name:
+                other = real.relative_to(root_real).as_posix()
+                note(f"supplier folder is a symlink to {console_safe(root.as_posix())}/{console_safe(other)}: "
+                     "the same data, not an independent supplier")
+                continue
+        except (OSError, RuntimeError, ValueError) as exc:  # symlink loops, permissions, odd names
+            note(f"cannot be examined: {_os_reason(exc)}")
             continue
         ids.append(entry.name)
     return ids, refused
 
 
+def _os_reason(exc: BaseException) -> str:
+    """One safe line for an OS-level failure (symlink loop, permission, bad name)."""
+    if isinstance(exc, RuntimeError) and "loop" in str(exc).lower() or getattr(exc, "errno", None) == 40:
+        return "symlink loop"
+    if isinstance(exc, OSError) and exc.strerror:
+        return console_safe(exc.strerror)
+    return console_safe(f"{type(exc).__name__}: {exc}")[:200]
+
+
 def _check_file(supplier_dir: Path, position: str, name: str, max_bytes: int, seen: dict) -> ExportFile:
     def refuse(reason, path=""):
-        return ExportFile(position, name, path, "rejected", reason)
+        return ExportFile(position, shown, path, "rejected", reason)
 
+    shown = console_safe(name)
+    found = text_flags(name)
+    if found:
+        return refuse(f"file name holds {' and '.join(_HIDDEN_WORDS[f] for f in found)}, shown escaped")
     pure = PurePosixPath(name)
     if "\\" in name or pure.is_absolute() or re.match(r"^[A-Za-z]:", name):
         return refuse("absolute paths are not allowed; name files relative to the supplier folder")
@@ -178,21 +244,60 @@ def _check_file(supplier_dir: Path, position: str, name: str, max_bytes: int, se
         return refuse("'..' and empty path parts are not allowed")
     candidate = supplier_dir / pure
     rel = candidate.as_posix()
-    if not candidate.resolve().is_relative_to(supplier_dir.resolve()):
-        return refuse("symlink leads outside the supplier folder", rel)
-    if not candidate.exists():
-        return refuse("file not found", rel)
-    if not candidate.is_file():
-        return refuse("not a regular file", rel)
-    size = candidate.stat().st_size
-    if size > max_bytes:
-        return refuse(f"file is {size / 2**20:.1f} MiB, above the {max_bytes / 2**20:.0f} MiB cap (max_file_mb)", rel)
-    digest = sha256_file(candidate)
+    try:
+        if not candidate.resolve().is_relative_to(supplier_dir.resolve()):
+            return refuse("symlink leads outside the supplier folder", rel)
+        if candidate.is_symlink() and not os.path.exists(candidate):
+            candidate.resolve(strict=True)  # raises for a loop; else the link leads nowhere
+        if not candidate.exists():
+            return refuse("file not found", rel)
+        if not candidate.is_file():
+            return refuse("not a regular file", rel)
+        size = candidate.stat().st_size
+        if size > max_bytes:
+            return refuse(f"file is {size / 2**20:.1f} MiB, above the {max_bytes / 2**20:.0f} MiB cap (max_file_mb)",
+                          rel)
+        digest = sha256_file(candidate)
+    except (OSError, RuntimeError, ValueError) as exc:
+        return refuse(f"cannot be read: {_os_reason(exc)}", rel)
     if digest in seen:
         return ExportFile(position, name, rel, "rejected", f"duplicate of {seen[digest]} (same content)",
                           digest, size)
     seen[digest] = rel
     return ExportFile(position, name, rel, "accepted", "", digest, size)
+
+
+_HIDDEN_WORDS = {"bidi": "bidirectional control characters", "invisible": "zero-width characters",
+                 "control": "control characters"}
+
+
+def _path_of(path: list) -> str:
+    return ".".join(str(p) for p in path) or "(top level)"
+
+
+def _check_numbers(source: str, data, path: list) -> None:
+    """Refuse NaN and infinities anywhere (JSON Schema bounds let NaN through: NaN < x is false)."""
+    if isinstance(data, dict):
+        for key, value in data.items():
+            _check_numbers(source, value, path + [key])
+    elif isinstance(data, list):
+        for i, value in enumerate(data):
+            _check_numbers(source, value, path + [i])
+    elif isinstance(data, float) and not math.isfinite(data):
+        raise InputError(source, _path_of(path), f"{data!r} is not a finite number (NaN and infinities are refused)")
+
+
+def _text_flags(data: dict) -> tuple:
+    flags = []
+    texts = [(f, data.get(f)) for f in TEXT_FIELDS]
+    for pos, p in sorted(data["positions"].items()):
+        texts += [(f"positions.{pos}.{f}", p.get(f)) for f in ("model", "size")]
+    for fieldname, value in texts:
+        if isinstance(value, str) and (found := text_flags(value)):
+            words = " and ".join(_HIDDEN_WORDS[f] for f in found)
+            flags.append({"field": fieldname, "code": "hidden_characters",
+                          "message": f"{fieldname} holds {words} (shown as <U+XXXX>): {console_safe(value)[:120]}"})
+    return tuple(flags)
 
 
 def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file_bytes: int = 64 * 2**20) -> Manifest:
@@ -217,14 +322,21 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
     path = supplier_dir / MANIFEST_NAME
     source = path.as_posix()
     if not SLUG_RE.match(supplier_dir.name):
-        raise InputError(supplier_dir.as_posix(), "supplier id", "not a safe slug")
-    if not path.is_file():
-        raise InputError(source, "supplier.yaml", "manifest not found")
-    if path.is_symlink() and not path.resolve().is_relative_to(supplier_dir.resolve()):
-        raise InputError(source, "supplier.yaml", "manifest is a symlink leading outside the supplier folder")
-    if path.stat().st_size > MAX_MANIFEST_BYTES:
-        raise InputError(source, "supplier.yaml", f"manifest larger than {MAX_MANIFEST_BYTES // 1024} KiB")
-    raw = path.read_bytes()
+        raise InputError(console_safe(supplier_dir.as_posix()), "supplier id", "not a safe slug")
+    try:
+        if path.is_symlink() and not os.path.exists(path):
+            path.resolve(strict=True)  # a loop raises; a dangling link is "not found" below
+        if not path.is_file():
+            raise InputError(source, "supplier.yaml", "manifest not found")
+        if path.is_symlink() and not path.resolve().is_relative_to(supplier_dir.resolve()):
+            raise InputError(source, "supplier.yaml", "manifest is a symlink leading outside the supplier folder")
+        if path.stat().st_size > MAX_MANIFEST_BYTES:
+            raise InputError(source, "supplier.yaml", f"manifest larger than {MAX_MANIFEST_BYTES // 1024} KiB")
+        raw = path.read_bytes()
+    except (OSError, RuntimeError, ValueError) as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise InputError(source, "supplier.yaml", f"cannot be read: {_os_reason(exc)}") from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -235,17 +347,22 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
         problem = getattr(exc, "problem", None) or str(exc)
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
-        raise InputError(source, "YAML", f"{problem}{where} (only plain YAML is accepted)") from None
+        raise InputError(source, "YAML", f"{console_safe(problem)}{where} (only plain YAML is accepted)") from None
     if not isinstance(data, dict):
         raise InputError(source, "supplier.yaml", "expected a mapping of manifest fields")
+    _check_numbers(source, data, [])
     schema = yaml.safe_load(Path(schema_path).read_text(encoding="utf-8"))
     validator = jsonschema.Draft202012Validator(schema)
-    errors = sorted(validator.iter_errors(data), key=lambda e: (list(e.absolute_path), e.message))
+    errors = sorted(validator.iter_errors(data), key=lambda e: (list(map(str, e.absolute_path)), e.message))
     if errors:
         err = errors[0]
-        where = ".".join(str(p) for p in err.absolute_path) or "(top level)"
-        message = err.message if len(err.message) <= 160 else err.message[:157] + "..."
-        raise InputError(source, where, message)
+        message = console_safe(err.message)
+        message = message if len(message) <= 160 else message[:157] + "..."
+        raise InputError(source, _path_of(list(err.absolute_path)), message)
+    for fieldname, value in [("manufacturer", data["manufacturer"])] + [
+            (f"positions.{pos}.{f}", p[f]) for pos, p in sorted(data["positions"].items()) for f in ("model", "size")]:
+        if not normalise_name(value):
+            raise InputError(source, fieldname, "is blank (white space or invisible characters only)")
 
     seen: dict[str, str] = {}
     positions = {}
@@ -256,8 +373,8 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
         files = tuple(_check_file(supplier_dir, pos, name, max_file_bytes, seen) for name in p["files"])
         positions[pos] = PositionSpec(
             position=pos,
-            model=p["model"],
-            size=p["size"],
+            model=visible(p["model"]),
+            size=visible(p["size"]),
             diameter_m=float(p.get("diameter_m", _DEFAULT_DIAMETER_M[pos])),
             mass_kg=float(p["mass_kg"]),
             drop_height_m=float(p["drop_height_m"]),
@@ -269,19 +386,41 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
         supplier=supplier_dir.name,
         path=source,
         sha256=hashlib.sha256(raw).hexdigest(),
-        manufacturer=data["manufacturer"],
-        contact=data.get("contact", ""),
-        notes=data.get("notes", ""),
+        manufacturer=visible(data["manufacturer"]),
+        contact=visible(data.get("contact", "")),
+        notes=visible(data.get("notes", "")),
         positions=positions,
+        manufacturer_key=normalise_name(data["manufacturer"]),
+        text_flags=_text_flags(data),
     )
+
+
+def try_load_manifest(supplier_dir: str | Path, schema_path: str | Path, *,
+                      max_file_bytes: int = 64 * 2**20) -> Manifest | InputError:
+    """:func:`load_manifest` that never raises: any failure is returned as an :class:`InputError`.
+
+    Manifests are read while the workflow is built, so an exception of any kind escaping here would
+    stop every supplier's run; a failure the checks above did not foresee becomes this supplier's
+    rejection, naming the exception.
+    """
+    supplier_dir = Path(supplier_dir)
+    try:
+        return load_manifest(supplier_dir, schema_path, max_file_bytes=max_file_bytes)
+    except InputError as exc:
+        return exc
+    except RecursionError:
+        return InputError((supplier_dir / MANIFEST_NAME).as_posix(), "YAML", "nested too deeply")
+    except Exception as exc:  # noqa: BLE001 - one supplier's folder must never stop the others
+        return InputError((supplier_dir / MANIFEST_NAME).as_posix(), "supplier.yaml",
+                          f"could not be read ({console_safe(type(exc).__name__)}: {console_safe(exc)[:200]})")
 
 
 def manifest_record(supplier_dir: str | Path, schema_path: str | Path, *, max_file_bytes: int) -> dict:
     """The ``results/manifests/<supplier>.json`` record: the manifest, or why it was rejected."""
     supplier_dir = Path(supplier_dir)
-    try:
-        return load_manifest(supplier_dir, schema_path, max_file_bytes=max_file_bytes).to_dict()
-    except InputError as exc:
-        return {"supplier": supplier_dir.name, "status": "rejected", "reason": str(exc),
-                "manifest_path": (supplier_dir / MANIFEST_NAME).as_posix(), "manufacturer": "",
-                "contact": "", "notes": "", "positions": {}}
+    m = try_load_manifest(supplier_dir, schema_path, max_file_bytes=max_file_bytes)
+    if not isinstance(m, InputError):
+        return m.to_dict()
+    return {"supplier": supplier_dir.name, "status": "rejected", "reason": str(m),
+            "manifest_path": (supplier_dir / MANIFEST_NAME).as_posix(), "manufacturer": "",
+            "manufacturer_key": "", "text_flags": [], "contact": "", "notes": "", "positions": {}}

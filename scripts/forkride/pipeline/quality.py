@@ -8,6 +8,13 @@ from __future__ import annotations
 
 import math
 
+from forkride.identify.plausibility import method_disagreement
+
+#: Flags of the signal itself (clipping, interference, dropouts, methods disagreeing): they bias k and
+#: c, so a strict run fails on them.
+SIGNAL_FLAG_CODES = frozenset({"clipped_plateau", "spectral_line", "dropout_repaired", "dropout_samples",
+                               "method_disagreement"})
+
 
 def _flag(code: str, message: str) -> dict:
     return {"code": code, "message": message}
@@ -63,6 +70,9 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
         nrmse = wf.get("nrmse")
         if nrmse is not None and nrmse > max_nrmse:
             flags.append(_flag("poor_fit", f"{name}: waveform fit NRMSE {nrmse:.3f} above {max_nrmse:g}"))
+        signal = list(drop["result"].get("signal_flags") or [])
+        signal += method_disagreement(drop["result"]["methods"], protocol["max_method_disagreement_rel"])
+        flags += [_flag(f["code"], f"{name}: {f['message']}") for f in signal]
     spread_max = protocol["max_repeat_spread_rel"]
     rec = combined.get("recommended", {})
     if rec.get("count", 0) >= 2:
@@ -72,3 +82,63 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
                 flags.append(_flag("repeat_spread", f"repeat drops disagree: {label} spread "
                                                     f"{spread:.1%} above {spread_max:.0%}"))
     return flags
+
+
+def supplier_items(manifests: dict, fits: dict) -> tuple[list[dict], dict]:
+    """Quality items across suppliers: hidden characters in supplier text and duplicates.
+
+    A supplier is a duplicate of an earlier one (by supplier id) when its manufacturer name is the
+    same after :func:`forkride.textsafe.normalise_name`, or when one of its accepted exports is
+    byte-for-byte an export of the earlier supplier (SHA-256 recorded by the fit stage). Folders that
+    are symlinks to another supplier's are refused at discovery. The duplicate is flagged, not
+    dropped: the report shows it, and ``duplicate_of`` tells downstream which supplier it repeats.
+
+    Parameters
+    ----------
+    manifests : dict
+        supplier -> manifest record.
+    fits : dict
+        (supplier, position) -> fit record.
+
+    Returns
+    -------
+    items : list of dict
+        Quality items (``supplier``, ``item``, ``kind``, ``status`` = ``flagged``, ``reason``, ``code``).
+    duplicate_of : dict
+        supplier -> the earlier supplier it duplicates.
+    """
+    items, duplicate_of = [], {}
+    names: dict[str, str] = {}
+    for supplier, man in sorted(manifests.items()):
+        if man.get("status") != "accepted":
+            continue
+        for flag in man.get("text_flags") or []:
+            items.append({"supplier": supplier, "item": man["manifest_path"], "kind": "supplier text",
+                          "status": "flagged", "code": flag["code"], "reason": flag["message"]})
+        key = man.get("manufacturer_key") or ""
+        if key in names:
+            first = names[key]
+            duplicate_of.setdefault(supplier, first)
+            items.append({"supplier": supplier, "item": man["manifest_path"], "kind": "duplicate",
+                          "status": "flagged", "code": "duplicate_manufacturer",
+                          "reason": f"manufacturer {man['manufacturer']!r} is the same name as supplier "
+                                    f"{first}'s ({manifests[first]['manufacturer']!r}) once normalised: "
+                                    "not an independent supplier"})
+        elif key:
+            names[key] = supplier
+    digests: dict[str, tuple[str, str]] = {}
+    for (supplier, _pos), fit in sorted(fits.items()):
+        for drop in fit.get("drops") or []:
+            digest = drop.get("sha256")
+            if not digest:
+                continue
+            if digest in digests and digests[digest][0] != supplier:
+                first, path = digests[digest]
+                duplicate_of.setdefault(supplier, first)
+                items.append({"supplier": supplier, "item": drop["path"], "kind": "duplicate",
+                              "status": "flagged", "code": "duplicate_export",
+                              "reason": f"byte-for-byte the same as {path} of supplier {first}: "
+                                        "not independent data"})
+            else:
+                digests.setdefault(digest, (supplier, drop["path"]))
+    return items, duplicate_of

@@ -44,7 +44,8 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
     max_file_bytes : int
         Size cap passed to the readers.
     strict : bool
-        Raise :class:`StrictModeError` on the first rejected item instead of recording it.
+        Raise :class:`StrictModeError` on the first rejected item, or signal flag
+        (:data:`forkride.pipeline.quality.SIGNAL_FLAG_CODES`), instead of recording it.
 
     Returns
     -------
@@ -56,7 +57,7 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
     from forkride import identify
     from forkride.exports import readers
     from forkride.pipeline.manifest import sha256_file
-    from forkride.pipeline.quality import fit_flags
+    from forkride.pipeline.quality import SIGNAL_FLAG_CODES, fit_flags
 
     supplier = manifest["supplier"]
     base = {"supplier": supplier, "position": position, "drops": [], "combined": {},
@@ -81,7 +82,10 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
             try:
                 drop["sha256"] = sha256_file(f["path"])
                 rec = readers.read(f["path"], fs_hz=spec["fs_hz"], units=spec["units"], max_bytes=max_file_bytes)
-                result = identify.identify_record(rec, mass_kg=spec["mass_kg"], drop_height_m=spec["drop_height_m"])
+                result = identify.identify_record(
+                    rec, mass_kg=spec["mass_kg"], drop_height_m=spec["drop_height_m"],
+                    natural_frequency_band_hz=protocol["natural_frequency_band_hz"],
+                    max_nrmse=protocol["max_nrmse"], max_ci_rel=protocol["max_ci_rel"])
             except InputError as exc:
                 drop.update(status="rejected", reason=str(exc))
             except Exception as exc:  # noqa: BLE001 - one unreadable file must not cost the others
@@ -110,6 +114,11 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
             "model": f"{spec['model']} {spec['size']}", "source": "fitted"}
     flags = fit_flags(tire=tire, spec=spec, combined=combined, drops=[d for _, d in accepted],
                       protocol=protocol, reference_mass_kg=float(reference_tires[position]["mass_kg"]))
+    for flag in flags:
+        if flag["code"] in SIGNAL_FLAG_CODES:
+            log.warning("flagged %s %s tire: %s", supplier, position, flag["message"])
+            if strict:
+                raise StrictModeError(flag["message"])
     first_rec, first_drop = accepted[0]
     val = identify.validation_trace(first_rec, spec["mass_kg"], spec["drop_height_m"], tire["k_n_per_m"],
                                     tire["c_n_s_per_m"])

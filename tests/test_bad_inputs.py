@@ -103,7 +103,11 @@ def bad_manifest(corpus):
 
 
 def _position(bad_manifest, e):
-    return bad_manifest.positions[e["position"]]
+    """The manifest position listing the case's file (most live in the bad-files supplier)."""
+    if e["supplier"] == BAD:
+        return bad_manifest.positions[e["position"]]
+    raw = bad_manifest.path.rsplit("/", 2)[0]
+    return load_manifest(Path(raw) / e["supplier"], SCHEMA, max_file_bytes=MAX_BYTES).positions[e["position"]]
 
 
 # --------------------------------------------------------------------------------------------- #
@@ -120,8 +124,17 @@ def test_corpus_covers_the_acceptance_list():
     for kind in ["empty", "truncated", "binary", "utf-8", "nan", "non-monotonic", "unit", "overload",
                  "clipped", "1 impact", "no impact", "sample rate", "required", "additional properties",
                  "not of type", "middle", "duplicate", "<script>", "file:///", "url(", "'..'",
-                 "absolute", "symlink", "cap", "announces", "constructor", "slug"]:
+                 "absolute", "symlink", "cap", "announces", "constructor", "slug",
+                 # issue 13: contained failures, hidden text, duplicates, signal faults, the run
+                 "nested deeper", "nodes", "mapping key is a list", "not a finite number", "nul byte",
+                 "symlink loop", "right-to-left", "zero-width", "ansi", "is blank", "same name as",
+                 "byte-for-byte", "not an independent supplier", "mains hum", "dropout", "differ by",
+                 "disagree", "hidden entry", "stray file"]:
         assert kind in text, kind
+    # every signal fault in every export format
+    signal = {(e["reason"], e["format"]) for e in EXPECTED.values() if e["stage"] == "signal"}
+    for reason in ("clipped", "line of", "dropout"):
+        assert {f for r, f in signal if r == reason} == {"delimited", "pulse", "uff58", "uff58b"}, reason
     size = sum(p.stat().st_size for p in make_corpus.SUPPLIERS.rglob("*") if p.is_file())
     assert size <= 3 * 2**20
     for e in EXPECTED.values():
@@ -207,6 +220,110 @@ def test_good_files_of_the_bad_supplier_still_accepted(bad_manifest):
             assert not Path(f.path).is_symlink() and Path(f.path).is_file()
 
 
+@pytest.mark.parametrize("item, e", _by_stage("signal"))
+def test_signal_fault_flagged_by_identification(corpus, bad_manifest, item, e):
+    """Faults that bias k and c while the fit looks good (soft clipping, hum, dropouts) are flagged."""
+    from forkride import identify
+
+    raw, _, _ = corpus
+    spec = _position(bad_manifest, e)
+    path = raw / e["supplier"] / e["file"]
+    record = readers.read(path, fs_hz=spec.fs_hz, units=spec.units, max_bytes=MAX_BYTES)
+    result = identify.identify_record(record, mass_kg=spec.mass_kg, drop_height_m=spec.drop_height_m)
+    messages = [f["message"] for f in result["signal_flags"]]
+    assert any(reason_ok(m, e["reason"]) for m in messages), (e["case"], messages)
+    # a dropout is mended, never read as an inverted sensor: the tire is still found
+    if "dropout" in e["case"]:
+        k_true = make_corpus.TIRE[e["position"]][0]
+        assert result["recommended"]["k"] == pytest.approx(k_true, rel=0.05)
+
+
+@pytest.fixture(scope="module")
+def signal_fits(corpus):
+    from forkride.pipeline import stages
+
+    raw, _, _ = corpus
+    cwd = os.getcwd()
+    os.chdir(raw.parent)
+    try:
+        record = manifest_record(Path("raw_data") / "zz-s-signal", SCHEMA, max_file_bytes=MAX_BYTES)
+        fits = {pos: stages.fit_position(record, pos, reference_tires=CONFIG["reference_tires"],
+                                         protocol=CONFIG["protocol"], max_file_bytes=MAX_BYTES)[0]
+                for pos in ("front", "rear")}
+    finally:
+        os.chdir(cwd)
+    return record, fits
+
+
+def test_signal_faults_listed_in_quality_with_their_file(signal_fits):
+    from forkride import compare
+
+    record, fits = signal_fits
+    quality = compare.quality_items({"zz-s-signal": record}, {("zz-s-signal", p): f for p, f in fits.items()}, [])
+    problems = []
+    for item, e in EXPECTED.items():
+        if e["supplier"] != "zz-s-signal" or e["stage"] not in ("signal", "flagged"):
+            continue
+        got = [q for q in quality["items"] if q["item"] == item and q["status"] == "flagged"]
+        if not any(reason_ok(q["reason"], e["reason"]) for q in got):
+            problems.append(f"{item}: expected flagged {e['reason']!r}, got {[q['reason'] for q in got]}")
+    assert problems == []
+
+
+def test_strict_fails_on_a_signal_flag(corpus):
+    from forkride.pipeline import stages
+
+    raw, _, _ = corpus
+    cwd = os.getcwd()
+    os.chdir(raw.parent)
+    try:
+        record = manifest_record(Path("raw_data") / "zz-s-signal", SCHEMA, max_file_bytes=MAX_BYTES)
+        with pytest.raises(stages.StrictModeError, match="clipped|line of|dropout|differ by"):
+            stages.fit_position(record, "front", reference_tires=CONFIG["reference_tires"],
+                                protocol=CONFIG["protocol"], max_file_bytes=MAX_BYTES, strict=True)
+    finally:
+        os.chdir(cwd)
+
+
+def test_duplicates_and_hidden_text_flagged_across_suppliers(corpus, tmp_path):
+    """Same normalised name as another supplier, exports byte-identical to another's, bidi text."""
+    from forkride import compare
+    from forkride.pipeline import stages
+
+    raw, _, _ = corpus
+    demo = REPO / "raw_data"
+    work = tmp_path / "raw_data"
+    shutil.copytree(demo, work, symlinks=True)
+    quality_cases = {item: e for item, e in EXPECTED.items() if e["stage"] == "quality"}
+    names = {e["supplier"] for e in quality_cases.values()} | {"zz-hostile-html"}
+    for name in names:
+        shutil.copytree(raw / name, work / name)
+    cwd = os.getcwd()
+    os.chdir(tmp_path)
+    try:
+        ids, refused = discover_suppliers(Path("raw_data"))
+        manifests = {s: manifest_record(Path("raw_data") / s, SCHEMA, max_file_bytes=MAX_BYTES) for s in ids}
+        fits = {}
+        for s in names:  # the fit stage records each export's SHA-256
+            fits[(s, "front")] = stages.fit_position(manifests[s], "front", reference_tires=CONFIG["reference_tires"],
+                                                     protocol=CONFIG["protocol"], max_file_bytes=MAX_BYTES)[0]
+    finally:
+        os.chdir(cwd)
+    quality = compare.quality_items(manifests, fits, refused)
+    problems = []
+    for item, e in quality_cases.items():
+        got = [q for q in quality["items"] if q["item"] == item and q["status"] == "flagged"]
+        if not any(reason_ok(q["reason"], e["reason"]) for q in got):
+            problems.append(f"{item}: expected flagged {e['reason']!r}, got {[q['reason'] for q in got]}")
+    assert problems == []
+    assert quality["duplicate_of"] == {"zz-q-zero-width": "softgrip", "zz-q-same-name": "duraroll",
+                                       "zz-q-copied-exports": "zz-hostile-html"}
+    # the demo suppliers themselves are not flagged, and hidden characters are shown, not kept
+    assert not any(q["status"] == "flagged" and q["supplier"] in ("softgrip", "duraroll") for q in quality["items"])
+    assert manifests["zz-q-rtl-override"]["manufacturer"] == "Evil <U+202E>Tyres Co"
+    assert "\u202e" not in json.dumps(manifests, ensure_ascii=False)
+
+
 # --------------------------------------------------------------------------------------------- #
 # manifests and supplier folders
 
@@ -283,6 +400,7 @@ def test_unsafe_and_escaping_supplier_folders_refused(corpus):
         key = f"{raw.as_posix()}/{e['supplier']}"
         assert key in got, (key, sorted(got))
         assert reason_ok(got[key]["reason"], e["reason"]), got[key]
+        assert got[key]["status"] == e["status"], got[key]
         assert e["supplier"] not in ids
     expected_ids = sorted({e["supplier"] for e in EXPECTED.values() if e["stage"] != "folder"})
     assert ids == expected_ids
@@ -355,6 +473,8 @@ def test_cli_fit_bad_file_one_line_exit_2(corpus, bad_manifest, item, e, capsys)
     args = ["fit", str(path), "--mass", str(spec.mass_kg), "--drop-height", str(spec.drop_height_m)]
     if spec.units:
         args += ["--units", spec.units]
+    if spec.fs_hz:
+        args += ["--fs", str(spec.fs_hz)]
     code = cli.main(args)
     out, err = capsys.readouterr()
     assert code == 2

@@ -1,8 +1,10 @@
 # Expected outcome of every item of the bad-input corpus, keyed by the item as it appears in
 # results/quality.json (raw_data: raw_data). Written by make_corpus.py; do not edit by hand.
 # stage: where it must be refused (reader: forkride.exports.readers.read; identify:
-# forkride.identify.identify_record; reference: manifest file check; manifest: load_manifest;
-# folder: supplier discovery); accepted/flagged items must keep their results.
+# forkride.identify.identify_record; signal: flagged by identify_record's signal checks;
+# reference: manifest file check; manifest: load_manifest; folder: supplier discovery;
+# quality: flagged across suppliers by compare.quality_items); accepted/flagged items must
+# keep their results.
 # reason: a substring of the reason; field: the InputError field.
 # test_time: made by make_corpus.install() (symlinks, sparse files), not committed.
 # unit_only: a variant of another case, left out of workflow runs (install(workflow=True)).
@@ -485,7 +487,9 @@ cases:
     case: zz-bad-files:rear_units_conflict.csv
     supplier: zz-bad-files
     status: rejected
-    reason: but 'm/s^2' was given
+    reason:
+    - but 'm/s^2' was given
+    - disagree
     stage: reader
     format: delimited
     what: file says g, the manifest says m/s^2 for the rear tire
@@ -604,6 +608,67 @@ cases:
     file: huge.csv
     position: front
     test_time: true
+  raw_data/zz-bad-files/loop.csv:
+    case: zz-bad-files:loop.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: symlink loop
+    stage: reference
+    format: reference
+    what: a file that is a symlink to itself (made at install)
+    file: loop.csv
+    position: front
+    test_time: true
+  front\x00.csv:
+    case: zz-bad-files:front\x00.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: control characters
+    stage: reference
+    format: reference
+    what: file name holding a NUL byte
+    file: front\x00.csv
+    position: front
+  ok.csv\n\x1b[2J\x1b[31mrejected everything.csv:
+    case: zz-bad-files:ok.csv\n\x1b[2J\x1b[31mrejected everything.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: control characters
+    stage: reference
+    format: reference
+    what: file name with a newline and ANSI escapes (clear screen, red)
+    file: ok.csv\n\x1b[2J\x1b[31mrejected everything.csv
+    position: front
+  front_<U+202E>vsc.drop1.csv:
+    case: zz-bad-files:front_<U+202E>vsc.drop1.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: bidirectional control characters
+    stage: reference
+    format: reference
+    what: 'file name with a right-to-left override (U+202E): shown reversed'
+    file: front_<U+202E>vsc.drop1.csv
+    position: front
+  front<U+200B>_drop1.csv:
+    case: zz-bad-files:front<U+200B>_drop1.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: zero-width characters
+    stage: reference
+    format: reference
+    what: file name with a zero-width space
+    file: front<U+200B>_drop1.csv
+    position: front
+  raw_data/zz-bad-files/two_rates.csv:
+    case: zz-bad-files:two_rates.csv
+    supplier: zz-bad-files
+    status: rejected
+    reason: disagree
+    stage: reader
+    format: delimited
+    what: header states 2000 Hz and also a 480 us interval (2083 Hz)
+    file: two_rates.csv
+    position: front
   raw_data/zz-bad-files/supplier.yaml:
     case: zz-bad-files
     supplier: zz-bad-files
@@ -820,6 +885,130 @@ cases:
     what: a 300 KiB supplier.yaml (made at install)
     field: supplier.yaml
     test_time: true
+  raw_data/zz-m-deep-notes/supplier.yaml:
+    case: zz-m-deep-notes
+    supplier: zz-m-deep-notes
+    status: rejected
+    reason: nested deeper than
+    stage: manifest
+    format: manifest
+    what: notes nested 3,000 levels deep (RecursionError)
+    field: YAML
+  raw_data/zz-m-deep-block/supplier.yaml:
+    case: zz-m-deep-block
+    supplier: zz-m-deep-block
+    status: rejected
+    reason: nested deeper than
+    stage: manifest
+    format: manifest
+    what: block mappings nested 400 levels deep
+    field: YAML
+    unit_only: true
+  raw_data/zz-m-many-nodes/supplier.yaml:
+    case: zz-m-many-nodes
+    supplier: zz-m-many-nodes
+    status: rejected
+    reason: nodes
+    stage: manifest
+    format: manifest
+    what: a list of 6,000 items (bounded number of YAML nodes)
+    field: YAML
+  raw_data/zz-m-list-key/supplier.yaml:
+    case: zz-m-list-key
+    supplier: zz-m-list-key
+    status: rejected
+    reason: mapping key is a list
+    stage: manifest
+    format: manifest
+    what: 'a YAML mapping key that is a list (TypeError: unhashable)'
+    field: YAML
+  raw_data/zz-m-map-key/supplier.yaml:
+    case: zz-m-map-key
+    supplier: zz-m-map-key
+    status: rejected
+    reason: mapping key is a mapping
+    stage: manifest
+    format: manifest
+    what: a YAML mapping key that is a mapping
+    field: YAML
+    unit_only: true
+  raw_data/zz-m-int-key/supplier.yaml:
+    case: zz-m-int-key
+    supplier: zz-m-int-key
+    status: rejected
+    reason: keys must be plain text
+    stage: manifest
+    format: manifest
+    what: an integer mapping key
+    field: YAML
+    unit_only: true
+  raw_data/zz-m-nan-diameter/supplier.yaml:
+    case: zz-m-nan-diameter
+    supplier: zz-m-nan-diameter
+    status: rejected
+    reason: not a finite number
+    stage: manifest
+    format: manifest
+    what: 'diameter_m: .nan (passes the bounds, fails the ride job)'
+    field: positions.front.diameter_m
+  raw_data/zz-m-nan-mass/supplier.yaml:
+    case: zz-m-nan-mass
+    supplier: zz-m-nan-mass
+    status: rejected
+    reason: not a finite number
+    stage: manifest
+    format: manifest
+    what: 'mass_kg: .nan (was ''ufunc isfinite not supported'')'
+    field: positions.front.mass_kg
+  raw_data/zz-m-inf-height/supplier.yaml:
+    case: zz-m-inf-height
+    supplier: zz-m-inf-height
+    status: rejected
+    reason: not a finite number
+    stage: manifest
+    format: manifest
+    what: 'drop_height_m: -.inf'
+    field: positions.front.drop_height_m
+    unit_only: true
+  raw_data/zz-m-overflow-fs/supplier.yaml:
+    case: zz-m-overflow-fs
+    supplier: zz-m-overflow-fs
+    status: rejected
+    reason: not a finite number
+    stage: manifest
+    format: manifest
+    what: 'fs_hz: 1.0e+999 (reads as infinity)'
+    field: positions.front.fs_hz
+    unit_only: true
+  raw_data/zz-m-blank-name/supplier.yaml:
+    case: zz-m-blank-name
+    supplier: zz-m-blank-name
+    status: rejected
+    reason: is blank
+    stage: manifest
+    format: manifest
+    what: manufacturer name of three spaces
+    field: manufacturer
+  raw_data/zz-m-invisible-name/supplier.yaml:
+    case: zz-m-invisible-name
+    supplier: zz-m-invisible-name
+    status: rejected
+    reason: is blank
+    stage: manifest
+    format: manifest
+    what: manufacturer name of zero-width characters only
+    field: manufacturer
+    unit_only: true
+  raw_data/zz-m-blank-model/supplier.yaml:
+    case: zz-m-blank-model
+    supplier: zz-m-blank-model
+    status: rejected
+    reason: is blank
+    stage: manifest
+    format: manifest
+    what: tire model of one space
+    field: positions.front.model
+    unit_only: true
   raw_data/zz-hostile-html/supplier.yaml:
     case: zz-hostile-html
     supplier: zz-hostile-html
@@ -900,3 +1089,283 @@ cases:
     format: uff58b
     what: drop height 0.40 m against the protocol 0.25 m
     position: front
+  raw_data/zz-s-signal/clipped_delimited.csv:
+    case: zz-s-signal:clipped_delimited.csv
+    supplier: zz-s-signal
+    status: flagged
+    reason: clipped
+    stage: signal
+    format: delimited
+    what: clipped at 80 % of its first peak, noise on top (no flat top) (delimited)
+    file: clipped_delimited.csv
+    position: front
+  raw_data/zz-s-signal/hum_delimited.csv:
+    case: zz-s-signal:hum_delimited.csv
+    supplier: zz-s-signal
+    status: flagged
+    reason: line of
+    stage: signal
+    format: delimited
+    what: 0.5 g of 50 Hz mains hum (delimited)
+    file: hum_delimited.csv
+    position: front
+  raw_data/zz-s-signal/dropout_delimited.csv:
+    case: zz-s-signal:dropout_delimited.csv
+    supplier: zz-s-signal
+    status: flagged
+    reason: dropout
+    stage: signal
+    format: delimited
+    what: one -200 g dropout sample (was read as an inverted sensor) (delimited)
+    file: dropout_delimited.csv
+    position: front
+  raw_data/zz-s-signal/clipped_pulse.txt:
+    case: zz-s-signal:clipped_pulse.txt
+    supplier: zz-s-signal
+    status: flagged
+    reason: clipped
+    stage: signal
+    format: pulse
+    what: clipped at 80 % of its first peak, noise on top (no flat top) (pulse)
+    file: clipped_pulse.txt
+    position: front
+  raw_data/zz-s-signal/hum_pulse.txt:
+    case: zz-s-signal:hum_pulse.txt
+    supplier: zz-s-signal
+    status: flagged
+    reason: line of
+    stage: signal
+    format: pulse
+    what: 0.5 g of 50 Hz mains hum (pulse)
+    file: hum_pulse.txt
+    position: front
+  raw_data/zz-s-signal/dropout_pulse.txt:
+    case: zz-s-signal:dropout_pulse.txt
+    supplier: zz-s-signal
+    status: flagged
+    reason: dropout
+    stage: signal
+    format: pulse
+    what: one -200 g dropout sample (was read as an inverted sensor) (pulse)
+    file: dropout_pulse.txt
+    position: front
+  raw_data/zz-s-signal/clipped_uff58.uff:
+    case: zz-s-signal:clipped_uff58.uff
+    supplier: zz-s-signal
+    status: flagged
+    reason: clipped
+    stage: signal
+    format: uff58
+    what: clipped at 80 % of its first peak, noise on top (no flat top) (uff58)
+    file: clipped_uff58.uff
+    position: rear
+  raw_data/zz-s-signal/hum_uff58.uff:
+    case: zz-s-signal:hum_uff58.uff
+    supplier: zz-s-signal
+    status: flagged
+    reason: line of
+    stage: signal
+    format: uff58
+    what: 0.5 g of 50 Hz mains hum (uff58)
+    file: hum_uff58.uff
+    position: rear
+  raw_data/zz-s-signal/dropout_uff58.uff:
+    case: zz-s-signal:dropout_uff58.uff
+    supplier: zz-s-signal
+    status: flagged
+    reason: dropout
+    stage: signal
+    format: uff58
+    what: one -200 g dropout sample (was read as an inverted sensor) (uff58)
+    file: dropout_uff58.uff
+    position: rear
+  raw_data/zz-s-signal/clipped_uff58b.uff:
+    case: zz-s-signal:clipped_uff58b.uff
+    supplier: zz-s-signal
+    status: flagged
+    reason: clipped
+    stage: signal
+    format: uff58b
+    what: clipped at 80 % of its first peak, noise on top (no flat top) (uff58b)
+    file: clipped_uff58b.uff
+    position: rear
+  raw_data/zz-s-signal/hum_uff58b.uff:
+    case: zz-s-signal:hum_uff58b.uff
+    supplier: zz-s-signal
+    status: flagged
+    reason: line of
+    stage: signal
+    format: uff58b
+    what: 0.5 g of 50 Hz mains hum (uff58b)
+    file: hum_uff58b.uff
+    position: rear
+  raw_data/zz-s-signal/dropout_uff58b.uff:
+    case: zz-s-signal:dropout_uff58b.uff
+    supplier: zz-s-signal
+    status: flagged
+    reason: dropout
+    stage: signal
+    format: uff58b
+    what: one -200 g dropout sample (was read as an inverted sensor) (uff58b)
+    file: dropout_uff58b.uff
+    position: rear
+  raw_data/zz-s-signal/supplier.yaml:
+    case: zz-s-signal
+    supplier: zz-s-signal
+    status: accepted
+    reason: ''
+    stage: manifest
+    format: manifest
+    what: manifest of the signal-fault supplier
+  zz-s-signal front tire:
+    case: zz-s-signal:front tire
+    supplier: zz-s-signal
+    status: flagged
+    reason: differ by
+    stage: flagged
+    format: quality
+    what: the waveform fit and the flight-time restitution disagree (protocol.max_method_disagreement_rel)
+    position: front
+  zz-s-signal rear tire:
+    case: zz-s-signal:rear tire
+    supplier: zz-s-signal
+    status: flagged
+    reason: differ by
+    stage: flagged
+    format: quality
+    what: the waveform fit and the flight-time restitution disagree (protocol.max_method_disagreement_rel)
+    position: rear
+  raw_data/zz-r-disagree/fs_header.csv:
+    case: zz-r-disagree:fs_header.csv
+    supplier: zz-r-disagree
+    status: rejected
+    reason: disagree
+    stage: reader
+    format: delimited
+    what: header 2000 Hz, manifest fs_hz 2500
+    file: fs_header.csv
+    position: front
+  raw_data/zz-r-disagree/fs_time.csv:
+    case: zz-r-disagree:fs_time.csv
+    supplier: zz-r-disagree
+    status: rejected
+    reason: disagree
+    stage: reader
+    format: delimited
+    what: time column 2000 Hz, manifest fs_hz 2500
+    file: fs_time.csv
+    position: front
+  raw_data/zz-r-disagree/fs.txt:
+    case: zz-r-disagree:fs.txt
+    supplier: zz-r-disagree
+    status: rejected
+    reason: disagree
+    stage: reader
+    format: pulse
+    what: X-Axis delta 0.5 ms (2000 Hz), manifest fs_hz 2500
+    file: fs.txt
+    position: front
+  raw_data/zz-r-disagree/fs.uff:
+    case: zz-r-disagree:fs.uff
+    supplier: zz-r-disagree
+    status: rejected
+    reason: disagree
+    stage: reader
+    format: uff58b
+    what: abscissa 2000 Hz, manifest fs_hz 2500
+    file: fs.uff
+    position: front
+  raw_data/zz-r-disagree/units.txt:
+    case: zz-r-disagree:units.txt
+    supplier: zz-r-disagree
+    status: rejected
+    reason: disagree
+    stage: reader
+    format: pulse
+    what: file states m/s^2, the manifest says g
+    file: units.txt
+    position: rear
+  raw_data/zz-r-disagree/units.uff:
+    case: zz-r-disagree:units.uff
+    supplier: zz-r-disagree
+    status: rejected
+    reason: disagree
+    stage: reader
+    format: uff58
+    what: file states m/s^2, the manifest says g
+    file: units.uff
+    position: rear
+  raw_data/zz-r-disagree/supplier.yaml:
+    case: zz-r-disagree
+    supplier: zz-r-disagree
+    status: accepted
+    reason: ''
+    stage: manifest
+    format: manifest
+    what: manifest whose fs_hz and units disagree with the files
+  raw_data/zz-q-zero-width/supplier.yaml:
+    case: zz-q-zero-width
+    supplier: zz-q-zero-width
+    status: flagged
+    reason: same name as supplier softgrip
+    stage: quality
+    format: manifest
+    what: a zero-width space makes a second 'SoftGrip Elastomers' (demo supplier)
+  raw_data/zz-q-same-name/supplier.yaml:
+    case: zz-q-same-name
+    supplier: zz-q-same-name
+    status: flagged
+    reason: same name as supplier duraroll
+    stage: quality
+    format: manifest
+    what: another folder claiming DuraRoll GmbH (case, non-breaking and doubled spaces)
+  raw_data/zz-q-rtl-override/supplier.yaml:
+    case: zz-q-rtl-override
+    supplier: zz-q-rtl-override
+    status: flagged
+    reason: bidirectional control characters
+    stage: quality
+    format: manifest
+    what: 'manufacturer with a right-to-left override (U+202E): shown as <U+202E>, flagged'
+  raw_data/zz-q-copied-exports/front_drop1.uff:
+    case: zz-q-copied-exports
+    supplier: zz-q-copied-exports
+    status: flagged
+    reason: byte-for-byte the same as
+    stage: quality
+    format: manifest
+    what: byte-for-byte copy of another supplier's export
+  raw_data/.hidden-supplier:
+    case: .hidden-supplier
+    supplier: .hidden-supplier
+    status: skipped
+    reason: hidden entry
+    stage: folder
+    format: manifest
+    what: a hidden folder (name starting with '.') is skipped, and said so
+  raw_data/zz-stray-notes.txt:
+    case: zz-stray-notes.txt
+    supplier: zz-stray-notes.txt
+    status: skipped
+    reason: not a supplier folder
+    stage: folder
+    format: manifest
+    what: a stray file in raw_data/ is skipped, and said so
+  raw_data/zz-loop:
+    case: zz-loop
+    supplier: zz-loop
+    status: rejected
+    reason: symlink loop
+    stage: folder
+    format: manifest
+    what: a supplier entry that is a symlink to itself (made at install)
+    test_time: true
+  raw_data/zz-sibling-link:
+    case: zz-sibling-link
+    supplier: zz-sibling-link
+    status: rejected
+    reason: not an independent supplier
+    stage: folder
+    format: manifest
+    what: a supplier folder that is a symlink to a sibling supplier (made at install)
+    test_time: true

@@ -28,6 +28,7 @@ import yaml
 
 from forkride import exports
 from forkride.identify import bounce
+from forkride.textsafe import console_safe
 
 HERE = Path(__file__).resolve().parent
 SUPPLIERS = HERE / "suppliers"
@@ -117,7 +118,7 @@ def _uff_num_pts_field(path: Path) -> str:
 @dataclasses.dataclass
 class Case:
     supplier: str
-    stage: str          # reader | identify | reference | manifest | folder | accepted | flagged
+    stage: str          # reader | identify | signal | reference | manifest | folder | quality | accepted | flagged
     reason: str | list  # substring the reason must contain (or a list of alternatives)
     fmt: str = ""       # delimited | pulse | uff58 | uff58b | manifest | reference
     file: str = ""      # file name in the supplier folder (export cases)
@@ -381,7 +382,7 @@ def write_bad_files(folder: Path, rng: np.random.Generator) -> dict:
         reason="1 impact(s) found", what="recording stopped 0.4 s after release: one impact only")
     exports.write_delimited(p / "rear_units_conflict.csv", short_r, units="g")
     add("rear", "rear_units_conflict.csv", stage="reader", fmt="delimited", field="units",
-        reason="but 'm/s^2' was given", what="file says g, the manifest says m/s^2 for the rear tire")
+        reason=["but 'm/s^2' was given", "disagree"], what="file says g, the manifest says m/s^2 for the rear tire")
 
     # a valid record that ends during a late, small bounce: the complete impacts must still be used,
     # and the identification must never crash on it (its own seed: the other files stay as they are)
@@ -413,6 +414,26 @@ def write_bad_files(folder: Path, rng: np.random.Generator) -> dict:
         what="symlink to a valid export outside the data folder (made at install)", test_time=True)
     add("front", "huge.csv", stage="reference", fmt="reference", reason=f"above the {MAX_FILE_MB} MiB cap",
         what=f"sparse file of {MAX_FILE_MB + 1} MiB (made at install)", test_time=True)
+    add("front", "loop.csv", stage="reference", fmt="reference", reason="symlink loop",
+        what="a file that is a symlink to itself (made at install)", test_time=True)
+    # names holding characters a terminal, a log or a PDF would act on: refused, listed escaped
+    for name, reason, what in [
+        ("front\x00.csv", "control characters", "file name holding a NUL byte"),
+        ("ok.csv\n\x1b[2J\x1b[31mrejected everything.csv", "control characters",
+         "file name with a newline and ANSI escapes (clear screen, red)"),
+        ("front_\u202evsc.drop1.csv", "bidirectional control characters",
+         "file name with a right-to-left override (U+202E): shown reversed"),
+        ("front\u200b_drop1.csv", "zero-width characters", "file name with a zero-width space"),
+    ]:
+        front.append(name)
+        case(supplier=BAD, file=console_safe(name), position="front", stage="reference", fmt="reference",
+             field="path-less", reason=reason, what=what)
+    # two sample rates in one header (reader side: refused once the readers compare them)
+    two = record("front", fs=READER_FS, duration=READER_S, seed=SEED + 2)
+    exports.write_delimited(p / "two_rates.csv", two, time_column=False,
+                            header_lines=["Drop test export", "Sample rate,2000 Hz", "Sample interval,0.00048 s"])
+    add("front", "two_rates.csv", stage="reader", fmt="delimited", reason="disagree",
+        what="header states 2000 Hz and also a 480 us interval (2083 Hz)")
 
     manifest = {
         "manufacturer": "Broken Exports Ltd",
@@ -521,6 +542,41 @@ def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
     supplier("zz-m-oversized", None, field="supplier.yaml", reason="manifest larger than",
              what="a 300 KiB supplier.yaml (made at install)", test_time=True)
 
+    # structure: bounded YAML, keys that are text; none of it may stop the run
+    supplier("zz-m-deep-notes", "manufacturer: Deep\nnotes: " + "[" * 3000 + "]" * 3000 + "\n" + GOOD_POSITION,
+             field="YAML", reason="nested deeper than", what="notes nested 3,000 levels deep (RecursionError)")
+    supplier("zz-m-deep-block", "manufacturer: Deep\nnotes:\n" + "".join(
+        " " * i + f"l{i}:\n" for i in range(1, 400)) + GOOD_POSITION, field="YAML", reason="nested deeper than",
+        what="block mappings nested 400 levels deep", unit_only=True)
+    supplier("zz-m-many-nodes", "manufacturer: Many\nnotes: [" + ", ".join(["x"] * 6000) + "]\n" + GOOD_POSITION,
+             field="YAML", reason="nodes", what="a list of 6,000 items (bounded number of YAML nodes)")
+    supplier("zz-m-list-key", "manufacturer: Keys\n? [front, rear]\n: both\n" + GOOD_POSITION, field="YAML",
+             reason="mapping key is a list", what="a YAML mapping key that is a list (TypeError: unhashable)")
+    supplier("zz-m-map-key", "manufacturer: Keys\n? {a: 1}\n: x\n" + GOOD_POSITION, field="YAML",
+             reason="mapping key is a mapping", what="a YAML mapping key that is a mapping", unit_only=True)
+    supplier("zz-m-int-key", "manufacturer: Keys\n1: one\n" + GOOD_POSITION, field="YAML",
+             reason="keys must be plain text", what="an integer mapping key", unit_only=True)
+    # numbers: NaN and infinities pass JSON Schema bounds (every comparison with NaN is false)
+    supplier("zz-m-nan-diameter", "manufacturer: NaN Diameter\n" + GOOD_POSITION.replace(
+        "    mass_kg:", "    diameter_m: .nan\n    mass_kg:"), field="positions.front.diameter_m",
+        reason="not a finite number", what="diameter_m: .nan (passes the bounds, fails the ride job)")
+    supplier("zz-m-nan-mass", "manufacturer: NaN Mass\n" + GOOD_POSITION.replace("58.1", ".nan"),
+             field="positions.front.mass_kg", reason="not a finite number",
+             what="mass_kg: .nan (was 'ufunc isfinite not supported')")
+    supplier("zz-m-inf-height", "manufacturer: Inf\n" + GOOD_POSITION.replace("0.25", "-.inf"),
+             field="positions.front.drop_height_m", reason="not a finite number", what="drop_height_m: -.inf",
+             unit_only=True)
+    supplier("zz-m-overflow-fs", "manufacturer: Overflow\n" + GOOD_POSITION.replace(
+        "    files:", "    fs_hz: 1.0e+999\n    files:"), field="positions.front.fs_hz", reason="not a finite number",
+        what="fs_hz: 1.0e+999 (reads as infinity)", unit_only=True)
+    # text: blank names
+    supplier("zz-m-blank-name", "manufacturer: '   '\n" + GOOD_POSITION, field="manufacturer", reason="is blank",
+             what="manufacturer name of three spaces")
+    supplier("zz-m-invisible-name", 'manufacturer: "\\u200b\\u2060 "\n' + GOOD_POSITION, field="manufacturer",
+             reason="is blank", what="manufacturer name of zero-width characters only", unit_only=True)
+    supplier("zz-m-blank-model", "manufacturer: Blank Model\n" + GOOD_POSITION.replace("model: Plain", "model: ' '"),
+             field="positions.front.model", reason="is blank", what="tire model of one space", unit_only=True)
+
 
 HOSTILE_HTML = {
     "manufacturer": '<script>alert("forkride")</script>Evil Tyres <b>&amp;</b> Co',
@@ -593,6 +649,145 @@ def write_hostile(root: Path, rng: np.random.Generator) -> None:
          reason="departs from the protocol", what="drop height 0.40 m against the protocol 0.25 m")
 
 
+#: Signal faults that bias k and c while the fit still looks good: short records at a lower rate
+#: (still a clean identification) to keep the corpus small.
+SIGNAL_FS = 4000
+SIGNAL_S = 0.9
+#: The writers of each export format, by the corpus' format name.
+WRITERS = {
+    "delimited": (".csv", lambda path, rec: exports.write_delimited(path, rec, time_column=False)),
+    "pulse": (".txt", exports.write_pulse),
+    "uff58": (".uff", lambda path, rec: exports.write_uff(path, rec)),
+    "uff58b": (".uff", lambda path, rec: exports.write_uff(path, rec, binary=True)),
+}
+
+
+def _manifest(d: Path, manufacturer: str, positions: dict, notes: str = "") -> None:
+    data = {"manufacturer": manufacturer, **({"notes": notes} if notes else {}), "positions": {
+        pos: {"model": "T1", "size": "7.00-12" if pos == "front" else "6.00-9", "mass_kg": TIRE[pos][2],
+              "drop_height_m": DROP_HEIGHT_M, **extra} for pos, extra in positions.items()}}
+    (d / "supplier.yaml").write_text(yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=10_000),
+                                     encoding="utf-8")
+
+
+def write_signal_cases(root: Path) -> None:
+    """One supplier whose drops carry signal faults in every export format: each drop is flagged."""
+    rng = np.random.default_rng(SEED + 3)
+    sid = "zz-s-signal"
+    d = root / sid
+    d.mkdir(parents=True)
+    files = {"front": [], "rear": []}
+    g = 9.80665
+    faults = {
+        "clipped": ("clipped", "clipped at 80 % of its first peak, noise on top (no flat top)"),
+        "hum": ("line of", "0.5 g of 50 Hz mains hum"),
+        "dropout": ("dropout", "one -200 g dropout sample (was read as an inverted sensor)"),
+    }
+    for fmt, pos in (("delimited", "front"), ("pulse", "front"), ("uff58", "rear"), ("uff58b", "rear")):
+        ext, write = WRITERS[fmt]
+        for fault, (reason, what) in faults.items():
+            rec = record(pos, fs=SIGNAL_FS, duration=SIGNAL_S, seed=int(rng.integers(2**31)))
+            a = rec.a.copy()
+            if fault == "clipped":
+                a = np.minimum(a, 0.8 * a.max()) + rng.normal(0.0, 0.5, len(a))
+            elif fault == "hum":
+                a = a + 0.5 * g * np.sin(2 * np.pi * 50.0 * rec.t + rng.uniform(0, 2 * np.pi))
+            else:
+                a[int(0.45 * len(a))] = -200.0 * g
+            name = f"{fault}_{fmt}{ext}"
+            write(d / name, with_a(rec, a))
+            files[pos].append(name)
+            case(supplier=sid, file=name, position=pos, stage="signal", status="flagged", fmt=fmt,
+                 reason=reason, what=f"{what} ({fmt})")
+    _manifest(d, "Noisy Signals Ltd", {pos: {"files": f} for pos, f in files.items()},
+              notes="Drops with faults that bias k and c: each must be flagged.")
+    case(supplier=sid, stage="manifest", fmt="manifest", status="accepted", reason="",
+         what="manifest of the signal-fault supplier")
+    for pos in ("front", "rear"):
+        case(supplier=sid, position=pos, stage="flagged", status="flagged", fmt="quality", id=f"{sid}:{pos} tire",
+             reason="differ by", what="the waveform fit and the flight-time restitution disagree "
+                                      "(protocol.max_method_disagreement_rel)")
+
+
+def write_disagreement_cases(root: Path) -> None:
+    """Manifest fs_hz and units disagreeing with what the files state (reader side)."""
+    rng = np.random.default_rng(SEED + 4)
+    sid = "zz-r-disagree"
+    d = root / sid
+    d.mkdir(parents=True)
+    files = {"front": [], "rear": []}
+
+    def rec(pos):
+        return record(pos, fs=READER_FS, duration=READER_S, seed=int(rng.integers(2**31)))
+
+    for name, write, what in [
+        ("fs_header.csv", lambda p, r: exports.write_delimited(p, r, time_column=False,
+                                                               header_lines=["Sample rate,2000 Hz"]),
+         "header 2000 Hz, manifest fs_hz 2500"),
+        ("fs_time.csv", exports.write_delimited, "time column 2000 Hz, manifest fs_hz 2500"),
+        ("fs.txt", exports.write_pulse, "X-Axis delta 0.5 ms (2000 Hz), manifest fs_hz 2500"),
+        ("fs.uff", lambda p, r: exports.write_uff(p, r, binary=True), "abscissa 2000 Hz, manifest fs_hz 2500"),
+    ]:
+        write(d / name, rec("front"))
+        files["front"].append(name)
+        fmt = {"csv": "delimited", "txt": "pulse", "uff": "uff58b"}[name.rsplit(".", 1)[1]]
+        case(supplier=sid, file=name, position="front", stage="reader", fmt=fmt, reason="disagree", what=what)
+    for name, write, fmt in [("units.txt", exports.write_pulse, "pulse"),
+                             ("units.uff", lambda p, r: exports.write_uff(p, r), "uff58")]:
+        write(d / name, rec("rear"))
+        files["rear"].append(name)
+        case(supplier=sid, file=name, position="rear", stage="reader", fmt=fmt, reason="disagree",
+             what="file states m/s^2, the manifest says g")
+    _manifest(d, "Disagreeing Metadata Co", {"front": {"fs_hz": 2500, "files": files["front"]},
+                                             "rear": {"units": "g", "files": files["rear"]}})
+    case(supplier=sid, stage="manifest", fmt="manifest", status="accepted", reason="",
+         what="manifest whose fs_hz and units disagree with the files")
+
+
+def write_duplicate_cases(root: Path) -> None:
+    """Suppliers that are not independent, and supplier text with hidden characters: flagged."""
+    rng = np.random.default_rng(SEED + 5)
+
+    def supplier(sid, manufacturer, *, reason, what, export=None, item=None):
+        d = root / sid
+        d.mkdir(parents=True)
+        if export is None:
+            exports.write_uff(d / "front_drop1.uff", record("front", fs=SIGNAL_FS, duration=SIGNAL_S,
+                                                             seed=int(rng.integers(2**31))), binary=True)
+        else:
+            shutil.copyfile(export, d / "front_drop1.uff")
+        _manifest(d, manufacturer, {"front": {"files": ["front_drop1.uff"]}})
+        case(supplier=sid, stage="quality", fmt="manifest", status="flagged", reason=reason, what=what,
+             item=item or f"raw_data/{sid}/supplier.yaml", id=sid)
+
+    supplier("zz-q-zero-width", "SoftGrip\u200b Elastomers", reason="same name as supplier softgrip",
+             what="a zero-width space makes a second 'SoftGrip Elastomers' (demo supplier)")
+    supplier("zz-q-same-name", "  DURAROLL\u00a0 gmbh ", reason="same name as supplier duraroll",
+             what="another folder claiming DuraRoll GmbH (case, non-breaking and doubled spaces)")
+    supplier("zz-q-rtl-override", "Evil \u202eTyres Co", reason="bidirectional control characters",
+             what="manufacturer with a right-to-left override (U+202E): shown as <U+202E>, flagged")
+    supplier("zz-q-copied-exports", "Copycat Tyres", reason="byte-for-byte the same as",
+             export=root / "zz-hostile-html" / "front_drop1.uff",
+             item="raw_data/zz-q-copied-exports/front_drop1.uff",
+             what="byte-for-byte copy of another supplier's export")
+
+
+def write_folder_cases(root: Path) -> None:
+    """Entries of raw_data/ that are not supplier folders: each listed with why it was skipped."""
+    d = root / ".hidden-supplier"
+    d.mkdir(parents=True)
+    (d / "supplier.yaml").write_text("manufacturer: Hidden\n" + GOOD_POSITION, encoding="utf-8")
+    case(supplier=".hidden-supplier", stage="folder", fmt="manifest", status="skipped", reason="hidden entry",
+         what="a hidden folder (name starting with '.') is skipped, and said so")
+    (root / "zz-stray-notes.txt").write_text("Exports follow next week.\n", encoding="utf-8")
+    case(supplier="zz-stray-notes.txt", stage="folder", fmt="manifest", status="skipped",
+         reason="not a supplier folder", what="a stray file in raw_data/ is skipped, and said so")
+    case(supplier="zz-loop", stage="folder", fmt="manifest", reason="symlink loop",
+         what="a supplier entry that is a symlink to itself (made at install)", test_time=True)
+    case(supplier="zz-sibling-link", stage="folder", fmt="manifest", reason="not an independent supplier",
+         what="a supplier folder that is a symlink to a sibling supplier (made at install)", test_time=True)
+
+
 def build() -> None:
     if SUPPLIERS.exists():
         shutil.rmtree(SUPPLIERS)
@@ -602,6 +797,10 @@ def build() -> None:
     write_bad_files(SUPPLIERS / BAD, rng)
     write_manifest_cases(SUPPLIERS, rng)
     write_hostile(SUPPLIERS, rng)
+    write_signal_cases(SUPPLIERS)
+    write_disagreement_cases(SUPPLIERS)
+    write_duplicate_cases(SUPPLIERS)
+    write_folder_cases(SUPPLIERS)
     size = sum(f.stat().st_size for f in SUPPLIERS.rglob("*") if f.is_file())
     if size > MAX_CORPUS_BYTES:
         raise SystemExit(f"corpus is {size} bytes, above {MAX_CORPUS_BYTES}")
@@ -623,8 +822,10 @@ def build() -> None:
     header = ("# Expected outcome of every item of the bad-input corpus, keyed by the item as it appears in\n"
               "# results/quality.json (raw_data: raw_data). Written by make_corpus.py; do not edit by hand.\n"
               "# stage: where it must be refused (reader: forkride.exports.readers.read; identify:\n"
-              "# forkride.identify.identify_record; reference: manifest file check; manifest: load_manifest;\n"
-              "# folder: supplier discovery); accepted/flagged items must keep their results.\n"
+              "# forkride.identify.identify_record; signal: flagged by identify_record's signal checks;\n"
+              "# reference: manifest file check; manifest: load_manifest; folder: supplier discovery;\n"
+              "# quality: flagged across suppliers by compare.quality_items); accepted/flagged items must\n"
+              "# keep their results.\n"
               "# reason: a substring of the reason; field: the InputError field.\n"
               "# test_time: made by make_corpus.install() (symlinks, sparse files), not committed.\n"
               "# unit_only: a variant of another case, left out of workflow runs (install(workflow=True)).\n")
@@ -654,10 +855,15 @@ def readme() -> str:
         "workflow over the demo suppliers plus this corpus; `tests/test_interrupt.py` kills a run and resumes it.",
         "",
         f"{sum(c.status == 'rejected' for c in CASES)} rejected, "
-        f"{sum(c.status == 'flagged' for c in CASES)} flagged and {sum(c.status == 'accepted' for c in CASES)} "
-        "accepted items (unit only: variants left out of the workflow runs). Stage: where the item must be stopped (reader: `forkride.exports.readers.read`; identify:",
-        "`forkride.identify.identify_record`; reference: the manifest's file check; manifest:",
-        "`forkride.pipeline.manifest.load_manifest`; folder: supplier discovery). *: made at install time.",
+        f"{sum(c.status == 'flagged' for c in CASES)} flagged, {sum(c.status == 'skipped' for c in CASES)} "
+        f"skipped and {sum(c.status == 'accepted' for c in CASES)} accepted items (unit only: variants left out of the workflow runs). Stage: where the item must be stopped (reader: `forkride.exports.readers.read`; identify:",
+        "`forkride.identify.identify_record`; signal: flagged by its signal checks",
+        "(`forkride.identify.plausibility`); reference: the manifest's file check; manifest:",
+        "`forkride.pipeline.manifest.load_manifest`; folder: supplier discovery; quality: flagged across suppliers",
+        "by `forkride.compare.quality_items`). *: made at install time.",
+        "",
+        "Cases whose reason is `disagree` (a header with two sample rates, manifest `fs_hz`/`units` against the",
+        "file) are refused by the readers' metadata comparison.",
         "",
         "| item | format | stage | expected | reason contains | case |",
         "| --- | --- | --- | --- | --- | --- |",
@@ -687,12 +893,19 @@ def install(raw_data: str | Path, bait: str | Path, *, max_file_mb: int = MAX_FI
     raw_data.mkdir(parents=True, exist_ok=True)
     skip = {e["supplier"] for e in load_expected().values() if e.get("unit_only")} if workflow else set()
     for d in sorted(SUPPLIERS.iterdir()):
-        if d.name not in skip:
+        if d.name in skip:
+            continue
+        if d.is_dir():
             shutil.copytree(d, raw_data / d.name, symlinks=True)
+        else:
+            shutil.copyfile(d, raw_data / d.name)
     bait.mkdir(parents=True, exist_ok=True)
     secret = bait / "secret.csv"
     shutil.copyfile(SUPPLIERS / BAD / "front_good.csv", secret)  # a valid export: following the link works
     (raw_data / BAD / "link_out.csv").symlink_to(secret)
+    (raw_data / BAD / "loop.csv").symlink_to("loop.csv")
+    (raw_data / "zz-loop").symlink_to("zz-loop")
+    (raw_data / "zz-sibling-link").symlink_to("zz-hostile-html", target_is_directory=True)
     with open(raw_data / BAD / "huge.csv", "wb") as fh:
         fh.truncate((max_file_mb + 1) * 2**20)  # sparse: no disk used
     manifest = bait / "supplier.yaml"

@@ -146,8 +146,9 @@ def quality_items(manifests: dict, fits: dict, refused_folders: list[dict], ride
             items.append({"supplier": supplier, "item": f"{supplier} {pos} tire", "kind": "tire fit",
                           "status": "rejected", "reason": fit["reason"]})
         for flag in fit.get("flags", []):
-            items.append({"supplier": supplier, "item": f"{supplier} {pos} tire", "kind": "plausibility",
-                          "status": "flagged", "code": flag["code"], "reason": flag["message"]})
+            items.append({"supplier": supplier, "item": flag.get("item", f"{supplier} {pos} tire"),
+                          "kind": "plausibility", "status": "flagged", "code": flag["code"],
+                          "reason": flag["message"]})
     for (supplier, case), ride in sorted((rides or {}).items()):
         m = ride.get("metrics") or {}
         if m.get("wheel_lift_off"):

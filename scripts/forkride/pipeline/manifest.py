@@ -195,8 +195,10 @@ def discover_suppliers(raw_root: str | Path) -> tuple[list[str], list[dict]]:
             if entry.name.startswith("."):
                 note("hidden entry skipped (names starting with '.' are not supplier folders)", "skipped")
                 continue
+            if entry.is_symlink() and not os.path.exists(entry):
+                entry.resolve(strict=True)  # raises: a loop, or a link that leads nowhere
             if not entry.is_dir():
-                kind = "symlink that leads nowhere" if entry.is_symlink() else "file"
+                kind = "symlink" if entry.is_symlink() else "file"
                 note(f"{kind} skipped: not a supplier folder (suppliers are folders holding a supplier.yaml)",
                      "skipped")
                 continue

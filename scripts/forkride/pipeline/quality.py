@@ -38,6 +38,12 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
         config.yaml ``protocol``.
     reference_mass_kg : float
         The reference wheel mass of this position (paper Table 1), for the mass check.
+
+    Returns
+    -------
+    list of dict
+        ``{"code", "message"}``; flags of one drop's signal (:mod:`forkride.identify.plausibility`)
+        add ``item``, the drop's path.
     """
     flags = []
     fn = math.sqrt(tire["k_n_per_m"] / tire["mass_kg"]) / (2 * math.pi)
@@ -70,9 +76,11 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
         nrmse = wf.get("nrmse")
         if nrmse is not None and nrmse > max_nrmse:
             flags.append(_flag("poor_fit", f"{name}: waveform fit NRMSE {nrmse:.3f} above {max_nrmse:g}"))
-        signal = list(drop["result"].get("signal_flags") or [])
-        signal += method_disagreement(drop["result"]["methods"], protocol["max_method_disagreement_rel"])
-        flags += [_flag(f["code"], f"{name}: {f['message']}") for f in signal]
+        # signal faults concern one file: the flag names it as its item
+        flags += [{**_flag(f["code"], f"{name}: {f['message']}"), "item": name}
+                  for f in drop["result"].get("signal_flags") or []]
+        flags += [_flag(f["code"], f"{name}: {f['message']}")
+                  for f in method_disagreement(drop["result"]["methods"], protocol["max_method_disagreement_rel"])]
     spread_max = protocol["max_repeat_spread_rel"]
     rec = combined.get("recommended", {})
     if rec.get("count", 0) >= 2:

@@ -48,6 +48,12 @@ positions:
     - C:\exports\front_drop1.csv
     - link_out.csv
     - huge.csv
+    - loop.csv
+    - "front\0.csv"
+    - "ok.csv\n\e[2J\e[31mrejected everything.csv"
+    - front_‮vsc.drop1.csv
+    - front​_drop1.csv
+    - two_rates.csv
   rear:
     model: BX One
     size: 6.00-9

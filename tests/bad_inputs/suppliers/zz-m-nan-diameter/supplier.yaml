@@ -1,0 +1,9 @@
+manufacturer: NaN Diameter
+positions:
+  front:
+    model: Plain
+    size: 7.00-12
+    diameter_m: .nan
+    mass_kg: 58.1
+    drop_height_m: 0.25
+    files: [front_drop1.uff]

@@ -1,0 +1,8 @@
+manufacturer: NaN Mass
+positions:
+  front:
+    model: Plain
+    size: 7.00-12
+    mass_kg: .nan
+    drop_height_m: 0.25
+    files: [front_drop1.uff]

@@ -126,3 +126,99 @@ def test_discovery_refuses_unsafe_ids_and_escaping_links(tmp_path):
     reasons = {r["supplier"]: r["reason"] for r in refused}
     assert "slug" in reasons["Bad Name"] and "slug" in reasons["x" * 65]
     assert "outside" in reasons["linked"]
+
+
+# --------------------------------------------------------------------------------------------- #
+# failures contained: nothing read from one supplier's folder may raise anything but InputError
+
+
+@pytest.mark.parametrize("text, field, reason", [
+    ("manufacturer: X\nnotes: " + "[" * 3000 + "]" * 3000 + "\n" + GOOD.split("\n", 1)[1], "YAML", "nested deeper"),
+    ("? [front, rear]\n: x\n" + GOOD, "YAML", "mapping key is a list"),
+    ("true: x\n" + GOOD, "YAML", "keys must be plain text"),
+    (GOOD.replace("58.1", ".nan"), "positions.front.mass_kg", "not a finite number"),
+    (GOOD.replace("0.25", ".inf"), "positions.front.drop_height_m", "not a finite number"),
+    (GOOD.replace("    files:", "    diameter_m: .NaN\n    files:"), "positions.front.diameter_m", "not a finite"),
+    (GOOD.replace("Acme Tyres", "'  '"), "manufacturer", "is blank"),
+    (GOOD.replace("Acme Tyres", '"\\u200b"'), "manufacturer", "is blank"),
+])
+def test_structurally_hostile_manifest_refused_naming_the_field(tmp_path, supplier_schema, text, field, reason):
+    d = _supplier(tmp_path, text)
+    with pytest.raises(InputError) as err:
+        load_manifest(d, supplier_schema)
+    assert err.value.field == field and reason in err.value.reason, str(err.value)
+
+
+def test_unforeseen_exception_becomes_the_suppliers_rejection(tmp_path, supplier_schema, monkeypatch):
+    from forkride.pipeline import manifest
+
+    d = _supplier(tmp_path)
+    monkeypatch.setattr(manifest, "_check_numbers", lambda *a: (_ for _ in ()).throw(TypeError("boom\nline")))
+    exc = manifest.try_load_manifest(d, supplier_schema)
+    assert isinstance(exc, InputError) and "TypeError: boom\\nline" in exc.reason and "\n" not in str(exc)
+    rec = manifest_record(d, supplier_schema, max_file_bytes=2**20)
+    assert rec["status"] == "rejected" and "TypeError" in rec["reason"]
+
+
+def test_manifest_that_is_a_symlink_loop_is_refused(tmp_path, supplier_schema):
+    d = tmp_path / "raw" / "acme"
+    d.mkdir(parents=True)
+    os.symlink("supplier.yaml", d / "supplier.yaml")
+    rec = manifest_record(d, supplier_schema, max_file_bytes=2**20)
+    assert rec["status"] == "rejected" and "symlink loop" in rec["reason"]
+
+
+@pytest.mark.parametrize("name, reason", [
+    ("front\x00.csv", "control characters"),
+    ("a.csv\n\x1b[31mred.csv", "control characters"),
+    ("front\u202evsc.csv", "bidirectional"),
+    ("front\u200b.csv", "zero-width"),
+])
+def test_file_names_with_hidden_characters_refused_and_shown_escaped(tmp_path, supplier_schema, name, reason):
+    import yaml
+
+    text = GOOD.replace("files: [front_1.csv, sub/front_2.csv]", "files: " + yaml.safe_dump([name], default_flow_style=True).strip())
+    f = load_manifest(_supplier(tmp_path, text), supplier_schema).positions["front"].files[0]
+    assert f.status == "rejected" and reason in f.reason
+    assert not any(ch in f.name for ch in "\x00\n\x1b\u202e\u200b"), f.name
+
+
+def test_file_symlink_loop_refused_alone(tmp_path, supplier_schema):
+    d = _supplier(tmp_path, GOOD.replace("sub/front_2.csv", "loop.csv"), files=("front_1.csv",))
+    os.symlink("loop.csv", d / "loop.csv")
+    files = load_manifest(d, supplier_schema).positions["front"].files
+    assert [f.status for f in files] == ["accepted", "rejected"] and "symlink loop" in files[1].reason
+
+
+def test_supplier_text_shown_visibly_normalised_and_flagged(tmp_path, supplier_schema):
+    d = _supplier(tmp_path, GOOD.replace("Acme Tyres", '"Acme\\u202e Tyres\\u200b"'))
+    m = load_manifest(d, supplier_schema)
+    assert m.manufacturer == "Acme<U+202E> Tyres<U+200B>"
+    assert m.manufacturer_key == "acme tyres"
+    assert [f["field"] for f in m.text_flags] == ["manufacturer"]
+    assert "bidirectional" in m.text_flags[0]["message"] and "zero-width" in m.text_flags[0]["message"]
+    assert m.to_dict()["text_flags"][0]["code"] == "hidden_characters"
+
+
+def test_discovery_names_every_entry_it_does_not_take(tmp_path):
+    root = tmp_path / "raw"
+    for name in ("acme", "beta", ".git"):
+        (root / name).mkdir(parents=True)
+    (root / "notes.txt").write_text("x", encoding="utf-8")
+    os.symlink("acme", root / "acme-copy")
+    os.symlink("loop", root / "loop")
+    os.symlink("nowhere", root / "dangling")
+    ids, refused = discover_suppliers(root)
+    assert ids == ["acme", "beta"]
+    got = {r["supplier"]: (r["status"], r["reason"]) for r in refused}
+    assert got[".git"][0] == "skipped" and "hidden" in got[".git"][1]
+    assert got["notes.txt"][0] == "skipped" and "not a supplier folder" in got["notes.txt"][1]
+    assert got["acme-copy"][0] == "rejected" and "not an independent supplier" in got["acme-copy"][1]
+    assert got["loop"] == ("rejected", "cannot be examined: symlink loop")
+    assert got["dangling"][0] == "rejected"
+
+
+def test_discovery_of_a_missing_data_folder_fails_naming_it(tmp_path):
+    with pytest.raises(InputError, match="raw_dta: raw_data: the supplier data folder does not exist"):
+        discover_suppliers(tmp_path / "raw_dta")
+    assert discover_suppliers(tmp_path) == ([], [])

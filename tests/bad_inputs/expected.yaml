@@ -911,8 +911,18 @@ cases:
     reason: nodes
     stage: manifest
     format: manifest
-    what: a list of 6,000 items (bounded number of YAML nodes)
+    what: a list of 1,500 items (bounded number of YAML nodes)
     field: YAML
+  raw_data/zz-m-deep-flow/supplier.yaml:
+    case: zz-m-deep-flow
+    supplier: zz-m-deep-flow
+    status: rejected
+    reason: nested deeper than
+    stage: manifest
+    format: manifest
+    what: 20,000 unclosed brackets (quadratic in the YAML scanner)
+    field: YAML
+    unit_only: true
   raw_data/zz-m-list-key/supplier.yaml:
     case: zz-m-list-key
     supplier: zz-m-list-key

@@ -548,8 +548,11 @@ def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
     supplier("zz-m-deep-block", "manufacturer: Deep\nnotes:\n" + "".join(
         " " * i + f"l{i}:\n" for i in range(1, 400)) + GOOD_POSITION, field="YAML", reason="nested deeper than",
         what="block mappings nested 400 levels deep", unit_only=True)
-    supplier("zz-m-many-nodes", "manufacturer: Many\nnotes: [" + ", ".join(["x"] * 6000) + "]\n" + GOOD_POSITION,
-             field="YAML", reason="nodes", what="a list of 6,000 items (bounded number of YAML nodes)")
+    supplier("zz-m-many-nodes", "manufacturer: Many\nnotes: [" + ", ".join(["x"] * 1500) + "]\n" + GOOD_POSITION,
+             field="YAML", reason="nodes", what="a list of 1,500 items (bounded number of YAML nodes)")
+    supplier("zz-m-deep-flow", "manufacturer: Deep\nnotes: " + "[" * 20_000 + "\n" + GOOD_POSITION, field="YAML",
+             reason="nested deeper than", what="20,000 unclosed brackets (quadratic in the YAML scanner)",
+             unit_only=True)
     supplier("zz-m-list-key", "manufacturer: Keys\n? [front, rear]\n: both\n" + GOOD_POSITION, field="YAML",
              reason="mapping key is a list", what="a YAML mapping key that is a list (TypeError: unhashable)")
     supplier("zz-m-map-key", "manufacturer: Keys\n? {a: 1}\n: x\n" + GOOD_POSITION, field="YAML",

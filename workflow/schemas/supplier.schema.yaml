@@ -2,7 +2,9 @@ $schema: "https://json-schema.org/draft/2020-12/schema"
 title: supplier.yaml
 description: >
   One supplier's drop-test submission: raw_data/<supplier-id>/supplier.yaml. File names are relative
-  to the supplier's folder and may not leave it.
+  to the supplier's folder and may not leave it, and may not hold control, bidirectional or zero-width
+  characters. Every number must be finite: NaN and infinities (.nan, .inf) are refused by the loader,
+  since JSON Schema bounds let NaN through. Names may not be blank (white space or invisible only).
 type: object
 additionalProperties: false
 required: [manufacturer, positions]

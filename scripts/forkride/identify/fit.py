@@ -128,9 +128,10 @@ def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz
         record = dataclasses.replace(record, a=a_fixed)
     impacts = find_impacts(record)
     _check_scale(src, impacts)
+    hp = free_fall_highpass_hz(record, impacts[0]["start_s"], drop_height_m)
     signal_flags = plausibility.dropout_flags(repaired)
     signal_flags += plausibility.soft_clipping(record.a, record.fs, impacts)
-    signal_flags += plausibility.spectral_lines(record.a, record.fs, impacts)
+    signal_flags += plausibility.spectral_lines(record.a, record.fs, impacts, hp if np.isfinite(hp) else 0.0)
     methods = {}
     try:
         methods["paper"] = paper_method(impacts, mass_kg, drop_height_m)
@@ -148,7 +149,6 @@ def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz
     if not 0.5 * band[0] <= fn0 <= 2.0 * band[1]:
         _check_fn(src, start["k"], mass_kg, "contact-time", band)
     v0 = _impact_speeds(impacts, drop_height_m)
-    hp = free_fall_highpass_hz(record, impacts[0]["start_s"], drop_height_m)
     try:
         c_start = min(start["c"], 0.9 * 2.0 * np.sqrt(start["k"] * mass_kg))
         wf = waveform_method(record, impacts, mass_kg, start["k"], c_start, v0,

@@ -153,13 +153,14 @@ def _flights(impacts, fs_hz):
     return out
 
 
-def spectral_lines(a, fs_hz, impacts) -> list[dict]:
+def spectral_lines(a, fs_hz, impacts, highpass_hz=0.0) -> list[dict]:
     """Flag a narrow-band line (mains hum, ground loop) in the free flights of the record.
 
-    The flights between impacts are detrended (quadratic: the AC-coupled baseline decays there),
-    Hann-windowed and transformed; their amplitude spectra are averaged on the frequency grid of the
-    shortest one. A line is flagged when it stands ``LINE_PROMINENCE`` times above the median and
-    exceeds ``LINE_MIN_AMPLITUDE``.
+    The flights between impacts are detrended (a quadratic and, for an AC-coupled sensor of corner
+    ``highpass_hz``, the exponential decay of its baseline), Hann-windowed and transformed; their
+    amplitude spectra are averaged on the frequency grid of the shortest one. A line is flagged
+    when it exceeds ``LINE_MIN_AMPLITUDE``, stands ``LINE_PROMINENCE`` times above the median and
+    is narrow (three bins away it has fallen to a quarter: leakage of a trend falls smoothly).
     """
     a = np.asarray(a, dtype=float)
     segs = _flights(impacts, fs_hz)
@@ -168,10 +169,14 @@ def spectral_lines(a, fs_hz, impacts) -> list[dict]:
     n = min(hi - lo for lo, hi in segs)
     w = np.hanning(n)
     spec = np.zeros(n // 2 + 1)
+    x = np.arange(n, dtype=float) / fs_hz
+    basis = [np.ones(n), x, x * x]
+    if highpass_hz and np.isfinite(highpass_hz) and highpass_hz > 0:
+        basis.append(np.exp(-2.0 * np.pi * highpass_hz * x))
+    basis = np.column_stack(basis)
     for lo, hi in segs:
         y = a[lo:lo + n]
-        x = np.arange(n, dtype=float)
-        y = y - np.polyval(np.polyfit(x, y, 2), x)
+        y = y - basis @ np.linalg.lstsq(basis, y, rcond=None)[0]
         spec += 2.0 * np.abs(np.fft.rfft(y * w)) / np.sum(w)
     spec /= len(segs)
     f = np.fft.rfftfreq(n, 1.0 / fs_hz)
@@ -186,7 +191,8 @@ def spectral_lines(a, fs_hz, impacts) -> list[dict]:
     if 0 < j < len(sb) - 1:  # parabolic interpolation of the peak bin
         den = sb[j - 1] - 2 * sb[j] + sb[j + 1]
         f_line += 0.5 * float(sb[j - 1] - sb[j + 1]) / float(den) * (f[1] - f[0]) if den < 0 else 0.0
-    if amp >= LINE_MIN_AMPLITUDE and amp >= LINE_PROMINENCE * max(floor, 1e-12):
+    side = max(sb[j - 3] if j >= 3 else 0.0, sb[j + 3] if j + 3 < len(sb) else 0.0)
+    if amp >= LINE_MIN_AMPLITUDE and amp >= LINE_PROMINENCE * max(floor, 1e-12) and side < 0.25 * amp:
         return [_flag("spectral_line",
                       f"a {f_line:.0f} Hz line of {amp / STANDARD_GRAVITY:.2g} g in the free flights "
                       f"({amp / max(floor, 1e-12):.0f} times the noise floor): mains hum or other "

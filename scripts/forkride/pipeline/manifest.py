@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
 import jsonschema
+import numpy as np
 import yaml
 
 from forkride.errors import InputError
@@ -31,7 +32,7 @@ POSITIONS = ("front", "rear")
 #: Bounds of a manifest's YAML: nesting depth and number of nodes (a manifest has about 4 levels and
 #: 40 nodes); beyond them the YAML is refused before it is built (no recursion, no memory blow-up).
 MAX_YAML_DEPTH = 16
-MAX_YAML_NODES = 5000
+MAX_YAML_NODES = 1000
 #: Free-text fields shown to people: checked for hidden characters, shown in their visible form.
 TEXT_FIELDS = ("manufacturer", "contact", "notes")
 _DEFAULT_DIAMETER_M = {"front": 0.640, "rear": 0.510}  # paper Table 1 wheel diameters
@@ -130,6 +131,22 @@ class _UniqueKeyLoader(yaml.SafeLoader):
             return super().compose_node(parent, index)
         finally:
             self._depth -= 1
+
+
+def _flow_depth(text: str) -> int:
+    """Deepest nesting of ``[`` and ``{`` in ``text`` (quotes ignored: a bound, not a parse).
+
+    PyYAML's scanner keeps a possible simple key per open flow collection and revisits them all at
+    every token, so thousands of nested brackets cost quadratic time before the composer's depth
+    bound is reached; this linear pass refuses them first.
+    """
+    b = np.frombuffer(text.encode("utf-8"), dtype=np.uint8)
+    step = np.isin(b, (ord("["), ord("{"))).astype(np.int64) - np.isin(b, (ord("]"), ord("}")))
+    if not step.any():
+        return 0
+    c = np.cumsum(step)
+    # a walk reflected at 0 (a stray closing bracket does not make the depth negative)
+    return int(np.max(c - np.minimum(np.minimum.accumulate(c), 0)))
 
 
 def _construct_mapping(loader, node, deep=False):
@@ -343,6 +360,8 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise InputError(source, "encoding", f"not UTF-8 text (byte {exc.start})") from None
+    if _flow_depth(text) > 4 * MAX_YAML_DEPTH:
+        raise InputError(source, "YAML", f"YAML nested deeper than {MAX_YAML_DEPTH} levels (only plain YAML is accepted)")
     try:
         data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:

@@ -12,6 +12,7 @@ import logging
 import pandas as pd
 
 from forkride.errors import InputError
+from forkride.textsafe import console_safe
 
 log = logging.getLogger("forkride")
 
@@ -86,14 +87,14 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
                     rec, mass_kg=spec["mass_kg"], drop_height_m=spec["drop_height_m"],
                     natural_frequency_band_hz=protocol["natural_frequency_band_hz"],
                     max_nrmse=protocol["max_nrmse"], max_ci_rel=protocol["max_ci_rel"])
-            except InputError as exc:
-                drop.update(status="rejected", reason=str(exc))
+            except InputError as exc:  # reasons may quote file content: shown escaped everywhere
+                drop.update(status="rejected", reason=console_safe(exc))
             except Exception as exc:  # noqa: BLE001 - one unreadable file must not cost the others
                 if strict:
                     raise
                 log.exception("analysis of %s failed", f["path"])
-                drop.update(status="rejected",
-                            reason=f"{f['path']}: analysis: could not be analysed ({type(exc).__name__}: {exc})")
+                drop.update(status="rejected", reason=console_safe(
+                    f"{f['path']}: analysis: could not be analysed ({type(exc).__name__}: {exc})"))
             else:
                 drop.update(fmt=rec.fmt, fs_hz=rec.fs, unit_in_file=rec.unit_in_file, result=result)
                 accepted.append((rec, drop))

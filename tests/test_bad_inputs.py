@@ -553,7 +553,8 @@ def corpus_run(tmp_path_factory, clean):
     bait = root / "bait"
     bait_files = make_corpus.install(work / "raw_data", bait, max_file_mb=CONFIG["max_file_mb"], workflow=True)
     audit = root / "audit.log"
-    run = corpus_runs.snakemake(work, "--cores", "2", scratch=root / "scratch", audit_log=audit)
+    # the corpus adds some twenty suppliers (each a few jobs) to the demo's six
+    run = corpus_runs.snakemake(work, "--cores", "2", scratch=root / "scratch", audit_log=audit, timeout=1500)
     run.bait_files = bait_files
     run.bait_dir = bait
     return run

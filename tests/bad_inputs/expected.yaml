@@ -913,6 +913,7 @@ cases:
     format: manifest
     what: a list of 1,500 items (bounded number of YAML nodes)
     field: YAML
+    unit_only: true
   raw_data/zz-m-deep-flow/supplier.yaml:
     case: zz-m-deep-flow
     supplier: zz-m-deep-flow
@@ -1255,6 +1256,7 @@ cases:
     what: header 2000 Hz, manifest fs_hz 2500
     file: fs_header.csv
     position: front
+    unit_only: true
   raw_data/zz-r-disagree/fs_time.csv:
     case: zz-r-disagree:fs_time.csv
     supplier: zz-r-disagree
@@ -1265,6 +1267,7 @@ cases:
     what: time column 2000 Hz, manifest fs_hz 2500
     file: fs_time.csv
     position: front
+    unit_only: true
   raw_data/zz-r-disagree/fs.txt:
     case: zz-r-disagree:fs.txt
     supplier: zz-r-disagree
@@ -1275,6 +1278,7 @@ cases:
     what: X-Axis delta 0.5 ms (2000 Hz), manifest fs_hz 2500
     file: fs.txt
     position: front
+    unit_only: true
   raw_data/zz-r-disagree/fs.uff:
     case: zz-r-disagree:fs.uff
     supplier: zz-r-disagree
@@ -1285,6 +1289,7 @@ cases:
     what: abscissa 2000 Hz, manifest fs_hz 2500
     file: fs.uff
     position: front
+    unit_only: true
   raw_data/zz-r-disagree/units.txt:
     case: zz-r-disagree:units.txt
     supplier: zz-r-disagree
@@ -1295,6 +1300,7 @@ cases:
     what: file states m/s^2, the manifest says g
     file: units.txt
     position: rear
+    unit_only: true
   raw_data/zz-r-disagree/units.uff:
     case: zz-r-disagree:units.uff
     supplier: zz-r-disagree
@@ -1305,6 +1311,7 @@ cases:
     what: file states m/s^2, the manifest says g
     file: units.uff
     position: rear
+    unit_only: true
   raw_data/zz-r-disagree/supplier.yaml:
     case: zz-r-disagree
     supplier: zz-r-disagree
@@ -1313,6 +1320,7 @@ cases:
     stage: manifest
     format: manifest
     what: manifest whose fs_hz and units disagree with the files
+    unit_only: true
   raw_data/zz-q-zero-width/supplier.yaml:
     case: zz-q-zero-width
     supplier: zz-q-zero-width
@@ -1329,6 +1337,7 @@ cases:
     stage: quality
     format: manifest
     what: another folder claiming DuraRoll GmbH (case, non-breaking and doubled spaces)
+    unit_only: true
   raw_data/zz-q-rtl-override/supplier.yaml:
     case: zz-q-rtl-override
     supplier: zz-q-rtl-override

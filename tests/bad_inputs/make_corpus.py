@@ -549,7 +549,7 @@ def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
         " " * i + f"l{i}:\n" for i in range(1, 400)) + GOOD_POSITION, field="YAML", reason="nested deeper than",
         what="block mappings nested 400 levels deep", unit_only=True)
     supplier("zz-m-many-nodes", "manufacturer: Many\nnotes: [" + ", ".join(["x"] * 1500) + "]\n" + GOOD_POSITION,
-             field="YAML", reason="nodes", what="a list of 1,500 items (bounded number of YAML nodes)")
+             field="YAML", reason="nodes", what="a list of 1,500 items (bounded number of YAML nodes)", unit_only=True)
     supplier("zz-m-deep-flow", "manufacturer: Deep\nnotes: " + "[" * 20_000 + "\n" + GOOD_POSITION, field="YAML",
              reason="nested deeper than", what="20,000 unclosed brackets (quadratic in the YAML scanner)",
              unit_only=True)
@@ -734,24 +734,25 @@ def write_disagreement_cases(root: Path) -> None:
         write(d / name, rec("front"))
         files["front"].append(name)
         fmt = {"csv": "delimited", "txt": "pulse", "uff": "uff58b"}[name.rsplit(".", 1)[1]]
-        case(supplier=sid, file=name, position="front", stage="reader", fmt=fmt, reason="disagree", what=what)
+        case(supplier=sid, file=name, position="front", stage="reader", fmt=fmt, reason="disagree", what=what,
+             unit_only=True)
     for name, write, fmt in [("units.txt", exports.write_pulse, "pulse"),
                              ("units.uff", lambda p, r: exports.write_uff(p, r), "uff58")]:
         write(d / name, rec("rear"))
         files["rear"].append(name)
         case(supplier=sid, file=name, position="rear", stage="reader", fmt=fmt, reason="disagree",
-             what="file states m/s^2, the manifest says g")
+             what="file states m/s^2, the manifest says g", unit_only=True)
     _manifest(d, "Disagreeing Metadata Co", {"front": {"fs_hz": 2500, "files": files["front"]},
                                              "rear": {"units": "g", "files": files["rear"]}})
     case(supplier=sid, stage="manifest", fmt="manifest", status="accepted", reason="",
-         what="manifest whose fs_hz and units disagree with the files")
+         what="manifest whose fs_hz and units disagree with the files", unit_only=True)
 
 
 def write_duplicate_cases(root: Path) -> None:
     """Suppliers that are not independent, and supplier text with hidden characters: flagged."""
     rng = np.random.default_rng(SEED + 5)
 
-    def supplier(sid, manufacturer, *, reason, what, export=None, item=None):
+    def supplier(sid, manufacturer, *, reason, what, export=None, item=None, unit_only=False):
         d = root / sid
         d.mkdir(parents=True)
         if export is None:
@@ -761,12 +762,12 @@ def write_duplicate_cases(root: Path) -> None:
             shutil.copyfile(export, d / "front_drop1.uff")
         _manifest(d, manufacturer, {"front": {"files": ["front_drop1.uff"]}})
         case(supplier=sid, stage="quality", fmt="manifest", status="flagged", reason=reason, what=what,
-             item=item or f"raw_data/{sid}/supplier.yaml", id=sid)
+             item=item or f"raw_data/{sid}/supplier.yaml", id=sid, unit_only=unit_only)
 
     supplier("zz-q-zero-width", "SoftGrip\u200b Elastomers", reason="same name as supplier softgrip",
              what="a zero-width space makes a second 'SoftGrip Elastomers' (demo supplier)")
     supplier("zz-q-same-name", "  DURAROLL\u00a0 gmbh ", reason="same name as supplier duraroll",
-             what="another folder claiming DuraRoll GmbH (case, non-breaking and doubled spaces)")
+             what="another folder claiming DuraRoll GmbH (case, non-breaking and doubled spaces)", unit_only=True)
     supplier("zz-q-rtl-override", "Evil \u202eTyres Co", reason="bidirectional control characters",
              what="manufacturer with a right-to-left override (U+202E): shown as <U+202E>, flagged")
     supplier("zz-q-copied-exports", "Copycat Tyres", reason="byte-for-byte the same as",

@@ -200,8 +200,12 @@ def discover_suppliers(raw_root: str | Path) -> tuple[list[str], list[dict]]:
     if not root.is_dir():
         what = "does not exist" if not root.exists() else "is not a folder"
         raise InputError(console_safe(root.as_posix()), "raw_data", f"the supplier data folder {what}")
-    root_real = root.resolve()
-    for entry in sorted(root.iterdir(), key=lambda p: p.name):
+    try:
+        root_real = root.resolve()
+        entries = sorted(root.iterdir(), key=lambda p: p.name)
+    except (OSError, RuntimeError) as exc:
+        raise InputError(console_safe(root.as_posix()), "raw_data", f"cannot be listed: {_os_reason(exc)}") from None
+    for entry in entries:
         item = console_safe(f"{root.as_posix()}/{entry.name}")
         name = console_safe(entry.name)
 

@@ -46,9 +46,7 @@ if STRICT:
         f"{f['item']}: {f['reason']}"
         for f in REFUSED_FOLDERS
         if f.get("status", "rejected") == "rejected"
-    ] + [
-        str(m) for m in MANIFESTS.values() if isinstance(m, InputError)
-    ]
+    ] + [str(m) for m in MANIFESTS.values() if isinstance(m, InputError)]
     _problems += [
         f"{f.path or f.name}: {f.reason}"
         for m in MANIFESTS.values()
@@ -124,4 +122,6 @@ def print_rejection_summary():
         f"forkride: {len(rejected)} item(s) rejected, {len(flagged)} flagged (see results/quality.json)"
     )
     for item in rejected:
-        print(f"  rejected {console_safe(item['item'])}: {console_safe(item['reason'])}")
+        print(
+            f"  rejected {console_safe(item['item'])}: {console_safe(item['reason'])}"
+        )

@@ -23,6 +23,9 @@ if os.path.isdir(os.path.join(FORKRIDE_SCRIPTS, "forkride")):
     )
 
 
+from forkride.pipeline.configcheck import config_problem, type_overrides
+
+
 configfile: "config.yaml"
 
 
@@ -31,7 +34,19 @@ if str(config.get("strict")).lower() in ("true", "false"):
     config["strict"] = str(config["strict"]).lower() == "true"
 
 
-validate(config, "workflow/schemas/config.schema.yaml")
+# nested --config values arrive as strings: read them as YAML, as config.yaml is read
+type_overrides(config, workflow.config_settings.overwrite_config)
+try:
+    validate(config, "workflow/schemas/config.schema.yaml")
+except Exception as _exc:
+    _problem = config_problem(
+        config,
+        os.path.join(
+            workflow.current_basedir.get_path_or_uri(False),
+            "workflow/schemas/config.schema.yaml",
+        ),
+    )
+    raise WorkflowError(_problem or str(_exc)) from None
 
 
 report: "workflow/report/workflow.rst"

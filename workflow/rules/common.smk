@@ -14,9 +14,10 @@ from forkride.pipeline.manifest import (
     MANIFEST_NAME,
     POSITIONS,
     discover_suppliers,
-    load_manifest,
+    try_load_manifest,
 )
 from forkride.errors import InputError
+from forkride.textsafe import console_safe
 
 # This file's folder among the workflow's sources: not workflow.basedir, which is the folder of the
 # *main* Snakefile (the deploying workflow's when forkride is used as a module).
@@ -41,19 +42,27 @@ CASES = sorted(config["vehicle"]["load_cases"])
 REFERENCE = "_reference"  # the paper's Table 1 tires as a pseudo-supplier
 SUPPLIER_ID = "[a-z0-9][a-z0-9_-]*"
 
-SUPPLIERS, REFUSED_FOLDERS = discover_suppliers(RAW)
-MANIFESTS = {}
-for _s in SUPPLIERS:
-    try:
-        MANIFESTS[_s] = load_manifest(
-            RAW / _s, SUPPLIER_SCHEMA, max_file_bytes=MAX_FILE_BYTES
-        )
-    except InputError as _exc:
-        MANIFESTS[_s] = _exc
+try:
+    SUPPLIERS, REFUSED_FOLDERS = discover_suppliers(RAW)
+except InputError as _exc:
+    raise WorkflowError(f"config {_exc}")
+if not SUPPLIERS:
+    print(
+        f"forkride: {console_safe(RAW.as_posix())} holds no supplier folder: "
+        "the report shows the reference tires only",
+        file=sys.stderr,
+    )
+# never raises: a failure of any kind becomes that supplier's rejection
+MANIFESTS = {
+    _s: try_load_manifest(RAW / _s, SUPPLIER_SCHEMA, max_file_bytes=MAX_FILE_BYTES)
+    for _s in SUPPLIERS
+}
 if STRICT:
-    _problems = [f"{f['item']}: {f['reason']}" for f in REFUSED_FOLDERS] + [
-        str(m) for m in MANIFESTS.values() if isinstance(m, InputError)
-    ]
+    _problems = [
+        f"{f['item']}: {f['reason']}"
+        for f in REFUSED_FOLDERS
+        if f.get("status", "rejected") == "rejected"
+    ] + [str(m) for m in MANIFESTS.values() if isinstance(m, InputError)]
     _problems += [
         f"{f.path or f.name}: {f.reason}"
         for m in MANIFESTS.values()

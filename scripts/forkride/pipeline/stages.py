@@ -12,6 +12,7 @@ import logging
 import pandas as pd
 
 from forkride.errors import InputError
+from forkride.textsafe import console_safe
 
 log = logging.getLogger("forkride")
 
@@ -50,7 +51,8 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
     max_file_bytes : int
         Size cap passed to the readers.
     strict : bool
-        Raise :class:`StrictModeError` on the first rejected item instead of recording it.
+        Raise :class:`StrictModeError` on the first rejected item, or signal flag
+        (:data:`forkride.pipeline.quality.SIGNAL_FLAG_CODES`), instead of recording it.
 
     Returns
     -------
@@ -62,7 +64,7 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
     from forkride import identify
     from forkride.exports import readers
     from forkride.pipeline.manifest import sha256_file
-    from forkride.pipeline.quality import fit_flags
+    from forkride.pipeline.quality import SIGNAL_FLAG_CODES, fit_flags
 
     supplier = manifest["supplier"]
     base = {"supplier": supplier, "position": position, "drops": [], "combined": {},
@@ -88,15 +90,18 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
                 drop["sha256"] = sha256_file(f["path"])
                 rec = readers.read(f["path"], fs_hz=spec["fs_hz"], units=spec["units"], channel=spec["channel"],
                                    max_bytes=max_file_bytes)
-                result = identify.identify_record(rec, mass_kg=spec["mass_kg"], drop_height_m=spec["drop_height_m"])
-            except InputError as exc:
-                drop.update(status="rejected", reason=str(exc))
+                result = identify.identify_record(
+                    rec, mass_kg=spec["mass_kg"], drop_height_m=spec["drop_height_m"],
+                    natural_frequency_band_hz=protocol["natural_frequency_band_hz"],
+                    max_nrmse=protocol["max_nrmse"], max_ci_rel=protocol["max_ci_rel"])
+            except InputError as exc:  # reasons may quote file content: shown escaped everywhere
+                drop.update(status="rejected", reason=console_safe(exc))
             except Exception as exc:  # noqa: BLE001 - one unreadable file must not cost the others
                 if strict:
                     raise
                 log.exception("analysis of %s failed", f["path"])
-                drop.update(status="rejected",
-                            reason=f"{f['path']}: analysis: could not be analysed ({type(exc).__name__}: {exc})")
+                drop.update(status="rejected", reason=console_safe(
+                    f"{f['path']}: analysis: could not be analysed ({type(exc).__name__}: {exc})"))
             else:
                 drop.update(fmt=rec.fmt, fs_hz=rec.fs, unit_in_file=rec.unit_in_file, channel=rec.channel,
                             channels=list(rec.channels), reader_meta=reader_meta(rec), result=result)
@@ -118,6 +123,11 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
             "model": f"{spec['model']} {spec['size']}", "source": "fitted"}
     flags = fit_flags(tire=tire, spec=spec, combined=combined, drops=[d for _, d in accepted],
                       protocol=protocol, reference_mass_kg=float(reference_tires[position]["mass_kg"]))
+    for flag in flags:
+        if flag["code"] in SIGNAL_FLAG_CODES:
+            log.warning("flagged %s %s tire: %s", supplier, position, flag["message"])
+            if strict:
+                raise StrictModeError(flag["message"])
     first_rec, first_drop = accepted[0]
     val = identify.validation_trace(first_rec, spec["mass_kg"], spec["drop_height_m"], tire["k_n_per_m"],
                                     tire["c_n_s_per_m"])

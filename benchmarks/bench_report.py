@@ -36,7 +36,7 @@ def _render(results: Path, config: dict, out: Path) -> tuple[float, float, int]:
     from pypdf import PdfReader
 
     start, cpu = time.perf_counter(), time.process_time()
-    render.render_report(results, config, out)
+    render.render_report(results, config, out, template_dir=REPO / "workflow" / "templates")
     elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
     return elapsed, cpu, len(PdfReader(out).pages)
 

@@ -22,6 +22,7 @@ from forkride.pipeline import jsonio
 from forkride.report import figures as plots
 
 REPO = Path(__file__).resolve().parents[1]
+TEMPLATES = REPO / "workflow" / "templates"
 
 HOSTILE_NAME = '<script>alert("x")</script>Hostile & Co'
 HOSTILE_NOTES = ('<img src="file:///etc/passwd"> <style>body{background:url(http://198.51.100.7/x.png)}</style> '
@@ -302,7 +303,8 @@ def rendered(tmp_path_factory):
     results = root / "results"
     config = write_results(results)
     fetcher = render.make_url_fetcher([results])
-    pdf = render.render_report(results, config, root / "reports" / "forkride-report.pdf", url_fetcher=fetcher)
+    pdf = render.render_report(results, config, root / "reports" / "forkride-report.pdf", template_dir=TEMPLATES,
+                               url_fetcher=fetcher)
     reader = PdfReader(pdf)
     pages = [_squash(p.extract_text() or "") for p in reader.pages]
     return {"root": root, "results": results, "config": config, "pdf": pdf, "fetcher": fetcher,
@@ -402,7 +404,7 @@ def test_data_quality_and_provenance(rendered):
 
 def test_supplier_text_is_escaped_not_interpreted(rendered):
     results, config = rendered["results"], rendered["config"]
-    html = render.render_html(render.build_context(results, config))
+    html = render.render_html(render.build_context(results, config), TEMPLATES)
     assert "<script" not in html
     assert "&lt;script&gt;" in html
     assert 'src="file:///etc/passwd"' not in html and "&lt;img src=" in html
@@ -452,7 +454,8 @@ def test_url_fetcher_refuses_everything_else(tmp_path):
 
 def test_two_renders_are_byte_identical_and_dates_follow_source_date_epoch(rendered, tmp_path, monkeypatch):
     monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
-    again = render.render_report(rendered["results"], rendered["config"], tmp_path / "again.pdf")
+    again = render.render_report(rendered["results"], rendered["config"], tmp_path / "again.pdf",
+                                 template_dir=TEMPLATES)
     assert again.read_bytes() == rendered["pdf"].read_bytes()
     meta = rendered["reader"].metadata
     assert meta.title == rendered["config"]["report"]["title"]
@@ -464,7 +467,8 @@ def test_missing_figures_do_not_break_the_report_and_the_date_can_be_given(tmp_p
     monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
     results = tmp_path / "results"
     config = write_results(results, suppliers=SUPPLIERS[:1], figures=False)
-    pdf = render.render_report(results, config, tmp_path / "r.pdf", source_date_epoch=EPOCH + 86400 * 40)
+    pdf = render.render_report(results, config, tmp_path / "r.pdf", source_date_epoch=EPOCH + 86400 * 40,
+                               template_dir=TEMPLATES)
     reader = PdfReader(pdf)
     text = _squash(" ".join(p.extract_text() for p in reader.pages))
     assert "figure not available" in text
@@ -492,5 +496,17 @@ def test_a_reference_row_left_unranked_sits_where_its_mean_puts_it(tmp_path):
 
 def test_no_comparison_no_report(tmp_path):
     with pytest.raises(FileNotFoundError, match="comparison.json"):
-        render.render_report(tmp_path, load_config(), tmp_path / "r.pdf")
+        render.render_report(tmp_path, load_config(), tmp_path / "r.pdf", template_dir=TEMPLATES)
     assert not (tmp_path / "r.pdf").exists()
+
+
+def test_a_supplier_removed_from_raw_data_is_not_in_the_report(tmp_path):
+    """Only the run's suppliers (comparison.json) are read: a stale manifest of a removed one is not."""
+    results = tmp_path / "results"
+    config = write_results(results, figures=False)
+    ghost = jsonio.read_json(results / "manifests" / "acme-tyres.json")
+    jsonio.write_json(results / "manifests" / "ghost-co.json", {**ghost, "supplier": "ghost-co",
+                                                                 "manufacturer": "Ghost Co"})
+    ctx = render.build_context(results, config)
+    assert "ghost-co" not in {s["id"] for s in ctx["suppliers"]}
+    assert "Ghost Co" not in render.render_html(ctx, TEMPLATES)

@@ -37,7 +37,13 @@ def test_every_supplier_has_results(local_run):
             ride = json.loads((work / f"results/ride/{s}/{case}.json").read_text())
             assert ride["status"] == "evaluated"
     summary = json.loads((work / "results/comparison.json").read_text())
-    assert sorted(summary["ranking"]) == sorted(DEMO + ["_reference"])
+    assert sorted(summary["ranking"]) == sorted(DEMO)  # the reference row is shown, never ranked
+    for s in DEMO + ["_reference"]:
+        robust = json.loads((work / f"results/robust/{s}.json").read_text())
+        assert robust["status"] == "evaluated"
+        assert set(summary["rank_probabilities"].get(s, [1.0])) <= {x / robust["draws"] for x in range(robust["draws"] + 1)}
+    for name in ("rank_probabilities", "aw_vs_speed", "robust_kc_map"):
+        assert (work / f"results/figures/{name}.svg").stat().st_size > 1000
     assert (work / "reports/forkride-report.pdf").stat().st_size > 10000
 
 
@@ -54,6 +60,16 @@ def test_table1_supplier_recovers_table1(local_run):
 def test_nothing_to_do_after_a_run(local_run):
     work = local_run
     assert planned_jobs(work) == []
+
+
+def test_a_config_change_reruns_what_depends_on_it(local_run):
+    """Every rule takes the config through declared params: a --config change re-runs its dependants."""
+    title = {rule for rule, _ in planned_jobs(local_run, "--config", "report={title: Another title}")}
+    assert "report" in title and "robust" not in title and "figures" not in title
+    band = {rule for rule, _ in planned_jobs(local_run, "--config", "analysis={comfort_band_hz: [2.0, 6.0]}")}
+    assert {"figures", "ride", "report"} <= band
+    draws = {rule for rule, _ in planned_jobs(local_run, "--config", "ranking={draws: 5}")}
+    assert {"robust", "compare", "robust_figures", "report"} <= draws and "fit_tire" not in draws
 
 
 def test_changing_one_export_reruns_only_that_supplier(local_run):

@@ -1,10 +1,20 @@
-"""The record every reader returns."""
+"""The contracts the stages exchange: ids, names and the record every reader returns.
+
+Every constant here has this one home; the modules and the workflow import it.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 import numpy as np
+
+#: The paper's Table 1 tires as a pseudo-supplier: the reference row of every comparison (never ranked).
+REFERENCE = "_reference"
+#: Tire positions on the truck.
+POSITIONS = ("front", "rear")
+#: Identification methods, most preferred first (recommendation and vote ties follow this order).
+METHODS = ("waveform", "impacts", "paper")
 
 
 @dataclass(frozen=True)

@@ -18,8 +18,8 @@ def read_table(path) -> pd.DataFrame:
 
 
 configure_logging(snakemake.log[0])
-inp, out, cfg = snakemake.input, snakemake.output, snakemake.config
-load_cases = cfg["vehicle"]["load_cases"]
+inp, out, p = snakemake.input, snakemake.output, snakemake.params
+load_cases = p.load_cases
 cases = [c for c in figures.case_order(load_cases) if c in set(snakemake.params.cases)]
 spectra = {case: {} for case in cases}
 for f in inp.spectra:
@@ -35,4 +35,4 @@ figures.comparison_figures(
     comparison=read_table(inp.comparison), parametric=read_json(inp.parametric),
     stiffness=read_table(inp.stiffness), damping=read_table(inp.damping), spectra=spectra, outputs=outputs,
     case_labels={c: load_cases[c].get("label", c) for c in cases},
-    band_hz=tuple(cfg["analysis"]["comfort_band_hz"]))
+    band_hz=tuple(p.band_hz))

@@ -11,10 +11,10 @@ configure_logging(snakemake.log[0])
 log = logging.getLogger("forkride")
 logging.getLogger("fontTools").setLevel(logging.WARNING)  # one line per subset table otherwise
 results = Path(snakemake.input.comparison).parent
-template_dir = Path(snakemake.input.template).parent if "template" in snakemake.input.keys() else None
+template_dir = Path(snakemake.input.template).parent
 fetcher = render.make_url_fetcher([results])
 start = time.perf_counter()
-render.render_report(results, dict(snakemake.config), snakemake.output.pdf, template_dir=template_dir,
+render.render_report(results, dict(snakemake.params.config), snakemake.output.pdf, template_dir=template_dir,
                      url_fetcher=fetcher)
 log.info("rendered %s in %.1f s; %d resources fetched, %d refused", snakemake.output.pdf,
          time.perf_counter() - start, len(fetcher.requested), len(fetcher.refused))

@@ -8,14 +8,17 @@ import re
 import socket
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 from forkride.pipeline.manifest import (
     MANIFEST_NAME,
     POSITIONS,
     discover_suppliers,
+    SUPPLIER_ID_PATTERN,
     try_load_manifest,
 )
+from forkride import contracts
 from forkride.errors import InputError
 from forkride.textsafe import console_safe
 
@@ -39,8 +42,8 @@ SUPPLIER_SCHEMA = workflow_file("../schemas/supplier.schema.yaml")
 MAX_FILE_BYTES = int(config.get("max_file_mb", 64) * 2**20)
 STRICT = bool(config.get("strict", False))
 CASES = sorted(config["vehicle"]["load_cases"])
-REFERENCE = "_reference"  # the paper's Table 1 tires as a pseudo-supplier
-SUPPLIER_ID = "[a-z0-9][a-z0-9_-]*"
+REFERENCE = contracts.REFERENCE  # the paper's Table 1 tires as a pseudo-supplier
+SUPPLIER_ID = SUPPLIER_ID_PATTERN
 
 try:
     SUPPLIERS, REFUSED_FOLDERS = discover_suppliers(RAW)
@@ -78,7 +81,7 @@ if STRICT:
 
 
 wildcard_constraints:
-    supplier="_reference|[a-z0-9][a-z0-9_-]*",
+    supplier=f"{REFERENCE}|{SUPPLIER_ID}",
     position="front|rear",
     case="|".join(CASES),
 
@@ -115,16 +118,6 @@ def all_inputs():
         if not isinstance(m, InputError):
             files += [f.path for spec in m.positions.values() for f in spec.accepted]
     return files
-
-
-def fit_inputs(wildcards):
-    if wildcards.supplier == REFERENCE:
-        return []
-    return expand(
-        "results/fits/{supplier}/{position}.json",
-        supplier=wildcards.supplier,
-        position=POSITIONS,
-    )
 
 
 # ---- first contact: the check before the first job, the run's last lines, the lock of a killed run
@@ -192,13 +185,21 @@ def check_pdf_renderer():
         )
 
 
-def print_rejection_summary(pdf=None):
-    """The run's last lines: where the PDF is, then every rejected and flagged item with its reason."""
+RUN_STARTED = time.time()
+
+
+def print_rejection_summary(pdf=None, current_only=False):
+    """The run's last lines: where the PDF is, then every rejected and flagged item with its reason.
+
+    ``current_only`` (a failed run): a quality list the run did not write is an earlier run's and
+    is not printed as this one's."""
     out = []
     if pdf and os.path.isfile(pdf):
         out.append(f"forkride: report written to {printable(os.path.abspath(pdf))}")
     path = Path("results/quality.json")
-    if path.is_file():
+    if path.is_file() and current_only and path.stat().st_mtime < RUN_STARTED:
+        out.append(f"forkride: {path} is from an earlier run (this one did not get that far)")
+    elif path.is_file():
         items = json.loads(path.read_text(encoding="utf-8"))["items"]
         rejected = [i for i in items if i["status"] == "rejected"]
         flagged = [i for i in items if i["status"] == "flagged"]
@@ -227,7 +228,7 @@ def finish_run(success):
             "Start it again with the same command to resume.",
             file=sys.stderr,
         )
-    atexit.register(print_rejection_summary, REPORT_PDF if success else None)
+    atexit.register(print_rejection_summary, REPORT_PDF if success else None, not success)
 
 
 # Snakemake's lock (.snakemake/locks) keeps two runs from writing the same files. A run killed with

@@ -102,5 +102,7 @@ rule figures:
         runtime=10,
     params:
         cases=CASES,
+        load_cases=config["vehicle"]["load_cases"],
+        band_hz=config["analysis"]["comfort_band_hz"],
     script:
         "../../scripts/rules/figures.py"

@@ -11,6 +11,17 @@ rule report:
         figures=rules.figures.output,
         robust_figures=rules.robust_figures.output,
         manifests=expand("results/manifests/{supplier}.json", supplier=SUPPLIERS),
+        fit_records=expand(
+            "results/fits/{supplier}/{position}.json",
+            supplier=SUPPLIERS + [REFERENCE],
+            position=POSITIONS,
+        ),
+        ride_records=expand(
+            "results/ride/{supplier}/{case}.json",
+            supplier=SUPPLIERS + [REFERENCE],
+            case=CASES,
+        ),
+        robust=expand("results/robust/{supplier}.json", supplier=SUPPLIERS + [REFERENCE]),
         fits=expand(
             "results/fits/{supplier}/{position}_bounce.svg",
             supplier=SUPPLIERS,
@@ -42,5 +53,7 @@ rule report:
     resources:
         mem_mb=2000,
         runtime=10,
+    params:
+        config=config,
     script:
         "../../scripts/rules/render_report.py"

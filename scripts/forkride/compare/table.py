@@ -6,9 +6,9 @@ import math
 
 import pandas as pd
 
+from forkride.contracts import REFERENCE
 from forkride.evaluate.iso2631 import EU_ACTION_A8_M_S2, EU_REFERENCE_H
 
-REFERENCE = "_reference"
 
 COLUMNS = [
     "supplier", "manufacturer", "status", "reason", "case", "front_model", "rear_model",

@@ -19,6 +19,7 @@ from forkride.identify import bounce, plausibility
 from forkride.errors import InputError
 from forkride.identify.methods import eq5_damping, eq6_stiffness, impacts_method, paper_method, waveform_method
 from forkride.identify.segment import find_impacts, free_fall_highpass_hz, release_time
+from forkride.contracts import METHODS
 
 #: Defaults of config.yaml ``protocol`` for callers without a study (the CLI): fitted natural
 #: frequencies outside the band are refused (units, sensitivity or filtering wrong; the domain notes
@@ -33,7 +34,6 @@ SPEED_RATIO_BAND = (0.5, 2.0)
 #: Wider band for the check before any fit, from pulse areas: the high-pass takes a share of a long
 #: pulse's area (about 2 pi f_c dT / 2), so only a gross scale error is refused there.
 AREA_RATIO_BAND = (0.25, 4.0)
-METHODS = ("waveform", "impacts", "paper")
 
 
 def _impact_speeds(impacts, drop_height_m):

@@ -23,8 +23,10 @@ import yaml
 from forkride.errors import InputError
 from forkride.textsafe import console_safe, normalise_name, text_flags, visible
 
-#: Supplier ids become folder and file names: lower-case letters, digits, ``_`` and ``-``.
-SLUG_RE = re.compile(r"^[a-z0-9][a-z0-9_-]{0,63}$")
+#: Supplier ids become folder and file names: lower-case letters, digits, ``_`` and ``-`` (the
+#: workflow's wildcard constraint), at most 64 characters.
+SUPPLIER_ID_PATTERN = "[a-z0-9][a-z0-9_-]*"
+SLUG_RE = re.compile(rf"^(?=.{{1,64}}$){SUPPLIER_ID_PATTERN}$")
 MANIFEST_NAME = "supplier.yaml"
 #: A manifest is a few hundred bytes; anything this large is not one.
 MAX_MANIFEST_BYTES = 256 * 1024

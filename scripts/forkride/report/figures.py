@@ -32,7 +32,9 @@ import pandas as pd
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-REFERENCE = "_reference"
+from forkride.contracts import REFERENCE
+from forkride.evaluate.iso2631 import EU_ACTION_A8_M_S2, EU_LIMIT_A8_M_S2
+
 REFERENCE_LABEL = "Reference (Table 1)"
 REFERENCE_COLOR = "#3a3a3a"
 
@@ -44,9 +46,10 @@ PALETTE = (
 )
 LINESTYLES = ("-", "--", "-.", ":", (0, (6, 1.5, 1, 1.5, 1, 1.5)))
 
-#: EU Directive 2002/44/EC whole-body daily exposure A(8): action and limit values [m/s^2].
-EU_ACTION_M_S2 = 0.5
-EU_LIMIT_M_S2 = 1.15
+#: EU Directive 2002/44/EC whole-body daily exposure A(8): action and limit values [m/s^2], from
+#: their one home in :mod:`forkride.evaluate.iso2631`.
+EU_ACTION_M_S2 = EU_ACTION_A8_M_S2
+EU_LIMIT_M_S2 = EU_LIMIT_A8_M_S2
 
 #: Print width of a full-width figure on A4 with 17 mm margins, in inches; the half-width
 #: figures (drop tests, spectra) are printed two side by side (front/rear, unloaded/loaded).

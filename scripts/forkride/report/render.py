@@ -28,12 +28,13 @@ from urllib.request import url2pathname
 
 import jinja2
 
+from forkride import contracts
 from forkride.compare.table import COLUMNS
 from forkride.pipeline import jsonio
 from forkride.report import figures as plots
 
-REFERENCE = plots.REFERENCE
-METHODS = ("paper", "impacts", "waveform")
+REFERENCE = contracts.REFERENCE
+METHODS = tuple(reversed(contracts.METHODS))  # report order: the paper's first
 METHOD_LABELS = {
     "paper": "Paper (Eq. 5-7: contact time, bounce count)",
     "impacts": "Impacts (flight-time restitution, per-impact contact)",
@@ -58,11 +59,6 @@ COMPARISON_COLUMNS = tuple(COLUMNS)
 FIGURE_SUFFIXES = {".svg": "image/svg+xml", ".png": "image/png"}
 TEMPLATE_NAME = "report.html.j2"
 STYLESHEET_NAME = "report.css"
-
-
-def default_template_dir() -> Path:
-    """``workflow/templates`` of the repository this package is installed from."""
-    return Path(__file__).resolve().parents[3] / "workflow" / "templates"
 
 
 # --------------------------------------------------------------------------------------------
@@ -451,14 +447,14 @@ def _environment(template_dir: Path) -> jinja2.Environment:
     return env
 
 
-def render_html(context: dict, template_dir=None) -> str:
-    """The report as an HTML string (autoescaped)."""
-    env = _environment(Path(template_dir) if template_dir else default_template_dir())
+def render_html(context: dict, template_dir) -> str:
+    """The report as an HTML string (autoescaped), from the templates in ``template_dir``."""
+    env = _environment(Path(template_dir))
     return env.get_template(TEMPLATE_NAME).render(**context)
 
 
 def render_report(results_dir, config: dict, out_pdf, *, figures_dir=None, source_date_epoch=None,
-                  template_dir=None, url_fetcher=None) -> Path:
+                  template_dir, url_fetcher=None) -> Path:
     """Render the comparison report of one run to ``out_pdf``.
 
     Parameters
@@ -469,7 +465,7 @@ def render_report(results_dir, config: dict, out_pdf, *, figures_dir=None, sourc
     figures_dir : the comparison figures (default ``results_dir/figures``).
     source_date_epoch : seconds since 1970 for the report's date and PDF metadata; default the
         ``SOURCE_DATE_EPOCH`` environment variable, then the run's provenance record.
-    template_dir : folder of ``report.html.j2`` and ``report.css`` (default the repository's).
+    template_dir : folder of ``report.html.j2`` and ``report.css`` (the workflow's ``workflow/templates``).
     url_fetcher : a fetcher from :func:`make_url_fetcher` (default: one limited to the results and
         figures folders).
     """
@@ -477,7 +473,7 @@ def render_report(results_dir, config: dict, out_pdf, *, figures_dir=None, sourc
 
     results = Path(results_dir).resolve()
     figures = Path(figures_dir).resolve() if figures_dir is not None else results / "figures"
-    template_dir = Path(template_dir) if template_dir else default_template_dir()
+    template_dir = Path(template_dir)
     context = build_context(results, config, figures_dir=figures, source_date_epoch=source_date_epoch)
     html = render_html(context, template_dir)
     fetcher = url_fetcher or make_url_fetcher([results, figures])

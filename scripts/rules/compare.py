@@ -17,6 +17,7 @@ cfg = p.config
 stats = rank_statistics(compare.ranked_scores(robust), float(cfg["ranking"]["tie_probability"]))
 table = compare.comparison_rows(manifests, fits, rides, cfg["reference_tires"]["manufacturer"], robust, stats)
 labels = {k: v["label"] for k, v in cfg["vehicle"]["load_cases"].items()}
+quality = compare.quality_items(manifests, fits, p.refused_folders, rides)
 write_csv(snakemake.output.table, table.drop(columns=compare.LIST_COLUMNS))
 scores = {s: {k: r["score"][k] for k in ("median_m_s2", "p05_m_s2", "p95_m_s2")}
           for s, r in robust.items() if r.get("status") == "evaluated"}
@@ -29,9 +30,9 @@ write_json(snakemake.output.summary, {
     "scores": scores,
     "tie_probability": float(cfg["ranking"]["tie_probability"]),
     "rows": table.astype(object).where(table.notna(), None).to_dict(orient="records"),
-    "verdicts": compare.verdicts(table, stats, labels),
+    "verdicts": compare.verdicts(table, stats, labels, quality.get("duplicate_of")),
+    "duplicate_of": quality.get("duplicate_of") or {},
     "cases": p.cases,
     "config": cfg,
 }, schema="forkride.comparison")
-write_json(snakemake.output.quality, compare.quality_items(manifests, fits, p.refused_folders, rides),
-           schema="forkride.quality")
+write_json(snakemake.output.quality, quality, schema="forkride.quality")

@@ -130,9 +130,11 @@ def _num(x) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
-def verdicts(table: pd.DataFrame, stats: dict, case_labels: dict) -> dict:
+def verdicts(table: pd.DataFrame, stats: dict, case_labels: dict, duplicate_of: dict | None = None) -> dict:
     """One paragraph per supplier: rank and tie group, seat a_w per load case with its interval, lift-off,
-    the reference and the EU action value, on the ranking model."""
+    the reference and the EU action value, on the ranking model. A supplier flagged as repeating an
+    earlier one (``duplicate_of``: same manufacturer, folder or exports) is said to be so."""
+    duplicate_of = duplicate_of or {}
     ref = {r["case"]: r for r in table[table["supplier"] == REFERENCE].to_dict(orient="records")}
     order = stats["order"]
     groups = stats["tie_group"]
@@ -166,6 +168,9 @@ def verdicts(table: pd.DataFrame, stats: dict, case_labels: dict) -> dict:
             first = next(iter(rows.values()))
             untested = [p for p in ("front", "rear") if first[f"{p}_source"] == "reference"]
             parts.append(f"Only one position was tested: the {', '.join(untested)} tire is the reference tire.")
+        if supplier in duplicate_of:
+            parts.append(f"Flagged as repeating {names.get(duplicate_of[supplier], duplicate_of[supplier])} "
+                         "(same manufacturer, folder or exports): not an independent supplier.")
         out[supplier] = " ".join(parts)
     return out
 

@@ -61,11 +61,12 @@ def main() -> None:
     for name, c, ks in variants:
         t0 = time.process_time()
         st = run(Path(a.results) / "fits", c, ks)
-        groups = [[s for s in st["order"] if st["tie_group"][s] == g] for g in sorted(set(st["tie_group"].values()))]
+        groups = [sorted(s for s in st["order"] if st["tie_group"][s] == g) for g in sorted(set(st["tie_group"].values()))]
         results[name] = groups
         p1 = {s: round(st["rank_probabilities"][s][0], 2) for s in st["order"]}
         print(f"{name:22s} groups {groups}  P(rank 1) {p1}  ({time.process_time() - t0:.0f} s CPU)")
     base = results["as identified"]
+    # a group is a set: the order inside a tie group is what the ranking cannot tell
     print("tie groups unchanged by every perturbation:", all(g == base for g in results.values()))
 
 

@@ -288,6 +288,7 @@ import re  # noqa: E402
 import pytest  # noqa: E402
 from pypdf import PdfReader  # noqa: E402
 
+from forkride.report import fetcher as fetcher_mod  # noqa: E402
 from forkride.report import render  # noqa: E402
 
 EPOCH = 1767225600  # 2026-01-01T00:00:00Z, the fixture's provenance record
@@ -420,7 +421,7 @@ def test_url_fetcher_only_served_the_runs_own_figures(rendered):
     served = set()
     for url in fetcher.requested:
         assert url.startswith("file://"), url
-        path = render.Path(render.url2pathname(render.unquote(render.urlsplit(url).path))).resolve()
+        path = Path(fetcher_mod.url2pathname(fetcher_mod.unquote(fetcher_mod.urlsplit(url).path))).resolve()
         assert path.is_relative_to(results), url
         served.add(path)
     figures = {p.resolve() for p in results.rglob("*.svg")}

@@ -36,8 +36,9 @@ def _clean(obj):
     return obj
 
 
-def atomic_write_text(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary sibling and a rename.
+def atomic_write_bytes(path: str | Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary sibling and a rename: the one atomic write of
+    the project (results, figures, the PDF).
 
     A run killed mid-way never leaves a partial file under the final name. The temporary name is
     fixed (``.<name>.partial``), so the job that re-makes the output after an interrupted run
@@ -47,14 +48,19 @@ def atomic_write_text(path: str | Path, text: str) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.partial")
     try:
-        with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)
+        with open(tmp, "wb") as fh:
+            fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+
+
+def atomic_write_text(path: str | Path, text: str) -> None:
+    """:func:`atomic_write_bytes` of ``text`` as UTF-8 (line ends as given)."""
+    atomic_write_bytes(path, text.encode("utf-8"))
 
 
 def dumps(obj) -> str:

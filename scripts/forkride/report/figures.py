@@ -176,11 +176,14 @@ def _new_figure(width_in: float = FULL_WIDTH_IN, height_in: float = 2.6, nrows: 
 
 
 def _save(fig: Figure, path) -> Path:
+    import io
+
+    from forkride.pipeline.jsonio import atomic_write_bytes
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp")
-    fig.savefig(tmp, format="svg", metadata={"Date": None, "Creator": "forkride"})
-    tmp.replace(path)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": "forkride"})
+    atomic_write_bytes(path, buf.getvalue())
     return path
 
 

@@ -15,10 +15,13 @@ _IGNORE = shutil.ignore_patterns(".git", ".venv", "results", "logs", ".snakemake
                                  ".pytest_cache", "*.egg-info", "docs")
 
 
-#: The ranking model's Monte Carlo in the test copies: the full study's 200 draws x 11 speeds cost
-#: minutes per run; the tests check the workflow's plumbing, and the ranking's numbers are tested
+#: The ranking model's Monte Carlo in the test copies (a short track, few draws and speeds): the full
+#: study's 200 draws x 11 speeds over 8 bars cost minutes per run; the tests check the workflow's plumbing, and the ranking's numbers are tested
 #: against independent references in tests/test_robust.py and tests/test_contact.py.
-TEST_RANKING = {"draws": 12, "speeds_m_per_s": [0.8, 0.92, 1.1], "map_points": 3}
+TEST_RANKING = {"draws": 8, "speeds_m_per_s": [0.85, 1.1], "map_points": 2,
+                "track": {"bars": 3, "first_bar_m": 0.5, "spacing_m": 0.7995, "bar_height_m": 0.0045,
+                          "bar_width_m": 0.025, "spacing_jitter_rel": 0.0, "run_out_s": 1.5,
+                          "geometry": "rolling", "floor": "none"}}
 
 
 def light_ranking(config_path: Path) -> None:

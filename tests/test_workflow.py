@@ -76,7 +76,8 @@ def test_changing_one_export_reruns_only_that_supplier(local_run):
     per_supplier = {(rule, wc) for rule, wc in jobs if "supplier=" in wc}
     assert per_supplier == {("fit_tire", "supplier=tablone, position=front"),
                             ("ride", "supplier=tablone, case=loaded"),
-                            ("ride", "supplier=tablone, case=unloaded")}
+                            ("ride", "supplier=tablone, case=unloaded"),
+                            ("supplier_figures", "supplier=tablone")}
     aggregates = {rule for rule, wc in jobs if "supplier=" not in wc}
     assert aggregates == {"all", "compare", "figures", "provenance", "report"}
 

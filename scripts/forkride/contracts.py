@@ -6,6 +6,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+#: Standard acceleration of gravity, m/s^2 (CGPM 1901, exact; the value of ``scipy.constants.g``).
+STANDARD_GRAVITY = 9.80665
+
 
 @dataclass(frozen=True)
 class AccelerationRecord:

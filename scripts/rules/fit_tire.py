@@ -1,6 +1,5 @@
 """Rule fit_tire: identify one supplier's tire position from its repeat drops."""
 
-from forkride.report import figures
 from forkride.pipeline.jsonio import read_json, write_csv, write_json
 from forkride.pipeline.stages import configure_logging, fit_position
 
@@ -11,5 +10,3 @@ record, trace = fit_position(read_json(snakemake.input.manifest), snakemake.wild
                              max_file_bytes=p.max_file_bytes, strict=p.strict)
 write_json(snakemake.output.fit, record, schema="forkride.fit")
 write_csv(snakemake.output.trace, trace)
-title = f"{snakemake.wildcards.supplier}: {snakemake.wildcards.position} tire drop test"
-figures.bounce_overlay(trace, snakemake.output.figure, title=title, nrmse=record["validation"].get("nrmse"))

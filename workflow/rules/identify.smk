@@ -28,12 +28,6 @@ rule fit_tire:
     output:
         fit="results/fits/{supplier}/{position}.json",
         trace="results/fits/{supplier}/{position}_bounce.csv",
-        figure=report(
-            "results/fits/{supplier}/{position}_bounce.svg",
-            caption="../report/bounce.rst",
-            category="Tire identification",
-            labels={"supplier": "{supplier}", "position": "{position}"},
-        ),
     log:
         "logs/fit/{supplier}/{position}.log",
     benchmark:

@@ -25,22 +25,6 @@ rule ride:
         spectrum="results/ride/{supplier}/{case}_spectrum.csv",
         third_octave="results/ride/{supplier}/{case}_thirdoctave.csv",
         psd="results/ride/{supplier}/{case}_psd.csv",
-        time_figure=report(
-            "results/ride/{supplier}/{case}_time.svg",
-            caption="../report/time.rst",
-            category="Ride simulation",
-            labels={
-                "supplier": "{supplier}",
-                "case": "{case}",
-                "figure": "time history",
-            },
-        ),
-        spectrum_figure=report(
-            "results/ride/{supplier}/{case}_spectrum.svg",
-            caption="../report/spectrum.rst",
-            category="Ride simulation",
-            labels={"supplier": "{supplier}", "case": "{case}", "figure": "spectrum"},
-        ),
     log:
         "logs/ride/{supplier}/{case}.log",
     benchmark:
@@ -57,6 +41,99 @@ rule ride:
         analysis=config["analysis"],
     script:
         "../../scripts/rules/ride.py"
+
+
+# The figures of one supplier's fits and rides: one job per supplier draws them from the tables, so
+# the numerical jobs above never import the plotting stack (a fresh interpreter per job). The reference
+# pseudo-supplier has rides but no drop tests.
+RIDE_FIGURES = {
+    supplier: {
+        f"{kind}_{case}": report(
+            f"results/ride/{supplier}/{case}_{kind}.svg",
+            caption=f"../report/{kind}.rst",
+            category="Ride simulation",
+            labels={
+                "supplier": supplier,
+                "case": case,
+                "figure": {"time": "time history", "spectrum": "spectrum"}[kind],
+            },
+        )
+        for case in CASES
+        for kind in ("time", "spectrum")
+    }
+    for supplier in ("{supplier}", REFERENCE)
+}
+
+
+rule supplier_figures:
+    input:
+        fits=expand("results/fits/{{supplier}}/{position}.json", position=POSITIONS),
+        traces=expand(
+            "results/fits/{{supplier}}/{position}_bounce.csv", position=POSITIONS
+        ),
+        timeseries=expand("results/ride/{{supplier}}/{case}_timeseries.csv", case=CASES),
+        spectra=expand("results/ride/{{supplier}}/{case}_spectrum.csv", case=CASES),
+    output:
+        **{
+            f"bounce_{position}": report(
+                f"results/fits/{{supplier}}/{position}_bounce.svg",
+                caption="../report/bounce.rst",
+                category="Tire identification",
+                labels={"supplier": "{supplier}", "position": position},
+            )
+            for position in POSITIONS
+        },
+        **RIDE_FIGURES["{supplier}"],
+    log:
+        "logs/figures/{supplier}.log",
+    wildcard_constraints:
+        supplier=SUPPLIER_ID,
+    conda:
+        "../envs/forkride.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        supplier=lambda wc: wc.supplier,
+        positions=POSITIONS,
+        cases=CASES,
+        case_labels={c: v["label"] for c, v in config["vehicle"]["load_cases"].items()},
+        band_hz=config["analysis"]["comfort_band_hz"],
+    script:
+        "../../scripts/rules/supplier_figures.py"
+
+
+rule reference_figures:
+    input:
+        timeseries=expand(
+            "results/ride/{supplier}/{case}_timeseries.csv",
+            supplier=REFERENCE,
+            case=CASES,
+        ),
+        spectra=expand(
+            "results/ride/{supplier}/{case}_spectrum.csv",
+            supplier=REFERENCE,
+            case=CASES,
+        ),
+    output:
+        **RIDE_FIGURES[REFERENCE],
+    log:
+        f"logs/figures/{REFERENCE}.log",
+    conda:
+        "../envs/forkride.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        supplier=REFERENCE,
+        positions=[],
+        cases=CASES,
+        case_labels={c: v["label"] for c, v in config["vehicle"]["load_cases"].items()},
+        band_hz=config["analysis"]["comfort_band_hz"],
+    script:
+        "../../scripts/rules/supplier_figures.py"
 
 
 rule parametric:

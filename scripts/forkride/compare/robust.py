@@ -17,7 +17,7 @@ import zlib
 
 import numpy as np
 
-from forkride.ride import halfcar, track, track_ride
+from forkride.ride import halfcar, track
 from forkride.evaluate.batch import apply_weighting_batch, windowed_metrics
 
 #: Runs simulated together (bounds memory: about 60 bytes per run and sample, some 0.9 GB at 1,000 runs
@@ -49,6 +49,8 @@ def _params(vehicle: dict, case: str, front: dict, rear: dict, f: dict, i: int |
 
 
 def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt):
+    from forkride.ride import track_ride  # the contact solver (scipy.linalg): not for a ranking table
+
     res = track_ride.simulate_runs(params, spec, speeds, fs, radii, rigid=rigid, edges=edges, floors=floors,
                                    nt=nt)
     seat = windowed_metrics(apply_weighting_batch(res.seat_acc, fs, "Wk"), fs, res.window)

@@ -9,9 +9,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.fft
 
-from forkride.evaluate.iso2631 import PAD_S, weighting_response
+from forkride.evaluate.iso2631 import PAD_S, next_fast_len, weighting_response
 
 
 def apply_weighting_batch(a, fs: float, weighting: str = "Wk") -> np.ndarray:
@@ -22,7 +21,7 @@ def apply_weighting_batch(a, fs: float, weighting: str = "Wk") -> np.ndarray:
     """
     a = np.atleast_2d(np.asarray(a, dtype=float))
     n = a.shape[-1]
-    nfft = scipy.fft.next_fast_len(n + int(math.ceil(PAD_S * fs)), real=True)
+    nfft = next_fast_len(n + int(math.ceil(PAD_S * fs)))
     H = weighting_response(np.fft.rfftfreq(nfft, 1.0 / fs), weighting)
     if nfft % 2 == 0:
         H[-1] = H[-1].real  # a real signal's Nyquist bin is real

@@ -11,8 +11,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.fft
-import scipy.signal
 
 Q_BUTTERWORTH = 1.0 / math.sqrt(2.0)
 
@@ -122,6 +120,23 @@ def weighting_response(f, weighting: str = "Wk") -> np.ndarray:
     return h
 
 
+def next_fast_len(target: int) -> int:
+    """Smallest 5-smooth integer ``>= target``: ``scipy.fft.next_fast_len(target, real=True)``."""
+    if target <= 6:
+        return max(int(target), 1)
+    best = 2 ** (int(target - 1).bit_length())
+    p5 = 1
+    while p5 < best:
+        p35 = p5
+        while p35 < best:
+            # the smallest power-of-two multiple of p35 reaching target
+            n = p35 * 2 ** max(0, (-(-target // p35) - 1).bit_length())
+            best = min(best, n)
+            p35 *= 3
+        p5 *= 5
+    return best
+
+
 def weighting_sos(weighting: str, fs: float) -> np.ndarray:
     """Second-order sections of the weighting by a bilinear transform pre-warped per section.
 
@@ -151,6 +166,8 @@ def weighting_sos(weighting: str, fs: float) -> np.ndarray:
     rows = []
     for b, a, w0 in sections:
         # pre-warp: s = w0 / tan(w0 / 2 fs) (z - 1) / (z + 1) maps w0 exactly
+        import scipy.signal  # the streaming realisation only
+
         bz, az = scipy.signal.bilinear(b, a, fs=w0 / math.tan(w0 / (2 * fs)) / 2)
         rows.append(np.concatenate([bz / az[0], az / az[0]]))
     return np.array(rows)
@@ -193,11 +210,13 @@ def apply_weighting(a, fs: float, weighting: str = "Wk", method: str = "fft") ->
     """
     a = _check_record(a, fs, weighting)
     if method == "sos":
+        import scipy.signal  # the streaming realisation only
+
         return scipy.signal.sosfilt(weighting_sos(weighting, fs), a - a.mean())
     if method != "fft":
         raise ValueError(f"The parameter 'method' must be 'fft' or 'sos', got {method!r}.")
     n = a.size
-    nfft = scipy.fft.next_fast_len(n + int(math.ceil(PAD_S * fs)), real=True)
+    nfft = next_fast_len(n + int(math.ceil(PAD_S * fs)))
     X = np.fft.rfft(a - a.mean(), nfft)
     H = weighting_response(np.fft.rfftfreq(nfft, 1.0 / fs), weighting)
     if nfft % 2 == 0:
@@ -224,6 +243,8 @@ def running_rms(aw, fs: float, tau_s: float = RUNNING_RMS_TAU_S, method: str = "
         return np.sqrt(np.maximum(c[m:] - c[:-m], 0.0) / m)
     if method == "exponential":
         alpha = math.exp(-1.0 / (tau_s * fs))
+        import scipy.signal
+
         y = scipy.signal.lfilter([(1 - alpha)], [1.0, -alpha], aw**2)
         return np.sqrt(y)
     raise ValueError(f"The parameter 'method' must be 'linear' or 'exponential', got {method!r}.")

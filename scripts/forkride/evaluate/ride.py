@@ -23,7 +23,7 @@ def _peaks(prefix, f, amp, peak_band):
             f"{prefix}_band_peak_hz": bf, f"{prefix}_band_peak_m_s2": ba}
 
 
-def evaluate(resp, load_case: str) -> dict:
+def evaluate(resp, load_case: str, *, frames: bool = True) -> dict:
     """Spectra and ISO 2631-1 metrics of one load case's response.
 
     Returns
@@ -32,33 +32,40 @@ def evaluate(resp, load_case: str) -> dict:
         ``timeseries`` (DataFrame, :data:`TIMESERIES_COLUMNS`; tire forces total, compression positive),
         ``spectrum`` (f_hz, com_amplitude_m_s2, seat_amplitude_m_s2), ``third_octave`` (f_centre_hz,
         seat_rms_m_s2, seat_weighted_rms_m_s2), ``psd`` (f_hz, seat_psd_m2_s4_per_hz, com_psd_m2_s4_per_hz)
-        and ``metrics`` (JSON-able dict).
+        and ``metrics`` (JSON-able dict). With ``frames=False`` the tables are dicts of columns
+        (name -> array, for :func:`forkride.pipeline.jsonio.write_csv`), so a job needs no pandas.
     """
-    import pandas as pd
-
     from forkride.ride.paper import choices
+
+    if frames:
+        import pandas as pd
+
+    def table(columns, order=None):
+        if frames:
+            return pd.DataFrame(columns, columns=order)
+        return {c: columns[c] for c in order} if order else dict(columns)
 
     s = resp.settings
     fs = s.fs
     com, seat = resp.com_acc, resp.seat_acc
     seat_w = iso2631.apply_weighting(seat, fs, "Wk")
     tf, tr = resp.tire_forces_n
-    ts = pd.DataFrame({
+    ts = table({
         "t_s": resp.t, "road_front_m": resp.r[0], "road_rear_m": resp.r[1],
         "body_com_acc_m_s2": com, "seat_acc_m_s2": seat, "seat_acc_weighted_m_s2": seat_w,
         "x_wf_m": resp.outputs["x_wf"], "x_wr_m": resp.outputs["x_wr"],
         "tire_force_front_n": tf, "tire_force_rear_n": tr,
-    }, columns=TIMESERIES_COLUMNS)
+    }, TIMESERIES_COLUMNS)
     f, amp_com = spectra.amplitude_spectrum(com, fs)
     _, amp_seat = spectra.amplitude_spectrum(seat, fs)
-    spec = pd.DataFrame({"f_hz": f, "com_amplitude_m_s2": amp_com, "seat_amplitude_m_s2": amp_seat})
+    spec = table({"f_hz": f, "com_amplitude_m_s2": amp_com, "seat_amplitude_m_s2": amp_seat})
     fp, p_seat = spectra.psd(seat, fs)
     _, p_com = spectra.psd(com, fs)
-    psd = pd.DataFrame({"f_hz": fp, "seat_psd_m2_s4_per_hz": p_seat, "com_psd_m2_s4_per_hz": p_com})
+    psd = table({"f_hz": fp, "seat_psd_m2_s4_per_hz": p_seat, "com_psd_m2_s4_per_hz": p_com})
     fc, seat_rms = spectra.third_octave_rms(seat, fs)
     _, seat_w_rms = spectra.third_octave_rms(seat_w, fs)
     keep = fc < fs / 2
-    third = pd.DataFrame({"f_centre_hz": fc[keep], "seat_rms_m_s2": seat_rms[keep],
+    third = table({"f_centre_hz": fc[keep], "seat_rms_m_s2": seat_rms[keep],
                           "seat_weighted_rms_m_s2": seat_w_rms[keep]})
 
     iso = iso2631.evaluate(seat, fs, "Wk", exposure_hours=s.exposure_h)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import scipy.signal
 
 #: One-third-octave band centres used for whole-body vibration (ISO 2631-1 clause 6.4 and Table 3
 #: range, 0.5-80 Hz nominal), as the exact base-10 values 10^(n/10) Hz of IEC 61260-1.
@@ -17,6 +16,21 @@ def _check(x, fs):
     if not (np.isfinite(fs) and fs > 0):
         raise ValueError(f"The parameter 'fs' must be a finite number > 0 Hz, got {fs!r}.")
     return x
+
+
+def _window(window: str, n: int) -> np.ndarray:
+    """``scipy.signal.get_window(window, n, fftbins=True)``; boxcar and Hann evaluated by numpy."""
+    if window == "boxcar":
+        return np.ones(n)
+    if window in ("hann", "hanning"):
+        fac = np.linspace(-np.pi, np.pi, n + 1)[:n]  # periodic (DFT-even), as scipy evaluates it
+        w = np.zeros(n)
+        w += 0.5 * np.cos(0.0 * fac)
+        w += 0.5 * np.cos(fac)
+        return w
+    import scipy.signal  # any other window: scipy's catalogue
+
+    return scipy.signal.get_window(window, n, fftbins=True)
 
 
 def amplitude_spectrum(x, fs: float, window: str = "boxcar") -> tuple[np.ndarray, np.ndarray]:
@@ -41,7 +55,7 @@ def amplitude_spectrum(x, fs: float, window: str = "boxcar") -> tuple[np.ndarray
     """
     x = _check(x, fs)
     n = x.size
-    w = scipy.signal.get_window(window, n, fftbins=True)
+    w = _window(window, n)
     X = np.fft.rfft(x * w)
     amp = np.abs(X) / w.sum()
     amp[1:] *= 2.0
@@ -54,8 +68,15 @@ def psd(x, fs: float, segment_s: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
     """One-sided power spectral density by Welch's method (Hann, 50 % overlap), (unit)^2/Hz."""
     x = _check(x, fs)
     nper = int(min(x.size, max(8, round(segment_s * fs))))
-    return scipy.signal.welch(x, fs=fs, window="hann", nperseg=nper, noverlap=nper // 2,
-                              detrend="constant", scaling="density")
+    # scipy.signal.welch(x, fs, "hann", nper, nper // 2, detrend="constant", scaling="density") by numpy,
+    # in scipy's order of operations (window scaled to PSD first, as its ShortTimeFFT does)
+    w = _window("hann", nper)
+    w = w * (1 / np.sqrt(sum(w**2) / (1 / fs)))
+    segments = np.ascontiguousarray(np.lib.stride_tricks.sliding_window_view(x, nper)[:: nper - nper // 2])
+    X = np.fft.rfft((segments - segments.mean(axis=-1, keepdims=True)) * w, axis=-1)
+    p = X.real**2 + X.imag**2
+    p[:, 1:-1 if nper % 2 == 0 else None] *= 2.0  # one-sided: the DC (and Nyquist) lines have no twin
+    return np.fft.rfftfreq(nper, 1.0 / fs), p.mean(axis=0)
 
 
 def _one_sided_power(x, fs: float) -> tuple[np.ndarray, np.ndarray]:

@@ -22,11 +22,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
-from scipy.constants import g as STANDARD_GRAVITY
-from scipy.optimize import brentq
 
-from forkride.contracts import AccelerationRecord
+from forkride.contracts import STANDARD_GRAVITY, AccelerationRecord
 
 #: Quantisation step of the synthetic logger: 24-bit converter over +-200 g, in m/s^2.
 ADC_STEP_M_PER_S2 = 2 * 200 * STANDARD_GRAVITY / 2**24
@@ -129,6 +126,7 @@ def contact_time(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg):
     def f(s):
         return float(contact_state(s, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg)[0])
 
+    from scipy.optimize import brentq
     return float(brentq(f, lo, tau[i], xtol=1e-13, rtol=1e-13))
 
 
@@ -275,6 +273,7 @@ def sampled_specific_force(t_s, fs_hz, kin: DropKinematics):
 
 def highpass_sos(highpass_hz, fs_hz):
     """First-order high-pass of an AC-coupled (CCLD/IEPE) input, as second-order sections."""
+    from scipy import signal
     return signal.butter(1, highpass_hz, btype="highpass", fs=fs_hz, output="sos")
 
 
@@ -287,6 +286,7 @@ def sensor_chain(specific_force_m_per_s2, fs_hz, highpass_hz):
     s = np.asarray(specific_force_m_per_s2, dtype=float)
     if not highpass_hz:
         return s.copy()
+    from scipy import signal
     return signal.sosfilt(highpass_sos(highpass_hz, fs_hz), s - STANDARD_GRAVITY)
 
 

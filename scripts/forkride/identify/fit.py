@@ -11,8 +11,8 @@ dicts in SI units.
 from __future__ import annotations
 
 import numpy as np
-from scipy.constants import g as STANDARD_GRAVITY
 
+from forkride.contracts import STANDARD_GRAVITY
 from forkride.identify import bounce
 from forkride.errors import InputError
 from forkride.identify.methods import eq5_damping, eq6_stiffness, impacts_method, paper_method, waveform_method

@@ -12,10 +12,8 @@ All take and return SI units.
 from __future__ import annotations
 
 import numpy as np
-from scipy.constants import g as STANDARD_GRAVITY
-from scipy import signal
-from scipy.optimize import brentq, least_squares
 
+from forkride.contracts import STANDARD_GRAVITY
 from forkride.identify import bounce
 
 #: Two-sided 95 % normal quantile for the confidence intervals.
@@ -62,6 +60,7 @@ def eq7_restitution(contact_time_s, n_bounces, drop_height_m):
     if f(lo) * f(hi) > 0:
         raise ValueError(f"Eq. 7 has no solution for dT = {contact_time_s:.4g} s, n = {n_bounces}, "
                          f"h0 = {drop_height_m:.4g} m.")
+    from scipy.optimize import brentq
     return float(brentq(f, lo, hi, xtol=1e-14))
 
 
@@ -148,6 +147,7 @@ def impacts_method(impacts, mass_kg, drop_height_m, fs_hz):
         mt = np.where(np.isfinite(mt), mt, 10.0 * dts)
         return np.concatenate([(mt - dts) / sig_t, (me - eps) / s_eps])
 
+    from scipy.optimize import least_squares
     sol = least_squares(resid, np.log([k0, c0]), loss="soft_l1", f_scale=3.0, x_scale=1.0,
                         diff_step=1e-7, xtol=1e-12, ftol=1e-12)
     k, c = map(float, np.exp(sol.x))
@@ -240,6 +240,7 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None)
     t0_init = np.array([impacts[i]["start_s"] for i in idx])
     v_init = np.array([v0_list[i] for i in idx])
     g = STANDARD_GRAVITY
+    from scipy import signal
     ba = signal.sos2tf(bounce.highpass_sos(highpass_hz, fs)) if highpass_hz else None
 
     def model(p):
@@ -271,6 +272,7 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None)
     x0 = np.concatenate([np.log([k0, c0]), np.zeros(nw), np.zeros(nw)])
     # Levenberg-Marquardt (MINPACK, QR-based): for a tall Jacobian of ~1e4 x 14 it is much
     # cheaper per iteration than the SVD of the trust-region solver
+    from scipy.optimize import least_squares
     sol = least_squares(resid, x0, method="lm", x_scale="jac", diff_step=1e-4, xtol=1e-10, ftol=1e-12,
                         max_nfev=60 * len(x0))
     # diff_step 1e-4 rather than ~1e-8: the sampled model is only piecewise smooth in the

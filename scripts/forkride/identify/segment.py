@@ -10,9 +10,8 @@ flat flight level with a jump ``c v0 / m`` and a ramp, at lift-off it jumps back
 from __future__ import annotations
 
 import numpy as np
-from scipy.constants import g as STANDARD_GRAVITY
-from scipy.ndimage import median_filter
 
+from forkride.contracts import STANDARD_GRAVITY
 from forkride.errors import InputError
 
 #: Block length of the baseline estimate, s, and the running median over blocks: 310 ms, so
@@ -42,7 +41,9 @@ def baseline(a, fs_hz):
     if nb < 3:
         return np.full(n, np.median(a))
     blocks = np.median(a[: nb * lb].reshape(nb, lb), axis=1)
-    smooth = median_filter(blocks, size=min(BASELINE_BLOCKS, nb | 1), mode="nearest")
+    half = min(BASELINE_BLOCKS, nb | 1) // 2  # running median of an odd window, edges held (numpy)
+    smooth = np.median(np.lib.stride_tricks.sliding_window_view(np.pad(blocks, half, mode="edge"), 2 * half + 1),
+                       axis=-1)
     centres = (np.arange(nb) + 0.5) * lb
     return np.interp(np.arange(n), centres, smooth)
 

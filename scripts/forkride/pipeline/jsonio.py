@@ -76,7 +76,33 @@ def read_json(path: str | Path) -> dict:
         return json.load(fh)
 
 
+def _csv_cell(v) -> str:
+    if v is None or (isinstance(v, (float, np.floating)) and math.isnan(v)):
+        return ""
+    if isinstance(v, (float, np.floating)):
+        return f"%.{SIGNIFICANT_DIGITS}g" % v
+    return str(v.item() if isinstance(v, np.generic) else v)
+
+
 def write_csv(path: str | Path, frame) -> None:
-    """Write a pandas DataFrame with fixed float formatting and no index."""
+    """Write a table with fixed float formatting and no index.
+
+    ``frame`` is a pandas DataFrame or a dict of equal-length columns (name -> sequence); both give
+    the same text (``DataFrame.to_csv(index=False, float_format="%.<SIGNIFICANT_DIGITS>g")``), so a
+    job that writes a small table needs no pandas.
+    """
+    if isinstance(frame, dict):
+        import csv
+        import io
+
+        buf = io.StringIO()
+        writer = csv.writer(buf, lineterminator="\n")
+        if frame:
+            writer.writerow(frame)
+            writer.writerows(zip(*([_csv_cell(v) for v in col] for col in frame.values())))
+        else:
+            buf.write("\n")
+        atomic_write_text(path, buf.getvalue())
+        return
     text = frame.to_csv(index=False, float_format=f"%.{SIGNIFICANT_DIGITS}g", lineterminator="\n")
     atomic_write_text(path, text)

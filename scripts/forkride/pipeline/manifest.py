@@ -14,7 +14,6 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
-import jsonschema
 import yaml
 
 from forkride.errors import InputError
@@ -241,6 +240,8 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
     if not isinstance(data, dict):
         raise InputError(source, "supplier.yaml", "expected a mapping of manifest fields")
     schema = yaml.safe_load(Path(schema_path).read_text(encoding="utf-8"))
+    import jsonschema  # only the manifest job validates
+
     validator = jsonschema.Draft202012Validator(schema)
     errors = sorted(validator.iter_errors(data), key=lambda e: (list(e.absolute_path), e.message))
     if errors:

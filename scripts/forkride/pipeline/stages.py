@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import logging
 
-import pandas as pd
-
 from forkride.errors import InputError
 
 log = logging.getLogger("forkride")
@@ -37,7 +35,7 @@ def reference_tire(reference_tires: dict, position: str) -> dict:
 
 
 def fit_position(manifest: dict, position: str, *, reference_tires: dict, protocol: dict,
-                 max_file_bytes: int, strict: bool = False) -> tuple[dict, pd.DataFrame]:
+                 max_file_bytes: int, strict: bool = False) -> tuple[dict, dict]:
     """Identify one supplier's tire at ``position`` from all its repeat drops.
 
     Parameters
@@ -56,7 +54,7 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
     -------
     record : dict
         The ``results/fits/<supplier>/<position>.json`` record (see the README's output section).
-    trace : DataFrame
+    trace : dict
         Measured and re-simulated bounce of the first accepted drop (paper Figs 4-5).
     """
     from forkride import identify
@@ -67,7 +65,7 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
     supplier = manifest["supplier"]
     base = {"supplier": supplier, "position": position, "drops": [], "combined": {},
             "recommended": {}, "flags": [], "validation": {}}
-    empty_trace = pd.DataFrame(columns=TRACE_COLUMNS)
+    empty_trace = {c: [] for c in TRACE_COLUMNS}
 
     if manifest["status"] != "accepted":
         if strict:
@@ -121,7 +119,7 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
     first_rec, first_drop = accepted[0]
     val = identify.validation_trace(first_rec, spec["mass_kg"], spec["drop_height_m"], tire["k_n_per_m"],
                                     tire["c_n_s_per_m"])
-    trace = pd.DataFrame({"t_s": val["t"], "measured_m_s2": val["measured"], "simulated_m_s2": val["simulated"]})
+    trace = {"t_s": val["t"], "measured_m_s2": val["measured"], "simulated_m_s2": val["simulated"]}
     return {**base, "status": "fitted", "reason": "", "drops": drops, "tire": tire, "combined": combined,
             "recommended": rec_kc, "flags": flags,
             "validation": {"path": first_drop["path"], "nrmse": val["nrmse"]}}, trace
@@ -151,7 +149,7 @@ def ride_case(fits: dict, case: str, *, vehicle: dict, road: dict, analysis: dic
         return {"record": {**record, "status": "skipped", "reason": f"not evaluated: {reasons}", "metrics": {}},
                 "timeseries": None, "spectrum": None, "third_octave": None, "psd": None}
     resp = paper.simulate(vehicle, case, fits["front"]["tire"], fits["rear"]["tire"], road, analysis)
-    out = evaluate_ride.evaluate(resp, case)
+    out = evaluate_ride.evaluate(resp, case, frames=False)
     return {"record": {**record, "status": "evaluated", "reason": "", "metrics": out["metrics"]},
             "timeseries": out["timeseries"], "spectrum": out["spectrum"], "third_octave": out["third_octave"],
             "psd": out["psd"]}

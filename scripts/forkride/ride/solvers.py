@@ -16,8 +16,6 @@ integrator:
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg
-import scipy.signal
 
 from forkride.ride.halfcar import Model, state_matrices
 
@@ -207,6 +205,8 @@ def discretise(A, B, h: float, hold: str = "foh"):
     Ad, B0, B1 : ndarray
         ``s[k+1] = Ad s[k] + B0 u[k] + B1 u[k+1]`` (``B1 = 0`` for ZOH).
     """
+    import scipy.linalg
+
     ns, m = B.shape
     if hold == "zoh":
         F = np.zeros((ns + m, ns + m))
@@ -278,6 +278,8 @@ def from_rest_sampled(model: Model, r, fs: float, hold: str = "foh", rd=None) ->
     VB0, VB1 = Vinv[sel] @ B0, Vinv[sel] @ B1
     r0, r1 = r[:, :-1], r[:, 1:]
     drive = (VB0.real @ r0 + VB1.real @ r1) + 1j * (VB0.imag @ r0 + VB1.imag @ r1)  # (modes, nt-1)
+    import scipy.signal
+
     z = np.empty((sel.size, r.shape[1]), dtype=complex)
     z[:, 0] = 0.0
     for i in range(sel.size):  # one first-order filter per mode (4 here), not per sample

@@ -170,6 +170,7 @@ def main() -> None:
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--generated", type=int, default=0, help="also a fresh run on N generated suppliers")
+    ap.add_argument("--generated-only", action="store_true", help="only the run on generated suppliers")
     ap.add_argument("--full-ranking", action="store_true", help="the study's ranking Monte Carlo, not the light one")
     args = ap.parse_args()
     trees = {"this tree": REPO}
@@ -180,21 +181,23 @@ def main() -> None:
         hook.mkdir()
         (hook / "sitecustomize.py").write_text(HOOK)
         runs, dry = {}, {}
-        for label, tree in trees.items():
+        for label, tree in ({} if args.generated_only else trees).items():
             work = copy_tree(tree, Path(tmp) / f"demo-{len(runs)}", raw_data=True, full_ranking=args.full_ranking)
             runs[label] = run_workflow(tree, work, hook, args.cores)
             dry[label] = dry_run(tree, work, 3)
         codes = {}
-        for label, run in runs.items():
+        for label, run in runs.items() if runs else ():
             mods: dict[str, list[str]] = {}
             for job in run["jobs"]:
                 mods.setdefault(job["kind"], job["modules"])
             codes[label] = {kind: import_code(m) for kind, m in mods.items()}
             codes[label]["import numpy"] = "import numpy"
-        startup = startup_cpu(trees, codes, args.repeats)
-        kinds = {label: summarise(run, {k: startup[(label, k)] for k in codes[label]}) for label, run in runs.items()}
-        numpy_s = {label: startup[(label, "import numpy")] for label in runs}
-        report(runs, kinds, numpy_s, dry)
+        if runs:
+            startup = startup_cpu({k: trees[k] for k in runs}, codes, args.repeats)
+            kinds = {label: summarise(run, {k: startup[(label, k)] for k in codes[label]})
+                     for label, run in runs.items()}
+            numpy_s = {label: startup[(label, "import numpy")] for label in runs}
+            report(runs, kinds, numpy_s, dry)
         if args.generated:
             print(f"\n{args.generated} generated suppliers, fresh run --cores {args.cores}:")
             gen = {}
@@ -205,10 +208,14 @@ def main() -> None:
                                capture_output=True)
                 gen[label] = run_workflow(tree, work, hook, args.cores)
                 r = gen[label]
-                print(f"  {label}: {len(r['jobs'])} jobs, CPU {r['cpu_s']:.1f} s, wall {r['wall_s']:.1f} s")
+                ranking = sum(j["cpu_s"] for j in r["jobs"] if j["kind"] in RANKING)
+                print(f"  {label}: {len(r['jobs'])} jobs, CPU {r['cpu_s']:.1f} s ({r['cpu_s'] - ranking:.1f} s without "
+                      f"the ranking jobs), wall {r['wall_s']:.1f} s; no-op dry-run CPU {dry_run(tree, work, 3):.2f} s")
             if len(gen) == 2:
                 a, b = gen["this tree"], gen["baseline"]
-                print(f"  baseline / this tree: CPU {b['cpu_s'] / a['cpu_s']:.2f}x, wall {b['wall_s'] / a['wall_s']:.2f}x")
+                a_nr = a["cpu_s"] - sum(j["cpu_s"] for j in a["jobs"] if j["kind"] in RANKING)
+                print(f"  baseline / this tree: CPU {b['cpu_s'] / a['cpu_s']:.2f}x (without the ranking jobs "
+                      f"{b['cpu_s'] / a_nr:.2f}x), wall {b['wall_s'] / a['wall_s']:.2f}x")
 
 
 if __name__ == "__main__":

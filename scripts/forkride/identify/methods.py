@@ -240,7 +240,8 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None)
     t0_init = np.array([impacts[i]["start_s"] for i in idx])
     v_init = np.array([v0_list[i] for i in idx])
     g = STANDARD_GRAVITY
-    from scipy import signal
+    if highpass_hz:  # scipy.signal only for an AC-coupled record
+        from scipy import signal
     ba = signal.sos2tf(bounce.highpass_sos(highpass_hz, fs)) if highpass_hz else None
 
     def model(p):

@@ -77,9 +77,10 @@ def test_changing_one_export_reruns_only_that_supplier(local_run):
     assert per_supplier == {("fit_tire", "supplier=tablone, position=front"),
                             ("ride", "supplier=tablone, case=loaded"),
                             ("ride", "supplier=tablone, case=unloaded"),
+                            ("robust", "supplier=tablone"),
                             ("supplier_figures", "supplier=tablone")}
     aggregates = {rule for rule, wc in jobs if "supplier=" not in wc}
-    assert aggregates == {"all", "compare", "figures", "provenance", "report"}
+    assert aggregates == {"all", "compare", "figures", "provenance", "report", "robust_figures"}
 
 
 def test_cluster_executor_gives_identical_results(local_run, tmp_path):

@@ -15,6 +15,8 @@ REFERENCE = "_reference"
 POSITIONS = ("front", "rear")
 #: Identification methods, most preferred first (recommendation and vote ties follow this order).
 METHODS = ("waveform", "impacts", "paper")
+#: Standard acceleration of gravity, m/s^2 (CGPM 1901, exact; the value of ``scipy.constants.g``).
+STANDARD_GRAVITY = 9.80665
 
 
 @dataclass(frozen=True)

@@ -13,8 +13,8 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from scipy.constants import g as STANDARD_GRAVITY
 
+from forkride.contracts import STANDARD_GRAVITY
 from forkride.identify import bounce, plausibility
 from forkride.errors import InputError
 from forkride.identify.methods import eq5_damping, eq6_stiffness, impacts_method, paper_method, waveform_method

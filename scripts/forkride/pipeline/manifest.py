@@ -16,7 +16,6 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
-import jsonschema
 import numpy as np
 import yaml
 
@@ -381,6 +380,8 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
         raise InputError(source, "supplier.yaml", "expected a mapping of manifest fields")
     _check_numbers(source, data, [])
     schema = yaml.safe_load(Path(schema_path).read_text(encoding="utf-8"))
+    import jsonschema  # only the manifest job validates
+
     validator = jsonschema.Draft202012Validator(schema)
     errors = sorted(validator.iter_errors(data), key=lambda e: (list(map(str, e.absolute_path)), e.message))
     if errors:

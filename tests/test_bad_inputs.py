@@ -580,6 +580,7 @@ def test_good_suppliers_unchanged_by_bad_inputs(clean, corpus_run):
         files = [f"results/manifests/{s}.json"]
         files += sorted(str(p.relative_to(clean.work)) for p in (clean.work / "results" / "fits" / s).iterdir())
         files += sorted(str(p.relative_to(clean.work)) for p in (clean.work / "results" / "ride" / s).iterdir())
+        files += [f"results/robust/{s}.json"]  # its own Monte Carlo stream: other suppliers change nothing
         for f in files:
             if (clean.work / f).read_bytes() != (corpus_run.work / f).read_bytes():
                 differ.append(f)
@@ -592,11 +593,12 @@ def test_good_suppliers_unchanged_by_bad_inputs(clean, corpus_run):
             b = json.loads((corpus_run.work / ride.relative_to(clean.work)).read_text())
             assert a["status"] == "evaluated" and a["metrics"] == b["metrics"], ride.name
     assert differ == []
-    # the comparison rows of the demo suppliers: same numbers (ranks may move up or down)
+    # the comparison rows of the demo suppliers: same numbers (ranks and tie groups may move)
     rows = {}
     for run in (clean, corpus_run):
         table = json.loads((run.work / "results" / "comparison.json").read_text())["rows"]
-        rows[run.work] = {(r["supplier"], r["case"]): {k: v for k, v in r.items() if k != "rank"}
+        rows[run.work] = {(r["supplier"], r["case"]): {k: v for k, v in r.items()
+                                                       if k not in ("rank", "paper_rank", "tie_group")}
                           for r in table if r["supplier"] in demo + ["_reference"]}
     assert rows[clean.work] == rows[corpus_run.work]
 

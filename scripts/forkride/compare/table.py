@@ -193,7 +193,7 @@ def quality_items(manifests: dict, fits: dict, refused_folders: list[dict], ride
             continue
         for drop in fit.get("drops", []):
             items.append({"supplier": supplier, "item": drop["path"], "kind": f"{pos} export",
-                          "status": drop["status"], "reason": drop["reason"]})
+                          "status": drop["status"], "reason": drop["reason"], "channel": drop.get("channel", "")})
         if fit["status"] == "rejected" and fit.get("drops"):
             items.append({"supplier": supplier, "item": f"{supplier} {pos} tire", "kind": "tire fit",
                           "status": "rejected", "reason": fit["reason"]})

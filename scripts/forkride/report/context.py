@@ -133,6 +133,7 @@ def _drop_rows(fit: dict) -> list[dict]:
         rows.append({
             "file": basename(d.get("path")), "status": d.get("status", ""), "reason": d.get("reason") or "",
             "fmt": d.get("fmt") or "", "fs_hz": d.get("fs_hz"), "unit": d.get("unit_in_file") or "",
+            "channel": d.get("channel") or "",
             "k": rec.get("k"), "c": rec.get("c"), "k_ci": wf.get("k_ci95"), "c_ci": wf.get("c_ci95"),
             "nrmse": wf.get("nrmse"),
             "contact_s": _first(paper, "contact_time_s", "dT_s", "dt_s", "contact_s", "dT"),

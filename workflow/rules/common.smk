@@ -198,7 +198,9 @@ def print_rejection_summary(pdf=None, current_only=False):
         out.append(f"forkride: report written to {printable(os.path.abspath(pdf))}")
     path = Path("results/quality.json")
     if path.is_file() and current_only and path.stat().st_mtime < RUN_STARTED:
-        out.append(f"forkride: {path} is from an earlier run (this one did not get that far)")
+        out.append(
+            f"forkride: {path} is from an earlier run (this one did not get that far)"
+        )
     elif path.is_file():
         items = json.loads(path.read_text(encoding="utf-8"))["items"]
         rejected = [i for i in items if i["status"] == "rejected"]
@@ -228,7 +230,9 @@ def finish_run(success):
             "Start it again with the same command to resume.",
             file=sys.stderr,
         )
-    atexit.register(print_rejection_summary, REPORT_PDF if success else None, not success)
+    atexit.register(
+        print_rejection_summary, REPORT_PDF if success else None, not success
+    )
 
 
 # Snakemake's lock (.snakemake/locks) keeps two runs from writing the same files. A run killed with

@@ -21,7 +21,9 @@ rule report:
             supplier=SUPPLIERS + [REFERENCE],
             case=CASES,
         ),
-        robust=expand("results/robust/{supplier}.json", supplier=SUPPLIERS + [REFERENCE]),
+        robust=expand(
+            "results/robust/{supplier}.json", supplier=SUPPLIERS + [REFERENCE]
+        ),
         fits=expand(
             "results/fits/{supplier}/{position}_bounce.svg",
             supplier=SUPPLIERS,

@@ -13,10 +13,9 @@ manifests = {Path(f).stem: read_json(f) for f in inp.manifests}
 fits = {(Path(f).parent.name, Path(f).stem): read_json(f) for f in inp.fits}
 rides = {(Path(f).parent.name, Path(f).stem): read_json(f) for f in inp.rides}
 robust = {Path(f).stem: read_json(f) for f in inp.robust}
-cfg = p.config
-stats = rank_statistics(compare.ranked_scores(robust), float(cfg["ranking"]["tie_probability"]))
-table = compare.comparison_rows(manifests, fits, rides, cfg["reference_tires"]["manufacturer"], robust, stats)
-labels = {k: v["label"] for k, v in cfg["vehicle"]["load_cases"].items()}
+stats = rank_statistics(compare.ranked_scores(robust), float(p.tie_probability))
+table = compare.comparison_rows(manifests, fits, rides, p.reference_name, robust, stats)
+labels = dict(p.case_labels)
 quality = compare.quality_items(manifests, fits, p.refused_folders, rides)
 write_csv(snakemake.output.table, table.drop(columns=compare.LIST_COLUMNS))
 scores = {s: {k: r["score"][k] for k in ("median_m_s2", "p05_m_s2", "p95_m_s2")}
@@ -28,11 +27,10 @@ write_json(snakemake.output.summary, {
     "tie_group": stats["tie_group"],
     "p_better_than_next": stats["p_better_than_next"],
     "scores": scores,
-    "tie_probability": float(cfg["ranking"]["tie_probability"]),
+    "tie_probability": float(p.tie_probability),
     "rows": table.astype(object).where(table.notna(), None).to_dict(orient="records"),
     "verdicts": compare.verdicts(table, stats, labels, quality.get("duplicate_of")),
     "duplicate_of": quality.get("duplicate_of") or {},
     "cases": p.cases,
-    "config": cfg,
 }, schema="forkride.comparison")
 write_json(snakemake.output.quality, quality, schema="forkride.quality")

@@ -32,7 +32,9 @@ rule compare:
         "../envs/forkride.yaml"
     params:
         refused_folders=REFUSED_FOLDERS,
-        config=config,
+        reference_name=config["reference_tires"]["manufacturer"],
+        case_labels={c: v["label"] for c, v in config["vehicle"]["load_cases"].items()},
+        tie_probability=config["ranking"]["tie_probability"],
         cases=CASES,
     script:
         "../../scripts/rules/compare.py"

@@ -92,6 +92,8 @@ rule supplier_figures:
         "logs/figures/{supplier}.log",
     wildcard_constraints:
         supplier=SUPPLIER_ID,
+    group:
+        "supplier"
     conda:
         "../envs/forkride.yaml"
     threads: 1
@@ -124,6 +126,8 @@ rule reference_figures:
         **RIDE_FIGURES[REFERENCE],
     log:
         f"logs/figures/{REFERENCE}.log",
+    group:
+        "supplier"
     conda:
         "../envs/forkride.yaml"
     threads: 1

@@ -20,6 +20,8 @@ __all__ = ["config_problem", "type_overrides"]
 
 
 def _yaml_value(text: str):
+    if not text.strip():
+        return text  # an empty string stays one (YAML would read it as null)
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError:
@@ -39,6 +41,8 @@ def type_overrides(config: dict, overrides: dict, _depth: int = 0) -> None:
             type_overrides(config[key], value, _depth + 1)
         elif _depth >= 1 and isinstance(value, str) and config[key] == value:
             config[key] = _yaml_value(value)
+        elif _depth >= 1 and isinstance(value, list) and config[key] == value:
+            config[key] = [_yaml_value(v) if isinstance(v, str) else v for v in value]
 
 
 def config_problem(config: dict, schema_path: str | Path) -> str | None:

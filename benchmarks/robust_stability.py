@@ -12,31 +12,20 @@ from __future__ import annotations
 
 import argparse
 import copy
-import json
 import platform
 import time
 from pathlib import Path
 
 import yaml
 
-from forkride.compare.robust import rank_statistics
-from forkride.pipeline.stages import robust_supplier
+from forkride.pipeline.stages import rank_fit_folder
 
 REPO = Path(__file__).resolve().parents[1]
 
 
 def run(fits_dir: Path, cfg: dict, k_scale: float = 1.0) -> dict:
-    scores = {}
-    for folder in sorted(p for p in fits_dir.iterdir() if p.is_dir() and p.name != "_reference"):
-        fits = {pos: json.loads((folder / f"{pos}.json").read_text()) for pos in ("front", "rear")}
-        for f in fits.values():
-            if f.get("tire"):
-                f["tire"] = {**f["tire"], "k_n_per_m": f["tire"]["k_n_per_m"] * k_scale}
-        rec = robust_supplier(fits, folder.name, vehicle=cfg["vehicle"], ranking=cfg["ranking"],
-                              rigid=cfg["analysis"].get("rigid_mount", False))
-        if rec["status"] == "evaluated":
-            scores[folder.name] = rec["score"]["draws_m_s2"]
-    return rank_statistics(scores, float(cfg["ranking"]["tie_probability"]))
+    return rank_fit_folder(fits_dir, vehicle=cfg["vehicle"], ranking=cfg["ranking"], k_scale=k_scale,
+                           rigid=cfg["analysis"].get("rigid_mount", False))
 
 
 def main() -> None:

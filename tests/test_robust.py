@@ -177,7 +177,7 @@ from pathlib import Path  # noqa: E402
 
 import yaml  # noqa: E402
 
-from forkride.pipeline.stages import robust_supplier  # noqa: E402
+from forkride.pipeline.stages import rank_fit_folder, robust_supplier  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 CFG = yaml.safe_load((REPO / "config.yaml").read_text())
@@ -207,19 +207,9 @@ def test_tie_groups_survive_a_5_percent_change_of_every_tire_stiffness(demo_run)
     """The point of the ranking model: k x 0.95 or x 1.05 for every tire does not change the tie groups
     (reduced Monte Carlo: 40 draws; benchmarks/robust_stability.py runs the full study)."""
     rk = {**CFG["ranking"], "draws": 40}
-    fits_dir = demo_run / "results" / "fits"
     groups = {}
     for scale in (1.0, 0.95, 1.05):
-        scores = {}
-        for folder in sorted(p for p in fits_dir.iterdir() if p.is_dir() and p.name != "_reference"):
-            fits = {pos: json.loads((folder / f"{pos}.json").read_text()) for pos in ("front", "rear")}
-            for f in fits.values():
-                if f.get("tire"):
-                    f["tire"] = {**f["tire"], "k_n_per_m": f["tire"]["k_n_per_m"] * scale}
-            rec = robust_supplier(fits, folder.name, vehicle=CFG["vehicle"], ranking=rk)
-            if rec["status"] == "evaluated":
-                scores[folder.name] = rec["score"]["draws_m_s2"]
-        st = robust.rank_statistics(scores, rk["tie_probability"])
+        st = rank_fit_folder(demo_run / "results" / "fits", vehicle=CFG["vehicle"], ranking=rk, k_scale=scale)
         groups[scale] = [sorted(s for s in st["order"] if st["tie_group"][s] == g)
                          for g in sorted(set(st["tie_group"].values()))]
     assert len(groups[1.0]) >= 2  # the ranking separates something

@@ -2,19 +2,9 @@
 
 from pathlib import Path
 
-import pandas as pd
-
 from forkride.report import figures
-from forkride.pipeline.jsonio import read_json
+from forkride.pipeline.jsonio import read_json, read_table
 from forkride.pipeline.stages import configure_logging
-
-
-def read_table(path) -> pd.DataFrame:
-    """A result CSV; a skipped job's empty file reads as an empty frame."""
-    try:
-        return pd.read_csv(path)
-    except pd.errors.EmptyDataError:
-        return pd.DataFrame()
 
 
 configure_logging(snakemake.log[0])

@@ -4,19 +4,9 @@ One job per supplier draws what its fit and ride jobs computed, so those numeric
 the plotting stack.
 """
 
-import pandas as pd
-
 from forkride.report import figures
-from forkride.pipeline.jsonio import read_json
+from forkride.pipeline.jsonio import read_json, read_table
 from forkride.pipeline.stages import configure_logging
-
-
-def read_table(path) -> pd.DataFrame:
-    """A result CSV; a skipped job's empty file reads as an empty frame."""
-    try:
-        return pd.read_csv(path)
-    except pd.errors.EmptyDataError:
-        return pd.DataFrame()
 
 
 configure_logging(snakemake.log[0])

@@ -77,6 +77,16 @@ def write_json(path: str | Path, obj: dict, *, schema: str | None = None) -> Non
     atomic_write_text(path, dumps(obj))
 
 
+def read_table(path: str | Path):
+    """A result CSV as a DataFrame; a skipped job's empty file reads as an empty frame."""
+    import pandas as pd
+
+    try:
+        return pd.read_csv(path)
+    except pd.errors.EmptyDataError:
+        return pd.DataFrame()
+
+
 def read_json(path: str | Path) -> dict:
     with open(path, encoding="utf-8") as fh:
         return json.load(fh)

@@ -196,3 +196,27 @@ def robust_supplier(fits: dict, supplier: str, *, vehicle: dict, ranking: dict, 
                                    vehicle=vehicle, ranking=ranking, rigid=rigid)
     return {**out, "status": "evaluated", "reason": "", "uncertainty": sigmas,
             "front": fits["front"]["tire"], "rear": fits["rear"]["tire"]}
+
+
+def rank_fit_folder(fits_dir, *, vehicle: dict, ranking: dict, k_scale: float = 1.0, rigid: bool = False) -> dict:
+    """The ranking of every supplier whose fits are in ``fits_dir`` (``results/fits``), the reference
+    excluded, with every identified tire stiffness scaled by ``k_scale`` (stability checks).
+
+    Returns :func:`forkride.compare.robust.rank_statistics` of their Monte Carlo scores.
+    """
+    import json
+    from pathlib import Path
+
+    from forkride.compare.robust import rank_statistics
+    from forkride.contracts import POSITIONS, REFERENCE
+
+    scores = {}
+    for folder in sorted(p for p in Path(fits_dir).iterdir() if p.is_dir() and p.name != REFERENCE):
+        fits = {pos: json.loads((folder / f"{pos}.json").read_text(encoding="utf-8")) for pos in POSITIONS}
+        for f in fits.values():
+            if f.get("tire"):
+                f["tire"] = {**f["tire"], "k_n_per_m": f["tire"]["k_n_per_m"] * k_scale}
+        rec = robust_supplier(fits, folder.name, vehicle=vehicle, ranking=ranking, rigid=rigid)
+        if rec["status"] == "evaluated":
+            scores[folder.name] = rec["score"]["draws_m_s2"]
+    return rank_statistics(scores, float(ranking["tie_probability"]))

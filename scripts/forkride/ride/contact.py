@@ -69,7 +69,9 @@ from typing import Sequence
 import numpy as np
 import scipy.linalg
 
-G = 9.80665  # standard gravity, m/s^2 (static tire loads of :func:`from_halfcar`)
+from forkride.contracts import STANDARD_GRAVITY
+
+G = STANDARD_GRAVITY  # m/s^2, for the static tire loads of :func:`from_halfcar`
 
 _CHUNK = 200  # samples per speculative chunk
 _MAX_SEGMENTS = 12  # switches allowed inside one step (further ones are deferred to the next step)

@@ -17,8 +17,10 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
+from forkride.contracts import STANDARD_GRAVITY
+
 #: Standard gravity, m/s^2 (static tire loads only: the dynamics are about static equilibrium).
-G = 9.80665
+G = STANDARD_GRAVITY
 
 
 @dataclass(frozen=True)

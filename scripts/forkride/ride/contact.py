@@ -67,14 +67,13 @@ from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
-import scipy.linalg
 
 from forkride.contracts import STANDARD_GRAVITY
+from forkride.ride.contact_events import _System, _cidx, _step
 
 G = STANDARD_GRAVITY  # m/s^2, for the static tire loads of :func:`from_halfcar`
 
-_CHUNK = 200  # samples per speculative chunk
-_MAX_SEGMENTS = 12  # switches allowed inside one step (further ones are deferred to the next step)
+_CHUNK = 200  # samples per chunk of speculative propagation
 
 
 @dataclass(frozen=True, eq=False)
@@ -201,231 +200,126 @@ def from_halfcar(models: Sequence, static_loads=None) -> ContactModel:
     return ContactModel(**{key: np.stack(v) for key, v in out.items()})
 
 
-class _System:
-    """Per-run matrices of the augmented systems ``z' = F_sigma z`` for all configurations."""
 
-    def __init__(self, model: ContactModel, B: int, h: float, O):
-        n, m = model.n, model.m
-        bc = lambda a: np.broadcast_to(a, (B,) + a.shape[1:])  # noqa: E731
-        self.M, self.C0, self.K0, self.W = (bc(model.M), bc(model.C0), bc(model.K0), bc(model.W))
-        self.k, self.c, self.P = bc(model.k), bc(model.c), bc(model.static_load)
-        self.n, self.m, self.B, self.h = n, m, B, h
-        self.N = N = 2 * n + 2 * m + 1
-        nc = 2 ** m
-        self.configs = ((np.arange(nc)[:, None] >> np.arange(m)) & 1).astype(bool)  # (nc, m)
-        Minv = np.linalg.inv(self.M)
-        WT = np.swapaxes(self.W, 1, 2)  # (B, n, m)
-        F = np.zeros((B, nc, N, N))
-        for ci, sig in enumerate(self.configs):
-            ks, cs = self.k * sig, self.c * sig  # (B, m)
-            K = self.K0 + WT @ (ks[:, :, None] * self.W)
-            C = self.C0 + WT @ (cs[:, :, None] * self.W)
-            F[:, ci, :n, n:2 * n] = np.eye(n)
-            F[:, ci, n:2 * n, :n] = -Minv @ K
-            F[:, ci, n:2 * n, n:2 * n] = -Minv @ C
-            F[:, ci, n:2 * n, 2 * n:2 * n + m] = Minv @ (WT * ks[:, None, :])
-            F[:, ci, n:2 * n, 2 * n + m:2 * n + 2 * m] = Minv @ (WT * cs[:, None, :])
-            F[:, ci, n:2 * n, N - 1] = -(Minv @ (WT @ (self.P * ~sig)[:, :, None]))[:, :, 0]
-        F[:, :, 2 * n:2 * n + m, 2 * n + m:2 * n + 2 * m] = np.eye(m)
-        self.F = F
-        self.E = scipy.linalg.expm(F * h)  # (B, nc, N, N)
-        self.on = nc - 1
-        # Observations of z: k d (m rows) and the candidate force k d + c d' (m rows).
-        H = np.zeros((B, 2 * m, N))
-        kW = self.k[:, :, None] * self.W
-        cW = self.c[:, :, None] * self.W
-        H[:, :m, :n] = -kW
-        H[:, :m, 2 * n:2 * n + m] = self.k[:, :, None] * np.eye(m)
-        H[:, :m, N - 1] = self.P
-        H[:, m:] = H[:, :m]
-        H[:, m:, n:2 * n] = -cW
-        H[:, m:, 2 * n + m:2 * n + 2 * m] = self.c[:, :, None] * np.eye(m)
-        self.H = H
-        self.HF = np.einsum("bij,bcjk->bcik", H, F)  # time derivative of the observations
-        self.OF = np.einsum("bpn,bcnk->bcpk", O, F[:, :, n:2 * n])  # outputs @ q''
-        # Taylor polynomials of the intra-step solution for root finding: valid if they reproduce E.
-        self.J = None
-        for J in (24, 40, 64):
-            T = np.broadcast_to(np.eye(N), F.shape).copy()
-            for j in range(J, 0, -1):
-                T = np.eye(N) + (F * (h / j)) @ T
-            if np.all(np.abs(T - self.E).max(axis=(2, 3)) <= 1e-13 * np.abs(self.E).max(axis=(2, 3))):
-                self.J = J
-                break
-        if self.J is not None:  # H F^j / j!: observations of the Taylor terms, (B, nc, J+1, 2m, N)
-            HFj = np.empty((B, nc, self.J + 1, 2 * m, N))
-            HFj[:, :, 0] = H[:, None]
-            for j in range(1, self.J + 1):
-                HFj[:, :, j] = (HFj[:, :, j - 1] @ F) / j
-            self.HFj = HFj
-            Fj = np.empty((B, nc, self.J + 1, N, N))  # F^j / j!
-            Fj[:, :, 0] = np.eye(N)
-            for j in range(1, self.J + 1):
-                Fj[:, :, j] = (Fj[:, :, j - 1] @ F) / j
-            self.Fj = Fj
+class _Modal:
+    """The all-on configuration in modal form: ``x = Re(V s)``, ``s_{k+1} = phi s_k + D u_k``."""
 
-    def propagate(self, idx, ci, z, s):
-        """Exact ``expm(F_ci s) z`` for s in [0, h] (Taylor terms when validated, else expm)."""
-        if self.J is None:
-            return np.einsum("sij,sj->si", scipy.linalg.expm(self.F[idx, ci] * s[:, None, None]), z)
-        return np.einsum("sjik,sk,sj->si", self.Fj[idx, ci], z, s[:, None] ** np.arange(self.J + 1))
+    def __init__(self, sysm, O, keep_states):
+        n, m, N, B = sysm.n, sysm.m, sysm.N, sysm.B
+        on = sysm.on
+        F_on, E_on = sysm.F[:, on], sysm.E[:, on]
+        lam, V = np.linalg.eig(F_on[:, :2 * n, :2 * n])
+        if np.any(np.linalg.cond(V) > 1e10):
+            raise ValueError("The all-contacts-on configuration is not diagonalisable (defective modes).")
+        Vinv = np.linalg.inv(V)
+        if np.all(np.abs(lam.imag) > 0):  # conjugate pairs: keep one of each, weight 2
+            order, weight = np.argsort(lam.imag, axis=1)[:, n:], 2.0
+        else:
+            order, weight = np.broadcast_to(np.arange(2 * n), (B, 2 * n)), 1.0
+        self.ns = ns = order.shape[1]
+        self.phi = np.exp(np.take_along_axis(lam, order, axis=1) * sysm.h)
+        self.V = np.take_along_axis(V, order[:, None, :], axis=2) * weight  # x = Re(V s)
+        self.Vinv = np.take_along_axis(Vinv, order[:, :, None], axis=1)     # s = Vinv x
+        D = self.Vinv @ E_on[:, :2 * n, 2 * n:]  # (B, ns, 2m+1) on u = [r, r', 1]
+        self.D = np.stack([D.real, D.imag], axis=2).reshape(B, 2 * ns, 2 * m + 1)  # interleaved re, im
+        # Observations: k d, the candidate force (right slope), outputs @ q'', optionally q and q'.
+        k, c = sysm.k[:, :, None], sysm.c[:, :, None]
+        Wq, Wqd = sysm.W @ self.V[:, :n], sysm.W @ self.V[:, n:]
+        rows = [-k * Wq, -k * Wq - c * Wqd, O @ (F_on[:, n:2 * n, :2 * n] @ self.V)]
+        if keep_states:
+            rows.append(self.V)
+        Cz = np.concatenate(rows, axis=1)
+        self.Cz = np.stack([Cz.real, -Cz.imag], axis=3).reshape(B, Cz.shape[1], 2 * ns)  # on interleaved s
+        Hin = sysm.H[:, :, 2 * n:]
+        Cu = [Hin, O @ F_on[:, n:2 * n, 2 * n:]]
+        if keep_states:
+            Cu.append(np.zeros((B, 2 * n, 2 * m + 1)))
+        self.Cu = np.concatenate(Cu, axis=1)  # (B, nobs, 2m+1)
 
-    def obs(self, z, idx):
-        """``(g, f)``: contact function ``min(k d, k d + c d')`` and candidate force, each (S, m)."""
-        y = np.einsum("sij,sj->si", self.H[idx], z)
-        m = self.m
-        return np.minimum(y[:, :m], y[:, m:]), y[:, m:]
+    def to_modal(self, idx, x):
+        return (self.Vinv[idx] @ x[:, :, None].astype(complex))[:, :, 0]
+
+    def to_state(self, idx, s):
+        return (self.V[idx] @ s[:, :, None])[:, :, 0].real
 
 
-def _cidx(sig, m):
-    return sig @ (1 << np.arange(m))
+def _inputs(U, idx, j0, j1):
+    """Inputs ``u = [r, r', 1]`` of runs idx at chunk samples j0..j1-1: (S or 1, j1 - j0, 2m+1)."""
+    return U[:, j0:j1] if U.shape[0] == 1 else U[idx, j0:j1]
 
 
-def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
-    """Zero of g_w on (tau0, h) for runs idx starting at z0 (S, N) at tau0, in configuration ci.
+def _apply(Cm, Uj):
+    """``Cm @ u`` per run and sample: Cm (S, r, q), Uj (S or 1, L, q) -> (S, r, L)."""
+    if Uj.shape[0] == 1:
+        S, rr, q = Cm.shape
+        return (Cm.reshape(S * rr, q) @ Uj[0].T).reshape(S, rr, -1)
+    return Cm @ Uj.transpose(0, 2, 1)
 
-    ``sign0``: sign of g_w on the configuration's side (+1 on, -1 off); g_w(h) is on the other side.
-    The exact intra-step solution is the Taylor series ``z(tau0 + s) = sum_j s^j F^j z0 / j!``
-    (checked against ``expm(F h)`` when the model is set up, else ``expm`` per iterate); its
-    observations are polynomials in s. Safeguarded Newton on the bracket, falling back to regula falsi
-    (a few times) and bisection, to 1e-13 of the step. Returns tau and z(tau).
+
+def _propagate_modal(mod, idx, st, s0, U, Lc, nfl):
+    """Speculative all-on propagation of runs idx from their starts st to the chunk end (modal).
+
+    The first ``nfl`` runs have a flat floor (r = r' = 0) from their start to the chunk end: their
+    drive is the constant (static load) term.
     """
-    m = sysm.m
+    j0 = int(st.min())
+    S, ns = idx.size, mod.ns
+    dconst = np.ascontiguousarray(mod.D[idx[:nfl], :, -1]).view(np.complex128)  # (nfl, ns)
+    if nfl < S:
+        Uj, Dn = _inputs(U, idx[nfl:], j0, Lc), mod.D[idx[nfl:]]
+        if Uj.shape[0] == 1:  # one road for all runs: a single GEMM straight into the (L, S, ns) layout
+            drive = (Uj[0] @ Dn.transpose(2, 0, 1).reshape(Dn.shape[2], -1)).reshape(Lc - j0, S - nfl, 2 * ns)
+        else:
+            drive = np.ascontiguousarray((Uj @ Dn.transpose(0, 2, 1)).transpose(1, 0, 2))
+        drive = drive.view(np.complex128)  # (L, S - nfl, ns)
+    Z = np.empty((Lc + 1 - j0, S, ns), dtype=complex)
+    Z[0] = s0
+    rows_at = {int(u): np.flatnonzero(st == u) for u in np.unique(st) if u > j0}
+    phi = mod.phi[idx]
+    for j in range(Lc - j0):
+        z = Z[j + 1]
+        np.multiply(phi, Z[j], out=z)
+        if nfl:
+            z[:nfl] += dconst
+        if nfl < S:
+            z[nfl:] += drive[j]
+        rows = rows_at.get(j0 + j + 1)
+        if rows is not None:
+            z[rows] = s0[rows]
+    Y = mod.Cz[idx] @ Z.view(np.float64).transpose(1, 2, 0)  # (S, nobs, L + 1)
+    if nfl:
+        Y[:nfl] += mod.Cu[idx[:nfl], :, -1:]
+    if nfl < S:
+        Y[nfl:] += _apply(mod.Cu[idx[nfl:]], _inputs(U, idx[nfl:], j0, Lc + 1))
+    return j0, Z, Y
+
+
+def _propagate_general(sysm, idx, ci, st, x0, U, Lc, O_rows):
+    """Speculative propagation of runs idx in their configurations ci from st to the chunk end."""
+    n, m = sysm.n, sysm.m
+    j0 = int(st.min())
     S = idx.size
-    if sysm.J is None:
-        return _find_root_expm(sysm, idx, ci, z0, tau0, w, sign0, h)
-    J = sysm.J
-    Hw = sysm.HFj[idx, ci][:, :, [w, m + w]]  # (S, J+1, 2, N): k d, candidate force
-    cf = np.einsum("sjin,sn->sij", Hw, z0) * sign0[:, None, None]  # (S, 2, J+1) polynomials in s
-    dcf = cf[:, :, 1:] * np.arange(1, J + 1)
-
-    powers = np.arange(J + 1)
-    dcf = np.concatenate([dcf, np.zeros((S, 2, 1))], axis=2)
-    both = np.concatenate([cf, dcf], axis=1)  # (S, 4, J+1): kd, f and their slopes
-    r_ = np.arange(S)
-
-    def gfun(s):
-        v = np.einsum("sij,sj->si", both, s[:, None] ** powers)
-        # sign0 = +1: g = min(kd, f); sign0 = -1: -g = max(-kd, -f)
-        pick = np.where(sign0 > 0, v[:, 0] > v[:, 1], v[:, 0] < v[:, 1]).astype(np.int64)
-        return v[r_, pick], v[r_, 2 + pick]
-
-    a = np.zeros(S)
-    b = h - tau0
-    ga = np.maximum(gfun(a)[0], 0.0)
-    gb = np.minimum(gfun(b)[0], 0.0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.where(ga - gb > 0, a + ga * (b - a) / (ga - gb), 0.5 * (a + b))
-    falsi_count = np.zeros(S, dtype=np.int64)
-    active = np.ones(S, dtype=bool)
-    for _ in range(100):
-        gi, si = gfun(s)
-        pos = gi > 0
-        a = np.where(active & pos, s, a)
-        ga = np.where(active & pos, gi, ga)
-        b = np.where(active & ~pos, s, b)
-        gb = np.where(active & ~pos, gi, gb)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            newton = s - gi / si
-            falsi = a + ga * (b - a) / (ga - gb)
-        ok_n = np.isfinite(newton) & (newton > a) & (newton < b)
-        ok_f = np.isfinite(falsi) & (falsi > a) & (falsi < b) & (falsi_count < 3)
-        new = np.where(ok_n, newton, np.where(ok_f, falsi, 0.5 * (a + b)))
-        falsi_count += ~ok_n & ok_f
-        conv = (ok_n & (np.abs(new - s) < 1e-13 * h)) | (b - a < 1e-13 * h) | (gi == 0)
-        s = np.where(active & (gi != 0), new, s)
-        active &= ~conv
-        if not active.any():
-            break
-    return tau0 + s, sysm.propagate(idx, ci, z0, s)
-
-
-def _find_root_expm(sysm, idx, ci, z0, tau0, w, sign0, h):
-    """As :func:`_find_root`, evaluating the intra-step solution with ``expm`` (bisection)."""
-    Fm = sysm.F[idx, ci]
-    a = tau0.copy()
-    b = np.full_like(tau0, h)
-    for _ in range(45):  # bisection to ~3e-14 of the step
-        mid = 0.5 * (a + b)
-        zi = np.einsum("sij,sj->si", scipy.linalg.expm(Fm * (mid - tau0)[:, None, None]), z0)
-        pos = sysm.obs(zi, idx)[0][:, w] * sign0 > 0
-        a = np.where(pos, mid, a)
-        b = np.where(pos, b, mid)
-    tau = 0.5 * (a + b)
-    return tau, np.einsum("sij,sj->si", scipy.linalg.expm(Fm * (tau - tau0)[:, None, None]), z0)
-
-
-def _augment(x, r, rd):
-    S = x.shape[0]
-    return np.concatenate([x, np.broadcast_to(r, (S, r.shape[-1])), np.broadcast_to(rd, (S, rd.shape[-1])),
-                           np.ones((S, 1))], axis=1)
-
-
-def _step(sysm, idx, z, sig, Ecur, Hg):
-    """Propagate z (S, N) over one step from configuration sig (S, m) with exact event location.
-
-    ``Ecur = sysm.E[idx, configuration of sig]``, ``Hg = sysm.H[idx]`` (gathered by the caller).
-    Returns z at the step's end, the configuration in force at its end (left limit) and the number of
-    switches inside the step per run.
-    """
-    h, m = sysm.h, sysm.m
-    zend = (Ecur @ z[:, :, None])[:, :, 0]
-    y = np.einsum("sij,sj->si", Hg, zend)
-    mism = (np.minimum(y[:, :m], y[:, m:]) > 0) != sig
-    nsw = np.zeros(idx.size, dtype=np.int64)
-    rows = np.flatnonzero(mism.any(axis=1))
-    if rows.size == 0:
-        return zend, sig, nsw
-    sig = sig.copy()
-    S = rows.size
-    tau = np.zeros(S)
-    zcur = z[rows].copy()
-    sg = sig[rows].copy()
-    mm = mism[rows]
-    guard = np.zeros((S, m), dtype=bool)
-    pend = np.arange(S)
-    out = np.empty((S, sysm.N))
-    for seg in range(_MAX_SEGMENTS + 1):
-        if seg > 0:
-            ii = pend
-            cis = _cidx(sg[ii], m)
-            ze = sysm.propagate(idx[rows[ii]], cis, zcur[ii], h - tau[ii])
-            gend = sysm.obs(ze, idx[rows[ii]])[0]
-            mcur = (gend > 0) != sg[ii]
-            mcur &= ~(guard[ii] & ((h - tau[ii]) < 1e-9 * h)[:, None])
-            if seg == _MAX_SEGMENTS:
-                mcur[:] = False
-            done = ~mcur.any(axis=1)
-            out[ii[done]] = ze[done]
-            pend = ii[~done]
-            mm = mcur[~done]
-            if pend.size == 0:
-                break
-        best_tau = np.full(pend.size, np.inf)
-        best_z = np.empty((pend.size, sysm.N))
-        best_w = np.zeros(pend.size, dtype=np.int64)
-        cip = _cidx(sg[pend], m)
-        for w in range(m):
-            jj = np.flatnonzero(mm[:, w])
-            if jj.size == 0:
-                continue
-            pr = pend[jj]
-            sign0 = np.where(sg[pr, w], 1.0, -1.0)
-            tw, zw = _find_root(sysm, idx[rows[pr]], cip[jj], zcur[pr], tau[pr], w, sign0, h)
-            better = tw < best_tau[jj]
-            sel = jj[better]
-            best_tau[sel] = tw[better]
-            best_z[sel] = zw[better]
-            best_w[sel] = w
-        tau[pend] = best_tau
-        zcur[pend] = best_z
-        guard[pend] = False
-        guard[pend, best_w] = True
-        sg[pend, best_w] = ~sg[pend, best_w]
-        nsw[rows[pend]] += 1
-    zend[rows] = out
-    sig[rows] = sg
-    return zend, sig, nsw
+    E = sysm.E[idx, ci]  # (S, N, N)
+    A = np.ascontiguousarray(E[:, :2 * n, :2 * n].transpose(1, 2, 0))  # (2n, 2n, S)
+    drive = _apply(E[:, :2 * n, 2 * n:], _inputs(U, idx, j0, Lc))
+    drive = np.ascontiguousarray(drive.transpose(2, 1, 0))  # (L, 2n, S)
+    X = np.empty((Lc + 1 - j0, 2 * n, S))
+    X[0] = x0.T
+    rows_at = {int(u): np.flatnonzero(st == u) for u in np.unique(st) if u > j0}
+    x0T = np.ascontiguousarray(x0)
+    for j in range(Lc - j0):
+        np.add(np.einsum("ijs,js->is", A, X[j]), drive[j], out=X[j + 1])
+        rows = rows_at.get(j0 + j + 1)
+        if rows is not None:
+            X[j + 1][:, rows] = x0T[rows].T
+    Xs = X.transpose(2, 1, 0)  # (S, 2n, L + 1)
+    OF = sysm.OF[idx, ci]  # (S, p, N)
+    Cx = np.concatenate([sysm.H[idx, :, :2 * n], OF[:, :, :2 * n]] + ([np.broadcast_to(np.eye(2 * n), (S, 2 * n, 2 * n))]
+                                                                       if O_rows else []), axis=1)
+    Cu = np.concatenate([sysm.H[idx, :, 2 * n:], OF[:, :, 2 * n:]] + ([np.zeros((S, 2 * n, 2 * m + 1))]
+                                                                       if O_rows else []), axis=1)
+    Y = Cx @ Xs + _apply(Cu, _inputs(U, idx, j0, Lc + 1))
+    return j0, X, Y
 
 
 def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=None,
@@ -470,12 +364,15 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
     h = 1.0 / fs
     O = np.broadcast_to(O, (B, p, n))
     sysm = _System(model, B, h, O)
-    N = sysm.N
+    mod = _Modal(sysm, O, keep_states)
 
     # Road padded by linear extrapolation of the last interval; slopes of each interval.
     rp = np.concatenate([r, r[:, :, -1:] + (r[:, :, -1:] - r[:, :, -2:-1]) * np.arange(1, 3)], axis=2)
     rdp = np.diff(rp, axis=2) * fs  # (Br, m, nt + 1): slope of [t_k, t_k+1]
     Br = r.shape[0]
+    # inputs u_k = [r_k, r'_k (right), 1], (Br, nt + 1, 2m + 1), and the left slopes r'_{k-1}
+    Uall = np.concatenate([rp[:, :, :nt + 1], rdp, np.ones((Br, 1, nt + 1))], axis=1).transpose(0, 2, 1)
+    rdl_all = np.concatenate([rdp[:, :, :1], rdp[:, :, :nt]], axis=2)  # (Br, m, nt + 1)
 
     x = np.zeros((B, 2 * n))
     if q0 is not None:
@@ -489,172 +386,110 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
     qs = np.empty((B, n, nt)) if keep_states else None
     qds = np.empty((B, n, nt)) if keep_states else None
     nsw = np.zeros(B, dtype=np.int64)
-
-    # All-on configuration in modal form.
-    on = sysm.on
-    F_on = sysm.F[:, on]
-    A_on = F_on[:, :2 * n, :2 * n]
-    lam, V = np.linalg.eig(A_on)
-    if np.any(np.linalg.cond(V) > 1e10):
-        raise ValueError("The all-contacts-on configuration is not diagonalisable (defective modes).")
-    Vinv = np.linalg.inv(V)
-    if np.all(np.abs(lam.imag) > 0):  # conjugate pairs: keep one of each, weight 2
-        order = np.argsort(lam.imag, axis=1)[:, n:]
-        weight = 2.0
-    else:
-        order = np.broadcast_to(np.arange(2 * n), (B, 2 * n))
-        weight = 1.0
-    ns = order.shape[1]
-    lam_s = np.take_along_axis(lam, order, axis=1)
-    V_s = np.take_along_axis(V, order[:, None, :], axis=2) * weight  # s = Re(V_s z)
-    Vinv_s = np.take_along_axis(Vinv, order[:, :, None], axis=1)     # z = Vinv_s s
-    phi = np.exp(lam_s * h)
-    E_on = sysm.E[:, on]
-    drv_r = Vinv_s @ E_on[:, :2 * n, 2 * n:2 * n + m]
-    drv_rd = Vinv_s @ E_on[:, :2 * n, 2 * n + m:2 * n + 2 * m]
-    drv_1 = (Vinv_s @ E_on[:, :2 * n, N - 1:])[:, :, 0]
-    # Observation rows (real form on [Re z, Im z]): W q, W q', O q'' (minus the road terms).
-    Wq = sysm.W @ V_s[:, :n]
-    Wqd = sysm.W @ V_s[:, n:]
-    Oacc = O @ (F_on[:, n:2 * n, :2 * n] @ V_s)
-    rows = [Wq, Wqd, Oacc] + ([V_s[:, :n], V_s[:, n:]] if keep_states else [])
-    Cobs = np.concatenate(rows, axis=1)
-    Cobs_r = np.concatenate([Cobs.real, -Cobs.imag], axis=2)  # (B, nobs, 2 ns)
-    Oacc_r = O @ F_on[:, n:2 * n, 2 * n:2 * n + m]
-    Oacc_rd = O @ F_on[:, n:2 * n, 2 * n + m:2 * n + 2 * m]
-    Oacc_1 = (O @ F_on[:, n:2 * n, N - 1:])[:, :, 0]
-    # Road terms as one real GEMM per chunk: inputs u = [r, r', 1] (2m + 1 per sample).
-    D = np.concatenate([drv_r, drv_rd, drv_1[:, :, None]], axis=2)  # (B, ns, 2m+1) complex
-    D_gemm = np.ascontiguousarray(np.stack([D.real, D.imag], axis=-1).transpose(2, 0, 1, 3)).reshape(2 * m + 1, -1)
-    Oin = np.concatenate([Oacc_r, Oacc_rd, Oacc_1[:, :, None]], axis=2)  # (B, p, 2m+1)
-    O_gemm = np.ascontiguousarray(Oin.transpose(2, 0, 1)).reshape(2 * m + 1, -1)
-
-    rsel = (lambda a, ii: a if Br == 1 else a[ii])  # noqa: E731
     ridx = np.arange(B)
-    # Runs with the exact stepper at the start: those not all-on at t = 0+.
-    sig0 = sysm.obs(_augment(x, rsel(rp[:, :, 0], ridx), rsel(rdp[:, :, 0], ridx)), ridx)[0] > 0
-    general = ~sig0.all(axis=1)
-    sig_last = sig0.copy()
-    z = (Vinv_s @ x[:, :, None].astype(complex))[:, :, 0]
-    z[general] = 0.0
+    Hx, Hu = sysm.H[:, :, :2 * n], sysm.H[:, :, 2 * n:]
+
+    def config(idx, xs, u):  # configuration just after a sample: g = min(k d, k d + c d') > 0
+        y = (Hx[idx] @ xs[:, :, None])[:, :, 0] + (Hu[idx] @ u[:, :, None])[:, :, 0]
+        return np.minimum(y[:, :m], y[:, m:]) > 0
+
+    last = config(ridx, x, np.broadcast_to(Uall[:, 0], (B, 2 * m + 1)))  # configuration in force
+    s_modal = np.zeros((B, mod.ns), dtype=complex)
+    modal_ok = np.zeros(B, dtype=bool)  # s_modal holds the state (all-on runs carried across chunks)
     L = _CHUNK
-    Zbuf = np.empty((L + 1, B, ns), dtype=complex)
     for k0 in range(0, nt, L):
         Lc = min(L, nt - k0)
-        Zbuf[0] = z
-        rc = rp[:, :, k0:k0 + Lc + 1]
-        rdc = rdp[:, :, k0:k0 + Lc + 1]
-        if Br == 1:
-            U = np.concatenate([rc[0, :, :Lc], rdc[0, :, :Lc], np.ones((1, Lc))], axis=0).T  # (Lc, 2m+1)
-            drive = (U @ D_gemm).reshape(Lc, B, ns, 2).view(np.complex128)[..., 0]
-            acc_road = (U @ O_gemm).reshape(Lc, B, p).transpose(1, 2, 0)
-        else:
-            U = np.concatenate([rc[:, :, :Lc], rdc[:, :, :Lc], np.ones((B, 1, Lc))], axis=1)  # (B, 2m+1, Lc)
-            drive = np.ascontiguousarray(np.einsum("bik,bkj->jbi", D, U))
-            acc_road = Oin @ U
-        for j in range(Lc):  # speculative all-on propagation, modal: one multiply-add per step
-            np.multiply(phi, Zbuf[j], out=Zbuf[j + 1])
-            np.add(Zbuf[j + 1], drive[j], out=Zbuf[j + 1])
-        Zt = Zbuf[:Lc + 1].transpose(1, 2, 0)
-        Zr = np.concatenate([Zt.real, Zt.imag], axis=1)  # (B, 2 ns, Lc + 1)
-        Y = Cobs_r @ Zr
-        d = sysm.P[:, :, None] / sysm.k[:, :, None] + rc - Y[:, :m]
-        dd_right = rdc - Y[:, m:2 * m]
-        dd_left = rdp[:, :, k0 - 1:k0 + Lc] if k0 > 0 else np.concatenate(
-            [rdp[:, :, :1], rdp[:, :, :Lc]], axis=2)
-        dd_left = dd_left - Y[:, m:2 * m]
-        kd = sysm.k[:, :, None] * d
-        f_right = kd + sysm.c[:, :, None] * dd_right
-        f_left = kd + sysm.c[:, :, None] * dd_left
-        bad = (np.minimum(kd, np.minimum(f_right, f_left)) <= 0).any(axis=1)  # (B, Lc + 1)
-        bad[:, 0] = False
-        bad[general] = True
-        first = np.where(bad.any(axis=1), bad.argmax(axis=1), Lc + 1)
-        start = np.where(general, 0, first - 1)  # exact stepper from this sample (Lc: none)
-        sl = slice(k0, k0 + Lc)
-        acc[:, :, sl] = Y[:, 2 * m:2 * m + p, :Lc] + acc_road
-        force[:, :, sl] = f_right[:, :, :Lc]
-        contact[:, :, sl] = True
-        if keep_states:
-            qs[:, :, sl] = Y[:, 2 * m + p:2 * m + p + n, :Lc]
-            qds[:, :, sl] = Y[:, 2 * m + p + n:, :Lc]
-        zn = Zbuf[Lc].copy()
-        need = np.flatnonzero(start < Lc)
-        if need.size:
-            # Exact event-locating stepper for these runs, from their start sample to the chunk end.
-            st = start[need]
-            S = need.size
-            xs = x[need].copy()
-            entering = ~general[need]
-            sl_ = sig_last[need].copy()
-            sl_[entering] = True
-            buf_acc = np.empty((S, p, Lc))
-            buf_f = np.empty((S, m, Lc))
-            buf_c = np.empty((S, m, Lc), dtype=bool)
-            buf_q = np.empty((S, 2 * n, Lc)) if keep_states else None
-            nsw_l = np.zeros(S, dtype=np.int64)
-            rl = rp[:, :, k0:k0 + Lc + 1] if Br == 1 else rp[need, :, k0:k0 + Lc + 1]
-            rdl = rdp[:, :, k0:k0 + Lc + 1] if Br == 1 else rdp[need, :, k0:k0 + Lc + 1]
-            act = np.zeros(0, dtype=np.int64)
-            zz_all = np.empty((S, N))
-            zz_all[:, -1] = 1.0
-            for j in range(int(st.min()), Lc):
-                new = np.flatnonzero(st == j)
-                if new.size:
-                    ent = new[entering[new]]
-                    if ent.size:  # leave the speculative all-on solution at its last valid sample
-                        b_ = need[ent]
-                        xs[ent] = (V_s[b_] @ Zbuf[j, b_][:, :, None])[:, :, 0].real
-                    act = np.flatnonzero(st <= j)
-                    gidx = need[act]
-                    Hg = sysm.H[gidx]
-                    ci_cur = np.full(act.size, -1)
-                    Ecur = np.empty((act.size, N, N))
-                    OFcur = np.empty((act.size, p, N))
-                    zz = zz_all[act]
-                zz[:, :2 * n] = xs[act]
-                zz[:, 2 * n:2 * n + m] = rl[act, :, j] if Br > 1 else rl[:, :, j]
-                zz[:, 2 * n + m:2 * n + 2 * m] = rdl[act, :, j] if Br > 1 else rdl[:, :, j]
-                y = np.einsum("sij,sj->si", Hg, zz)
-                f = y[:, m:]
-                sig = np.minimum(y[:, :m], f) > 0
-                nsw_l[act] += (sig != sl_[act]).sum(axis=1)
-                ci = _cidx(sig, m)
-                chg = np.flatnonzero(ci != ci_cur)
-                if chg.size:  # configuration changes: refresh the gathered matrices of those runs
-                    Ecur[chg] = sysm.E[gidx[chg], ci[chg]]
-                    OFcur[chg] = sysm.OF[gidx[chg], ci[chg]]
-                    ci_cur = ci
-                buf_acc[act, :, j] = (OFcur @ zz[:, :, None])[:, :, 0]
-                buf_f[act, :, j] = np.where(sig, f, 0.0)
-                buf_c[act, :, j] = sig
+        U = Uall[:, k0:k0 + Lc + 1]
+        # floor not flat from sample j to the chunk end; slope jumps (left minus right slope) and where
+        rough = np.flip(np.logical_or.accumulate(np.flip(np.abs(U[:, :, :2 * m]).max(axis=2) > 0, 1), 1), 1)
+        jump = rdl_all[:, :, k0:k0 + Lc + 1] - U[:, :, m:2 * m].transpose(0, 2, 1)  # (Br, m, Lc + 1)
+        jump_cols = np.flatnonzero(np.any(jump != 0, axis=(0, 1)))
+        st = np.zeros(B, dtype=np.int64)
+        pend = ridx
+        while pend.size:
+            u_st = U[0, st[pend]] if Br == 1 else U[pend, st[pend]]
+            sig = config(pend, x[pend], u_st)
+            nsw[pend] += (sig != last[pend]).sum(axis=1)
+            allon = sig.all(axis=1)
+            nxt = []
+            for on_grp, grp in ((True, np.flatnonzero(allon)), (False, np.flatnonzero(~allon))):
+                if grp.size == 0:
+                    continue
+                if on_grp:  # flat-floor runs first
+                    rg = rough[0, st[pend[grp]]] if Br == 1 else rough[pend[grp], st[pend[grp]]]
+                    grp = grp[np.argsort(rg, kind="stable")]
+                    nfl = int(np.count_nonzero(~rg))
+                idx, sg, s0 = pend[grp], sig[grp], st[pend[grp]]
+                if on_grp:
+                    fresh = ~modal_ok[idx] | (s0 > 0)
+                    s_start = s_modal[idx]
+                    if fresh.any():
+                        s_start[fresh] = mod.to_modal(idx[fresh], x[idx[fresh]])
+                    j0, Z, Y = _propagate_modal(mod, idx, s0, s_start, U, Lc, nfl)
+                    ci = np.full(idx.size, sysm.on)
+                else:
+                    ci = _cidx(sg, m)
+                    j0, X, Y = _propagate_general(sysm, idx, ci, s0, x[idx], U, Lc, keep_states)
+                Lj = Lc + 1 - j0
+                kd, fR = Y[:, :m], Y[:, m:2 * m]
+                # consistency of the configuration: g = min(k d, k d + c d') > 0 exactly where on, at each
+                # sample's right limit (r' of the next interval) and left limit (r' of the previous one)
+                if on_grp:
+                    badR = (np.minimum(kd, fR) <= 0).any(axis=1)  # (S, Lj)
+                else:
+                    badR = ((np.minimum(kd, fR) > 0) != sg[:, :, None]).any(axis=1)
+                badL = badR.copy()
+                cols = jump_cols[jump_cols >= j0]
+                if cols.size:
+                    jc = jump[:, :, cols] if Br == 1 else jump[idx][:, :, cols]
+                    fLc = fR[:, :, cols - j0] + sysm.c[idx, :, None] * jc
+                    badL[:, cols - j0] = ((np.minimum(kd[:, :, cols - j0], fLc) > 0) != sg[:, :, None]).any(axis=1)
+                badR[:, -1] = False
+                jr = np.arange(Lj)
+                rel = (s0 - j0)[:, None]
+                bad = (badL | badR) & (jr[None] > rel)
+                e = np.where(bad.any(axis=1), bad.argmax(axis=1), Lj)  # first inconsistent sample (rel.)
+                # outputs at the samples of this segment (later segments overwrite from their start)
+                sl = slice(k0 + j0, k0 + Lc)
+                vals = [(acc, Y[:, 2 * m:2 * m + p, :Lj - 1]), (force, np.where(sg[:, :, None], fR[:, :, :Lj - 1], 0.0)),
+                        (contact, np.broadcast_to(sg[:, :, None], (idx.size, m, Lj - 1)))]
                 if keep_states:
-                    buf_q[act, :, j] = xs[act]
-                zend, sig_e, ns_i = _step(sysm, gidx, zz, sig, Ecur, Hg)
-                nsw_l[act] += ns_i
-                sl_[act] = sig_e
-                xs[act] = zend[:, :2 * n]
-            # write back the samples each run spent with the exact stepper
-            mask = np.arange(Lc)[None, :] >= st[:, None]  # (S, Lc)
-            for arr, buf in ((acc, buf_acc), (force, buf_f), (contact, buf_c)):
-                cur = arr[need, :, sl]
-                arr[need, :, sl] = np.where(mask[:, None, :], buf, cur)
-            if keep_states:
-                qs[need, :, sl] = np.where(mask[:, None, :], buf_q[:, :n], qs[need, :, sl])
-                qds[need, :, sl] = np.where(mask[:, None, :], buf_q[:, n:], qds[need, :, sl])
-            # chunk end: back to the speculative all-on solution if every contact is on
-            x[need] = xs
-            kk = k0 + Lc
-            sig_end = sysm.obs(_augment(xs, rsel(rp[:, :, kk], need), rsel(rdp[:, :, kk], need)), need)[0] > 0
-            nsw_l += (sig_end != sl_).sum(axis=1)
-            nsw[need] += nsw_l
-            sig_last[need] = sig_end
-            alls = sig_end.all(axis=1)
-            general[need] = ~alls
-            back = need[alls]
-            zn[back] = (Vinv_s[back] @ xs[alls][:, :, None].astype(complex))[:, :, 0]
-            zn[need[~alls]] = 0.0
-        z = zn
+                    vals += [(qs, Y[:, 2 * m + p:2 * m + p + n, :Lj - 1]), (qds, Y[:, 2 * m + p + n:, :Lj - 1])]
+                if idx.size == B and j0 == 0 and not (s0 > 0).any():
+                    for arr, v in vals:
+                        arr[:, :, sl] = v
+                else:
+                    keep = (jr[None, :Lj - 1] >= rel)[:, None, :]
+                    for arr, v in vals:
+                        arr[idx, :, sl] = np.where(keep, v, arr[idx, :, sl])
+                # the state at each run's end of segment
+                done = e == Lj
+                left = ~done & badL[np.arange(idx.size), np.minimum(e, Lj - 1)]
+                jend = np.where(done, Lj - 1, np.where(left, e - 1, e))
+                if on_grp:
+                    s_end = Z[jend, np.arange(idx.size)]
+                    xe = mod.to_state(idx, s_end)
+                    s_modal[idx] = s_end
+                    modal_ok[idx] = done
+                else:
+                    xe = X[jend, :, np.arange(idx.size)]
+                    modal_ok[idx] = False
+                sig_end = sg.copy()
+                if left.any():  # a switch inside the step before e: exact event location
+                    li = np.flatnonzero(left)
+                    gi = idx[li]
+                    ua = U[0, j0 + e[li] - 1] if Br == 1 else U[gi, j0 + e[li] - 1]
+                    zz = np.concatenate([xe[li], ua], axis=1)
+                    zend, se, ns_i = _step(sysm, gi, zz, sg[li], sysm.E[gi, ci[li]], sysm.H[gi])
+                    xe[li] = zend[:, :2 * n]
+                    sig_end[li] = se
+                    nsw[gi] += ns_i
+                    modal_ok[gi] = False
+                x[idx] = xe
+                last[idx] = sig_end
+                st[idx] = np.where(done, Lc, j0 + e)
+                nxt.append(idx[st[idx] < Lc])
+            pend = np.concatenate(nxt) if nxt else np.zeros(0, dtype=np.int64)
     off = ~contact.all(axis=1)
     return ContactResponse(acc=acc, force=force, in_contact=contact, off_fraction=off.mean(axis=1),
                            n_switches=nsw, q=qs, qd=qds, fs=float(fs))

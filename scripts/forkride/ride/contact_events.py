@@ -1,0 +1,260 @@
+"""Per-run matrices of the contact configurations and the exact event-locating step.
+
+Used by :func:`forkride.ride.contact.simulate` (see its module for the model and the method): the
+augmented system ``z' = F_sigma z`` of each configuration, its exact one-step transition
+``expm(F_sigma h)``, Taylor terms of the intra-step solution (computed on first use, per run), the
+root finder that locates a contact switch inside a step, and the step that applies it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+
+_MAX_SEGMENTS = 12  # switches allowed inside one step (further ones are deferred to the next step)
+_TAYLOR_ORDER = 24  # terms of the intra-step series, accepted if they reproduce expm(F h) to 1e-13
+
+
+class _System:
+    """Per-run matrices of the augmented systems ``z' = F_sigma z`` for all configurations."""
+
+    def __init__(self, model, B: int, h: float, O):
+        n, m = model.n, model.m
+        bc = lambda a: np.broadcast_to(a, (B,) + a.shape[1:])  # noqa: E731
+        self.M, self.C0, self.K0, self.W = (bc(model.M), bc(model.C0), bc(model.K0), bc(model.W))
+        self.k, self.c, self.P = bc(model.k), bc(model.c), bc(model.static_load)
+        self.n, self.m, self.B, self.h = n, m, B, h
+        self.N = N = 2 * n + 2 * m + 1
+        nc = 2 ** m
+        self.configs = ((np.arange(nc)[:, None] >> np.arange(m)) & 1).astype(bool)  # (nc, m)
+        Minv = np.linalg.inv(self.M)
+        WT = np.swapaxes(self.W, 1, 2)  # (B, n, m)
+        F = np.zeros((B, nc, N, N))
+        for ci, sig in enumerate(self.configs):
+            ks, cs = self.k * sig, self.c * sig  # (B, m)
+            K = self.K0 + WT @ (ks[:, :, None] * self.W)
+            C = self.C0 + WT @ (cs[:, :, None] * self.W)
+            F[:, ci, :n, n:2 * n] = np.eye(n)
+            F[:, ci, n:2 * n, :n] = -Minv @ K
+            F[:, ci, n:2 * n, n:2 * n] = -Minv @ C
+            F[:, ci, n:2 * n, 2 * n:2 * n + m] = Minv @ (WT * ks[:, None, :])
+            F[:, ci, n:2 * n, 2 * n + m:2 * n + 2 * m] = Minv @ (WT * cs[:, None, :])
+            F[:, ci, n:2 * n, N - 1] = -(Minv @ (WT @ (self.P * ~sig)[:, :, None]))[:, :, 0]
+        F[:, :, 2 * n:2 * n + m, 2 * n + m:2 * n + 2 * m] = np.eye(m)
+        self.F = F
+        self.E = scipy.linalg.expm(F * h)  # (B, nc, N, N)
+        self.on = nc - 1
+        # Observations of z: k d (m rows) and the candidate force k d + c d' (m rows).
+        H = np.zeros((B, 2 * m, N))
+        kW = self.k[:, :, None] * self.W
+        cW = self.c[:, :, None] * self.W
+        H[:, :m, :n] = -kW
+        H[:, :m, 2 * n:2 * n + m] = self.k[:, :, None] * np.eye(m)
+        H[:, :m, N - 1] = self.P
+        H[:, m:] = H[:, :m]
+        H[:, m:, n:2 * n] = -cW
+        H[:, m:, 2 * n + m:2 * n + 2 * m] = self.c[:, :, None] * np.eye(m)
+        self.H = H
+        self.OF = np.einsum("bpn,bcnk->bcpk", O, F[:, :, n:2 * n])  # outputs @ q''
+        # Taylor terms of the intra-step solution (root finding), made on first use per run and
+        # configuration: J[b, c] = 0 not made yet, _TAYLOR_ORDER accepted, -1 rejected (use expm).
+        self.J = np.zeros((B, nc), dtype=np.int64)
+        self.Fj = self.HFj = None
+
+    def taylor(self, idx, ci):
+        """Make the Taylor terms ``F^j / j!`` and ``H F^j / j!`` of runs idx in configurations ci."""
+        key = idx * self.J.shape[1] + ci
+        todo = np.unique(key[self.J[idx, ci] == 0])
+        if todo.size:
+            B, N, m, J = self.B, self.N, self.m, _TAYLOR_ORDER
+            if self.Fj is None:  # zero-filled: memory is touched only where terms are made
+                self.Fj = np.zeros((B, self.J.shape[1], J + 1, N, N))
+                self.HFj = np.zeros((B, self.J.shape[1], J + 1, 2 * m, N))
+            bi, cj = np.divmod(todo, self.J.shape[1])
+            F = self.F[bi, cj]
+            Fj = np.empty((todo.size, J + 1, N, N))
+            Fj[:, 0] = np.eye(N)
+            for j in range(1, J + 1):
+                Fj[:, j] = (Fj[:, j - 1] @ F) / j
+            T = np.einsum("bjkl,j->bkl", Fj, self.h ** np.arange(J + 1))
+            E = self.E[bi, cj]
+            ok = np.abs(T - E).max(axis=(1, 2)) <= 1e-13 * np.abs(E).max(axis=(1, 2))
+            self.Fj[bi, cj] = Fj
+            self.HFj[bi, cj] = self.H[bi][:, None] @ Fj
+            self.J[bi, cj] = np.where(ok, J, -1)
+        return self.J[idx, ci]
+
+    def propagate(self, idx, ci, z, s):
+        """Exact ``expm(F_ci s) z`` for s in [0, h] (Taylor terms when accepted, else expm)."""
+        out = np.empty_like(z)
+        ex = self.taylor(idx, ci) < 0
+        if ex.any():
+            out[ex] = np.einsum("sij,sj->si", scipy.linalg.expm(self.F[idx[ex], ci[ex]] * s[ex, None, None]), z[ex])
+        t = ~ex
+        if t.any():
+            out[t] = np.einsum("sjik,sk,sj->si", self.Fj[idx[t], ci[t]], z[t], s[t, None] ** np.arange(_TAYLOR_ORDER + 1))
+        return out
+
+    def obs(self, z, idx):
+        """``(g, f)``: contact function ``min(k d, k d + c d')`` and candidate force, each (S, m)."""
+        y = np.einsum("sij,sj->si", self.H[idx], z)
+        m = self.m
+        return np.minimum(y[:, :m], y[:, m:]), y[:, m:]
+
+
+def _cidx(sig, m):
+    return sig @ (1 << np.arange(m))
+
+
+def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
+    """Zero of g_w on (tau0, h) for runs idx starting at z0 (S, N) at tau0, in configuration ci.
+
+    ``sign0``: sign of g_w on the configuration's side (+1 on, -1 off); g_w(h) is on the other side.
+    The exact intra-step solution is the Taylor series ``z(tau0 + s) = sum_j s^j F^j z0 / j!``
+    (checked against ``expm(F h)`` when the model is set up, else ``expm`` per iterate); its
+    observations are polynomials in s. Safeguarded Newton on the bracket, falling back to regula falsi
+    (a few times) and bisection, to 1e-13 of the step. Returns tau and z(tau).
+    """
+    m = sysm.m
+    S = idx.size
+    Jr = sysm.taylor(idx, ci)
+    if np.any(Jr < 0):
+        ex = Jr < 0
+        tau, z = np.empty(S), np.empty_like(z0)
+        tau[ex], z[ex] = _find_root_expm(sysm, idx[ex], ci[ex], z0[ex], tau0[ex], w, sign0[ex], h)
+        if (~ex).any():
+            t = ~ex
+            tau[t], z[t] = _find_root(sysm, idx[t], ci[t], z0[t], tau0[t], w, sign0[t], h)
+        return tau, z
+    J = _TAYLOR_ORDER
+    Hw = sysm.HFj[idx, ci][:, :, [w, m + w]]  # (S, J+1, 2, N): k d, candidate force
+    cf = np.einsum("sjin,sn->sij", Hw, z0) * sign0[:, None, None]  # (S, 2, J+1) polynomials in s
+    dcf = cf[:, :, 1:] * np.arange(1, J + 1)
+
+    powers = np.arange(J + 1)
+    dcf = np.concatenate([dcf, np.zeros((S, 2, 1))], axis=2)
+    both = np.concatenate([cf, dcf], axis=1)  # (S, 4, J+1): kd, f and their slopes
+    r_ = np.arange(S)
+
+    def gfun(s):
+        v = np.einsum("sij,sj->si", both, s[:, None] ** powers)
+        # sign0 = +1: g = min(kd, f); sign0 = -1: -g = max(-kd, -f)
+        pick = np.where(sign0 > 0, v[:, 0] > v[:, 1], v[:, 0] < v[:, 1]).astype(np.int64)
+        return v[r_, pick], v[r_, 2 + pick]
+
+    a = np.zeros(S)
+    b = h - tau0
+    ga = np.maximum(gfun(a)[0], 0.0)
+    gb = np.minimum(gfun(b)[0], 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(ga - gb > 0, a + ga * (b - a) / (ga - gb), 0.5 * (a + b))
+    falsi_count = np.zeros(S, dtype=np.int64)
+    active = np.ones(S, dtype=bool)
+    for _ in range(100):
+        gi, si = gfun(s)
+        pos = gi > 0
+        a = np.where(active & pos, s, a)
+        ga = np.where(active & pos, gi, ga)
+        b = np.where(active & ~pos, s, b)
+        gb = np.where(active & ~pos, gi, gb)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            newton = s - gi / si
+            falsi = a + ga * (b - a) / (ga - gb)
+        ok_n = np.isfinite(newton) & (newton > a) & (newton < b)
+        ok_f = np.isfinite(falsi) & (falsi > a) & (falsi < b) & (falsi_count < 3)
+        new = np.where(ok_n, newton, np.where(ok_f, falsi, 0.5 * (a + b)))
+        falsi_count += ~ok_n & ok_f
+        conv = (ok_n & (np.abs(new - s) < 1e-13 * h)) | (b - a < 1e-13 * h) | (gi == 0)
+        s = np.where(active & (gi != 0), new, s)
+        active &= ~conv
+        if not active.any():
+            break
+    return tau0 + s, sysm.propagate(idx, ci, z0, s)
+
+
+def _find_root_expm(sysm, idx, ci, z0, tau0, w, sign0, h):
+    """As :func:`_find_root`, evaluating the intra-step solution with ``expm`` (bisection)."""
+    Fm = sysm.F[idx, ci]
+    a = tau0.copy()
+    b = np.full_like(tau0, h)
+    for _ in range(45):  # bisection to ~3e-14 of the step
+        mid = 0.5 * (a + b)
+        zi = np.einsum("sij,sj->si", scipy.linalg.expm(Fm * (mid - tau0)[:, None, None]), z0)
+        pos = sysm.obs(zi, idx)[0][:, w] * sign0 > 0
+        a = np.where(pos, mid, a)
+        b = np.where(pos, b, mid)
+    tau = 0.5 * (a + b)
+    return tau, np.einsum("sij,sj->si", scipy.linalg.expm(Fm * (tau - tau0)[:, None, None]), z0)
+
+
+def _augment(x, r, rd):
+    S = x.shape[0]
+    return np.concatenate([x, np.broadcast_to(r, (S, r.shape[-1])), np.broadcast_to(rd, (S, rd.shape[-1])),
+                           np.ones((S, 1))], axis=1)
+
+
+def _step(sysm, idx, z, sig, Ecur, Hg):
+    """Propagate z (S, N) over one step from configuration sig (S, m) with exact event location.
+
+    ``Ecur = sysm.E[idx, configuration of sig]``, ``Hg = sysm.H[idx]`` (gathered by the caller).
+    Returns z at the step's end, the configuration in force at its end (left limit) and the number of
+    switches inside the step per run.
+    """
+    h, m = sysm.h, sysm.m
+    zend = (Ecur @ z[:, :, None])[:, :, 0]
+    y = np.einsum("sij,sj->si", Hg, zend)
+    mism = (np.minimum(y[:, :m], y[:, m:]) > 0) != sig
+    nsw = np.zeros(idx.size, dtype=np.int64)
+    rows = np.flatnonzero(mism.any(axis=1))
+    if rows.size == 0:
+        return zend, sig, nsw
+    sig = sig.copy()
+    S = rows.size
+    tau = np.zeros(S)
+    zcur = z[rows].copy()
+    sg = sig[rows].copy()
+    mm = mism[rows]
+    guard = np.zeros((S, m), dtype=bool)
+    pend = np.arange(S)
+    out = np.empty((S, sysm.N))
+    for seg in range(_MAX_SEGMENTS + 1):
+        if seg > 0:
+            ii = pend
+            cis = _cidx(sg[ii], m)
+            ze = sysm.propagate(idx[rows[ii]], cis, zcur[ii], h - tau[ii])
+            gend = sysm.obs(ze, idx[rows[ii]])[0]
+            mcur = (gend > 0) != sg[ii]
+            mcur &= ~(guard[ii] & ((h - tau[ii]) < 1e-9 * h)[:, None])
+            if seg == _MAX_SEGMENTS:
+                mcur[:] = False
+            done = ~mcur.any(axis=1)
+            out[ii[done]] = ze[done]
+            pend = ii[~done]
+            mm = mcur[~done]
+            if pend.size == 0:
+                break
+        best_tau = np.full(pend.size, np.inf)
+        best_z = np.empty((pend.size, sysm.N))
+        best_w = np.zeros(pend.size, dtype=np.int64)
+        cip = _cidx(sg[pend], m)
+        for w in range(m):
+            jj = np.flatnonzero(mm[:, w])
+            if jj.size == 0:
+                continue
+            pr = pend[jj]
+            sign0 = np.where(sg[pr, w], 1.0, -1.0)
+            tw, zw = _find_root(sysm, idx[rows[pr]], cip[jj], zcur[pr], tau[pr], w, sign0, h)
+            better = tw < best_tau[jj]
+            sel = jj[better]
+            best_tau[sel] = tw[better]
+            best_z[sel] = zw[better]
+            best_w[sel] = w
+        tau[pend] = best_tau
+        zcur[pend] = best_z
+        guard[pend] = False
+        guard[pend, best_w] = True
+        sg[pend, best_w] = ~sg[pend, best_w]
+        nsw[rows[pend]] += 1
+    zend[rows] = out
+    sig[rows] = sg
+    return zend, sig, nsw

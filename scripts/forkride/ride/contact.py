@@ -455,9 +455,17 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
                         (contact, np.broadcast_to(sg[:, :, None], (idx.size, m, Lj - 1)))]
                 if keep_states:
                     vals += [(qs, Y[:, 2 * m + p:2 * m + p + n, :Lj - 1]), (qds, Y[:, 2 * m + p + n:, :Lj - 1])]
-                if idx.size == B and j0 == 0 and not (s0 > 0).any():
+                late = np.flatnonzero(s0 > j0)
+                if late.size == 0:  # every run of the group starts at j0
                     for arr, v in vals:
-                        arr[:, :, sl] = v
+                        if idx.size == B:
+                            arr[:, :, sl] = v
+                        else:
+                            arr[idx, :, sl] = v
+                elif idx.size <= 48:  # a few runs: one slice each
+                    for i, (b_, rr) in enumerate(zip(idx.tolist(), (s0 - j0).tolist())):
+                        for arr, v in vals:
+                            arr[b_, :, k0 + j0 + rr:k0 + Lc] = v[i, :, rr:]
                 else:
                     keep = (jr[None, :Lj - 1] >= rel)[:, None, :]
                     for arr, v in vals:

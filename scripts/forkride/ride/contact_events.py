@@ -56,43 +56,37 @@ class _System:
         H[:, m:, 2 * n + m:2 * n + 2 * m] = self.c[:, :, None] * np.eye(m)
         self.H = H
         self.OF = np.einsum("bpn,bcnk->bcpk", O, F[:, :, n:2 * n])  # outputs @ q''
-        # Taylor terms of the intra-step solution (root finding), made on first use per run and
-        # configuration: J[b, c] = 0 not made yet, _TAYLOR_ORDER accepted, -1 rejected (use expm).
-        self.J = np.zeros((B, nc), dtype=np.int64)
-        self.Fj = self.HFj = None
+        # Whether the Taylor series of the intra-step solution is accepted for a run and configuration,
+        # decided on first use: 0 not yet, 1 accepted, -1 rejected (expm is used instead).
+        self.taylor_ok = np.zeros((B, nc), dtype=np.int8)
 
-    def taylor(self, idx, ci):
-        """Make the Taylor terms ``F^j / j!`` and ``H F^j / j!`` of runs idx in configurations ci."""
-        key = idx * self.J.shape[1] + ci
-        todo = np.unique(key[self.J[idx, ci] == 0])
-        if todo.size:
-            B, N, m, J = self.B, self.N, self.m, _TAYLOR_ORDER
-            if self.Fj is None:  # zero-filled: memory is touched only where terms are made
-                self.Fj = np.zeros((B, self.J.shape[1], J + 1, N, N))
-                self.HFj = np.zeros((B, self.J.shape[1], J + 1, 2 * m, N))
-            bi, cj = np.divmod(todo, self.J.shape[1])
-            F = self.F[bi, cj]
-            Fj = np.empty((todo.size, J + 1, N, N))
-            Fj[:, 0] = np.eye(N)
-            for j in range(1, J + 1):
-                Fj[:, j] = (Fj[:, j - 1] @ F) / j
-            T = np.einsum("bjkl,j->bkl", Fj, self.h ** np.arange(J + 1))
+    def accepted(self, idx, ci):
+        """Whether ``sum_j (F h)^j / j!`` (``_TAYLOR_ORDER`` terms) reproduces ``expm(F h)`` to 1e-13."""
+        new = self.taylor_ok[idx, ci] == 0
+        if new.any():
+            bi, cj = idx[new], ci[new]
+            Fh = self.F[bi, cj] * self.h
+            T = np.broadcast_to(np.eye(self.N), Fh.shape).copy()
+            for j in range(_TAYLOR_ORDER, 0, -1):  # Horner
+                T = np.eye(self.N) + (Fh / j) @ T
             E = self.E[bi, cj]
             ok = np.abs(T - E).max(axis=(1, 2)) <= 1e-13 * np.abs(E).max(axis=(1, 2))
-            self.Fj[bi, cj] = Fj
-            self.HFj[bi, cj] = self.H[bi][:, None] @ Fj
-            self.J[bi, cj] = np.where(ok, J, -1)
-        return self.J[idx, ci]
+            self.taylor_ok[bi, cj] = np.where(ok, 1, -1)
+        return self.taylor_ok[idx, ci] > 0
 
     def propagate(self, idx, ci, z, s):
-        """Exact ``expm(F_ci s) z`` for s in [0, h] (Taylor terms when accepted, else expm)."""
+        """Exact ``expm(F_ci s) z`` for s in [0, h] (the Taylor series by Horner when accepted, else expm)."""
         out = np.empty_like(z)
-        ex = self.taylor(idx, ci) < 0
-        if ex.any():
+        ok = self.accepted(idx, ci)
+        if (~ok).any():
+            ex = ~ok
             out[ex] = np.einsum("sij,sj->si", scipy.linalg.expm(self.F[idx[ex], ci[ex]] * s[ex, None, None]), z[ex])
-        t = ~ex
-        if t.any():
-            out[t] = np.einsum("sjik,sk,sj->si", self.Fj[idx[t], ci[t]], z[t], s[t, None] ** np.arange(_TAYLOR_ORDER + 1))
+        if ok.any():
+            F, zt, st = self.F[idx[ok], ci[ok]], z[ok], s[ok, None]
+            y = zt.copy()
+            for j in range(_TAYLOR_ORDER, 0, -1):
+                y = zt + (st / j) * np.einsum("sij,sj->si", F, y)
+            out[ok] = y
         return out
 
     def obs(self, z, idx):
@@ -111,24 +105,28 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
 
     ``sign0``: sign of g_w on the configuration's side (+1 on, -1 off); g_w(h) is on the other side.
     The exact intra-step solution is the Taylor series ``z(tau0 + s) = sum_j s^j F^j z0 / j!``
-    (checked against ``expm(F h)`` when the model is set up, else ``expm`` per iterate); its
+    (where :meth:`_System.accepted`, else ``expm`` per iterate); its
     observations are polynomials in s. Safeguarded Newton on the bracket, falling back to regula falsi
     (a few times) and bisection, to 1e-13 of the step. Returns tau and z(tau).
     """
     m = sysm.m
     S = idx.size
-    Jr = sysm.taylor(idx, ci)
-    if np.any(Jr < 0):
-        ex = Jr < 0
+    ok = sysm.accepted(idx, ci)
+    if not ok.all():
         tau, z = np.empty(S), np.empty_like(z0)
+        ex = ~ok
         tau[ex], z[ex] = _find_root_expm(sysm, idx[ex], ci[ex], z0[ex], tau0[ex], w, sign0[ex], h)
-        if (~ex).any():
-            t = ~ex
-            tau[t], z[t] = _find_root(sysm, idx[t], ci[t], z0[t], tau0[t], w, sign0[t], h)
+        if ok.any():
+            tau[ok], z[ok] = _find_root(sysm, idx[ok], ci[ok], z0[ok], tau0[ok], w, sign0[ok], h)
         return tau, z
     J = _TAYLOR_ORDER
-    Hw = sysm.HFj[idx, ci][:, :, [w, m + w]]  # (S, J+1, 2, N): k d, candidate force
-    cf = np.einsum("sjin,sn->sij", Hw, z0) * sign0[:, None, None]  # (S, 2, J+1) polynomials in s
+    F = sysm.F[idx, ci]
+    Vj = np.empty((S, J + 1, sysm.N))  # F^j z0 / j!: z(tau0 + s) = sum_j s^j Vj[j]
+    Vj[:, 0] = z0
+    for j in range(1, J + 1):
+        Vj[:, j] = np.einsum("sij,sj->si", F, Vj[:, j - 1]) / j
+    Hw = sysm.H[idx][:, [w, m + w]]  # (S, 2, N): k d, candidate force
+    cf = np.einsum("sin,sjn->sij", Hw, Vj) * sign0[:, None, None]  # (S, 2, J+1) polynomials in s
     dcf = cf[:, :, 1:] * np.arange(1, J + 1)
 
     powers = np.arange(J + 1)
@@ -169,7 +167,7 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
         active &= ~conv
         if not active.any():
             break
-    return tau0 + s, sysm.propagate(idx, ci, z0, s)
+    return tau0 + s, np.einsum("sjn,sj->sn", Vj, s[:, None] ** powers)
 
 
 def _find_root_expm(sysm, idx, ci, z0, tau0, w, sign0, h):

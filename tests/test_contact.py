@@ -294,3 +294,33 @@ def test_batch_equals_runs_one_by_one_and_is_deterministic():
             assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
         np.testing.assert_array_equal(batch.in_contact[i], one.in_contact[0])
         assert batch.n_switches[i] == one.n_switches[0]
+
+
+def test_batch_over_a_table_of_floors_equals_runs_one_by_one():
+    """Runs over different floors (a table of floors and a row per run, as the test track gives them)."""
+    fs = 2000.0
+    models = [truck("loaded", k_scale=s, c_scale=cs) for s, cs in ((1.5, 0.6), (1.0, 1.0), (0.8, 1.3), (1.2, 0.9))]
+    p = models[0].params
+    t = np.arange(int(2.5 * fs)) / fs
+    floors = np.stack([bar_road(t, 0.2, p.wheelbase_m / 0.9, 0.9), bar_road(t, 0.5, p.wheelbase_m / 1.1, 1.1)])
+    road = np.array([0, 1, 1, 0])
+    rows = seat_rows(p)[None]
+    window = np.array([[0, t.size], [1000, 4000], [0, 2000], [500, 4500]])
+    batch = contact.simulate(contact.from_halfcar(models), floors, fs, road=road, outputs=rows, window=window)
+    again = contact.simulate(contact.from_halfcar(models), floors[road], fs, outputs=rows, window=window)
+    for i, mdl in enumerate(models):
+        one = contact.simulate(contact.from_halfcar([mdl]), floors[road[i]][None], fs, outputs=rows)
+        for res in (batch, again):
+            assert np.abs(res.acc[i] - one.acc[0]).max() <= 1e-12 * np.abs(one.acc[0]).max()
+            np.testing.assert_array_equal(res.in_contact[i], one.in_contact[0])
+            assert res.n_switches[i] == one.n_switches[0]
+            lo, hi = window[i]
+            off = ~one.in_contact[0, :, lo:hi].all(axis=0)
+            assert res.off_fraction[i] == pytest.approx(off.mean(), abs=1e-15)
+            np.testing.assert_allclose(res.force_max[i], one.force[0, :, lo:hi].max(axis=1), rtol=1e-12)
+    assert batch.n_switches.max() > 0 and batch.off_fraction.max() > 0
+    short = contact.simulate(contact.from_halfcar(models), floors, fs, road=road, outputs=rows, window=window,
+                             histories=False)
+    assert short.force is None and short.in_contact is None
+    np.testing.assert_array_equal(short.acc, batch.acc)
+    np.testing.assert_array_equal(short.off_fraction, batch.off_fraction)

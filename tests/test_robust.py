@@ -196,8 +196,10 @@ def test_monte_carlo_is_reproducible_and_each_supplier_has_its_own_stream():
     c = robust_supplier(_reference_fits(), "bb", vehicle=CFG["vehicle"], ranking=rk)
     assert json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
     assert a["factors"] != c["factors"]
-    # the nominal runs do not depend on the draws
-    assert a["cases"]["loaded"]["nominal"] == c["cases"]["loaded"]["nominal"]
+    # the nominal runs do not depend on the draws simulated beside them (to rounding: the batch's
+    # arithmetic is vectorised over its runs)
+    for key, vals in a["cases"]["loaded"]["nominal"].items():
+        np.testing.assert_allclose(vals, c["cases"]["loaded"]["nominal"][key], rtol=1e-12, atol=0, err_msg=key)
     # uncertainty of the paper's Table 1 tires: the configured reference values
     assert a["uncertainty"]["front"]["sigma_k_rel"] == CFG["ranking"]["uncertainty"]["reference_k_rel"]
 

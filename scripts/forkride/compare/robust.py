@@ -55,9 +55,7 @@ def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt):
                                    nt=nt)
     seat = windowed_metrics(apply_weighting_batch(res.seat_acc, fs, "Wk"), fs, res.window)
     com = windowed_metrics(apply_weighting_batch(res.com_acc, fs, "Wk"), fs, res.window)
-    nt_ = res.force.shape[-1]
-    inside = (np.arange(nt_) >= res.window[:, 0:1]) & (np.arange(nt_) < res.window[:, 1:2])
-    fmax = np.max(np.where(inside[:, None, :], res.force, 0.0), axis=-1)
+    fmax = res.force_max
     return {"a_w_seat_m_s2": seat["a_w_m_s2"], "vdv_seat_m_s175": seat["vdv_m_s175"],
             "max_abs_seat_weighted_m_s2": seat["max_abs_m_s2"], "a_w_com_m_s2": com["a_w_m_s2"],
             "lift_off_fraction": res.lift_off_fraction(), "max_tire_force_front_n": fmax[:, 0],

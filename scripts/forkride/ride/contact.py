@@ -140,11 +140,13 @@ class ContactResponse:
     ----------
     acc : ndarray, shape (B, p, nt)
         ``outputs @ q''``.
-    force : ndarray, shape (B, m, nt)
-        Total tire force, N (compression positive, 0 when off).
-    in_contact : ndarray of bool, shape (B, m, nt)
+    force : ndarray, shape (B, m, nt) or None
+        Total tire force, N (compression positive, 0 when off); None with ``histories=False``.
+    in_contact : ndarray of bool, shape (B, m, nt) or None
     off_fraction : ndarray, shape (B,)
-        Share of samples where any contact is off.
+        Share of the samples of each run's window where any contact is off.
+    force_max : ndarray, shape (B, m)
+        Largest tire force over each run's window, N.
     n_switches : ndarray of int, shape (B,)
         Contact changes (separations plus touchdowns, all contacts).
     q, qd : ndarray, shape (B, n, nt) or None
@@ -153,9 +155,10 @@ class ContactResponse:
     """
 
     acc: np.ndarray
-    force: np.ndarray
-    in_contact: np.ndarray
+    force: np.ndarray | None
+    in_contact: np.ndarray | None
     off_fraction: np.ndarray
+    force_max: np.ndarray
     n_switches: np.ndarray
     q: np.ndarray | None
     qd: np.ndarray | None
@@ -243,20 +246,20 @@ class _Modal:
         return (self.V[idx] @ s[:, :, None])[:, :, 0].real
 
 
-def _inputs(U, idx, j0, j1):
-    """Inputs ``u = [r, r', 1]`` of runs idx at chunk samples j0..j1-1: (S or 1, j1 - j0, 2m+1)."""
-    return U[:, j0:j1] if U.shape[0] == 1 else U[idx, j0:j1]
+def _inputs(U, rows, j0, j1):
+    """Inputs ``u = [r, r', 1]`` at chunk samples j0..j1-1 on floor rows (None: the one floor)."""
+    return U[:, j0:j1] if rows is None else U[rows, j0:j1]
 
 
-def _apply(Cm, Uj):
+def _apply(Cm, Uj, shared):
     """``Cm @ u`` per run and sample: Cm (S, r, q), Uj (S or 1, L, q) -> (S, r, L)."""
-    if Uj.shape[0] == 1:
+    if shared:
         S, rr, q = Cm.shape
         return (Cm.reshape(S * rr, q) @ Uj[0].T).reshape(S, rr, -1)
     return Cm @ Uj.transpose(0, 2, 1)
 
 
-def _propagate_modal(mod, idx, st, s0, U, Lc, nfl):
+def _propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl):
     """Speculative all-on propagation of runs idx from their starts st to the chunk end (modal).
 
     The first ``nfl`` runs have a flat floor (r = r' = 0) from their start to the chunk end: their
@@ -266,8 +269,8 @@ def _propagate_modal(mod, idx, st, s0, U, Lc, nfl):
     S, ns = idx.size, mod.ns
     dconst = np.ascontiguousarray(mod.D[idx[:nfl], :, -1]).view(np.complex128)  # (nfl, ns)
     if nfl < S:
-        Uj, Dn = _inputs(U, idx[nfl:], j0, Lc), mod.D[idx[nfl:]]
-        if Uj.shape[0] == 1:  # one road for all runs: a single GEMM straight into the (L, S, ns) layout
+        Uj, Dn = _inputs(U, None if roads is None else roads[nfl:], j0, Lc), mod.D[idx[nfl:]]
+        if roads is None:  # one floor for all runs: a single GEMM straight into the (L, S, ns) layout
             drive = (Uj[0] @ Dn.transpose(2, 0, 1).reshape(Dn.shape[2], -1)).reshape(Lc - j0, S - nfl, 2 * ns)
         else:
             drive = np.ascontiguousarray((Uj @ Dn.transpose(0, 2, 1)).transpose(1, 0, 2))
@@ -290,18 +293,19 @@ def _propagate_modal(mod, idx, st, s0, U, Lc, nfl):
     if nfl:
         Y[:nfl] += mod.Cu[idx[:nfl], :, -1:]
     if nfl < S:
-        Y[nfl:] += _apply(mod.Cu[idx[nfl:]], _inputs(U, idx[nfl:], j0, Lc + 1))
+        Y[nfl:] += _apply(mod.Cu[idx[nfl:]], _inputs(U, None if roads is None else roads[nfl:], j0, Lc + 1),
+                          roads is None)
     return j0, Z, Y
 
 
-def _propagate_general(sysm, idx, ci, st, x0, U, Lc, O_rows):
+def _propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     """Speculative propagation of runs idx in their configurations ci from st to the chunk end."""
     n, m = sysm.n, sysm.m
     j0 = int(st.min())
     S = idx.size
     E = sysm.E[idx, ci]  # (S, N, N)
     A = np.ascontiguousarray(E[:, :2 * n, :2 * n].transpose(1, 2, 0))  # (2n, 2n, S)
-    drive = _apply(E[:, :2 * n, 2 * n:], _inputs(U, idx, j0, Lc))
+    drive = _apply(E[:, :2 * n, 2 * n:], _inputs(U, roads, j0, Lc), roads is None)
     drive = np.ascontiguousarray(drive.transpose(2, 1, 0))  # (L, 2n, S)
     X = np.empty((Lc + 1 - j0, 2 * n, S))
     X[0] = x0.T
@@ -318,27 +322,35 @@ def _propagate_general(sysm, idx, ci, st, x0, U, Lc, O_rows):
                                                                        if O_rows else []), axis=1)
     Cu = np.concatenate([sysm.H[idx, :, 2 * n:], OF[:, :, 2 * n:]] + ([np.zeros((S, 2 * n, 2 * m + 1))]
                                                                        if O_rows else []), axis=1)
-    Y = Cx @ Xs + _apply(Cu, _inputs(U, idx, j0, Lc + 1))
+    Y = Cx @ Xs + _apply(Cu, _inputs(U, roads, j0, Lc + 1), roads is None)
     return j0, X, Y
 
 
-def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=None,
-             keep_states: bool = False) -> ContactResponse:
+def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=None, qd0=None,
+             keep_states: bool = False, window=None, histories: bool = True) -> ContactResponse:
     """Response of the unilateral-contact model to the sampled road ``r`` (FOH), exact per configuration.
 
     Parameters
     ----------
     model : ContactModel
-    r : array_like, shape (B or 1, m, nt)
+    r : array_like, shape (R, m, nt)
         Floor height under each contact at ``t_k = k / fs`` (the caller delays the rear input), m.
+        One row per run (R = B), one for all (R = 1), or a table of distinct floors with ``road``.
     fs : float
         Sample rate, Hz.
+    road : array_like of int, shape (B,), optional
+        Row of ``r`` under each run (runs that share a floor share its row).
     outputs : array_like, shape (B or 1, p, n), optional
         Rows applied to ``q''`` (default: identity, all coordinates).
     q0, qd0 : array_like, shape (B or 1, n), optional
         Initial state (default 0: static equilibrium at rest).
     keep_states : bool
         Also return ``q, q'`` histories (small batches).
+    window : array_like of int, shape (B, 2), optional
+        Start and end sample (end exclusive) of each run's window for ``off_fraction`` and ``force_max``
+        (default: the whole record).
+    histories : bool
+        Return the force and contact histories (False: only their summaries over the window).
 
     Returns
     -------
@@ -349,30 +361,35 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
     n, m = model.n, model.m
     r = np.asarray(r, dtype=float)
     if r.ndim != 3 or r.shape[1] != m or r.shape[2] < 2:
-        raise ValueError(f"The parameter 'r' must have shape (B or 1, {m}, nt >= 2), got {r.shape}.")
+        raise ValueError(f"The parameter 'r' must have shape (R, {m}, nt >= 2), got {r.shape}.")
     O = np.eye(n)[None] if outputs is None else np.asarray(outputs, dtype=float)
     if O.ndim == 2:
         O = O[None]
     if O.ndim != 3 or O.shape[2] != n:
         raise ValueError(f"The parameter 'outputs' must have shape (B or 1, p, {n}), got {O.shape}.")
-    B = max(model.batch, r.shape[0], O.shape[0])
-    for name, a in (("r", r), ("outputs", O)):
-        if a.shape[0] not in (1, B):
-            raise ValueError(f"The parameter '{name}' has batch size {a.shape[0]}, expected 1 or {B}.")
-    nt = r.shape[2]
+    R, nt = r.shape[0], r.shape[2]
+    if road is None:
+        B = max(model.batch, R, O.shape[0])
+        if R not in (1, B):
+            raise ValueError(f"The parameter 'r' has batch size {R}, expected 1 or {B} (or give 'road').")
+        road = np.zeros(B, dtype=np.int64) if R == 1 else np.arange(B)
+    else:
+        road = np.asarray(road, dtype=np.int64).ravel()
+        B = road.size
+        if model.batch not in (1, B) or np.any((road < 0) | (road >= R)):
+            raise ValueError(f"The parameter 'road' must hold one row of 'r' (0..{R - 1}) per run of the model.")
+    if O.shape[0] not in (1, B):
+        raise ValueError(f"The parameter 'outputs' has batch size {O.shape[0]}, expected 1 or {B}.")
+    win = np.array([[0, nt]] * B) if window is None else np.asarray(window, dtype=np.int64).reshape(B, 2)
     p = O.shape[1]
-    h = 1.0 / fs
     O = np.broadcast_to(O, (B, p, n))
-    sysm = _System(model, B, h, O)
+    sysm = _System(model, B, 1.0 / fs, O)
     mod = _Modal(sysm, O, keep_states)
 
-    # Road padded by linear extrapolation of the last interval; slopes of each interval.
+    # Floor padded by linear extrapolation of the last interval; slope of each interval [t_k, t_k+1].
     rp = np.concatenate([r, r[:, :, -1:] + (r[:, :, -1:] - r[:, :, -2:-1]) * np.arange(1, 3)], axis=2)
-    rdp = np.diff(rp, axis=2) * fs  # (Br, m, nt + 1): slope of [t_k, t_k+1]
-    Br = r.shape[0]
-    # inputs u_k = [r_k, r'_k (right), 1], (Br, nt + 1, 2m + 1), and the left slopes r'_{k-1}
-    Uall = np.concatenate([rp[:, :, :nt + 1], rdp, np.ones((Br, 1, nt + 1))], axis=1).transpose(0, 2, 1)
-    rdl_all = np.concatenate([rdp[:, :, :1], rdp[:, :, :nt]], axis=2)  # (Br, m, nt + 1)
+    rdp = np.diff(rp, axis=2) * fs  # (R, m, nt + 1)
+    road_of = (lambda idx: None) if R == 1 else (lambda idx: road[idx])  # noqa: E731
 
     x = np.zeros((B, 2 * n))
     if q0 is not None:
@@ -381,11 +398,13 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
         x[:, n:] = np.broadcast_to(np.asarray(qd0, dtype=float), (B, n))
 
     acc = np.empty((B, p, nt))
-    force = np.empty((B, m, nt))
-    contact = np.empty((B, m, nt), dtype=bool)
+    force = np.empty((B, m, nt)) if histories else None
+    contact = np.empty((B, m, nt), dtype=bool) if histories else None
     qs = np.empty((B, n, nt)) if keep_states else None
     qds = np.empty((B, n, nt)) if keep_states else None
     nsw = np.zeros(B, dtype=np.int64)
+    n_off = np.zeros(B, dtype=np.int64)
+    fmax = np.zeros((B, m))
     ridx = np.arange(B)
     Hx, Hu = sysm.H[:, :, :2 * n], sysm.H[:, :, 2 * n:]
 
@@ -393,22 +412,30 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
         y = (Hx[idx] @ xs[:, :, None])[:, :, 0] + (Hu[idx] @ u[:, :, None])[:, :, 0]
         return np.minimum(y[:, :m], y[:, m:]) > 0
 
-    last = config(ridx, x, np.broadcast_to(Uall[:, 0], (B, 2 * m + 1)))  # configuration in force
+    def u_at(U, idx, j):  # inputs of runs idx at chunk samples j, (S, 2m + 1)
+        return U[0, j] if R == 1 else U[road[idx], j]
+
+    U0 = np.concatenate([rp[:, :, 0], rdp[:, :, 0], np.ones((R, 1))], axis=1)[:, None]
+    last = config(ridx, x, u_at(U0, ridx, np.zeros(B, dtype=np.int64)))  # configuration in force
     s_modal = np.zeros((B, mod.ns), dtype=complex)
     modal_ok = np.zeros(B, dtype=bool)  # s_modal holds the state (all-on runs carried across chunks)
     L = _CHUNK
     for k0 in range(0, nt, L):
         Lc = min(L, nt - k0)
-        U = Uall[:, k0:k0 + Lc + 1]
+        # inputs u_k = [r_k, r'_k (right), 1] of the chunk's samples k0..k0+Lc, (R, Lc + 1, 2m + 1)
+        U = np.concatenate([rp[:, :, k0:k0 + Lc + 1], rdp[:, :, k0:k0 + Lc + 1], np.ones((R, 1, Lc + 1))],
+                           axis=1).transpose(0, 2, 1)
         # floor not flat from sample j to the chunk end; slope jumps (left minus right slope) and where
         rough = np.flip(np.logical_or.accumulate(np.flip(np.abs(U[:, :, :2 * m]).max(axis=2) > 0, 1), 1), 1)
-        jump = rdl_all[:, :, k0:k0 + Lc + 1] - U[:, :, m:2 * m].transpose(0, 2, 1)  # (Br, m, Lc + 1)
+        jump = (rdp[:, :, k0 - 1:k0 + Lc] if k0 else np.concatenate([rdp[:, :, :1], rdp[:, :, :Lc]], axis=2)) \
+            - rdp[:, :, k0:k0 + Lc + 1]  # (R, m, Lc + 1)
         jump_cols = np.flatnonzero(np.any(jump != 0, axis=(0, 1)))
+        f_c = np.empty((B, m, Lc))
+        on_c = np.empty((B, m, Lc), dtype=bool)
         st = np.zeros(B, dtype=np.int64)
         pend = ridx
         while pend.size:
-            u_st = U[0, st[pend]] if Br == 1 else U[pend, st[pend]]
-            sig = config(pend, x[pend], u_st)
+            sig = config(pend, x[pend], u_at(U, pend, st[pend]))
             nsw[pend] += (sig != last[pend]).sum(axis=1)
             allon = sig.all(axis=1)
             nxt = []
@@ -416,7 +443,7 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
                 if grp.size == 0:
                     continue
                 if on_grp:  # flat-floor runs first
-                    rg = rough[0, st[pend[grp]]] if Br == 1 else rough[pend[grp], st[pend[grp]]]
+                    rg = rough[0, st[pend[grp]]] if R == 1 else rough[road[pend[grp]], st[pend[grp]]]
                     grp = grp[np.argsort(rg, kind="stable")]
                     nfl = int(np.count_nonzero(~rg))
                 idx, sg, s0 = pend[grp], sig[grp], st[pend[grp]]
@@ -425,11 +452,11 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
                     s_start = s_modal[idx]
                     if fresh.any():
                         s_start[fresh] = mod.to_modal(idx[fresh], x[idx[fresh]])
-                    j0, Z, Y = _propagate_modal(mod, idx, s0, s_start, U, Lc, nfl)
+                    j0, Z, Y = _propagate_modal(mod, idx, s0, s_start, U, road_of(idx), Lc, nfl)
                     ci = np.full(idx.size, sysm.on)
                 else:
                     ci = _cidx(sg, m)
-                    j0, X, Y = _propagate_general(sysm, idx, ci, s0, x[idx], U, Lc, keep_states)
+                    j0, X, Y = _propagate_general(sysm, idx, ci, s0, x[idx], U, road_of(idx), Lc, keep_states)
                 Lj = Lc + 1 - j0
                 kd, fR = Y[:, :m], Y[:, m:2 * m]
                 # consistency of the configuration: g = min(k d, k d + c d') > 0 exactly where on, at each
@@ -441,7 +468,7 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
                 badL = badR.copy()
                 cols = jump_cols[jump_cols >= j0]
                 if cols.size:
-                    jc = jump[:, :, cols] if Br == 1 else jump[idx][:, :, cols]
+                    jc = jump[:, :, cols] if R == 1 else jump[road[idx]][:, :, cols]
                     fLc = fR[:, :, cols - j0] + sysm.c[idx, :, None] * jc
                     badL[:, cols - j0] = ((np.minimum(kd[:, :, cols - j0], fLc) > 0) != sg[:, :, None]).any(axis=1)
                 badR[:, -1] = False
@@ -450,26 +477,12 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
                 bad = (badL | badR) & (jr[None] > rel)
                 e = np.where(bad.any(axis=1), bad.argmax(axis=1), Lj)  # first inconsistent sample (rel.)
                 # outputs at the samples of this segment (later segments overwrite from their start)
-                sl = slice(k0 + j0, k0 + Lc)
-                vals = [(acc, Y[:, 2 * m:2 * m + p, :Lj - 1]), (force, np.where(sg[:, :, None], fR[:, :, :Lj - 1], 0.0)),
-                        (contact, np.broadcast_to(sg[:, :, None], (idx.size, m, Lj - 1)))]
+                vals = [(acc, k0, Y[:, 2 * m:2 * m + p, :Lj - 1]),
+                        (f_c, 0, fR[:, :, :Lj - 1] if on_grp else np.where(sg[:, :, None], fR[:, :, :Lj - 1], 0.0)),
+                        (on_c, 0, np.broadcast_to(sg[:, :, None], (idx.size, m, Lj - 1)))]
                 if keep_states:
-                    vals += [(qs, Y[:, 2 * m + p:2 * m + p + n, :Lj - 1]), (qds, Y[:, 2 * m + p + n:, :Lj - 1])]
-                late = np.flatnonzero(s0 > j0)
-                if late.size == 0:  # every run of the group starts at j0
-                    for arr, v in vals:
-                        if idx.size == B:
-                            arr[:, :, sl] = v
-                        else:
-                            arr[idx, :, sl] = v
-                elif idx.size <= 48:  # a few runs: one slice each
-                    for i, (b_, rr) in enumerate(zip(idx.tolist(), (s0 - j0).tolist())):
-                        for arr, v in vals:
-                            arr[b_, :, k0 + j0 + rr:k0 + Lc] = v[i, :, rr:]
-                else:
-                    keep = (jr[None, :Lj - 1] >= rel)[:, None, :]
-                    for arr, v in vals:
-                        arr[idx, :, sl] = np.where(keep, v, arr[idx, :, sl])
+                    vals += [(qs, k0, Y[:, 2 * m + p:2 * m + p + n, :Lj - 1]), (qds, k0, Y[:, 2 * m + p + n:, :Lj - 1])]
+                _write(vals, idx, s0 - j0, j0, Lc, B)
                 # the state at each run's end of segment
                 done = e == Lj
                 left = ~done & badL[np.arange(idx.size), np.minimum(e, Lj - 1)]
@@ -486,8 +499,7 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
                 if left.any():  # a switch inside the step before e: exact event location
                     li = np.flatnonzero(left)
                     gi = idx[li]
-                    ua = U[0, j0 + e[li] - 1] if Br == 1 else U[gi, j0 + e[li] - 1]
-                    zz = np.concatenate([xe[li], ua], axis=1)
+                    zz = np.concatenate([xe[li], u_at(U, gi, j0 + e[li] - 1)], axis=1)
                     zend, se, ns_i = _step(sysm, gi, zz, sg[li], sysm.E[gi, ci[li]], sysm.H[gi])
                     xe[li] = zend[:, :2 * n]
                     sig_end[li] = se
@@ -498,6 +510,36 @@ def simulate(model: ContactModel, r, fs: float, *, outputs=None, q0=None, qd0=No
                 st[idx] = np.where(done, Lc, j0 + e)
                 nxt.append(idx[st[idx] < Lc])
             pend = np.concatenate(nxt) if nxt else np.zeros(0, dtype=np.int64)
-    off = ~contact.all(axis=1)
-    return ContactResponse(acc=acc, force=force, in_contact=contact, off_fraction=off.mean(axis=1),
+        # the chunk's summaries over each run's window, and its histories
+        kk = k0 + np.arange(Lc)
+        inside = (kk >= win[:, :1]) & (kk < win[:, 1:])  # (B, Lc)
+        n_off += (inside & ~on_c.all(axis=1)).sum(axis=1)
+        np.maximum(fmax, np.where(inside[:, None, :], f_c, 0.0).max(axis=2), out=fmax)
+        if histories:
+            force[:, :, k0:k0 + Lc] = f_c
+            contact[:, :, k0:k0 + Lc] = on_c
+    span = np.maximum(win[:, 1] - win[:, 0], 1)
+    return ContactResponse(acc=acc, force=force, in_contact=contact, off_fraction=n_off / span, force_max=fmax,
                            n_switches=nsw, q=qs, qd=qds, fs=float(fs))
+
+
+def _write(vals, idx, rel, j0, Lc, B):
+    """Write a segment's outputs (arrays with their sample offsets) for the runs idx from their starts."""
+    late = np.flatnonzero(rel > 0)
+    if late.size == 0:  # every run of the group starts at j0
+        whole = idx.size == B and bool(np.all(idx == np.arange(B)))
+        for arr, off, v in vals:
+            sl = slice(off + j0, off + Lc)
+            if whole:
+                arr[:, :, sl] = v
+            else:
+                arr[idx, :, sl] = v
+    elif idx.size <= 48:  # a few runs: one slice each
+        for i, (b_, rr) in enumerate(zip(idx.tolist(), rel.tolist())):
+            for arr, off, v in vals:
+                arr[b_, :, off + j0 + rr:off + Lc] = v[i, :, rr:]
+    else:
+        keep = (np.arange(Lc - j0)[None, :] >= rel[:, None])[:, None, :]
+        for arr, off, v in vals:
+            sl = slice(off + j0, off + Lc)
+            arr[idx, :, sl] = np.where(keep, v, arr[idx, :, sl])

@@ -174,8 +174,11 @@ class TrackRun:
 
     Attributes
     ----------
-    r : ndarray, shape (B, 2, nt)
-        Floor input under the front and rear tire, m.
+    r : ndarray, shape (R, 2, nt)
+        The distinct floor inputs under the front and rear tire, m (runs at one speed over one track
+        share theirs).
+    road : ndarray of int, shape (B,)
+        Row of ``r`` that each run drives over.
     fs : float
         Sample rate, Hz.
     window : ndarray, shape (B, 2)
@@ -185,6 +188,7 @@ class TrackRun:
     """
 
     r: np.ndarray
+    road: np.ndarray
     fs: float
     window: np.ndarray
     speeds: np.ndarray
@@ -223,7 +227,8 @@ def build_runs(spec: TrackSpec, speeds, fs: float, wheelbase_m: float, radii, ed
     if nt is None:
         nt = int(math.ceil(max(duration_s(spec, v, wheelbase_m, radii) for v in speeds) * fs)) + 1
     t = np.arange(nt) / fs
-    r = np.zeros((B, 2, nt))
+    rows = []
+    road = np.zeros(B, dtype=np.int64)
     window = np.zeros((B, 2), dtype=np.int64)
     cache = {}  # runs that share a speed and a track (no jitter, no floor) share their input
     for b in range(B):
@@ -231,18 +236,21 @@ def build_runs(spec: TrackSpec, speeds, fs: float, wheelbase_m: float, radii, ed
         has_floor = floors is not None and floors[b] is not None
         key = None if has_floor else (float(v), id(edges[b]))
         if key is not None and key in cache:
-            r[b] = r[cache[key]]
+            road[b] = cache[key]
         else:
+            z2 = np.empty((2, nt))
             for w, offset in enumerate((0.0, wheelbase_m)):
                 x = v * t - offset
                 z = bar_height(x, edges[b], spec, radii[w])
                 if has_floor:
                     fx, fz = floors[b]
                     z = z + np.interp(x, fx, fz, left=0.0, right=0.0)
-                r[b, w] = z
+                z2[w] = z
+            road[b] = len(rows)
+            rows.append(z2)
             if key is not None:
-                cache[key] = b
+                cache[key] = road[b]
         start = max((edges[b][0] - reach) / v, 0.0)
         end = (edges[b][-1] + spec.width_m / 2 + reach + wheelbase_m) / v + spec.run_out_s
         window[b] = (int(math.floor(start * fs)), min(int(math.ceil(end * fs)) + 1, nt))
-    return TrackRun(r=r, fs=float(fs), window=window, speeds=speeds)
+    return TrackRun(r=np.stack(rows), road=road, fs=float(fs), window=window, speeds=speeds)

@@ -2,8 +2,8 @@
 
 :func:`simulate_runs` takes one half-car per run (the truck and a draw of its tires) and the run's
 speed, builds the floor inputs (:mod:`forkride.ride.track`), solves the unilateral contact exactly
-(:mod:`forkride.ride.contact`) and returns the seat and body accelerations, the tire forces and the
-contact state over each run's evaluation window: a :class:`TrackResponse`.
+(:mod:`forkride.ride.contact`) and returns the seat and body accelerations, and the largest tire forces
+and the lift-off share over each run's evaluation window: a :class:`TrackResponse`.
 """
 
 from __future__ import annotations
@@ -23,9 +23,10 @@ class TrackResponse:
     ----------
     seat_acc, com_acc : ndarray, shape (B, nt)
         Vertical acceleration of the seat point and of the body's centre of mass, m/s^2.
-    force : ndarray, shape (B, 2, nt)
-        Total front and rear tire force, N (compression positive, never negative).
-    in_contact : ndarray of bool, shape (B, 2, nt)
+    force_max : ndarray, shape (B, 2)
+        Largest front and rear tire force over each run's window, N.
+    lift_off : ndarray, shape (B,)
+        Share of each run's window during which any wheel is off the floor.
     window : ndarray, shape (B, 2)
         Evaluation window per run, samples.
     fs : float
@@ -34,19 +35,15 @@ class TrackResponse:
 
     seat_acc: np.ndarray
     com_acc: np.ndarray
-    force: np.ndarray
-    in_contact: np.ndarray
+    force_max: np.ndarray
+    lift_off: np.ndarray
     window: np.ndarray
     fs: float
     speeds: np.ndarray
 
     def lift_off_fraction(self) -> np.ndarray:
         """Share of each run's evaluation window during which any wheel is off the floor."""
-        nt = self.in_contact.shape[-1]
-        idx = np.arange(nt)
-        inside = (idx >= self.window[:, 0:1]) & (idx < self.window[:, 1:2])
-        off = ~np.all(self.in_contact, axis=1)
-        return (off & inside).sum(axis=1) / inside.sum(axis=1)
+        return self.lift_off
 
 
 def simulate_runs(params: list, spec: track.TrackSpec, speeds, fs: float, radii, *, rigid: bool = False,
@@ -78,7 +75,7 @@ def simulate_runs(params: list, spec: track.TrackSpec, speeds, fs: float, radii,
     Y = np.stack([T[1] + p.seat_offset_m * T[0] for p in params] if len({p.seat_offset_m for p in params}) > 1
                  else [T[1] + p0.seat_offset_m * T[0]])[:, None, :]
     Y = np.concatenate([Y, np.broadcast_to(T[1], Y.shape)], axis=1)  # (B or 1, 2, n): seat, centre of mass
-    res = contact.simulate(cm, runs.r, fs, outputs=Y)
-    return TrackResponse(seat_acc=res.acc[:, 0], com_acc=res.acc[:, 1], force=res.force,
-                         in_contact=res.in_contact, window=runs.window, fs=float(fs), speeds=runs.speeds)
+    res = contact.simulate(cm, runs.r, fs, road=runs.road, outputs=Y, window=runs.window, histories=False)
+    return TrackResponse(seat_acc=res.acc[:, 0], com_acc=res.acc[:, 1], force_max=res.force_max,
+                         lift_off=res.off_fraction, window=runs.window, fs=float(fs), speeds=runs.speeds)
 

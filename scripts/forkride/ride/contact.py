@@ -73,7 +73,7 @@ from forkride.ride.contact_events import _System, _cidx, _step
 
 G = STANDARD_GRAVITY  # m/s^2, for the static tire loads of :func:`from_halfcar`
 
-_CHUNK = 200  # samples per chunk of speculative propagation
+_CHUNK = 100  # samples per chunk of speculative propagation
 
 
 @dataclass(frozen=True, eq=False)
@@ -259,6 +259,16 @@ def _apply(Cm, Uj, shared):
     return Cm @ Uj.transpose(0, 2, 1)
 
 
+def _starts(st, j0):
+    """Runs that start after j0, grouped by start: {sample: rows}."""
+    late = np.flatnonzero(st > j0)
+    if late.size == 0:
+        return {}
+    late = late[np.argsort(st[late], kind="stable")]
+    u, first = np.unique(st[late], return_index=True)
+    return dict(zip(u.tolist(), np.split(late, first[1:])))
+
+
 def _propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl):
     """Speculative all-on propagation of runs idx from their starts st to the chunk end (modal).
 
@@ -277,7 +287,7 @@ def _propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl):
         drive = drive.view(np.complex128)  # (L, S - nfl, ns)
     Z = np.empty((Lc + 1 - j0, S, ns), dtype=complex)
     Z[0] = s0
-    rows_at = {int(u): np.flatnonzero(st == u) for u in np.unique(st) if u > j0}
+    rows_at = _starts(st, j0)
     phi = mod.phi[idx]
     for j in range(Lc - j0):
         z = Z[j + 1]
@@ -309,14 +319,14 @@ def _propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     drive = np.ascontiguousarray(drive.transpose(2, 1, 0))  # (L, 2n, S)
     X = np.empty((Lc + 1 - j0, 2 * n, S))
     X[0] = x0.T
-    rows_at = {int(u): np.flatnonzero(st == u) for u in np.unique(st) if u > j0}
+    rows_at = _starts(st, j0)
     x0T = np.ascontiguousarray(x0)
     for j in range(Lc - j0):
         np.add(np.einsum("ijs,js->is", A, X[j]), drive[j], out=X[j + 1])
         rows = rows_at.get(j0 + j + 1)
         if rows is not None:
             X[j + 1][:, rows] = x0T[rows].T
-    Xs = X.transpose(2, 1, 0)  # (S, 2n, L + 1)
+    Xs = np.ascontiguousarray(X.transpose(2, 0, 1)).transpose(0, 2, 1)  # (S, 2n, L + 1), BLAS-ready
     OF = sysm.OF[idx, ci]  # (S, p, N)
     Cx = np.concatenate([sysm.H[idx, :, :2 * n], OF[:, :, :2 * n]] + ([np.broadcast_to(np.eye(2 * n), (S, 2 * n, 2 * n))]
                                                                        if O_rows else []), axis=1)

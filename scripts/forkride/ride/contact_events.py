@@ -12,7 +12,7 @@ import numpy as np
 import scipy.linalg
 
 _MAX_SEGMENTS = 12  # switches allowed inside one step (further ones are deferred to the next step)
-_TAYLOR_ORDER = 24  # terms of the intra-step series, accepted if they reproduce expm(F h) to 1e-13
+_TAYLOR_ORDERS = (8, 12, 16, 24, 32, 48, 64)  # terms of the intra-step series tried, fewest first
 
 
 class _System:
@@ -56,35 +56,43 @@ class _System:
         H[:, m:, 2 * n + m:2 * n + 2 * m] = self.c[:, :, None] * np.eye(m)
         self.H = H
         self.OF = np.einsum("bpn,bcnk->bcpk", O, F[:, :, n:2 * n])  # outputs @ q''
-        # Whether the Taylor series of the intra-step solution is accepted for a run and configuration,
-        # decided on first use: 0 not yet, 1 accepted, -1 rejected (expm is used instead).
-        self.taylor_ok = np.zeros((B, nc), dtype=np.int8)
+        # Order of the Taylor series of the intra-step solution for each run and configuration, decided
+        # on first use: 0 not yet, -1 none accepted (expm is used instead).
+        self.taylor_order = np.zeros((B, nc), dtype=np.int8)
 
-    def accepted(self, idx, ci):
-        """Whether ``sum_j (F h)^j / j!`` (``_TAYLOR_ORDER`` terms) reproduces ``expm(F h)`` to 1e-13."""
-        new = self.taylor_ok[idx, ci] == 0
+    def order(self, idx, ci):
+        """Fewest terms of ``sum_j (F h)^j / j!`` (of :data:`_TAYLOR_ORDERS`) that reproduce ``expm(F h)``
+        to 1e-13 (-1: none)."""
+        new = self.taylor_order[idx, ci] == 0
         if new.any():
             bi, cj = idx[new], ci[new]
             Fh = self.F[bi, cj] * self.h
-            T = np.broadcast_to(np.eye(self.N), Fh.shape).copy()
-            for j in range(_TAYLOR_ORDER, 0, -1):  # Horner
-                T = np.eye(self.N) + (Fh / j) @ T
             E = self.E[bi, cj]
-            ok = np.abs(T - E).max(axis=(1, 2)) <= 1e-13 * np.abs(E).max(axis=(1, 2))
-            self.taylor_ok[bi, cj] = np.where(ok, 1, -1)
-        return self.taylor_ok[idx, ci] > 0
+            tol = 1e-13 * np.abs(E).max(axis=(1, 2))
+            got = np.full(bi.size, -1, dtype=np.int8)
+            T = np.broadcast_to(np.eye(self.N), Fh.shape).copy()
+            term = T.copy()
+            for j in range(1, _TAYLOR_ORDERS[-1] + 1):
+                term = term @ Fh / j
+                T += term
+                if j in _TAYLOR_ORDERS:
+                    ok = (got < 0) & (np.abs(T - E).max(axis=(1, 2)) <= tol)
+                    got[ok] = j
+            self.taylor_order[bi, cj] = got
+        return self.taylor_order[idx, ci].astype(np.int64)
 
     def propagate(self, idx, ci, z, s):
         """Exact ``expm(F_ci s) z`` for s in [0, h] (the Taylor series by Horner when accepted, else expm)."""
         out = np.empty_like(z)
-        ok = self.accepted(idx, ci)
+        J = self.order(idx, ci)
+        ok = J > 0
         if (~ok).any():
             ex = ~ok
             out[ex] = np.einsum("sij,sj->si", scipy.linalg.expm(self.F[idx[ex], ci[ex]] * s[ex, None, None]), z[ex])
         if ok.any():
             F, zt, st = self.F[idx[ok], ci[ok]], z[ok], s[ok, None]
             y = zt.copy()
-            for j in range(_TAYLOR_ORDER, 0, -1):
+            for j in range(int(J[ok].max()), 0, -1):
                 y = zt + (st / j) * np.einsum("sij,sj->si", F, y)
             out[ok] = y
         return out
@@ -105,13 +113,14 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
 
     ``sign0``: sign of g_w on the configuration's side (+1 on, -1 off); g_w(h) is on the other side.
     The exact intra-step solution is the Taylor series ``z(tau0 + s) = sum_j s^j F^j z0 / j!``
-    (where :meth:`_System.accepted`, else ``expm`` per iterate); its
+    (of the order :meth:`_System.order` accepts, else ``expm`` per iterate); its
     observations are polynomials in s. Safeguarded Newton on the bracket, falling back to regula falsi
     (a few times) and bisection, to 1e-13 of the step. Returns tau and z(tau).
     """
     m = sysm.m
     S = idx.size
-    ok = sysm.accepted(idx, ci)
+    Jr = sysm.order(idx, ci)
+    ok = Jr > 0
     if not ok.all():
         tau, z = np.empty(S), np.empty_like(z0)
         ex = ~ok
@@ -119,7 +128,7 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
         if ok.any():
             tau[ok], z[ok] = _find_root(sysm, idx[ok], ci[ok], z0[ok], tau0[ok], w, sign0[ok], h)
         return tau, z
-    J = _TAYLOR_ORDER
+    J = int(Jr.max())
     F = sysm.F[idx, ci]
     Vj = np.empty((S, J + 1, sysm.N))  # F^j z0 / j!: z(tau0 + s) = sum_j s^j Vj[j]
     Vj[:, 0] = z0

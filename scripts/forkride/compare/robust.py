@@ -48,18 +48,36 @@ def _params(vehicle: dict, case: str, front: dict, rear: dict, f: dict, i: int |
     return halfcar.params_from_config(vehicle, case, scaled(front, "front"), scaled(rear, "rear"))
 
 
-def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt):
+def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail):
+    """Metrics of a batch of runs: seat a_w and the lift-off share of every run; for the runs where
+    ``detail`` is set also the seat VDV and largest weighted value, the body's a_w and the largest tire
+    forces."""
     from forkride.ride import track_ride  # the contact solver (scipy.linalg): not for a ranking table
 
     res = track_ride.simulate_runs(params, spec, speeds, fs, radii, rigid=rigid, edges=edges, floors=floors,
                                    nt=nt)
     seat = windowed_metrics(apply_weighting_batch(res.seat_acc, fs, "Wk"), fs, res.window)
-    com = windowed_metrics(apply_weighting_batch(res.com_acc, fs, "Wk"), fs, res.window)
-    fmax = res.force_max
-    return {"a_w_seat_m_s2": seat["a_w_m_s2"], "vdv_seat_m_s175": seat["vdv_m_s175"],
-            "max_abs_seat_weighted_m_s2": seat["max_abs_m_s2"], "a_w_com_m_s2": com["a_w_m_s2"],
-            "lift_off_fraction": res.lift_off_fraction(), "max_tire_force_front_n": fmax[:, 0],
-            "max_tire_force_rear_n": fmax[:, 1]}
+    out = [{"a_w_seat_m_s2": float(seat["a_w_m_s2"][n]), "lift_off_fraction": float(res.lift_off[n])}
+           for n in range(len(params))]
+    rows = np.flatnonzero(detail)
+    if rows.size:
+        com = windowed_metrics(apply_weighting_batch(res.com_acc[rows], fs, "Wk"), fs, res.window[rows])
+        for i, n in enumerate(rows):
+            out[n].update({"vdv_seat_m_s175": float(seat["vdv_m_s175"][n]),
+                           "max_abs_seat_weighted_m_s2": float(seat["max_abs_m_s2"][n]),
+                           "a_w_com_m_s2": float(com["a_w_m_s2"][i]),
+                           "max_tire_force_front_n": float(res.force_max[n, 0]),
+                           "max_tire_force_rear_n": float(res.force_max[n, 1])})
+    return out
+
+
+def _batches(runs, speeds, radii, spec, L, fs):
+    """Runs in batches of at most :data:`CHUNK_RUNS`, fastest first, each as long as its slowest run."""
+    order = sorted(range(len(runs)), key=lambda n: (-speeds[runs[n][-1]], n))
+    for lo in range(0, len(order), CHUNK_RUNS):
+        chunk = [runs[n] for n in order[lo:lo + CHUNK_RUNS]]
+        v_min = min(speeds[r[-1]] for r in chunk)
+        yield chunk, int(np.ceil(track.duration_s(spec, v_min, L, radii) * fs)) + 1
 
 
 def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, vehicle: dict,
@@ -101,7 +119,6 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
         x_max = track.bar_edges(spec)[-1] + spec.spacing_m * (1 + 3 * spec.spacing_jitter_rel) + L + 5.0
         floors_d = [track.iso8608_profile(x_max, spec.floor, rng) for _ in range(D)]
     nominal_edges = track.bar_edges(spec)
-    nt = int(np.ceil(max(track.duration_s(spec, v, L, radii) for v in speeds) * fs)) + 1
     case_ids = sorted(vehicle["load_cases"])
     # Every run of the supplier in one flat list, (case, draw or None for the identified tires, speed),
     # simulated in large batches: the solver's cost per time step is shared by the runs of a batch.
@@ -109,8 +126,7 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
     runs += [(c, i, s) for c in case_ids for i in range(D) for s in range(speeds.size)]
     params_of = {}
     results = {}
-    for lo in range(0, len(runs), CHUNK_RUNS):
-        chunk = runs[lo:lo + CHUNK_RUNS]
+    for chunk, nt in _batches(runs, speeds, radii, spec, L, fs):
         params = []
         for c, i, _ in chunk:
             if (c, i) not in params_of:
@@ -121,9 +137,9 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
         floors = None
         if floors_d is not None:
             floors = [floors_d[0 if i is None else i] for _, i, _ in chunk]
-        m = _evaluate(params, spec, sp, fs, radii, rigid, edges, floors, nt)
-        for n, run in enumerate(chunk):
-            results[run] = {k: float(v[n]) for k, v in m.items()}
+        m = _evaluate(params, spec, sp, fs, radii, rigid, edges, floors, nt,
+                      np.array([i is None for _, i, _ in chunk]))
+        results.update(zip(chunk, m))
     cases = {}
     for case in case_ids:
         nom = {k: [results[(case, None, s)][k] for s in range(speeds.size)] for k in results[(case, None, 0)]}
@@ -221,23 +237,21 @@ def robust_kc_map(front: dict, rear: dict, *, vehicle: dict, ranking: dict, k_ra
     rc = rear["c_n_s_per_m"] / front["c_n_s_per_m"] if front["c_n_s_per_m"] > 0 else 1.0
     radii = (float(front["diameter_m"]) / 2, float(rear["diameter_m"]) / 2)
     L = float(vehicle["wheelbase_m"])
-    nt = int(np.ceil(max(track.duration_s(spec, v, L, radii) for v in speeds) * fs)) + 1
     edges = track.bar_edges(spec)
     case_ids = sorted(vehicle["load_cases"])
     runs = [(cs, i, j, s) for cs in case_ids for i in range(points) for j in range(points)
             for s in range(speeds.size)]
     per_case = {cs: np.empty((points, points, speeds.size)) for cs in case_ids}
     lift = np.zeros((points, points))
-    for lo in range(0, len(runs), CHUNK_RUNS):
-        chunk = runs[lo:lo + CHUNK_RUNS]
+    for chunk, nt in _batches(runs, speeds, radii, spec, L, fs):
         params = [halfcar.params_from_config(
             vehicle, cs, {**front, "k_n_per_m": k[i], "c_n_s_per_m": c[j]},
             {**rear, "k_n_per_m": k[i] * rk, "c_n_s_per_m": c[j] * rc}) for cs, i, j, _ in chunk]
         m = _evaluate(params, spec, speeds[[s for *_, s in chunk]], fs, radii, rigid, [edges] * len(chunk),
-                      None, nt)
+                      None, nt, np.zeros(len(chunk), dtype=bool))
         for n, (cs, i, j, s) in enumerate(chunk):
-            per_case[cs][i, j, s] = m["a_w_seat_m_s2"][n]
-            lift[i, j] += m["lift_off_fraction"][n]
+            per_case[cs][i, j, s] = m[n]["a_w_seat_m_s2"]
+            lift[i, j] += m[n]["lift_off_fraction"]
     allv = np.concatenate(list(per_case.values()), axis=2)
     return {"k_n_per_m": k.tolist(), "c_n_s_per_m": c.tolist(), "k_rear_n_per_m": (k * rk).tolist(),
             "c_rear_n_s_per_m": (c * rc).tolist(), "a_w": np.median(allv, axis=2).tolist(),

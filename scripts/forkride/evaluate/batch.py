@@ -47,14 +47,12 @@ def windowed_metrics(aw, fs: float, window) -> dict:
         ``max_abs_m_s2``.
     """
     aw = np.atleast_2d(aw)
-    B, nt = aw.shape
-    idx = np.arange(nt)
-    lo, hi = np.asarray(window)[:, 0:1], np.asarray(window)[:, 1:2]
-    inside = (idx >= lo) & (idx < hi)
-    count = inside.sum(axis=1)
-    sq = np.where(inside, aw * aw, 0.0)
-    return {
-        "a_w_m_s2": np.sqrt(sq.sum(axis=1) / count),
-        "vdv_m_s175": (np.sum(sq * sq, axis=1) / fs) ** 0.25,
-        "max_abs_m_s2": np.max(np.where(inside, np.abs(aw), 0.0), axis=1),
-    }
+    win = np.asarray(window, dtype=np.int64).reshape(aw.shape[0], 2)
+    out = {k: np.empty(aw.shape[0]) for k in ("a_w_m_s2", "vdv_m_s175", "max_abs_m_s2")}
+    for b, (lo, hi) in enumerate(win.tolist()):  # over each window only: one dot product per sum
+        seg = aw[b, lo:hi]
+        sq = seg * seg
+        out["a_w_m_s2"][b] = np.sqrt(np.sum(sq) / seg.size)
+        out["vdv_m_s175"][b] = (np.dot(sq, sq) / fs) ** 0.25
+        out["max_abs_m_s2"][b] = np.sqrt(sq.max())
+    return out

@@ -18,10 +18,10 @@ import zlib
 import numpy as np
 
 from forkride.ride import halfcar, track
-from forkride.evaluate.batch import apply_weighting_batch, windowed_metrics
+from forkride.evaluate.batch import BLOCK_RECORDS, apply_weighting_batch, windowed_metrics
 
-#: Runs simulated together (bounds memory: about 60 bytes per run and sample, some 0.9 GB at 1,000 runs
-#: of 15 s at 1 kHz).
+#: Runs simulated together (bounds memory: the seat and body accelerations, 16 bytes per run and sample,
+#: 0.24 GB at 1,000 runs of 15 s at 1 kHz, plus the solver's per-chunk arrays).
 CHUNK_RUNS = 1000
 
 
@@ -48,17 +48,26 @@ def _params(vehicle: dict, case: str, front: dict, rear: dict, f: dict, i: int |
     return halfcar.params_from_config(vehicle, case, scaled(front, "front"), scaled(rear, "rear"))
 
 
-def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail):
+def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail, work):
     """Metrics of a batch of runs: seat a_w and the lift-off share of every run; for the runs where
     ``detail`` is set also the seat VDV and largest weighted value, the body's a_w and the largest tire
-    forces."""
+    forces. ``work``: a dict holding the acceleration buffer reused from batch to batch."""
     from forkride.ride import track_ride  # the contact solver (scipy.linalg): not for a ranking table
 
+    B = len(params)
+    buf = work.get("acc")
+    if buf is None or buf.shape[0] < B or buf.shape[2] < nt:
+        buf = work["acc"] = np.empty((max(B, CHUNK_RUNS), 2, nt))
     res = track_ride.simulate_runs(params, spec, speeds, fs, radii, rigid=rigid, edges=edges, floors=floors,
-                                   nt=nt)
-    seat = windowed_metrics(apply_weighting_batch(res.seat_acc, fs, "Wk"), fs, res.window)
+                                   nt=nt, out=buf[:B, :, :nt])
+    seat = {k: np.empty(B) for k in ("a_w_m_s2", "vdv_m_s175", "max_abs_m_s2")}
+    for lo in range(0, B, BLOCK_RECORDS):  # weighted records block by block: no batch-sized copies
+        sl = slice(lo, min(lo + BLOCK_RECORDS, B))
+        m = windowed_metrics(apply_weighting_batch(res.seat_acc[sl], fs, "Wk"), fs, res.window[sl])
+        for k in seat:
+            seat[k][sl] = m[k]
     out = [{"a_w_seat_m_s2": float(seat["a_w_m_s2"][n]), "lift_off_fraction": float(res.lift_off[n])}
-           for n in range(len(params))]
+           for n in range(B)]
     rows = np.flatnonzero(detail)
     if rows.size:
         com = windowed_metrics(apply_weighting_batch(res.com_acc[rows], fs, "Wk"), fs, res.window[rows])
@@ -126,6 +135,7 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
     runs += [(c, i, s) for c in case_ids for i in range(D) for s in range(speeds.size)]
     params_of = {}
     results = {}
+    work = {}
     for chunk, nt in _batches(runs, speeds, radii, spec, L, fs):
         params = []
         for c, i, _ in chunk:
@@ -138,7 +148,7 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
         if floors_d is not None:
             floors = [floors_d[0 if i is None else i] for _, i, _ in chunk]
         m = _evaluate(params, spec, sp, fs, radii, rigid, edges, floors, nt,
-                      np.array([i is None for _, i, _ in chunk]))
+                      np.array([i is None for _, i, _ in chunk]), work)
         results.update(zip(chunk, m))
     cases = {}
     for case in case_ids:
@@ -243,12 +253,13 @@ def robust_kc_map(front: dict, rear: dict, *, vehicle: dict, ranking: dict, k_ra
             for s in range(speeds.size)]
     per_case = {cs: np.empty((points, points, speeds.size)) for cs in case_ids}
     lift = np.zeros((points, points))
+    work = {}
     for chunk, nt in _batches(runs, speeds, radii, spec, L, fs):
         params = [halfcar.params_from_config(
             vehicle, cs, {**front, "k_n_per_m": k[i], "c_n_s_per_m": c[j]},
             {**rear, "k_n_per_m": k[i] * rk, "c_n_s_per_m": c[j] * rc}) for cs, i, j, _ in chunk]
         m = _evaluate(params, spec, speeds[[s for *_, s in chunk]], fs, radii, rigid, [edges] * len(chunk),
-                      None, nt, np.zeros(len(chunk), dtype=bool))
+                      None, nt, np.zeros(len(chunk), dtype=bool), work)
         for n, (cs, i, j, s) in enumerate(chunk):
             per_case[cs][i, j, s] = m[n]["a_w_seat_m_s2"]
             lift[i, j] += m[n]["lift_off_fraction"]

@@ -13,11 +13,16 @@ import numpy as np
 from forkride.evaluate.iso2631 import PAD_S, next_fast_len, weighting_response
 
 
-def apply_weighting_batch(a, fs: float, weighting: str = "Wk") -> np.ndarray:
+#: Records transformed together: keeps each transform's buffers small enough to be reused by the
+#: allocator instead of being mapped afresh (which costs more than the transform on some machines).
+BLOCK_RECORDS = 64
+
+
+def apply_weighting_batch(a, fs: float, weighting: str = "Wk", out=None) -> np.ndarray:
     """Frequency-weighted accelerations of records ``a`` (B, nt), exact analog response.
 
     Each record's mean is removed first, as in :func:`forkride.evaluate.iso2631.apply_weighting`,
-    with which a single record agrees to rounding.
+    with which a single record agrees to rounding. ``out``: optional (B, nt) array for the result.
     """
     a = np.atleast_2d(np.asarray(a, dtype=float))
     n = a.shape[-1]
@@ -25,9 +30,13 @@ def apply_weighting_batch(a, fs: float, weighting: str = "Wk") -> np.ndarray:
     H = weighting_response(np.fft.rfftfreq(nfft, 1.0 / fs), weighting)
     if nfft % 2 == 0:
         H[-1] = H[-1].real  # a real signal's Nyquist bin is real
-    X = np.fft.rfft(a - a.mean(axis=-1, keepdims=True), nfft, axis=-1)
-    X *= H
-    return np.fft.irfft(X, nfft, axis=-1)[..., :n]
+    out = np.empty(a.shape) if out is None else out
+    for lo in range(0, a.shape[0], BLOCK_RECORDS):
+        blk = a[lo:lo + BLOCK_RECORDS]
+        X = np.fft.rfft(blk - blk.mean(axis=-1, keepdims=True), nfft, axis=-1)
+        X *= H
+        out[lo:lo + BLOCK_RECORDS] = np.fft.irfft(X, nfft, axis=-1)[..., :n]
+    return out
 
 
 def windowed_metrics(aw, fs: float, window) -> dict:

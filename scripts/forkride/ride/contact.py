@@ -337,7 +337,7 @@ def _propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
 
 
 def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=None, qd0=None,
-             keep_states: bool = False, window=None, histories: bool = True) -> ContactResponse:
+             keep_states: bool = False, window=None, histories: bool = True, out=None) -> ContactResponse:
     """Response of the unilateral-contact model to the sampled road ``r`` (FOH), exact per configuration.
 
     Parameters
@@ -361,6 +361,8 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
         (default: the whole record).
     histories : bool
         Return the force and contact histories (False: only their summaries over the window).
+    out : ndarray, shape (B, p, nt), optional
+        Array (or view) to hold ``acc``: lets a caller reuse one buffer over many batches.
 
     Returns
     -------
@@ -407,7 +409,9 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
     if qd0 is not None:
         x[:, n:] = np.broadcast_to(np.asarray(qd0, dtype=float), (B, n))
 
-    acc = np.empty((B, p, nt))
+    acc = np.empty((B, p, nt)) if out is None else out
+    if acc.shape != (B, p, nt):
+        raise ValueError(f"The parameter 'out' must have shape {(B, p, nt)}, got {acc.shape}.")
     force = np.empty((B, m, nt)) if histories else None
     contact = np.empty((B, m, nt), dtype=bool) if histories else None
     qs = np.empty((B, n, nt)) if keep_states else None

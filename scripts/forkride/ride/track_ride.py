@@ -47,7 +47,7 @@ class TrackResponse:
 
 
 def simulate_runs(params: list, spec: track.TrackSpec, speeds, fs: float, radii, *, rigid: bool = False,
-                  edges=None, floors=None, nt: int | None = None) -> TrackResponse:
+                  edges=None, floors=None, nt: int | None = None, out=None) -> TrackResponse:
     """Simulate runs over the track, one half-car and one speed per run.
 
     Parameters
@@ -64,6 +64,8 @@ def simulate_runs(params: list, spec: track.TrackSpec, speeds, fs: float, radii,
         Rigid-mount limit model.
     edges, floors, nt
         As :func:`forkride.ride.track.build_runs`.
+    out : ndarray, shape (B, 2, nt), optional
+        Buffer for the seat and body accelerations (reused over batches).
     """
     if len(params) != len(speeds):
         raise ValueError("The parameters 'params' and 'speeds' must have one entry per run.")
@@ -75,7 +77,8 @@ def simulate_runs(params: list, spec: track.TrackSpec, speeds, fs: float, radii,
     Y = np.stack([T[1] + p.seat_offset_m * T[0] for p in params] if len({p.seat_offset_m for p in params}) > 1
                  else [T[1] + p0.seat_offset_m * T[0]])[:, None, :]
     Y = np.concatenate([Y, np.broadcast_to(T[1], Y.shape)], axis=1)  # (B or 1, 2, n): seat, centre of mass
-    res = contact.simulate(cm, runs.r, fs, road=runs.road, outputs=Y, window=runs.window, histories=False)
+    res = contact.simulate(cm, runs.r, fs, road=runs.road, outputs=Y, window=runs.window, histories=False,
+                           out=out)
     return TrackResponse(seat_acc=res.acc[:, 0], com_acc=res.acc[:, 1], force_max=res.force_max,
                          lift_off=res.off_fraction, window=runs.window, fs=float(fs), speeds=runs.speeds)
 

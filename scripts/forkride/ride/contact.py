@@ -74,6 +74,7 @@ from forkride.ride.contact_events import _System, _cidx, _step
 G = STANDARD_GRAVITY  # m/s^2, for the static tire loads of :func:`from_halfcar`
 
 _CHUNK = 100  # samples per chunk of speculative propagation
+_CLOSED_FORM_RUNS = 64  # up to this many flat-floor runs are propagated in closed form, more are stepped
 
 
 @dataclass(frozen=True, eq=False)
@@ -221,6 +222,10 @@ class _Modal:
             order, weight = np.broadcast_to(np.arange(2 * n), (B, 2 * n)), 1.0
         self.ns = ns = order.shape[1]
         self.phi = np.exp(np.take_along_axis(lam, order, axis=1) * sysm.h)
+        # phi^j for j = 0.._CHUNK: on a flat floor the all-on motion is the free decay s_j = phi^j s_0
+        # (static equilibrium is s = 0: the constant drive of this configuration is zero)
+        self.phi_pow = np.cumprod(np.concatenate([np.ones((1, B, self.ns)), np.broadcast_to(
+            self.phi, (_CHUNK, B, self.ns))]), axis=0)
         self.V = np.take_along_axis(V, order[:, None, :], axis=2) * weight  # x = Re(V s)
         self.Vinv = np.take_along_axis(Vinv, order[:, :, None], axis=1)     # s = Vinv x
         D = self.Vinv @ E_on[:, :2 * n, 2 * n:]  # (B, ns, 2m+1) on u = [r, r', 1]
@@ -272,33 +277,38 @@ def _starts(st, j0):
 def _propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl):
     """Speculative all-on propagation of runs idx from their starts st to the chunk end (modal).
 
-    The first ``nfl`` runs have a flat floor (r = r' = 0) from their start to the chunk end: their
-    drive is the constant (static load) term.
+    The first ``nfl`` runs have a flat floor (r = r' = 0) from their start to the chunk end: their motion
+    is the free decay ``s_j = phi^(j - start) s_start``; the others are stepped with their floor input.
     """
     j0 = int(st.min())
-    S, ns = idx.size, mod.ns
-    dconst = np.ascontiguousarray(mod.D[idx[:nfl], :, -1]).view(np.complex128)  # (nfl, ns)
-    if nfl < S:
-        Uj, Dn = _inputs(U, None if roads is None else roads[nfl:], j0, Lc), mod.D[idx[nfl:]]
-        if roads is None:  # one floor for all runs: a single GEMM straight into the (L, S, ns) layout
-            drive = (Uj[0] @ Dn.transpose(2, 0, 1).reshape(Dn.shape[2], -1)).reshape(Lc - j0, S - nfl, 2 * ns)
-        else:
-            drive = np.ascontiguousarray((Uj @ Dn.transpose(0, 2, 1)).transpose(1, 0, 2))
-        drive = drive.view(np.complex128)  # (L, S - nfl, ns)
-    Z = np.empty((Lc + 1 - j0, S, ns), dtype=complex)
-    Z[0] = s0
-    rows_at = _starts(st, j0)
-    phi = mod.phi[idx]
-    for j in range(Lc - j0):
-        z = Z[j + 1]
-        np.multiply(phi, Z[j], out=z)
-        if nfl:
-            z[:nfl] += dconst
+    S, ns, Lj = idx.size, mod.ns, Lc + 1 - j0
+    Z = np.empty((Lj, S, ns), dtype=complex)
+    nc = nfl if nfl <= _CLOSED_FORM_RUNS else 0  # flat runs done in closed form; the rest are stepped
+    if nc:
+        rel = st[:nc] - j0
+        jj = np.maximum(np.arange(Lj)[:, None] - rel[None, :], 0)  # before a run's start: anything
+        Z[:, :nc] = mod.phi_pow[jj, idx[None, :nc]] * s0[None, :nc]
+    if nc < S:
+        Zr, sr = Z[:, nc:], s0[nc:]
+        Zr[0] = sr
         if nfl < S:
-            z[nfl:] += drive[j]
-        rows = rows_at.get(j0 + j + 1)
-        if rows is not None:
-            z[rows] = s0[rows]
+            Uj, Dn = _inputs(U, None if roads is None else roads[nfl:], j0, Lc), mod.D[idx[nfl:]]
+            if roads is None:  # one floor for all runs: a single GEMM straight into the (L, S, ns) layout
+                drive = (Uj[0] @ Dn.transpose(2, 0, 1).reshape(Dn.shape[2], -1)).reshape(Lc - j0, S - nfl, 2 * ns)
+            else:
+                drive = np.ascontiguousarray((Uj @ Dn.transpose(0, 2, 1)).transpose(1, 0, 2))
+            drive = drive.view(np.complex128)  # (L, S - nfl, ns)
+        rows_at = _starts(st[nc:], j0)
+        phi = mod.phi[idx[nc:]]
+        k = nfl - nc  # stepped flat runs: no drive
+        for j in range(Lc - j0):
+            z = Zr[j + 1]
+            np.multiply(phi, Zr[j], out=z)
+            if nfl < S:
+                z[k:] += drive[j]
+            rows = rows_at.get(j0 + j + 1)
+            if rows is not None:
+                z[rows] = sr[rows]
     Y = mod.Cz[idx] @ Z.view(np.float64).transpose(1, 2, 0)  # (S, nobs, L + 1)
     if nfl:
         Y[:nfl] += mod.Cu[idx[:nfl], :, -1:]

@@ -453,7 +453,7 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
         rough = np.flip(np.logical_or.accumulate(np.flip(np.abs(U[:, :, :2 * m]).max(axis=2) > 0, 1), 1), 1)
         jump = (rdp[:, :, k0 - 1:k0 + Lc] if k0 else np.concatenate([rdp[:, :, :1], rdp[:, :, :Lc]], axis=2)) \
             - rdp[:, :, k0:k0 + Lc + 1]  # (R, m, Lc + 1)
-        jump_cols = np.flatnonzero(np.any(jump != 0, axis=(0, 1)))
+        jumps = np.any(jump != 0, axis=1)  # (R, Lc + 1)
         f_c = np.empty((B, m, Lc))
         on_c = np.empty((B, m, Lc), dtype=bool)
         st = np.zeros(B, dtype=np.int64)
@@ -490,11 +490,10 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
                 else:
                     badR = ((np.minimum(kd, fR) > 0) != sg[:, :, None]).any(axis=1)
                 badL = badR.copy()
-                cols = jump_cols[jump_cols >= j0]
-                if cols.size:
-                    jc = jump[:, :, cols] if R == 1 else jump[road[idx]][:, :, cols]
-                    fLc = fR[:, :, cols - j0] + sysm.c[idx, :, None] * jc
-                    badL[:, cols - j0] = ((np.minimum(kd[:, :, cols - j0], fLc) > 0) != sg[:, :, None]).any(axis=1)
+                ii, jj = np.nonzero(jumps[np.zeros(idx.size, dtype=np.int64) if R == 1 else road[idx], j0:])
+                if ii.size:  # the left limits differ from the right ones only where the slope jumps
+                    fL = fR[ii, :, jj] + sysm.c[idx[ii]] * jump[0 if R == 1 else road[idx[ii]], :, j0 + jj]
+                    badL[ii, jj] = ((np.minimum(kd[ii, :, jj], fL) > 0) != sg[ii]).any(axis=1)
                 badR[:, -1] = False
                 jr = np.arange(Lj)
                 rel = (s0 - j0)[:, None]

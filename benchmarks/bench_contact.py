@@ -9,9 +9,13 @@ etc. are set here). Prints the machine, then
 2. the time of the solve_ivp reference of ``tests/test_contact.py`` (Radau, rtol 1e-10, events) per
    case on a few of those runs, extrapolated to the batch, the ratio, and the agreement of a_w.
 
+The batch is timed twice, as the ranking calls it (accelerations into a buffer, force and contact
+summarised): first into freshly allocated memory (its first touch is part of the cost on some
+virtual machines), then into the same buffer again; the ratio uses the second.
+
 Targets: <= 3 s on one core for 1,000 runs; >= 100 x faster than solve_ivp. ``--load-case`` and
 ``--bar-height`` change how many runs lift off (the loaded truck's light rear lifts off on 4.5 mm bars
-for most tires).
+for most tires; ``--bar-height 0.0005``: none does).
 """
 
 from __future__ import annotations
@@ -82,17 +86,23 @@ def main():
     r = track(t, p0.wheelbase_m / speed, speed, height=args.bar_height)
     d = p0.seat_offset_m
     rows = np.array([[[d, 1.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]]])
-    t0, c0 = time.perf_counter(), time.process_time()
     cm = contact.from_halfcar(mdls)
-    res = contact.simulate(cm, r[None], fs, outputs=rows)
-    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    # as the ranking calls it: accelerations into a buffer, force and contact summarised over the window
+    buf = np.empty((args.runs, 2, t.size))
+    timings = []
+    for label in ("fresh output memory", "output buffer reused"):
+        t0, c0 = time.perf_counter(), time.process_time()
+        res = contact.simulate(cm, r[None], fs, outputs=rows, histories=False, out=buf)
+        timings.append((label, time.perf_counter() - t0, time.process_time() - c0))
+    wall, cpu = timings[-1][1:]
     lifting = int(np.sum(res.off_fraction > 0))
     print(f"batch: {args.runs} runs x {t.size} samples (4-DOF, 8 states, {args.duration:g} s at {fs:g} Hz, "
           f"{args.load_case}, bars {args.bar_height * 1e3:g} mm), "
           f"{lifting} runs with a contact off (median off share of those "
           f"{np.median(res.off_fraction[res.off_fraction > 0]) if lifting else 0:.4f}, "
           f"max switches {res.n_switches.max()})")
-    print(f"  contact.simulate: wall {wall:.2f} s, CPU {cpu:.2f} s ({wall / args.runs * 1e3:.2f} ms per run)")
+    for label, w_, c_ in timings:
+        print(f"  contact.simulate ({label}): wall {w_:.2f} s, CPU {c_:.2f} s ({w_ / args.runs * 1e3:.2f} ms per run)")
 
     tests = _tests()
     # a few cases, lifting ones first

@@ -28,31 +28,34 @@ Method
 Each of the ``2^m`` contact configurations is linear. Over an interval the augmented state
 ``z = [q, q', rho, r', 1]`` (``rho`` the road height, ``r'`` the slope of the interval) obeys
 ``z' = F_sigma z`` exactly, so ``z(t + tau) = expm(F_sigma tau) z(t)``: batched ``scipy.linalg.expm``
-over runs and configurations for the full step; free flight, with a singular stiffness, needs
-nothing special. For ``0 <= tau <= h`` the same exponential is evaluated as its Taylor series
-``sum_j tau^j F^j / j!`` with precomputed terms (24 to 64 of them, accepted only if they reproduce
-``expm(F h)`` to 1e-13; otherwise ``expm`` is called per evaluation). Inside a step, a switch is
-found as a sign change of ``g_w`` between the step's ends, located by safeguarded Newton iterations
-on that exact intra-step solution (``g_w`` is then a polynomial in tau; to ~1e-13 of the step), and
-the rest of the step is propagated exactly in the new configuration.
+over runs and configurations gives the exact one-step transition of each; free flight, with a
+singular stiffness, needs nothing special. Inside a step the same exponential is evaluated as its
+Taylor series ``sum_j tau^j F^j z / j!`` (8 to 64 terms, the fewest that reproduce ``expm(F h)`` to
+1e-13 for that run and configuration, decided on first use; otherwise ``expm`` per evaluation). A
+switch inside a step is found as a sign change of ``g_w`` between the step's ends and located by
+safeguarded Newton iterations on that exact intra-step solution (``g_w`` is then a polynomial in
+tau; to ~1e-13 of the step); the rest of the step is propagated exactly in the new configuration
+(:mod:`forkride.ride.contact_events`).
 
-Scheme: time is processed in chunks. For runs in the all-on configuration, the chunk is first
-propagated speculatively with the all-on exact discretisation in modal coordinates (one complex
-multiply-add per step, vectorised over runs; the all-on configuration must be diagonalisable).
-The contact condition is then checked at every sample of the chunk (both one-sided limits of
-``r'``); a run that violates it is stepped by the exact event-locating stepper from the sample
-before the violation until the chunk's end, and stays with that stepper while any contact is off.
-Switches are detected from the signs of ``g`` at the ends of each step: a contact that separates
-and re-contacts (or the reverse) entirely within one sample interval is not seen.
+Scheme: time is processed in chunks of samples, each in rounds. In a round every pending run is
+propagated speculatively from its start sample to the chunk's end in the configuration in force at
+its start: the all-on configuration in modal coordinates (one complex multiply-add per step,
+vectorised over runs, or the free decay in closed form on a flat floor; it must be diagonalisable),
+the others with their exact one-step transition. The contact condition is then checked at every
+sample (both one-sided limits of ``r'``). A run whose configuration holds to the chunk's end is
+done; otherwise it keeps its samples up to the first violation, the switch is located inside that
+step (or taken at the sample, where only the slope jumps), and the run starts the next round from
+there. All the runs that switch in a round are located together. Switches are detected from the
+signs of ``g`` at the ends of each step: a contact that separates and re-contacts (or the reverse)
+entirely within one sample interval is not seen.
 
 Energy: the force falls to zero at separation while ``d > 0`` (the damper cancels the spring), so
 the spring energy ``k d^2 / 2`` still in the tire at that instant leaves the model with it (the tire
 is massless); touchdown at ``d = 0`` exchanges nothing. Over a bounce, the drop energy equals the
 damper's ``integral of c d'^2`` plus these separation terms plus the final energy.
 
-Cost: the Python loop runs per sample only while some run of the batch needs the exact stepper
-(some contact off, or a switch in the current chunk); its cost per step is mostly fixed overhead,
-so a batch whose runs lift off at different times pays it for most of the record.
+Cost: a chunk costs one pass per round over its remaining samples, and the rounds are as many as
+the most switches any run has in it: a batch whose runs bounce often pays several passes per chunk.
 
 Sample convention
 -----------------

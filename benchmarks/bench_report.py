@@ -22,6 +22,7 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tests"))
 
+from forkride.contracts import REFERENCE
 from forkride.report import figures
 from forkride.report import render  # noqa: E402
 from test_report import SUPPLIERS, load_config, write_results  # noqa: E402
@@ -49,10 +50,10 @@ def _fifty(root: Path) -> tuple[Path, dict]:
     big = root / "fifty"
     config = write_results(big, suppliers=suppliers, figures=False)
     sid = SUPPLIERS[0][0]
-    for s, *_ in suppliers + [(figures.REFERENCE,)]:
+    for s, *_ in suppliers + [(REFERENCE,)]:
         for sub in ("fits", "ride"):
             for svg in (small / sub / sid).glob("*.svg"):
-                if s == figures.REFERENCE and sub == "fits":
+                if s == REFERENCE and sub == "fits":
                     continue
                 shutil.copyfile(svg, big / sub / s / svg.name)
     # the comparison figures, for real

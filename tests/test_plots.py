@@ -7,7 +7,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from forkride.report import figures
+from forkride.contracts import REFERENCE
+from forkride.report import figures, style, supplier_figures
 
 SVG = "{http://www.w3.org/2000/svg}"
 
@@ -32,7 +33,7 @@ def ride_frames():
 
 def _comparison():
     rows = []
-    for s, aw in (("acme", 0.62), ("bolt", 0.48), (figures.REFERENCE, 0.55), ("cerium", 0.71)):
+    for s, aw in (("acme", 0.62), ("bolt", 0.48), (REFERENCE, 0.55), ("cerium", 0.71)):
         for case, factor in (("loaded", 0.8), ("unloaded", 1.0)):
             rows.append({"supplier": s, "case": case, "status": "evaluated", "a_w_seat_m_s2": aw * factor,
                          "k_front_n_per_m": 2.0e6 + 1e5 * len(s), "c_front_n_s_per_m": 2500.0,
@@ -44,8 +45,8 @@ def _comparison():
 def test_time_history_is_deterministic_with_units_and_small(tmp_path, ride_frames):
     ts, _ = ride_frames
     a, b = tmp_path / "a.svg", tmp_path / "b.svg"
-    figures.ride_time_history(ts, a, title="acme: no load")
-    figures.ride_time_history(ts, b, title="acme: no load")
+    supplier_figures.ride_time_history(ts, a, title="acme: no load")
+    supplier_figures.ride_time_history(ts, b, title="acme: no load")
     assert a.read_bytes() == b.read_bytes()
     text = a.read_text()
     assert "<dc:date>" not in text
@@ -60,43 +61,43 @@ def test_decimate_keeps_extremes():
     y = np.sin(x)
     y[54_321] = 7.0
     y[12_345] = -5.0
-    xd, yd = figures.decimate_minmax(x, y, max_points=1000)
+    xd, yd = style.decimate_minmax(x, y, max_points=1000)
     assert xd.size <= 1000
     assert yd.max() == 7.0 and yd.min() == -5.0
     assert np.all(np.diff(xd) >= 0)
-    short = figures.decimate_minmax(x[:10], y[:10])
+    short = style.decimate_minmax(x[:10], y[:10])
     assert np.array_equal(short[1], y[:10])
 
 
 def test_bounce_overlay_with_and_without_drops(tmp_path):
     t = np.arange(0, 0.5, 1e-4)
     trace = pd.DataFrame({"t_s": t, "measured_m_s2": np.sin(200 * t), "simulated_m_s2": np.sin(200 * t)})
-    figures.bounce_overlay(trace, tmp_path / "b.svg", title="front tire", nrmse=0.0613)
+    supplier_figures.bounce_overlay(trace, tmp_path / "b.svg", title="front tire", nrmse=0.0613)
     labels = _texts(tmp_path / "b.svg")
     assert "NRMSE 0.061" in labels and "time [s]" in labels and "acceleration [m/s²]" in labels
-    figures.bounce_overlay(pd.DataFrame(columns=["t_s", "measured_m_s2", "simulated_m_s2"]),
+    supplier_figures.bounce_overlay(pd.DataFrame(columns=["t_s", "measured_m_s2", "simulated_m_s2"]),
                          tmp_path / "e.svg", title="rear tire")
     assert "no accepted drop" in _texts(tmp_path / "e.svg")
 
 
 def test_spectrum_and_overlay_shade_the_band(tmp_path, ride_frames):
     _, spec = ride_frames
-    figures.ride_spectrum(spec, tmp_path / "s.svg", title="spectrum", band_hz=(2.5, 5.5))
+    supplier_figures.ride_spectrum(spec, tmp_path / "s.svg", title="spectrum", band_hz=(2.5, 5.5))
     labels = _texts(tmp_path / "s.svg")
     assert "2.5–5.5 Hz band" in labels and "frequency [Hz]" in labels and "amplitude [m/s²]" in labels
-    spectra = {"acme": spec, figures.REFERENCE: spec * 1.1, "rejected-co": pd.DataFrame()}
+    spectra = {"acme": spec, REFERENCE: spec * 1.1, "rejected-co": pd.DataFrame()}
     figures.spectra_overlay(spectra, tmp_path / "o.svg", title="overlay")
     labels = _texts(tmp_path / "o.svg")
-    assert "acme" in labels and figures.REFERENCE_LABEL in labels and "rejected-co" not in labels
+    assert "acme" in labels and style.REFERENCE_LABEL in labels and "rejected-co" not in labels
     assert "seat amplitude [m/s²]" in labels
 
 
 def test_supplier_colours_are_stable_and_distinct():
-    c1 = figures.supplier_colors(["b", "a", figures.REFERENCE, "c"])
-    c2 = figures.supplier_colors(["c", "a", "b"])
+    c1 = style.supplier_colors(["b", "a", REFERENCE, "c"])
+    c2 = style.supplier_colors(["c", "a", "b"])
     assert c1["a"] == c2["a"] and c1["c"] == c2["c"]
-    assert c1[figures.REFERENCE] == (figures.REFERENCE_COLOR, "--")
-    many = figures.supplier_colors([f"s{i:02d}" for i in range(50)])
+    assert c1[REFERENCE] == (style.REFERENCE_COLOR, "--")
+    many = style.supplier_colors([f"s{i:02d}" for i in range(50)])
     assert len(set(many.values())) == 51  # colour x line style distinct for 50 suppliers + reference
 
 
@@ -117,8 +118,8 @@ def test_kc_map_orientation_markers_and_shape_check(tmp_path):
     c = np.linspace(500, 4000, 5)
     aw = 0.2 + 0.1 * (k[:, None] / 1e6) + 0.0 * c[None, :]
     markers = figures.tire_markers(_comparison())
-    assert {m["supplier"] for m in markers} == {"acme", "bolt", "cerium", figures.REFERENCE}
-    assert all(m["color"] == figures.supplier_colors(_comparison()["supplier"])[m["supplier"]][0] for m in markers)
+    assert {m["supplier"] for m in markers} == {"acme", "bolt", "cerium", REFERENCE}
+    assert all(m["color"] == style.supplier_colors(_comparison()["supplier"])[m["supplier"]][0] for m in markers)
     figures.kc_map({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": aw}, tmp_path / "kc.svg", markers=markers)
     labels = _texts(tmp_path / "kc.svg")
     assert "tire stiffness k [MN/m]" in labels and "tire damping c [kN·s/m]" in labels
@@ -153,7 +154,7 @@ def test_hostile_labels_are_drawn_literally(tmp_path, ride_frames):
 def test_long_titles_are_shrunk_or_wrapped_not_clipped(tmp_path, ride_frames):
     _, spec = ride_frames
     title = "a-rather-long-supplier-name: acceleration spectrum, 1,130 kg load"
-    figures.ride_spectrum(spec, tmp_path / "t.svg", title=title)
+    supplier_figures.ride_spectrum(spec, tmp_path / "t.svg", title=title)
     root = ET.parse(tmp_path / "t.svg").getroot()
     drawn = [el for el in root.iter(f"{SVG}text") if "supplier" in "".join(el.itertext())
              or "load" in "".join(el.itertext())]
@@ -167,4 +168,4 @@ def test_long_titles_are_shrunk_or_wrapped_not_clipped(tmp_path, ride_frames):
 
 def test_case_order_is_by_body_mass_not_by_key_order():
     cases = {"loaded": {"body_mass_kg": 4850.0}, "unloaded": {"body_mass_kg": 3720.0}}
-    assert figures.case_order(cases) == ["unloaded", "loaded"]
+    assert style.case_order(cases) == ["unloaded", "loaded"]

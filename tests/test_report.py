@@ -19,7 +19,9 @@ import pandas as pd
 import yaml
 
 from forkride.pipeline import jsonio
+from forkride.contracts import REFERENCE
 from forkride.report import figures as plots
+from forkride.report import supplier_figures
 
 REPO = Path(__file__).resolve().parents[1]
 TEMPLATES = REPO / "workflow" / "templates"
@@ -115,8 +117,8 @@ def write_results(root, suppliers=None, *, config=None, figures=True) -> dict:
             jsonio.write_csv(base / f"{case}_spectrum.csv", spec)
             jsonio.write_csv(base / f"{case}_thirdoctave.csv", third)
             if figures:
-                plots.ride_time_history(ts, base / f"{case}_time.svg", title=f"{sid}: {case}")
-                plots.ride_spectrum(spec, base / f"{case}_spectrum.svg", title=f"{sid}: {case}")
+                supplier_figures.ride_time_history(ts, base / f"{case}_time.svg", title=f"{sid}: {case}")
+                supplier_figures.ride_spectrum(spec, base / f"{case}_spectrum.svg", title=f"{sid}: {case}")
             spectra[case][sid] = spec
             rows.append({
                 "supplier": sid, "manufacturer": manufacturer, "status": "evaluated", "reason": "", "case": case,
@@ -186,7 +188,7 @@ def write_results(root, suppliers=None, *, config=None, figures=True) -> dict:
             jsonio.write_json(root / "fits" / sid / f"{pos}.json", fit)
             jsonio.write_csv(root / "fits" / sid / f"{pos}_bounce.csv", trace)
             if figures:
-                plots.bounce_overlay(trace, root / "fits" / sid / f"{pos}_bounce.svg", title=f"{sid}: {pos} tire",
+                supplier_figures.bounce_overlay(trace, root / "fits" / sid / f"{pos}_bounce.svg", title=f"{sid}: {pos} tire",
                                      nrmse=fit["validation"].get("nrmse"))
         jsonio.write_json(root / "manifests" / f"{sid}.json", {
             "supplier": sid, "status": "accepted", "reason": "", "manufacturer": manufacturer,
@@ -202,10 +204,10 @@ def write_results(root, suppliers=None, *, config=None, figures=True) -> dict:
     ref_rear = _tire(ref["rear"]["k_n_per_m"], ref["rear"]["c_n_s_per_m"], ref["rear"]["mass_kg"],
                      ref["rear"]["diameter_m"], ref["rear"]["model"], "reference")
     for pos, tire in (("front", ref_front), ("rear", ref_rear)):
-        jsonio.write_json(root / "fits" / plots.REFERENCE / f"{pos}.json", {
-            "supplier": plots.REFERENCE, "position": pos, "status": "reference", "reason": "paper Table 1",
+        jsonio.write_json(root / "fits" / REFERENCE / f"{pos}.json", {
+            "supplier": REFERENCE, "position": pos, "status": "reference", "reason": "paper Table 1",
             "tire": tire, "drops": [], "combined": {}, "recommended": {}, "flags": [], "validation": {}})
-    ride(plots.REFERENCE, ref["manufacturer"], ref_front, ref_rear, REFERENCE_AW)
+    ride(REFERENCE, ref["manufacturer"], ref_front, ref_rear, REFERENCE_AW)
 
     bad_id, bad_reason = REJECTED
     jsonio.write_json(root / "manifests" / f"{bad_id}.json", {
@@ -231,7 +233,7 @@ def write_results(root, suppliers=None, *, config=None, figures=True) -> dict:
         if r["status"] == "evaluated":
             mean.setdefault(r["supplier"], []).append(r["a_w_seat_m_s2"])
     score = {s: sum(v) / len(v) for s, v in mean.items()}
-    ranking = sorted((s for s in mean if s != plots.REFERENCE), key=score.get)
+    ranking = sorted((s for s in mean if s != REFERENCE), key=score.get)
     for r in rows:  # the ranking model's columns: here the same numbers as the paper model's
         if r["status"] == "evaluated":
             r.update(a_w_seat_median_m_s2=r["a_w_seat_m_s2"], a_w_seat_p05_m_s2=0.9 * r["a_w_seat_m_s2"],
@@ -335,12 +337,12 @@ def test_ranking_in_the_pdf_agrees_with_the_comparison(rendered):
     summary = _summary_page(rendered["pages"])
     table = summary.split("Verdicts")[0]
     names = {"bolt-rubber": "Bolt Rubber Ltd.", "acme-tyres": "Acme Tyres GmbH", "hostile-co": "Hostile & Co",
-             plots.REFERENCE: "Reference (paper Table 1)", "broken-co": "Broken Co"}
+             REFERENCE: "Reference (paper Table 1)", "broken-co": "Broken Co"}
     positions = {sid: table.index(name) for sid, name in names.items()}
     order = sorted(positions, key=positions.get)
     # Ranked suppliers in ranking order, the reference where its score (0.525) puts it, the
     # rejected supplier last.
-    assert order == ["bolt-rubber", plots.REFERENCE, "acme-tyres", "hostile-co", "broken-co"]
+    assert order == ["bolt-rubber", REFERENCE, "acme-tyres", "hostile-co", "broken-co"]
     for rank, sid in enumerate(EXPECTED_RANKING, 1):
         assert re.search(rf"\b{rank}\b[^A-Za-z]*group {rank}\b", table), rank
     assert "rank 2 of 3" in rendered["text"]  # acme-tyres' section, numbered as the comparison ranks
@@ -485,10 +487,10 @@ def test_a_reference_row_left_unranked_sits_where_its_mean_puts_it(tmp_path):
     config = write_results(results, figures=False)
     comparison = jsonio.read_json(results / "comparison.json")
     ctx = render.build_context(results, config)
-    assert [s["id"] for s in ctx["summary"]] == ["bolt-rubber", plots.REFERENCE, "acme-tyres", "hostile-co",
+    assert [s["id"] for s in ctx["summary"]] == ["bolt-rubber", REFERENCE, "acme-tyres", "hostile-co",
                                                  "broken-co"]
     ranks = {s["id"]: s["rank"] for s in ctx["summary"]}
-    assert ranks == {"bolt-rubber": 1, plots.REFERENCE: None, "acme-tyres": 2, "hostile-co": 3, "broken-co": None}
+    assert ranks == {"bolt-rubber": 1, REFERENCE: None, "acme-tyres": 2, "hostile-co": 3, "broken-co": None}
     assert ctx["suppliers"][-1]["is_reference"]  # its section comes last
     # the per-supplier colours are the figures' colours
     colours = plots.supplier_colors([r["supplier"] for r in comparison["rows"]])

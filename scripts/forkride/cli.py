@@ -151,30 +151,11 @@ def _dumps(obj) -> str:
 # -- fit ----------------------------------------------------------------------------------------
 
 def _save_plot(trace, path: Path, title: str, nrmse) -> None:
-    from forkride.report import figures
+    from forkride.report import supplier_figures
 
-    suffix = path.suffix.lower()
-    if suffix not in (".svg", ".png"):
+    if path.suffix.lower() not in (".svg", ".png"):
         raise InputError(str(path), "--plot", f"unsupported figure type {path.suffix or '(none)'!r}; use .svg or .png")
-    if suffix == ".svg":
-        figures.bounce_overlay(trace, path, title=title, nrmse=nrmse)
-        return
-    # The report's figures are SVG only; a PNG is the same figure saved in that format.
-    from matplotlib.figure import Figure
-
-    saved = figures._save
-
-    def save_png(fig: Figure, out):
-        out = Path(out)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(out, format="png", dpi=200, metadata={"Software": "forkride"})
-        return out
-
-    figures._save = save_png
-    try:
-        figures.bounce_overlay(trace, path, title=title, nrmse=nrmse)
-    finally:
-        figures._save = saved
+    supplier_figures.bounce_overlay(trace, path, title=title, nrmse=nrmse)
 
 
 def run_fit(args) -> tuple[int, str]:

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from forkride.report import figures
+from forkride.report import figures, style
 from forkride.pipeline.jsonio import read_json, read_table
 from forkride.pipeline.stages import configure_logging
 
@@ -10,7 +10,7 @@ from forkride.pipeline.stages import configure_logging
 configure_logging(snakemake.log[0])
 inp, out, p = snakemake.input, snakemake.output, snakemake.params
 load_cases = p.load_cases
-cases = [c for c in figures.case_order(load_cases) if c in set(snakemake.params.cases)]
+cases = [c for c in style.case_order(load_cases) if c in set(snakemake.params.cases)]
 spectra = {case: {} for case in cases}
 for f in inp.spectra:
     path = Path(f)

@@ -4,7 +4,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from forkride.report import figures, robust_figures
+from forkride.contracts import REFERENCE
+from forkride.report import figures, robust_figures, style
 from forkride.pipeline.jsonio import read_json
 from forkride.pipeline.stages import configure_logging
 
@@ -13,7 +14,7 @@ inp, out, p = snakemake.input, snakemake.output, snakemake.params
 comparison = read_json(inp.comparison)
 robust = {Path(f).stem: read_json(f) for f in inp.robust}
 names = {r["supplier"]: r["manufacturer"] for r in comparison["rows"]}
-names[figures.REFERENCE] = figures.REFERENCE_LABEL
+names[REFERENCE] = style.REFERENCE_LABEL
 robust_figures.rank_probabilities(comparison["ranking"], comparison["rank_probabilities"], comparison["tie_group"],
                                   names, out.rank_probabilities)
 robust_figures.aw_vs_speed(robust, list(p.cases), p.case_labels, names, out.aw_vs_speed)

@@ -4,7 +4,7 @@ One job per supplier draws what its fit and ride jobs computed, so those numeric
 the plotting stack.
 """
 
-from forkride.report import figures
+from forkride.report import supplier_figures as figures
 from forkride.pipeline.jsonio import read_json, read_table
 from forkride.pipeline.stages import configure_logging
 

@@ -13,7 +13,8 @@ from pathlib import Path
 from forkride import contracts
 from forkride.compare.table import COLUMNS
 from forkride.pipeline import jsonio
-from forkride.report import figures as plots
+from forkride.evaluate.iso2631 import EU_ACTION_A8_M_S2, EU_LIMIT_A8_M_S2
+from forkride.report import style
 from forkride.report.filters import _is_num, basename, fmt_date
 
 REFERENCE = contracts.REFERENCE
@@ -166,7 +167,7 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
         source_date_epoch = os.environ.get("SOURCE_DATE_EPOCH") or provenance.get("source_date_epoch")
     source_date_epoch = int(source_date_epoch) if source_date_epoch not in (None, "") else None
 
-    cases = plots.case_order(config["vehicle"]["load_cases"])
+    cases = style.case_order(config["vehicle"]["load_cases"])
     case_labels = {c: config["vehicle"]["load_cases"][c].get("label", c) for c in cases}
     rows = comparison.get("rows") or []
     ranking = [str(s) for s in comparison.get("ranking") or []]
@@ -183,7 +184,7 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
     rank_probs = comparison.get("rank_probabilities") or {}
     scores = comparison.get("scores") or {}
     ids = sorted({r["supplier"] for r in rows} | set(manifests) | set(ranking))
-    palette = plots.supplier_colors(ids)
+    palette = style.supplier_colors(ids)
     ordinary = [s for s in ranking if s != REFERENCE] + sorted(
         s for s in ids if s not in ranking and s != REFERENCE)
 
@@ -234,11 +235,11 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
         suppliers.append({
             "id": sid, "anchor": "s-" + sid.strip("_"),
             "is_reference": sid == REFERENCE,
-            "name": (ref_cfg.get("manufacturer") or plots.REFERENCE_LABEL) if sid == REFERENCE
+            "name": (ref_cfg.get("manufacturer") or style.REFERENCE_LABEL) if sid == REFERENCE
             else (manifest.get("manufacturer") or any_row.get("manufacturer") or sid),
             "notes": manifest.get("notes") or "",
             "manifest_status": manifest.get("status", ""), "manifest_reason": manifest.get("reason", ""),
-            "color": palette.get(sid, (plots.REFERENCE_COLOR, "-"))[0],
+            "color": palette.get(sid, (style.REFERENCE_COLOR, "-"))[0],
             "rank": ranking.index(sid) + 1 if ranked else None,
             "status": any_row.get("status", "") or manifest.get("status", ""),
             "reason": any_row.get("reason", "") or manifest.get("reason", ""),
@@ -304,7 +305,7 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
         "flagged_count": quality.get("flagged_count", sum(i.get("status") == "flagged" for i in items)),
         "provenance": provenance,
         "commit": str(provenance.get("commit") or "unknown"),
-        "eu_action": plots.EU_ACTION_M_S2, "eu_limit": plots.EU_LIMIT_M_S2,
+        "eu_action": EU_ACTION_A8_M_S2, "eu_limit": EU_LIMIT_A8_M_S2,
         "ranking_cfg": config.get("ranking") or {},
         "tie_probability": comparison.get("tie_probability"),
         "n_groups": len(set(groups.values())),

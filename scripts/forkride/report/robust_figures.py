@@ -1,6 +1,6 @@
 """Figures of the robust ranking: P(rank) per supplier and seat a_w against speed.
 
-Same style, colours and determinism as :mod:`forkride.report.figures`.
+Same style, colours and determinism as the other figures (:mod:`forkride.report.style`).
 """
 
 from __future__ import annotations
@@ -8,8 +8,9 @@ from __future__ import annotations
 import matplotlib
 import numpy as np
 
-from forkride.report.figures import (A_UNIT, FULL_WIDTH_IN, REFERENCE, REFERENCE_COLOR, STYLE, _empty_message,
-                                     _new_figure, _save, _short, supplier_colors)
+from forkride.contracts import REFERENCE
+from forkride.report.style import (A_UNIT, FULL_WIDTH_IN, REFERENCE_COLOR, STYLE, empty_message, new_figure, save, short,
+                                   supplier_colors)
 
 
 def rank_probabilities(order: list[str], probabilities: dict, groups: dict, names: dict, path):
@@ -28,11 +29,11 @@ def rank_probabilities(order: list[str], probabilities: dict, groups: dict, name
     """
     n = len(order)
     with matplotlib.rc_context(STYLE):
-        fig, (ax,) = _new_figure(height_in=max(1.6, 0.42 * n + 1.0), sharex=False)
+        fig, (ax,) = new_figure(height_in=max(1.6, 0.42 * n + 1.0), sharex=False)
         ax.set_title("Probability of each rank over the Monte Carlo draws")
         if n == 0:
-            _empty_message(ax, "no supplier ranked")
-            return _save(fig, path)
+            empty_message(ax, "no supplier ranked")
+            return save(fig, path)
         P = np.array([probabilities[s] for s in order], dtype=float)
         # vector cells (pcolormesh), not an embedded raster image: the report fetches no data: URLs
         ax.pcolormesh(np.arange(n + 1) - 0.5, np.arange(n + 1) - 0.5, P, cmap="Blues", vmin=0.0, vmax=1.0,
@@ -45,13 +46,13 @@ def rank_probabilities(order: list[str], probabilities: dict, groups: dict, name
                     ax.text(j, i, f"{P[i, j]:.2f}", ha="center", va="center", fontsize=7,
                             color="white" if P[i, j] > 0.55 else "#222222")
         ax.set_xticks(range(n), [str(r + 1) for r in range(n)])
-        ax.set_yticks(range(n), [f"{_short(names.get(s, s), 30)}  [group {groups[s]}]" for s in order])
+        ax.set_yticks(range(n), [f"{short(names.get(s, s), 30)}  [group {groups[s]}]" for s in order])
         ax.set_xlabel("rank")
         ax.grid(False)
         for i in range(1, n):  # a rule between tie groups
             if groups[order[i]] != groups[order[i - 1]]:
                 ax.axhline(i - 0.5, color="#b22222", lw=1.0)
-        return _save(fig, path)
+        return save(fig, path)
 
 
 def aw_vs_speed(robust: dict, cases: list[str], case_labels: dict, names: dict, path):
@@ -60,11 +61,11 @@ def aw_vs_speed(robust: dict, cases: list[str], case_labels: dict, names: dict, 
     ids = sorted(s for s, r in robust.items() if r.get("status") == "evaluated")
     colors = supplier_colors(ids)
     with matplotlib.rc_context(STYLE):
-        fig, axes = _new_figure(width_in=FULL_WIDTH_IN, height_in=2.5 * max(len(cases), 1) + 0.6,
+        fig, axes = new_figure(width_in=FULL_WIDTH_IN, height_in=2.5 * max(len(cases), 1) + 0.6,
                                 nrows=max(len(cases), 1))
         if not ids:
-            _empty_message(axes[0], "no supplier evaluated")
-            return _save(fig, path)
+            empty_message(axes[0], "no supplier evaluated")
+            return save(fig, path)
         for ax, case in zip(axes, cases):
             ax.set_title(f"Seat a_w over the test track: {case_labels.get(case, case)}")
             for s in ids:
@@ -78,12 +79,12 @@ def aw_vs_speed(robust: dict, cases: list[str], case_labels: dict, names: dict, 
                 lo, hi = np.percentile(draws, [5, 95], axis=0)
                 ax.fill_between(v, lo, hi, color=colour, alpha=0.15, lw=0)
                 ax.plot(v, rc["nominal"]["a_w_seat_m_s2"], color=colour, ls=ls, marker="o", ms=2.5,
-                        label=_short(names.get(s, s), 28) if case == cases[0] else None)
+                        label=short(names.get(s, s), 28) if case == cases[0] else None)
             ax.set_ylabel(f"seat a_w [{A_UNIT}]")
             ax.set_ylim(bottom=0)
         axes[-1].set_xlabel("speed [m/s]")
         axes[0].legend(loc="upper left", ncol=2, fontsize=6.5)
-        return _save(fig, path)
+        return save(fig, path)
 
 
 __all__ = ["rank_probabilities", "aw_vs_speed", "REFERENCE"]

@@ -35,7 +35,7 @@ Taylor series ``sum_j tau^j F^j z / j!`` (8 to 64 terms, the fewest that reprodu
 switch inside a step is found as a sign change of ``g_w`` between the step's ends and located by
 safeguarded Newton iterations on that exact intra-step solution (``g_w`` is then a polynomial in
 tau; to ~1e-13 of the step); the rest of the step is propagated exactly in the new configuration
-(:mod:`forkride.ride.contact_events`).
+(:mod:`forkride.ride.contact_events`; the chunks: :mod:`forkride.ride.contact_chunk`).
 
 Scheme: time is processed in chunks of samples, each in rounds. In a round every pending run is
 propagated speculatively from its start sample to the chunk's end in the configuration in force at
@@ -72,12 +72,11 @@ from typing import Sequence
 import numpy as np
 
 from forkride.contracts import STANDARD_GRAVITY
-from forkride.ride.contact_events import _System, _cidx, _step
+from forkride.ride.contact_chunk import CHUNK, Modal, propagate_general, propagate_modal, write_segment
+from forkride.ride.contact_events import System, config_index, event_step
 
 G = STANDARD_GRAVITY  # m/s^2, for the static tire loads of :func:`from_halfcar`
 
-_CHUNK = 100  # samples per chunk of speculative propagation
-_CLOSED_FORM_RUNS = 64  # up to this many flat-floor runs are propagated in closed form, more are stepped
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,147 +207,6 @@ def from_halfcar(models: Sequence, static_loads=None) -> ContactModel:
 
 
 
-class _Modal:
-    """The all-on configuration in modal form: ``x = Re(V s)``, ``s_{k+1} = phi s_k + D u_k``."""
-
-    def __init__(self, sysm, O, keep_states):
-        n, m, N, B = sysm.n, sysm.m, sysm.N, sysm.B
-        on = sysm.on
-        F_on, E_on = sysm.F[:, on], sysm.E[:, on]
-        lam, V = np.linalg.eig(F_on[:, :2 * n, :2 * n])
-        if np.any(np.linalg.cond(V) > 1e10):
-            raise ValueError("The all-contacts-on configuration is not diagonalisable (defective modes).")
-        Vinv = np.linalg.inv(V)
-        if np.all(np.abs(lam.imag) > 0):  # conjugate pairs: keep one of each, weight 2
-            order, weight = np.argsort(lam.imag, axis=1)[:, n:], 2.0
-        else:
-            order, weight = np.broadcast_to(np.arange(2 * n), (B, 2 * n)), 1.0
-        self.ns = ns = order.shape[1]
-        self.phi = np.exp(np.take_along_axis(lam, order, axis=1) * sysm.h)
-        # phi^j for j = 0.._CHUNK: on a flat floor the all-on motion is the free decay s_j = phi^j s_0
-        # (static equilibrium is s = 0: the constant drive of this configuration is zero)
-        self.phi_pow = np.cumprod(np.concatenate([np.ones((1, B, self.ns)), np.broadcast_to(
-            self.phi, (_CHUNK, B, self.ns))]), axis=0)
-        self.V = np.take_along_axis(V, order[:, None, :], axis=2) * weight  # x = Re(V s)
-        self.Vinv = np.take_along_axis(Vinv, order[:, :, None], axis=1)     # s = Vinv x
-        D = self.Vinv @ E_on[:, :2 * n, 2 * n:]  # (B, ns, 2m+1) on u = [r, r', 1]
-        self.D = np.stack([D.real, D.imag], axis=2).reshape(B, 2 * ns, 2 * m + 1)  # interleaved re, im
-        # Observations: k d, the candidate force (right slope), outputs @ q'', optionally q and q'.
-        k, c = sysm.k[:, :, None], sysm.c[:, :, None]
-        Wq, Wqd = sysm.W @ self.V[:, :n], sysm.W @ self.V[:, n:]
-        rows = [-k * Wq, -k * Wq - c * Wqd, O @ (F_on[:, n:2 * n, :2 * n] @ self.V)]
-        if keep_states:
-            rows.append(self.V)
-        Cz = np.concatenate(rows, axis=1)
-        self.Cz = np.stack([Cz.real, -Cz.imag], axis=3).reshape(B, Cz.shape[1], 2 * ns)  # on interleaved s
-        Hin = sysm.H[:, :, 2 * n:]
-        Cu = [Hin, O @ F_on[:, n:2 * n, 2 * n:]]
-        if keep_states:
-            Cu.append(np.zeros((B, 2 * n, 2 * m + 1)))
-        self.Cu = np.concatenate(Cu, axis=1)  # (B, nobs, 2m+1)
-
-    def to_modal(self, idx, x):
-        return (self.Vinv[idx] @ x[:, :, None].astype(complex))[:, :, 0]
-
-    def to_state(self, idx, s):
-        return (self.V[idx] @ s[:, :, None])[:, :, 0].real
-
-
-def _inputs(U, rows, j0, j1):
-    """Inputs ``u = [r, r', 1]`` at chunk samples j0..j1-1 on floor rows (None: the one floor)."""
-    return U[:, j0:j1] if rows is None else U[rows, j0:j1]
-
-
-def _apply(Cm, Uj, shared):
-    """``Cm @ u`` per run and sample: Cm (S, r, q), Uj (S or 1, L, q) -> (S, r, L)."""
-    if shared:
-        S, rr, q = Cm.shape
-        return (Cm.reshape(S * rr, q) @ Uj[0].T).reshape(S, rr, -1)
-    return Cm @ Uj.transpose(0, 2, 1)
-
-
-def _starts(st, j0):
-    """Runs that start after j0, grouped by start: {sample: rows}."""
-    late = np.flatnonzero(st > j0)
-    if late.size == 0:
-        return {}
-    late = late[np.argsort(st[late], kind="stable")]
-    u, first = np.unique(st[late], return_index=True)
-    return dict(zip(u.tolist(), np.split(late, first[1:])))
-
-
-def _propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl):
-    """Speculative all-on propagation of runs idx from their starts st to the chunk end (modal).
-
-    The first ``nfl`` runs have a flat floor (r = r' = 0) from their start to the chunk end: their motion
-    is the free decay ``s_j = phi^(j - start) s_start``; the others are stepped with their floor input.
-    """
-    j0 = int(st.min())
-    S, ns, Lj = idx.size, mod.ns, Lc + 1 - j0
-    Z = np.empty((Lj, S, ns), dtype=complex)
-    nc = nfl if nfl <= _CLOSED_FORM_RUNS else 0  # flat runs done in closed form; the rest are stepped
-    if nc:
-        rel = st[:nc] - j0
-        jj = np.maximum(np.arange(Lj)[:, None] - rel[None, :], 0)  # before a run's start: anything
-        Z[:, :nc] = mod.phi_pow[jj, idx[None, :nc]] * s0[None, :nc]
-    if nc < S:
-        Zr, sr = Z[:, nc:], s0[nc:]
-        Zr[0] = sr
-        if nfl < S:
-            Uj, Dn = _inputs(U, None if roads is None else roads[nfl:], j0, Lc), mod.D[idx[nfl:]]
-            if roads is None:  # one floor for all runs: a single GEMM straight into the (L, S, ns) layout
-                drive = (Uj[0] @ Dn.transpose(2, 0, 1).reshape(Dn.shape[2], -1)).reshape(Lc - j0, S - nfl, 2 * ns)
-            else:
-                drive = np.ascontiguousarray((Uj @ Dn.transpose(0, 2, 1)).transpose(1, 0, 2))
-            drive = drive.view(np.complex128)  # (L, S - nfl, ns)
-        rows_at = _starts(st[nc:], j0)
-        phi = mod.phi[idx[nc:]]
-        k = nfl - nc  # stepped flat runs: no drive
-        for j in range(Lc - j0):
-            z = Zr[j + 1]
-            np.multiply(phi, Zr[j], out=z)
-            if nfl < S:
-                z[k:] += drive[j]
-            rows = rows_at.get(j0 + j + 1)
-            if rows is not None:
-                z[rows] = sr[rows]
-    Y = mod.Cz[idx] @ Z.view(np.float64).transpose(1, 2, 0)  # (S, nobs, L + 1)
-    if nfl:
-        Y[:nfl] += mod.Cu[idx[:nfl], :, -1:]
-    if nfl < S:
-        Y[nfl:] += _apply(mod.Cu[idx[nfl:]], _inputs(U, None if roads is None else roads[nfl:], j0, Lc + 1),
-                          roads is None)
-    return j0, Z, Y
-
-
-def _propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
-    """Speculative propagation of runs idx in their configurations ci from st to the chunk end."""
-    n, m = sysm.n, sysm.m
-    j0 = int(st.min())
-    S = idx.size
-    E = sysm.E[idx, ci]  # (S, N, N)
-    A = np.ascontiguousarray(E[:, :2 * n, :2 * n].transpose(1, 2, 0))  # (2n, 2n, S)
-    drive = _apply(E[:, :2 * n, 2 * n:], _inputs(U, roads, j0, Lc), roads is None)
-    drive = np.ascontiguousarray(drive.transpose(2, 1, 0))  # (L, 2n, S)
-    X = np.empty((Lc + 1 - j0, 2 * n, S))
-    X[0] = x0.T
-    rows_at = _starts(st, j0)
-    x0T = np.ascontiguousarray(x0)
-    for j in range(Lc - j0):
-        np.add(np.einsum("ijs,js->is", A, X[j]), drive[j], out=X[j + 1])
-        rows = rows_at.get(j0 + j + 1)
-        if rows is not None:
-            X[j + 1][:, rows] = x0T[rows].T
-    Xs = np.ascontiguousarray(X.transpose(2, 0, 1)).transpose(0, 2, 1)  # (S, 2n, L + 1), BLAS-ready
-    OF = sysm.OF[idx, ci]  # (S, p, N)
-    Cx = np.concatenate([sysm.H[idx, :, :2 * n], OF[:, :, :2 * n]] + ([np.broadcast_to(np.eye(2 * n), (S, 2 * n, 2 * n))]
-                                                                       if O_rows else []), axis=1)
-    Cu = np.concatenate([sysm.H[idx, :, 2 * n:], OF[:, :, 2 * n:]] + ([np.zeros((S, 2 * n, 2 * m + 1))]
-                                                                       if O_rows else []), axis=1)
-    Y = Cx @ Xs + _apply(Cu, _inputs(U, roads, j0, Lc + 1), roads is None)
-    return j0, X, Y
-
-
 def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=None, qd0=None,
              keep_states: bool = False, window=None, histories: bool = True, out=None) -> ContactResponse:
     """Response of the unilateral-contact model to the sampled road ``r`` (FOH), exact per configuration.
@@ -408,8 +266,8 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
     win = np.array([[0, nt]] * B) if window is None else np.asarray(window, dtype=np.int64).reshape(B, 2)
     p = O.shape[1]
     O = np.broadcast_to(O, (B, p, n))
-    sysm = _System(model, B, 1.0 / fs, O)
-    mod = _Modal(sysm, O, keep_states)
+    sysm = System(model, B, 1.0 / fs, O)
+    mod = Modal(sysm, O, keep_states)
 
     # Floor padded by linear extrapolation of the last interval; slope of each interval [t_k, t_k+1].
     rp = np.concatenate([r, r[:, :, -1:] + (r[:, :, -1:] - r[:, :, -2:-1]) * np.arange(1, 3)], axis=2)
@@ -446,7 +304,7 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
     last = config(ridx, x, u_at(U0, ridx, np.zeros(B, dtype=np.int64)))  # configuration in force
     s_modal = np.zeros((B, mod.ns), dtype=complex)
     modal_ok = np.zeros(B, dtype=bool)  # s_modal holds the state (all-on runs carried across chunks)
-    L = _CHUNK
+    L = CHUNK
     for k0 in range(0, nt, L):
         Lc = min(L, nt - k0)
         # inputs u_k = [r_k, r'_k (right), 1] of the chunk's samples k0..k0+Lc, (R, Lc + 1, 2m + 1)
@@ -479,11 +337,11 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
                     s_start = s_modal[idx]
                     if fresh.any():
                         s_start[fresh] = mod.to_modal(idx[fresh], x[idx[fresh]])
-                    j0, Z, Y = _propagate_modal(mod, idx, s0, s_start, U, road_of(idx), Lc, nfl)
+                    j0, Z, Y = propagate_modal(mod, idx, s0, s_start, U, road_of(idx), Lc, nfl)
                     ci = np.full(idx.size, sysm.on)
                 else:
-                    ci = _cidx(sg, m)
-                    j0, X, Y = _propagate_general(sysm, idx, ci, s0, x[idx], U, road_of(idx), Lc, keep_states)
+                    ci = config_index(sg, m)
+                    j0, X, Y = propagate_general(sysm, idx, ci, s0, x[idx], U, road_of(idx), Lc, keep_states)
                 Lj = Lc + 1 - j0
                 kd, fR = Y[:, :m], Y[:, m:2 * m]
                 # consistency of the configuration: g = min(k d, k d + c d') > 0 exactly where on, at each
@@ -508,7 +366,7 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
                         (on_c, 0, np.broadcast_to(sg[:, :, None], (idx.size, m, Lj - 1)))]
                 if keep_states:
                     vals += [(qs, k0, Y[:, 2 * m + p:2 * m + p + n, :Lj - 1]), (qds, k0, Y[:, 2 * m + p + n:, :Lj - 1])]
-                _write(vals, idx, s0 - j0, j0, Lc, B)
+                write_segment(vals, idx, s0 - j0, j0, Lc, B)
                 # the state at each run's end of segment
                 done = e == Lj
                 left = ~done & badL[np.arange(idx.size), np.minimum(e, Lj - 1)]
@@ -526,7 +384,7 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
                     li = np.flatnonzero(left)
                     gi = idx[li]
                     zz = np.concatenate([xe[li], u_at(U, gi, j0 + e[li] - 1)], axis=1)
-                    zend, se, ns_i = _step(sysm, gi, zz, sg[li], sysm.E[gi, ci[li]], sysm.H[gi])
+                    zend, se, ns_i = event_step(sysm, gi, zz, sg[li], sysm.E[gi, ci[li]], sysm.H[gi])
                     xe[li] = zend[:, :2 * n]
                     sig_end[li] = se
                     nsw[gi] += ns_i
@@ -547,25 +405,3 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
     span = np.maximum(win[:, 1] - win[:, 0], 1)
     return ContactResponse(acc=acc, force=force, in_contact=contact, off_fraction=n_off / span, force_max=fmax,
                            n_switches=nsw, q=qs, qd=qds, fs=float(fs))
-
-
-def _write(vals, idx, rel, j0, Lc, B):
-    """Write a segment's outputs (arrays with their sample offsets) for the runs idx from their starts."""
-    late = np.flatnonzero(rel > 0)
-    if late.size == 0:  # every run of the group starts at j0
-        whole = idx.size == B and bool(np.all(idx == np.arange(B)))
-        for arr, off, v in vals:
-            sl = slice(off + j0, off + Lc)
-            if whole:
-                arr[:, :, sl] = v
-            else:
-                arr[idx, :, sl] = v
-    elif idx.size <= 48:  # a few runs: one slice each
-        for i, (b_, rr) in enumerate(zip(idx.tolist(), rel.tolist())):
-            for arr, off, v in vals:
-                arr[b_, :, off + j0 + rr:off + Lc] = v[i, :, rr:]
-    else:
-        keep = (np.arange(Lc - j0)[None, :] >= rel[:, None])[:, None, :]
-        for arr, off, v in vals:
-            sl = slice(off + j0, off + Lc)
-            arr[idx, :, sl] = np.where(keep, v, arr[idx, :, sl])

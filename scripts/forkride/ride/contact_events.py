@@ -15,7 +15,7 @@ _MAX_SEGMENTS = 12  # switches allowed inside one step (further ones are deferre
 _TAYLOR_ORDERS = (8, 12, 16, 24, 32, 48, 64)  # terms of the intra-step series tried, fewest first
 
 
-class _System:
+class System:
     """Per-run matrices of the augmented systems ``z' = F_sigma z`` for all configurations."""
 
     def __init__(self, model, B: int, h: float, O):
@@ -104,7 +104,7 @@ class _System:
         return np.minimum(y[:, :m], y[:, m:]), y[:, m:]
 
 
-def _cidx(sig, m):
+def config_index(sig, m):
     return sig @ (1 << np.arange(m))
 
 
@@ -113,7 +113,7 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
 
     ``sign0``: sign of g_w on the configuration's side (+1 on, -1 off); g_w(h) is on the other side.
     The exact intra-step solution is the Taylor series ``z(tau0 + s) = sum_j s^j F^j z0 / j!``
-    (of the order :meth:`_System.order` accepts, else ``expm`` per iterate); its
+    (of the order :meth:`System.order` accepts, else ``expm`` per iterate); its
     observations are polynomials in s. Safeguarded Newton on the bracket, falling back to regula falsi
     (a few times) and bisection, to 1e-13 of the step. Returns tau and z(tau).
     """
@@ -200,7 +200,7 @@ def _augment(x, r, rd):
                            np.ones((S, 1))], axis=1)
 
 
-def _step(sysm, idx, z, sig, Ecur, Hg):
+def event_step(sysm, idx, z, sig, Ecur, Hg):
     """Propagate z (S, N) over one step from configuration sig (S, m) with exact event location.
 
     ``Ecur = sysm.E[idx, configuration of sig]``, ``Hg = sysm.H[idx]`` (gathered by the caller).
@@ -227,7 +227,7 @@ def _step(sysm, idx, z, sig, Ecur, Hg):
     for seg in range(_MAX_SEGMENTS + 1):
         if seg > 0:
             ii = pend
-            cis = _cidx(sg[ii], m)
+            cis = config_index(sg[ii], m)
             ze = sysm.propagate(idx[rows[ii]], cis, zcur[ii], h - tau[ii])
             gend = sysm.obs(ze, idx[rows[ii]])[0]
             mcur = (gend > 0) != sg[ii]
@@ -243,7 +243,7 @@ def _step(sysm, idx, z, sig, Ecur, Hg):
         best_tau = np.full(pend.size, np.inf)
         best_z = np.empty((pend.size, sysm.N))
         best_w = np.zeros(pend.size, dtype=np.int64)
-        cip = _cidx(sg[pend], m)
+        cip = config_index(sg[pend], m)
         for w in range(m):
             jj = np.flatnonzero(mm[:, w])
             if jj.size == 0:

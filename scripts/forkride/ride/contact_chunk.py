@@ -1,0 +1,177 @@
+"""Speculative propagation of a chunk of samples for :func:`forkride.ride.contact.simulate`.
+
+The all-on configuration in modal form (:class:`Modal`), the propagation of a group of runs from their
+start samples to the chunk's end in the all-on configuration (:func:`propagate_modal`) or in any other
+(:func:`propagate_general`), and the writing of each segment's samples (:func:`write_segment`). See
+:mod:`forkride.ride.contact` for the model and the scheme.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+CHUNK = 100  # samples per chunk of speculative propagation
+CLOSED_FORM_RUNS = 64  # up to this many flat-floor runs are propagated in closed form, more are stepped
+
+
+class Modal:
+    """The all-on configuration in modal form: ``x = Re(V s)``, ``s_{k+1} = phi s_k + D u_k``."""
+
+    def __init__(self, sysm, O, keep_states):
+        n, m, N, B = sysm.n, sysm.m, sysm.N, sysm.B
+        on = sysm.on
+        F_on, E_on = sysm.F[:, on], sysm.E[:, on]
+        lam, V = np.linalg.eig(F_on[:, :2 * n, :2 * n])
+        if np.any(np.linalg.cond(V) > 1e10):
+            raise ValueError("The all-contacts-on configuration is not diagonalisable (defective modes).")
+        Vinv = np.linalg.inv(V)
+        if np.all(np.abs(lam.imag) > 0):  # conjugate pairs: keep one of each, weight 2
+            order, weight = np.argsort(lam.imag, axis=1)[:, n:], 2.0
+        else:
+            order, weight = np.broadcast_to(np.arange(2 * n), (B, 2 * n)), 1.0
+        self.ns = ns = order.shape[1]
+        self.phi = np.exp(np.take_along_axis(lam, order, axis=1) * sysm.h)
+        # phi^j for j = 0..CHUNK: on a flat floor the all-on motion is the free decay s_j = phi^j s_0
+        # (static equilibrium is s = 0: the constant drive of this configuration is zero)
+        self.phi_pow = np.cumprod(np.concatenate([np.ones((1, B, self.ns)), np.broadcast_to(
+            self.phi, (CHUNK, B, self.ns))]), axis=0)
+        self.V = np.take_along_axis(V, order[:, None, :], axis=2) * weight  # x = Re(V s)
+        self.Vinv = np.take_along_axis(Vinv, order[:, :, None], axis=1)     # s = Vinv x
+        D = self.Vinv @ E_on[:, :2 * n, 2 * n:]  # (B, ns, 2m+1) on u = [r, r', 1]
+        self.D = np.stack([D.real, D.imag], axis=2).reshape(B, 2 * ns, 2 * m + 1)  # interleaved re, im
+        # Observations: k d, the candidate force (right slope), outputs @ q'', optionally q and q'.
+        k, c = sysm.k[:, :, None], sysm.c[:, :, None]
+        Wq, Wqd = sysm.W @ self.V[:, :n], sysm.W @ self.V[:, n:]
+        rows = [-k * Wq, -k * Wq - c * Wqd, O @ (F_on[:, n:2 * n, :2 * n] @ self.V)]
+        if keep_states:
+            rows.append(self.V)
+        Cz = np.concatenate(rows, axis=1)
+        self.Cz = np.stack([Cz.real, -Cz.imag], axis=3).reshape(B, Cz.shape[1], 2 * ns)  # on interleaved s
+        Hin = sysm.H[:, :, 2 * n:]
+        Cu = [Hin, O @ F_on[:, n:2 * n, 2 * n:]]
+        if keep_states:
+            Cu.append(np.zeros((B, 2 * n, 2 * m + 1)))
+        self.Cu = np.concatenate(Cu, axis=1)  # (B, nobs, 2m+1)
+
+    def to_modal(self, idx, x):
+        return (self.Vinv[idx] @ x[:, :, None].astype(complex))[:, :, 0]
+
+    def to_state(self, idx, s):
+        return (self.V[idx] @ s[:, :, None])[:, :, 0].real
+
+
+def _inputs(U, rows, j0, j1):
+    """Inputs ``u = [r, r', 1]`` at chunk samples j0..j1-1 on floor rows (None: the one floor)."""
+    return U[:, j0:j1] if rows is None else U[rows, j0:j1]
+
+
+def _apply(Cm, Uj, shared):
+    """``Cm @ u`` per run and sample: Cm (S, r, q), Uj (S or 1, L, q) -> (S, r, L)."""
+    if shared:
+        S, rr, q = Cm.shape
+        return (Cm.reshape(S * rr, q) @ Uj[0].T).reshape(S, rr, -1)
+    return Cm @ Uj.transpose(0, 2, 1)
+
+
+def _starts(st, j0):
+    """Runs that start after j0, grouped by start: {sample: rows}."""
+    late = np.flatnonzero(st > j0)
+    if late.size == 0:
+        return {}
+    late = late[np.argsort(st[late], kind="stable")]
+    u, first = np.unique(st[late], return_index=True)
+    return dict(zip(u.tolist(), np.split(late, first[1:])))
+
+
+def propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl):
+    """Speculative all-on propagation of runs idx from their starts st to the chunk end (modal).
+
+    The first ``nfl`` runs have a flat floor (r = r' = 0) from their start to the chunk end: their motion
+    is the free decay ``s_j = phi^(j - start) s_start``; the others are stepped with their floor input.
+    """
+    j0 = int(st.min())
+    S, ns, Lj = idx.size, mod.ns, Lc + 1 - j0
+    Z = np.empty((Lj, S, ns), dtype=complex)
+    nc = nfl if nfl <= CLOSED_FORM_RUNS else 0  # flat runs done in closed form; the rest are stepped
+    if nc:
+        rel = st[:nc] - j0
+        jj = np.maximum(np.arange(Lj)[:, None] - rel[None, :], 0)  # before a run's start: anything
+        Z[:, :nc] = mod.phi_pow[jj, idx[None, :nc]] * s0[None, :nc]
+    if nc < S:
+        Zr, sr = Z[:, nc:], s0[nc:]
+        Zr[0] = sr
+        if nfl < S:
+            Uj, Dn = _inputs(U, None if roads is None else roads[nfl:], j0, Lc), mod.D[idx[nfl:]]
+            if roads is None:  # one floor for all runs: a single GEMM straight into the (L, S, ns) layout
+                drive = (Uj[0] @ Dn.transpose(2, 0, 1).reshape(Dn.shape[2], -1)).reshape(Lc - j0, S - nfl, 2 * ns)
+            else:
+                drive = np.ascontiguousarray((Uj @ Dn.transpose(0, 2, 1)).transpose(1, 0, 2))
+            drive = drive.view(np.complex128)  # (L, S - nfl, ns)
+        rows_at = _starts(st[nc:], j0)
+        phi = mod.phi[idx[nc:]]
+        k = nfl - nc  # stepped flat runs: no drive
+        for j in range(Lc - j0):
+            z = Zr[j + 1]
+            np.multiply(phi, Zr[j], out=z)
+            if nfl < S:
+                z[k:] += drive[j]
+            rows = rows_at.get(j0 + j + 1)
+            if rows is not None:
+                z[rows] = sr[rows]
+    Y = mod.Cz[idx] @ Z.view(np.float64).transpose(1, 2, 0)  # (S, nobs, L + 1)
+    if nfl:
+        Y[:nfl] += mod.Cu[idx[:nfl], :, -1:]
+    if nfl < S:
+        Y[nfl:] += _apply(mod.Cu[idx[nfl:]], _inputs(U, None if roads is None else roads[nfl:], j0, Lc + 1),
+                          roads is None)
+    return j0, Z, Y
+
+
+def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
+    """Speculative propagation of runs idx in their configurations ci from st to the chunk end."""
+    n, m = sysm.n, sysm.m
+    j0 = int(st.min())
+    S = idx.size
+    E = sysm.E[idx, ci]  # (S, N, N)
+    A = np.ascontiguousarray(E[:, :2 * n, :2 * n].transpose(1, 2, 0))  # (2n, 2n, S)
+    drive = _apply(E[:, :2 * n, 2 * n:], _inputs(U, roads, j0, Lc), roads is None)
+    drive = np.ascontiguousarray(drive.transpose(2, 1, 0))  # (L, 2n, S)
+    X = np.empty((Lc + 1 - j0, 2 * n, S))
+    X[0] = x0.T
+    rows_at = _starts(st, j0)
+    x0T = np.ascontiguousarray(x0)
+    for j in range(Lc - j0):
+        np.add(np.einsum("ijs,js->is", A, X[j]), drive[j], out=X[j + 1])
+        rows = rows_at.get(j0 + j + 1)
+        if rows is not None:
+            X[j + 1][:, rows] = x0T[rows].T
+    Xs = np.ascontiguousarray(X.transpose(2, 0, 1)).transpose(0, 2, 1)  # (S, 2n, L + 1), BLAS-ready
+    OF = sysm.OF[idx, ci]  # (S, p, N)
+    Cx = np.concatenate([sysm.H[idx, :, :2 * n], OF[:, :, :2 * n]] + ([np.broadcast_to(np.eye(2 * n), (S, 2 * n, 2 * n))]
+                                                                       if O_rows else []), axis=1)
+    Cu = np.concatenate([sysm.H[idx, :, 2 * n:], OF[:, :, 2 * n:]] + ([np.zeros((S, 2 * n, 2 * m + 1))]
+                                                                       if O_rows else []), axis=1)
+    Y = Cx @ Xs + _apply(Cu, _inputs(U, roads, j0, Lc + 1), roads is None)
+    return j0, X, Y
+
+
+def write_segment(vals, idx, rel, j0, Lc, B):
+    """Write a segment's outputs (arrays with their sample offsets) for the runs idx from their starts."""
+    late = np.flatnonzero(rel > 0)
+    if late.size == 0:  # every run of the group starts at j0
+        whole = idx.size == B and bool(np.all(idx == np.arange(B)))
+        for arr, off, v in vals:
+            sl = slice(off + j0, off + Lc)
+            if whole:
+                arr[:, :, sl] = v
+            else:
+                arr[idx, :, sl] = v
+    elif idx.size <= 48:  # a few runs: one slice each
+        for i, (b_, rr) in enumerate(zip(idx.tolist(), rel.tolist())):
+            for arr, off, v in vals:
+                arr[b_, :, off + j0 + rr:off + Lc] = v[i, :, rr:]
+    else:
+        keep = (np.arange(Lc - j0)[None, :] >= rel[:, None])[:, None, :]
+        for arr, off, v in vals:
+            sl = slice(off + j0, off + Lc)
+            arr[idx, :, sl] = np.where(keep, v, arr[idx, :, sl])

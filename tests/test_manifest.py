@@ -35,7 +35,7 @@ def test_good_manifest(tmp_path, supplier_schema):
     assert list(m.positions) == ["front"]
     spec = m.positions["front"]
     assert [f.status for f in spec.files] == ["accepted", "accepted"]
-    assert spec.diameter_m == pytest.approx(0.640)  # paper Table 1 default for the front wheel
+    assert spec.diameter_m is None  # not stated: the fit stage takes the reference tire's from config
     assert all(len(f.sha256) == 64 for f in spec.files)
 
 

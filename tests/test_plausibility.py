@@ -112,6 +112,15 @@ def test_fit_stage_passes_the_protocol_keys(one_supplier):
     assert refused["status"] == "rejected" and "outside 40-200 Hz" in refused["drops"][0]["reason"]
 
 
+def test_an_unstated_diameter_is_the_configured_reference_tires(one_supplier):
+    assert one_supplier["positions"]["front"]["diameter_m"] is None
+    assert _fit(one_supplier)["tire"]["diameter_m"] == CONFIG["reference_tires"]["front"]["diameter_m"]
+    refs = {**CONFIG["reference_tires"], "front": {**CONFIG["reference_tires"]["front"], "diameter_m": 0.7}}
+    got = stages.fit_position(one_supplier, "front", reference_tires=refs, protocol=CONFIG["protocol"],
+                              max_file_bytes=2**26)[0]
+    assert got["tire"]["diameter_m"] == 0.7
+
+
 def test_method_disagreement_tolerance_comes_from_the_protocol(one_supplier):
     fit = _fit(one_supplier)
     assert not any(f["code"] == "method_disagreement" for f in fit["flags"])

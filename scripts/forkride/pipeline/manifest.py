@@ -36,7 +36,6 @@ MAX_YAML_DEPTH = 16
 MAX_YAML_NODES = 1000
 #: Free-text fields shown to people: checked for hidden characters, shown in their visible form.
 TEXT_FIELDS = ("manufacturer", "contact", "notes")
-_DEFAULT_DIAMETER_M = {"front": 0.640, "rear": 0.510}  # paper Table 1 wheel diameters
 
 
 @dataclass(frozen=True)
@@ -57,7 +56,7 @@ class PositionSpec:
     position: str
     model: str
     size: str
-    diameter_m: float
+    diameter_m: float | None  # None: not stated (the reference tire's, from config, is used)
     mass_kg: float
     drop_height_m: float
     fs_hz: float | None
@@ -405,7 +404,7 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
             position=pos,
             model=visible(p["model"]),
             size=visible(p["size"]),
-            diameter_m=float(p.get("diameter_m", _DEFAULT_DIAMETER_M[pos])),
+            diameter_m=float(p["diameter_m"]) if "diameter_m" in p else None,
             mass_kg=float(p["mass_kg"]),
             drop_height_m=float(p["drop_height_m"]),
             fs_hz=float(p["fs_hz"]) if "fs_hz" in p else None,

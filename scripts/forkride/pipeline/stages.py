@@ -117,7 +117,10 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
     combined = identify.combine_drops([d["result"] for _, d in accepted])
     rec_kc = combined["recommended"]
     tire = {"k_n_per_m": float(rec_kc["k"]), "c_n_s_per_m": float(rec_kc["c"]),
-            "mass_kg": float(spec["mass_kg"]), "diameter_m": float(spec["diameter_m"]),
+            "mass_kg": float(spec["mass_kg"]),
+            # not stated in supplier.yaml: the reference tire's (config reference_tires, paper Table 1)
+            "diameter_m": float(spec["diameter_m"] if spec.get("diameter_m") is not None
+                                else reference_tires[position]["diameter_m"]),
             "model": f"{spec['model']} {spec['size']}", "source": "fitted"}
     flags = fit_flags(tire=tire, spec=spec, combined=combined, drops=[d for _, d in accepted],
                       protocol=protocol, reference_mass_kg=float(reference_tires[position]["mass_kg"]))

@@ -21,8 +21,8 @@ import yaml
 from forkride import exports
 from forkride.identify import bounce
 
-# (position, k N/m, c N s/m, mass kg, diameter m)
-TABLE1 = {"front": (2.053e6, 2497.0, 58.1, 0.640), "rear": (1.570e6, 1661.0, 30.0, 0.510)}
+#: The paper's Table 1 tires, from their one home: ``reference_tires`` of the repository's config.yaml.
+CONFIG = Path(__file__).resolve().parents[1] / "config.yaml"
 
 #: manufacturer, tire model, {position: (k factor, c factor)}, format, fs, units, noise, hp corner, drops
 DEMO = {
@@ -62,7 +62,7 @@ def _write(path: Path, record, fmt: str, units: str) -> None:
         raise ValueError(f"unknown demo format {fmt!r}")
 
 
-def write_supplier(root: Path, sid: str, spec: tuple, seed: int) -> None:
+def write_supplier(root: Path, sid: str, spec: tuple, seed: int, reference_tires: dict) -> None:
     manufacturer, model, positions, fmt, fs, units, noise, hp, drops = spec
     folder = root / sid
     if folder.exists():
@@ -73,7 +73,8 @@ def write_supplier(root: Path, sid: str, spec: tuple, seed: int) -> None:
                 "notes": "Fictional demo supplier, synthesised by scripts/make_demo_data.py.",
                 "positions": {}}
     for pos, (kf, cf) in positions.items():
-        k0, c0, mass, diameter = TABLE1[pos]
+        ref = reference_tires[pos]
+        k0, c0, mass, diameter = (float(ref[k]) for k in ("k_n_per_m", "c_n_s_per_m", "mass_kg", "diameter_m"))
         files = []
         for i in range(drops):
             # repeat drops: same tire, small height scatter of a hand-released drop
@@ -108,10 +109,12 @@ def main(argv=None) -> None:
     ap.add_argument("--out", default="raw_data", type=Path)
     ap.add_argument("--generated", type=int, default=0, help="write this many generated suppliers instead")
     ap.add_argument("--seed", type=int, default=20261213)
+    ap.add_argument("--config", type=Path, default=CONFIG, help="config whose reference_tires the tires scale")
     args = ap.parse_args(argv)
+    reference_tires = yaml.safe_load(args.config.read_text(encoding="utf-8"))["reference_tires"]
     suppliers = generated_suppliers(args.generated, args.seed) if args.generated else DEMO
     for i, (sid, spec) in enumerate(sorted(suppliers.items())):
-        write_supplier(args.out, sid, spec, seed=args.seed + i)
+        write_supplier(args.out, sid, spec, seed=args.seed + i, reference_tires=reference_tires)
 
 
 if __name__ == "__main__":

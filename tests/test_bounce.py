@@ -122,3 +122,13 @@ def test_bad_parameters_raise():
         bounce.simulate_kinematics(-1.0, 100.0, 30.0, 0.25)
     with pytest.raises(ValueError, match="Unknown unit"):
         bounce.synthesise(1e6, 1000.0, 30.0, 0.25, units="V")
+
+
+@pytest.mark.parametrize("fc, fs, n", [(0.7, 25600.0, 64000), (0.5, 16384.0, 7), (100.0, 1000.0, 5000)])
+def test_numpy_highpass_is_scipys_first_order_butterworth(fc, fs, n):
+    """The fits' AC-coupling filter (numpy) against scipy.signal's butter(1) run by sosfilt."""
+    from scipy import signal
+
+    x = np.random.default_rng(7).standard_normal((2, n)) + 9.80665
+    ref = signal.sosfilt(bounce.highpass_sos(fc, fs), x, axis=-1)
+    np.testing.assert_allclose(bounce.highpass(x, fc, fs), ref, rtol=0, atol=1e-12 * np.abs(ref).max())

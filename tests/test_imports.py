@@ -58,3 +58,35 @@ def test_non_drawing_job_imports_no_plotting_and_no_scipy_stats(kind):
     modules = loaded_modules(statements)
     heavy = sorted(m for m in modules if any(m == f or m.startswith(f + ".") for f in FORBIDDEN))
     assert not heavy, f"{kind} job imports {heavy[:5]}"
+
+
+def test_a_tire_fit_runs_without_scipy_signal_or_the_plotting_stack(tmp_path):
+    """Run a fit stage on an AC-coupled drop (the high-pass in the model) and look at what it loaded."""
+    import yaml
+
+    from forkride import exports
+    from forkride.identify import bounce
+
+    rec = bounce.synthesise(2.05e6, 2500.0, 58.1, 0.25, fs_hz=12800, highpass_hz=0.7, noise_rms=0.3, seed=3)
+    d = tmp_path / "raw_data" / "acme"
+    d.mkdir(parents=True)
+    exports.write_delimited(d / "front_1.csv", rec, time_column=False)
+    (d / "supplier.yaml").write_text(yaml.safe_dump({"manufacturer": "Acme", "positions": {"front": {
+        "model": "A", "size": "7.00-12", "mass_kg": 58.1, "drop_height_m": 0.25, "files": ["front_1.csv"]}}}),
+        encoding="utf-8")
+    code = f"""
+import json, sys, yaml
+from forkride.pipeline.manifest import manifest_record
+from forkride.pipeline.stages import fit_position
+cfg = yaml.safe_load(open({str(REPO / "config.yaml")!r}))
+m = manifest_record("raw_data/acme", {str(REPO / "workflow" / "schemas" / "supplier.schema.yaml")!r}, max_file_bytes=2**26)
+rec, _ = fit_position(m, "front", reference_tires=cfg["reference_tires"], protocol=cfg["protocol"], max_file_bytes=2**26)
+assert rec["tire"] is not None, (rec["status"], rec.get("reason"))
+print(json.dumps(sorted(sys.modules)))
+"""
+    res = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-2000:]
+    modules = set(json.loads(res.stdout.splitlines()[-1]))
+    heavy = sorted(m for m in modules if any(m == f or m.startswith(f + ".") for f in
+                                             (*FORBIDDEN, "scipy.signal")))
+    assert not heavy, f"the fit imports {heavy[:5]}"

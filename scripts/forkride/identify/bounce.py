@@ -19,6 +19,7 @@ References
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -277,6 +278,35 @@ def highpass_sos(highpass_hz, fs_hz):
     return signal.butter(1, highpass_hz, btype="highpass", fs=fs_hz, output="sos")
 
 
+def highpass(x, highpass_hz, fs_hz):
+    """The first-order high-pass of :func:`highpass_sos` applied from a zero state, along the last axis.
+
+    The same filter (bilinear transform of ``s / (s + 2 pi f_c)`` with pre-warping) as
+    ``scipy.signal.butter(1, ..., btype="highpass")`` run by ``lfilter``, evaluated in numpy: the
+    recursion ``y_n = p y_(n-1) + b0 (x_n - x_(n-1))`` is summed in blocks short enough that ``p^-j``
+    stays below 1e3 (to ~1e-13 of the signal), chained from block to block.
+    """
+    x = np.asarray(x, dtype=float)
+    K = math.tan(math.pi * float(highpass_hz) / float(fs_hz))
+    b0, p = 1.0 / (1.0 + K), (1.0 - K) / (1.0 + K)
+    g = b0 * np.diff(x, axis=-1, prepend=0.0)
+    n = g.shape[-1]
+    if n == 0 or p == 0.0:
+        return g
+    L = int(max(1, min(4096, math.log(1e3) / -math.log(abs(p)))))
+    nb = -(-n // L)
+    G = np.zeros(g.shape[:-1] + (nb * L,))
+    G[..., :n] = g
+    G = G.reshape(g.shape[:-1] + (nb, L))
+    j = np.arange(L)
+    local = np.cumsum(G * p ** -j, axis=-1) * p ** j  # each block from a zero state
+    carry = np.zeros(g.shape[:-1] + (nb,))  # the output just before each block
+    for b in range(1, nb):
+        carry[..., b] = local[..., b - 1, -1] + p ** L * carry[..., b - 1]
+    y = local + carry[..., None] * p ** (j + 1)
+    return y.reshape(g.shape[:-1] + (nb * L,))[..., :n]
+
+
 def sensor_chain(specific_force_m_per_s2, fs_hz, highpass_hz):
     """What an AC-coupled accelerometer reports for a sampled specific force.
 
@@ -286,8 +316,7 @@ def sensor_chain(specific_force_m_per_s2, fs_hz, highpass_hz):
     s = np.asarray(specific_force_m_per_s2, dtype=float)
     if not highpass_hz:
         return s.copy()
-    from scipy import signal
-    return signal.sosfilt(highpass_sos(highpass_hz, fs_hz), s - STANDARD_GRAVITY)
+    return highpass(s - STANDARD_GRAVITY, highpass_hz, fs_hz)
 
 
 def synthesise(k_n_per_m, c_n_s_per_m, mass_kg, drop_height_m, *, fs_hz=25600, duration_s=2.5,

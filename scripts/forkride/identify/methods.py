@@ -240,9 +240,6 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None)
     t0_init = np.array([impacts[i]["start_s"] for i in idx])
     v_init = np.array([v0_list[i] for i in idx])
     g = STANDARD_GRAVITY
-    if highpass_hz:  # scipy.signal only for an AC-coupled record
-        from scipy import signal
-    ba = signal.sos2tf(bounce.highpass_sos(highpass_hz, fs)) if highpass_hz else None
 
     def model(p):
         k, c = np.exp(p[0]), np.exp(p[1])
@@ -253,8 +250,8 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None)
             ve = _single_contact_velocity(edges, t0, v0, k, c, mass_kg)
             s = np.diff(ve) * fs + g
             w = ve[1:] + g * (edges[1:] - tc)
-            if ba is not None:  # the window starts in flight (s = 0): a zero filter state is exact
-                s = signal.lfilter(ba[0], ba[1], s)
+            if highpass_hz:  # the window starts in flight (s = 0): a zero filter state is exact
+                s = bounce.highpass(s, highpass_hz, fs)
             # variable projection: remove the fixed baseline terms, then the W term
             r = y - s
             r = r - q0 @ (q0.T @ r)

@@ -20,8 +20,8 @@ it (and fails a strict run). The checks, and what they guard against:
 from __future__ import annotations
 
 import numpy as np
-from scipy.constants import g as STANDARD_GRAVITY
 
+from forkride.contracts import STANDARD_GRAVITY
 from forkride.identify.segment import baseline, noise_sigma
 
 __all__ = ["method_disagreement", "repair_dropouts", "soft_clipping", "spectral_lines"]

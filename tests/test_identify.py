@@ -243,6 +243,23 @@ def test_validation_trace_figs_4_5(front):
     assert bad["nrmse"] > 5 * good["nrmse"]
 
 
+def test_validation_trace_reuses_the_drops_analysis(front, monkeypatch):
+    """One segmentation per drop: given identify_record's result, the trace does not segment again."""
+    m, k, c, rec = front
+    analysis = identify.identify_record(rec, m, 0.25)
+    again = identify.validation_trace(rec, m, 0.25, k, c)
+    from forkride.identify import fit
+
+    def no_second_pass(*a, **kw):
+        raise AssertionError("segmented again")
+
+    monkeypatch.setattr(fit, "find_impacts", no_second_pass)
+    monkeypatch.setattr(fit, "free_fall_highpass_hz", no_second_pass)
+    reused = identify.validation_trace(rec, m, 0.25, k, c, analysis=analysis)
+    np.testing.assert_array_equal(reused["simulated"], again["simulated"])
+    assert reused["highpass_hz"] == again["highpass_hz"]
+
+
 @pytest.mark.parametrize("case", ["dc_coupled", "hp_7hz", "starts_after_release", "stated_height_wrong"])
 def test_sensor_chain_variants(case):
     m, k, c = 58.1, 2.053e6, 2497.0

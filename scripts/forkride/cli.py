@@ -189,7 +189,8 @@ def run_fit(args) -> tuple[int, str]:
     spec = {"mass_kg": args.mass, "drop_height_m": args.drop_height}
     flags = fit_flags(tire=tire, spec=spec, combined=combined, drops=drops, protocol=config["protocol"],
                       reference_mass_kg=float(refs[position]["mass_kg"]))
-    val = identify.validation_trace(records[0], args.mass, args.drop_height, tire["k_n_per_m"], tire["c_n_s_per_m"])
+    val = identify.validation_trace(records[0], args.mass, args.drop_height, tire["k_n_per_m"], tire["c_n_s_per_m"],
+                                    analysis=drops[0]["result"])
     if args.plot:
         trace = pd.DataFrame({"t_s": val["t"], "measured_m_s2": val["measured"], "simulated_m_s2": val["simulated"]})
         _save_plot(trace, Path(args.plot), f"{Path(args.files[0]).name}: drop test", val["nrmse"])

@@ -251,13 +251,16 @@ def combine_drops(results: list[dict]) -> dict:
             "methods": per, "recommended": rec}
 
 
-def validation_trace(record, mass_kg, drop_height_m, k, c) -> dict:
+def validation_trace(record, mass_kg, drop_height_m, k, c, *, analysis: dict | None = None) -> dict:
     """Measured record and the record re-synthesised from fitted k and c (paper Figs 4-5).
 
     The simulation uses the same sensor chain as :func:`forkride.identify.bounce.synthesise`: specific
     force, sample averaging, a first-order high-pass at the corner read from the first free fall
     (DC-coupled if below 0.01 Hz or if the sensor reads 0 in flight). It is released from
     ``drop_height_m`` and aligned on the first touchdown found in the record.
+
+    ``analysis``: the :func:`identify_record` result of this record, whose first touchdown and
+    free-fall corner are then reused (one segmentation per drop); without it they are found again.
 
     Returns
     -------
@@ -267,10 +270,14 @@ def validation_trace(record, mass_kg, drop_height_m, k, c) -> dict:
     """
     src = record.source
     _check_inputs(src, mass_kg, drop_height_m)
-    impacts = find_impacts(record)
-    t_touch = impacts[0]["start_s"]
     h = float(drop_height_m)
-    hp = free_fall_highpass_hz(record, t_touch, h)
+    if analysis is not None:
+        t_touch = float(analysis["impacts"][0]["start_s"])
+        hp = analysis["highpass_hz_free_fall"]
+        hp = float("nan") if hp is None else float(hp)
+    else:
+        t_touch = find_impacts(record)[0]["start_s"]
+        hp = free_fall_highpass_hz(record, t_touch, h)
     hp = hp if np.isfinite(hp) and hp >= 0.01 else 0.0
     fs = float(record.fs)
     t = np.asarray(record.t, dtype=float)

@@ -131,7 +131,7 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
                 raise StrictModeError(flag["message"])
     first_rec, first_drop = accepted[0]
     val = identify.validation_trace(first_rec, spec["mass_kg"], spec["drop_height_m"], tire["k_n_per_m"],
-                                    tire["c_n_s_per_m"])
+                                    tire["c_n_s_per_m"], analysis=first_drop["result"])
     trace = {"t_s": val["t"], "measured_m_s2": val["measured"], "simulated_m_s2": val["simulated"]}
     return {**base, "status": "fitted", "reason": "", "drops": drops, "tire": tire, "combined": combined,
             "recommended": rec_kc, "flags": flags,

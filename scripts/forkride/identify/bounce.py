@@ -19,6 +19,7 @@ References
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -287,24 +288,41 @@ def highpass(x, highpass_hz, fs_hz):
     stays below 1e3 (to ~1e-13 of the signal), chained from block to block.
     """
     x = np.asarray(x, dtype=float)
-    K = math.tan(math.pi * float(highpass_hz) / float(fs_hz))
-    b0, p = 1.0 / (1.0 + K), (1.0 - K) / (1.0 + K)
-    g = b0 * np.diff(x, axis=-1, prepend=0.0)
-    n = g.shape[-1]
-    if n == 0 or p == 0.0:
+    n = x.shape[-1]
+    if n == 0:
+        return x.copy()
+    b0, p, L, up, down = _highpass_terms(float(highpass_hz), float(fs_hz), n)
+    g = np.diff(x, axis=-1, prepend=0.0)
+    g *= b0
+    if p == 0.0:
         return g
-    L = int(max(1, min(4096, math.log(1e3) / -math.log(abs(p)))))
     nb = -(-n // L)
+    if nb == 1:  # one block (the fits' windows): no padding, no chaining
+        return np.cumsum(g * down[:n], axis=-1) * up[:n]
     G = np.zeros(g.shape[:-1] + (nb * L,))
     G[..., :n] = g
     G = G.reshape(g.shape[:-1] + (nb, L))
-    j = np.arange(L)
-    local = np.cumsum(G * p ** -j, axis=-1) * p ** j  # each block from a zero state
+    local = np.cumsum(G * down, axis=-1) * up  # each block from a zero state
     carry = np.zeros(g.shape[:-1] + (nb,))  # the output just before each block
+    pL = p ** L
     for b in range(1, nb):
-        carry[..., b] = local[..., b - 1, -1] + p ** L * carry[..., b - 1]
-    y = local + carry[..., None] * p ** (j + 1)
+        carry[..., b] = local[..., b - 1, -1] + pL * carry[..., b - 1]
+    y = local + carry[..., None] * (up * p)
     return y.reshape(g.shape[:-1] + (nb * L,))[..., :n]
+
+
+@functools.lru_cache(maxsize=64)
+def _highpass_terms(highpass_hz, fs_hz, n):
+    """Coefficients of :func:`highpass`, its block length and the powers ``p^j``, ``p^-j`` (cached)."""
+    K = math.tan(math.pi * highpass_hz / fs_hz)
+    b0, p = 1.0 / (1.0 + K), (1.0 - K) / (1.0 + K)
+    L = int(max(1, min(4096, n, math.log(1e3) / -math.log(abs(p)) if 0 < abs(p) < 1 else 4096)))
+    j = np.arange(L)
+    up = p ** j if p else np.zeros(L)
+    down = p ** -j.astype(float) if p else np.zeros(L)
+    for arr in (up, down):
+        arr.flags.writeable = False
+    return b0, p, L, up, down
 
 
 def sensor_chain(specific_force_m_per_s2, fs_hz, highpass_hz):

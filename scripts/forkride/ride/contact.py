@@ -316,7 +316,8 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
             - rdp[:, :, k0:k0 + Lc + 1]  # (R, m, Lc + 1)
         jumps = np.any(jump != 0, axis=1)  # (R, Lc + 1)
         f_c = np.empty((B, m, Lc))
-        on_c = np.empty((B, m, Lc), dtype=bool)
+        on_c = np.ones((B, m, Lc), dtype=bool)  # all on until a segment says otherwise
+        first_round = True
         st = np.zeros(B, dtype=np.int64)
         pend = ridx
         while pend.size:
@@ -362,8 +363,9 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
                 e = np.where(bad.any(axis=1), bad.argmax(axis=1), Lj)  # first inconsistent sample (rel.)
                 # outputs at the samples of this segment (later segments overwrite from their start)
                 vals = [(acc, k0, Y[:, 2 * m:2 * m + p, :Lj - 1]),
-                        (f_c, 0, fR[:, :, :Lj - 1] if on_grp else np.where(sg[:, :, None], fR[:, :, :Lj - 1], 0.0)),
-                        (on_c, 0, np.broadcast_to(sg[:, :, None], (idx.size, m, Lj - 1)))]
+                        (f_c, 0, fR[:, :, :Lj - 1] if on_grp else np.where(sg[:, :, None], fR[:, :, :Lj - 1], 0.0))]
+                if not (on_grp and first_round):  # (on_c starts all on)
+                    vals.append((on_c, 0, np.broadcast_to(sg[:, :, None], (idx.size, m, Lj - 1))))
                 if keep_states:
                     vals += [(qs, k0, Y[:, 2 * m + p:2 * m + p + n, :Lj - 1]), (qds, k0, Y[:, 2 * m + p + n:, :Lj - 1])]
                 write_segment(vals, idx, s0 - j0, j0, Lc, B)
@@ -394,6 +396,7 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
                 st[idx] = np.where(done, Lc, j0 + e)
                 nxt.append(idx[st[idx] < Lc])
             pend = np.concatenate(nxt) if nxt else np.zeros(0, dtype=np.int64)
+            first_round = False
         # the chunk's summaries over each run's window, and its histories
         kk = k0 + np.arange(Lc)
         inside = (kk >= win[:, :1]) & (kk < win[:, 1:])  # (B, Lc)

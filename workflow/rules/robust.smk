@@ -12,6 +12,8 @@ rule robust:
         "logs/robust/{supplier}.log",
     benchmark:
         "results/benchmarks/robust/{supplier}.tsv"
+    # the longest jobs of a run: started first, the short ones fill the cores around them
+    priority: 10
     group:
         "supplier"
     conda:
@@ -35,6 +37,7 @@ rule robust_map:
         "logs/robust_map.log",
     benchmark:
         "results/benchmarks/robust_map.tsv"
+    priority: 10
     group:
         "summary"
     conda:

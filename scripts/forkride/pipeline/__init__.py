@@ -1,8 +1,10 @@
 """Workflow glue: one function per Snakemake job and the records they exchange.
 
 - :mod:`forkride.pipeline.manifest`    supplier discovery and manifest validation
+- :mod:`forkride.pipeline.safe_yaml`   the bounded, plain-YAML loader of the manifests
 - :mod:`forkride.pipeline.stages`      the stages (fit a tire position, ride a load case)
 - :mod:`forkride.pipeline.quality`     plausibility flags
 - :mod:`forkride.pipeline.provenance`  hashes, versions, configuration
-- :mod:`forkride.pipeline.jsonio`      deterministic JSON and CSV writing
+- :mod:`forkride.pipeline.jsonio`      deterministic JSON and CSV writing, atomic writes
+- :mod:`forkride.pipeline.configcheck` the config's types and ranges, and --config overrides
 """

@@ -90,3 +90,26 @@ print(json.dumps(sorted(sys.modules)))
     heavy = sorted(m for m in modules if any(m == f or m.startswith(f + ".") for f in
                                              (*FORBIDDEN, "scipy.signal")))
     assert not heavy, f"the fit imports {heavy[:5]}"
+
+
+def test_a_ranking_job_runs_without_pandas_scipy_signal_or_the_plotting_stack():
+    """The ranking Monte Carlo of one supplier (a short one) in a subprocess, and what it loaded."""
+    code = f"""
+import json, sys, yaml
+sys.path.insert(0, {str(REPO / "tests")!r})
+from workflow_utils import TEST_RANKING
+from forkride.pipeline.stages import robust_supplier
+cfg = yaml.safe_load(open({str(REPO / "config.yaml")!r}))
+tires = cfg["reference_tires"]
+fits = {{p: {{"status": "reference", "reason": "", "tire": {{**tires[p], "source": "reference"}}}} for p in ("front", "rear")}}
+ranking = {{**cfg["ranking"], **TEST_RANKING}}
+rec = robust_supplier(fits, "aa", vehicle=cfg["vehicle"], ranking=ranking)
+assert rec["score"]["median_m_s2"] > 0
+print(json.dumps(sorted(sys.modules)))
+"""
+    res = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-2000:]
+    modules = set(json.loads(res.stdout.splitlines()[-1]))
+    heavy = sorted(m for m in modules if any(m == f or m.startswith(f + ".") for f in
+                                             (*FORBIDDEN, "scipy.signal", "pandas")))
+    assert not heavy, f"the ranking job imports {heavy[:5]}"

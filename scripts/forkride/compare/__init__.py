@@ -6,7 +6,14 @@
 - :mod:`forkride.compare.robust`      the Monte Carlo over the test track, P(rank), tie groups
 """
 
-from forkride.compare.table import (COLUMNS, LIST_COLUMNS, REFERENCE, comparison_rows, quality_items, ranked_scores,
-                                    verdicts)
-
 __all__ = ["COLUMNS", "LIST_COLUMNS", "REFERENCE", "comparison_rows", "quality_items", "ranked_scores", "verdicts"]
+
+
+def __getattr__(name):
+    """The table's names, imported on first use: the ranking jobs import :mod:`forkride.compare.robust`
+    without pandas."""
+    if name in __all__:
+        from forkride.compare import table
+
+        return getattr(table, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -304,3 +304,21 @@ def test_paper_method_reports_its_sensitivity_to_n():
     assert e7 < eps < e9  # fewer bounces counted -> lower restitution -> more damping
     assert out["c_n_minus_1"] == pytest.approx(eq5_damping(e7, dt, m)) and out["c_n_minus_1"] > out["c"] > out["c_n_plus_1"]
     assert out["k_n_plus_1"] == pytest.approx(eq6_stiffness(e9, dt, m))
+
+
+def test_a_drop_is_segmented_and_its_release_found_once(front, monkeypatch):
+    from forkride.identify import fit
+
+    m, k, c, rec = front
+    calls = {"find_impacts": 0, "release_time": 0}
+    for name in calls:
+        orig = getattr(fit, name)
+
+        def counted(*a, _orig=orig, _name=name, **kw):
+            calls[_name] += 1
+            return _orig(*a, **kw)
+
+        monkeypatch.setattr(fit, name, counted)
+    monkeypatch.setattr("forkride.identify.segment.release_time", fit.release_time)
+    identify.identify_record(rec, m, 0.25)
+    assert calls == {"find_impacts": 1, "release_time": 1}

@@ -128,7 +128,8 @@ def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz
         record = dataclasses.replace(record, a=a_fixed)
     impacts = find_impacts(record)
     _check_scale(src, impacts)
-    hp = free_fall_highpass_hz(record, impacts[0]["start_s"], drop_height_m)
+    t_r = release_time(record, impacts[0]["start_s"])  # once per drop: the corner and the height use it
+    hp = free_fall_highpass_hz(record, impacts[0]["start_s"], drop_height_m, release_s=t_r)
     signal_flags = plausibility.dropout_flags(repaired)
     signal_flags += plausibility.soft_clipping(record.a, record.fs, impacts)
     signal_flags += plausibility.spectral_lines(record.a, record.fs, impacts, hp if np.isfinite(hp) else 0.0)
@@ -170,7 +171,6 @@ def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz
                          + "; ".join(f"{m}: {methods[m].get('error', '')}" for m in METHODS))
     fn = _check_fn(src, rec["k"], mass_kg, rec["method"], band)
     public = [{k: v for k, v in imp.items() if k not in ("i0", "i1", "area")} for imp in impacts]
-    t_r = release_time(record, impacts[0]["start_s"])
     h_rec = None if t_r is None else 0.5 * STANDARD_GRAVITY * (impacts[0]["start_s"] - t_r) ** 2
     return {"source": src, "mass_kg": float(mass_kg), "drop_height_m": float(drop_height_m),
             "drop_height_from_record_m": h_rec,

@@ -216,18 +216,22 @@ def release_time(record, touchdown_s):
     return float(t[j])
 
 
-def free_fall_highpass_hz(record, touchdown_s, drop_height_m):
+_UNSET = object()
+
+
+def free_fall_highpass_hz(record, touchdown_s, drop_height_m, *, release_s=_UNSET):
     """High-pass corner from the reading during the first free fall, Hz (0: DC-coupled).
 
     An AC-coupled sensor released at ``t_r`` reads ``-g exp(-2 pi f_c (t - t_r))`` until the first
     touchdown (first-order coupling, settled before release); a DC-coupled one reads 0. The
     release is taken from the record (:func:`release_time`) or, if the record starts later,
     from the touchdown and the drop height, ``t_r = t_1 - sqrt(2 h / g)``. Returns NaN if the
-    free fall in the record is too short.
+    free fall in the record is too short. ``release_s``: :func:`release_time`'s result when the caller
+    has it already (None: not in the record).
     """
     g = STANDARD_GRAVITY
     t = np.asarray(record.t, dtype=float)
-    t_r = release_time(record, touchdown_s)
+    t_r = release_time(record, touchdown_s) if release_s is _UNSET else release_s
     if t_r is None:
         t_r = touchdown_s - np.sqrt(2.0 * drop_height_m / g)
     sel = (t > t_r + 2e-3) & (t < touchdown_s - 2e-3)

@@ -130,5 +130,5 @@ def test_numpy_highpass_is_scipys_first_order_butterworth(fc, fs, n):
     from scipy import signal
 
     x = np.random.default_rng(7).standard_normal((2, n)) + 9.80665
-    ref = signal.sosfilt(bounce.highpass_sos(fc, fs), x, axis=-1)
+    ref = signal.sosfilt(signal.butter(1, fc, btype="highpass", fs=fs, output="sos"), x, axis=-1)
     np.testing.assert_allclose(bounce.highpass(x, fc, fs), ref, rtol=0, atol=1e-12 * np.abs(ref).max())

@@ -81,8 +81,9 @@ def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail,
 
 
 def _batches(runs, speeds, radii, spec, L, fs):
-    """Runs in batches of at most :data:`CHUNK_RUNS`, fastest first, each as long as its slowest run."""
-    order = sorted(range(len(runs)), key=lambda n: (-speeds[runs[n][-1]], n))
+    """Runs in batches of at most :data:`CHUNK_RUNS`, each as long as its slowest run; slowest first, so the
+    first batch is the longest and its buffer serves all the others."""
+    order = sorted(range(len(runs)), key=lambda n: (speeds[runs[n][-1]], n))
     for lo in range(0, len(order), CHUNK_RUNS):
         chunk = [runs[n] for n in order[lo:lo + CHUNK_RUNS]]
         v_min = min(speeds[r[-1]] for r in chunk)

@@ -273,14 +273,8 @@ def sampled_specific_force(t_s, fs_hz, kin: DropKinematics):
     return np.diff(edges) * fs_hz + STANDARD_GRAVITY
 
 
-def highpass_sos(highpass_hz, fs_hz):
-    """First-order high-pass of an AC-coupled (CCLD/IEPE) input, as second-order sections."""
-    from scipy import signal
-    return signal.butter(1, highpass_hz, btype="highpass", fs=fs_hz, output="sos")
-
-
 def highpass(x, highpass_hz, fs_hz):
-    """The first-order high-pass of :func:`highpass_sos` applied from a zero state, along the last axis.
+    """First-order high-pass of an AC-coupled (CCLD/IEPE) input, from a zero state, along the last axis.
 
     The same filter (bilinear transform of ``s / (s + 2 pi f_c)`` with pre-warping) as
     ``scipy.signal.butter(1, ..., btype="highpass")`` run by ``lfilter``, evaluated in numpy: the

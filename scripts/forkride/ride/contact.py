@@ -72,7 +72,8 @@ from typing import Sequence
 import numpy as np
 
 from forkride.contracts import STANDARD_GRAVITY
-from forkride.ride.contact_chunk import CHUNK, Modal, propagate_general, propagate_modal, write_segment
+from forkride.ride.contact_chunk import (CHUNK, Modal, first_violation, propagate_general, propagate_modal,
+                                         write_segment)
 from forkride.ride.contact_events import System, config_index, event_step
 
 G = STANDARD_GRAVITY  # m/s^2, for the static tire loads of :func:`from_halfcar`
@@ -345,22 +346,8 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
                     j0, X, Y = propagate_general(sysm, idx, ci, s0, x[idx], U, road_of(idx), Lc, keep_states)
                 Lj = Lc + 1 - j0
                 kd, fR = Y[:, :m], Y[:, m:2 * m]
-                # consistency of the configuration: g = min(k d, k d + c d') > 0 exactly where on, at each
-                # sample's right limit (r' of the next interval) and left limit (r' of the previous one)
-                if on_grp:
-                    badR = (np.minimum(kd, fR) <= 0).any(axis=1)  # (S, Lj)
-                else:
-                    badR = ((np.minimum(kd, fR) > 0) != sg[:, :, None]).any(axis=1)
-                badL = badR.copy()
-                ii, jj = np.nonzero(jumps[np.zeros(idx.size, dtype=np.int64) if R == 1 else road[idx], j0:])
-                if ii.size:  # the left limits differ from the right ones only where the slope jumps
-                    fL = fR[ii, :, jj] + sysm.c[idx[ii]] * jump[0 if R == 1 else road[idx[ii]], :, j0 + jj]
-                    badL[ii, jj] = ((np.minimum(kd[ii, :, jj], fL) > 0) != sg[ii]).any(axis=1)
-                badR[:, -1] = False
-                jr = np.arange(Lj)
-                rel = (s0 - j0)[:, None]
-                bad = (badL | badR) & (jr[None] > rel)
-                e = np.where(bad.any(axis=1), bad.argmax(axis=1), Lj)  # first inconsistent sample (rel.)
+                rows = np.zeros(idx.size, dtype=np.int64) if R == 1 else road[idx]
+                e, badL = first_violation(kd, fR, sg, on_grp, s0 - j0, jumps, jump, rows, j0, sysm.c[idx])
                 # outputs at the samples of this segment (later segments overwrite from their start)
                 vals = [(acc, k0, Y[:, 2 * m:2 * m + p, :Lj - 1]),
                         (f_c, 0, fR[:, :, :Lj - 1] if on_grp else np.where(sg[:, :, None], fR[:, :, :Lj - 1], 0.0))]

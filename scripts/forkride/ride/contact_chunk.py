@@ -155,6 +155,50 @@ def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     return j0, X, Y
 
 
+def first_violation(kd, fR, sg, all_on, rel, jumps, jump, rows, j0, c):
+    """First sample at which a group's configurations stop holding, relative to the propagation start.
+
+    The configuration holds where ``g = min(k d, k d + c d') > 0`` exactly for the contacts that are on,
+    at each sample's right limit (``r'`` of the next interval; not checked at the chunk's last sample)
+    and left limit (``r'`` of the previous interval, which differs only where the slope jumps).
+
+    Parameters
+    ----------
+    kd, fR : ndarray, shape (S, m, Lj)
+        ``k d`` and the candidate force with the right slope, from the propagation start to the chunk end.
+    sg : ndarray of bool, shape (S, m)
+        Each run's configuration; ``all_on``: every run has every contact on.
+    rel : ndarray of int, shape (S,)
+        Each run's own start, relative (samples up to it are not checked).
+    jumps, jump : ndarray, shapes (R, Lc + 1) and (R, m, Lc + 1)
+        Where each floor's slope jumps in the chunk, and the jump (left minus right slope).
+    rows, j0 : ndarray of int, shape (S,), and int
+        Each run's floor, and the chunk sample the propagation started at.
+    c : ndarray, shape (S, m)
+        Tire damping.
+
+    Returns
+    -------
+    e : ndarray of int, shape (S,)
+        First inconsistent sample (``Lj``: none).
+    bad_left : ndarray of bool, shape (S, Lj)
+        Inconsistent at the left limit (a switch inside the step before the sample).
+    """
+    if all_on:
+        bad_right = (np.minimum(kd, fR) <= 0).any(axis=1)  # (S, Lj)
+    else:
+        bad_right = ((np.minimum(kd, fR) > 0) != sg[:, :, None]).any(axis=1)
+    bad_left = bad_right.copy()
+    ii, jj = np.nonzero(jumps[rows, j0:])
+    if ii.size:
+        fL = fR[ii, :, jj] + c[ii] * jump[rows[ii], :, j0 + jj]
+        bad_left[ii, jj] = ((np.minimum(kd[ii, :, jj], fL) > 0) != sg[ii]).any(axis=1)
+    bad_right[:, -1] = False
+    Lj = kd.shape[2]
+    bad = (bad_left | bad_right) & (np.arange(Lj)[None] > rel[:, None])
+    return np.where(bad.any(axis=1), bad.argmax(axis=1), Lj), bad_left
+
+
 def write_segment(vals, idx, rel, j0, Lc, B):
     """Write a segment's outputs (arrays with their sample offsets) for the runs idx from their starts."""
     late = np.flatnonzero(rel > 0)

@@ -24,6 +24,7 @@ if os.path.isdir(os.path.join(FORKRIDE_SCRIPTS, "forkride")):
 
 
 from forkride.pipeline.configcheck import config_problem, type_overrides
+from forkride.study import Study
 
 
 configfile: "config.yaml"
@@ -47,6 +48,13 @@ except Exception as _exc:
         ),
     )
     raise WorkflowError(_problem or str(_exc)) from None
+# The study, typed, built once from the validated config. Its sections reach the jobs as rule params in
+# their plain form (as_dict): Snakemake compares plain values between runs to find the jobs a config
+# change re-runs, and the stages read them back into the typed sections.
+try:
+    STUDY = Study.from_config(config)
+except ValueError as _exc:
+    raise WorkflowError(f"config: {_exc}") from None
 
 
 report: "workflow/report/workflow.rst"

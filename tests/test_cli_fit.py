@@ -72,3 +72,22 @@ def test_console_script_subprocess(rear_csv, tmp_path):
                          capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and bad.stdout == ""
     assert bad.stderr.strip().count("\n") == 0 and "empty" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_fit_takes_the_identification_limits_of_its_config(rear_csv, tmp_path, capsys):
+    """--config's protocol reaches the fit itself, not only the flags: a band that excludes the
+    tire's 36 Hz (sqrt(k/m) / 2 pi of paper Table 1's rear tire) refuses it."""
+    import yaml
+
+    config = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text(encoding="utf-8"))
+    config["protocol"]["natural_frequency_band_hz"] = [5.0, 20.0]
+    path = tmp_path / "narrow.yaml"
+    path.write_text(yaml.safe_dump(config), encoding="utf-8")
+    assert main(["fit", str(rear_csv), "--mass", "30", "--drop-height", "0.25", "--config", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and str(rear_csv) in err and "20" in err, err
+    config["protocol"].pop("max_nrmse")
+    path.write_text(yaml.safe_dump(config), encoding="utf-8")
+    assert main(["fit", str(rear_csv), "--mass", "30", "--drop-height", "0.25", "--config", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "protocol.max_nrmse' is missing" in err, err

@@ -9,7 +9,8 @@ from forkride.pipeline.quality import fit_flags
 
 PROTOCOL = {"drop_height_m": 0.25, "drop_height_tolerance_m": 0.05, "mass_tolerance_rel": 0.25,
             "sanity_band_hz": [15.0, 60.0], "max_ci_rel": 0.10, "max_repeat_spread_rel": 0.10,
-            "max_nrmse": 0.15, "max_method_disagreement_rel": 0.15}
+            "max_nrmse": 0.15, "max_method_disagreement_rel": 0.15,
+            "natural_frequency_band_hz": [5.0, 200.0]}
 
 
 def _tire(k, c=2000.0, source="fitted"):

@@ -164,8 +164,3 @@ def test_long_titles_are_shrunk_or_wrapped_not_clipped(tmp_path, ride_frames):
     lines = ["".join(el.itertext()) for el in drawn]
     assert any("supplier-name" in t and "kg load" not in t for t in lines)
     assert any("kg load" in t and "supplier-name" not in t for t in lines)
-
-
-def test_case_order_is_by_body_mass_not_by_key_order():
-    cases = {"loaded": {"body_mass_kg": 4850.0}, "unloaded": {"body_mass_kg": 3720.0}}
-    assert style.case_order(cases) == ["unloaded", "loaded"]

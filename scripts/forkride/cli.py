@@ -113,8 +113,11 @@ def _find(given, *names) -> Path:
     raise InputError("/".join(names), "file", "not found here nor in the project; give it (--config/--schema)")
 
 
-def _load_config(path) -> dict:
+def _load_config(path):
+    """The study's ``protocol`` and ``reference_tires`` (typed) from the configuration file ``path``."""
     import yaml
+
+    from forkride.study import Protocol, ReferenceTires
 
     src = str(path)
     try:
@@ -125,7 +128,10 @@ def _load_config(path) -> dict:
         raise InputError(src, "YAML", f"not a readable configuration ({type(exc).__name__})") from None
     if not isinstance(data, dict) or "protocol" not in data or "reference_tires" not in data:
         raise InputError(src, "protocol", "the configuration has no protocol and reference_tires sections")
-    return data
+    try:
+        return Protocol.coerce(data["protocol"]), ReferenceTires.coerce(data["reference_tires"])
+    except ValueError as exc:
+        raise InputError(src, "protocol", str(exc)) from None
 
 
 def with_units(obj):
@@ -165,14 +171,16 @@ def run_fit(args) -> tuple[int, str]:
     from forkride.exports import readers
     from forkride.pipeline.quality import fit_flags
 
-    config = _load_config(_find(args.config, "config.yaml"))
-    refs = config["reference_tires"]
-    position = args.position or min(("front", "rear"), key=lambda p: abs(float(refs[p]["mass_kg"]) - args.mass))
+    protocol, refs = _load_config(_find(args.config, "config.yaml"))
+    position = args.position or min(("front", "rear"), key=lambda p: abs(refs.at(p).mass_kg - args.mass))
     records, drops, errors = [], [], []
     for f in args.files:
         try:
             rec = readers.read(f, fs_hz=args.fs, units=args.units, channel=args.channel)
-            result = identify.identify_record(rec, mass_kg=args.mass, drop_height_m=args.drop_height)
+            result = identify.identify_record(
+                rec, mass_kg=args.mass, drop_height_m=args.drop_height,
+                natural_frequency_band_hz=protocol.natural_frequency_band_hz, max_nrmse=protocol.max_nrmse,
+                max_ci_rel=protocol.max_ci_rel)
         except InputError as exc:
             errors.append(exc)
             continue
@@ -187,8 +195,8 @@ def run_fit(args) -> tuple[int, str]:
     rec_kc = combined["recommended"]
     tire = {"k_n_per_m": float(rec_kc["k"]), "c_n_s_per_m": float(rec_kc["c"]), "mass_kg": args.mass}
     spec = {"mass_kg": args.mass, "drop_height_m": args.drop_height}
-    flags = fit_flags(tire=tire, spec=spec, combined=combined, drops=drops, protocol=config["protocol"],
-                      reference_mass_kg=float(refs[position]["mass_kg"]))
+    flags = fit_flags(tire=tire, spec=spec, combined=combined, drops=drops, protocol=protocol,
+                      reference_mass_kg=refs.at(position).mass_kg)
     val = identify.validation_trace(records[0], args.mass, args.drop_height, tire["k_n_per_m"], tire["c_n_s_per_m"],
                                     analysis=drops[0]["result"])
     if args.plot:
@@ -210,7 +218,7 @@ def run_fit(args) -> tuple[int, str]:
             parts.append(f"combined  {len(drops)} drops: k = {tire['k_n_per_m'] / 1e6:.4f} MN/m, "
                          f"c = {tire['c_n_s_per_m'] / 1e3:.4f} kN s/m ({rec_kc.get('method', '')})")
         parts.append(f"checks    protocol of the configuration, {position} reference wheel "
-                     f"{float(refs[position]['mass_kg']):g} kg")
+                     f"{refs.at(position).mass_kg:g} kg")
         parts.append(f"verdict   {verdict}")
         parts += [f"flag      {fl['code']}: {fl['message']}" for fl in flags]
         text = "\n".join(parts) + "\n"
@@ -231,16 +239,16 @@ def run_check(args) -> tuple[int, str]:
     manifest = load_manifest(folder, schema, max_file_bytes=max_bytes)
     protocol = None
     try:
-        protocol = _load_config(_find(args.config, "config.yaml"))["protocol"]
+        protocol = _load_config(_find(args.config, "config.yaml"))[0]
     except InputError:
         if args.config is not None:
             raise
     rows = []
     for pos, spec in sorted(manifest.positions.items()):
         pos_warn = []
-        if protocol and abs(spec.drop_height_m - protocol["drop_height_m"]) > protocol["drop_height_tolerance_m"]:
+        if protocol and abs(spec.drop_height_m - protocol.drop_height_m) > protocol.drop_height_tolerance_m:
             pos_warn.append(f"drop height {spec.drop_height_m:g} m departs from the protocol "
-                            f"{protocol['drop_height_m']:g} m")
+                            f"{protocol.drop_height_m:g} m")
         for f in spec.files:
             row = {"position": pos, "file": f.name, "format": "", "channel": "", "fs_hz": None, "duration_s": None,
                    "unit": "", "verdict": "", "reason": ""}

@@ -2,15 +2,14 @@
 
 from pathlib import Path
 
-from forkride.report import figures, style
+from forkride.report import figures
 from forkride.pipeline.jsonio import read_json, read_table
 from forkride.pipeline.stages import configure_logging
 
 
 configure_logging(snakemake.log[0])
 inp, out, p = snakemake.input, snakemake.output, snakemake.params
-load_cases = p.load_cases
-cases = [c for c in style.case_order(load_cases) if c in set(snakemake.params.cases)]
+cases = list(p.cases)  # in report order
 spectra = {case: {} for case in cases}
 for f in inp.spectra:
     path = Path(f)
@@ -24,5 +23,5 @@ for f in out.overlays:
 figures.comparison_figures(
     comparison=read_table(inp.comparison), parametric=read_json(inp.parametric),
     stiffness=read_table(inp.stiffness), damping=read_table(inp.damping), spectra=spectra, outputs=outputs,
-    case_labels={c: load_cases[c].get("label", c) for c in cases},
+    case_labels={c: p.case_labels[c] for c in cases},  # in report order
     band_hz=tuple(p.band_hz))

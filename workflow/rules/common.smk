@@ -37,11 +37,12 @@ def workflow_file(rel):
     return workflow.source_path(rel)
 
 
-RAW = Path(config.get("raw_data", "raw_data"))
+RAW = Path(STUDY.raw_data)
 SUPPLIER_SCHEMA = workflow_file("../schemas/supplier.schema.yaml")
-MAX_FILE_BYTES = int(config.get("max_file_mb", 64) * 2**20)
-STRICT = bool(config.get("strict", False))
-CASES = sorted(config["vehicle"]["load_cases"])
+MAX_FILE_BYTES = STUDY.max_file_bytes
+STRICT = STUDY.strict
+CASES = STUDY.vehicle.case_ids
+CASE_LABELS = {c: lc.label for c, lc in STUDY.vehicle.load_cases.items()}
 REFERENCE = contracts.REFERENCE  # the paper's Table 1 tires as a pseudo-supplier
 SUPPLIER_ID = SUPPLIER_ID_PATTERN
 

@@ -32,9 +32,9 @@ rule compare:
         "../envs/forkride.yaml"
     params:
         refused_folders=REFUSED_FOLDERS,
-        reference_name=config["reference_tires"]["manufacturer"],
-        case_labels={c: v["label"] for c, v in config["vehicle"]["load_cases"].items()},
-        tie_probability=config["ranking"]["tie_probability"],
+        reference_name=STUDY.reference_tires.manufacturer,
+        case_labels=CASE_LABELS,
+        tie_probability=STUDY.ranking.tie_probability,
         cases=CASES,
     script:
         "../../scripts/rules/compare.py"
@@ -103,8 +103,8 @@ rule figures:
         mem_mb=1000,
         runtime=10,
     params:
-        cases=CASES,
-        load_cases=config["vehicle"]["load_cases"],
-        band_hz=config["analysis"]["comfort_band_hz"],
+        cases=STUDY.vehicle.report_order,
+        case_labels=CASE_LABELS,
+        band_hz=list(STUDY.analysis.comfort_band_hz),
     script:
         "../../scripts/rules/figures.py"

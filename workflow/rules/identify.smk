@@ -43,8 +43,8 @@ rule fit_tire:
         mem_mb=1000,
         runtime=10,
     params:
-        reference_tires=config["reference_tires"],
-        protocol=config["protocol"],
+        reference_tires=STUDY.reference_tires.as_dict(),
+        protocol=STUDY.protocol.as_dict(),
         max_file_bytes=MAX_FILE_BYTES,
         strict=STRICT,
     script:

@@ -56,6 +56,6 @@ rule report:
         mem_mb=2000,
         runtime=10,
     params:
-        config=config,
+        config=STUDY.as_dict(),
     script:
         "../../scripts/rules/render_report.py"

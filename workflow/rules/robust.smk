@@ -23,9 +23,9 @@ rule robust:
         mem_mb=3000,
         runtime=20,
     params:
-        vehicle=config["vehicle"],
-        ranking=config["ranking"],
-        rigid=config["analysis"]["rigid_mount"],
+        vehicle=STUDY.vehicle.as_dict(),
+        ranking=STUDY.ranking.as_dict(),
+        rigid=STUDY.analysis.rigid_mount,
     script:
         "../../scripts/rules/robust.py"
 
@@ -47,11 +47,11 @@ rule robust_map:
         mem_mb=3000,
         runtime=20,
     params:
-        vehicle=config["vehicle"],
-        reference_tires=config["reference_tires"],
-        ranking=config["ranking"],
-        parametric=config["parametric"],
-        rigid=config["analysis"]["rigid_mount"],
+        vehicle=STUDY.vehicle.as_dict(),
+        reference_tires=STUDY.reference_tires.as_dict(),
+        ranking=STUDY.ranking.as_dict(),
+        parametric=STUDY.parametric.as_dict(),
+        rigid=STUDY.analysis.rigid_mount,
     script:
         "../../scripts/rules/robust_map.py"
 
@@ -92,6 +92,6 @@ rule robust_figures:
         runtime=10,
     params:
         cases=CASES,
-        case_labels={c: v["label"] for c, v in config["vehicle"]["load_cases"].items()},
+        case_labels=CASE_LABELS,
     script:
         "../../scripts/rules/robust_figures.py"

@@ -12,7 +12,7 @@ rule reference_fit:
     conda:
         "../envs/forkride.yaml"
     params:
-        reference_tires=config["reference_tires"],
+        reference_tires=STUDY.reference_tires.as_dict(),
     script:
         "../../scripts/rules/reference_fit.py"
 
@@ -40,9 +40,9 @@ rule ride:
         mem_mb=1000,
         runtime=10,
     params:
-        vehicle=config["vehicle"],
-        road=config["road"],
-        analysis=config["analysis"],
+        vehicle=STUDY.vehicle.as_dict(),
+        road=STUDY.road.as_dict(),
+        analysis=STUDY.analysis.as_dict(),
     script:
         "../../scripts/rules/ride.py"
 
@@ -104,8 +104,8 @@ rule supplier_figures:
         supplier=lambda wc: wc.supplier,
         positions=POSITIONS,
         cases=CASES,
-        case_labels={c: v["label"] for c, v in config["vehicle"]["load_cases"].items()},
-        band_hz=config["analysis"]["comfort_band_hz"],
+        case_labels=CASE_LABELS,
+        band_hz=list(STUDY.analysis.comfort_band_hz),
     script:
         "../../scripts/rules/supplier_figures.py"
 
@@ -138,8 +138,8 @@ rule reference_figures:
         supplier=REFERENCE,
         positions=[],
         cases=CASES,
-        case_labels={c: v["label"] for c, v in config["vehicle"]["load_cases"].items()},
-        band_hz=config["analysis"]["comfort_band_hz"],
+        case_labels=CASE_LABELS,
+        band_hz=list(STUDY.analysis.comfort_band_hz),
     script:
         "../../scripts/rules/supplier_figures.py"
 
@@ -162,10 +162,10 @@ rule parametric:
         mem_mb=2000,
         runtime=10,
     params:
-        vehicle=config["vehicle"],
-        reference_tires=config["reference_tires"],
-        road=config["road"],
-        analysis=config["analysis"],
-        parametric=config["parametric"],
+        vehicle=STUDY.vehicle.as_dict(),
+        reference_tires=STUDY.reference_tires.as_dict(),
+        road=STUDY.road.as_dict(),
+        analysis=STUDY.analysis.as_dict(),
+        parametric=STUDY.parametric.as_dict(),
     script:
         "../../scripts/rules/parametric.py"

@@ -14,14 +14,6 @@ from forkride.ride import halfcar
 from forkride.ride.solvers import harmonic_solve
 
 
-def check_factors(name, factors) -> np.ndarray:
-    """Sweep factors as an array; ValueError naming ``name`` unless all are finite and > 0."""
-    f = np.asarray(factors, dtype=float)
-    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
-        raise ValueError(f"The parameter '{name}' must be a non-empty list of numbers > 0, got {factors!r}.")
-    return f
-
-
 def scaled_tires(p: halfcar.HalfCarParams, k_factor: float = 1.0, c_factor: float = 1.0):
     """Both tires' stiffness and/or damping scaled by one factor (paper section 4: "for both the front
     and the rear tires")."""
@@ -176,19 +168,19 @@ def _sweep(p, rd, t, solver, factors, kind, rigid):
     return pd.DataFrame(cols), pd.DataFrame(rows)
 
 
-def parametric_study(vehicle: dict, front: dict, rear: dict, road: dict, analysis: dict,
-                     parametric_cfg: dict, load_case: str = "unloaded") -> dict:
+def parametric_study(vehicle, front: dict, rear: dict, road, analysis, parametric,
+                     load_case: str = "unloaded") -> dict:
     """The paper's tire stiffness and damping sweeps (section 4, Figs 12-13) and a k x c comfort map.
 
     Parameters
     ----------
-    vehicle, road, analysis : dict
-        Config sections, as for :func:`forkride.ride.paper.simulate`.
+    vehicle, road, analysis : forkride.study.Vehicle, Road, Analysis (or their config.yaml mappings)
+        Sections of the study, as for :func:`forkride.ride.paper.simulate`.
     front, rear : dict
         The tires the sweeps start from.
-    parametric_cfg : dict
-        The ``parametric`` config section: ``stiffness_factors``, ``damping_factors``, ``map_points``,
-        ``map_k_range_n_per_m``, ``map_c_range_n_s_per_m``.
+    parametric : forkride.study.Parametric (or its mapping)
+        ``stiffness_factors``, ``damping_factors``, ``map_points``, ``map_k_range_n_per_m``,
+        ``map_c_range_n_s_per_m``.
     load_case : str
         The paper studies the unloaded truck.
 
@@ -202,29 +194,17 @@ def parametric_study(vehicle: dict, front: dict, rear: dict, road: dict, analysi
         ``a_w_m_s2`` seat grid (nk, nc).
     """
     from forkride.ride import road as road_mod
-    from forkride.ride.paper import Settings, check_road
+    from forkride.study import Analysis, Parametric, Road
 
-    s = Settings.from_config(analysis)
-    check_road(road)
+    s, road, par = Analysis.coerce(analysis), Road.coerce(road), Parametric.coerce(parametric)
     p = halfcar.params_from_config(vehicle, load_case, front, rear)
     rd = road_mod.from_config(road, p.wheelbase_m, front, rear)
-    t = np.arange(s.n) / s.fs
-    kf = check_factors("parametric.stiffness_factors", parametric_cfg["stiffness_factors"])
-    cf = check_factors("parametric.damping_factors", parametric_cfg["damping_factors"])
-    n = int(parametric_cfg["map_points"])
-    if n < 2:
-        raise ValueError(f"The parameter 'parametric.map_points' must be an integer >= 2, got {n!r}.")
-    klo, khi = (float(v) for v in parametric_cfg["map_k_range_n_per_m"])
-    clo, chi = (float(v) for v in parametric_cfg["map_c_range_n_s_per_m"])
-    if not 0 < klo < khi:
-        raise ValueError(f"The parameter 'parametric.map_k_range_n_per_m' must satisfy 0 < lo < hi, "
-                         f"got {[klo, khi]}.")
-    if not 0 <= clo < chi:
-        raise ValueError(f"The parameter 'parametric.map_c_range_n_s_per_m' must satisfy 0 <= lo < hi, "
-                         f"got {[clo, chi]}.")
-    ks, ksum = _sweep(p, rd, t, s.solver, kf, "k", s.rigid)
-    cs, csum = _sweep(p, rd, t, s.solver, cf, "c", s.rigid)
-    kc = kc_map(p, rd, np.linspace(klo, khi, n), np.linspace(clo, chi, n), rigid=s.rigid)
+    t = np.arange(s.n) / s.fs_hz
+    kf, cf = np.asarray(par.stiffness_factors), np.asarray(par.damping_factors)
+    (klo, khi), (clo, chi), n = par.map_k_range_n_per_m, par.map_c_range_n_s_per_m, par.map_points
+    ks, ksum = _sweep(p, rd, t, s.solver, kf, "k", s.rigid_mount)
+    cs, csum = _sweep(p, rd, t, s.solver, cf, "c", s.rigid_mount)
+    kc = kc_map(p, rd, np.linspace(klo, khi, n), np.linspace(clo, chi, n), rigid=s.rigid_mount)
     kc["load_case"] = load_case
     return {"stiffness_sweep": ks, "damping_sweep": cs, "stiffness_summary": ksum,
             "damping_summary": csum, "kc_map": kc}

@@ -19,6 +19,7 @@ import numpy as np
 
 from forkride.ride import halfcar, track
 from forkride.evaluate.batch import BLOCK_RECORDS, apply_weighting_batch, windowed_metrics
+from forkride.study import Ranking, Vehicle
 
 #: Runs simulated together (bounds memory: the seat and body accelerations, 16 bytes per run and sample,
 #: 0.24 GB at 1,000 runs of 15 s at 1 kHz, plus the solver's per-chunk arrays).
@@ -39,7 +40,7 @@ def draw_factors(sigmas: dict, draws: int, rng: np.random.Generator) -> dict:
     return out
 
 
-def _params(vehicle: dict, case: str, front: dict, rear: dict, f: dict, i: int | None):
+def _params(vehicle: Vehicle, case: str, front: dict, rear: dict, f: dict, i: int | None):
     def scaled(tire, pos):
         if i is None:
             return tire
@@ -90,8 +91,8 @@ def _batches(runs, speeds, radii, spec, L, fs):
         yield chunk, int(np.ceil(track.duration_s(spec, v_min, L, radii) * fs)) + 1
 
 
-def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, vehicle: dict,
-                      ranking: dict, rigid: bool = False) -> dict:
+def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, vehicle, ranking,
+                      rigid: bool = False) -> dict:
     """Monte Carlo of one supplier's tires over the test track at every speed and load case.
 
     Parameters
@@ -101,10 +102,10 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
         Tires ``{"k_n_per_m", "c_n_s_per_m", "mass_kg", "diameter_m"}``.
     sigmas : dict
         ``{"front": {...}, "rear": {...}}`` from :func:`forkride.compare.uncertainty.tire_uncertainty`.
-    vehicle : dict
-        The ``vehicle`` config section.
-    ranking : dict
-        The ``ranking`` config section (``track``, ``speeds_m_per_s``, ``fs_hz``, ``draws``, ``seed``).
+    vehicle : forkride.study.Vehicle (or its config.yaml mapping)
+        The study's ``vehicle`` section.
+    ranking : forkride.study.Ranking (or its mapping)
+        The study's ``ranking`` section (``track``, ``speeds_m_per_s``, ``fs_hz``, ``draws``, ``seed``).
 
     Returns
     -------
@@ -113,23 +114,23 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
         ``draws`` (``a_w_seat_m_s2``: draws x speeds, ``lift_off_fraction``: draws x speeds);
         ``score``: per-draw median seat a_w over speeds and load cases.
     """
-    spec = track.from_config(ranking["track"])
-    speeds = np.asarray(ranking["speeds_m_per_s"], dtype=float)
-    fs = float(ranking["fs_hz"])
-    D = int(ranking["draws"])
-    rng = np.random.default_rng(supplier_seed(int(ranking["seed"]), supplier))
+    vehicle, ranking = Vehicle.coerce(vehicle), Ranking.coerce(ranking)
+    spec = track.from_config(ranking.track)
+    speeds = np.asarray(ranking.speeds_m_per_s, dtype=float)
+    fs, D = ranking.fs_hz, ranking.draws
+    rng = np.random.default_rng(supplier_seed(ranking.seed, supplier))
     f = draw_factors(sigmas, D, rng)
     radii = (float(front["diameter_m"]) / 2, float(rear["diameter_m"]) / 2)
     # per draw: its own track realisation (bar-spacing jitter) and floor, shared by its speeds and cases
     jitter = spec.spacing_jitter_rel > 0
     edges_d = [track.bar_edges(spec, rng) for _ in range(D)] if jitter else None
     floors_d = None
-    L = float(vehicle["wheelbase_m"])
+    L = vehicle.wheelbase_m
     if spec.floor != "none":
         x_max = track.bar_edges(spec)[-1] + spec.spacing_m * (1 + 3 * spec.spacing_jitter_rel) + L + 5.0
         floors_d = [track.iso8608_profile(x_max, spec.floor, rng) for _ in range(D)]
     nominal_edges = track.bar_edges(spec)
-    case_ids = sorted(vehicle["load_cases"])
+    case_ids = vehicle.case_ids
     # Every run of the supplier in one flat list, (case, draw or None for the identified tires, speed),
     # simulated in large batches: the solver's cost per time step is shared by the runs of a batch.
     runs = [(c, None, s) for c in case_ids for s in range(speeds.size)]
@@ -170,7 +171,7 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
     score = np.median(all_aw, axis=1)
     return {
         "supplier": supplier, "speeds_m_per_s": [float(v) for v in speeds], "draws": D,
-        "seed": int(ranking["seed"]), "fs_hz": fs, "geometry": spec.geometry, "floor": spec.floor,
+        "seed": ranking.seed, "fs_hz": fs, "geometry": spec.geometry, "floor": spec.floor,
         "track": {"bar_leading_edges_m": [float(x) for x in nominal_edges], "bar_height_m": spec.height_m,
                   "bar_width_m": spec.width_m, "run_out_s": spec.run_out_s,
                   "spacing_jitter_rel": spec.spacing_jitter_rel},
@@ -225,7 +226,7 @@ def rank_statistics(scores: dict, tie_probability: float) -> dict:
     return {"order": order, "rank_probabilities": probs, "tie_group": group, "p_better_than_next": p_next}
 
 
-def robust_kc_map(front: dict, rear: dict, *, vehicle: dict, ranking: dict, k_range, c_range, points: int,
+def robust_kc_map(front: dict, rear: dict, *, vehicle, ranking, k_range, c_range, points: int,
                   rigid: bool = False) -> dict:
     """Seat a_w of the ranking model over a grid of tire stiffness and damping (nominal track, no draws).
 
@@ -239,17 +240,18 @@ def robust_kc_map(front: dict, rear: dict, *, vehicle: dict, ranking: dict, k_ra
         ``k_n_per_m`` (nk,), ``c_n_s_per_m`` (nc,), ``a_w`` (nk, nc) score, m/s^2, ``per_case``
         (case -> (nk, nc) median over speeds), ``lift_off_fraction`` (nk, nc) mean over runs.
     """
-    spec = track.from_config(ranking["track"])
-    speeds = np.asarray(ranking["speeds_m_per_s"], dtype=float)
-    fs = float(ranking["fs_hz"])
+    vehicle, ranking = Vehicle.coerce(vehicle), Ranking.coerce(ranking)
+    spec = track.from_config(ranking.track)
+    speeds = np.asarray(ranking.speeds_m_per_s, dtype=float)
+    fs = ranking.fs_hz
     k = np.linspace(float(k_range[0]), float(k_range[1]), points)
     c = np.linspace(float(c_range[0]), float(c_range[1]), points)
     rk = rear["k_n_per_m"] / front["k_n_per_m"]
     rc = rear["c_n_s_per_m"] / front["c_n_s_per_m"] if front["c_n_s_per_m"] > 0 else 1.0
     radii = (float(front["diameter_m"]) / 2, float(rear["diameter_m"]) / 2)
-    L = float(vehicle["wheelbase_m"])
+    L = vehicle.wheelbase_m
     edges = track.bar_edges(spec)
-    case_ids = sorted(vehicle["load_cases"])
+    case_ids = vehicle.case_ids
     runs = [(cs, i, j, s) for cs in case_ids for i in range(points) for j in range(points)
             for s in range(speeds.size)]
     per_case = {cs: np.empty((points, points, speeds.size)) for cs in case_ids}

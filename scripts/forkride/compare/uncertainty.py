@@ -38,15 +38,15 @@ def _ci_rel(method_result: dict, name: str) -> float | None:
     return (ci[1] - ci[0]) / 2 / 1.96 / abs(value)
 
 
-def tire_uncertainty(fit: dict, settings: dict) -> dict:
+def tire_uncertainty(fit: dict, settings) -> dict:
     """Relative standard uncertainties of one tire position's k and c, with their parts.
 
     Parameters
     ----------
     fit : dict
         The ``results/fits/<supplier>/<position>.json`` record.
-    settings : dict
-        The ``ranking.uncertainty`` config section: ``transfer_k_rel``, ``transfer_c_rel``,
+    settings : forkride.study.Uncertainty (or its config.yaml mapping)
+        The study's ``ranking.uncertainty`` section: ``transfer_k_rel``, ``transfer_c_rel``,
         ``single_drop_repeat_k_rel``, ``single_drop_repeat_c_rel``, ``reference_k_rel``,
         ``reference_c_rel``.
 
@@ -56,12 +56,15 @@ def tire_uncertainty(fit: dict, settings: dict) -> dict:
         ``sigma_k_rel``, ``sigma_c_rel`` and ``parts``: per parameter ``fit``, ``repeat``, ``method``,
         ``transfer`` (relative), plus ``basis`` (how each part was obtained).
     """
+    from forkride.study import Uncertainty
+
+    settings = Uncertainty.coerce(settings)
     tire = fit.get("tire") or {}
     if tire.get("source") != "fitted":
         out = {"parts": {}, "basis": "paper Table 1 values: configured reference uncertainty"}
         for p in PARAMETERS:
-            out[f"sigma_{p}_rel"] = float(settings[f"reference_{p}_rel"])
-            out["parts"][p] = {"reference": float(settings[f"reference_{p}_rel"])}
+            out[f"sigma_{p}_rel"] = settings.rel(f"reference_{p}")
+            out["parts"][p] = {"reference": settings.rel(f"reference_{p}")}
         return out
     combined = fit["combined"]
     rec = combined["recommended"]
@@ -79,14 +82,14 @@ def tire_uncertainty(fit: dict, settings: dict) -> dict:
         if n >= 2:
             u_rep = float(rec[f"{p}_std"]) / value
         else:
-            u_rep = float(settings[f"single_drop_repeat_{p}_rel"])
+            u_rep = settings.rel(f"single_drop_repeat_{p}")
             if p == "k":
                 notes.append("one drop: configured repeat spread")
         a, b = (methods.get(m, {}).get(f"{p}_mean") for m in INDEPENDENT_METHODS)
         u_meth = abs(a - b) / math.sqrt(3) / value if a is not None and b is not None else 0.0
         if (a is None or b is None) and p == "k":
             notes.append("one independent method only: no method disagreement")
-        u_tr = float(settings[f"transfer_{p}_rel"])
+        u_tr = settings.rel(f"transfer_{p}")
         parts = {"fit": u_fit, "repeat": u_rep, "method": u_meth, "transfer": u_tr}
         out["parts"][p] = parts
         out[f"sigma_{p}_rel"] = math.sqrt(sum(v * v for v in parts.values()))

@@ -46,7 +46,7 @@ def evaluate(resp, load_case: str, *, frames: bool = True) -> dict:
         return {c: columns[c] for c in order} if order else dict(columns)
 
     s = resp.settings
-    fs = s.fs
+    fs = s.fs_hz
     com, seat = resp.com_acc, resp.seat_acc
     seat_w = iso2631.apply_weighting(seat, fs, "Wk")
     tf, tr = resp.tire_forces_n
@@ -68,8 +68,8 @@ def evaluate(resp, load_case: str, *, frames: bool = True) -> dict:
     third = table({"f_centre_hz": fc[keep], "seat_rms_m_s2": seat_rms[keep],
                           "seat_weighted_rms_m_s2": seat_w_rms[keep]})
 
-    iso = iso2631.evaluate(seat, fs, "Wk", exposure_hours=s.exposure_h)
-    com_iso = iso2631.evaluate(com, fs, "Wk", exposure_hours=s.exposure_h)
+    iso = iso2631.evaluate(seat, fs, "Wk", exposure_hours=s.daily_exposure_h)
+    com_iso = iso2631.evaluate(com, fs, "Wk", exposure_hours=s.daily_exposure_h)
     # Exact periodic steady-state values, independent of record length and window (Parseval per line).
     A_com = resp.line_accelerations(0.0)
     A_seat = resp.line_accelerations(resp.params.seat_offset_m)
@@ -77,14 +77,14 @@ def evaluate(resp, load_case: str, *, frames: bool = True) -> dict:
     modes = resp.modes
     metrics = {
         "load_case": load_case,
-        **_peaks("com", f, amp_com, s.peak_band),
-        **_peaks("seat", f, amp_seat, s.peak_band),
+        **_peaks("com", f, amp_com, s.peak_band_hz),
+        **_peaks("seat", f, amp_seat, s.peak_band_hz),
         "com_line_peak_hz": float(f_lines[np.argmax(np.abs(A_com))]),
         "com_line_peak_m_s2": float(np.abs(A_com).max()),
         "seat_line_peak_hz": float(f_lines[np.argmax(np.abs(A_seat))]),
         "seat_line_peak_m_s2": float(np.abs(A_seat).max()),
-        "com_comfort_band_rms_m_s2": spectra.band_rms(com, fs, s.comfort_band),
-        "seat_comfort_band_rms_m_s2": spectra.band_rms(seat, fs, s.comfort_band),
+        "com_comfort_band_rms_m_s2": spectra.band_rms(com, fs, s.comfort_band_hz),
+        "seat_comfort_band_rms_m_s2": spectra.band_rms(seat, fs, s.comfort_band_hz),
         "com_rms_m_s2": float(np.sqrt(np.mean((com - com.mean()) ** 2))),
         "seat_rms_m_s2": float(np.sqrt(np.mean((seat - seat.mean()) ** 2))),
         "com_a_w_m_s2": com_iso["a_w_m_s2"],
@@ -97,7 +97,7 @@ def evaluate(resp, load_case: str, *, frames: bool = True) -> dict:
         "comfort_reaction": iso["comfort_reaction"],
         "comfort_reactions": iso["comfort_reactions"],
         "a8_m_s2": iso["a8_m_s2"],
-        "daily_exposure_h": s.exposure_h,
+        "daily_exposure_h": s.daily_exposure_h,
         "hours_to_action_value": iso["hours_to_action_value"],
         "hours_to_limit_value": iso["hours_to_limit_value"],
         "min_tire_force_front_n": float(tf.min()),

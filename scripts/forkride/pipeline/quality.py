@@ -20,7 +20,7 @@ def _flag(code: str, message: str) -> dict:
     return {"code": code, "message": message}
 
 
-def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], protocol: dict,
+def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], protocol,
               reference_mass_kg: float) -> list[dict]:
     """Plausibility flags for one supplier's tire position.
 
@@ -34,8 +34,8 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
         :func:`forkride.identify.combine_drops` output.
     drops : list of dict
         Accepted drops, each with ``result`` from :func:`forkride.identify.identify_record`.
-    protocol : dict
-        config.yaml ``protocol``.
+    protocol : forkride.study.Protocol (or its config.yaml mapping)
+        The study's ``protocol`` section.
     reference_mass_kg : float
         The reference wheel mass of this position (paper Table 1), for the mass check.
 
@@ -45,23 +45,26 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
         ``{"code", "message"}``; flags of one drop's signal (:mod:`forkride.identify.plausibility`)
         add ``item``, the drop's path.
     """
+    from forkride.study import Protocol
+
+    protocol = Protocol.coerce(protocol)
     flags = []
     fn = math.sqrt(tire["k_n_per_m"] / tire["mass_kg"]) / (2 * math.pi)
-    lo, hi = protocol["sanity_band_hz"]
+    lo, hi = protocol.sanity_band_hz
     if not lo <= fn <= hi:
         flags.append(_flag("natural_frequency",
                            f"natural frequency sqrt(k/m)/2pi = {fn:.1f} Hz outside the sanity band "
                            f"{lo:g}-{hi:g} Hz: check units, sensitivity and filtering"))
-    h, h0, dh = spec["drop_height_m"], protocol["drop_height_m"], protocol["drop_height_tolerance_m"]
+    h, h0, dh = spec["drop_height_m"], protocol.drop_height_m, protocol.drop_height_tolerance_m
     if abs(h - h0) > dh:
         flags.append(_flag("drop_height", f"drop height {h:.3f} m departs from the protocol {h0:.3f} m "
                                           f"by more than {dh:.3f} m"))
-    m, tol = spec["mass_kg"], protocol["mass_tolerance_rel"]
+    m, tol = spec["mass_kg"], protocol.mass_tolerance_rel
     if abs(m - reference_mass_kg) > tol * reference_mass_kg:
         flags.append(_flag("mass", f"tested mass {m:.1f} kg departs from the reference wheel "
                                    f"{reference_mass_kg:.1f} kg by more than {tol:.0%}"))
-    max_ci = protocol["max_ci_rel"]
-    max_nrmse = protocol["max_nrmse"]
+    max_ci = protocol.max_ci_rel
+    max_nrmse = protocol.max_nrmse
     for drop in drops:
         wf = drop["result"]["methods"].get("waveform") or {}
         name = drop["path"]
@@ -80,8 +83,8 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
         flags += [{**_flag(f["code"], f"{name}: {f['message']}"), "item": name}
                   for f in drop["result"].get("signal_flags") or []]
         flags += [_flag(f["code"], f"{name}: {f['message']}")
-                  for f in method_disagreement(drop["result"]["methods"], protocol["max_method_disagreement_rel"])]
-    spread_max = protocol["max_repeat_spread_rel"]
+                  for f in method_disagreement(drop["result"]["methods"], protocol.max_method_disagreement_rel)]
+    spread_max = protocol.max_repeat_spread_rel
     rec = combined.get("recommended", {})
     if rec.get("count", 0) >= 2:
         for key, label in (("k", "stiffness"), ("c", "damping")):

@@ -27,16 +27,18 @@ def reader_meta(rec) -> dict:
     return {k: rec.meta[k] for k in keys if k in rec.meta}
 
 
-def reference_tire(reference_tires: dict, position: str) -> dict:
-    """The paper's Table 1 tire of ``position`` in the form the ride model takes."""
-    ref = reference_tires[position]
-    return {"k_n_per_m": float(ref["k_n_per_m"]), "c_n_s_per_m": float(ref["c_n_s_per_m"]),
-            "mass_kg": float(ref["mass_kg"]), "diameter_m": float(ref["diameter_m"]),
-            "model": ref["model"], "source": "reference"}
+def reference_tire(reference_tires, position: str) -> dict:
+    """The paper's Table 1 tire of ``position`` in the form the ride model takes.
+
+    ``reference_tires``: the study's :class:`forkride.study.ReferenceTires` (or its config.yaml mapping).
+    """
+    from forkride.study import ReferenceTires
+
+    return ReferenceTires.coerce(reference_tires).at(position).ride_tire("reference")
 
 
-def fit_position(manifest: dict, position: str, *, reference_tires: dict, protocol: dict,
-                 max_file_bytes: int, strict: bool = False) -> tuple[dict, dict]:
+def fit_position(manifest: dict, position: str, *, reference_tires, protocol, max_file_bytes: int,
+                 strict: bool = False) -> tuple[dict, dict]:
     """Identify one supplier's tire at ``position`` from all its repeat drops.
 
     Parameters
@@ -44,8 +46,8 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
     manifest : dict
         The supplier's ``results/manifests/<supplier>.json`` record.
     position : {"front", "rear"}
-    reference_tires, protocol : dict
-        config.yaml sections.
+    reference_tires, protocol : forkride.study.ReferenceTires, Protocol (or their config.yaml mappings)
+        Sections of the study.
     max_file_bytes : int
         Size cap passed to the readers.
     strict : bool
@@ -63,7 +65,10 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
     from forkride.exports import readers
     from forkride.pipeline.manifest import sha256_file
     from forkride.pipeline.quality import SIGNAL_FLAG_CODES, fit_flags
+    from forkride.study import Protocol, ReferenceTires
 
+    reference_tires, protocol = ReferenceTires.coerce(reference_tires), Protocol.coerce(protocol)
+    reference = reference_tires.at(position)
     supplier = manifest["supplier"]
     base = {"supplier": supplier, "position": position, "drops": [], "combined": {},
             "recommended": {}, "flags": [], "validation": {}}
@@ -78,7 +83,7 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
     if spec is None:
         return {**base, "status": "reference",
                 "reason": f"{position} tire not tested by the supplier: reference tire of paper Table 1 used",
-                "tire": reference_tire(reference_tires, position)}, empty_trace
+                "tire": reference.ride_tire("reference")}, empty_trace
 
     drops, accepted = [], []
     for f in spec["files"]:
@@ -90,8 +95,8 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
                                    max_bytes=max_file_bytes)
                 result = identify.identify_record(
                     rec, mass_kg=spec["mass_kg"], drop_height_m=spec["drop_height_m"],
-                    natural_frequency_band_hz=protocol["natural_frequency_band_hz"],
-                    max_nrmse=protocol["max_nrmse"], max_ci_rel=protocol["max_ci_rel"])
+                    natural_frequency_band_hz=protocol.natural_frequency_band_hz,
+                    max_nrmse=protocol.max_nrmse, max_ci_rel=protocol.max_ci_rel)
             except InputError as exc:  # reasons may quote file content: shown escaped everywhere
                 drop.update(status="rejected", reason=console_safe(exc))
             except Exception as exc:  # noqa: BLE001 - one unreadable file must not cost the others
@@ -120,10 +125,10 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
             "mass_kg": float(spec["mass_kg"]),
             # not stated in supplier.yaml: the reference tire's (config reference_tires, paper Table 1)
             "diameter_m": float(spec["diameter_m"] if spec.get("diameter_m") is not None
-                                else reference_tires[position]["diameter_m"]),
+                                else reference.diameter_m),
             "model": f"{spec['model']} {spec['size']}", "source": "fitted"}
     flags = fit_flags(tire=tire, spec=spec, combined=combined, drops=[d for _, d in accepted],
-                      protocol=protocol, reference_mass_kg=float(reference_tires[position]["mass_kg"]))
+                      protocol=protocol, reference_mass_kg=reference.mass_kg)
     for flag in flags:
         if flag["code"] in SIGNAL_FLAG_CODES:
             log.warning("flagged %s %s tire: %s", supplier, position, flag["message"])
@@ -138,7 +143,7 @@ def fit_position(manifest: dict, position: str, *, reference_tires: dict, protoc
             "validation": {"path": first_drop["path"], "nrmse": val["nrmse"]}}, trace
 
 
-def ride_case(fits: dict, case: str, *, vehicle: dict, road: dict, analysis: dict, supplier: str) -> dict:
+def ride_case(fits: dict, case: str, *, vehicle, road, analysis, supplier: str) -> dict:
     """Simulate one supplier's tires on the truck for load case ``case``.
 
     Parameters
@@ -146,6 +151,8 @@ def ride_case(fits: dict, case: str, *, vehicle: dict, road: dict, analysis: dic
     fits : dict
         ``{"front": fit record, "rear": fit record}`` from :func:`fit_position` (for the reference
         pseudo-supplier, records with status ``reference``).
+    vehicle, road, analysis : forkride.study.Vehicle, Road, Analysis (or their config.yaml mappings)
+        Sections of the study.
 
     Returns
     -------
@@ -175,33 +182,36 @@ def configure_logging(path: str) -> None:
     logging.captureWarnings(True)
 
 
-def robust_supplier(fits: dict, supplier: str, *, vehicle: dict, ranking: dict, rigid: bool = False) -> dict:
+def robust_supplier(fits: dict, supplier: str, *, vehicle, ranking, rigid: bool = False) -> dict:
     """The ranking model's Monte Carlo for one supplier's tires (``results/robust/<supplier>.json``).
 
     Parameters
     ----------
     fits : dict
         ``{"front": fit record, "rear": fit record}``.
-    vehicle, ranking : dict
-        Config sections.
+    vehicle, ranking : forkride.study.Vehicle, Ranking (or their config.yaml mappings)
+        Sections of the study.
     rigid : bool
-        Config ``analysis.rigid_mount``.
+        The study's ``analysis.rigid_mount``.
     """
     from forkride.compare import robust
     from forkride.compare.uncertainty import tire_uncertainty
+    from forkride.study import Ranking, Vehicle
+
+    vehicle, ranking = Vehicle.coerce(vehicle), Ranking.coerce(ranking)
 
     missing = [pos for pos in ("front", "rear") if fits[pos]["tire"] is None]
     if missing:
         reasons = "; ".join(fits[pos]["reason"] for pos in missing)
         return {"supplier": supplier, "status": "skipped", "reason": f"not evaluated: {reasons}"}
-    sigmas = {pos: tire_uncertainty(fits[pos], ranking["uncertainty"]) for pos in ("front", "rear")}
+    sigmas = {pos: tire_uncertainty(fits[pos], ranking.uncertainty) for pos in ("front", "rear")}
     out = robust.evaluate_supplier(supplier, fits["front"]["tire"], fits["rear"]["tire"], sigmas,
                                    vehicle=vehicle, ranking=ranking, rigid=rigid)
     return {**out, "status": "evaluated", "reason": "", "uncertainty": sigmas,
             "front": fits["front"]["tire"], "rear": fits["rear"]["tire"]}
 
 
-def rank_fit_folder(fits_dir, *, vehicle: dict, ranking: dict, k_scale: float = 1.0, rigid: bool = False) -> dict:
+def rank_fit_folder(fits_dir, *, vehicle, ranking, k_scale: float = 1.0, rigid: bool = False) -> dict:
     """The ranking of every supplier whose fits are in ``fits_dir`` (``results/fits``), the reference
     excluded, with every identified tire stiffness scaled by ``k_scale`` (stability checks).
 
@@ -212,6 +222,9 @@ def rank_fit_folder(fits_dir, *, vehicle: dict, ranking: dict, k_scale: float = 
 
     from forkride.compare.robust import rank_statistics
     from forkride.contracts import POSITIONS, REFERENCE
+    from forkride.study import Ranking, Vehicle
+
+    vehicle, ranking = Vehicle.coerce(vehicle), Ranking.coerce(ranking)
 
     scores = {}
     for folder in sorted(p for p in Path(fits_dir).iterdir() if p.is_dir() and p.name != REFERENCE):
@@ -222,4 +235,4 @@ def rank_fit_folder(fits_dir, *, vehicle: dict, ranking: dict, k_scale: float = 
         rec = robust_supplier(fits, folder.name, vehicle=vehicle, ranking=ranking, rigid=rigid)
         if rec["status"] == "evaluated":
             scores[folder.name] = rec["score"]["draws_m_s2"]
-    return rank_statistics(scores, float(ranking["tie_probability"]))
+    return rank_statistics(scores, Ranking.coerce(ranking).tie_probability)

@@ -153,8 +153,15 @@ def _figure(path: Path, base: Path) -> str | None:
         return path.resolve().as_uri()
 
 
-def build_context(results_dir, config: dict, *, figures_dir=None, source_date_epoch=None) -> dict:
-    """Everything the template shows, as plain data, from the result files of one run."""
+def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=None) -> dict:
+    """Everything the template shows, as plain data, from the result files of one run.
+
+    ``config``: the :class:`forkride.study.Study` of the run (or the validated config.yaml mapping).
+    """
+    from forkride.study import Study
+
+    study = Study.coerce(config)
+    config = study.as_dict()
     results = Path(results_dir)
     figures = Path(figures_dir) if figures_dir is not None else results / "figures"
     if not (results / "comparison.json").is_file():
@@ -167,8 +174,8 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
         source_date_epoch = os.environ.get("SOURCE_DATE_EPOCH") or provenance.get("source_date_epoch")
     source_date_epoch = int(source_date_epoch) if source_date_epoch not in (None, "") else None
 
-    cases = style.case_order(config["vehicle"]["load_cases"])
-    case_labels = {c: config["vehicle"]["load_cases"][c].get("label", c) for c in cases}
+    cases = study.vehicle.report_order
+    case_labels = {c: study.vehicle.load_cases[c].label for c in cases}
     rows = comparison.get("rows") or []
     ranking = [str(s) for s in comparison.get("ranking") or []]
     verdicts = comparison.get("verdicts") or {}
@@ -188,7 +195,7 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
     ordinary = [s for s in ranking if s != REFERENCE] + sorted(
         s for s in ids if s not in ranking and s != REFERENCE)
 
-    ref_cfg = config.get("reference_tires", {})
+    ref_cfg = config["reference_tires"]
     items = quality.get("items") or []
     warnings = {}
     for item in items:
@@ -235,7 +242,7 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
         suppliers.append({
             "id": sid, "anchor": "s-" + sid.strip("_"),
             "is_reference": sid == REFERENCE,
-            "name": (ref_cfg.get("manufacturer") or style.REFERENCE_LABEL) if sid == REFERENCE
+            "name": (study.reference_tires.manufacturer or style.REFERENCE_LABEL) if sid == REFERENCE
             else (manifest.get("manufacturer") or any_row.get("manufacturer") or sid),
             "notes": manifest.get("notes") or "",
             "manifest_status": manifest.get("status", ""), "manifest_reason": manifest.get("reason", ""),
@@ -284,9 +291,9 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
     unranked = [s for s in suppliers if s["rank"] is None and not s["is_reference"]]
 
     return {
-        "title": config.get("report", {}).get("title") or "Solid tire ride comfort comparison",
-        "organisation": config.get("report", {}).get("organisation") or "",
-        "prepared_by": config.get("report", {}).get("prepared_by") or "",
+        "title": study.report.title,
+        "organisation": study.report.organisation,
+        "prepared_by": study.report.prepared_by,
         "date": fmt_date(source_date_epoch),
         "source_date_epoch": source_date_epoch,
         "created_iso": (dt.datetime.fromtimestamp(source_date_epoch, dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
@@ -306,7 +313,7 @@ def build_context(results_dir, config: dict, *, figures_dir=None, source_date_ep
         "provenance": provenance,
         "commit": str(provenance.get("commit") or "unknown"),
         "eu_action": EU_ACTION_A8_M_S2, "eu_limit": EU_LIMIT_A8_M_S2,
-        "ranking_cfg": config.get("ranking") or {},
+        "ranking_cfg": config["ranking"],
         "tie_probability": comparison.get("tie_probability"),
         "n_groups": len(set(groups.values())),
     }

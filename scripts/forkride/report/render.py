@@ -49,14 +49,14 @@ def render_html(context: dict, template_dir) -> str:
     return env.get_template(TEMPLATE_NAME).render(**context)
 
 
-def render_report(results_dir, config: dict, out_pdf, *, figures_dir=None, source_date_epoch=None,
+def render_report(results_dir, config, out_pdf, *, figures_dir=None, source_date_epoch=None,
                   template_dir, url_fetcher=None) -> Path:
     """Render the comparison report of one run to ``out_pdf``.
 
     Parameters
     ----------
     results_dir : the run's ``results/`` folder (the only data read).
-    config : the study configuration (config.yaml as loaded).
+    config : the run's :class:`forkride.study.Study` (or the validated config.yaml mapping).
     out_pdf : output path; written through a temporary file and a rename.
     figures_dir : the comparison figures (default ``results_dir/figures``).
     source_date_epoch : seconds since 1970 for the report's date and PDF metadata; default the

@@ -106,14 +106,6 @@ def supplier_colors(suppliers) -> dict[str, tuple[str, str]]:
     return out
 
 
-def case_order(load_cases: dict) -> list[str]:
-    """Load cases in report order: lightest body first (the paper's no-load case before the loaded).
-
-    Mapping order is not relied on: configuration may arrive with its keys sorted.
-    """
-    return sorted(load_cases, key=lambda c: (float(load_cases[c].get("body_mass_kg", 0.0)), str(c)))
-
-
 def display_name(supplier: str) -> str:
     """Label used in figures for a supplier id."""
     return REFERENCE_LABEL if supplier == REFERENCE else str(supplier)

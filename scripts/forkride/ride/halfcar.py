@@ -107,17 +107,16 @@ class HalfCarParams:
         return replace(self, **new)
 
 
-def params_from_config(vehicle: dict, load_case: str, front: dict, rear: dict) -> HalfCarParams:
-    """Build :class:`HalfCarParams` from the ``vehicle`` section of the study config and two tires.
+def params_from_config(vehicle, load_case: str, front: dict, rear: dict) -> HalfCarParams:
+    """Build :class:`HalfCarParams` from the ``vehicle`` section of the study and two tires.
 
     Parameters
     ----------
-    vehicle : dict
-        ``wheelbase_m``, ``seat_behind_front_axle_m``, ``mount`` (``k_front_n_per_m``,
-        ``k_rear_n_per_m``, ``c_front_n_s_per_m``, ``c_rear_n_s_per_m``) and ``load_cases``
-        (name -> ``body_mass_kg``, ``cog_behind_front_axle_m``, ``pitch_inertia_kg_m2``).
+    vehicle : forkride.study.Vehicle or mapping
+        The study's ``vehicle`` section (a mapping as config.yaml holds it is read through
+        :meth:`forkride.study.Vehicle.coerce`).
     load_case : str
-        Key of ``vehicle["load_cases"]`` (e.g. ``"unloaded"``, ``"loaded"``).
+        Key of ``vehicle.load_cases`` (e.g. ``"unloaded"``, ``"loaded"``).
     front, rear : dict
         Tires: ``k_n_per_m``, ``c_n_s_per_m``, ``mass_kg`` (wheel plus tire, paper Table 1).
 
@@ -125,23 +124,24 @@ def params_from_config(vehicle: dict, load_case: str, front: dict, rear: dict) -
     -------
     HalfCarParams
     """
-    cases = vehicle.get("load_cases", {})
-    if load_case not in cases:
-        raise ValueError(f"The parameter 'load_case' must be one of {sorted(cases)}, got {load_case!r}.")
-    case = cases[load_case]
-    mount = vehicle["mount"]
+    from forkride.study import Vehicle
+
+    vehicle = Vehicle.coerce(vehicle)
+    if load_case not in vehicle.load_cases:
+        raise ValueError(f"The parameter 'load_case' must be one of {vehicle.case_ids}, got {load_case!r}.")
+    case, mount = vehicle.load_cases[load_case], vehicle.mount
     return HalfCarParams(
-        body_mass_kg=float(case["body_mass_kg"]),
-        pitch_inertia_kg_m2=float(case["pitch_inertia_kg_m2"]),
-        cog_behind_front_axle_m=float(case["cog_behind_front_axle_m"]),
-        wheelbase_m=float(vehicle["wheelbase_m"]),
+        body_mass_kg=case.body_mass_kg,
+        pitch_inertia_kg_m2=case.pitch_inertia_kg_m2,
+        cog_behind_front_axle_m=case.cog_behind_front_axle_m,
+        wheelbase_m=vehicle.wheelbase_m,
         front_wheel_mass_kg=float(front["mass_kg"]),
         rear_wheel_mass_kg=float(rear["mass_kg"]),
         k_wf=float(front["k_n_per_m"]), c_wf=float(front["c_n_s_per_m"]),
         k_wr=float(rear["k_n_per_m"]), c_wr=float(rear["c_n_s_per_m"]),
-        k_bf=float(mount["k_front_n_per_m"]), k_br=float(mount["k_rear_n_per_m"]),
-        c_bf=float(mount["c_front_n_s_per_m"]), c_br=float(mount["c_rear_n_s_per_m"]),
-        seat_behind_front_axle_m=float(vehicle["seat_behind_front_axle_m"]),
+        k_bf=mount.k_front_n_per_m, k_br=mount.k_rear_n_per_m,
+        c_bf=mount.c_front_n_s_per_m, c_br=mount.c_rear_n_s_per_m,
+        seat_behind_front_axle_m=vehicle.seat_behind_front_axle_m,
     )
 
 

@@ -8,7 +8,6 @@ harmonic solve and one modal analysis per case. The ranking uses its own model
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -16,51 +15,11 @@ import numpy as np
 
 from forkride.ride import halfcar, solvers
 from forkride.ride import road as road_mod
+from forkride.study import Analysis, Road, Vehicle
 
-SOLVERS = ("steady_state", "from_rest")
 START_FROM_REST = ("at rest at t = 0; front input on at t = 0 (centre of a bar, as Eq. 16's cosine series "
                    "puts it), rear input on at the rear delay; exact modal transient")
 START_STEADY = "periodic steady state (no start transient), exact per harmonic"
-
-
-@dataclass(frozen=True)
-class Settings:
-    """The ``analysis`` config section, checked (defaults live in the config schema only)."""
-
-    fs: float
-    duration: float
-    solver: str
-    comfort_band: tuple
-    peak_band: tuple
-    exposure_h: float
-    rigid: bool
-
-    @property
-    def n(self) -> int:
-        return int(round(self.duration * self.fs))
-
-    @classmethod
-    def from_config(cls, analysis: dict) -> "Settings":
-        fs, T, solver = float(analysis["fs_hz"]), float(analysis["duration_s"]), analysis["solver"]
-        if not (math.isfinite(fs) and fs > 0):
-            raise ValueError(f"The parameter 'analysis.fs_hz' must be a finite number > 0 Hz, got {fs!r}.")
-        if not (math.isfinite(T) and T > 0):
-            raise ValueError(f"The parameter 'analysis.duration_s' must be a finite number > 0 s, got {T!r}.")
-        if solver not in SOLVERS:
-            raise ValueError(f"The parameter 'analysis.solver' must be one of {list(SOLVERS)}, got {solver!r}.")
-        s = cls(fs, T, solver, tuple(float(v) for v in analysis["comfort_band_hz"]),
-                tuple(float(v) for v in analysis["peak_band_hz"]), float(analysis["daily_exposure_h"]),
-                bool(analysis["rigid_mount"]))
-        if s.n < 2:
-            raise ValueError(f"The parameters 'analysis.duration_s' x 'analysis.fs_hz' must give >= 2 samples, "
-                             f"got {s.n}.")
-        return s
-
-
-def check_road(road: dict) -> None:
-    v = road.get("speed_m_per_s", 1.0)
-    if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-        raise ValueError(f"The parameter 'road.speed_m_per_s' must be a finite number > 0 m/s, got {v!r}.")
 
 
 @dataclass(frozen=True, eq=False)
@@ -72,7 +31,7 @@ class Response:
     params : HalfCarParams
     model : Model
     road : HarmonicRoad
-    settings : Settings
+    settings : forkride.study.Analysis
     t : ndarray (nt,)
     x, xd, xdd : ndarray (4, nt)
         ``[theta, x_b, x_wf, x_wr]`` and derivatives.
@@ -85,7 +44,7 @@ class Response:
     params: halfcar.HalfCarParams
     model: halfcar.Model
     road: road_mod.HarmonicRoad
-    settings: Settings
+    settings: Analysis
     t: np.ndarray
     x: np.ndarray
     xd: np.ndarray
@@ -127,26 +86,25 @@ class Response:
         return halfcar.modes(self.model)
 
 
-def simulate(vehicle: dict, load_case: str, front: dict, rear: dict, road: dict, analysis: dict) -> Response:
+def simulate(vehicle: Vehicle, load_case: str, front: dict, rear: dict, road: Road, analysis: Analysis) -> Response:
     """The half-car with two tires over the paper's obstacle track for one load case.
 
     Parameters
     ----------
-    vehicle, road, analysis : dict
-        Config sections. ``analysis.solver``: ``"steady_state"`` (periodic, exact per harmonic) or
+    vehicle, road, analysis : forkride.study.Vehicle, Road, Analysis (or their config.yaml mappings)
+        Sections of the study. ``analysis.solver``: ``"steady_state"`` (periodic, exact per harmonic) or
         ``"from_rest"`` (switched on at t = 0, rear at its delay; exact modal transient);
         ``analysis.rigid_mount`` uses the rigid-mount limit model.
     load_case : str
-        Key of ``vehicle["load_cases"]``.
+        Key of ``vehicle.load_cases``.
     front, rear : dict
         Tires ``{"k_n_per_m", "c_n_s_per_m", "mass_kg", "diameter_m"}``.
     """
-    s = Settings.from_config(analysis)
-    check_road(road)
+    s, road = Analysis.coerce(analysis), Road.coerce(road)
     p = halfcar.params_from_config(vehicle, load_case, front, rear)
-    model = halfcar.build(p, s.rigid)
+    model = halfcar.build(p, s.rigid_mount)
     rd = road_mod.from_config(road, p.wheelbase_m, front, rear)
-    t = np.arange(s.n) / s.fs
+    t = np.arange(s.n) / s.fs_hz
     if s.solver == "steady_state":
         sol = solvers.steady_state(model, rd, t)
         Q = sol["Q"]
@@ -160,10 +118,10 @@ def choices(resp: Response) -> dict:
     """The modelling choices behind a response, as recorded in the ride JSON."""
     s, p, rd = resp.settings, resp.params, resp.road
     return {
-        "solver": s.solver, "duration_s": s.duration, "fs_hz": s.fs,
+        "solver": s.solver, "duration_s": s.duration_s, "fs_hz": s.fs_hz,
         "start": START_FROM_REST if s.solver == "from_rest" else START_STEADY,
         "road_model": rd.model, "harmonics": rd.harmonics, "fundamental_hz": rd.omega / (2 * np.pi),
-        "rear_delay_s": rd.delay_s, "rigid_mount": s.rigid, "wheelbase_m": p.wheelbase_m,
+        "rear_delay_s": rd.delay_s, "rigid_mount": s.rigid_mount, "wheelbase_m": p.wheelbase_m,
         "seat_behind_front_axle_m": p.seat_behind_front_axle_m,
         "mount_k_front_n_per_m": p.k_bf, "mount_k_rear_n_per_m": p.k_br,
         "mount_c_front_n_s_per_m": p.c_bf, "mount_c_rear_n_s_per_m": p.c_br,

@@ -204,25 +204,24 @@ def rolling_wheel(bar_height_m: float, bar_width_m: float, bar_spacing_m: float,
                         wheelbase_m / speed_m_per_s, "rolling")
 
 
-def from_config(road: dict, wheelbase_m: float, front: dict | None = None,
+def from_config(road, wheelbase_m: float, front: dict | None = None,
                 rear: dict | None = None) -> HarmonicRoad:
-    """The road input described by the ``road`` section of the study config.
+    """The road input described by the study's ``road`` section (:class:`forkride.study.Road`, or its
+    config.yaml mapping).
 
-    ``road["model"]``: ``"eq16"`` (as printed; the geometry keys are ignored), ``"pulse"`` or
+    ``road.model``: ``"eq16"`` (as printed; the geometry keys are ignored), ``"pulse"`` or
     ``"rolling"`` (needs the tires' ``diameter_m``).
     """
-    model = road.get("model", "eq16")
-    N = int(road.get("harmonics", 200))
-    if model == "eq16":
-        return eq16(N)
-    geo = dict(bar_height_m=float(road["bar_height_m"]), bar_width_m=float(road["bar_width_m"]),
-               bar_spacing_m=float(road["bar_spacing_m"]), speed_m_per_s=float(road["speed_m_per_s"]),
-               wheelbase_m=float(wheelbase_m), harmonics=N)
-    if model == "pulse":
+    from forkride.study import Road
+
+    road = Road.coerce(road)
+    if road.model == "eq16":
+        return eq16(road.harmonics)
+    geo = dict(bar_height_m=road.bar_height_m, bar_width_m=road.bar_width_m, bar_spacing_m=road.bar_spacing_m,
+               speed_m_per_s=road.speed_m_per_s, wheelbase_m=float(wheelbase_m), harmonics=road.harmonics)
+    if road.model == "pulse":
         return pulse_train(**geo)
-    if model == "rolling":
-        if front is None or rear is None:
-            raise ValueError("The 'rolling' road model needs the front and rear tires (diameter_m).")
-        return rolling_wheel(**geo, front_radius_m=float(front["diameter_m"]) / 2,
-                             rear_radius_m=float(rear["diameter_m"]) / 2)
-    raise ValueError(f"The parameter 'road.model' must be one of ['eq16', 'pulse', 'rolling'], got {model!r}.")
+    if front is None or rear is None:
+        raise ValueError("The 'rolling' road model needs the front and rear tires (diameter_m).")
+    return rolling_wheel(**geo, front_radius_m=float(front["diameter_m"]) / 2,
+                         rear_radius_m=float(rear["diameter_m"]) / 2)

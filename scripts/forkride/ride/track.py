@@ -91,14 +91,16 @@ class TrackSpec:
             raise ValueError(f"The parameter 'floor' must be one of {list(FLOORS)}, got {self.floor!r}.")
 
 
-def from_config(track: dict) -> TrackSpec:
-    """:class:`TrackSpec` from the ``ranking.track`` section of the study config."""
-    return TrackSpec(bars=int(track["bars"]), first_bar_m=float(track["first_bar_m"]),
-                     spacing_m=float(track["spacing_m"]), height_m=float(track["bar_height_m"]),
-                     width_m=float(track["bar_width_m"]),
-                     spacing_jitter_rel=float(track.get("spacing_jitter_rel", 0.0)),
-                     run_out_s=float(track.get("run_out_s", 3.0)),
-                     geometry=str(track.get("geometry", "rolling")), floor=str(track.get("floor", "none")))
+def from_config(track) -> TrackSpec:
+    """:class:`TrackSpec` from the study's ``ranking.track`` section (:class:`forkride.study.Track`, or its
+    config.yaml mapping)."""
+    from forkride.study import Track
+
+    track = Track.coerce(track)
+    return TrackSpec(bars=track.bars, first_bar_m=track.first_bar_m, spacing_m=track.spacing_m,
+                     height_m=track.bar_height_m, width_m=track.bar_width_m,
+                     spacing_jitter_rel=track.spacing_jitter_rel, run_out_s=track.run_out_s,
+                     geometry=track.geometry, floor=track.floor)
 
 
 def bar_edges(spec: TrackSpec, rng: np.random.Generator | None = None) -> np.ndarray:

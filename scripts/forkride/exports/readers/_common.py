@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import re
 from dataclasses import dataclass
 from typing import Callable
@@ -23,6 +24,16 @@ MIN_SAMPLES = 16
 FS_SNAP_REL = 1e-5
 #: How many bytes of a text file are inspected to find the format and the header.
 _HEAD_BYTES = 65536
+#: Field texts read as a missing value (NaN): the default missing-value texts of ``pandas.read_csv``,
+#: which read these exports before, so that every file keeps its outcome.
+_NA_TEXT = frozenset({"", "#N/A", "#N/A N/A", "#NA", "-1.#IND", "-1.#QNAN", "-NaN", "-nan", "1.#IND", "1.#QNAN",
+                      "<NA>", "N/A", "NA", "NULL", "NaN", "None", "n/a", "nan", "null"})
+#: Infinity as written in a field, compared without regard to case.
+_INF_TEXT = {"inf": np.inf, "+inf": np.inf, "infinity": np.inf, "+infinity": np.inf,
+             "-inf": -np.inf, "-infinity": -np.inf}
+#: Bytes a body may hold to go straight to ``numpy.loadtxt`` (with the field separator); anything
+#: else (letters, quotes, other white space) takes the field-by-field reader.
+_PLAIN_BYTES = b"0123456789+-.eE \t\n"
 
 _UNIT_ALIASES = {
     "m/s^2": "m/s^2", "m/s2": "m/s^2", "m/s²": "m/s^2", "m/s**2": "m/s^2", "ms^-2": "m/s^2",
@@ -184,3 +195,159 @@ def _resolve_unit(source, in_file, given):
         return given
     raise InputError(source, "units", "the file does not state the acceleration unit; "
                      "give it (--units m/s^2, g or mm/s^2)")
+
+
+def _number_pattern(dec: str):
+    d = re.escape(dec)
+    return re.compile(rf"[ \t\n\r\v\f]*([-+]?(?:[0-9]+(?:{d}[0-9]*)?|{d}[0-9]+)(?:[eE][-+]?[0-9]+)?)[ \t\n\r\v\f]*")
+
+
+def _split_quoted(lines, i, delim):
+    """The fields of the row starting at ``lines[i]`` that holds a quote, and the index of the next line.
+
+    A field that starts with ``"`` runs to the closing quote (``""`` inside is one quote, separators
+    and line ends are kept), then on to the next separator; a quote inside a field is kept as is.
+    """
+    ws = delim == " "
+    fields, buf, quoted, after_quote, started = [], [], False, False, False
+    while i < len(lines):
+        line = lines[i]
+        i += 1
+        k = 0
+        if ws and not quoted:
+            line = line.lstrip(" \t")
+        while k < len(line):
+            c = line[k]
+            k += 1
+            if quoted:
+                if c == '"':
+                    quoted, after_quote = False, True
+                else:
+                    buf.append(c)
+                continue
+            if after_quote and c == '"':
+                buf.append(c)
+                quoted, after_quote = True, False
+                continue
+            after_quote = False
+            if (c in " \t") if ws else c == delim:
+                fields.append("".join(buf))
+                buf, started = [], False
+                if ws:
+                    while k < len(line) and line[k] in " \t":
+                        k += 1
+                    if k == len(line):
+                        break
+                continue
+            if c == '"' and not started:
+                quoted = started = True
+                continue
+            buf.append(c)
+            started = True
+        if quoted:
+            buf.append("\n")
+            continue
+        if started or buf or not ws or not fields:
+            fields.append("".join(buf))
+        return fields, i, False
+    return fields, i, True  # the file ends inside a quoted field
+
+
+def _split_rows(lines, delim):
+    """The fields of each row: blank lines skipped, fields as read before (quotes honoured)."""
+    blank = " \t".replace(delim, "")
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        if '"' in line:
+            fields, i, open_quote = _split_quoted(lines, i, delim)
+            yield fields, open_quote
+            continue
+        i += 1
+        if delim == " ":
+            s = line.strip(" \t")
+            if s:
+                yield re.split(r"[ \t]+", s), False
+        elif line.strip(blank):
+            yield line.split(delim), False
+
+
+def _field_value(text, number):
+    if text in _NA_TEXT:
+        return np.nan
+    m = number.fullmatch(text)
+    if m:
+        return float(m.group(1).replace(",", "."))
+    if text.isascii() and text.lower() in _INF_TEXT:
+        return _INF_TEXT[text.lower()]
+    return None
+
+
+def _read_by_field(source, lines, delim, dec, ncol):
+    number = _number_pattern(dec)
+    rows = []
+    width = None
+    for n, (fields, open_quote) in enumerate(_split_rows(lines, delim), 1):
+        if open_quote:
+            raise InputError(source, "data", f"non-numeric or malformed row (data row {n}: "
+                             "a quote is not closed before the end of the file)")
+        if width is None:
+            width = len(fields)
+        elif len(fields) > width and ncol is None:
+            raise InputError(source, "data", f"non-numeric or malformed row (data row {n} has "
+                             f"{len(fields)} fields, the first row {width})")
+        elif len(fields) < width:
+            fields = fields + [""] * (width - len(fields))  # a short row: its missing fields read as NaN
+        else:
+            width = len(fields)
+        if ncol is not None and len(fields) < ncol:
+            raise InputError(source, "data", f"non-numeric or malformed row (data row {n} has "
+                             f"{len(fields)} fields, {ncol} expected)")
+        rows.append(fields[:ncol] if ncol is not None else fields)
+    out = np.empty((len(rows), ncol if ncol is not None else (width or 0)), order="F")
+    for n, fields in enumerate(rows):
+        for j, text in enumerate(fields):
+            v = _field_value(text, number)
+            if v is None:
+                raise InputError(source, "data", f"non-numeric or malformed row (data row {n + 1}, "
+                                 f"column {j + 1}: {text[:40]!r} is not a number)")
+            out[n, j] = v
+    return out
+
+
+def _read_plain(body, delim, dec, ncol):
+    """The table by ``numpy.loadtxt`` if the body holds only plain numbers and separators, else None."""
+    if dec == ",":
+        if "." in body:
+            return None
+        body = body.replace(",", ".")  # never the field separator when the decimal is a comma
+    if not body.isascii() or body.encode("ascii").translate(None, _PLAIN_BYTES + delim.encode("ascii")):
+        return None
+    try:
+        return np.loadtxt(io.StringIO(body), dtype=float, delimiter=None if delim == " " else delim,
+                          comments=None, usecols=None if ncol is None else range(ncol), ndmin=2)
+    except ValueError:  # an empty field, a short row, a malformed number: read field by field
+        return None
+
+
+def read_table(source, body, delim, dec, ncol=None) -> np.ndarray:
+    """The numeric rows of an export's data section as a (rows, columns) float array.
+
+    ``delim`` is the field separator (one character, or ``" "`` for runs of spaces and tabs),
+    ``dec`` the decimal symbol (``"."`` or ``","``, never the same as ``delim``). With ``ncol``, the
+    first ``ncol`` fields of each row are read and further ones ignored; without, the first row's
+    count is the width and a longer row is refused. Blank lines are skipped; a short row and the
+    missing-value texts (an empty field, ``NaN``, ``NA``, ``null`` ...) read as NaN, which the value
+    checks refuse naming the row; ``inf`` reads as infinity. Values are correctly rounded.
+
+    Raises
+    ------
+    InputError
+        A field that is not a number (field ``data``), naming the row and column.
+    """
+    if delim not in (",", ";", "\t", " ") or dec not in (".", ",") or delim == dec:
+        raise ValueError(f"unsupported separator {delim!r} with decimal {dec!r}")
+    table = _read_plain(body, delim, dec, ncol)
+    if table is None:
+        table = _read_by_field(source, body.split("\n"), delim, dec, ncol)
+    return np.asfortranarray(table)

@@ -3,12 +3,11 @@ comma; a time column, or a sample rate in the header or from the caller; units i
 
 from __future__ import annotations
 
-import io
 import re
 
 from forkride.errors import InputError
 from forkride.exports.readers._common import (Channel, _check_values, _fs_from_time, _resolve_unit, canonical_unit,
-                                              snap_sample_rate)
+                                              read_table, snap_sample_rate)
 
 
 _FS_KEY = re.compile(r"^\s*#?\s*(sample[ _-]?rate|sampling[ _-]?(rate|frequency)|sample[ _-]?frequency|fs)"
@@ -186,17 +185,8 @@ def _read_delimited(source, text, fs_hz, units) -> tuple[list[Channel], dict]:
 
     def data():
         if "d" not in frame_cache:
-            import pandas as pd
-
-            try:
-                sep = r"\s+" if delim == " " else delim if delim else ";"
-                frame = pd.read_csv(io.StringIO(body), sep=sep, decimal=dec, header=None,
-                                    dtype=float, engine="c", skip_blank_lines=True, comment=None,
-                                    usecols=range(ncol))
-            except (ValueError, pd.errors.ParserError) as exc:
-                msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-                raise InputError(source, "data", f"non-numeric or malformed row ({msg})") from None
-            frame_cache["d"] = frame.to_numpy()
+            # one column without a separator in its rows: ";" splits nothing, as it did before
+            frame_cache["d"] = read_table(source, body, delim if delim else ";", dec, ncol)
         return frame_cache["d"]
 
     def loader(j, unit_text):

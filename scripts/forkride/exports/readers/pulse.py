@@ -7,12 +7,11 @@ one entry per y column (a single unit applies to all).
 
 from __future__ import annotations
 
-import io
 import re
 
 from forkride.errors import InputError
 from forkride.exports.readers._common import (MAX_SAMPLES, Channel, _check_values, _fs_from_time, _resolve_unit,
-                                              snap_sample_rate)
+                                              read_table, snap_sample_rate)
 
 
 def _check_pulse_size(source, head_text, size):
@@ -68,15 +67,7 @@ def _read_pulse(source, text, units) -> tuple[list[Channel], dict]:
         raise InputError(source, "X-Axis delta", f"must be positive, got {hdr['X-Axis delta']!r}")
     if start is None:
         raise InputError(source, "data", "no data rows (header only)")
-    import pandas as pd
-
-    try:
-        frame = pd.read_csv(io.StringIO("\n".join(lines[start:])), sep="\t", decimal=dec, header=None,
-                            dtype=float, engine="c", skip_blank_lines=True)
-    except (ValueError, pd.errors.ParserError) as exc:
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputError(source, "data", f"non-numeric or malformed row ({msg})") from None
-    data = frame.to_numpy()
+    data = read_table(source, "\n".join(lines[start:]), "\t", dec)
     if data.shape[1] < 2:
         raise InputError(source, "data", "rows need index, x and y columns")
     if data.shape[0] != int(n_hdr):

@@ -256,6 +256,14 @@ def _split_quoted(lines, i, delim):
 def _split_rows(lines, delim):
     """The fields of each row: blank lines skipped, fields as read before (quotes honoured)."""
     blank = " \t".replace(delim, "")
+    if not any('"' in line for line in lines):
+        if delim == " ":
+            return [(re.split(r"[ \t]+", s), False) for s in (line.strip(" \t") for line in lines) if s]
+        return [(line.split(delim), False) for line in lines if line.strip(blank)]
+    return _split_rows_quoted(lines, delim, blank)
+
+
+def _split_rows_quoted(lines, delim, blank):
     i = 0
     while i < len(lines):
         line = lines[i]
@@ -305,14 +313,39 @@ def _read_by_field(source, lines, delim, dec, ncol):
                              f"{len(fields)} fields, {ncol} expected)")
         rows.append(fields[:ncol] if ncol is not None else fields)
     out = np.empty((len(rows), ncol if ncol is not None else (width or 0)), order="F")
-    for n, fields in enumerate(rows):
-        for j, text in enumerate(fields):
-            v = _field_value(text, number)
-            if v is None:
-                raise InputError(source, "data", f"non-numeric or malformed row (data row {n + 1}, "
-                                 f"column {j + 1}: {text[:40]!r} is not a number)")
-            out[n, j] = v
+    bad = []  # (row, column, text) of the first field that is not a number, per column
+    for j, col in enumerate(zip(*rows)):
+        values, first_bad = _column_values(col, dec, number)
+        if first_bad is None:
+            out[:, j] = values
+        else:
+            bad.append((first_bad + 1, j + 1, col[first_bad]))
+    if bad:
+        n, j, text = min(bad)
+        raise InputError(source, "data", f"non-numeric or malformed row (data row {n}, column {j}: "
+                         f"{text[:40]!r} is not a number)")
     return out
+
+
+def _column_values(col, dec, number):
+    """(values, None), or (None, index of the first field that is not a number)."""
+    text = "".join(col)
+    plain = col
+    if dec == ",":
+        plain = None if "." in text else [t.replace(",", ".") for t in col]
+        text = text.replace(",", ".")
+    if plain is not None and text.isascii() and not text.encode("ascii").translate(None, _PLAIN_BYTES):
+        try:  # digits, signs, points, exponents, blanks: what float() reads, pandas read too
+            return [float(t) if t else np.nan for t in plain], None
+        except ValueError:
+            pass
+    values = []
+    for i, t in enumerate(col):
+        v = _field_value(t, number)
+        if v is None:
+            return None, i
+        values.append(v)
+    return values, None
 
 
 def _read_plain(body, delim, dec, ncol):

@@ -1,4 +1,4 @@
-"""Jobs that draw nothing import no plotting stack and no scipy.stats.
+"""Jobs that draw nothing import no plotting stack and no scipy.stats; tire fits and rankings no pandas.
 
 Every ``script:`` job starts a fresh interpreter, so what a job imports is paid once per job (see
 benchmarks/bench_startup.py). Each non-drawing job kind is checked by importing, in a subprocess,
@@ -60,8 +60,10 @@ def test_non_drawing_job_imports_no_plotting_and_no_scipy_stats(kind):
     assert not heavy, f"{kind} job imports {heavy[:5]}"
 
 
-def test_a_tire_fit_runs_without_scipy_signal_or_the_plotting_stack(tmp_path):
-    """Run a fit stage on an AC-coupled drop (the high-pass in the model) and look at what it loaded."""
+@pytest.mark.parametrize("export", ["front_1.csv", "front_1.txt"])
+def test_a_tire_fit_runs_without_pandas_scipy_signal_or_the_plotting_stack(tmp_path, export):
+    """Run a fit stage on an AC-coupled drop (the high-pass in the model), read from a delimited or a
+    PULSE export, and look at what it loaded."""
     import yaml
 
     from forkride import exports
@@ -70,9 +72,12 @@ def test_a_tire_fit_runs_without_scipy_signal_or_the_plotting_stack(tmp_path):
     rec = bounce.synthesise(2.05e6, 2500.0, 58.1, 0.25, fs_hz=12800, highpass_hz=0.7, noise_rms=0.3, seed=3)
     d = tmp_path / "raw_data" / "acme"
     d.mkdir(parents=True)
-    exports.write_delimited(d / "front_1.csv", rec, time_column=False)
+    if export.endswith(".csv"):
+        exports.write_delimited(d / export, rec, time_column=False)
+    else:
+        exports.write_pulse(d / export, rec, units="g", decimal=",")
     (d / "supplier.yaml").write_text(yaml.safe_dump({"manufacturer": "Acme", "positions": {"front": {
-        "model": "A", "size": "7.00-12", "mass_kg": 58.1, "drop_height_m": 0.25, "files": ["front_1.csv"]}}}),
+        "model": "A", "size": "7.00-12", "mass_kg": 58.1, "drop_height_m": 0.25, "files": [export]}}}),
         encoding="utf-8")
     code = f"""
 import json, sys, yaml
@@ -88,7 +93,7 @@ print(json.dumps(sorted(sys.modules)))
     assert res.returncode == 0, res.stderr[-2000:]
     modules = set(json.loads(res.stdout.splitlines()[-1]))
     heavy = sorted(m for m in modules if any(m == f or m.startswith(f + ".") for f in
-                                             (*FORBIDDEN, "scipy.signal")))
+                                             (*FORBIDDEN, "scipy.signal", "pandas")))
     assert not heavy, f"the fit imports {heavy[:5]}"
 
 

@@ -258,3 +258,111 @@ def test_delimited_variants(tmp_path, rec, kind):
     p = tmp_path / f"{kind}.txt"
     p.write_bytes(_variant_text(rec, kind).encode("utf-8"))
     _same(readers.read(p), rec, "delimited", "g", atol=1e-5)
+
+
+# ------------------------------------------------------- data rows: separators, decimals, gaps
+
+#: 20 accelerations (m/s^2) written below in several spellings; the floats they must read as.
+_A = [-1.25, 0.5, 0.003, 12.0, -0.0001, 250.0, 7.5, -3.0, 0.0, 1.0e-7,
+      2.5, -2.5, 100.0, 0.125, -0.125, 3.75, 1.0, -1.0, 0.25, 42.0]
+_A_TEXT = ["-1.25", "+0.5", "3e-3", "12", "-1.0E-04", "2.5e+02", "7.50", "-3.", ".0", "0.0000001",
+           "2.5", "-2.5", "1e2", "0.125", "-0.125", "3.75", "1", "-1", ".25", "42"]
+
+
+def _two_channel(tmp_path, rows, sep=";", name="two.csv"):
+    head = f"Time [s]{sep}front [m/s^2]{sep}rear [m/s^2]\n"
+    return _csv(tmp_path, head + "\n".join(rows) + "\n", name)
+
+
+def test_decimal_comma_values_are_exact(tmp_path):
+    rows = [f"{i / 1000:.3f};{a};{i}".replace(".", ",") for i, a in enumerate(_A_TEXT)]
+    assert rows[1] == "0,001;+0,5;1"
+    r = readers.read(_two_channel(tmp_path, rows), channel="front [m/s^2]")
+    assert r.fs == 1000.0 and r.unit_in_file == "m/s^2"
+    assert r.a.tolist() == _A
+    assert readers.read(_two_channel(tmp_path, rows), channel=2).a.tolist() == [float(i) for i in range(20)]
+
+
+def test_decimal_comma_file_with_a_decimal_point_is_refused(tmp_path):
+    rows = [f"{i / 1000:.3f};{a};{i}".replace(".", ",") for i, a in enumerate(_A_TEXT)]
+    rows[7] = "0,007;7.5;7"
+    msg = _refused(_two_channel(tmp_path, rows), "data", channel=1)
+    assert "data row 8, column 2: '7.5' is not a number" in msg
+
+
+def test_white_space_separated_values_are_exact(tmp_path):
+    # runs of spaces, leading and trailing blanks, a blank line, CRLF line ends
+    rows = [f"  {i / 1000:.3f}    {a}  {i}  " for i, a in enumerate(_A_TEXT)]
+    rows.insert(10, "   ")
+    text = "Time [s]  front [m/s^2]  rear [m/s^2]\r\n" + "\r\n".join(rows) + "\r\n"
+    p = tmp_path / "ws.txt"
+    p.write_bytes(text.encode())
+    r = readers.read(p, channel="front [m/s^2]")
+    assert r.fs == 1000.0 and r.a.tolist() == _A
+
+
+def test_trailing_separator_and_a_quoted_number(tmp_path):
+    rows = [f"{i / 1000:.3f},{a},{i}," for i, a in enumerate(_A_TEXT)]
+    rows[10] = '0.010,"2.5",10,'
+    r = readers.read(_csv(tmp_path, "Time [s],Acc [m/s^2],rear [m/s^2],\n" + "\n".join(rows) + "\n"), channel=1)
+    assert r.a.tolist() == _A
+
+
+def test_ragged_row_refuses_the_channel_it_cuts(tmp_path):
+    rows = [f"{i / 1000:.3f};{a};{i}" for i, a in enumerate(_A_TEXT)]
+    rows[12] = "0.012;100"  # the rear value of row 13 is missing
+    p = _two_channel(tmp_path, rows)
+    msg = _refused(p, "acceleration", channel="rear [m/s^2]")
+    assert "NaN or infinite value at data row 13" in msg
+    assert readers.read(p, channel="front [m/s^2]").a.tolist() == _A  # the front column is whole
+    rows[12] = "0.012"  # row 13 holds only its time
+    msg = _refused(_two_channel(tmp_path, rows), "acceleration", channel=1)
+    assert "data row 13" in msg
+
+
+def test_pulse_row_with_an_extra_field_is_refused(tmp_path, rec):
+    p = tmp_path / "pulse.txt"
+    exports.write_pulse(p, rec, units="g")
+    lines = p.read_text().splitlines()
+    first = next(i for i, ln in enumerate(lines) if ln[:1].isdigit())
+    lines[first + 4] += "\t1.5"
+    p.write_text("\n".join(lines) + "\n")
+    msg = _refused(p, "data")
+    assert "data row 5 has 4 fields, the first row 3" in msg
+
+
+def test_non_numeric_cell_is_named(tmp_path):
+    rows = [f"{i / 1000:.3f};{a};{i}" for i, a in enumerate(_A_TEXT)]
+    rows[4] = "0.004;-0.0001;n.a."
+    msg = _refused(_two_channel(tmp_path, rows), "data", channel=1)
+    assert "non-numeric or malformed row (data row 5, column 3: 'n.a.' is not a number)" in msg
+
+
+@pytest.mark.parametrize("text,refused", [("NA", "NaN"), ("", "NaN"), ("null", "NaN"), ("inf", "infinite"),
+                                          ("-Infinity", "infinite"), ("1e999", "infinite")])
+def test_missing_value_texts_read_as_nan(tmp_path, text, refused):
+    rows = [f"{i / 1000:.3f};{a};{i}" for i, a in enumerate(_A_TEXT)]
+    rows[6] = f"0.006;7.5;{text}"
+    p = _two_channel(tmp_path, rows)
+    assert "data row 7" in _refused(p, "acceleration", channel=2)
+    assert refused in _refused(p, "acceleration", channel=2)
+    assert readers.read(p, channel=1).a.tolist() == _A
+
+
+@pytest.mark.parametrize("text", ["NAN", "+nan", " NA", "1_000", "0x10", "1.5.3", "\u22124", "1e"])
+def test_texts_that_are_not_numbers_refuse_the_file(tmp_path, text):
+    rows = [f"{i / 1000:.3f};{a};{i}" for i, a in enumerate(_A_TEXT)]
+    rows[6] = f"0.006;7.5;{text}"
+    assert "data row 7, column 3" in _refused(_two_channel(tmp_path, rows), "data", channel=1)
+
+
+def test_read_table_known_values():
+    from forkride.exports.readers._common import read_table
+
+    body = "1;-2,5e-3\n\n  3;4,\n5;6;7\n;8"
+    got = read_table("t", body, ";", ",", ncol=2)
+    want = np.array([[1.0, -0.0025], [3.0, 4.0], [5.0, 6.0], [np.nan, 8.0]])
+    np.testing.assert_array_equal(got, want)
+    with pytest.raises(InputError, match="data row 2 has 3 fields, the first row 2"):
+        read_table("t", "1\t2\n3\t4\t5\n", "\t", ".")
+    np.testing.assert_array_equal(read_table("t", "1\t2\n3\n", "\t", "."), [[1.0, 2.0], [3.0, np.nan]])

@@ -24,15 +24,8 @@ MIN_SAMPLES = 16
 FS_SNAP_REL = 1e-5
 #: How many bytes of a text file are inspected to find the format and the header.
 _HEAD_BYTES = 65536
-#: Field texts read as a missing value (NaN): the default missing-value texts of ``pandas.read_csv``,
-#: which read these exports before, so that every file keeps its outcome.
-_NA_TEXT = frozenset({"", "#N/A", "#N/A N/A", "#NA", "-1.#IND", "-1.#QNAN", "-NaN", "-nan", "1.#IND", "1.#QNAN",
-                      "<NA>", "N/A", "NA", "NULL", "NaN", "None", "n/a", "nan", "null"})
-#: Infinity as written in a field, compared without regard to case.
-_INF_TEXT = {"inf": np.inf, "+inf": np.inf, "infinity": np.inf, "+infinity": np.inf,
-             "-inf": -np.inf, "-infinity": -np.inf}
 #: Bytes a body may hold to go straight to ``numpy.loadtxt`` (with the field separator); anything
-#: else (letters, quotes, other white space) takes the field-by-field reader.
+#: else (letters, quotes, missing-value texts, other white space) is read by ``pandas.read_csv``.
 _PLAIN_BYTES = b"0123456789+-.eE \t\n"
 
 _UNIT_ALIASES = {
@@ -197,157 +190,6 @@ def _resolve_unit(source, in_file, given):
                      "give it (--units m/s^2, g or mm/s^2)")
 
 
-def _number_pattern(dec: str):
-    d = re.escape(dec)
-    return re.compile(rf"[ \t\n\r\v\f]*([-+]?(?:[0-9]+(?:{d}[0-9]*)?|{d}[0-9]+)(?:[eE][-+]?[0-9]+)?)[ \t\n\r\v\f]*")
-
-
-def _split_quoted(lines, i, delim):
-    """The fields of the row starting at ``lines[i]`` that holds a quote, and the index of the next line.
-
-    A field that starts with ``"`` runs to the closing quote (``""`` inside is one quote, separators
-    and line ends are kept), then on to the next separator; a quote inside a field is kept as is.
-    """
-    ws = delim == " "
-    fields, buf, quoted, after_quote, started = [], [], False, False, False
-    while i < len(lines):
-        line = lines[i]
-        i += 1
-        k = 0
-        if ws and not quoted:
-            line = line.lstrip(" \t")
-        while k < len(line):
-            c = line[k]
-            k += 1
-            if quoted:
-                if c == '"':
-                    quoted, after_quote = False, True
-                else:
-                    buf.append(c)
-                continue
-            if after_quote and c == '"':
-                buf.append(c)
-                quoted, after_quote = True, False
-                continue
-            after_quote = False
-            if (c in " \t") if ws else c == delim:
-                fields.append("".join(buf))
-                buf, started = [], False
-                if ws:
-                    while k < len(line) and line[k] in " \t":
-                        k += 1
-                    if k == len(line):
-                        break
-                continue
-            if c == '"' and not started:
-                quoted = started = True
-                continue
-            buf.append(c)
-            started = True
-        if quoted:
-            buf.append("\n")
-            continue
-        if started or buf or not ws or not fields:
-            fields.append("".join(buf))
-        return fields, i, False
-    return fields, i, True  # the file ends inside a quoted field
-
-
-def _split_rows(lines, delim):
-    """The fields of each row: blank lines skipped, fields as read before (quotes honoured)."""
-    blank = " \t".replace(delim, "")
-    if not any('"' in line for line in lines):
-        if delim == " ":
-            return [(re.split(r"[ \t]+", s), False) for s in (line.strip(" \t") for line in lines) if s]
-        return [(line.split(delim), False) for line in lines if line.strip(blank)]
-    return _split_rows_quoted(lines, delim, blank)
-
-
-def _split_rows_quoted(lines, delim, blank):
-    i = 0
-    while i < len(lines):
-        line = lines[i]
-        if '"' in line:
-            fields, i, open_quote = _split_quoted(lines, i, delim)
-            yield fields, open_quote
-            continue
-        i += 1
-        if delim == " ":
-            s = line.strip(" \t")
-            if s:
-                yield re.split(r"[ \t]+", s), False
-        elif line.strip(blank):
-            yield line.split(delim), False
-
-
-def _field_value(text, number):
-    if text in _NA_TEXT:
-        return np.nan
-    m = number.fullmatch(text)
-    if m:
-        return float(m.group(1).replace(",", "."))
-    if text.isascii() and text.lower() in _INF_TEXT:
-        return _INF_TEXT[text.lower()]
-    return None
-
-
-def _read_by_field(source, lines, delim, dec, ncol):
-    number = _number_pattern(dec)
-    rows = []
-    width = None
-    for n, (fields, open_quote) in enumerate(_split_rows(lines, delim), 1):
-        if open_quote:
-            raise InputError(source, "data", f"non-numeric or malformed row (data row {n}: "
-                             "a quote is not closed before the end of the file)")
-        if width is None:
-            width = len(fields)
-        elif len(fields) > width and ncol is None:
-            raise InputError(source, "data", f"non-numeric or malformed row (data row {n} has "
-                             f"{len(fields)} fields, the first row {width})")
-        elif len(fields) < width:
-            fields = fields + [""] * (width - len(fields))  # a short row: its missing fields read as NaN
-        else:
-            width = len(fields)
-        if ncol is not None and len(fields) < ncol:
-            raise InputError(source, "data", f"non-numeric or malformed row (data row {n} has "
-                             f"{len(fields)} fields, {ncol} expected)")
-        rows.append(fields[:ncol] if ncol is not None else fields)
-    out = np.empty((len(rows), ncol if ncol is not None else (width or 0)), order="F")
-    bad = []  # (row, column, text) of the first field that is not a number, per column
-    for j, col in enumerate(zip(*rows)):
-        values, first_bad = _column_values(col, dec, number)
-        if first_bad is None:
-            out[:, j] = values
-        else:
-            bad.append((first_bad + 1, j + 1, col[first_bad]))
-    if bad:
-        n, j, text = min(bad)
-        raise InputError(source, "data", f"non-numeric or malformed row (data row {n}, column {j}: "
-                         f"{text[:40]!r} is not a number)")
-    return out
-
-
-def _column_values(col, dec, number):
-    """(values, None), or (None, index of the first field that is not a number)."""
-    text = "".join(col)
-    plain = col
-    if dec == ",":
-        plain = None if "." in text else [t.replace(",", ".") for t in col]
-        text = text.replace(",", ".")
-    if plain is not None and text.isascii() and not text.encode("ascii").translate(None, _PLAIN_BYTES):
-        try:  # digits, signs, points, exponents, blanks: what float() reads, pandas read too
-            return [float(t) if t else np.nan for t in plain], None
-        except ValueError:
-            pass
-    values = []
-    for i, t in enumerate(col):
-        v = _field_value(t, number)
-        if v is None:
-            return None, i
-        values.append(v)
-    return values, None
-
-
 def _read_plain(body, delim, dec, ncol):
     """The table by ``numpy.loadtxt`` if the body holds only plain numbers and separators, else None."""
     if dec == ",":
@@ -359,28 +201,68 @@ def _read_plain(body, delim, dec, ncol):
     try:
         return np.loadtxt(io.StringIO(body), dtype=float, delimiter=None if delim == " " else delim,
                           comments=None, usecols=None if ncol is None else range(ncol), ndmin=2)
-    except ValueError:  # an empty field, a short row, a malformed number: read field by field
+    except ValueError:  # an empty field, a short row, a malformed number: pandas reads it
         return None
+
+
+def _read_pandas(source, body, delim, dec, ncol):
+    import pandas as pd
+
+    try:
+        frame = pd.read_csv(io.StringIO(body), sep=r"\s+" if delim == " " else delim, decimal=dec, header=None,
+                            dtype=float, engine="c", skip_blank_lines=True, comment=None,
+                            usecols=None if ncol is None else range(ncol))
+    except (ValueError, pd.errors.ParserError) as exc:
+        msg = _first_bad_field(body, delim, dec, ncol) or (str(exc).splitlines()[0] if str(exc) else
+                                                           type(exc).__name__)
+        raise InputError(source, "data", f"non-numeric or malformed row ({msg})") from None
+    return frame.to_numpy()
+
+
+#: Field texts pandas reads as a missing value (its defaults): not the field a refusal names.
+_NA_TEXT = frozenset({"", "#N/A", "#N/A N/A", "#NA", "-1.#IND", "-1.#QNAN", "-NaN", "-nan", "1.#IND", "1.#QNAN",
+                      "<NA>", "N/A", "NA", "NULL", "NaN", "None", "n/a", "nan", "null"})
+
+
+def _first_bad_field(body, delim, dec, ncol):
+    """Where a body ``pandas.read_csv`` refused goes wrong, for the message: the first field that is no
+    number (or a row longer than the first), as ``"data row N, column J: 'text' is not a number"``;
+    None if no such field is found (quoted fields are not split here)."""
+    d = re.escape(dec)
+    number = re.compile(rf"\s*[-+]?(?:\d+(?:{d}\d*)?|{d}\d+)(?:[eE][-+]?\d+)?\s*|\s*[-+]?(?i:inf(?:inity)?)\s*")
+    width = None
+    rows = (ln for ln in body.split("\n") if ln.strip(" \t\r"))
+    for n, line in enumerate(rows, 1):
+        line = line.rstrip("\r")
+        fields = line.split() if delim == " " else line.split(delim)
+        width = width or len(fields)
+        if ncol is None and len(fields) > width:
+            return f"data row {n} has {len(fields)} fields, the first row {width}"
+        for j, text in enumerate(fields[:ncol], 1):
+            if text not in _NA_TEXT and not number.fullmatch(text):
+                return f"data row {n}, column {j}: {text[:40]!r} is not a number"
+    return None
 
 
 def read_table(source, body, delim, dec, ncol=None) -> np.ndarray:
     """The numeric rows of an export's data section as a (rows, columns) float array.
 
     ``delim`` is the field separator (one character, or ``" "`` for runs of spaces and tabs),
-    ``dec`` the decimal symbol (``"."`` or ``","``, never the same as ``delim``). With ``ncol``, the
-    first ``ncol`` fields of each row are read and further ones ignored; without, the first row's
-    count is the width and a longer row is refused. Blank lines are skipped; a short row and the
-    missing-value texts (an empty field, ``NaN``, ``NA``, ``null`` ...) read as NaN, which the value
-    checks refuse naming the row; ``inf`` reads as infinity. Values are correctly rounded.
+    ``dec`` the decimal symbol (``"."`` or ``","``, never the same as ``delim``); with ``ncol``, the
+    first ``ncol`` fields of each row. A body of plain numbers and separators (what instruments
+    write) is read by ``numpy.loadtxt``; anything else (quotes, missing-value texts such as ``NaN`` or an
+    empty field, short rows) by ``pandas.read_csv``, imported only then, with its rules: a short row
+    and the missing-value texts read as NaN, which the value checks refuse naming the row. Both
+    round correctly, so a file gives the same values either way.
 
     Raises
     ------
     InputError
-        A field that is not a number (field ``data``), naming the row and column.
+        A row that is not numeric or is malformed (field ``data``).
     """
     if delim not in (",", ";", "\t", " ") or dec not in (".", ",") or delim == dec:
         raise ValueError(f"unsupported separator {delim!r} with decimal {dec!r}")
     table = _read_plain(body, delim, dec, ncol)
     if table is None:
-        table = _read_by_field(source, body.split("\n"), delim, dec, ncol)
+        table = _read_pandas(source, body, delim, dec, ncol)
     return np.asfortranarray(table)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import re
 from dataclasses import dataclass
 from typing import Callable
@@ -23,6 +24,9 @@ MIN_SAMPLES = 16
 FS_SNAP_REL = 1e-5
 #: How many bytes of a text file are inspected to find the format and the header.
 _HEAD_BYTES = 65536
+#: Bytes a body may hold to go straight to ``numpy.loadtxt`` (with the field separator); anything
+#: else (letters, quotes, missing-value texts, other white space) is read by ``pandas.read_csv``.
+_PLAIN_BYTES = b"0123456789+-.eE \t\n"
 
 _UNIT_ALIASES = {
     "m/s^2": "m/s^2", "m/s2": "m/s^2", "m/s²": "m/s^2", "m/s**2": "m/s^2", "ms^-2": "m/s^2",
@@ -184,3 +188,81 @@ def _resolve_unit(source, in_file, given):
         return given
     raise InputError(source, "units", "the file does not state the acceleration unit; "
                      "give it (--units m/s^2, g or mm/s^2)")
+
+
+def _read_plain(body, delim, dec, ncol):
+    """The table by ``numpy.loadtxt`` if the body holds only plain numbers and separators, else None."""
+    if dec == ",":
+        if "." in body:
+            return None
+        body = body.replace(",", ".")  # never the field separator when the decimal is a comma
+    if not body.isascii() or body.encode("ascii").translate(None, _PLAIN_BYTES + delim.encode("ascii")):
+        return None
+    try:
+        return np.loadtxt(io.StringIO(body), dtype=float, delimiter=None if delim == " " else delim,
+                          comments=None, usecols=None if ncol is None else range(ncol), ndmin=2)
+    except ValueError:  # an empty field, a short row, a malformed number: pandas reads it
+        return None
+
+
+def _read_pandas(source, body, delim, dec, ncol):
+    import pandas as pd
+
+    try:
+        frame = pd.read_csv(io.StringIO(body), sep=r"\s+" if delim == " " else delim, decimal=dec, header=None,
+                            dtype=float, engine="c", skip_blank_lines=True, comment=None,
+                            usecols=None if ncol is None else range(ncol))
+    except (ValueError, pd.errors.ParserError) as exc:
+        msg = _first_bad_field(body, delim, dec, ncol) or (str(exc).splitlines()[0] if str(exc) else
+                                                           type(exc).__name__)
+        raise InputError(source, "data", f"non-numeric or malformed row ({msg})") from None
+    return frame.to_numpy()
+
+
+#: Field texts pandas reads as a missing value (its defaults): not the field a refusal names.
+_NA_TEXT = frozenset({"", "#N/A", "#N/A N/A", "#NA", "-1.#IND", "-1.#QNAN", "-NaN", "-nan", "1.#IND", "1.#QNAN",
+                      "<NA>", "N/A", "NA", "NULL", "NaN", "None", "n/a", "nan", "null"})
+
+
+def _first_bad_field(body, delim, dec, ncol):
+    """Where a body ``pandas.read_csv`` refused goes wrong, for the message: the first field that is no
+    number (or a row longer than the first), as ``"data row N, column J: 'text' is not a number"``;
+    None if no such field is found (quoted fields are not split here)."""
+    d = re.escape(dec)
+    number = re.compile(rf"\s*[-+]?(?:\d+(?:{d}\d*)?|{d}\d+)(?:[eE][-+]?\d+)?\s*|\s*[-+]?(?i:inf(?:inity)?)\s*")
+    width = None
+    rows = (ln for ln in body.split("\n") if ln.strip(" \t\r"))
+    for n, line in enumerate(rows, 1):
+        line = line.rstrip("\r")
+        fields = line.split() if delim == " " else line.split(delim)
+        width = width or len(fields)
+        if ncol is None and len(fields) > width:
+            return f"data row {n} has {len(fields)} fields, the first row {width}"
+        for j, text in enumerate(fields[:ncol], 1):
+            if text not in _NA_TEXT and not number.fullmatch(text):
+                return f"data row {n}, column {j}: {text[:40]!r} is not a number"
+    return None
+
+
+def read_table(source, body, delim, dec, ncol=None) -> np.ndarray:
+    """The numeric rows of an export's data section as a (rows, columns) float array.
+
+    ``delim`` is the field separator (one character, or ``" "`` for runs of spaces and tabs),
+    ``dec`` the decimal symbol (``"."`` or ``","``, never the same as ``delim``); with ``ncol``, the
+    first ``ncol`` fields of each row. A body of plain numbers and separators (what instruments
+    write) is read by ``numpy.loadtxt``; anything else (quotes, missing-value texts such as ``NaN`` or an
+    empty field, short rows) by ``pandas.read_csv``, imported only then, with its rules: a short row
+    and the missing-value texts read as NaN, which the value checks refuse naming the row. Both
+    round correctly, so a file gives the same values either way.
+
+    Raises
+    ------
+    InputError
+        A row that is not numeric or is malformed (field ``data``).
+    """
+    if delim not in (",", ";", "\t", " ") or dec not in (".", ",") or delim == dec:
+        raise ValueError(f"unsupported separator {delim!r} with decimal {dec!r}")
+    table = _read_plain(body, delim, dec, ncol)
+    if table is None:
+        table = _read_pandas(source, body, delim, dec, ncol)
+    return np.asfortranarray(table)

@@ -67,13 +67,15 @@ interval) and the configuration in force just after ``t_k``. The state ``q, q'``
 from __future__ import annotations
 
 from dataclasses import dataclass
+from types import SimpleNamespace
 from typing import Sequence
 
 import numpy as np
 
 from forkride.contracts import STANDARD_GRAVITY
-from forkride.ride.contact_chunk import (CHUNK, Modal, first_violation, propagate_general, propagate_modal,
-                                         write_segment)
+from forkride.ride.contact_chunk import (CHUNK, CLOSED_FORM_RUNS, Modal, first_violation, propagate_general,
+                                         propagate_modal, write_segment)
+from forkride.ride.contact_free import free_group, free_runs
 from forkride.ride.contact_events import System, config_index, event_step
 
 G = STANDARD_GRAVITY  # m/s^2, for the static tire loads of :func:`from_halfcar`
@@ -320,6 +322,9 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
         on_c = np.ones((B, m, Lc), dtype=bool)  # all on until a segment says otherwise
         first_round = True
         st = np.zeros(B, dtype=np.int64)
+        fskip = np.zeros(B, dtype=bool)  # all on and forces under fmax over the whole chunk
+        arr = SimpleNamespace(mod=mod, B=B, m=m, n=n, acc=acc, f_c=f_c, on_c=on_c, qs=qs, qds=qds, keep_states=keep_states,
+                              fskip=fskip, s_modal=s_modal, modal_ok=modal_ok, x=x, st=st, last=last)
         pend = ridx
         while pend.size:
             sig = config(pend, x[pend], u_at(U, pend, st[pend]))
@@ -339,7 +344,20 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
                     s_start = s_modal[idx]
                     if fresh.any():
                         s_start[fresh] = mod.to_modal(idx[fresh], x[idx[fresh]])
-                    j0, Z, Y = propagate_modal(mod, idx, s0, s_start, U, road_of(idx), Lc, nfl)
+                    closed = nfl <= CLOSED_FORM_RUNS
+                    if nfl:  # the flat runs that provably stay on: closed form, no check
+                        safe, need_f = free_runs(mod, idx[:nfl], s_start[:nfl], s0[:nfl], fmax, win, k0, Lc,
+                                                 histories)
+                        if safe.any():
+                            fi = np.flatnonzero(safe)
+                            free_group(arr, idx[fi], s0[fi], s_start[fi], need_f[fi], closed, k0, Lc, first_round)
+                            keep = np.ones(idx.size, dtype=bool)
+                            keep[fi] = False
+                            if not keep.any():
+                                continue
+                            idx, sg, s0, s_start = idx[keep], sg[keep], s0[keep], s_start[keep]
+                            nfl -= fi.size
+                    j0, Z, Y = propagate_modal(mod, idx, s0, s_start, U, road_of(idx), Lc, nfl, closed)
                     ci = np.full(idx.size, sysm.on)
                 else:
                     ci = config_index(sg, m)
@@ -386,9 +404,10 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
             first_round = False
         # the chunk's summaries over each run's window, and its histories
         kk = k0 + np.arange(Lc)
-        inside = (kk >= win[:, :1]) & (kk < win[:, 1:])  # (B, Lc)
-        n_off += (inside & ~on_c.all(axis=1)).sum(axis=1)
-        np.maximum(fmax, np.where(inside[:, None, :], f_c, 0.0).max(axis=2), out=fmax)
+        sel = np.flatnonzero(~fskip)
+        inside = (kk >= win[sel, :1]) & (kk < win[sel, 1:])  # (S, Lc)
+        n_off[sel] += (inside & ~on_c[sel].all(axis=1)).sum(axis=1)
+        fmax[sel] = np.maximum(fmax[sel], np.where(inside[:, None, :], f_c[sel], 0.0).max(axis=2))
         if histories:
             force[:, :, k0:k0 + Lc] = f_c
             contact[:, :, k0:k0 + Lc] = on_c

@@ -47,6 +47,15 @@ class Modal:
             rows.append(self.V)
         Cz = np.concatenate(rows, axis=1)
         self.Cz = np.stack([Cz.real, -Cz.imag], axis=3).reshape(B, Cz.shape[1], 2 * ns)  # on interleaved s
+        # The free decay in closed form (:mod:`forkride.ride.contact_free`): rows of the outputs, of the
+        # candidate force and of the state on s (complex); magnitudes of the k d and force rows; phi^j as
+        # (B, 2 ns, CHUNK + 1), real parts over imaginary parts; the static k d and force (B, 2m).
+        self.Ca = O @ (F_on[:, n:2 * n, :2 * n] @ self.V)
+        self.Cf = -k * Wq - c * Wqd
+        self.Cabs = np.abs(np.concatenate([-k * Wq, self.Cf], axis=1))
+        pp = self.phi_pow.transpose(1, 2, 0)
+        self.PP = np.ascontiguousarray(np.concatenate([pp.real, pp.imag], axis=1))
+        self.P = sysm.H[:, :, -1]
         Hin = sysm.H[:, :, 2 * n:]
         Cu = [Hin, O @ F_on[:, n:2 * n, 2 * n:]]
         if keep_states:
@@ -83,16 +92,17 @@ def _starts(st, j0):
     return dict(zip(u.tolist(), np.split(late, first[1:])))
 
 
-def propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl):
+def propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl, closed):
     """Speculative all-on propagation of runs idx from their starts st to the chunk end (modal).
 
     The first ``nfl`` runs have a flat floor (r = r' = 0) from their start to the chunk end: their motion
-    is the free decay ``s_j = phi^(j - start) s_start``; the others are stepped with their floor input.
+    is the free decay ``s_j = phi^(j - start) s_start`` (in closed form if ``closed``, else stepped); the
+    others are stepped with their floor input.
     """
     j0 = int(st.min())
     S, ns, Lj = idx.size, mod.ns, Lc + 1 - j0
     Z = np.empty((Lj, S, ns), dtype=complex)
-    nc = nfl if nfl <= CLOSED_FORM_RUNS else 0  # flat runs done in closed form; the rest are stepped
+    nc = nfl if closed else 0  # flat runs done in closed form; the rest are stepped
     if nc:
         rel = st[:nc] - j0
         jj = np.maximum(np.arange(Lj)[:, None] - rel[None, :], 0)  # before a run's start: anything

@@ -1,0 +1,109 @@
+"""The free decay of all-on runs on a flat floor, for :func:`forkride.ride.contact.simulate`.
+
+On a flat floor (``r = r' = 0``) the all-on motion is ``s_j = phi^j s_0`` in modal coordinates
+(:class:`forkride.ride.contact_chunk.Modal`), so ``k d`` and the candidate force of each contact are
+their static values plus ``Re(sum_i C_i s_0,i phi_i^j)``, at most ``sum_i |C_i| |s_0,i|`` from them
+(``|phi_i| < 1``). A run whose bound keeps both above zero (with a margin far above rounding) keeps every
+contact on to the chunk's end: it needs no check, and its outputs are ``Re((C s_0) phi^j)`` in closed
+form. Its forces are needed only for the histories, or where the bound does not keep them under the
+largest force of the run's window so far. Its state at the chunk's end is formed exactly as
+:func:`forkride.ride.contact_chunk.propagate_modal` forms it (closed form or step by step), so the
+trajectory is the one of the checked path to the last bit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from forkride.ride.contact_chunk import write_segment
+
+MARGIN = 1e-9  # relative margin of the bounds over rounding
+
+
+def free_runs(mod, idx, s0, st, fmax, win, k0, Lc, histories):
+    """Which all-on runs (on a flat floor from their starts st) provably keep every contact on to the
+    chunk's end, and which of those need their forces (histories, or not provably under ``fmax``)."""
+    m = fmax.shape[1]
+    b = (mod.Cabs[idx] @ np.abs(s0)[:, :, None])[:, :, 0]  # (S, 2m)
+    P = mod.P[idx]
+    safe = np.all(P - b > MARGIN * (P + b), axis=1)
+    if histories:
+        return safe, np.ones(idx.size, dtype=bool)
+    bf, Pf, fm = b[:, m:], P[:, m:], fmax[idx]
+    # s0 = 0: the force is exactly the static one
+    below = ((bf == 0) & (Pf <= fm)) | (Pf + bf + MARGIN * (Pf + bf) <= fm)
+    outside = (k0 + Lc <= win[idx, 0]) | (k0 + st >= win[idx, 1])
+    return safe, ~(below.all(axis=1) | outside)
+
+
+def _interleave(C, s0):
+    """``Re((C s0) v) = [Re, -Im](C s0) @ [Re v; Im v]``: (S, r, ns) complex -> (S, r, 2 ns)."""
+    A = C * s0[:, None, :]
+    return np.concatenate([A.real, -A.imag], axis=2)
+
+
+def _end_state(mod, idx, s0, rel, L, closed):
+    """Modal state after L samples from the starts rel, as :func:`propagate_modal` forms it."""
+    if closed:
+        return mod.phi_pow[L - rel, idx] * s0
+    phi, s = mod.phi[idx], s0.copy()
+    late = {}
+    for i in np.flatnonzero(rel > 0).tolist():
+        late.setdefault(int(rel[i]), []).append(i)
+    for j in range(L):
+        np.multiply(phi, s, out=s)
+        rows = late.get(j + 1)
+        if rows is not None:
+            s[rows] = s0[rows]
+    return s
+
+
+def free_group(a, idx, s0, s_start, need_f, closed, k0, Lc, first_round):
+    """Runs idx (all on, flat floor from their starts s0, proven by :func:`free_runs`) to the chunk's end.
+
+    ``a`` holds the solver's arrays (see :func:`forkride.ride.contact.simulate`); ``closed``: the flat runs
+    of this round's all-on group are propagated in closed form. Writes the outputs (and the forces where
+    needed, the contact states, the state histories) and each run's state at the chunk's end; a run that
+    needs no forces in a first round is marked in ``a.fskip`` (no force summary over this chunk).
+    """
+    mod, B, m, n = a.mod, a.B, a.m, a.n
+    js = int(s0.min())
+    rel, L = s0 - js, Lc - js
+    # the whole batch at once (first round: every run's samples of the chunk are written by its group)
+    whole = first_round and idx.size * 2 >= B
+    if whole:
+        s_all = np.zeros((B, mod.ns), dtype=complex)
+        s_all[idx] = s_start
+        P = mod.PP[:, :, :L]
+        np.matmul(_interleave(mod.Ca, s_all), P, out=a.acc[:, :, k0:k0 + L])
+        if a.keep_states:
+            xs = np.matmul(_interleave(mod.V, s_all), P)
+            a.qs[:, :, k0:k0 + L], a.qds[:, :, k0:k0 + L] = xs[:, :n], xs[:, n:]
+        nf = np.flatnonzero(~need_f)
+        a.fskip[idx[nf]] = True
+        fi = np.flatnonzero(need_f)
+        if fi.size:
+            a.f_c[idx[fi]] = np.matmul(_interleave(mod.Cf[idx[fi]], s_start[fi]), P[idx[fi]]) + mod.P[idx[fi], m:, None]
+    else:
+        if not rel.any():
+            P = mod.PP[idx, :, :L]
+        else:
+            jj = np.maximum(np.arange(L)[None, :] - rel[:, None], 0)
+            P = mod.PP[idx[:, None], :, jj].transpose(0, 2, 1)
+        f = np.zeros((idx.size, m, L))
+        fi = np.flatnonzero(need_f)
+        if fi.size:
+            f[fi] = np.matmul(_interleave(mod.Cf[idx[fi]], s_start[fi]), P[fi]) + mod.P[idx[fi], m:, None]
+        vals = [(a.acc, k0, np.matmul(_interleave(mod.Ca[idx], s_start), P)), (a.f_c, 0, f)]
+        if not first_round:
+            vals.append((a.on_c, 0, np.ones((1, m, 1), dtype=bool)))
+        if a.keep_states:
+            xs = np.matmul(_interleave(mod.V[idx], s_start), P)
+            vals += [(a.qs, k0, xs[:, :n]), (a.qds, k0, xs[:, n:])]
+        write_segment(vals, idx, rel, js, Lc, B)
+    s_end = _end_state(mod, idx, s_start, rel, L, closed)
+    a.s_modal[idx] = s_end
+    a.modal_ok[idx] = True
+    a.x[idx] = mod.to_state(idx, s_end)
+    a.st[idx] = Lc
+    a.last[idx] = True

@@ -330,7 +330,7 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
             sig = config(pend, x[pend], u_at(U, pend, st[pend]))
             nsw[pend] += (sig != last[pend]).sum(axis=1)
             allon = sig.all(axis=1)
-            nxt = []
+            nxt, ev = [], []
             for on_grp, grp in ((True, np.flatnonzero(allon)), (False, np.flatnonzero(~allon))):
                 if grp.size == 0:
                     continue
@@ -364,8 +364,7 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
                     j0, X, Y = propagate_general(sysm, idx, ci, s0, x[idx], U, road_of(idx), Lc, keep_states)
                 Lj = Lc + 1 - j0
                 kd, fR = Y[:, :m], Y[:, m:2 * m]
-                rows = np.zeros(idx.size, dtype=np.int64) if R == 1 else road[idx]
-                e, badL = first_violation(kd, fR, sg, on_grp, s0 - j0, jumps, jump, rows, j0, sysm.c[idx])
+                e, badL = first_violation(kd, fR, sg, on_grp, s0 - j0, jumps, jump, road_of(idx), j0, sysm.c[idx])
                 # outputs at the samples of this segment (later segments overwrite from their start)
                 vals = [(acc, k0, Y[:, 2 * m:2 * m + p, :Lj - 1]),
                         (f_c, 0, fR[:, :, :Lj - 1] if on_grp else np.where(sg[:, :, None], fR[:, :, :Lj - 1], 0.0))]
@@ -386,20 +385,21 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
                 else:
                     xe = X[jend, :, np.arange(idx.size)]
                     modal_ok[idx] = False
-                sig_end = sg.copy()
-                if left.any():  # a switch inside the step before e: exact event location
-                    li = np.flatnonzero(left)
-                    gi = idx[li]
-                    zz = np.concatenate([xe[li], u_at(U, gi, j0 + e[li] - 1)], axis=1)
-                    zend, se, ns_i = event_step(sysm, gi, zz, sg[li], sysm.E[gi, ci[li]], sysm.H[gi])
-                    xe[li] = zend[:, :2 * n]
-                    sig_end[li] = se
-                    nsw[gi] += ns_i
-                    modal_ok[gi] = False
                 x[idx] = xe
-                last[idx] = sig_end
+                last[idx] = sg
                 st[idx] = np.where(done, Lc, j0 + e)
                 nxt.append(idx[st[idx] < Lc])
+                if left.any():  # a switch inside the step before e: located below, with the other group's
+                    li = np.flatnonzero(left)
+                    ev.append((idx[li], np.concatenate([xe[li], u_at(U, idx[li], j0 + e[li] - 1)], axis=1), sg[li],
+                               ci[li]))
+            if ev:  # exact event location, all the runs of this round together
+                gi, zz, sgi, cii = (np.concatenate(v) for v in zip(*ev)) if len(ev) > 1 else ev[0]
+                zend, se, ns_i = event_step(sysm, gi, zz, sgi, sysm.E[gi, cii], sysm.H[gi])
+                x[gi] = zend[:, :2 * n]
+                last[gi] = se
+                nsw[gi] += ns_i
+                modal_ok[gi] = False
             pend = np.concatenate(nxt) if nxt else np.zeros(0, dtype=np.int64)
             first_round = False
         # the chunk's summaries over each run's window, and its histories

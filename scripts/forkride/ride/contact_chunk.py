@@ -182,8 +182,8 @@ def first_violation(kd, fR, sg, all_on, rel, jumps, jump, rows, j0, c):
         Each run's own start, relative (samples up to it are not checked).
     jumps, jump : ndarray, shapes (R, Lc + 1) and (R, m, Lc + 1)
         Where each floor's slope jumps in the chunk, and the jump (left minus right slope).
-    rows, j0 : ndarray of int, shape (S,), and int
-        Each run's floor, and the chunk sample the propagation started at.
+    rows, j0 : ndarray of int, shape (S,) or None, and int
+        Each run's floor (None: one floor for all), and the chunk sample the propagation started at.
     c : ndarray, shape (S, m)
         Tire damping.
 
@@ -199,7 +199,12 @@ def first_violation(kd, fR, sg, all_on, rel, jumps, jump, rows, j0, c):
     else:
         bad_right = ((np.minimum(kd, fR) > 0) != sg[:, :, None]).any(axis=1)
     bad_left = bad_right.copy()
-    ii, jj = np.nonzero(jumps[rows, j0:])
+    if rows is None:  # one floor: its jumps for every run
+        cols = np.flatnonzero(jumps[0, j0:])
+        ii, jj = np.repeat(np.arange(kd.shape[0]), cols.size), np.tile(cols, kd.shape[0])
+        rows = np.zeros(kd.shape[0], dtype=np.int64)
+    else:
+        ii, jj = np.nonzero(jumps[rows, j0:])
     if ii.size:
         fL = fR[ii, :, jj] + c[ii] * jump[rows[ii], :, j0 + jj]
         bad_left[ii, jj] = ((np.minimum(kd[ii, :, jj], fL) > 0) != sg[ii]).any(axis=1)

@@ -307,6 +307,7 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
     last = config(ridx, x, u_at(U0, ridx, np.zeros(B, dtype=np.int64)))  # configuration in force
     s_modal = np.zeros((B, mod.ns), dtype=complex)
     modal_ok = np.zeros(B, dtype=bool)  # s_modal holds the state (all-on runs carried across chunks)
+    stay = np.zeros(B, dtype=bool)  # all on at the chunk's end, proven by the bound of :func:`free_runs`
     L = CHUNK
     for k0 in range(0, nt, L):
         Lc = min(L, nt - k0)
@@ -324,10 +325,16 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
         st = np.zeros(B, dtype=np.int64)
         fskip = np.zeros(B, dtype=bool)  # all on and forces under fmax over the whole chunk
         arr = SimpleNamespace(mod=mod, B=B, m=m, n=n, acc=acc, f_c=f_c, on_c=on_c, qs=qs, qds=qds, keep_states=keep_states,
-                              fskip=fskip, s_modal=s_modal, modal_ok=modal_ok, x=x, st=st, last=last)
+                              fskip=fskip, stay=stay, s_modal=s_modal, modal_ok=modal_ok, x=x, st=st, last=last)
         pend = ridx
         while pend.size:
-            sig = config(pend, x[pend], u_at(U, pend, st[pend]))
+            if first_round and stay.any():  # runs kept on by the bound of the last chunk are on at its end
+                sig = np.ones((B, m), dtype=bool)
+                chk = np.flatnonzero(~stay)
+                sig[chk] = config(chk, x[chk], u_at(U, chk, st[chk]))
+                stay[:] = False
+            else:
+                sig = config(pend, x[pend], u_at(U, pend, st[pend]))
             nsw[pend] += (sig != last[pend]).sum(axis=1)
             allon = sig.all(axis=1)
             nxt, ev = [], []

@@ -64,7 +64,9 @@ def free_group(a, idx, s0, s_start, need_f, closed, k0, Lc, first_round):
     ``a`` holds the solver's arrays (see :func:`forkride.ride.contact.simulate`); ``closed``: the flat runs
     of this round's all-on group are propagated in closed form. Writes the outputs (and the forces where
     needed, the contact states, the state histories) and each run's state at the chunk's end; a run that
-    needs no forces in a first round is marked in ``a.fskip`` (no force summary over this chunk).
+    needs no forces in a first round is marked in ``a.fskip`` (no force summary over this chunk); each run is
+    marked in ``a.stay``: the bound holds at the chunk's end sample too (flat there, ``|phi| < 1``), so the
+    run is on at the next chunk's start without a check.
     """
     mod, B, m, n = a.mod, a.B, a.m, a.n
     js = int(s0.min())
@@ -107,3 +109,4 @@ def free_group(a, idx, s0, s_start, need_f, closed, k0, Lc, first_round):
     a.x[idx] = mod.to_state(idx, s_end)
     a.st[idx] = Lc
     a.last[idx] = True
+    a.stay[idx] = True

@@ -83,13 +83,12 @@ def _apply(Cm, Uj, shared):
 
 
 def _starts(st, j0):
-    """Runs that start after j0, grouped by start: {sample: rows}."""
+    """Runs that start after j0, grouped by start: {sample: rows (ascending)}."""
     late = np.flatnonzero(st > j0)
-    if late.size == 0:
-        return {}
-    late = late[np.argsort(st[late], kind="stable")]
-    u, first = np.unique(st[late], return_index=True)
-    return dict(zip(u.tolist(), np.split(late, first[1:])))
+    out = {}
+    for i, s in zip(late.tolist(), st[late].tolist()):
+        out.setdefault(s, []).append(i)
+    return {s: np.array(rows) for s, rows in out.items()}
 
 
 def propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl, closed):
@@ -144,8 +143,11 @@ def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     S = idx.size
     E = sysm.E[idx, ci]  # (S, N, N)
     A = np.ascontiguousarray(E[:, :2 * n, :2 * n].transpose(1, 2, 0))  # (2n, 2n, S)
-    drive = _apply(E[:, :2 * n, 2 * n:], _inputs(U, roads, j0, Lc), roads is None)
-    drive = np.ascontiguousarray(drive.transpose(2, 1, 0))  # (L, 2n, S)
+    if roads is None:  # one floor: a single GEMM straight into the (L, 2n, S) layout
+        Eu = E[:, :2 * n, 2 * n:].transpose(2, 1, 0).reshape(2 * m + 1, 2 * n * S)
+        drive = (U[0, j0:Lc] @ Eu).reshape(Lc - j0, 2 * n, S)
+    else:
+        drive = np.ascontiguousarray((E[:, :2 * n, 2 * n:] @ U[roads, j0:Lc].transpose(0, 2, 1)).transpose(2, 1, 0))
     X = np.empty((Lc + 1 - j0, 2 * n, S))
     X[0] = x0.T
     rows_at = _starts(st, j0)

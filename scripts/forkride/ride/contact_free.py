@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from forkride.ride.contact_chunk import write_segment
+from forkride.ride.contact_chunk import _starts, write_segment
 
 MARGIN = 1e-9  # relative margin of the bounds over rounding
 
@@ -47,9 +47,7 @@ def _end_state(mod, idx, s0, rel, L, closed):
     if closed:
         return mod.phi_pow[L - rel, idx] * s0
     phi, s = mod.phi[idx], s0.copy()
-    late = {}
-    for i in np.flatnonzero(rel > 0).tolist():
-        late.setdefault(int(rel[i]), []).append(i)
+    late = _starts(rel, 0)
     for j in range(L):
         np.multiply(phi, s, out=s)
         rows = late.get(j + 1)

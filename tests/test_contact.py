@@ -324,3 +324,41 @@ def test_batch_over_a_table_of_floors_equals_runs_one_by_one():
     assert short.force is None and short.in_contact is None
     np.testing.assert_array_equal(short.acc, batch.acc)
     np.testing.assert_array_equal(short.off_fraction, batch.off_fraction)
+
+
+def test_runs_proven_in_contact_match_the_checked_path(monkeypatch):
+    """All-on runs on a flat floor that the modal bound keeps in contact skip the check and get their outputs
+    in closed form: the same trajectory, switches and contact states as the checked path, the same outputs
+    to rounding, with and without histories."""
+    from forkride.ride import contact_free, contact_rounds
+
+    fs, speed = 2000.0, 0.9
+    models = [truck("loaded", k_scale=s, c_scale=cs) for s, cs in ((1.5, 0.6), (1.0, 1.0), (0.8, 1.3), (0.6, 1.5))]
+    p = models[0].params
+    t = np.arange(int(3.0 * fs)) / fs
+    r = np.maximum(bar_road(t, 0.2, p.wheelbase_m / speed, speed), bar_road(t, 1.6, p.wheelbase_m / speed, speed))
+    cm = contact.from_halfcar(models)
+    rows = seat_rows(p)[None]
+    window = np.array([[0, t.size], [1000, 5000], [0, 2000], [500, 5500]])
+    calls = []
+    free_group = contact_rounds.free_group
+    monkeypatch.setattr(contact_rounds, "free_group", lambda a, idx, *args: calls.append(idx.size) or
+                        free_group(a, idx, *args))
+    fast = contact.simulate(cm, r[None], fs, outputs=rows, window=window, keep_states=True)
+    short = contact.simulate(cm, r[None], fs, outputs=rows, window=window, histories=False)
+    assert sum(calls) > 2 * len(models) * t.size / 100 / 3  # most of the flat chunks of every run
+    monkeypatch.setattr(contact_free, "MARGIN", np.inf)  # no run is proven: every one is checked
+    calls.clear()
+    checked = contact.simulate(cm, r[None], fs, outputs=rows, window=window, keep_states=True)
+    assert not calls and checked.n_switches.max() > 0
+    for res in (fast, short):
+        np.testing.assert_array_equal(res.n_switches, checked.n_switches)
+        np.testing.assert_array_equal(res.off_fraction, checked.off_fraction)
+        np.testing.assert_allclose(res.force_max, checked.force_max, rtol=1e-13)
+        scale = np.abs(checked.acc).max(axis=2, keepdims=True)
+        assert np.abs(res.acc - checked.acc).max(axis=2, keepdims=True).max() <= 1e-12 * scale.min()
+    np.testing.assert_array_equal(short.acc, fast.acc)
+    np.testing.assert_array_equal(fast.in_contact, checked.in_contact)
+    for name in ("q", "qd", "force"):
+        a, b = getattr(fast, name), getattr(checked, name)
+        assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()

@@ -45,9 +45,13 @@ the others with their exact one-step transition. The contact condition is then c
 sample (both one-sided limits of ``r'``). A run whose configuration holds to the chunk's end is
 done; otherwise it keeps its samples up to the first violation, the switch is located inside that
 step (or taken at the sample, where only the slope jumps), and the run starts the next round from
-there. All the runs that switch in a round are located together. Switches are detected from the
-signs of ``g`` at the ends of each step: a contact that separates and re-contacts (or the reverse)
-entirely within one sample interval is not seen.
+there. All the runs that switch in a round are located together (both groups,
+:mod:`forkride.ride.contact_rounds`). Switches are detected from the signs of ``g`` at the ends of
+each step: a contact that separates and re-contacts (or the reverse) entirely within one sample
+interval is not seen. An all-on run on a flat floor whose modal amplitudes bound ``k d`` and the
+candidate force above zero to the chunk's end needs no check: its outputs are taken in closed form
+and its state is formed as the checked path forms it (:mod:`forkride.ride.contact_free`); it starts
+the next chunk on without a check either.
 
 Energy: the force falls to zero at separation while ``d > 0`` (the damper cancels the spring), so
 the spring energy ``k d^2 / 2`` still in the tire at that instant leaves the model with it (the tire
@@ -55,7 +59,8 @@ is massless); touchdown at ``d = 0`` exchanges nothing. Over a bounce, the drop 
 damper's ``integral of c d'^2`` plus these separation terms plus the final energy.
 
 Cost: a chunk costs one pass per round over its remaining samples, and the rounds are as many as
-the most switches any run has in it: a batch whose runs bounce often pays several passes per chunk.
+the most switches any run has in it: a batch whose runs bounce often pays several passes per chunk
+(the runs proven in contact cost one closed-form product per chunk).
 
 Sample convention
 -----------------
@@ -73,10 +78,9 @@ from typing import Sequence
 import numpy as np
 
 from forkride.contracts import STANDARD_GRAVITY
-from forkride.ride.contact_chunk import (CHUNK, CLOSED_FORM_RUNS, Modal, first_violation, propagate_general,
-                                         propagate_modal, write_segment)
-from forkride.ride.contact_free import free_group, free_runs
-from forkride.ride.contact_events import System, config_index, event_step
+from forkride.ride.contact_chunk import CHUNK, Modal
+from forkride.ride.contact_events import System
+from forkride.ride.contact_rounds import initial_config, rounds
 
 G = STANDARD_GRAVITY  # m/s^2, for the static tire loads of :func:`from_halfcar`
 
@@ -275,7 +279,6 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
     # Floor padded by linear extrapolation of the last interval; slope of each interval [t_k, t_k+1].
     rp = np.concatenate([r, r[:, :, -1:] + (r[:, :, -1:] - r[:, :, -2:-1]) * np.arange(1, 3)], axis=2)
     rdp = np.diff(rp, axis=2) * fs  # (R, m, nt + 1)
-    road_of = (lambda idx: None) if R == 1 else (lambda idx: road[idx])  # noqa: E731
 
     x = np.zeros((B, 2 * n))
     if q0 is not None:
@@ -293,21 +296,13 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
     nsw = np.zeros(B, dtype=np.int64)
     n_off = np.zeros(B, dtype=np.int64)
     fmax = np.zeros((B, m))
-    ridx = np.arange(B)
-    Hx, Hu = sysm.H[:, :, :2 * n], sysm.H[:, :, 2 * n:]
-
-    def config(idx, xs, u):  # configuration just after a sample: g = min(k d, k d + c d') > 0
-        y = (Hx[idx] @ xs[:, :, None])[:, :, 0] + (Hu[idx] @ u[:, :, None])[:, :, 0]
-        return np.minimum(y[:, :m], y[:, m:]) > 0
-
-    def u_at(U, idx, j):  # inputs of runs idx at chunk samples j, (S, 2m + 1)
-        return U[0, j] if R == 1 else U[road[idx], j]
-
-    U0 = np.concatenate([rp[:, :, 0], rdp[:, :, 0], np.ones((R, 1))], axis=1)[:, None]
-    last = config(ridx, x, u_at(U0, ridx, np.zeros(B, dtype=np.int64)))  # configuration in force
-    s_modal = np.zeros((B, mod.ns), dtype=complex)
-    modal_ok = np.zeros(B, dtype=bool)  # s_modal holds the state (all-on runs carried across chunks)
-    stay = np.zeros(B, dtype=bool)  # all on at the chunk's end, proven by the bound of :func:`free_runs`
+    # the batch's model, outputs and per-run state, for :func:`forkride.ride.contact_rounds.rounds`
+    a = SimpleNamespace(sysm=sysm, mod=mod, B=B, m=m, n=n, p=p, R=R, road=road, acc=acc, qs=qs, qds=qds,
+                        keep_states=keep_states, histories=histories, x=x, nsw=nsw, fmax=fmax, win=win,
+                        s_modal=np.zeros((B, mod.ns), dtype=complex),  # modal state of the runs carried all on
+                        modal_ok=np.zeros(B, dtype=bool),  # s_modal holds the state (carried across chunks)
+                        stay=np.zeros(B, dtype=bool))  # all on at the chunk's end, proven by a bound
+    a.last = initial_config(a, np.concatenate([rp[:, :, 0], rdp[:, :, 0], np.ones((R, 1))], axis=1)[:, None])
     L = CHUNK
     for k0 in range(0, nt, L):
         Lc = min(L, nt - k0)
@@ -319,99 +314,10 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
         jump = (rdp[:, :, k0 - 1:k0 + Lc] if k0 else np.concatenate([rdp[:, :, :1], rdp[:, :, :Lc]], axis=2)) \
             - rdp[:, :, k0:k0 + Lc + 1]  # (R, m, Lc + 1)
         jumps = np.any(jump != 0, axis=1)  # (R, Lc + 1)
-        f_c = np.empty((B, m, Lc))
-        on_c = np.ones((B, m, Lc), dtype=bool)  # all on until a segment says otherwise
-        first_round = True
-        st = np.zeros(B, dtype=np.int64)
-        fskip = np.zeros(B, dtype=bool)  # all on and forces under fmax over the whole chunk
-        arr = SimpleNamespace(mod=mod, B=B, m=m, n=n, acc=acc, f_c=f_c, on_c=on_c, qs=qs, qds=qds, keep_states=keep_states,
-                              fskip=fskip, stay=stay, s_modal=s_modal, modal_ok=modal_ok, x=x, st=st, last=last)
-        pend = ridx
-        while pend.size:
-            if first_round and stay.any():  # runs kept on by the bound of the last chunk are on at its end
-                sig = np.ones((B, m), dtype=bool)
-                chk = np.flatnonzero(~stay)
-                sig[chk] = config(chk, x[chk], u_at(U, chk, st[chk]))
-                stay[:] = False
-            else:
-                sig = config(pend, x[pend], u_at(U, pend, st[pend]))
-            nsw[pend] += (sig != last[pend]).sum(axis=1)
-            allon = sig.all(axis=1)
-            nxt, ev = [], []
-            for on_grp, grp in ((True, np.flatnonzero(allon)), (False, np.flatnonzero(~allon))):
-                if grp.size == 0:
-                    continue
-                if on_grp:  # flat-floor runs first
-                    rg = rough[0, st[pend[grp]]] if R == 1 else rough[road[pend[grp]], st[pend[grp]]]
-                    grp = grp[np.argsort(rg, kind="stable")]
-                    nfl = int(np.count_nonzero(~rg))
-                idx, sg, s0 = pend[grp], sig[grp], st[pend[grp]]
-                if on_grp:
-                    fresh = ~modal_ok[idx] | (s0 > 0)
-                    s_start = s_modal[idx]
-                    if fresh.any():
-                        s_start[fresh] = mod.to_modal(idx[fresh], x[idx[fresh]])
-                    closed = nfl <= CLOSED_FORM_RUNS
-                    if nfl:  # the flat runs that provably stay on: closed form, no check
-                        safe, need_f = free_runs(mod, idx[:nfl], s_start[:nfl], s0[:nfl], fmax, win, k0, Lc,
-                                                 histories)
-                        if safe.any():
-                            fi = np.flatnonzero(safe)
-                            free_group(arr, idx[fi], s0[fi], s_start[fi], need_f[fi], closed, k0, Lc, first_round)
-                            keep = np.ones(idx.size, dtype=bool)
-                            keep[fi] = False
-                            if not keep.any():
-                                continue
-                            idx, sg, s0, s_start = idx[keep], sg[keep], s0[keep], s_start[keep]
-                            nfl -= fi.size
-                    j0, Z, Y = propagate_modal(mod, idx, s0, s_start, U, road_of(idx), Lc, nfl, closed)
-                    ci = np.full(idx.size, sysm.on)
-                else:
-                    ci = config_index(sg, m)
-                    j0, X, Y = propagate_general(sysm, idx, ci, s0, x[idx], U, road_of(idx), Lc, keep_states)
-                Lj = Lc + 1 - j0
-                kd, fR = Y[:, :m], Y[:, m:2 * m]
-                e, badL = first_violation(kd, fR, sg, on_grp, s0 - j0, jumps, jump, road_of(idx), j0, sysm.c[idx])
-                # outputs at the samples of this segment (later segments overwrite from their start)
-                vals = [(acc, k0, Y[:, 2 * m:2 * m + p, :Lj - 1]),
-                        (f_c, 0, fR[:, :, :Lj - 1] if on_grp else np.where(sg[:, :, None], fR[:, :, :Lj - 1], 0.0))]
-                if not (on_grp and first_round):  # (on_c starts all on)
-                    vals.append((on_c, 0, np.broadcast_to(sg[:, :, None], (idx.size, m, Lj - 1))))
-                if keep_states:
-                    vals += [(qs, k0, Y[:, 2 * m + p:2 * m + p + n, :Lj - 1]), (qds, k0, Y[:, 2 * m + p + n:, :Lj - 1])]
-                write_segment(vals, idx, s0 - j0, j0, Lc, B)
-                # the state at each run's end of segment
-                done = e == Lj
-                left = ~done & badL[np.arange(idx.size), np.minimum(e, Lj - 1)]
-                jend = np.where(done, Lj - 1, np.where(left, e - 1, e))
-                if on_grp:
-                    s_end = Z[jend, np.arange(idx.size)]
-                    xe = mod.to_state(idx, s_end)
-                    s_modal[idx] = s_end
-                    modal_ok[idx] = done
-                else:
-                    xe = X[jend, :, np.arange(idx.size)]
-                    modal_ok[idx] = False
-                x[idx] = xe
-                last[idx] = sg
-                st[idx] = np.where(done, Lc, j0 + e)
-                nxt.append(idx[st[idx] < Lc])
-                if left.any():  # a switch inside the step before e: located below, with the other group's
-                    li = np.flatnonzero(left)
-                    ev.append((idx[li], np.concatenate([xe[li], u_at(U, idx[li], j0 + e[li] - 1)], axis=1), sg[li],
-                               ci[li]))
-            if ev:  # exact event location, all the runs of this round together
-                gi, zz, sgi, cii = (np.concatenate(v) for v in zip(*ev)) if len(ev) > 1 else ev[0]
-                zend, se, ns_i = event_step(sysm, gi, zz, sgi, sysm.E[gi, cii], sysm.H[gi])
-                x[gi] = zend[:, :2 * n]
-                last[gi] = se
-                nsw[gi] += ns_i
-                modal_ok[gi] = False
-            pend = np.concatenate(nxt) if nxt else np.zeros(0, dtype=np.int64)
-            first_round = False
+        f_c, on_c = rounds(a, k0, Lc, U, rough, jumps, jump)
         # the chunk's summaries over each run's window, and its histories
         kk = k0 + np.arange(Lc)
-        sel = np.flatnonzero(~fskip)
+        sel = np.flatnonzero(~a.fskip)
         inside = (kk >= win[sel, :1]) & (kk < win[sel, 1:])  # (S, Lc)
         n_off[sel] += (inside & ~on_c[sel].all(axis=1)).sum(axis=1)
         fmax[sel] = np.maximum(fmax[sel], np.where(inside[:, None, :], f_c[sel], 0.0).max(axis=2))

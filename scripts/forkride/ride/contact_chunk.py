@@ -203,8 +203,10 @@ def first_violation(kd, fR, sg, all_on, rel, jumps, jump, rows, j0, c):
     bad_left = bad_right.copy()
     if rows is None:  # one floor: its jumps for every run
         cols = np.flatnonzero(jumps[0, j0:])
-        ii, jj = np.repeat(np.arange(kd.shape[0]), cols.size), np.tile(cols, kd.shape[0])
-        rows = np.zeros(kd.shape[0], dtype=np.int64)
+        ii = jj = cols
+        if cols.size:
+            ii, jj = np.repeat(np.arange(kd.shape[0]), cols.size), np.tile(cols, kd.shape[0])
+            rows = np.zeros(kd.shape[0], dtype=np.int64)
     else:
         ii, jj = np.nonzero(jumps[rows, j0:])
     if ii.size:

@@ -47,6 +47,15 @@ class Modal:
             rows.append(self.V)
         Cz = np.concatenate(rows, axis=1)
         self.Cz = np.stack([Cz.real, -Cz.imag], axis=3).reshape(B, Cz.shape[1], 2 * ns)  # on interleaved s
+        # The free decay in closed form (:mod:`forkride.ride.contact_free`): rows of the outputs, of the
+        # candidate force and of the state on s (complex); magnitudes of the k d and force rows; phi^j as
+        # (B, 2 ns, CHUNK + 1), real parts over imaginary parts; the static k d and force (B, 2m).
+        self.Ca = O @ (F_on[:, n:2 * n, :2 * n] @ self.V)
+        self.Cf = -k * Wq - c * Wqd
+        self.Cabs = np.abs(np.concatenate([-k * Wq, self.Cf], axis=1))
+        pp = self.phi_pow.transpose(1, 2, 0)
+        self.PP = np.ascontiguousarray(np.concatenate([pp.real, pp.imag], axis=1))
+        self.P = sysm.H[:, :, -1]
         Hin = sysm.H[:, :, 2 * n:]
         Cu = [Hin, O @ F_on[:, n:2 * n, 2 * n:]]
         if keep_states:
@@ -74,25 +83,25 @@ def _apply(Cm, Uj, shared):
 
 
 def _starts(st, j0):
-    """Runs that start after j0, grouped by start: {sample: rows}."""
+    """Runs that start after j0, grouped by start: {sample: rows (ascending)}."""
     late = np.flatnonzero(st > j0)
-    if late.size == 0:
-        return {}
-    late = late[np.argsort(st[late], kind="stable")]
-    u, first = np.unique(st[late], return_index=True)
-    return dict(zip(u.tolist(), np.split(late, first[1:])))
+    out = {}
+    for i, s in zip(late.tolist(), st[late].tolist()):
+        out.setdefault(s, []).append(i)
+    return {s: np.array(rows) for s, rows in out.items()}
 
 
-def propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl):
+def propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl, closed):
     """Speculative all-on propagation of runs idx from their starts st to the chunk end (modal).
 
     The first ``nfl`` runs have a flat floor (r = r' = 0) from their start to the chunk end: their motion
-    is the free decay ``s_j = phi^(j - start) s_start``; the others are stepped with their floor input.
+    is the free decay ``s_j = phi^(j - start) s_start`` (in closed form if ``closed``, else stepped); the
+    others are stepped with their floor input.
     """
     j0 = int(st.min())
     S, ns, Lj = idx.size, mod.ns, Lc + 1 - j0
     Z = np.empty((Lj, S, ns), dtype=complex)
-    nc = nfl if nfl <= CLOSED_FORM_RUNS else 0  # flat runs done in closed form; the rest are stepped
+    nc = nfl if closed else 0  # flat runs done in closed form; the rest are stepped
     if nc:
         rel = st[:nc] - j0
         jj = np.maximum(np.arange(Lj)[:, None] - rel[None, :], 0)  # before a run's start: anything
@@ -134,8 +143,11 @@ def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     S = idx.size
     E = sysm.E[idx, ci]  # (S, N, N)
     A = np.ascontiguousarray(E[:, :2 * n, :2 * n].transpose(1, 2, 0))  # (2n, 2n, S)
-    drive = _apply(E[:, :2 * n, 2 * n:], _inputs(U, roads, j0, Lc), roads is None)
-    drive = np.ascontiguousarray(drive.transpose(2, 1, 0))  # (L, 2n, S)
+    if roads is None:  # one floor: a single GEMM straight into the (L, 2n, S) layout
+        Eu = E[:, :2 * n, 2 * n:].transpose(2, 1, 0).reshape(2 * m + 1, 2 * n * S)
+        drive = (U[0, j0:Lc] @ Eu).reshape(Lc - j0, 2 * n, S)
+    else:
+        drive = np.ascontiguousarray((E[:, :2 * n, 2 * n:] @ U[roads, j0:Lc].transpose(0, 2, 1)).transpose(2, 1, 0))
     X = np.empty((Lc + 1 - j0, 2 * n, S))
     X[0] = x0.T
     rows_at = _starts(st, j0)
@@ -172,8 +184,8 @@ def first_violation(kd, fR, sg, all_on, rel, jumps, jump, rows, j0, c):
         Each run's own start, relative (samples up to it are not checked).
     jumps, jump : ndarray, shapes (R, Lc + 1) and (R, m, Lc + 1)
         Where each floor's slope jumps in the chunk, and the jump (left minus right slope).
-    rows, j0 : ndarray of int, shape (S,), and int
-        Each run's floor, and the chunk sample the propagation started at.
+    rows, j0 : ndarray of int, shape (S,) or None, and int
+        Each run's floor (None: one floor for all), and the chunk sample the propagation started at.
     c : ndarray, shape (S, m)
         Tire damping.
 
@@ -189,7 +201,14 @@ def first_violation(kd, fR, sg, all_on, rel, jumps, jump, rows, j0, c):
     else:
         bad_right = ((np.minimum(kd, fR) > 0) != sg[:, :, None]).any(axis=1)
     bad_left = bad_right.copy()
-    ii, jj = np.nonzero(jumps[rows, j0:])
+    if rows is None:  # one floor: its jumps for every run
+        cols = np.flatnonzero(jumps[0, j0:])
+        ii = jj = cols
+        if cols.size:
+            ii, jj = np.repeat(np.arange(kd.shape[0]), cols.size), np.tile(cols, kd.shape[0])
+            rows = np.zeros(kd.shape[0], dtype=np.int64)
+    else:
+        ii, jj = np.nonzero(jumps[rows, j0:])
     if ii.size:
         fL = fR[ii, :, jj] + c[ii] * jump[rows[ii], :, j0 + jj]
         bad_left[ii, jj] = ((np.minimum(kd[ii, :, jj], fL) > 0) != sg[ii]).any(axis=1)

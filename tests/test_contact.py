@@ -362,3 +362,27 @@ def test_runs_proven_in_contact_match_the_checked_path(monkeypatch):
     for name in ("q", "qd", "force"):
         a, b = getattr(fast, name), getattr(checked, name)
         assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
+
+
+@pytest.mark.parametrize("runs", [3, 60])  # a few runs take one slice each, many a masked write
+def test_segment_writes_agree_with_a_plain_loop_for_late_starts_and_broadcast_values(runs):
+    """write_segment puts each run's values from its own start on, for per-run values and for values
+    of shape (1, m, 1) that broadcast (the contact flags of a round); a plain loop is the reference."""
+    from forkride.ride.contact_chunk import write_segment
+
+    rng = np.random.default_rng(7)
+    B, m, nt, j0, Lc = 80, 2, 130, 20, 120
+    idx = np.sort(rng.choice(B, runs, replace=False))
+    rel = rng.integers(0, Lc - j0, runs)
+    rel[0] = 0
+    per_run = rng.standard_normal((runs, m, Lc - j0))
+    flags = np.ones((1, m, 1), dtype=bool)
+    acc, on = np.zeros((B, m, nt)), np.zeros((B, m, nt), dtype=bool)
+    write_segment([(acc, 5, per_run), (on, 0, flags)], idx, rel, j0, Lc, B)
+    want_acc, want_on = np.zeros_like(acc), np.zeros_like(on)
+    for i, (b, r) in enumerate(zip(idx, rel)):
+        for s in range(j0 + r, Lc):
+            want_acc[b, :, 5 + s] = per_run[i, :, s - j0]
+            want_on[b, :, s] = True
+    np.testing.assert_array_equal(acc, want_acc)
+    np.testing.assert_array_equal(on, want_on)

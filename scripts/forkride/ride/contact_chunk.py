@@ -232,7 +232,8 @@ def write_segment(vals, idx, rel, j0, Lc, B):
     elif idx.size <= 48:  # a few runs: one slice each
         for i, (b_, rr) in enumerate(zip(idx.tolist(), rel.tolist())):
             for arr, off, v in vals:
-                arr[b_, :, off + j0 + rr:off + Lc] = v[i, :, rr:]
+                vi = v[i if v.shape[0] > 1 else 0]  # (1, m, 1) values broadcast over runs and samples
+                arr[b_, :, off + j0 + rr:off + Lc] = vi[:, rr:] if vi.shape[-1] > 1 else vi
     else:
         keep = (np.arange(Lc - j0)[None, :] >= rel[:, None])[:, None, :]
         for arr, off, v in vals:

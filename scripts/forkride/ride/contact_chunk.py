@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from forkride.ride.contact_events import einsum
+
 CHUNK = 100  # samples per chunk of speculative propagation
 CLOSED_FORM_RUNS = 64  # up to this many flat-floor runs are propagated in closed form, more are stepped
 
@@ -153,7 +155,7 @@ def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     rows_at = _starts(st, j0)
     x0T = np.ascontiguousarray(x0)
     for j in range(Lc - j0):
-        np.add(np.einsum("ijs,js->is", A, X[j]), drive[j], out=X[j + 1])
+        np.add(einsum("ijs,js->is", A, X[j]), drive[j], out=X[j + 1])
         rows = rows_at.get(j0 + j + 1)
         if rows is not None:
             X[j + 1][:, rows] = x0T[rows].T

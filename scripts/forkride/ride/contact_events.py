@@ -11,6 +11,11 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
+try:  # the C routine behind numpy.einsum (default optimize=False), without its dispatch layer
+    from numpy._core.multiarray import c_einsum as einsum
+except ImportError:  # pragma: no cover - other numpy layouts
+    einsum = np.einsum
+
 _MAX_SEGMENTS = 12  # switches allowed inside one step (further ones are deferred to the next step)
 _TAYLOR_ORDERS = (8, 12, 16, 24, 32, 48, 64)  # terms of the intra-step series tried, fewest first
 
@@ -55,7 +60,7 @@ class System:
         H[:, m:, n:2 * n] = -cW
         H[:, m:, 2 * n + m:2 * n + 2 * m] = self.c[:, :, None] * np.eye(m)
         self.H = H
-        self.OF = np.einsum("bpn,bcnk->bcpk", O, F[:, :, n:2 * n])  # outputs @ q''
+        self.OF = einsum("bpn,bcnk->bcpk", O, F[:, :, n:2 * n])  # outputs @ q''
         # Order of the Taylor series of the intra-step solution for each run and configuration, decided
         # on first use: 0 not yet, -1 none accepted (expm is used instead).
         self.taylor_order = np.zeros((B, nc), dtype=np.int8)
@@ -88,18 +93,18 @@ class System:
         ok = J > 0
         if (~ok).any():
             ex = ~ok
-            out[ex] = np.einsum("sij,sj->si", scipy.linalg.expm(self.F[idx[ex], ci[ex]] * s[ex, None, None]), z[ex])
+            out[ex] = einsum("sij,sj->si", scipy.linalg.expm(self.F[idx[ex], ci[ex]] * s[ex, None, None]), z[ex])
         if ok.any():
             F, zt, st = self.F[idx[ok], ci[ok]], z[ok], s[ok, None]
             y = zt.copy()
             for j in range(int(J[ok].max()), 0, -1):
-                y = zt + (st / j) * np.einsum("sij,sj->si", F, y)
+                y = zt + (st / j) * einsum("sij,sj->si", F, y)
             out[ok] = y
         return out
 
     def obs(self, z, idx):
         """``(g, f)``: contact function ``min(k d, k d + c d')`` and candidate force, each (S, m)."""
-        y = np.einsum("sij,sj->si", self.H[idx], z)
+        y = einsum("sij,sj->si", self.H[idx], z)
         m = self.m
         return np.minimum(y[:, :m], y[:, m:]), y[:, m:]
 
@@ -133,50 +138,58 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
     Vj = np.empty((S, J + 1, sysm.N))  # F^j z0 / j!: z(tau0 + s) = sum_j s^j Vj[j]
     Vj[:, 0] = z0
     for j in range(1, J + 1):
-        Vj[:, j] = np.einsum("sij,sj->si", F, Vj[:, j - 1]) / j
+        np.divide(einsum("sij,sj->si", F, Vj[:, j - 1]), j, out=Vj[:, j])
     Hw = sysm.H[idx][:, [w, m + w]]  # (S, 2, N): k d, candidate force
-    cf = np.einsum("sin,sjn->sij", Hw, Vj) * sign0[:, None, None]  # (S, 2, J+1) polynomials in s
+    cf = einsum("sin,sjn->sij", Hw, Vj) * sign0[:, None, None]  # (S, 2, J+1) polynomials in s
     dcf = cf[:, :, 1:] * np.arange(1, J + 1)
 
     powers = np.arange(J + 1)
     dcf = np.concatenate([dcf, np.zeros((S, 2, 1))], axis=2)
     both = np.concatenate([cf, dcf], axis=1)  # (S, 4, J+1): kd, f and their slopes
-    r_ = np.arange(S)
+    pos0 = sign0 > 0
+    allpos, allneg = bool(pos0.all()), not pos0.any()
 
     def gfun(s):
-        v = np.einsum("sij,sj->si", both, s[:, None] ** powers)
+        v = einsum("sij,sj->si", both, s[:, None] ** powers)
         # sign0 = +1: g = min(kd, f); sign0 = -1: -g = max(-kd, -f)
-        pick = np.where(sign0 > 0, v[:, 0] > v[:, 1], v[:, 0] < v[:, 1]).astype(np.int64)
-        return v[r_, pick], v[r_, 2 + pick]
+        if allpos:
+            pick = v[:, 0] > v[:, 1]
+        elif allneg:
+            pick = v[:, 0] < v[:, 1]
+        else:
+            pick = np.where(pos0, v[:, 0] > v[:, 1], v[:, 0] < v[:, 1])
+        return np.where(pick, v[:, 1], v[:, 0]), np.where(pick, v[:, 3], v[:, 2])
 
     a = np.zeros(S)
     b = h - tau0
     ga = np.maximum(gfun(a)[0], 0.0)
     gb = np.minimum(gfun(b)[0], 0.0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.where(ga - gb > 0, a + ga * (b - a) / (ga - gb), 0.5 * (a + b))
     falsi_count = np.zeros(S, dtype=np.int64)
     active = np.ones(S, dtype=bool)
-    for _ in range(100):
-        gi, si = gfun(s)
-        pos = gi > 0
-        a = np.where(active & pos, s, a)
-        ga = np.where(active & pos, gi, ga)
-        b = np.where(active & ~pos, s, b)
-        gb = np.where(active & ~pos, gi, gb)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+    tol = 1e-13 * h
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        s = np.where(ga - gb > 0, a + ga * (b - a) / (ga - gb), 0.5 * (a + b))
+        for _ in range(100):
+            gi, si = gfun(s)
+            ap = active & (gi > 0)
+            an = active ^ ap
+            np.copyto(a, s, where=ap)
+            np.copyto(ga, gi, where=ap)
+            np.copyto(b, s, where=an)
+            np.copyto(gb, gi, where=an)
             newton = s - gi / si
             falsi = a + ga * (b - a) / (ga - gb)
-        ok_n = np.isfinite(newton) & (newton > a) & (newton < b)
-        ok_f = np.isfinite(falsi) & (falsi > a) & (falsi < b) & (falsi_count < 3)
-        new = np.where(ok_n, newton, np.where(ok_f, falsi, 0.5 * (a + b)))
-        falsi_count += ~ok_n & ok_f
-        conv = (ok_n & (np.abs(new - s) < 1e-13 * h)) | (b - a < 1e-13 * h) | (gi == 0)
-        s = np.where(active & (gi != 0), new, s)
-        active &= ~conv
-        if not active.any():
-            break
-    return tau0 + s, np.einsum("sjn,sj->sn", Vj, s[:, None] ** powers)
+            # (a, b finite: the comparisons reject NaN and infinities)
+            ok_n = (newton > a) & (newton < b)
+            ok_f = (falsi > a) & (falsi < b) & (falsi_count < 3)
+            new = np.where(ok_n, newton, np.where(ok_f, falsi, 0.5 * (a + b)))
+            falsi_count += ok_f & ~ok_n
+            conv = (ok_n & (np.abs(new - s) < tol)) | (b - a < tol) | (gi == 0)
+            np.copyto(s, new, where=active & (gi != 0))
+            active &= ~conv
+            if not active.any():
+                break
+    return tau0 + s, einsum("sjn,sj->sn", Vj, s[:, None] ** powers)
 
 
 def _find_root_expm(sysm, idx, ci, z0, tau0, w, sign0, h):
@@ -186,12 +199,12 @@ def _find_root_expm(sysm, idx, ci, z0, tau0, w, sign0, h):
     b = np.full_like(tau0, h)
     for _ in range(45):  # bisection to ~3e-14 of the step
         mid = 0.5 * (a + b)
-        zi = np.einsum("sij,sj->si", scipy.linalg.expm(Fm * (mid - tau0)[:, None, None]), z0)
+        zi = einsum("sij,sj->si", scipy.linalg.expm(Fm * (mid - tau0)[:, None, None]), z0)
         pos = sysm.obs(zi, idx)[0][:, w] * sign0 > 0
         a = np.where(pos, mid, a)
         b = np.where(pos, b, mid)
     tau = 0.5 * (a + b)
-    return tau, np.einsum("sij,sj->si", scipy.linalg.expm(Fm * (tau - tau0)[:, None, None]), z0)
+    return tau, einsum("sij,sj->si", scipy.linalg.expm(Fm * (tau - tau0)[:, None, None]), z0)
 
 
 def _augment(x, r, rd):
@@ -209,7 +222,7 @@ def event_step(sysm, idx, z, sig, Ecur, Hg):
     """
     h, m = sysm.h, sysm.m
     zend = (Ecur @ z[:, :, None])[:, :, 0]
-    y = np.einsum("sij,sj->si", Hg, zend)
+    y = einsum("sij,sj->si", Hg, zend)
     mism = (np.minimum(y[:, :m], y[:, m:]) > 0) != sig
     nsw = np.zeros(idx.size, dtype=np.int64)
     rows = np.flatnonzero(mism.any(axis=1))

@@ -304,6 +304,7 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
                         stay=np.zeros(B, dtype=bool))  # all on at the chunk's end, proven by a bound
     a.last = initial_config(a, np.concatenate([rp[:, :, 0], rdp[:, :, 0], np.ones((R, 1))], axis=1)[:, None])
     L = CHUNK
+    win_lo, win_hi = int(win[:, 0].max()), int(win[:, 1].min())  # chunks inside both need no window masks
     for k0 in range(0, nt, L):
         Lc = min(L, nt - k0)
         # inputs u_k = [r_k, r'_k (right), 1] of the chunk's samples k0..k0+Lc, (R, Lc + 1, 2m + 1)
@@ -316,11 +317,19 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
         jumps = np.any(jump != 0, axis=1)  # (R, Lc + 1)
         f_c, on_c = rounds(a, k0, Lc, U, rough, jumps, jump)
         # the chunk's summaries over each run's window, and its histories
-        kk = k0 + np.arange(Lc)
         sel = np.flatnonzero(~a.fskip)
-        inside = (kk >= win[sel, :1]) & (kk < win[sel, 1:])  # (S, Lc)
-        n_off[sel] += (inside & ~on_c[sel].all(axis=1)).sum(axis=1)
-        fmax[sel] = np.maximum(fmax[sel], np.where(inside[:, None, :], f_c[sel], 0.0).max(axis=2))
+        if k0 >= win_lo and k0 + Lc <= win_hi:  # the chunk lies inside every run's window
+            if sel.size == B:
+                n_off += np.count_nonzero(~on_c.all(axis=1), axis=1)
+                np.maximum(fmax, f_c.max(axis=2), out=fmax)
+            elif sel.size:
+                n_off[sel] += np.count_nonzero(~on_c[sel].all(axis=1), axis=1)
+                fmax[sel] = np.maximum(fmax[sel], f_c[sel].max(axis=2))
+        else:
+            kk = k0 + np.arange(Lc)
+            inside = (kk >= win[sel, :1]) & (kk < win[sel, 1:])  # (S, Lc)
+            n_off[sel] += (inside & ~on_c[sel].all(axis=1)).sum(axis=1)
+            fmax[sel] = np.maximum(fmax[sel], np.where(inside[:, None, :], f_c[sel], 0.0).max(axis=2))
         if histories:
             force[:, :, k0:k0 + Lc] = f_c
             contact[:, :, k0:k0 + Lc] = on_c

@@ -121,12 +121,18 @@ def propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl, closed):
         rows_at = _starts(st[nc:], j0)
         phi = mod.phi[idx[nc:]]
         k = nfl - nc  # stepped flat runs: no drive
+        Zl = list(Zr)  # the samples' views, made once
+        driven = nfl < S
+        if driven:
+            Zd, Dl = ([z[k:] for z in Zl] if k else Zl), list(drive)
+        mul, add, get = np.multiply, np.add, rows_at.get
         for j in range(Lc - j0):
-            z = Zr[j + 1]
-            np.multiply(phi, Zr[j], out=z)
-            if nfl < S:
-                z[k:] += drive[j]
-            rows = rows_at.get(j0 + j + 1)
+            z = Zl[j + 1]
+            mul(phi, Zl[j], out=z)
+            if driven:
+                zd = Zd[j + 1]
+                add(zd, Dl[j], out=zd)
+            rows = get(j0 + j + 1)
             if rows is not None:
                 z[rows] = sr[rows]
     Y = mod.Cz[idx] @ Z.view(np.float64).transpose(1, 2, 0)  # (S, nobs, L + 1)
@@ -154,11 +160,15 @@ def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     X[0] = x0.T
     rows_at = _starts(st, j0)
     x0T = np.ascontiguousarray(x0)
+    Xl, Dl = list(X), list(drive)  # the samples' views, made once
+    add, get = np.add, rows_at.get
     for j in range(Lc - j0):
-        np.add(einsum("ijs,js->is", A, X[j]), drive[j], out=X[j + 1])
-        rows = rows_at.get(j0 + j + 1)
+        x1 = Xl[j + 1]
+        einsum("ijs,js->is", A, Xl[j], out=x1)
+        add(x1, Dl[j], out=x1)
+        rows = get(j0 + j + 1)
         if rows is not None:
-            X[j + 1][:, rows] = x0T[rows].T
+            x1[:, rows] = x0T[rows].T
     Xs = np.ascontiguousarray(X.transpose(2, 0, 1)).transpose(0, 2, 1)  # (S, 2n, L + 1), BLAS-ready
     OF = sysm.OF[idx, ci]  # (S, p, N)
     Cx = np.concatenate([sysm.H[idx, :, :2 * n], OF[:, :, :2 * n]] + ([np.broadcast_to(np.eye(2 * n), (S, 2 * n, 2 * n))]
@@ -221,7 +231,10 @@ def first_violation(kd, fR, sg, all_on, rel, jumps, jump, rows, j0, c):
 
 
 def write_segment(vals, idx, rel, j0, Lc, B):
-    """Write a segment's outputs (arrays with their sample offsets) for the runs idx from their starts."""
+    """Write a segment's outputs (arrays with their sample offsets) for the runs idx from their starts.
+
+    Each value is (S, r, samples) or broadcasts to it: (1, r, samples), or one sample (S or 1, r, 1) for all.
+    """
     late = np.flatnonzero(rel > 0)
     if late.size == 0:  # every run of the group starts at j0
         whole = idx.size == B and bool(np.all(idx == np.arange(B)))
@@ -232,9 +245,16 @@ def write_segment(vals, idx, rel, j0, Lc, B):
             else:
                 arr[idx, :, sl] = v
     elif idx.size <= 48:  # a few runs: one slice each
-        for i, (b_, rr) in enumerate(zip(idx.tolist(), rel.tolist())):
-            for arr, off, v in vals:
-                arr[b_, :, off + j0 + rr:off + Lc] = v[i, :, rr:]
+        il, rl = idx.tolist(), rel.tolist()
+        for arr, off, v in vals:
+            a0, e = off + j0, off + Lc
+            if v.shape[2] == 1:  # one value for all the samples (broadcast), per run or for all
+                one = v.shape[0] == 1
+                for i, (b_, rr) in enumerate(zip(il, rl)):
+                    arr[b_, :, a0 + rr:e] = v[0 if one else i]
+            else:
+                for i, (b_, rr) in enumerate(zip(il, rl)):
+                    arr[b_, :, a0 + rr:e] = v[i, :, rr:]
     else:
         keep = (np.arange(Lc - j0)[None, :] >= rel[:, None])[:, None, :]
         for arr, off, v in vals:

@@ -105,7 +105,7 @@ def rounds(a, k0, Lc, U, rough, jumps, jump):
             vals = [(acc, k0, Y[:, 2 * m:2 * m + p, :Lj - 1]),
                     (f_c, 0, fR[:, :, :Lj - 1] if on_grp else np.where(sg[:, :, None], fR[:, :, :Lj - 1], 0.0))]
             if not (on_grp and first_round):  # (on_c starts all on)
-                vals.append((on_c, 0, np.broadcast_to(sg[:, :, None], (idx.size, m, Lj - 1))))
+                vals.append((on_c, 0, sg[:, :, None]))
             if keep_states:
                 vals += [(qs, k0, Y[:, 2 * m + p:2 * m + p + n, :Lj - 1]), (qds, k0, Y[:, 2 * m + p + n:, :Lj - 1])]
             write_segment(vals, idx, s0 - j0, j0, Lc, B)

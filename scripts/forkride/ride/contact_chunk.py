@@ -149,7 +149,7 @@ def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     n, m = sysm.n, sysm.m
     j0 = int(st.min())
     S = idx.size
-    E = sysm.E[idx, ci]  # (S, N, N)
+    E = sysm.trans(idx, ci)  # (S, N, N)
     A = np.ascontiguousarray(E[:, :2 * n, :2 * n].transpose(1, 2, 0))  # (2n, 2n, S)
     if roads is None:  # one floor: a single GEMM straight into the (L, 2n, S) layout
         Eu = E[:, :2 * n, 2 * n:].transpose(2, 1, 0).reshape(2 * m + 1, 2 * n * S)
@@ -208,11 +208,10 @@ def first_violation(kd, fR, sg, all_on, rel, jumps, jump, rows, j0, c):
     bad_left : ndarray of bool, shape (S, Lj)
         Inconsistent at the left limit (a switch inside the step before the sample).
     """
-    if all_on:
-        bad_right = (np.minimum(kd, fR) <= 0).any(axis=1)  # (S, Lj)
+    if all_on:  # (min(kd, fR) <= 0 for finite values)
+        bad_right = ((kd <= 0) | (fR <= 0)).any(axis=1)  # (S, Lj)
     else:
         bad_right = ((np.minimum(kd, fR) > 0) != sg[:, :, None]).any(axis=1)
-    bad_left = bad_right.copy()
     if rows is None:  # one floor: its jumps for every run
         cols = np.flatnonzero(jumps[0, j0:])
         ii = jj = cols
@@ -221,12 +220,16 @@ def first_violation(kd, fR, sg, all_on, rel, jumps, jump, rows, j0, c):
             rows = np.zeros(kd.shape[0], dtype=np.int64)
     else:
         ii, jj = np.nonzero(jumps[rows, j0:])
+    Lj = kd.shape[2]
     if ii.size:
+        bad_left = bad_right.copy()
         fL = fR[ii, :, jj] + c[ii] * jump[rows[ii], :, j0 + jj]
         bad_left[ii, jj] = ((np.minimum(kd[ii, :, jj], fL) > 0) != sg[ii]).any(axis=1)
-    bad_right[:, -1] = False
-    Lj = kd.shape[2]
-    bad = (bad_left | bad_right) & (np.arange(Lj)[None] > rel[:, None])
+        bad_right[:, -1] = False
+        bad = (bad_left | bad_right) & (np.arange(Lj)[None] > rel[:, None])
+    else:  # no jump: both limits agree (the chunk's last sample counts by its left limit)
+        bad_left = bad_right
+        bad = bad_right & (np.arange(Lj)[None] > rel[:, None])
     return np.where(bad.any(axis=1), bad.argmax(axis=1), Lj), bad_left
 
 

@@ -47,8 +47,13 @@ class System:
             F[:, ci, n:2 * n, N - 1] = -(Minv @ (WT @ (self.P * ~sig)[:, :, None]))[:, :, 0]
         F[:, :, 2 * n:2 * n + m, 2 * n + m:2 * n + 2 * m] = np.eye(m)
         self.F = F
-        self.E = scipy.linalg.expm(F * h)  # (B, nc, N, N)
         self.on = nc - 1
+        # One-step transitions expm(F h), (B, nc, N, N): all on for every run now, the others on first use
+        # (:meth:`trans`; expm treats each matrix on its own).
+        self.E = np.empty((B, nc, N, N))
+        self.E[:, self.on] = scipy.linalg.expm(F[:, self.on] * h)
+        self._have_E = np.zeros((B, nc), dtype=bool)
+        self._have_E[:, self.on] = True
         # Observations of z: k d (m rows) and the candidate force k d + c d' (m rows).
         H = np.zeros((B, 2 * m, N))
         kW = self.k[:, :, None] * self.W
@@ -65,14 +70,24 @@ class System:
         # on first use: 0 not yet, -1 none accepted (expm is used instead).
         self.taylor_order = np.zeros((B, nc), dtype=np.int8)
 
+    def trans(self, idx, ci):
+        """The one-step transitions ``expm(F h)`` of runs idx in configurations ci, (S, N, N)."""
+        miss = ~self._have_E[idx, ci]
+        if miss.any():
+            bi, cj = idx[miss], ci[miss]
+            self.E[bi, cj] = scipy.linalg.expm(self.F[bi, cj] * self.h)
+            self._have_E[bi, cj] = True
+        return self.E[idx, ci]
+
     def order(self, idx, ci):
         """Fewest terms of ``sum_j (F h)^j / j!`` (of :data:`_TAYLOR_ORDERS`) that reproduce ``expm(F h)``
         to 1e-13 (-1: none)."""
-        new = self.taylor_order[idx, ci] == 0
+        got = self.taylor_order[idx, ci]
+        new = got == 0
         if new.any():
             bi, cj = idx[new], ci[new]
             Fh = self.F[bi, cj] * self.h
-            E = self.E[bi, cj]
+            E = self.trans(bi, cj)
             tol = 1e-13 * np.abs(E).max(axis=(1, 2))
             got = np.full(bi.size, -1, dtype=np.int8)
             T = np.broadcast_to(np.eye(self.N), Fh.shape).copy()
@@ -84,23 +99,33 @@ class System:
                     ok = (got < 0) & (np.abs(T - E).max(axis=(1, 2)) <= tol)
                     got[ok] = j
             self.taylor_order[bi, cj] = got
-        return self.taylor_order[idx, ci].astype(np.int64)
+            got = self.taylor_order[idx, ci]
+        return got.astype(np.int64)
 
     def propagate(self, idx, ci, z, s):
         """Exact ``expm(F_ci s) z`` for s in [0, h] (the Taylor series by Horner when accepted, else expm)."""
-        out = np.empty_like(z)
         J = self.order(idx, ci)
         ok = J > 0
-        if (~ok).any():
-            ex = ~ok
-            out[ex] = einsum("sij,sj->si", scipy.linalg.expm(self.F[idx[ex], ci[ex]] * s[ex, None, None]), z[ex])
+        if ok.all():
+            return self._horner(self.F[idx, ci], z, s, int(J.max()))
+        out = np.empty_like(z)
+        ex = ~ok
+        out[ex] = einsum("sij,sj->si", scipy.linalg.expm(self.F[idx[ex], ci[ex]] * s[ex, None, None]), z[ex])
         if ok.any():
-            F, zt, st = self.F[idx[ok], ci[ok]], z[ok], s[ok, None]
-            y = zt.copy()
-            for j in range(int(J[ok].max()), 0, -1):
-                y = zt + (st / j) * einsum("sij,sj->si", F, y)
-            out[ok] = y
+            out[ok] = self._horner(self.F[idx[ok], ci[ok]], z[ok], s[ok], int(J[ok].max()))
         return out
+
+    @staticmethod
+    def _horner(F, zt, s, J):
+        """``sum_j s^j F^j zt / j!`` (J terms) by Horner: ``y <- zt + (s / j) F y``."""
+        sj = s[:, None] / np.arange(1, J + 1)  # (S, J): s / j
+        y, t = zt.copy(), np.empty_like(zt)
+        for j in range(J, 0, -1):
+            einsum("sij,sj->si", F, y, out=t)
+            np.multiply(sj[:, j - 1:j], t, out=t)
+            np.add(zt, t, out=t)
+            y, t = t, y
+        return y
 
     def obs(self, z, idx):
         """``(g, f)``: contact function ``min(k d, k d + c d')`` and candidate force, each (S, m)."""
@@ -216,7 +241,7 @@ def _augment(x, r, rd):
 def event_step(sysm, idx, z, sig, Ecur, Hg):
     """Propagate z (S, N) over one step from configuration sig (S, m) with exact event location.
 
-    ``Ecur = sysm.E[idx, configuration of sig]``, ``Hg = sysm.H[idx]`` (gathered by the caller).
+    ``Ecur = sysm.trans(idx, configuration of sig)``, ``Hg = sysm.H[idx]`` (gathered by the caller).
     Returns z at the step's end, the configuration in force at its end (left limit) and the number of
     switches inside the step per run.
     """

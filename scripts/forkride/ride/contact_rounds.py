@@ -131,7 +131,7 @@ def rounds(a, k0, Lc, U, rough, jumps, jump):
                            ci[li]))
         if ev:  # exact event location, all the runs of this round together
             gi, zz, sgi, cii = (np.concatenate(v) for v in zip(*ev)) if len(ev) > 1 else ev[0]
-            zend, se, ns_i = event_step(sysm, gi, zz, sgi, sysm.E[gi, cii], sysm.H[gi])
+            zend, se, ns_i = event_step(sysm, gi, zz, sgi, sysm.trans(gi, cii), sysm.H[gi])
             x[gi] = zend[:, :2 * n]
             last[gi] = se
             nsw[gi] += ns_i

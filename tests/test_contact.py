@@ -362,3 +362,25 @@ def test_runs_proven_in_contact_match_the_checked_path(monkeypatch):
     for name in ("q", "qd", "force"):
         a, b = getattr(fast, name), getattr(checked, name)
         assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
+
+
+
+@pytest.mark.parametrize("reps", [1, 20])  # one slice per run, or the masked write of many runs
+def test_write_segment_broadcasts_values_constant_over_the_samples(reps):
+    """Runs starting at different samples, values given per sample, per run, or one for all the runs."""
+    from forkride.ride.contact_chunk import write_segment
+    m, Lc, j0 = 2, 10, 2
+    rel = np.tile([0, 3, 5], reps)
+    S = rel.size
+    B = S + 2
+    idx = np.random.default_rng(0).permutation(B)[:S]
+    vals = [np.arange(S * m * (Lc - j0), dtype=float).reshape(S, m, Lc - j0),  # per sample
+            np.arange(S * m, dtype=float).reshape(S, m, 1),  # per run
+            np.array([[[7.0], [8.0]]])]  # for all
+    arrs = [np.full((B, m, Lc), -1.0) for _ in vals]
+    write_segment([(arr, 0, v) for arr, v in zip(arrs, vals)], idx, rel, j0, Lc, B)
+    for arr, v in zip(arrs, vals):
+        for i, (b, r) in enumerate(zip(idx, rel)):
+            want = np.broadcast_to(v[i if v.shape[0] > 1 else 0], (m, Lc - j0))[:, r:]
+            np.testing.assert_array_equal(arr[b, :, j0 + r:], want)
+            assert np.all(arr[b, :, :j0 + r] == -1.0)

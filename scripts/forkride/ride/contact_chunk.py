@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from forkride.ride.contact_events import einsum
 
 CHUNK = 100  # samples per chunk of speculative propagation
 CLOSED_FORM_RUNS = 64  # up to this many flat-floor runs are propagated in closed form, more are stepped
@@ -164,7 +163,7 @@ def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     add, get = np.add, rows_at.get
     for j in range(Lc - j0):
         x1 = Xl[j + 1]
-        einsum("ijs,js->is", A, Xl[j], out=x1)
+        np.einsum("ijs,js->is", A, Xl[j], out=x1)
         add(x1, Dl[j], out=x1)
         rows = get(j0 + j + 1)
         if rows is not None:

@@ -11,10 +11,6 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
-try:  # the C routine behind numpy.einsum (default optimize=False), without its dispatch layer
-    from numpy._core.multiarray import c_einsum as einsum
-except ImportError:  # pragma: no cover - other numpy layouts
-    einsum = np.einsum
 
 _MAX_SEGMENTS = 12  # switches allowed inside one step (further ones are deferred to the next step)
 _TAYLOR_ORDERS = (8, 12, 16, 24, 32, 48, 64)  # terms of the intra-step series tried, fewest first
@@ -65,7 +61,7 @@ class System:
         H[:, m:, n:2 * n] = -cW
         H[:, m:, 2 * n + m:2 * n + 2 * m] = self.c[:, :, None] * np.eye(m)
         self.H = H
-        self.OF = einsum("bpn,bcnk->bcpk", O, F[:, :, n:2 * n])  # outputs @ q''
+        self.OF = np.einsum("bpn,bcnk->bcpk", O, F[:, :, n:2 * n])  # outputs @ q''
         # Order of the Taylor series of the intra-step solution for each run and configuration, decided
         # on first use: 0 not yet, -1 none accepted (expm is used instead).
         self.taylor_order = np.zeros((B, nc), dtype=np.int8)
@@ -110,7 +106,7 @@ class System:
             return self._horner(self.F[idx, ci], z, s, int(J.max()))
         out = np.empty_like(z)
         ex = ~ok
-        out[ex] = einsum("sij,sj->si", scipy.linalg.expm(self.F[idx[ex], ci[ex]] * s[ex, None, None]), z[ex])
+        out[ex] = np.einsum("sij,sj->si", scipy.linalg.expm(self.F[idx[ex], ci[ex]] * s[ex, None, None]), z[ex])
         if ok.any():
             out[ok] = self._horner(self.F[idx[ok], ci[ok]], z[ok], s[ok], int(J[ok].max()))
         return out
@@ -121,7 +117,7 @@ class System:
         sj = s[:, None] / np.arange(1, J + 1)  # (S, J): s / j
         y, t = zt.copy(), np.empty_like(zt)
         for j in range(J, 0, -1):
-            einsum("sij,sj->si", F, y, out=t)
+            np.einsum("sij,sj->si", F, y, out=t)
             np.multiply(sj[:, j - 1:j], t, out=t)
             np.add(zt, t, out=t)
             y, t = t, y
@@ -129,7 +125,7 @@ class System:
 
     def obs(self, z, idx):
         """``(g, f)``: contact function ``min(k d, k d + c d')`` and candidate force, each (S, m)."""
-        y = einsum("sij,sj->si", self.H[idx], z)
+        y = np.einsum("sij,sj->si", self.H[idx], z)
         m = self.m
         return np.minimum(y[:, :m], y[:, m:]), y[:, m:]
 
@@ -163,9 +159,9 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
     Vj = np.empty((S, J + 1, sysm.N))  # F^j z0 / j!: z(tau0 + s) = sum_j s^j Vj[j]
     Vj[:, 0] = z0
     for j in range(1, J + 1):
-        np.divide(einsum("sij,sj->si", F, Vj[:, j - 1]), j, out=Vj[:, j])
+        np.divide(np.einsum("sij,sj->si", F, Vj[:, j - 1]), j, out=Vj[:, j])
     Hw = sysm.H[idx][:, [w, m + w]]  # (S, 2, N): k d, candidate force
-    cf = einsum("sin,sjn->sij", Hw, Vj) * sign0[:, None, None]  # (S, 2, J+1) polynomials in s
+    cf = np.einsum("sin,sjn->sij", Hw, Vj) * sign0[:, None, None]  # (S, 2, J+1) polynomials in s
     dcf = cf[:, :, 1:] * np.arange(1, J + 1)
 
     powers = np.arange(J + 1)
@@ -175,7 +171,7 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
     allpos, allneg = bool(pos0.all()), not pos0.any()
 
     def gfun(s):
-        v = einsum("sij,sj->si", both, s[:, None] ** powers)
+        v = np.einsum("sij,sj->si", both, s[:, None] ** powers)
         # sign0 = +1: g = min(kd, f); sign0 = -1: -g = max(-kd, -f)
         if allpos:
             pick = v[:, 0] > v[:, 1]
@@ -214,7 +210,7 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
             active &= ~conv
             if not active.any():
                 break
-    return tau0 + s, einsum("sjn,sj->sn", Vj, s[:, None] ** powers)
+    return tau0 + s, np.einsum("sjn,sj->sn", Vj, s[:, None] ** powers)
 
 
 def _find_root_expm(sysm, idx, ci, z0, tau0, w, sign0, h):
@@ -224,12 +220,12 @@ def _find_root_expm(sysm, idx, ci, z0, tau0, w, sign0, h):
     b = np.full_like(tau0, h)
     for _ in range(45):  # bisection to ~3e-14 of the step
         mid = 0.5 * (a + b)
-        zi = einsum("sij,sj->si", scipy.linalg.expm(Fm * (mid - tau0)[:, None, None]), z0)
+        zi = np.einsum("sij,sj->si", scipy.linalg.expm(Fm * (mid - tau0)[:, None, None]), z0)
         pos = sysm.obs(zi, idx)[0][:, w] * sign0 > 0
         a = np.where(pos, mid, a)
         b = np.where(pos, b, mid)
     tau = 0.5 * (a + b)
-    return tau, einsum("sij,sj->si", scipy.linalg.expm(Fm * (tau - tau0)[:, None, None]), z0)
+    return tau, np.einsum("sij,sj->si", scipy.linalg.expm(Fm * (tau - tau0)[:, None, None]), z0)
 
 
 def _augment(x, r, rd):
@@ -247,7 +243,7 @@ def event_step(sysm, idx, z, sig, Ecur, Hg):
     """
     h, m = sysm.h, sysm.m
     zend = (Ecur @ z[:, :, None])[:, :, 0]
-    y = einsum("sij,sj->si", Hg, zend)
+    y = np.einsum("sij,sj->si", Hg, zend)
     mism = (np.minimum(y[:, :m], y[:, m:]) > 0) != sig
     nsw = np.zeros(idx.size, dtype=np.int64)
     rows = np.flatnonzero(mism.any(axis=1))

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+
 CHUNK = 100  # samples per chunk of speculative propagation
 CLOSED_FORM_RUNS = 64  # up to this many flat-floor runs are propagated in closed form, more are stepped
 
@@ -119,12 +120,18 @@ def propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl, closed):
         rows_at = _starts(st[nc:], j0)
         phi = mod.phi[idx[nc:]]
         k = nfl - nc  # stepped flat runs: no drive
+        Zl = list(Zr)  # the samples' views, made once
+        driven = nfl < S
+        if driven:
+            Zd, Dl = ([z[k:] for z in Zl] if k else Zl), list(drive)
+        mul, add, get = np.multiply, np.add, rows_at.get
         for j in range(Lc - j0):
-            z = Zr[j + 1]
-            np.multiply(phi, Zr[j], out=z)
-            if nfl < S:
-                z[k:] += drive[j]
-            rows = rows_at.get(j0 + j + 1)
+            z = Zl[j + 1]
+            mul(phi, Zl[j], out=z)
+            if driven:
+                zd = Zd[j + 1]
+                add(zd, Dl[j], out=zd)
+            rows = get(j0 + j + 1)
             if rows is not None:
                 z[rows] = sr[rows]
     Y = mod.Cz[idx] @ Z.view(np.float64).transpose(1, 2, 0)  # (S, nobs, L + 1)
@@ -141,7 +148,7 @@ def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     n, m = sysm.n, sysm.m
     j0 = int(st.min())
     S = idx.size
-    E = sysm.E[idx, ci]  # (S, N, N)
+    E = sysm.trans(idx, ci)  # (S, N, N)
     A = np.ascontiguousarray(E[:, :2 * n, :2 * n].transpose(1, 2, 0))  # (2n, 2n, S)
     if roads is None:  # one floor: a single GEMM straight into the (L, 2n, S) layout
         Eu = E[:, :2 * n, 2 * n:].transpose(2, 1, 0).reshape(2 * m + 1, 2 * n * S)
@@ -152,11 +159,15 @@ def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     X[0] = x0.T
     rows_at = _starts(st, j0)
     x0T = np.ascontiguousarray(x0)
+    Xl, Dl = list(X), list(drive)  # the samples' views, made once
+    add, get = np.add, rows_at.get
     for j in range(Lc - j0):
-        np.add(np.einsum("ijs,js->is", A, X[j]), drive[j], out=X[j + 1])
-        rows = rows_at.get(j0 + j + 1)
+        x1 = Xl[j + 1]
+        np.einsum("ijs,js->is", A, Xl[j], out=x1)
+        add(x1, Dl[j], out=x1)
+        rows = get(j0 + j + 1)
         if rows is not None:
-            X[j + 1][:, rows] = x0T[rows].T
+            x1[:, rows] = x0T[rows].T
     Xs = np.ascontiguousarray(X.transpose(2, 0, 1)).transpose(0, 2, 1)  # (S, 2n, L + 1), BLAS-ready
     OF = sysm.OF[idx, ci]  # (S, p, N)
     Cx = np.concatenate([sysm.H[idx, :, :2 * n], OF[:, :, :2 * n]] + ([np.broadcast_to(np.eye(2 * n), (S, 2 * n, 2 * n))]
@@ -196,11 +207,10 @@ def first_violation(kd, fR, sg, all_on, rel, jumps, jump, rows, j0, c):
     bad_left : ndarray of bool, shape (S, Lj)
         Inconsistent at the left limit (a switch inside the step before the sample).
     """
-    if all_on:
-        bad_right = (np.minimum(kd, fR) <= 0).any(axis=1)  # (S, Lj)
+    if all_on:  # (min(kd, fR) <= 0 for finite values)
+        bad_right = ((kd <= 0) | (fR <= 0)).any(axis=1)  # (S, Lj)
     else:
         bad_right = ((np.minimum(kd, fR) > 0) != sg[:, :, None]).any(axis=1)
-    bad_left = bad_right.copy()
     if rows is None:  # one floor: its jumps for every run
         cols = np.flatnonzero(jumps[0, j0:])
         ii = jj = cols
@@ -209,17 +219,24 @@ def first_violation(kd, fR, sg, all_on, rel, jumps, jump, rows, j0, c):
             rows = np.zeros(kd.shape[0], dtype=np.int64)
     else:
         ii, jj = np.nonzero(jumps[rows, j0:])
+    Lj = kd.shape[2]
     if ii.size:
+        bad_left = bad_right.copy()
         fL = fR[ii, :, jj] + c[ii] * jump[rows[ii], :, j0 + jj]
         bad_left[ii, jj] = ((np.minimum(kd[ii, :, jj], fL) > 0) != sg[ii]).any(axis=1)
-    bad_right[:, -1] = False
-    Lj = kd.shape[2]
-    bad = (bad_left | bad_right) & (np.arange(Lj)[None] > rel[:, None])
+        bad_right[:, -1] = False
+        bad = (bad_left | bad_right) & (np.arange(Lj)[None] > rel[:, None])
+    else:  # no jump: both limits agree (the chunk's last sample counts by its left limit)
+        bad_left = bad_right
+        bad = bad_right & (np.arange(Lj)[None] > rel[:, None])
     return np.where(bad.any(axis=1), bad.argmax(axis=1), Lj), bad_left
 
 
 def write_segment(vals, idx, rel, j0, Lc, B):
-    """Write a segment's outputs (arrays with their sample offsets) for the runs idx from their starts."""
+    """Write a segment's outputs (arrays with their sample offsets) for the runs idx from their starts.
+
+    Each value is (S, r, samples) or broadcasts to it: (1, r, samples), or one sample (S or 1, r, 1) for all.
+    """
     late = np.flatnonzero(rel > 0)
     if late.size == 0:  # every run of the group starts at j0
         whole = idx.size == B and bool(np.all(idx == np.arange(B)))
@@ -230,10 +247,16 @@ def write_segment(vals, idx, rel, j0, Lc, B):
             else:
                 arr[idx, :, sl] = v
     elif idx.size <= 48:  # a few runs: one slice each
-        for i, (b_, rr) in enumerate(zip(idx.tolist(), rel.tolist())):
-            for arr, off, v in vals:
-                vi = v[i if v.shape[0] > 1 else 0]  # (1, m, 1) values broadcast over runs and samples
-                arr[b_, :, off + j0 + rr:off + Lc] = vi[:, rr:] if vi.shape[-1] > 1 else vi
+        il, rl = idx.tolist(), rel.tolist()
+        for arr, off, v in vals:
+            a0, e = off + j0, off + Lc
+            if v.shape[2] == 1:  # one value for all the samples (broadcast), per run or for all
+                one = v.shape[0] == 1
+                for i, (b_, rr) in enumerate(zip(il, rl)):
+                    arr[b_, :, a0 + rr:e] = v[0 if one else i]
+            else:
+                for i, (b_, rr) in enumerate(zip(il, rl)):
+                    arr[b_, :, a0 + rr:e] = v[i, :, rr:]
     else:
         keep = (np.arange(Lc - j0)[None, :] >= rel[:, None])[:, None, :]
         for arr, off, v in vals:

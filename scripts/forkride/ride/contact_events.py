@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
+
 _MAX_SEGMENTS = 12  # switches allowed inside one step (further ones are deferred to the next step)
 _TAYLOR_ORDERS = (8, 12, 16, 24, 32, 48, 64)  # terms of the intra-step series tried, fewest first
 
@@ -42,8 +43,13 @@ class System:
             F[:, ci, n:2 * n, N - 1] = -(Minv @ (WT @ (self.P * ~sig)[:, :, None]))[:, :, 0]
         F[:, :, 2 * n:2 * n + m, 2 * n + m:2 * n + 2 * m] = np.eye(m)
         self.F = F
-        self.E = scipy.linalg.expm(F * h)  # (B, nc, N, N)
         self.on = nc - 1
+        # One-step transitions expm(F h), (B, nc, N, N): all on for every run now, the others on first use
+        # (:meth:`trans`; expm treats each matrix on its own).
+        self.E = np.empty((B, nc, N, N))
+        self.E[:, self.on] = scipy.linalg.expm(F[:, self.on] * h)
+        self._have_E = np.zeros((B, nc), dtype=bool)
+        self._have_E[:, self.on] = True
         # Observations of z: k d (m rows) and the candidate force k d + c d' (m rows).
         H = np.zeros((B, 2 * m, N))
         kW = self.k[:, :, None] * self.W
@@ -60,14 +66,24 @@ class System:
         # on first use: 0 not yet, -1 none accepted (expm is used instead).
         self.taylor_order = np.zeros((B, nc), dtype=np.int8)
 
+    def trans(self, idx, ci):
+        """The one-step transitions ``expm(F h)`` of runs idx in configurations ci, (S, N, N)."""
+        miss = ~self._have_E[idx, ci]
+        if miss.any():
+            bi, cj = idx[miss], ci[miss]
+            self.E[bi, cj] = scipy.linalg.expm(self.F[bi, cj] * self.h)
+            self._have_E[bi, cj] = True
+        return self.E[idx, ci]
+
     def order(self, idx, ci):
         """Fewest terms of ``sum_j (F h)^j / j!`` (of :data:`_TAYLOR_ORDERS`) that reproduce ``expm(F h)``
         to 1e-13 (-1: none)."""
-        new = self.taylor_order[idx, ci] == 0
+        got = self.taylor_order[idx, ci]
+        new = got == 0
         if new.any():
             bi, cj = idx[new], ci[new]
             Fh = self.F[bi, cj] * self.h
-            E = self.E[bi, cj]
+            E = self.trans(bi, cj)
             tol = 1e-13 * np.abs(E).max(axis=(1, 2))
             got = np.full(bi.size, -1, dtype=np.int8)
             T = np.broadcast_to(np.eye(self.N), Fh.shape).copy()
@@ -79,23 +95,33 @@ class System:
                     ok = (got < 0) & (np.abs(T - E).max(axis=(1, 2)) <= tol)
                     got[ok] = j
             self.taylor_order[bi, cj] = got
-        return self.taylor_order[idx, ci].astype(np.int64)
+            got = self.taylor_order[idx, ci]
+        return got.astype(np.int64)
 
     def propagate(self, idx, ci, z, s):
         """Exact ``expm(F_ci s) z`` for s in [0, h] (the Taylor series by Horner when accepted, else expm)."""
-        out = np.empty_like(z)
         J = self.order(idx, ci)
         ok = J > 0
-        if (~ok).any():
-            ex = ~ok
-            out[ex] = np.einsum("sij,sj->si", scipy.linalg.expm(self.F[idx[ex], ci[ex]] * s[ex, None, None]), z[ex])
+        if ok.all():
+            return self._horner(self.F[idx, ci], z, s, int(J.max()))
+        out = np.empty_like(z)
+        ex = ~ok
+        out[ex] = np.einsum("sij,sj->si", scipy.linalg.expm(self.F[idx[ex], ci[ex]] * s[ex, None, None]), z[ex])
         if ok.any():
-            F, zt, st = self.F[idx[ok], ci[ok]], z[ok], s[ok, None]
-            y = zt.copy()
-            for j in range(int(J[ok].max()), 0, -1):
-                y = zt + (st / j) * np.einsum("sij,sj->si", F, y)
-            out[ok] = y
+            out[ok] = self._horner(self.F[idx[ok], ci[ok]], z[ok], s[ok], int(J[ok].max()))
         return out
+
+    @staticmethod
+    def _horner(F, zt, s, J):
+        """``sum_j s^j F^j zt / j!`` (J terms) by Horner: ``y <- zt + (s / j) F y``."""
+        sj = s[:, None] / np.arange(1, J + 1)  # (S, J): s / j
+        y, t = zt.copy(), np.empty_like(zt)
+        for j in range(J, 0, -1):
+            np.einsum("sij,sj->si", F, y, out=t)
+            np.multiply(sj[:, j - 1:j], t, out=t)
+            np.add(zt, t, out=t)
+            y, t = t, y
+        return y
 
     def obs(self, z, idx):
         """``(g, f)``: contact function ``min(k d, k d + c d')`` and candidate force, each (S, m)."""
@@ -133,7 +159,7 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
     Vj = np.empty((S, J + 1, sysm.N))  # F^j z0 / j!: z(tau0 + s) = sum_j s^j Vj[j]
     Vj[:, 0] = z0
     for j in range(1, J + 1):
-        Vj[:, j] = np.einsum("sij,sj->si", F, Vj[:, j - 1]) / j
+        np.divide(np.einsum("sij,sj->si", F, Vj[:, j - 1]), j, out=Vj[:, j])
     Hw = sysm.H[idx][:, [w, m + w]]  # (S, 2, N): k d, candidate force
     cf = np.einsum("sin,sjn->sij", Hw, Vj) * sign0[:, None, None]  # (S, 2, J+1) polynomials in s
     dcf = cf[:, :, 1:] * np.arange(1, J + 1)
@@ -141,41 +167,49 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
     powers = np.arange(J + 1)
     dcf = np.concatenate([dcf, np.zeros((S, 2, 1))], axis=2)
     both = np.concatenate([cf, dcf], axis=1)  # (S, 4, J+1): kd, f and their slopes
-    r_ = np.arange(S)
+    pos0 = sign0 > 0
+    allpos, allneg = bool(pos0.all()), not pos0.any()
 
     def gfun(s):
         v = np.einsum("sij,sj->si", both, s[:, None] ** powers)
         # sign0 = +1: g = min(kd, f); sign0 = -1: -g = max(-kd, -f)
-        pick = np.where(sign0 > 0, v[:, 0] > v[:, 1], v[:, 0] < v[:, 1]).astype(np.int64)
-        return v[r_, pick], v[r_, 2 + pick]
+        if allpos:
+            pick = v[:, 0] > v[:, 1]
+        elif allneg:
+            pick = v[:, 0] < v[:, 1]
+        else:
+            pick = np.where(pos0, v[:, 0] > v[:, 1], v[:, 0] < v[:, 1])
+        return np.where(pick, v[:, 1], v[:, 0]), np.where(pick, v[:, 3], v[:, 2])
 
     a = np.zeros(S)
     b = h - tau0
     ga = np.maximum(gfun(a)[0], 0.0)
     gb = np.minimum(gfun(b)[0], 0.0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.where(ga - gb > 0, a + ga * (b - a) / (ga - gb), 0.5 * (a + b))
     falsi_count = np.zeros(S, dtype=np.int64)
     active = np.ones(S, dtype=bool)
-    for _ in range(100):
-        gi, si = gfun(s)
-        pos = gi > 0
-        a = np.where(active & pos, s, a)
-        ga = np.where(active & pos, gi, ga)
-        b = np.where(active & ~pos, s, b)
-        gb = np.where(active & ~pos, gi, gb)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+    tol = 1e-13 * h
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        s = np.where(ga - gb > 0, a + ga * (b - a) / (ga - gb), 0.5 * (a + b))
+        for _ in range(100):
+            gi, si = gfun(s)
+            ap = active & (gi > 0)
+            an = active ^ ap
+            np.copyto(a, s, where=ap)
+            np.copyto(ga, gi, where=ap)
+            np.copyto(b, s, where=an)
+            np.copyto(gb, gi, where=an)
             newton = s - gi / si
             falsi = a + ga * (b - a) / (ga - gb)
-        ok_n = np.isfinite(newton) & (newton > a) & (newton < b)
-        ok_f = np.isfinite(falsi) & (falsi > a) & (falsi < b) & (falsi_count < 3)
-        new = np.where(ok_n, newton, np.where(ok_f, falsi, 0.5 * (a + b)))
-        falsi_count += ~ok_n & ok_f
-        conv = (ok_n & (np.abs(new - s) < 1e-13 * h)) | (b - a < 1e-13 * h) | (gi == 0)
-        s = np.where(active & (gi != 0), new, s)
-        active &= ~conv
-        if not active.any():
-            break
+            # (a, b finite: the comparisons reject NaN and infinities)
+            ok_n = (newton > a) & (newton < b)
+            ok_f = (falsi > a) & (falsi < b) & (falsi_count < 3)
+            new = np.where(ok_n, newton, np.where(ok_f, falsi, 0.5 * (a + b)))
+            falsi_count += ok_f & ~ok_n
+            conv = (ok_n & (np.abs(new - s) < tol)) | (b - a < tol) | (gi == 0)
+            np.copyto(s, new, where=active & (gi != 0))
+            active &= ~conv
+            if not active.any():
+                break
     return tau0 + s, np.einsum("sjn,sj->sn", Vj, s[:, None] ** powers)
 
 
@@ -203,7 +237,7 @@ def _augment(x, r, rd):
 def event_step(sysm, idx, z, sig, Ecur, Hg):
     """Propagate z (S, N) over one step from configuration sig (S, m) with exact event location.
 
-    ``Ecur = sysm.E[idx, configuration of sig]``, ``Hg = sysm.H[idx]`` (gathered by the caller).
+    ``Ecur = sysm.trans(idx, configuration of sig)``, ``Hg = sysm.H[idx]`` (gathered by the caller).
     Returns z at the step's end, the configuration in force at its end (left limit) and the number of
     switches inside the step per run.
     """

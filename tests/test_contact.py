@@ -364,7 +364,6 @@ def test_runs_proven_in_contact_match_the_checked_path(monkeypatch):
         assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
 
 
-
 @pytest.mark.parametrize("reps", [1, 20])  # one slice per run, or the masked write of many runs
 def test_write_segment_broadcasts_values_constant_over_the_samples(reps):
     """Runs starting at different samples, values given per sample, per run, or one for all the runs."""

@@ -108,3 +108,15 @@ def test_workflow_refuses_a_study_the_schema_cannot_check():
                          cwd=REPO, capture_output=True, text=True, timeout=300)
     out = res.stdout + res.stderr
     assert res.returncode != 0 and "analysis.comfort_band_hz' must be [low, high]" in out, out[-2000:]
+
+
+@pytest.mark.parametrize("key", ["stiffness_factors", "damping_factors"])
+def test_schema_and_study_both_refuse_a_zero_sweep_factor(key):
+    from forkride.pipeline.configcheck import config_problem
+
+    config = copy.deepcopy(CONFIG)
+    config["parametric"][key] = [0.0, 1.0]
+    problem = config_problem(config, REPO / "workflow" / "schemas" / "config.schema.yaml")
+    assert problem is not None and f"parametric.{key}" in problem, problem
+    with pytest.raises(ValueError, match=f"parametric.{key}"):
+        Study.from_config(config)

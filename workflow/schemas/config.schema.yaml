@@ -125,7 +125,7 @@ properties:
     default: {}
     properties:
       stiffness_factors: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 100}, minItems: 1, maxItems: 12, description: Factors on the reference tire stiffness (front and rear together)., default: [0.5, 1.0, 1.5]}
-      damping_factors: {type: array, items: {type: number, minimum: 0, maximum: 100}, minItems: 1, maxItems: 12, description: Factors on the reference tire damping., default: [0.5, 1.0, 1.5]}
+      damping_factors: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 100}, minItems: 1, maxItems: 12, description: Factors on the reference tire damping., default: [0.5, 1.0, 1.5]}
       map_points: {type: integer, description: Grid points per axis of the k x c comfort map., default: 60, minimum: 2, maximum: 400}
       map_k_range_n_per_m: {$ref: "#/$defs/band", description: Front tire stiffness range of the map (N/m); the rear is scaled in proportion., default: [0.5e+6, 4.0e+6]}
       map_c_range_n_s_per_m: {$ref: "#/$defs/band", description: Front tire damping range of the map (N s/m); the rear is scaled in proportion., default: [0.5e+3, 4.0e+3]}

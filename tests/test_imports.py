@@ -41,10 +41,13 @@ def script_imports(script: Path) -> list[str]:
             if isinstance(node, (ast.Import, ast.ImportFrom))]
 
 
-def loaded_modules(statements: list[str]) -> set[str]:
-    code = "\n".join([*statements, "import json, sys", "print(json.dumps(sorted(sys.modules)))"])
-    res = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, check=True)
-    return set(json.loads(res.stdout.splitlines()[-1]))
+def heavy_modules(code: str, forbidden=FORBIDDEN, cwd=REPO) -> list[str]:
+    """Run ``code`` in a fresh interpreter; the modules under ``forbidden`` it loaded."""
+    code += "\nimport json, sys\nprint(json.dumps(sorted(sys.modules)))\n"
+    res = subprocess.run([sys.executable, "-c", code], cwd=cwd, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-2000:]
+    modules = json.loads(res.stdout.splitlines()[-1])
+    return sorted(m for m in modules if any(m == f or m.startswith(f + ".") for f in forbidden))
 
 
 def test_every_rule_script_is_classified():
@@ -55,8 +58,7 @@ def test_every_rule_script_is_classified():
 @pytest.mark.parametrize("kind", sorted(NON_DRAWING))
 def test_non_drawing_job_imports_no_plotting_and_no_scipy_stats(kind):
     statements = script_imports(RULES / f"{kind}.py") + [f"import {m}" for m in NON_DRAWING[kind]]
-    modules = loaded_modules(statements)
-    heavy = sorted(m for m in modules if any(m == f or m.startswith(f + ".") for f in FORBIDDEN))
+    heavy = heavy_modules("\n".join(statements))
     assert not heavy, f"{kind} job imports {heavy[:5]}"
 
 
@@ -80,27 +82,22 @@ def test_a_tire_fit_runs_without_pandas_scipy_signal_or_the_plotting_stack(tmp_p
         "model": "A", "size": "7.00-12", "mass_kg": 58.1, "drop_height_m": 0.25, "files": [export]}}}),
         encoding="utf-8")
     code = f"""
-import json, sys, yaml
+import yaml
 from forkride.pipeline.manifest import manifest_record
 from forkride.pipeline.stages import fit_position
 cfg = yaml.safe_load(open({str(REPO / "config.yaml")!r}))
 m = manifest_record("raw_data/acme", {str(REPO / "workflow" / "schemas" / "supplier.schema.yaml")!r}, max_file_bytes=2**26)
 rec, _ = fit_position(m, "front", reference_tires=cfg["reference_tires"], protocol=cfg["protocol"], max_file_bytes=2**26)
 assert rec["tire"] is not None, (rec["status"], rec.get("reason"))
-print(json.dumps(sorted(sys.modules)))
 """
-    res = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
-    assert res.returncode == 0, res.stderr[-2000:]
-    modules = set(json.loads(res.stdout.splitlines()[-1]))
-    heavy = sorted(m for m in modules if any(m == f or m.startswith(f + ".") for f in
-                                             (*FORBIDDEN, "scipy.signal", "pandas")))
+    heavy = heavy_modules(code, (*FORBIDDEN, "scipy.signal", "pandas"), cwd=tmp_path)
     assert not heavy, f"the fit imports {heavy[:5]}"
 
 
 def test_a_ranking_job_runs_without_pandas_scipy_signal_or_the_plotting_stack():
     """The ranking Monte Carlo of one supplier (a short one) in a subprocess, and what it loaded."""
     code = f"""
-import json, sys, yaml
+import sys, yaml
 sys.path.insert(0, {str(REPO / "tests")!r})
 from workflow_utils import TEST_RANKING
 from forkride.pipeline.stages import robust_supplier
@@ -110,11 +107,6 @@ fits = {{p: {{"status": "reference", "reason": "", "tire": {{**tires[p], "source
 ranking = {{**cfg["ranking"], **TEST_RANKING}}
 rec = robust_supplier(fits, "aa", vehicle=cfg["vehicle"], ranking=ranking)
 assert rec["score"]["median_m_s2"] > 0
-print(json.dumps(sorted(sys.modules)))
 """
-    res = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True)
-    assert res.returncode == 0, res.stderr[-2000:]
-    modules = set(json.loads(res.stdout.splitlines()[-1]))
-    heavy = sorted(m for m in modules if any(m == f or m.startswith(f + ".") for f in
-                                             (*FORBIDDEN, "scipy.signal", "pandas")))
+    heavy = heavy_modules(code, (*FORBIDDEN, "scipy.signal", "pandas"))
     assert not heavy, f"the ranking job imports {heavy[:5]}"

@@ -286,21 +286,6 @@ def run_check(args) -> tuple[int, str]:
 
 # -- evaluate -----------------------------------------------------------------------------------
 
-_AXIS_NAME = re.compile(r"(?:^|[^a-z])(?:a|acc|accel|acceleration)?[ _-]?([xyz])(?:$|[^a-z])", re.I)
-
-
-def _xyz(names) -> list[str] | None:
-    """The channels named for x, y and z, in that order, if a file holds exactly those three."""
-    found = {}
-    for nm in names:
-        m = _AXIS_NAME.search(re.sub(r"[\[(][^\])]*[\])]", "", nm).strip())
-        if m:
-            found.setdefault(m.group(1).lower(), []).append(nm)
-    if len(names) == 3 and all(len(found.get(a, [])) == 1 for a in "xyz"):
-        return [found[a][0] for a in "xyz"]
-    return None
-
-
 def _records(files, args):
     """(axis labels, records, note) of one task: one axis, or x, y, z."""
     from forkride.exports import readers
@@ -318,7 +303,9 @@ def _records(files, args):
     if args.channel is None and len(export.candidates) > 1:
         if SEAT_COLUMN in export.candidates:
             return ["z"], [export.record(SEAT_COLUMN)], "the seat: default for this file"
-        xyz = _xyz(export.candidates)
+        from forkride.evaluate.exposure import xyz_channels
+
+        xyz = xyz_channels(export.candidates)
         if xyz:
             return list("xyz"), [export.record(c) for c in xyz], "channels named for x, y and z: tri-axial"
     rec = export.record(args.channel)

@@ -8,9 +8,25 @@ the tasks of a day into the daily A(8) and the EU 2002/44/EC exposure points.
 from __future__ import annotations
 
 import math
+import re
 
 from forkride.evaluate import iso2631
 from forkride.evaluate.iso2631 import EU_ACTION_A8_M_S2, EU_LIMIT_A8_M_S2
+
+
+_AXIS_NAME = re.compile(r"(?:^|[^a-z])(?:a|acc|accel|acceleration)?[ _-]?([xyz])(?:$|[^a-z])", re.I)
+
+
+def xyz_channels(names) -> list[str] | None:
+    """The channels named for x, y and z, in that order, if a file holds exactly those three."""
+    found = {}
+    for nm in names:
+        m = _AXIS_NAME.search(re.sub(r"[\[(][^\])]*[\])]", "", nm).strip())
+        if m:
+            found.setdefault(m.group(1).lower(), []).append(nm)
+    if len(names) == 3 and all(len(found.get(a, [])) == 1 for a in "xyz"):
+        return [found[a][0] for a in "xyz"]
+    return None
 
 
 def evaluate_axes(axes, records, exposure_hours, weighting="Wk") -> dict:

@@ -384,3 +384,38 @@ def test_write_segment_broadcasts_values_constant_over_the_samples(reps):
             np.testing.assert_array_equal(arr[b, :, j0 + r:], want)
             assert np.all(arr[b, :, :j0 + r] == -1.0)
 
+
+
+def test_flat_floor_closed_form_equals_stepping(monkeypatch):
+    """Runs off the floor (or with one tire off) on a flat stretch are propagated in closed form from the
+    powers of their one-step transitions: the same switches and, to rounding, the same outputs as stepping
+    the transition sample by sample."""
+    from forkride.ride import contact_chunk, contact_rounds
+
+    fs, speed = 2000.0, 0.9
+    models = [truck("loaded", k_scale=s, c_scale=cs) for s, cs in ((1.5, 0.6), (1.0, 1.0), (0.6, 1.5))]
+    p = models[0].params
+    t = np.arange(int(3.0 * fs)) / fs
+    r = np.maximum(bar_road(t, 0.2, p.wheelbase_m / speed, speed), bar_road(t, 1.6, p.wheelbase_m / speed, speed))
+    cm = contact.from_halfcar(models)
+    rows = seat_rows(p)[None]
+    calls = []
+    flat = contact_rounds.propagate_flat
+    monkeypatch.setattr(contact_rounds, "propagate_flat", lambda fp, idx, *args: calls.append(idx.size) or
+                        flat(fp, idx, *args))
+    closed = contact.simulate(cm, r[None], fs, outputs=rows, keep_states=True)
+    assert len(calls) > 10
+
+    def stepped(fp, idx, ci, st, x0, Lc, O_rows):
+        U = np.zeros((1, Lc + 1, 2 * fp.sysm.m + 1))
+        U[..., -1] = 1.0  # r = r' = 0
+        return contact_chunk.propagate_general(fp.sysm, idx, ci, st, x0, U, None, Lc, O_rows)
+
+    monkeypatch.setattr(contact_rounds, "propagate_flat", stepped)
+    ref = contact.simulate(cm, r[None], fs, outputs=rows, keep_states=True)
+    assert ref.n_switches.max() > 0
+    np.testing.assert_array_equal(closed.n_switches, ref.n_switches)
+    np.testing.assert_array_equal(closed.in_contact, ref.in_contact)
+    for name in ("acc", "q", "qd", "force"):
+        a, b = getattr(closed, name), getattr(ref, name)
+        assert np.abs(a - b).max() <= 1e-9 * np.abs(b).max(), name

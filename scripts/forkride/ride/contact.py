@@ -41,7 +41,8 @@ Scheme: time is processed in chunks of samples, each in rounds. In a round every
 propagated speculatively from its start sample to the chunk's end in the configuration in force at
 its start: the all-on configuration in modal coordinates (one complex multiply-add per step,
 vectorised over runs, or the free decay in closed form on a flat floor; it must be diagonalisable),
-the others with their exact one-step transition. The contact condition is then checked at every
+the others with their exact one-step transition (on a flat floor in closed form from its powers,
+formed once per run and configuration). The contact condition is then checked at every
 sample (both one-sided limits of ``r'``). A run whose configuration holds to the chunk's end is
 done; otherwise it keeps its samples up to the first violation, the switch is located inside that
 step (or taken at the sample, where only the slope jumps), and the run starts the next round from
@@ -78,7 +79,7 @@ from typing import Sequence
 import numpy as np
 
 from forkride.contracts import STANDARD_GRAVITY
-from forkride.ride.contact_chunk import CHUNK, Modal
+from forkride.ride.contact_chunk import CHUNK, FlatPowers, Modal
 from forkride.ride.contact_events import System
 from forkride.ride.contact_rounds import initial_config, rounds
 
@@ -297,7 +298,7 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
     n_off = np.zeros(B, dtype=np.int64)
     fmax = np.zeros((B, m))
     # the batch's model, outputs and per-run state, for :func:`forkride.ride.contact_rounds.rounds`
-    a = SimpleNamespace(sysm=sysm, mod=mod, B=B, m=m, n=n, p=p, R=R, road=road, acc=acc, qs=qs, qds=qds,
+    a = SimpleNamespace(sysm=sysm, mod=mod, fp=FlatPowers(sysm), B=B, m=m, n=n, p=p, R=R, road=road, acc=acc, qs=qs, qds=qds,
                         keep_states=keep_states, histories=histories, x=x, nsw=nsw, fmax=fmax, win=win,
                         s_modal=np.zeros((B, mod.ns), dtype=complex),  # modal state of the runs carried all on
                         modal_ok=np.zeros(B, dtype=bool),  # s_modal holds the state (carried across chunks)

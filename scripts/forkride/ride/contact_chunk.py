@@ -178,6 +178,67 @@ def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     return j0, X, Y
 
 
+class FlatPowers:
+    """Powers of the one-step transitions of the configurations other than all on, for flat floors.
+
+    On a flat floor (``r = r' = 0``, so ``u = [0, .., 0, 1]``) a run in configuration ``sigma`` steps as
+    ``x_{j+1} = A x_j + d`` with ``A``, ``d`` the state block and the constant column of ``expm(F_sigma h)``,
+    so ``x_j = A^j x_0 + S_j`` with ``S_j = sum_{i<j} A^i d``: the propagation of a chunk is one product
+    per run instead of a step per sample. ``T_j = [A^j, S_j]`` (the powers of ``[[A, d], [0, 1]]``,
+    j = 0..CHUNK) are formed on first use per run and configuration (the table is allocated once; only
+    the rows in use are touched).
+    """
+
+    def __init__(self, sysm):
+        n2, nc = 2 * sysm.n, 2 ** sysm.m
+        self.sysm = sysm
+        self.T = np.empty((sysm.B, nc - 1, CHUNK + 1, n2, n2 + 1))
+        self.have = np.zeros((sysm.B, nc - 1), dtype=bool)
+
+    def fill(self, idx, ci):
+        """Form the tables of runs idx in configurations ci (any not all on) where not yet formed."""
+        miss = ~self.have[idx, ci]
+        if not miss.any():
+            return
+        pairs = np.unique(np.stack([idx[miss], ci[miss]], axis=1), axis=0)
+        bi, cj = pairs[:, 0], pairs[:, 1]
+        n2 = 2 * self.sysm.n
+        Ad = np.zeros((bi.size, n2 + 1, n2 + 1))  # [[A, d], [0, 1]]
+        E = self.sysm.trans(bi, cj)
+        Ad[:, :n2, :n2], Ad[:, :n2, n2], Ad[:, n2, n2] = E[:, :n2, :n2], E[:, :n2, -1], 1.0
+        P = np.empty((CHUNK + 1, bi.size, n2 + 1, n2 + 1))
+        P[0] = np.eye(n2 + 1)
+        for j in range(1, CHUNK + 1):
+            np.matmul(Ad, P[j - 1], out=P[j])
+        self.T[bi, cj] = P[:, :, :n2].transpose(1, 0, 2, 3)
+        self.have[bi, cj] = True
+
+
+def propagate_flat(fp, idx, ci, st, x0, Lc, O_rows):
+    """As :func:`propagate_general`, for runs on a flat floor from their starts st to the chunk end, in
+    closed form from the powers of their transitions (:class:`FlatPowers`)."""
+    sysm = fp.sysm
+    n, m = sysm.n, sysm.m
+    n2 = 2 * n
+    j0 = int(st.min())
+    S, Lj = idx.size, Lc + 1 - j0
+    fp.fill(idx, ci)
+    rel = st - j0
+    if rel.any():  # before a run's start: anything (its first power)
+        P = fp.T[idx[:, None], ci[:, None], np.maximum(np.arange(Lj)[None, :] - rel[:, None], 0)]
+    else:
+        P = fp.T[idx, ci, :Lj]
+    x1 = np.concatenate([x0, np.ones((S, 1))], axis=1)
+    X = np.matmul(P.reshape(S, Lj * n2, n2 + 1), x1[:, :, None]).reshape(S, Lj, n2)
+    OF = sysm.OF[idx, ci]  # (S, p, N)
+    Cx = np.concatenate([sysm.H[idx, :, :n2], OF[:, :, :n2]] + ([np.broadcast_to(np.eye(n2), (S, n2, n2))]
+                                                                 if O_rows else []), axis=1)
+    Cu = np.concatenate([sysm.H[idx, :, -1:], OF[:, :, -1:]] + ([np.zeros((S, n2, 1))] if O_rows else []), axis=1)
+    Y = np.matmul(Cx, X.transpose(0, 2, 1))
+    Y += Cu
+    return j0, X.transpose(1, 2, 0), Y
+
+
 def first_violation(kd, fR, sg, all_on, rel, jumps, jump, rows, j0, c):
     """First sample at which a group's configurations stop holding, relative to the propagation start.
 

@@ -116,16 +116,17 @@ class System:
         """``sum_j s^j F^j zt / j!`` (J terms) by Horner: ``y <- zt + (s / j) F y``."""
         sj = s[:, None] / np.arange(1, J + 1)  # (S, J): s / j
         y, t = zt.copy(), np.empty_like(zt)
+        yc, tc = y[:, :, None], t[:, :, None]  # column views for the batched products
         for j in range(J, 0, -1):
-            np.einsum("sij,sj->si", F, y, out=t)
+            np.matmul(F, yc, out=tc)
             np.multiply(sj[:, j - 1:j], t, out=t)
             np.add(zt, t, out=t)
-            y, t = t, y
+            y, t, yc, tc = t, y, tc, yc
         return y
 
     def obs(self, z, idx):
         """``(g, f)``: contact function ``min(k d, k d + c d')`` and candidate force, each (S, m)."""
-        y = np.einsum("sij,sj->si", self.H[idx], z)
+        y = np.matmul(self.H[idx], z[:, :, None])[:, :, 0]
         m = self.m
         return np.minimum(y[:, :m], y[:, m:]), y[:, m:]
 
@@ -158,8 +159,10 @@ def _find_root(sysm, idx, ci, z0, tau0, w, sign0, h):
     F = sysm.F[idx, ci]
     Vj = np.empty((S, J + 1, sysm.N))  # F^j z0 / j!: z(tau0 + s) = sum_j s^j Vj[j]
     Vj[:, 0] = z0
+    col = Vj[:, :, :, None]  # column views for the batched products
     for j in range(1, J + 1):
-        np.divide(np.einsum("sij,sj->si", F, Vj[:, j - 1]), j, out=Vj[:, j])
+        np.matmul(F, col[:, j - 1], out=col[:, j])
+        np.divide(Vj[:, j], j, out=Vj[:, j])
     Hw = sysm.H[idx][:, [w, m + w]]  # (S, 2, N): k d, candidate force
     cf = np.einsum("sin,sjn->sij", Hw, Vj) * sign0[:, None, None]  # (S, 2, J+1) polynomials in s
     dcf = cf[:, :, 1:] * np.arange(1, J + 1)
@@ -243,7 +246,7 @@ def event_step(sysm, idx, z, sig, Ecur, Hg):
     """
     h, m = sysm.h, sysm.m
     zend = (Ecur @ z[:, :, None])[:, :, 0]
-    y = np.einsum("sij,sj->si", Hg, zend)
+    y = np.matmul(Hg, zend[:, :, None])[:, :, 0]
     mism = (np.minimum(y[:, :m], y[:, m:]) > 0) != sig
     nsw = np.zeros(idx.size, dtype=np.int64)
     rows = np.flatnonzero(mism.any(axis=1))

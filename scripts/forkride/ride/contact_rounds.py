@@ -3,7 +3,8 @@
 In a round every pending run is propagated speculatively from its start sample to the chunk's end in
 the configuration in force at its start (the all-on group in modal form, :func:`propagate_modal`, or
 proven in contact by a bound and then in closed form, :mod:`forkride.ride.contact_free`; the others
-with their one-step transitions, :func:`propagate_general`); a run keeps its samples up to its first
+with their one-step transitions, :func:`propagate_general`, or on a flat floor in closed form,
+:func:`propagate_flat`); a run keeps its samples up to its first
 violation, and the switches of all the runs of the round are located together (:func:`event_step`).
 See :mod:`forkride.ride.contact` for the model and the scheme.
 """
@@ -12,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from forkride.ride.contact_chunk import (CLOSED_FORM_RUNS, first_violation, propagate_general, propagate_modal,
-                                         write_segment)
+from forkride.ride.contact_chunk import (CLOSED_FORM_RUNS, first_violation, propagate_flat, propagate_general,
+                                         propagate_modal, write_segment)
 from forkride.ride.contact_events import config_index, event_step
 from forkride.ride.contact_free import free_group, free_runs
 
@@ -65,7 +66,13 @@ def rounds(a, k0, Lc, U, rough, jumps, jump):
         nsw[pend] += (sig != last[pend]).sum(axis=1)
         allon = sig.all(axis=1)
         nxt, ev = [], []
-        for on_grp, grp in ((True, np.flatnonzero(allon)), (False, np.flatnonzero(~allon))):
+        others = np.flatnonzero(~allon)
+        if others.size:  # the other configurations: on a flat floor to the chunk end in closed form
+            ro = rough[0, st[pend[others]]] if R == 1 else rough[road[pend[others]], st[pend[others]]]
+            groups = ((True, False, np.flatnonzero(allon)), (False, True, others[~ro]), (False, False, others[ro]))
+        else:
+            groups = ((True, False, np.flatnonzero(allon)),)
+        for on_grp, flat, grp in groups:
             if grp.size == 0:
                 continue
             if on_grp:  # flat-floor runs first
@@ -95,6 +102,9 @@ def rounds(a, k0, Lc, U, rough, jumps, jump):
             if on_grp:
                 j0, Z, Y = propagate_modal(mod, idx, s0, s_start, U, roads, Lc, nfl, closed)
                 ci = np.full(idx.size, sysm.on)
+            elif flat:
+                ci = config_index(sg, m)
+                j0, X, Y = propagate_flat(a.fp, idx, ci, s0, x[idx], Lc, keep_states)
             else:
                 ci = config_index(sg, m)
                 j0, X, Y = propagate_general(sysm, idx, ci, s0, x[idx], U, roads, Lc, keep_states)

@@ -12,7 +12,6 @@ import numpy as np
 
 
 CHUNK = 100  # samples per chunk of speculative propagation
-CLOSED_FORM_RUNS = 64  # up to this many flat-floor runs are propagated in closed form, more are stepped
 
 
 class Modal:
@@ -48,6 +47,7 @@ class Modal:
             rows.append(self.V)
         Cz = np.concatenate(rows, axis=1)
         self.Cz = np.stack([Cz.real, -Cz.imag], axis=3).reshape(B, Cz.shape[1], 2 * ns)  # on interleaved s
+        self.Czc = Cz  # the same rows on s (complex), for the free decay in closed form
         # The free decay in closed form (:mod:`forkride.ride.contact_free`): rows of the outputs, of the
         # candidate force and of the state on s (complex); magnitudes of the k d and force rows; phi^j as
         # (B, 2 ns, CHUNK + 1), real parts over imaginary parts; the static k d and force (B, 2m).
@@ -92,55 +92,63 @@ def _starts(st, j0):
     return {s: np.array(rows) for s, rows in out.items()}
 
 
-def propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl, closed):
+def propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl):
     """Speculative all-on propagation of runs idx from their starts st to the chunk end (modal).
 
     The first ``nfl`` runs have a flat floor (r = r' = 0) from their start to the chunk end: their motion
-    is the free decay ``s_j = phi^(j - start) s_start`` (in closed form if ``closed``, else stepped); the
-    others are stepped with their floor input.
+    is the free decay ``s_j = phi^(j - start) s_start``, so their observations are
+    ``Re((C s_start) phi^(j - start))`` in closed form; the others are stepped with their floor input.
+    Returns the first sample j0, the observations Y (S, nobs, Lc + 1 - j0) from j0 and a function giving
+    each run's modal state at the samples ``jend`` (relative to j0, at or after its start).
     """
     j0 = int(st.min())
     S, ns, Lj = idx.size, mod.ns, Lc + 1 - j0
-    Z = np.empty((Lj, S, ns), dtype=complex)
-    nc = nfl if closed else 0  # flat runs done in closed form; the rest are stepped
-    if nc:
-        rel = st[:nc] - j0
-        jj = np.maximum(np.arange(Lj)[:, None] - rel[None, :], 0)  # before a run's start: anything
-        Z[:, :nc] = mod.phi_pow[jj, idx[None, :nc]] * s0[None, :nc]
-    if nc < S:
-        Zr, sr = Z[:, nc:], s0[nc:]
-        Zr[0] = sr
-        if nfl < S:
-            Uj, Dn = _inputs(U, None if roads is None else roads[nfl:], j0, Lc), mod.D[idx[nfl:]]
-            if roads is None:  # one floor for all runs: a single GEMM straight into the (L, S, ns) layout
-                drive = (Uj[0] @ Dn.transpose(2, 0, 1).reshape(Dn.shape[2], -1)).reshape(Lc - j0, S - nfl, 2 * ns)
-            else:
-                drive = np.ascontiguousarray((Uj @ Dn.transpose(0, 2, 1)).transpose(1, 0, 2))
-            drive = drive.view(np.complex128)  # (L, S - nfl, ns)
-        rows_at = _starts(st[nc:], j0)
-        phi = mod.phi[idx[nc:]]
-        k = nfl - nc  # stepped flat runs: no drive
-        Zl = list(Zr)  # the samples' views, made once
-        driven = nfl < S
-        if driven:
-            Zd, Dl = ([z[k:] for z in Zl] if k else Zl), list(drive)
+    Y = np.empty((S, mod.Cz.shape[1], Lj))
+    rel = st - j0
+    if nfl:  # the free decay from each run's own start, then moved to it
+        fi = idx[:nfl]
+        A = mod.Czc[fi] * s0[:nfl, None, :]
+        Yf = np.matmul(np.concatenate([A.real, -A.imag], axis=2), mod.PP[fi, :, :Lj])
+        Yf += mod.Cu[fi, :, -1:]
+        rf = rel[:nfl]
+        if rf.any():
+            Yf = np.take_along_axis(Yf, np.maximum(np.arange(Lj)[None, :] - rf[:, None], 0)[:, None, :], axis=2)
+        Y[:nfl] = Yf
+    Z = None
+    if nfl < S:  # stepped with the floor input
+        Z = np.empty((Lj, S - nfl, ns), dtype=complex)
+        sr = s0[nfl:]
+        Z[0] = sr
+        Uj, Dn = _inputs(U, None if roads is None else roads[nfl:], j0, Lc), mod.D[idx[nfl:]]
+        if roads is None:  # one floor for all runs: a single GEMM straight into the (L, S, ns) layout
+            drive = (Uj[0] @ Dn.transpose(2, 0, 1).reshape(Dn.shape[2], -1)).reshape(Lc - j0, S - nfl, 2 * ns)
+        else:
+            drive = np.ascontiguousarray((Uj @ Dn.transpose(0, 2, 1)).transpose(1, 0, 2))
+        drive = drive.view(np.complex128)  # (L, S - nfl, ns)
+        rows_at = _starts(rel[nfl:], 0)
+        phi = mod.phi[idx[nfl:]]
+        Zl, Dl = list(Z), list(drive)  # the samples' views, made once
         mul, add, get = np.multiply, np.add, rows_at.get
         for j in range(Lc - j0):
             z = Zl[j + 1]
             mul(phi, Zl[j], out=z)
-            if driven:
-                zd = Zd[j + 1]
-                add(zd, Dl[j], out=zd)
-            rows = get(j0 + j + 1)
+            add(z, Dl[j], out=z)
+            rows = get(j + 1)
             if rows is not None:
                 z[rows] = sr[rows]
-    Y = mod.Cz[idx] @ Z.view(np.float64).transpose(1, 2, 0)  # (S, nobs, L + 1)
-    if nfl:
-        Y[:nfl] += mod.Cu[idx[:nfl], :, -1:]
-    if nfl < S:
+        Y[nfl:] = mod.Cz[idx[nfl:]] @ Z.view(np.float64).transpose(1, 2, 0)
         Y[nfl:] += _apply(mod.Cu[idx[nfl:]], _inputs(U, None if roads is None else roads[nfl:], j0, Lc + 1),
                           roads is None)
-    return j0, Z, Y
+
+    def state_at(jend):
+        s = np.empty((S, ns), dtype=complex)
+        if nfl:
+            s[:nfl] = mod.phi_pow[jend[:nfl] - rel[:nfl], idx[:nfl]] * s0[:nfl]
+        if Z is not None:
+            s[nfl:] = Z[jend[nfl:], np.arange(S - nfl)]
+        return s
+
+    return j0, Y, state_at
 
 
 def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):

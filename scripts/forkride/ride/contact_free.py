@@ -7,15 +7,15 @@ their static values plus ``Re(sum_i C_i s_0,i phi_i^j)``, at most ``sum_i |C_i| 
 contact on to the chunk's end: it needs no check, and its outputs are ``Re((C s_0) phi^j)`` in closed
 form. Its forces are needed only for the histories, or where the bound does not keep them under the
 largest force of the run's window so far. Its state at the chunk's end is formed exactly as
-:func:`forkride.ride.contact_chunk.propagate_modal` forms it (closed form or step by step), so the
-trajectory is the one of the checked path to the last bit.
+:func:`forkride.ride.contact_chunk.propagate_modal` forms it (``phi^j s_0``), so the trajectory is the
+one of the checked path to the last bit.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from forkride.ride.contact_chunk import _starts, write_segment
+from forkride.ride.contact_chunk import write_segment
 
 MARGIN = 1e-9  # relative margin of the bounds over rounding
 
@@ -42,25 +42,10 @@ def _interleave(C, s0):
     return np.concatenate([A.real, -A.imag], axis=2)
 
 
-def _end_state(mod, idx, s0, rel, L, closed):
-    """Modal state after L samples from the starts rel, as :func:`propagate_modal` forms it."""
-    if closed:
-        return mod.phi_pow[L - rel, idx] * s0
-    phi, s = mod.phi[idx], s0.copy()
-    late = _starts(rel, 0)
-    for j in range(L):
-        np.multiply(phi, s, out=s)
-        rows = late.get(j + 1)
-        if rows is not None:
-            s[rows] = s0[rows]
-    return s
-
-
-def free_group(a, idx, s0, s_start, need_f, closed, k0, Lc, first_round):
+def free_group(a, idx, s0, s_start, need_f, k0, Lc, first_round):
     """Runs idx (all on, flat floor from their starts s0, proven by :func:`free_runs`) to the chunk's end.
 
-    ``a`` holds the solver's arrays (see :func:`forkride.ride.contact.simulate`); ``closed``: the flat runs
-    of this round's all-on group are propagated in closed form. Writes the outputs (and the forces where
+    ``a`` holds the solver's arrays (see :func:`forkride.ride.contact.simulate`). Writes the outputs (and the forces where
     needed, the contact states, the state histories) and each run's state at the chunk's end; a run that
     needs no forces in a first round is marked in ``a.fskip`` (no force summary over this chunk); each run is
     marked in ``a.stay``: the bound holds at the chunk's end sample too (flat there, ``|phi| < 1``), so the
@@ -101,7 +86,7 @@ def free_group(a, idx, s0, s_start, need_f, closed, k0, Lc, first_round):
             xs = np.matmul(_interleave(mod.V[idx], s_start), P)
             vals += [(a.qs, k0, xs[:, :n]), (a.qds, k0, xs[:, n:])]
         write_segment(vals, idx, rel, js, Lc, B)
-    s_end = _end_state(mod, idx, s_start, rel, L, closed)
+    s_end = mod.phi_pow[L - rel, idx] * s_start  # as :func:`propagate_modal` forms it
     a.s_modal[idx] = s_end
     a.modal_ok[idx] = True
     a.x[idx] = mod.to_state(idx, s_end)

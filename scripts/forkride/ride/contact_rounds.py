@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from forkride.ride.contact_chunk import (CLOSED_FORM_RUNS, first_violation, propagate_flat, propagate_general,
-                                         propagate_modal, write_segment)
+from forkride.ride.contact_chunk import (first_violation, propagate_flat, propagate_general, propagate_modal,
+                                         write_segment)
 from forkride.ride.contact_events import config_index, event_step
 from forkride.ride.contact_free import free_group, free_runs
 
@@ -85,13 +85,12 @@ def rounds(a, k0, Lc, U, rough, jumps, jump):
                 s_start = s_modal[idx]
                 if fresh.any():
                     s_start[fresh] = mod.to_modal(idx[fresh], x[idx[fresh]])
-                closed = nfl <= CLOSED_FORM_RUNS
                 if nfl:  # the flat runs that provably stay on: closed form, no check
                     safe, need_f = free_runs(mod, idx[:nfl], s_start[:nfl], s0[:nfl], fmax, win, k0, Lc,
                                              histories)
                     if safe.any():
                         fi = np.flatnonzero(safe)
-                        free_group(a, idx[fi], s0[fi], s_start[fi], need_f[fi], closed, k0, Lc, first_round)
+                        free_group(a, idx[fi], s0[fi], s_start[fi], need_f[fi], k0, Lc, first_round)
                         keep = np.ones(idx.size, dtype=bool)
                         keep[fi] = False
                         if not keep.any():
@@ -100,7 +99,7 @@ def rounds(a, k0, Lc, U, rough, jumps, jump):
                         nfl -= fi.size
             roads = None if R == 1 else road[idx]  # each run's floor (None: the one floor)
             if on_grp:
-                j0, Z, Y = propagate_modal(mod, idx, s0, s_start, U, roads, Lc, nfl, closed)
+                j0, Y, state_at = propagate_modal(mod, idx, s0, s_start, U, roads, Lc, nfl)
                 ci = np.full(idx.size, sysm.on)
             elif flat:
                 ci = config_index(sg, m)
@@ -124,7 +123,7 @@ def rounds(a, k0, Lc, U, rough, jumps, jump):
             left = ~done & badL[np.arange(idx.size), np.minimum(e, Lj - 1)]
             jend = np.where(done, Lj - 1, np.where(left, e - 1, e))
             if on_grp:
-                s_end = Z[jend, np.arange(idx.size)]
+                s_end = state_at(jend)
                 xe = mod.to_state(idx, s_end)
                 s_modal[idx] = s_end
                 modal_ok[idx] = done

@@ -152,7 +152,10 @@ def propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl):
 
 
 def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
-    """Speculative propagation of runs idx in their configurations ci from st to the chunk end."""
+    """Speculative propagation of runs idx in their configurations ci from st to the chunk end.
+
+    Returns the first sample j0, the observations Y (S, nobs, Lc + 1 - j0) from j0 and a function giving
+    each run's state at the samples ``jend`` (relative to j0, at or after its start)."""
     n, m = sysm.n, sysm.m
     j0 = int(st.min())
     S = idx.size
@@ -183,7 +186,7 @@ def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     Cu = np.concatenate([sysm.H[idx, :, 2 * n:], OF[:, :, 2 * n:]] + ([np.zeros((S, 2 * n, 2 * m + 1))]
                                                                        if O_rows else []), axis=1)
     Y = Cx @ Xs + _apply(Cu, _inputs(U, roads, j0, Lc + 1), roads is None)
-    return j0, X, Y
+    return j0, Y, lambda jend: X[jend, :, np.arange(S)]
 
 
 class FlatPowers:
@@ -232,19 +235,18 @@ def propagate_flat(fp, idx, ci, st, x0, Lc, O_rows):
     S, Lj = idx.size, Lc + 1 - j0
     fp.fill(idx, ci)
     rel = st - j0
-    if rel.any():  # before a run's start: anything (its first power)
-        P = fp.T[idx[:, None], ci[:, None], np.maximum(np.arange(Lj)[None, :] - rel[:, None], 0)]
-    else:
-        P = fp.T[idx, ci, :Lj]
+    # from each run's own start (the tables' first Lj powers), then moved to it
     x1 = np.concatenate([x0, np.ones((S, 1))], axis=1)
-    X = np.matmul(P.reshape(S, Lj * n2, n2 + 1), x1[:, :, None]).reshape(S, Lj, n2)
+    X = np.matmul(fp.T[idx, ci, :Lj].reshape(S, Lj * n2, n2 + 1), x1[:, :, None]).reshape(S, Lj, n2)
     OF = sysm.OF[idx, ci]  # (S, p, N)
     Cx = np.concatenate([sysm.H[idx, :, :n2], OF[:, :, :n2]] + ([np.broadcast_to(np.eye(n2), (S, n2, n2))]
                                                                  if O_rows else []), axis=1)
     Cu = np.concatenate([sysm.H[idx, :, -1:], OF[:, :, -1:]] + ([np.zeros((S, n2, 1))] if O_rows else []), axis=1)
     Y = np.matmul(Cx, X.transpose(0, 2, 1))
     Y += Cu
-    return j0, X.transpose(1, 2, 0), Y
+    if rel.any():  # before a run's start: anything (its first sample)
+        Y = np.take_along_axis(Y, np.maximum(np.arange(Lj)[None, :] - rel[:, None], 0)[:, None, :], axis=2)
+    return j0, Y, lambda jend: X[np.arange(S), jend - rel]
 
 
 def first_violation(kd, fR, sg, all_on, rel, jumps, jump, rows, j0, c):

@@ -103,10 +103,10 @@ def rounds(a, k0, Lc, U, rough, jumps, jump):
                 ci = np.full(idx.size, sysm.on)
             elif flat:
                 ci = config_index(sg, m)
-                j0, X, Y = propagate_flat(a.fp, idx, ci, s0, x[idx], Lc, keep_states)
+                j0, Y, state_at = propagate_flat(a.fp, idx, ci, s0, x[idx], Lc, keep_states)
             else:
                 ci = config_index(sg, m)
-                j0, X, Y = propagate_general(sysm, idx, ci, s0, x[idx], U, roads, Lc, keep_states)
+                j0, Y, state_at = propagate_general(sysm, idx, ci, s0, x[idx], U, roads, Lc, keep_states)
             Lj = Lc + 1 - j0
             kd, fR = Y[:, :m], Y[:, m:2 * m]
             e, badL = first_violation(kd, fR, sg, on_grp, s0 - j0, jumps, jump, roads, j0, sysm.c[idx])
@@ -128,7 +128,7 @@ def rounds(a, k0, Lc, U, rough, jumps, jump):
                 s_modal[idx] = s_end
                 modal_ok[idx] = done
             else:
-                xe = X[jend, :, np.arange(idx.size)]
+                xe = state_at(jend)
                 modal_ok[idx] = False
             x[idx] = xe
             last[idx] = sg

@@ -308,6 +308,22 @@ def test_trailing_separator_and_a_quoted_number(tmp_path):
     assert r.a.tolist() == _A
 
 
+@pytest.mark.parametrize("sep, dec", [(",", "."), (";", ","), ("\t", ".")])
+def test_every_field_quoted_as_spreadsheets_write(tmp_path, sep, dec):
+    """A fully quoted export (csv.QUOTE_ALL, as pandas and spreadsheets write it), its header lines and a
+    decimal comma inside quotes included: the same values and sample rate as the plain spelling."""
+    import csv
+    lines = [["Drop test export"], ["Sample rate", "1000 Hz"], ["front [m/s^2]", "rear [m/s^2]"]]
+    lines += [[a.replace(".", dec), str(i)] for i, a in enumerate(_A_TEXT)]
+    p = tmp_path / "quoted.csv"
+    with p.open("w", newline="") as f:
+        csv.writer(f, delimiter=sep, quoting=csv.QUOTE_ALL).writerows(lines)
+    assert p.read_text().splitlines()[3] == sep.join(['"-1{}25"'.format(dec), '"0"'])
+    r = readers.read(p, channel="front [m/s^2]")
+    assert r.fs == 1000.0 and r.unit_in_file == "m/s^2"
+    assert r.a.tolist() == _A
+
+
 def test_ragged_row_refuses_the_channel_it_cuts(tmp_path):
     rows = [f"{i / 1000:.3f};{a};{i}" for i, a in enumerate(_A_TEXT)]
     rows[12] = "0.012;100"  # the rear value of row 13 is missing

@@ -3,6 +3,7 @@ comma; a time column, or a sample rate in the header or from the caller; units i
 
 from __future__ import annotations
 
+import csv
 import re
 
 from forkride.errors import InputError
@@ -27,17 +28,31 @@ def _number(text: str) -> float:
     return float(text.strip().replace(",", "."))
 
 
+def _split(line: str, delim: str) -> list[str]:
+    """The fields of a line, each stripped; quoted fields (as spreadsheets and pandas' ``QUOTE_ALL`` write
+    them, a separator inside quotes included) without their quotes."""
+    if '"' not in line:
+        return [f.strip() for f in line.split(delim)]
+    return [f.strip() for f in next(csv.reader([line.strip()], delimiter=delim, skipinitialspace=True), [])]
+
+
+def _unquote(line: str, delim) -> str:
+    """A header line with its quoted fields unquoted, rejoined by the separator."""
+    return delim.join(_split(line, delim)) if delim and delim != " " and '"' in line else line
+
+
 def _numeric_layout(line: str):
     """(delimiter, decimal, n fields) if ``line`` is a row of numbers, else None.
 
-    The decimal is None when no field has a fractional part ("0;0"), which fits either symbol.
+    The decimal is None when no field has a fractional part ("0;0"), which fits either symbol. Fields may
+    be quoted.
     """
     s = line.strip()
     if not s:
         return None
     for delim in ("\t", ";", ","):
         if delim in s:
-            fields = [f.strip() for f in s.split(delim)]
+            fields = _split(s, delim)
             if fields and fields[-1] == "":
                 fields = fields[:-1]  # trailing separator, as some loggers write
             for dec in ((".", ",") if delim != "," else (".",)):
@@ -58,6 +73,7 @@ def _numeric_layout(line: str):
                 continue
             return " ", (dec if any(dec in f for f in fields) else None), len(fields)
         return None
+    s = s[1:-1].strip() if len(s) > 1 and s[0] == s[-1] == '"' else s
     for dec in (".", ","):
         try:
             float(s.replace(",", ".") if dec == "," else s)
@@ -94,7 +110,7 @@ def _read_delimited(source, text, fs_hz, units) -> tuple[list[Channel], dict]:
             raise InputError(source, "data", "numeric rows are interrupted by non-numeric ones")
         raise InputError(source, "data", "no numeric data rows (header only, or not a data export)")
     delim, dec, ncol = layout
-    header = lines[:start]
+    header = [_unquote(ln, delim) for ln in lines[:start]]
     if delim == "," and ncol == 2 and header and "," not in header[-1] and header[-1].strip():
         # "0,125" under a one-name column header is one value with a decimal comma, not two
         delim, dec, ncol = None, ",", 1

@@ -1,8 +1,10 @@
-"""Jobs that draw nothing import no plotting stack and no scipy.stats; tire fits and rankings no pandas.
+"""Jobs that draw nothing import no plotting stack and no scipy.stats; tire fits and rankings no pandas;
+the report neither pandas nor matplotlib.
 
 Every ``script:`` job starts a fresh interpreter, so what a job imports is paid once per job (see
-benchmarks/bench_startup.py). Each non-drawing job kind is checked by importing, in a subprocess,
-exactly what its rule script imports, plus the modules its stage function imports when it runs.
+benchmarks/bench_startup.py). Each non-drawing job kind and the report job are checked by importing, in
+a subprocess, exactly what its rule script imports, plus the modules its stage function imports when it
+runs.
 """
 
 from __future__ import annotations
@@ -32,6 +34,8 @@ NON_DRAWING = {
     "provenance": [],
 }
 FORBIDDEN = ("matplotlib", "scipy.stats")
+#: What the report job imports when it renders, besides its script's imports.
+REPORT = ["forkride.study", "weasyprint", "weasyprint.urls"]
 
 
 def script_imports(script: Path) -> list[str]:
@@ -60,6 +64,12 @@ def test_non_drawing_job_imports_no_plotting_and_no_scipy_stats(kind):
     statements = script_imports(RULES / f"{kind}.py") + [f"import {m}" for m in NON_DRAWING[kind]]
     heavy = heavy_modules("\n".join(statements))
     assert not heavy, f"{kind} job imports {heavy[:5]}"
+
+
+def test_report_job_imports_no_pandas_and_no_plotting():
+    statements = script_imports(RULES / "render_report.py") + [f"import {m}" for m in REPORT]
+    heavy = heavy_modules("\n".join(statements), ("pandas", "matplotlib"))
+    assert not heavy, f"the report job imports {heavy[:5]}"
 
 
 @pytest.mark.parametrize("export", ["front_1.csv", "front_1.txt"])

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import math
-
-import pandas as pd
+from typing import TYPE_CHECKING
 
 from forkride.contracts import REFERENCE
 from forkride.evaluate.iso2631 import EU_ACTION_A8_M_S2, EU_REFERENCE_H
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 COLUMNS = [
@@ -62,6 +64,8 @@ def comparison_rows(manifests: dict, fits: dict, rides: dict, reference_name: st
     stats : dict, optional
         The rank statistics of the ranked suppliers.
     """
+    import pandas as pd  # here, not at the top: the report job imports this module for COLUMNS only
+
     robust = robust or {}
     stats = stats or {"order": [], "tie_group": {}}
     rows = []

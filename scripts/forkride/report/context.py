@@ -14,7 +14,7 @@ from forkride import contracts
 from forkride.compare.table import COLUMNS
 from forkride.pipeline import jsonio
 from forkride.evaluate.iso2631 import EU_ACTION_A8_M_S2, EU_LIMIT_A8_M_S2
-from forkride.report import style
+from forkride.report.palette import REFERENCE_COLOR, REFERENCE_LABEL, supplier_colors
 from forkride.report.filters import _is_num, basename, fmt_date
 
 REFERENCE = contracts.REFERENCE
@@ -191,7 +191,7 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
     rank_probs = comparison.get("rank_probabilities") or {}
     scores = comparison.get("scores") or {}
     ids = sorted({r["supplier"] for r in rows} | set(manifests) | set(ranking))
-    palette = style.supplier_colors(ids)
+    palette = supplier_colors(ids)
     ordinary = [s for s in ranking if s != REFERENCE] + sorted(
         s for s in ids if s not in ranking and s != REFERENCE)
 
@@ -242,11 +242,11 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
         suppliers.append({
             "id": sid, "anchor": "s-" + sid.strip("_"),
             "is_reference": sid == REFERENCE,
-            "name": (study.reference_tires.manufacturer or style.REFERENCE_LABEL) if sid == REFERENCE
+            "name": (study.reference_tires.manufacturer or REFERENCE_LABEL) if sid == REFERENCE
             else (manifest.get("manufacturer") or any_row.get("manufacturer") or sid),
             "notes": manifest.get("notes") or "",
             "manifest_status": manifest.get("status", ""), "manifest_reason": manifest.get("reason", ""),
-            "color": palette.get(sid, (style.REFERENCE_COLOR, "-"))[0],
+            "color": palette.get(sid, (REFERENCE_COLOR, "-"))[0],
             "rank": ranking.index(sid) + 1 if ranked else None,
             "status": any_row.get("status", "") or manifest.get("status", ""),
             "reason": any_row.get("reason", "") or manifest.get("reason", ""),

@@ -1,4 +1,4 @@
-"""Figure style shared by the report's figures: palette, sizes, rc settings, saving, small helpers.
+"""Figure style shared by the report's figures: sizes, rc settings, saving, small helpers.
 
 Determinism: the SVG hash salt is fixed (clip-path ids), the ``Date`` metadata is dropped, so the
 same inputs give byte-identical files. Text stays text (``svg.fonttype: none``) in DejaVu Sans,
@@ -8,10 +8,8 @@ render, smaller files) and the figure text is searchable in the PDF.
 Supplier text is drawn with mathtext parsing switched off, so a ``$`` in a manufacturer's name
 is printed, not interpreted.
 
-Colours: :func:`supplier_colors` assigns each supplier a fixed colour from its position in the
-sorted list of suppliers; the report uses the same mapping for its table swatches, so a supplier
-has one colour in every figure and table. The paper's reference tires are always dark grey,
-dashed.
+Colours: one per supplier, the same in every figure and table, from :mod:`forkride.report.palette`
+(its names are importable from here too).
 """
 
 from __future__ import annotations
@@ -23,19 +21,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from forkride.contracts import REFERENCE
-
-
-REFERENCE_LABEL = "Reference (Table 1)"
-REFERENCE_COLOR = "#3a3a3a"
-
-#: Colour-blind-safe qualitative palette (Okabe & Ito 2008, plus Tol's muted set for more
-#: than eight suppliers); cycled with line styles beyond that.
-PALETTE = (
-    "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#882255", "#117733",
-    "#999933", "#AA4499", "#44AA99", "#332288",
-)
-LINESTYLES = ("-", "--", "-.", ":", (0, (6, 1.5, 1, 1.5, 1, 1.5)))
+from forkride.report.palette import REFERENCE_COLOR, REFERENCE_LABEL, display_name, supplier_colors  # noqa: F401
 
 #: Print width of a full-width figure on A4 with 17 mm margins, in inches; the half-width
 #: figures (drop tests, spectra) are printed two side by side (front/rear, unloaded/loaded).
@@ -91,24 +77,6 @@ A_UNIT = "m/s²"
 
 # --------------------------------------------------------------------------------------------
 # helpers
-
-
-def supplier_colors(suppliers) -> dict[str, tuple[str, str]]:
-    """Colour and line style per supplier: ``{supplier: (colour, linestyle)}``.
-
-    Deterministic from the sorted set of supplier ids; the reference is dark grey, dashed.
-    """
-    out = {}
-    ordinary = sorted({s for s in suppliers if s != REFERENCE})
-    for i, s in enumerate(ordinary):
-        out[s] = (PALETTE[i % len(PALETTE)], LINESTYLES[(i // len(PALETTE)) % len(LINESTYLES)])
-    out[REFERENCE] = (REFERENCE_COLOR, "--")
-    return out
-
-
-def display_name(supplier: str) -> str:
-    """Label used in figures for a supplier id."""
-    return REFERENCE_LABEL if supplier == REFERENCE else str(supplier)
 
 
 def short(text: str, n: int = 32) -> str:

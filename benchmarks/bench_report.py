@@ -56,19 +56,18 @@ def _fifty(root: Path) -> tuple[Path, dict]:
                 if s == REFERENCE and sub == "fits":
                     continue
                 shutil.copyfile(svg, big / sub / s / svg.name)
-    # the comparison figures, for real
-    import pandas as pd
-
+    # the comparison figures, for real: the tables read as the figures job reads them
     from forkride.pipeline import jsonio
 
     cases = list(config["vehicle"]["load_cases"])
-    spectra = {c: {p.parent.name: pd.read_csv(p) for p in sorted((big / "ride").glob(f"*/{c}_spectrum.csv"))}
+    spectra = {c: {p.parent.name: jsonio.read_table(p) for p in sorted((big / "ride").glob(f"*/{c}_spectrum.csv"))}
                for c in cases}
     fig = big / "figures"
     figures.comparison_figures(
-        comparison=pd.read_csv(big / "comparison.csv"), parametric=jsonio.read_json(big / "parametric" / "parametric.json"),
-        stiffness=pd.read_csv(big / "parametric" / "stiffness_sweep.csv"),
-        damping=pd.read_csv(big / "parametric" / "damping_sweep.csv"), spectra=spectra,
+        comparison=jsonio.read_table(big / "comparison.csv"),
+        parametric=jsonio.read_json(big / "parametric" / "parametric.json"),
+        stiffness=jsonio.read_table(big / "parametric" / "stiffness_sweep.csv"),
+        damping=jsonio.read_table(big / "parametric" / "damping_sweep.csv"), spectra=spectra,
         outputs={**{f"spectra_{c}": fig / f"spectra_overlay_{c}.svg" for c in cases},
                  **{n: fig / f"{n}.svg" for n in ("aw_by_supplier", "kc_map", "parametric_stiffness",
                                                   "parametric_damping")}},

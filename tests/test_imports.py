@@ -1,10 +1,9 @@
-"""Jobs that draw nothing import no plotting stack and no scipy.stats; tire fits and rankings no pandas;
-the report neither pandas nor matplotlib.
+"""Jobs that draw nothing import no plotting stack and no scipy.stats; tire fits, rankings, the figure
+jobs and the report no pandas; the report no matplotlib.
 
 Every ``script:`` job starts a fresh interpreter, so what a job imports is paid once per job (see
-benchmarks/bench_startup.py). Each non-drawing job kind and the report job are checked by importing, in
-a subprocess, exactly what its rule script imports, plus the modules its stage function imports when it
-runs.
+benchmarks/bench_startup.py). Each job kind is checked by importing, in a subprocess, exactly what its
+rule script imports, plus the modules its stage function imports when it runs.
 """
 
 from __future__ import annotations
@@ -34,6 +33,8 @@ NON_DRAWING = {
     "provenance": [],
 }
 FORBIDDEN = ("matplotlib", "scipy.stats")
+#: Drawing job kind -> the modules its figure functions import inside the function (lazily).
+DRAWING = {"supplier_figures": [], "figures": ["matplotlib.lines"], "robust_figures": ["matplotlib.lines"]}
 #: What the report job imports when it renders, besides its script's imports.
 REPORT = ["forkride.study", "weasyprint", "weasyprint.urls"]
 
@@ -55,8 +56,7 @@ def heavy_modules(code: str, forbidden=FORBIDDEN, cwd=REPO) -> list[str]:
 
 
 def test_every_rule_script_is_classified():
-    drawing = {"figures", "supplier_figures", "robust_figures", "render_report"}
-    assert {p.stem for p in RULES.glob("*.py")} == set(NON_DRAWING) | drawing
+    assert {p.stem for p in RULES.glob("*.py")} == set(NON_DRAWING) | set(DRAWING) | {"render_report"}
 
 
 @pytest.mark.parametrize("kind", sorted(NON_DRAWING))
@@ -66,10 +66,49 @@ def test_non_drawing_job_imports_no_plotting_and_no_scipy_stats(kind):
     assert not heavy, f"{kind} job imports {heavy[:5]}"
 
 
+@pytest.mark.parametrize("kind", sorted(DRAWING))
+def test_drawing_job_imports_no_pandas(kind):
+    statements = script_imports(RULES / f"{kind}.py") + [f"import {m}" for m in DRAWING[kind]]
+    heavy = heavy_modules("\n".join(statements), ("pandas",))
+    assert not heavy, f"{kind} job imports {heavy[:5]}"
+
+
 def test_report_job_imports_no_pandas_and_no_plotting():
     statements = script_imports(RULES / "render_report.py") + [f"import {m}" for m in REPORT]
     heavy = heavy_modules("\n".join(statements), ("pandas", "matplotlib"))
     assert not heavy, f"the report job imports {heavy[:5]}"
+
+
+def test_figures_drawn_from_result_files_load_no_pandas(tmp_path):
+    """The supplier and comparison figures drawn, in a subprocess, from result files read as the figure
+    jobs read them (the synthetic results of tests/test_report.py), and what that loaded."""
+    from test_report import write_results
+
+    config = write_results(tmp_path, figures=False)
+    case = next(iter(config["vehicle"]["load_cases"]))
+    code = f"""
+from pathlib import Path
+from forkride.pipeline.jsonio import read_json, read_table
+from forkride.report import figures, supplier_figures
+root = Path({str(tmp_path)!r})
+ride = root / "ride" / "acme-tyres"
+supplier_figures.bounce_overlay(read_table(root / "fits" / "acme-tyres" / "front_bounce.csv"), root / "b.svg",
+                                title="front", nrmse=0.05)
+supplier_figures.bounce_overlay(read_table(root / "fits" / "hostile-co" / "rear_bounce.csv"), root / "e.svg",
+                                title="rear")
+supplier_figures.ride_time_history(read_table(ride / "{case}_timeseries.csv"), root / "t.svg", title="ride")
+supplier_figures.ride_spectrum(read_table(ride / "{case}_spectrum.csv"), root / "s.svg", title="spectrum")
+spectra = {{p.parent.name: read_table(p) for p in root.glob("ride/*/{case}_spectrum.csv")}}
+figures.comparison_figures(
+    comparison=read_table(root / "comparison.csv"), parametric=read_json(root / "parametric" / "parametric.json"),
+    stiffness=read_table(root / "parametric" / "stiffness_sweep.csv"), damping={{}}, spectra={{"{case}": spectra}},
+    outputs={{"spectra_{case}": root / "o.svg", "aw_by_supplier": root / "aw.svg", "kc_map": root / "kc.svg",
+             "parametric_stiffness": root / "p.svg"}})
+"""
+    heavy = heavy_modules(code, ("pandas",))
+    assert not heavy, f"drawing the figures imports {heavy[:5]}"
+    assert all((tmp_path / f).stat().st_size > 0 for f in ("b.svg", "e.svg", "t.svg", "s.svg", "o.svg", "aw.svg",
+                                                             "kc.svg", "p.svg"))
 
 
 @pytest.mark.parametrize("export", ["front_1.csv", "front_1.txt"])

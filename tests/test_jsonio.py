@@ -42,3 +42,23 @@ def test_atomic_write_leaves_no_partial_file(tmp_path, monkeypatch):
 def test_csv_fixed_format(tmp_path):
     jsonio.write_csv(tmp_path / "t.csv", pd.DataFrame({"t_s": [0.0, 1 / 3], "n": [1, 2]}))
     assert (tmp_path / "t.csv").read_text() == "t_s,n\n0,1\n0.3333333333,2\n"
+
+
+def test_read_table_reads_numbers_as_arrays_and_text_as_written(tmp_path):
+    """Without pandas: a table of numbers as float arrays (the numbers pandas reads), any other table as
+    the cells' text (an empty cell None); a skipped job's empty file, a header alone."""
+    jsonio.write_csv(tmp_path / "n.csv", {"t_s": [0.0, 1 / 3, 2.5], "a": [1.234567891e-30, -2.0, 7.5e12]})
+    table = jsonio.read_table(tmp_path / "n.csv")
+    assert list(table) == ["t_s", "a"]
+    frame = pd.read_csv(tmp_path / "n.csv")
+    for name in table:
+        assert table[name].dtype == float
+        np.testing.assert_array_equal(table[name], frame[name].to_numpy())
+    jsonio.write_csv(tmp_path / "t.csv", {"supplier": ["007", "_reference"], "case": ["1", "a,b"],
+                                          "a_w": [0.5, float("nan")]})
+    assert jsonio.read_table(tmp_path / "t.csv") == {"supplier": ["007", "_reference"], "case": ["1", "a,b"],
+                                                     "a_w": ["0.5", None]}
+    (tmp_path / "e.csv").write_text("")
+    assert jsonio.read_table(tmp_path / "e.csv") == {}
+    (tmp_path / "h.csv").write_text("t_s,measured_m_s2\n")
+    assert {k: len(v) for k, v in jsonio.read_table(tmp_path / "h.csv").items()} == {"t_s": 0, "measured_m_s2": 0}

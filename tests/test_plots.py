@@ -164,3 +164,28 @@ def test_long_titles_are_shrunk_or_wrapped_not_clipped(tmp_path, ride_frames):
     lines = ["".join(el.itertext()) for el in drawn]
     assert any("supplier-name" in t and "kg load" not in t for t in lines)
     assert any("kg load" in t and "supplier-name" not in t for t in lines)
+
+
+def test_figures_of_read_tables_equal_those_of_dataframes(tmp_path, ride_frames):
+    """The tables the figure jobs read (jsonio.read_table) draw the figures pandas DataFrames of the same
+    files draw, byte for byte."""
+    from forkride.pipeline import jsonio
+
+    ts, spec = ride_frames
+    comparison = _comparison()
+    comparison.loc[0, "status"] = None  # no status: counted as evaluated
+    for name, frame in (("ts", ts), ("spec", spec), ("comparison", comparison)):
+        jsonio.write_csv(tmp_path / f"{name}.csv", frame)
+    light = {n: jsonio.read_table(tmp_path / f"{n}.csv") for n in ("ts", "spec", "comparison")}
+    heavy = {n: pd.read_csv(tmp_path / f"{n}.csv") for n in ("ts", "spec", "comparison")}
+    assert isinstance(light["comparison"]["supplier"], list) and light["spec"]["f_hz"].dtype == float
+    for kind, tables in (("light", light), ("heavy", heavy)):
+        supplier_figures.ride_time_history(tables["ts"], tmp_path / f"t_{kind}.svg", title="acme: no load")
+        supplier_figures.ride_spectrum(tables["spec"], tmp_path / f"s_{kind}.svg", title="spectrum")
+        figures.aw_by_supplier(tables["comparison"], tmp_path / f"aw_{kind}.svg", case_order=["unloaded"])
+        figures.kc_map({"k_n_per_m": [1e6, 3e6], "c_n_s_per_m": [1e3, 4e3], "a_w": [[0.4, 0.5], [0.6, 0.8]]},
+                       tmp_path / f"kc_{kind}.svg", markers=figures.tire_markers(tables["comparison"]))
+    for name in ("t", "s", "aw", "kc"):
+        assert (tmp_path / f"{name}_light.svg").read_bytes() == (tmp_path / f"{name}_heavy.svg").read_bytes(), name
+    # the load cases in the given order (the table's is loaded, unloaded)
+    assert re.findall(r"\b(?:un)?loaded\b", _texts(tmp_path / "aw_light.svg"))[:2] == ["unloaded", "loaded"]

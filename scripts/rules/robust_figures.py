@@ -2,11 +2,9 @@
 
 from pathlib import Path
 
-import pandas as pd
-
 from forkride.contracts import REFERENCE
 from forkride.report import figures, robust_figures, style
-from forkride.pipeline.jsonio import read_json
+from forkride.pipeline.jsonio import read_json, read_table
 from forkride.pipeline.stages import configure_logging
 
 configure_logging(snakemake.log[0])
@@ -20,4 +18,4 @@ robust_figures.rank_probabilities(comparison["ranking"], comparison["rank_probab
 robust_figures.aw_vs_speed(robust, list(p.cases), p.case_labels, names, out.aw_vs_speed)
 kc = dict(read_json(inp.kc_map))
 kc["label"] = "ranking model"
-figures.kc_map(kc, out.kc_map, markers=figures.tire_markers(pd.read_csv(inp.table)))
+figures.kc_map(kc, out.kc_map, markers=figures.tire_markers(read_table(inp.table)))

@@ -77,14 +77,33 @@ def write_json(path: str | Path, obj: dict, *, schema: str | None = None) -> Non
     atomic_write_text(path, dumps(obj))
 
 
-def read_table(path: str | Path):
-    """A result CSV as a DataFrame; a skipped job's empty file reads as an empty frame."""
-    import pandas as pd
+def read_table(path: str | Path) -> dict:
+    """A result CSV (as :func:`write_csv` writes it) as ``{column: values}`` in file order, without pandas.
 
+    A table of plain numbers reads as float arrays (``numpy.loadtxt``); any other table (text, an
+    empty cell) as lists of the cells' text, an empty cell ``None``, which
+    :func:`forkride.report.style.values_of` reads as numbers where a figure wants them. A skipped
+    job's empty file reads as an empty table, a header alone as columns without rows.
+    """
+    import csv
+    import io
+
+    text = Path(path).read_text(encoding="utf-8")
+    header, _, body = text.partition("\n")
+    names = next(csv.reader([header]), [])
+    if not names:
+        return {}
+    if not body.strip():
+        return {name: np.empty(0) for name in names}
     try:
-        return pd.read_csv(path)
-    except pd.errors.EmptyDataError:
-        return pd.DataFrame()
+        data = np.loadtxt(io.StringIO(body), delimiter=",", comments=None, ndmin=2)
+    except ValueError:
+        data = None
+    if data is not None and data.shape[1] == len(names):
+        return dict(zip(names, np.ascontiguousarray(data.T)))
+    rows = [row for row in csv.reader(io.StringIO(body)) if row]
+    return {name: [row[i] if i < len(row) and row[i] != "" else None for row in rows]
+            for i, name in enumerate(names)}
 
 
 def read_json(path: str | Path) -> dict:

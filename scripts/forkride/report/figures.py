@@ -1,6 +1,7 @@
 """The report's comparison figures: spectra of all suppliers, a_w by supplier, k x c maps, sweeps.
 
-One function per figure; each takes result tables (pandas DataFrames with the column names of the
+One function per figure; each takes result tables (``{column: values}`` from
+:func:`forkride.pipeline.jsonio.read_table`, or pandas DataFrames, with the column names of the
 results contract) and writes exactly one SVG file, styled by :mod:`forkride.report.style` through a
 local ``rc_context`` (no global matplotlib state, no pyplot). The supplier figures are in
 :mod:`forkride.report.supplier_figures`, the ranking model's in :mod:`forkride.report.robust_figures`.
@@ -13,24 +14,23 @@ import re
 
 import matplotlib
 import numpy as np
-import pandas as pd
 from matplotlib.ticker import MaxNLocator
 
 from forkride.contracts import REFERENCE
 from forkride.evaluate.iso2631 import EU_ACTION_A8_M_S2, EU_LIMIT_A8_M_S2
 from forkride.report.style import (
     A_UNIT, REFERENCE_COLOR, STYLE, SWEEP_WINDOW_S, values_of, decimate_minmax, display_name,
-    empty_message, has_data, new_figure, save, shade_band, short, spectrum_xlim, supplier_colors,
+    empty_message, has_data, new_figure, number, records, save, shade_band, short, spectrum_xlim, supplier_colors,
 )
 
 
-def spectra_overlay(spectra: dict[str, pd.DataFrame], path, *, title: str, band_hz=(2.5, 5.5),
+def spectra_overlay(spectra: dict, path, *, title: str, band_hz=(2.5, 5.5),
                     column: str = "seat_amplitude_m_s2"):
     """Spectra of all suppliers on one axis, one colour per supplier, band shaded.
 
     Parameters
     ----------
-    spectra : ``{supplier: DataFrame with f_hz and column}``; ``_reference`` is drawn dashed grey.
+    spectra : ``{supplier: table with f_hz and column}``; ``_reference`` is drawn dashed grey.
     column : amplitude column to plot [m/s^2].
     """
     colors = supplier_colors(spectra)
@@ -66,7 +66,11 @@ def spectra_overlay(spectra: dict[str, pd.DataFrame], path, *, title: str, band_
         return save(fig, path)
 
 
-def aw_by_supplier(comparison: pd.DataFrame, path):
+def _missing(value) -> bool:
+    return value is None or (isinstance(value, float) and math.isnan(value))
+
+
+def aw_by_supplier(comparison, path, *, case_order=None):
     """Seat a_w per supplier and load case with the EU action and limit values.
 
     Parameters
@@ -74,23 +78,35 @@ def aw_by_supplier(comparison: pd.DataFrame, path):
     comparison : the comparison table (``supplier``, ``case``, ``a_w_seat_m_s2`` [m/s^2],
         ``status``); suppliers are ordered by their mean a_w over the load cases (best on top),
         the reference row among them with hatched bars.
+    case_order : load cases in the order of their bars; cases not in it follow in table order.
     """
-    frame = comparison.copy()
-    if "supplier" not in frame.columns or "a_w_seat_m_s2" not in frame.columns:
-        frame = pd.DataFrame(columns=["supplier", "case", "a_w_seat_m_s2"])
-    if "status" in frame.columns:
-        frame = frame[frame["status"].fillna("evaluated").astype(str) == "evaluated"]
-    frame["a_w"] = pd.to_numeric(frame.get("a_w_seat_m_s2"), errors="coerce")
-    frame = frame[np.isfinite(frame["a_w"])]
-    cases = list(dict.fromkeys(frame["case"].astype(str))) if len(frame) else []
+    kept = []  # (supplier, case, a_w) of the evaluated rows with a finite a_w, in table order
+    if "supplier" in comparison and "a_w_seat_m_s2" in comparison:
+        for row in records(comparison):
+            status = row.get("status")
+            a_w = number(row["a_w_seat_m_s2"])
+            if (_missing(status) or str(status) == "evaluated") and math.isfinite(a_w):
+                kept.append((row["supplier"], row.get("case"), a_w))
+    cases = list(dict.fromkeys(str(case) for _, case, _ in kept))
+    if case_order:
+        rank = {c: i for i, c in enumerate(case_order)}
+        cases.sort(key=lambda c: rank.get(c, len(rank)))
     with matplotlib.rc_context(STYLE):
-        if frame.empty:
+        if not kept:
             fig, (ax,) = new_figure(height_in=2.2)
             ax.set_title("Seat a_w per supplier and load case")
             empty_message(ax, "no evaluated supplier")
             return save(fig, path)
-        mean = frame.groupby("supplier")["a_w"].mean().sort_values(kind="stable")
-        suppliers = list(mean.index)
+        by_supplier, first = {}, {}  # supplier -> its a_w values; (supplier, case) -> the first a_w
+        for s, case, a_w in kept:
+            if _missing(s):
+                continue
+            by_supplier.setdefault(s, []).append(a_w)
+            if not _missing(case):
+                first.setdefault((s, case), a_w)
+        mean = {s: math.fsum(v) / len(v) for s, v in by_supplier.items()}
+        suppliers = sorted(sorted(mean), key=mean.get)
+        drawn = {case for _, case in first}
         n = len(suppliers)
         height = min(max(1.6 + 0.24 * n * max(len(cases), 1) * 0.6, 2.4), 9.2)
         fig, (ax,) = new_figure(height_in=height, sharex=False)
@@ -98,13 +114,11 @@ def aw_by_supplier(comparison: pd.DataFrame, path):
         case_colours = ("#0072B2", "#E69F00", "#009E73", "#CC79A7")
         bar_h = 0.8 / max(len(cases), 1)
         y0 = np.arange(n)
-        pivot = frame.pivot_table(index="supplier", columns="case", values="a_w", aggfunc="first")
         for j, case in enumerate(cases):
-            vals = pivot.reindex(index=suppliers).get(case)
-            if vals is None:
+            if case not in drawn:
                 continue
             yy = y0 - 0.4 + bar_h * (j + 0.5)
-            v = vals.to_numpy(dtype=float)
+            v = np.array([first.get((s, case), np.nan) for s in suppliers], dtype=float)
             ok = np.isfinite(v)
             bars = ax.barh(yy[ok], v[ok], height=bar_h * 0.92, color=case_colours[j % 4],
                            label=case, zorder=2)
@@ -118,12 +132,12 @@ def aw_by_supplier(comparison: pd.DataFrame, path):
                             color="#333333")
         ax.set_yticks(y0, [short(display_name(s), 26) for s in suppliers],
                       fontsize=7.5 if n <= 20 else 6)
-        palette = supplier_colors(comparison["supplier"].astype(str))  # all suppliers, as elsewhere
+        palette = supplier_colors(str(s) for s in comparison["supplier"])  # all suppliers, as elsewhere
         for tick, s in zip(ax.get_yticklabels(), suppliers):
             tick.set_color(palette[s][0])
         ax.invert_yaxis()
         ax.grid(axis="y", visible=False)
-        vmax = float(frame["a_w"].max())
+        vmax = max(a_w for _, _, a_w in kept)
         xmax = max(vmax * 1.18, EU_ACTION_A8_M_S2 * 1.12)
         for value, label, colour in ((EU_ACTION_A8_M_S2, "EU action value 0.5 m/s²", "#b8860b"),
                                      (EU_LIMIT_A8_M_S2, "EU limit value 1.15 m/s²", "#b22222")):
@@ -262,16 +276,16 @@ def _factor_label(name: str, label_unit: str) -> str:
     return f"{text} {label_unit}".strip()
 
 
-def parametric_sweep(frame: pd.DataFrame, path, *, title: str, label_unit: str):
+def parametric_sweep(frame, path, *, title: str, label_unit: str):
     """Acceleration time histories for a sweep of one tire parameter (paper Figs 12-13).
 
     Parameters
     ----------
-    frame : DataFrame with ``t_s`` [s] and one acceleration column [m/s^2] per swept value,
+    frame : table with ``t_s`` [s] and one acceleration column [m/s^2] per swept value,
         named by the value (e.g. the factor on the reference tire, ``"0.5"``).
     label_unit : appended to each column name in the legend (e.g. ``"× k_ref"``).
     """
-    columns = [c for c in frame.columns if c != "t_s"] if frame is not None else []
+    columns = [c for c in frame if c != "t_s"] if frame is not None else []
     with matplotlib.rc_context(STYLE):
         fig, (ax,) = new_figure(height_in=2.8)
         ax.set_title(title)
@@ -301,14 +315,14 @@ def parametric_sweep(frame: pd.DataFrame, path, *, title: str, label_unit: str):
 # the comparison figures of one run
 
 
-def tire_markers(comparison: pd.DataFrame) -> list[dict]:
+def tire_markers(comparison) -> list[dict]:
     """k x c map markers for every evaluated supplier's front and rear tire, coloured as elsewhere."""
-    if "supplier" not in comparison.columns:
+    if "supplier" not in comparison:
         return []
-    colors = supplier_colors(comparison["supplier"].astype(str))
+    colors = supplier_colors(str(s) for s in comparison["supplier"])
     markers = []
     seen = set()
-    for row in comparison.to_dict("records"):
+    for row in records(comparison):
         sid = str(row["supplier"])
         for pos in ("front", "rear"):
             k, c = row.get(f"k_{pos}_n_per_m"), row.get(f"c_{pos}_n_s_per_m")
@@ -324,40 +338,34 @@ def tire_markers(comparison: pd.DataFrame) -> list[dict]:
     return markers
 
 
-def comparison_figures(*, comparison: pd.DataFrame, parametric: dict, stiffness: pd.DataFrame,
-                       damping: pd.DataFrame, spectra: dict[str, dict[str, pd.DataFrame]],
-                       outputs: dict, case_labels: dict | None = None, band_hz=(2.5, 5.5)) -> None:
+def comparison_figures(*, comparison, parametric: dict, stiffness, damping, spectra: dict, outputs: dict,
+                       case_labels: dict | None = None, band_hz=(2.5, 5.5)) -> None:
     """All comparison figures of a run (the ``figures`` rule).
 
     Parameters
     ----------
-    comparison : comparison.csv as a DataFrame.
+    comparison : comparison.csv as a table.
     parametric : parametric.json (its ``kc_map`` is drawn).
     stiffness, damping : the sweep tables (paper Figs 12-13).
-    spectra : ``{case: {supplier: spectrum DataFrame}}``.
+    spectra : ``{case: {supplier: spectrum table}}``.
     outputs : ``{"spectra_<case>": path, "aw_by_supplier", "kc_map", "parametric_stiffness",
         "parametric_damping": path}``; figures without an output path are skipped.
     case_labels : printable load-case names (config ``vehicle.load_cases.<case>.label``).
     """
     case_labels = case_labels or {}
-    listed = set(comparison["supplier"].astype(str)) if "supplier" in comparison.columns else set()
+    listed = {str(s) for s in comparison["supplier"]} if "supplier" in comparison else set()
     everyone = sorted(listed | {s for d in spectra.values() for s in d})
     for case, frames in spectra.items():
         path = outputs.get(f"spectra_{case}")
         if path is None:
             continue
-        # Every supplier of the run is a key (empty frames are not drawn) so colours match the
+        # Every supplier of the run is a key (empty tables are not drawn) so colours match the
         # other figures.
-        full = {s: frames.get(s, pd.DataFrame(columns=["f_hz", "seat_amplitude_m_s2"])) for s in everyone}
+        full = {s: frames.get(s, {"f_hz": [], "seat_amplitude_m_s2": []}) for s in everyone}
         spectra_overlay(full, path, title=f"Seat acceleration spectra, {case_labels.get(case, case)}",
                         band_hz=band_hz)
     if outputs.get("aw_by_supplier"):
-        ordered = comparison
-        if case_labels and "case" in comparison.columns:
-            rank = {c: i for i, c in enumerate(case_labels)}
-            ordered = comparison.sort_values("case", key=lambda col: col.map(rank).fillna(len(rank)),
-                                             kind="stable")
-        aw_by_supplier(ordered, outputs["aw_by_supplier"])
+        aw_by_supplier(comparison, outputs["aw_by_supplier"], case_order=list(case_labels))
     if outputs.get("kc_map"):
         kc = dict(parametric["kc_map"])
         if kc.get("load_case") in case_labels:

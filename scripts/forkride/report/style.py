@@ -8,17 +8,22 @@ render, smaller files) and the figure text is searchable in the PDF.
 Supplier text is drawn with mathtext parsing switched off, so a ``$`` in a manufacturer's name
 is printed, not interpreted.
 
+Tables: the figures take result tables as :func:`forkride.pipeline.jsonio.read_table` reads them
+(``{column: values}``) or as pandas DataFrames, and read them only through ``name in table``,
+``list(table)``, ``table[name]`` and the helpers :func:`values_of`, :func:`has_data` and
+:func:`records`, so a figure job needs no pandas.
+
 Colours: one per supplier, the same in every figure and table, from :mod:`forkride.report.palette`
 (its names are importable from here too).
 """
 
 from __future__ import annotations
 
+import math
 import textwrap
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 from matplotlib.figure import Figure
 
 from forkride.report.palette import REFERENCE_COLOR, REFERENCE_LABEL, display_name, supplier_colors  # noqa: F401
@@ -170,16 +175,35 @@ def empty_message(ax, message: str) -> None:
             fontsize=10, color="#777777")
 
 
-def values_of(frame: pd.DataFrame, name: str) -> np.ndarray:
-    return pd.to_numeric(frame[name], errors="coerce").to_numpy(dtype=float)
+def number(value) -> float:
+    """``value`` as a float; NaN where it is no number (empty, text)."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return math.nan
 
 
-def has_data(frame: pd.DataFrame | None, cols) -> bool:
-    if frame is None or len(frame) == 0:
+def values_of(table, name: str) -> np.ndarray:
+    """Column ``name`` of a table as floats, NaN where a cell is no number
+    (``pandas.to_numeric(errors="coerce")``)."""
+    column = table[name]
+    try:
+        return np.asarray(column, dtype=float)
+    except (TypeError, ValueError):
+        return np.array([number(v) for v in column], dtype=float)
+
+
+def has_data(table, cols) -> bool:
+    """Whether ``table`` has all columns ``cols`` and a finite number in the last of them."""
+    if table is None or any(c not in table for c in cols):
         return False
-    if any(c not in frame.columns for c in cols):
-        return False
-    return bool(np.isfinite(values_of(frame, cols[-1])).any())
+    return bool(np.isfinite(values_of(table, cols[-1])).any())
+
+
+def records(table) -> list[dict]:
+    """The rows of a table as ``{column: value}``, in table order."""
+    names = list(table)
+    return [dict(zip(names, row)) for row in zip(*(table[n] for n in names))]
 
 
 def shade_band(ax, band_hz) -> None:

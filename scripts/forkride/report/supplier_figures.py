@@ -1,6 +1,7 @@
 """The report's figures of one supplier: bounce fits, ride time histories and spectra.
 
-One function per figure; each takes result tables (pandas DataFrames with the column names of the
+One function per figure; each takes result tables (``{column: values}`` from
+:func:`forkride.pipeline.jsonio.read_table`, or pandas DataFrames, with the column names of the
 results contract) and writes exactly one SVG file, styled by :mod:`forkride.report.style` through a
 local ``rc_context`` (no global matplotlib state, no pyplot).
 """
@@ -11,7 +12,6 @@ import math
 
 import matplotlib
 import numpy as np
-import pandas as pd
 
 from forkride.report.style import (
     A_UNIT, FULL_WIDTH_IN, HALF_WIDTH_IN, STYLE, values_of, decimate_minmax, empty_message, has_data,
@@ -19,12 +19,12 @@ from forkride.report.style import (
 )
 
 
-def bounce_overlay(trace: pd.DataFrame, path, *, title: str, nrmse: float | None = None):
+def bounce_overlay(trace, path, *, title: str, nrmse: float | None = None):
     """Measured versus simulated drop-test acceleration at the probe (paper Figs 4-5).
 
     Parameters
     ----------
-    trace : DataFrame with ``t_s`` [s], ``measured_m_s2``, ``simulated_m_s2`` [m/s^2];
+    trace : table with ``t_s`` [s], ``measured_m_s2``, ``simulated_m_s2`` [m/s^2];
         may be empty (no accepted drop), then the figure says so.
     path : output SVG path.
     title : figure title.
@@ -40,7 +40,7 @@ def bounce_overlay(trace: pd.DataFrame, path, *, title: str, nrmse: float | None
             t = values_of(trace, "t_s")
             ax.plot(*decimate_minmax(t, values_of(trace, "measured_m_s2")), color="#0072B2", lw=0.9,
                     label="measured")
-            if "simulated_m_s2" in trace.columns and np.isfinite(values_of(trace, "simulated_m_s2")).any():
+            if "simulated_m_s2" in trace and np.isfinite(values_of(trace, "simulated_m_s2")).any():
                 label = "simulated (Eq. 1-2)"
                 if nrmse is not None and math.isfinite(nrmse):
                     label += f", NRMSE {nrmse:.3f}"
@@ -54,12 +54,12 @@ def bounce_overlay(trace: pd.DataFrame, path, *, title: str, nrmse: float | None
         return save(fig, path)
 
 
-def ride_time_history(ts: pd.DataFrame, path, *, title: str):
+def ride_time_history(ts, path, *, title: str):
     """Body centre-of-mass and driver's seat vertical acceleration versus time (Figs 8-9).
 
     Parameters
     ----------
-    ts : DataFrame with ``t_s`` [s], ``body_com_acc_m_s2``, ``seat_acc_m_s2`` and optionally
+    ts : table with ``t_s`` [s], ``body_com_acc_m_s2``, ``seat_acc_m_s2`` and optionally
         ``seat_acc_weighted_m_s2`` [m/s^2] (ISO 2631-1 W_k weighted).
     """
     with matplotlib.rc_context(STYLE):
@@ -73,10 +73,10 @@ def ride_time_history(ts: pd.DataFrame, path, *, title: str):
         axes[0].plot(*decimate_minmax(t, values_of(ts, "body_com_acc_m_s2")), color="#0072B2", lw=0.7,
                      label="body centre of mass")
         axes[0].set_ylabel(f"CoM [{A_UNIT}]")
-        if "seat_acc_m_s2" in ts.columns:
+        if "seat_acc_m_s2" in ts:
             axes[1].plot(*decimate_minmax(t, values_of(ts, "seat_acc_m_s2")), color="#009E73", lw=0.7,
                          label="seat, unweighted")
-        if "seat_acc_weighted_m_s2" in ts.columns:
+        if "seat_acc_weighted_m_s2" in ts:
             axes[1].plot(*decimate_minmax(t, values_of(ts, "seat_acc_weighted_m_s2")), color="#D55E00",
                          lw=0.7, label="seat, W_k weighted")
         axes[1].set_ylabel(f"seat [{A_UNIT}]")
@@ -87,13 +87,13 @@ def ride_time_history(ts: pd.DataFrame, path, *, title: str):
         return save(fig, path)
 
 
-def ride_spectrum(spec: pd.DataFrame, path, *, title: str, band_hz=(2.5, 5.5)):
+def ride_spectrum(spec, path, *, title: str, band_hz=(2.5, 5.5)):
     """Amplitude spectrum of body CoM and seat acceleration with the comfort band shaded
     (paper Figs 10-11).
 
     Parameters
     ----------
-    spec : DataFrame with ``f_hz`` [Hz], ``com_amplitude_m_s2`` and ``seat_amplitude_m_s2``
+    spec : table with ``f_hz`` [Hz], ``com_amplitude_m_s2`` and ``seat_amplitude_m_s2``
         (single-sided amplitude [m/s^2]).
     band_hz : (low, high) band to shade [Hz]; ``None`` for none.
     """
@@ -109,7 +109,7 @@ def ride_spectrum(spec: pd.DataFrame, path, *, title: str, band_hz=(2.5, 5.5)):
         keep = f <= top * 1.02
         for col, colour, label in (("com_amplitude_m_s2", "#0072B2", "body centre of mass"),
                                    ("seat_amplitude_m_s2", "#D55E00", "seat")):
-            if col in spec.columns:
+            if col in spec:
                 y = values_of(spec, col)[keep]
                 ax.plot(f[keep], y, color=colour, lw=0.9, label=label,
                         marker="o" if keep.sum() <= 80 else None, ms=2.2)

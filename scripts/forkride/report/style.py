@@ -1,4 +1,4 @@
-"""Figure style shared by the report's figures: palette, sizes, rc settings, saving, small helpers.
+"""Figure style shared by the report's figures: sizes, rc settings, saving, small helpers.
 
 Determinism: the SVG hash salt is fixed (clip-path ids), the ``Date`` metadata is dropped, so the
 same inputs give byte-identical files. Text stays text (``svg.fonttype: none``) in DejaVu Sans,
@@ -8,34 +8,25 @@ render, smaller files) and the figure text is searchable in the PDF.
 Supplier text is drawn with mathtext parsing switched off, so a ``$`` in a manufacturer's name
 is printed, not interpreted.
 
-Colours: :func:`supplier_colors` assigns each supplier a fixed colour from its position in the
-sorted list of suppliers; the report uses the same mapping for its table swatches, so a supplier
-has one colour in every figure and table. The paper's reference tires are always dark grey,
-dashed.
+Tables: the figures take result tables as :func:`forkride.pipeline.jsonio.read_table` reads them
+(``{column: values}``) or as pandas DataFrames, and read them only through ``name in table``,
+``list(table)``, ``table[name]`` and the helpers :func:`values_of`, :func:`has_data` and
+:func:`records`, so a figure job needs no pandas.
+
+Colours: one per supplier, the same in every figure and table, from :mod:`forkride.report.palette`
+(its names are importable from here too).
 """
 
 from __future__ import annotations
 
+import math
 import textwrap
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 from matplotlib.figure import Figure
 
-from forkride.contracts import REFERENCE
-
-
-REFERENCE_LABEL = "Reference (Table 1)"
-REFERENCE_COLOR = "#3a3a3a"
-
-#: Colour-blind-safe qualitative palette (Okabe & Ito 2008, plus Tol's muted set for more
-#: than eight suppliers); cycled with line styles beyond that.
-PALETTE = (
-    "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#882255", "#117733",
-    "#999933", "#AA4499", "#44AA99", "#332288",
-)
-LINESTYLES = ("-", "--", "-.", ":", (0, (6, 1.5, 1, 1.5, 1, 1.5)))
+from forkride.report.palette import REFERENCE_COLOR, REFERENCE_LABEL, display_name, supplier_colors  # noqa: F401
 
 #: Print width of a full-width figure on A4 with 17 mm margins, in inches; the half-width
 #: figures (drop tests, spectra) are printed two side by side (front/rear, unloaded/loaded).
@@ -91,24 +82,6 @@ A_UNIT = "m/s²"
 
 # --------------------------------------------------------------------------------------------
 # helpers
-
-
-def supplier_colors(suppliers) -> dict[str, tuple[str, str]]:
-    """Colour and line style per supplier: ``{supplier: (colour, linestyle)}``.
-
-    Deterministic from the sorted set of supplier ids; the reference is dark grey, dashed.
-    """
-    out = {}
-    ordinary = sorted({s for s in suppliers if s != REFERENCE})
-    for i, s in enumerate(ordinary):
-        out[s] = (PALETTE[i % len(PALETTE)], LINESTYLES[(i // len(PALETTE)) % len(LINESTYLES)])
-    out[REFERENCE] = (REFERENCE_COLOR, "--")
-    return out
-
-
-def display_name(supplier: str) -> str:
-    """Label used in figures for a supplier id."""
-    return REFERENCE_LABEL if supplier == REFERENCE else str(supplier)
 
 
 def short(text: str, n: int = 32) -> str:
@@ -202,16 +175,35 @@ def empty_message(ax, message: str) -> None:
             fontsize=10, color="#777777")
 
 
-def values_of(frame: pd.DataFrame, name: str) -> np.ndarray:
-    return pd.to_numeric(frame[name], errors="coerce").to_numpy(dtype=float)
+def number(value) -> float:
+    """``value`` as a float; NaN where it is no number (empty, text)."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return math.nan
 
 
-def has_data(frame: pd.DataFrame | None, cols) -> bool:
-    if frame is None or len(frame) == 0:
+def values_of(table, name: str) -> np.ndarray:
+    """Column ``name`` of a table as floats, NaN where a cell is no number
+    (``pandas.to_numeric(errors="coerce")``)."""
+    column = table[name]
+    try:
+        return np.asarray(column, dtype=float)
+    except (TypeError, ValueError):
+        return np.array([number(v) for v in column], dtype=float)
+
+
+def has_data(table, cols) -> bool:
+    """Whether ``table`` has all columns ``cols`` and a finite number in the last of them."""
+    if table is None or any(c not in table for c in cols):
         return False
-    if any(c not in frame.columns for c in cols):
-        return False
-    return bool(np.isfinite(values_of(frame, cols[-1])).any())
+    return bool(np.isfinite(values_of(table, cols[-1])).any())
+
+
+def records(table) -> list[dict]:
+    """The rows of a table as ``{column: value}``, in table order."""
+    names = list(table)
+    return [dict(zip(names, row)) for row in zip(*(table[n] for n in names))]
 
 
 def shade_band(ax, band_hz) -> None:

@@ -306,8 +306,10 @@ def rendered(tmp_path_factory):
     results = root / "results"
     config = write_results(results)
     fetcher = render.make_url_fetcher([results])
-    pdf = render.render_report(results, config, root / "reports" / "forkride-report.pdf", template_dir=TEMPLATES,
-                               url_fetcher=fetcher)
+    with pytest.MonkeyPatch.context() as mp:  # the run's date, not one the caller's environment exports
+        mp.delenv("SOURCE_DATE_EPOCH", raising=False)
+        pdf = render.render_report(results, config, root / "reports" / "forkride-report.pdf",
+                                   template_dir=TEMPLATES, url_fetcher=fetcher)
     reader = PdfReader(pdf)
     pages = [_squash(p.extract_text() or "") for p in reader.pages]
     return {"root": root, "results": results, "config": config, "pdf": pdf, "fetcher": fetcher,

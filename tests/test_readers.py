@@ -324,6 +324,20 @@ def test_every_field_quoted_as_spreadsheets_write(tmp_path, sep, dec):
     assert r.a.tolist() == _A
 
 
+def test_quoted_export_as_pandas_writes_it_for_a_spreadsheet(tmp_path):
+    """pandas' ``to_csv`` with every field quoted, semicolons, decimal comma, CRLF and a BOM (what a German
+    spreadsheet opens): the known values."""
+    import csv
+    import pandas as pd
+    p = tmp_path / "pandas.csv"
+    pd.DataFrame({"Time [s]": np.arange(len(_A)) / 1000.0, "front [m/s^2]": _A}).to_csv(
+        p, index=False, sep=";", decimal=",", quoting=csv.QUOTE_ALL, lineterminator="\r\n", encoding="utf-8-sig")
+    assert p.read_bytes().startswith(b'\xef\xbb\xbf"Time [s]";"front [m/s^2]"\r\n"0,0";"-1,25"')
+    r = readers.read(p)
+    assert r.fs == 1000.0 and r.unit_in_file == "m/s^2"
+    assert r.a.tolist() == _A
+
+
 def test_ragged_row_refuses_the_channel_it_cuts(tmp_path):
     rows = [f"{i / 1000:.3f};{a};{i}" for i, a in enumerate(_A_TEXT)]
     rows[12] = "0.012;100"  # the rear value of row 13 is missing

@@ -298,8 +298,8 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
     n_off = np.zeros(B, dtype=np.int64)
     fmax = np.zeros((B, m))
     # the batch's model, outputs and per-run state, for :func:`forkride.ride.contact_rounds.rounds`
-    a = SimpleNamespace(sysm=sysm, mod=mod, fp=FlatPowers(sysm), B=B, m=m, n=n, p=p, R=R, road=road, acc=acc, qs=qs, qds=qds,
-                        keep_states=keep_states, histories=histories, x=x, nsw=nsw, fmax=fmax, win=win,
+    a = SimpleNamespace(sysm=sysm, mod=mod, fp=FlatPowers(sysm), B=B, m=m, n=n, p=p, R=R, road=road, acc=acc,
+                        qs=qs, qds=qds, keep_states=keep_states, histories=histories, x=x, nsw=nsw, fmax=fmax, win=win,
                         s_modal=np.zeros((B, mod.ns), dtype=complex),  # modal state of the runs carried all on
                         modal_ok=np.zeros(B, dtype=bool),  # s_modal holds the state (carried across chunks)
                         stay=np.zeros(B, dtype=bool))  # all on at the chunk's end, proven by a bound

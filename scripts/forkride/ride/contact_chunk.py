@@ -70,6 +70,13 @@ class Modal:
         return (self.V[idx] @ s[:, :, None])[:, :, 0].real
 
 
+def interleave(C, s0):
+    """``Re((C s0) v) = [Re, -Im](C s0) @ [Re v; Im v]``: (S, r, ns) complex -> (S, r, 2 ns), to multiply
+    the phi^j tables :attr:`Modal.PP`."""
+    A = C * s0[:, None, :]
+    return np.concatenate([A.real, -A.imag], axis=2)
+
+
 def _inputs(U, rows, j0, j1):
     """Inputs ``u = [r, r', 1]`` at chunk samples j0..j1-1 on floor rows (None: the one floor)."""
     return U[:, j0:j1] if rows is None else U[rows, j0:j1]
@@ -107,8 +114,7 @@ def propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl):
     rel = st - j0
     if nfl:  # the free decay from each run's own start, then moved to it
         fi = idx[:nfl]
-        A = mod.Czc[fi] * s0[:nfl, None, :]
-        Yf = np.matmul(np.concatenate([A.real, -A.imag], axis=2), mod.PP[fi, :, :Lj])
+        Yf = np.matmul(interleave(mod.Czc[fi], s0[:nfl]), mod.PP[fi, :, :Lj])
         Yf += mod.Cu[fi, :, -1:]
         rf = rel[:nfl]
         if rf.any():
@@ -151,6 +157,18 @@ def propagate_modal(mod, idx, st, s0, U, roads, Lc, nfl):
     return j0, Y, state_at
 
 
+def _observation_rows(sysm, idx, ci, O_rows):
+    """Rows of the observations ``[k d, candidate force, outputs @ q'' (, q, q')]`` of runs idx in
+    configurations ci on the state and on the inputs ``u = [r, r', 1]``: (S, nobs, 2n), (S, nobs, 2m + 1)."""
+    n2, S = 2 * sysm.n, idx.size
+    OF = sysm.OF[idx, ci]  # (S, p, N)
+    Cx, Cu = [sysm.H[idx, :, :n2], OF[:, :, :n2]], [sysm.H[idx, :, n2:], OF[:, :, n2:]]
+    if O_rows:  # the state itself
+        Cx.append(np.broadcast_to(np.eye(n2), (S, n2, n2)))
+        Cu.append(np.zeros((S, n2, 2 * sysm.m + 1)))
+    return np.concatenate(Cx, axis=1), np.concatenate(Cu, axis=1)
+
+
 def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
     """Speculative propagation of runs idx in their configurations ci from st to the chunk end.
 
@@ -180,11 +198,7 @@ def propagate_general(sysm, idx, ci, st, x0, U, roads, Lc, O_rows):
         if rows is not None:
             x1[:, rows] = x0T[rows].T
     Xs = np.ascontiguousarray(X.transpose(2, 0, 1)).transpose(0, 2, 1)  # (S, 2n, L + 1), BLAS-ready
-    OF = sysm.OF[idx, ci]  # (S, p, N)
-    Cx = np.concatenate([sysm.H[idx, :, :2 * n], OF[:, :, :2 * n]] + ([np.broadcast_to(np.eye(2 * n), (S, 2 * n, 2 * n))]
-                                                                       if O_rows else []), axis=1)
-    Cu = np.concatenate([sysm.H[idx, :, 2 * n:], OF[:, :, 2 * n:]] + ([np.zeros((S, 2 * n, 2 * m + 1))]
-                                                                       if O_rows else []), axis=1)
+    Cx, Cu = _observation_rows(sysm, idx, ci, O_rows)
     Y = Cx @ Xs + _apply(Cu, _inputs(U, roads, j0, Lc + 1), roads is None)
     return j0, Y, lambda jend: X[jend, :, np.arange(S)]
 
@@ -229,8 +243,7 @@ def propagate_flat(fp, idx, ci, st, x0, Lc, O_rows):
     """As :func:`propagate_general`, for runs on a flat floor from their starts st to the chunk end, in
     closed form from the powers of their transitions (:class:`FlatPowers`)."""
     sysm = fp.sysm
-    n, m = sysm.n, sysm.m
-    n2 = 2 * n
+    n2 = 2 * sysm.n
     j0 = int(st.min())
     S, Lj = idx.size, Lc + 1 - j0
     fp.fill(idx, ci)
@@ -238,12 +251,9 @@ def propagate_flat(fp, idx, ci, st, x0, Lc, O_rows):
     # from each run's own start (the tables' first Lj powers), then moved to it
     x1 = np.concatenate([x0, np.ones((S, 1))], axis=1)
     X = np.matmul(fp.T[idx, ci, :Lj].reshape(S, Lj * n2, n2 + 1), x1[:, :, None]).reshape(S, Lj, n2)
-    OF = sysm.OF[idx, ci]  # (S, p, N)
-    Cx = np.concatenate([sysm.H[idx, :, :n2], OF[:, :, :n2]] + ([np.broadcast_to(np.eye(n2), (S, n2, n2))]
-                                                                 if O_rows else []), axis=1)
-    Cu = np.concatenate([sysm.H[idx, :, -1:], OF[:, :, -1:]] + ([np.zeros((S, n2, 1))] if O_rows else []), axis=1)
+    Cx, Cu = _observation_rows(sysm, idx, ci, O_rows)
     Y = np.matmul(Cx, X.transpose(0, 2, 1))
-    Y += Cu
+    Y += Cu[:, :, -1:]  # u = [0, .., 0, 1]
     if rel.any():  # before a run's start: anything (its first sample)
         Y = np.take_along_axis(Y, np.maximum(np.arange(Lj)[None, :] - rel[:, None], 0)[:, None, :], axis=2)
     return j0, Y, lambda jend: X[np.arange(S), jend - rel]

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from forkride.ride.contact_chunk import write_segment
+from forkride.ride.contact_chunk import interleave, write_segment
 
 MARGIN = 1e-9  # relative margin of the bounds over rounding
 
@@ -36,20 +36,14 @@ def free_runs(mod, idx, s0, st, fmax, win, k0, Lc, histories):
     return safe, ~(below.all(axis=1) | outside)
 
 
-def _interleave(C, s0):
-    """``Re((C s0) v) = [Re, -Im](C s0) @ [Re v; Im v]``: (S, r, ns) complex -> (S, r, 2 ns)."""
-    A = C * s0[:, None, :]
-    return np.concatenate([A.real, -A.imag], axis=2)
-
-
 def free_group(a, idx, s0, s_start, need_f, k0, Lc, first_round):
     """Runs idx (all on, flat floor from their starts s0, proven by :func:`free_runs`) to the chunk's end.
 
-    ``a`` holds the solver's arrays (see :func:`forkride.ride.contact.simulate`). Writes the outputs (and the forces where
-    needed, the contact states, the state histories) and each run's state at the chunk's end; a run that
-    needs no forces in a first round is marked in ``a.fskip`` (no force summary over this chunk); each run is
-    marked in ``a.stay``: the bound holds at the chunk's end sample too (flat there, ``|phi| < 1``), so the
-    run is on at the next chunk's start without a check.
+    ``a`` holds the solver's arrays (see :func:`forkride.ride.contact.simulate`). Writes the outputs (and the
+    forces where needed, the contact states, the state histories) and each run's state at the chunk's end; a
+    run that needs no forces in a first round is marked in ``a.fskip`` (no force summary over this chunk);
+    each run is marked in ``a.stay``: the bound holds at the chunk's end sample too (flat there,
+    ``|phi| < 1``), so the run is on at the next chunk's start without a check.
     """
     mod, B, m, n = a.mod, a.B, a.m, a.n
     js = int(s0.min())
@@ -60,15 +54,15 @@ def free_group(a, idx, s0, s_start, need_f, k0, Lc, first_round):
         s_all = np.zeros((B, mod.ns), dtype=complex)
         s_all[idx] = s_start
         P = mod.PP[:, :, :L]
-        np.matmul(_interleave(mod.Ca, s_all), P, out=a.acc[:, :, k0:k0 + L])
+        np.matmul(interleave(mod.Ca, s_all), P, out=a.acc[:, :, k0:k0 + L])
         if a.keep_states:
-            xs = np.matmul(_interleave(mod.V, s_all), P)
+            xs = np.matmul(interleave(mod.V, s_all), P)
             a.qs[:, :, k0:k0 + L], a.qds[:, :, k0:k0 + L] = xs[:, :n], xs[:, n:]
         nf = np.flatnonzero(~need_f)
         a.fskip[idx[nf]] = True
         fi = np.flatnonzero(need_f)
         if fi.size:
-            a.f_c[idx[fi]] = np.matmul(_interleave(mod.Cf[idx[fi]], s_start[fi]), P[idx[fi]]) + mod.P[idx[fi], m:, None]
+            a.f_c[idx[fi]] = np.matmul(interleave(mod.Cf[idx[fi]], s_start[fi]), P[idx[fi]]) + mod.P[idx[fi], m:, None]
     else:
         if not rel.any():
             P = mod.PP[idx, :, :L]
@@ -78,12 +72,12 @@ def free_group(a, idx, s0, s_start, need_f, k0, Lc, first_round):
         f = np.zeros((idx.size, m, L))
         fi = np.flatnonzero(need_f)
         if fi.size:
-            f[fi] = np.matmul(_interleave(mod.Cf[idx[fi]], s_start[fi]), P[fi]) + mod.P[idx[fi], m:, None]
-        vals = [(a.acc, k0, np.matmul(_interleave(mod.Ca[idx], s_start), P)), (a.f_c, 0, f)]
+            f[fi] = np.matmul(interleave(mod.Cf[idx[fi]], s_start[fi]), P[fi]) + mod.P[idx[fi], m:, None]
+        vals = [(a.acc, k0, np.matmul(interleave(mod.Ca[idx], s_start), P)), (a.f_c, 0, f)]
         if not first_round:
             vals.append((a.on_c, 0, np.ones((1, m, 1), dtype=bool)))
         if a.keep_states:
-            xs = np.matmul(_interleave(mod.V[idx], s_start), P)
+            xs = np.matmul(interleave(mod.V[idx], s_start), P)
             vals += [(a.qs, k0, xs[:, :n]), (a.qds, k0, xs[:, n:])]
         write_segment(vals, idx, rel, js, Lc, B)
     s_end = mod.phi_pow[L - rel, idx] * s_start  # as :func:`propagate_modal` forms it

@@ -194,6 +194,20 @@ def test_exp_basis_recurrence_is_accurate():
     np.testing.assert_allclose(solvers.exp_basis(w, t), np.exp(1j * np.outer(w, t)), atol=1e-12)
 
 
+@pytest.mark.parametrize("harmonic", [True, False])
+def test_harmonic_series_blocks_equal_the_direct_sum(harmonic):
+    # Re sum_n c_kn exp(j w_n t), term by term with numpy's exp, against the blocked evaluation with a
+    # block that does not divide the record (a short last block)
+    rng = np.random.default_rng(3)
+    w = 7.23 * np.arange(1, 41) if harmonic else np.sort(rng.uniform(1.0, 300.0, 40))
+    t = np.arange(1001) / 2000.0
+    c = rng.normal(size=(5, w.size)) + 1j * rng.normal(size=(5, w.size))
+    direct = np.zeros((5, t.size))
+    for n in range(w.size):
+        direct += (c[:, n:n + 1] * np.exp(1j * w[n] * t)[None, :]).real
+    np.testing.assert_allclose(solvers.harmonic_series(c, w, t, block=64), direct, rtol=0, atol=1e-12)
+
+
 def test_bad_inputs():
     m = model()
     with pytest.raises(ValueError, match="'fs' must be"):

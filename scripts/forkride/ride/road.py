@@ -73,13 +73,11 @@ class HarmonicRoad:
         """
         t = np.asarray(t, dtype=float)
         w = self.omegas
-        from forkride.ride.solvers import exp_basis
+        from forkride.ride.solvers import harmonic_series
 
-        E = exp_basis(w, t)  # (N, nt)
         P = self.phasors()  # (N, 2)
-        r = (P.T @ E).real + self.mean_m[:, None]
-        rd = ((1j * w[:, None] * P).T @ E).real
-        return r, rd
+        rows = harmonic_series(np.concatenate([P.T, (1j * w[:, None] * P).T]), w, t)
+        return rows[:2] + self.mean_m[:, None], rows[2:]
 
 
 def _check_positive(**kw):

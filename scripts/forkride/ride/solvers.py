@@ -49,8 +49,8 @@ def harmonic_solve(M, C, K, b, omegas, R) -> np.ndarray:
     return np.linalg.solve(Z, rhs[..., None])[..., 0]
 
 
-def exp_basis(omegas, tau) -> np.ndarray:
-    """``exp(j w_n tau)``, shape (N, nt).
+def exp_basis(omegas, tau, out=None) -> np.ndarray:
+    """``exp(j w_n tau)``, shape (N, nt), into ``out`` (complex, that shape) if given.
 
     For harmonics of one fundamental (``w_n = n w_1``, every road of :mod:`forkride.ride.road`) the rows
     follow by complex multiplication, exactly re-anchored every 16 rows so rounding stays ~1e-15;
@@ -59,9 +59,9 @@ def exp_basis(omegas, tau) -> np.ndarray:
     w = np.asarray(omegas, dtype=float)
     tau = np.asarray(tau, dtype=float)
     N = w.size
+    E = np.empty((N, tau.size), dtype=complex) if out is None else out
     if N < 2 or not np.allclose(w, w[0] * np.arange(1, N + 1), rtol=1e-12, atol=0.0):
-        return np.exp(1j * np.outer(w, tau))
-    E = np.empty((N, tau.size), dtype=complex)
+        return np.exp(1j * np.outer(w, tau), out=E)
     e1 = np.exp(1j * w[0] * tau)
     for i in range(N):  # loop over harmonics (<= a few hundred), vectorised over time
         if i % 16 == 0:
@@ -71,16 +71,43 @@ def exp_basis(omegas, tau) -> np.ndarray:
     return E
 
 
-def _series(Q, omegas, E):
-    """Real time series of ``Re sum Q_n exp(j w_n tau)`` and its two derivatives, shape (n, nt).
+# Time samples per block of the basis: N x 2048 complex is 6.6 MB for 200 harmonics, reused block after
+# block, where the whole basis of a 20 s record at 2 kHz would be 128 MB touched once (page faults cost
+# more there than the arithmetic).
+SERIES_BLOCK = 2048
 
-    ``E = exp_basis(omegas, tau)``, shared with the road input's series.
+
+def harmonic_series(coeffs, omegas, tau, block: int = SERIES_BLOCK) -> np.ndarray:
+    """``Re(coeffs @ exp(j w tau))``: real series of several coefficient rows, shape (m, nt).
+
+    Parameters
+    ----------
+    coeffs : array_like, shape (m, N)
+        Complex amplitudes per row and harmonic.
+    omegas : array_like, shape (N,)
+        rad/s.
+    tau : array_like, shape (nt,)
+        Times, s.
+
+    The basis :func:`exp_basis` is formed block by block of ``block`` times into one reused buffer; the
+    result equals ``(coeffs @ exp_basis(omegas, tau)).real``.
     """
-    jw = 1j * omegas[:, None]
-    q = (Q.T @ E).real
-    qd = ((jw * Q).T @ E).real
-    qdd = ((jw**2 * Q).T @ E).real
-    return q, qd, qdd
+    coeffs = np.asarray(coeffs, dtype=complex)
+    w = np.asarray(omegas, dtype=float)
+    tau = np.asarray(tau, dtype=float)
+    out = np.empty((coeffs.shape[0], tau.size))
+    buf = np.empty((w.size, min(block, tau.size)), dtype=complex)
+    for s in range(0, tau.size, block):
+        nb = min(block, tau.size - s)
+        out[:, s:s + nb] = (coeffs @ exp_basis(w, tau[s:s + nb], out=buf[:, :nb])).real
+    return out
+
+
+def _derivative_rows(Q, omegas) -> np.ndarray:
+    """``[Q; j w Q; (j w)^2 Q]`` as rows over harmonics, shape (3 n, N), for :func:`harmonic_series`:
+    a series and its two time derivatives."""
+    jw = 1j * np.asarray(omegas, dtype=float)[:, None]
+    return np.concatenate([Q.T, (jw * Q).T, (jw**2 * Q).T])
 
 
 def _static(model: Model, mean_m) -> np.ndarray:
@@ -113,11 +140,12 @@ def steady_state(model: Model, road, t) -> dict:
     P = road.phasors()
     w = road.omegas
     Q = harmonic_solve(model.M, model.C, model.K, model.b, w, P)
-    E = exp_basis(w, t)
-    q, qd, qdd = _series(Q, w, E)
+    n = Q.shape[1]
+    rows = harmonic_series(np.concatenate([_derivative_rows(Q, w), P.T, (1j * w[:, None] * P).T]), w, t)
+    q, qd, qdd = rows[:n], rows[n:2 * n], rows[2 * n:3 * n]
     q = q + _static(model, road.mean_m)[:, None]
-    r = (P.T @ E).real + road.mean_m[:, None]
-    rd = ((1j * w[:, None] * P).T @ E).real
+    r = rows[3 * n:3 * n + 2] + road.mean_m[:, None]
+    rd = rows[3 * n + 2:]
     x, xd, xdd = _physical(model, q, qd, qdd)
     return {"x": x, "xd": xd, "xdd": xdd, "r": r, "rd": rd, "Q": Q, "omegas": w}
 
@@ -172,8 +200,8 @@ def from_rest_harmonic(model: Model, road, t, rear_on_at_delay: bool = True) -> 
         mean = np.zeros(2)
         mean[c] = road.mean_m[c]
         Q = harmonic_solve(model.M, model.C, model.K, model.b, w, P)
-        E = exp_basis(w, tau)
-        qp, qdp, qddp = _series(Q, w, E)
+        rows = harmonic_series(np.concatenate([_derivative_rows(Q, w), [coeffs, 1j * w * coeffs]]), w, tau)
+        qp, qdp, qddp = rows[:n], rows[n:2 * n], rows[2 * n:3 * n]
         q0 = _static(model, mean)
         qp = qp + q0[:, None]
         s_p0 = np.concatenate([Q.sum(axis=0).real + q0, (1j * w[:, None] * Q).sum(axis=0).real])
@@ -186,8 +214,8 @@ def from_rest_harmonic(model: Model, road, t, rear_on_at_delay: bool = True) -> 
         q[:, on] += qp + s_tr[:n].real
         qd[:, on] += qdp + s_tr[n:].real
         qdd[:, on] += qddp + sd_tr[n:].real
-        r[c, on] = (coeffs @ E).real + road.mean_m[c]
-        rd[c, on] = ((1j * w * coeffs) @ E).real
+        r[c, on] = rows[3 * n] + road.mean_m[c]
+        rd[c, on] = rows[3 * n + 1]
     x, xd, xdd = _physical(model, q, qd, qdd)
     return {"x": x, "xd": xd, "xdd": xdd, "r": r, "rd": rd}
 

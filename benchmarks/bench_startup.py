@@ -3,8 +3,8 @@
     python benchmarks/bench_startup.py [--baseline TREE] [--generated 50] [--repeats 5] [--full-ranking]
 
 Runs a fresh demo run (``snakemake --cores 2``) of this tree, and of ``--baseline`` (another checkout
-with its own ``.venv``) if given, with a ``sitecustomize`` hook that records, for every ``script:``
-job, its CPU seconds and the modules it loaded. Start-up of a job kind is then the CPU of a fresh
+with its own ``.venv``) if given, with a ``sitecustomize`` hook that records, for every job (``script:``
+or run by ``forkride.pipeline.run``), its CPU seconds and the modules it loaded. Start-up of a job kind is then the CPU of a fresh
 interpreter that imports exactly those modules (median of ``--repeats``, runs of the two trees
 interleaved); the job's own work is its CPU minus that. Prints per kind: jobs, start-up, work, their
 sums over the run, the start-up share of the run's CPU (snakemake's own included), ``import numpy``
@@ -41,8 +41,11 @@ HOOK = '''
 import atexit, json, os, resource, sys
 def _record():
     script = os.path.basename(sys.argv[0] if sys.argv else "")
-    if not script.startswith("tmp") or not script.endswith(".py"):
-        return
+    main = getattr(sys.modules.get("__main__"), "__spec__", None)
+    if main is not None and main.name == "forkride.pipeline.run" and script.endswith(".py"):
+        script = "run." + script  # a rule script run by forkride.pipeline.run
+    elif not script.startswith("tmp") or not script.endswith(".py"):
+        return  # neither that nor a script: job (Snakemake's tmpXXXX.<rule script>.py)
     ru = resource.getrusage(resource.RUSAGE_SELF)
     with open(os.environ["FORKRIDE_JOBLOG"], "a") as fh:
         fh.write(json.dumps({"kind": script.split(".")[-2], "cpu_s": ru.ru_utime + ru.ru_stime,

@@ -1,5 +1,5 @@
-"""Jobs that draw nothing import no plotting stack and no scipy.stats; tire fits, rankings, the figure
-jobs and the report no pandas; the report no matplotlib.
+"""Jobs that draw nothing import no plotting stack and no scipy.stats; no job but the comparison imports
+pandas; the report no matplotlib.
 
 Every ``script:`` job starts a fresh interpreter, so what a job imports is paid once per job (see
 benchmarks/bench_startup.py). Each job kind is checked by importing, in a subprocess, exactly what its
@@ -59,10 +59,15 @@ def test_every_rule_script_is_classified():
     assert {p.stem for p in RULES.glob("*.py")} == set(NON_DRAWING) | set(DRAWING) | {"render_report"}
 
 
+#: The one non-drawing job kind that builds a pandas table (the comparison across suppliers).
+PANDAS_TABLES = {"compare"}
+
+
 @pytest.mark.parametrize("kind", sorted(NON_DRAWING))
 def test_non_drawing_job_imports_no_plotting_and_no_scipy_stats(kind):
     statements = script_imports(RULES / f"{kind}.py") + [f"import {m}" for m in NON_DRAWING[kind]]
-    heavy = heavy_modules("\n".join(statements))
+    forbidden = FORBIDDEN if kind in PANDAS_TABLES else (*FORBIDDEN, "pandas")
+    heavy = heavy_modules("\n".join(statements), forbidden)
     assert not heavy, f"{kind} job imports {heavy[:5]}"
 
 
@@ -159,3 +164,52 @@ assert rec["score"]["median_m_s2"] > 0
 """
     heavy = heavy_modules(code, (*FORBIDDEN, "scipy.signal", "pandas"))
     assert not heavy, f"the ranking job imports {heavy[:5]}"
+
+
+def test_a_rule_script_run_by_the_job_runner_sees_its_job_and_no_snakemake(tmp_path):
+    """forkride.pipeline.run gives a rule script the parts of Snakemake's object rule scripts use, by
+    position, by name, by attribute and with get(), and imports no Snakemake (its script preamble is
+    what the runner saves)."""
+    script = tmp_path / "probe.py"
+    script.write_text(
+        "import json, sys\n"
+        "s = snakemake\n"
+        "seen = {'a': s.input.a, 'first': s.input[0], 'list': list(s.input.b), 'second': s.input[1],\n"
+        "        'missing': s.input.get('c', []), 'out': s.output['o'], 'out0': s.output[0], 'x': s.params.x,\n"
+        "        'nested': s.params['cfg']['k'], 'wc': s.wildcards.supplier, 'log': s.log[0],\n"
+        "        'names': sorted(s.input.keys()), 'argv0': sys.argv[0], 'main': __name__,\n"
+        "        'snakemake': sorted(m for m in sys.modules if m.split('.')[0] == 'snakemake')}\n"
+        "open(s.output.o, 'w').write(json.dumps(seen))\n", encoding="utf-8")
+    out = tmp_path / "seen.json"
+    job = {"input": {"files": ["a.csv", "b1.csv", "b2.csv"], "names": {"a": "a.csv", "b": ["b1.csv", "b2.csv"]}},
+           "output": {"files": [str(out)], "names": {"o": str(out)}},
+           "params": {"x": 1.5, "cfg": {"k": [1, 2]}}, "wildcards": {"supplier": "acme"}}
+    res = subprocess.run([sys.executable, "-m", "forkride.pipeline.run", str(script), "logs/x.log", json.dumps(job)],
+                         cwd=REPO, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-2000:]
+    seen = json.loads(out.read_text())
+    assert seen == {"a": "a.csv", "first": "a.csv", "list": ["b1.csv", "b2.csv"], "second": "b1.csv",
+                    "missing": [], "out": str(out), "out0": str(out), "x": 1.5, "nested": [1, 2], "wc": "acme",
+                    "log": "logs/x.log", "names": ["a", "b"], "argv0": str(script), "main": "__main__",
+                    "snakemake": []}
+    # a wrong call names what it expects
+    res = subprocess.run([sys.executable, "-m", "forkride.pipeline.run", str(script)], cwd=REPO,
+                         capture_output=True, text=True)
+    assert res.returncode != 0 and "usage: python -m forkride.pipeline.run SCRIPT LOG JOB" in res.stderr
+
+
+def test_the_parametric_job_runs_without_pandas_scipy_signal_or_the_plotting_stack():
+    """The parametric study as its job calls it (a short record, a small map), and what it loaded."""
+    code = f"""
+import yaml
+from forkride.compare.parametric import parametric_study
+cfg = yaml.safe_load(open({str(REPO / "config.yaml")!r}))
+tires = cfg["reference_tires"]
+res = parametric_study(cfg["vehicle"], tires["front"], tires["rear"], cfg["road"],
+                       {{**cfg["analysis"], "duration_s": 2.0}}, {{**cfg["parametric"], "map_points": 4}}, tables="dict")
+assert len(res["stiffness_sweep"]["t_s"]) == 2.0 * cfg["analysis"]["fs_hz"]
+assert list(res["stiffness_summary"]) == ["factor", "k_front_n_per_m", "k_rear_n_per_m", "c_front_n_s_per_m",
+                                          "c_rear_n_s_per_m", "com_a_w_m_s2", "seat_a_w_m_s2", "com_peak_abs_m_s2"]
+"""
+    heavy = heavy_modules(code, (*FORBIDDEN, "scipy.signal", "pandas"))
+    assert not heavy, f"the parametric job imports {heavy[:5]}"

@@ -112,3 +112,15 @@ def test_condensed_map_equals_batched_full_solve(rigid):
     b = parametric.kc_map(p, rd, k, c, rigid=rigid, method="solve", chunk_points=8)
     np.testing.assert_allclose(a["a_w_m_s2"], b["a_w_m_s2"], rtol=1e-9)
     np.testing.assert_allclose(a["com_a_w_m_s2"], b["com_a_w_m_s2"], rtol=1e-9)
+
+
+def test_dict_tables_hold_the_dataframes_columns_and_values(study):
+    plain = parametric.parametric_study(CFG["vehicle"], TIRES["front"], TIRES["rear"], CFG["road"], SHORT, SMALL,
+                                        tables="dict")
+    for key in ("stiffness_sweep", "damping_sweep", "stiffness_summary", "damping_summary"):
+        assert list(plain[key]) == list(study[key].columns), key
+        for col, values in plain[key].items():
+            np.testing.assert_array_equal(np.asarray(values, dtype=float), study[key][col].to_numpy(dtype=float))
+    with pytest.raises(ValueError, match="'tables' must be 'pandas' or 'dict'"):
+        parametric.parametric_study(CFG["vehicle"], TIRES["front"], TIRES["rear"], CFG["road"], SHORT, SMALL,
+                                    tables="polars")

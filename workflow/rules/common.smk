@@ -5,6 +5,7 @@ import atexit
 import json
 import os
 import re
+import shlex
 import socket
 import subprocess
 import sys
@@ -35,6 +36,57 @@ def workflow_file(rel):
     if os.path.exists(path):
         return os.path.relpath(path)
     return workflow.source_path(rel)
+
+
+# The rules whose inputs are bounded (one supplier, one tire position or load case, the parametric study)
+# run their rule script through forkride.pipeline.run, not `script:`: Snakemake's script preamble
+# imports Snakemake in every job, about 0.7 x `import numpy` of CPU. The job reaches the script as JSON
+# on the command line (`params.job`, which is also what a config change to the rule is detected by);
+# the aggregation rules, whose inputs grow with the number of suppliers, keep `script:`. Jobs run with
+# this interpreter, or with the environment's own `python` under conda, a container or env modules.
+JOB_PYTHON = (
+    "python" if workflow.deployment_settings.deployment_method else sys.executable
+)
+
+
+def _job_files(files):
+    return {
+        "files": [str(f) for f in files],
+        "names": {
+            name: [str(f) for f in value] if isinstance(value, list) else str(value)
+            for name, value in files.items()
+        },
+    }
+
+
+def forkride_job(**params):
+    """The params of a rule run by :func:`run_script`: ``params`` themselves (a callable one called with
+    the wildcards), which Snakemake compares between runs to find the jobs a config change re-runs, and
+    ``job``, the job's inputs, outputs, wildcards and params as one JSON text for the script (a value
+    derived from the files, which Snakemake does not compare)."""
+
+    def job(wildcards, input, output):
+        values = {k: v(wildcards) if callable(v) else v for k, v in params.items()}
+        return json.dumps(
+            {
+                "input": _job_files(input),
+                "output": _job_files(output),
+                "wildcards": dict(wildcards.items()),
+                "params": values,
+            },
+            sort_keys=True,
+        )
+
+    return {**params, "job": job}
+
+
+def run_script(rel):
+    """The shell command running the rule script ``rel`` (to workflow/rules/) with ``params.job``."""
+    python, script = (
+        shlex.quote(x).replace("{", "{{").replace("}", "}}")
+        for x in (JOB_PYTHON, workflow_file(rel))
+    )
+    return f"{python} -m forkride.pipeline.run {script} {{log:q}} {{params.job:q}}"
 
 
 RAW = Path(STUDY.raw_data)

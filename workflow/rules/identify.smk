@@ -15,10 +15,12 @@ rule manifest:
     conda:
         "../envs/forkride.yaml"
     params:
-        folder=lambda wc: str(RAW / wc.supplier),
-        max_file_bytes=MAX_FILE_BYTES,
-    script:
-        "../../scripts/rules/manifest.py"
+        **forkride_job(
+            folder=lambda wc: str(RAW / wc.supplier),
+            max_file_bytes=MAX_FILE_BYTES,
+        ),
+    shell:
+        run_script("../../scripts/rules/manifest.py")
 
 
 rule fit_tire:
@@ -43,9 +45,11 @@ rule fit_tire:
         mem_mb=1000,
         runtime=10,
     params:
-        reference_tires=STUDY.reference_tires.as_dict(),
-        protocol=STUDY.protocol.as_dict(),
-        max_file_bytes=MAX_FILE_BYTES,
-        strict=STRICT,
-    script:
-        "../../scripts/rules/fit_tire.py"
+        **forkride_job(
+            reference_tires=STUDY.reference_tires.as_dict(),
+            protocol=STUDY.protocol.as_dict(),
+            max_file_bytes=MAX_FILE_BYTES,
+            strict=STRICT,
+        ),
+    shell:
+        run_script("../../scripts/rules/fit_tire.py")

@@ -23,11 +23,13 @@ rule robust:
         mem_mb=3000,
         runtime=20,
     params:
-        vehicle=STUDY.vehicle.as_dict(),
-        ranking=STUDY.ranking.as_dict(),
-        rigid=STUDY.analysis.rigid_mount,
-    script:
-        "../../scripts/rules/robust.py"
+        **forkride_job(
+            vehicle=STUDY.vehicle.as_dict(),
+            ranking=STUDY.ranking.as_dict(),
+            rigid=STUDY.analysis.rigid_mount,
+        ),
+    shell:
+        run_script("../../scripts/rules/robust.py")
 
 
 rule robust_map:
@@ -47,13 +49,15 @@ rule robust_map:
         mem_mb=3000,
         runtime=20,
     params:
-        vehicle=STUDY.vehicle.as_dict(),
-        reference_tires=STUDY.reference_tires.as_dict(),
-        ranking=STUDY.ranking.as_dict(),
-        parametric=STUDY.parametric.as_dict(),
-        rigid=STUDY.analysis.rigid_mount,
-    script:
-        "../../scripts/rules/robust_map.py"
+        **forkride_job(
+            vehicle=STUDY.vehicle.as_dict(),
+            reference_tires=STUDY.reference_tires.as_dict(),
+            ranking=STUDY.ranking.as_dict(),
+            parametric=STUDY.parametric.as_dict(),
+            rigid=STUDY.analysis.rigid_mount,
+        ),
+    shell:
+        run_script("../../scripts/rules/robust_map.py")
 
 
 rule robust_figures:

@@ -12,9 +12,11 @@ rule reference_fit:
     conda:
         "../envs/forkride.yaml"
     params:
-        reference_tires=STUDY.reference_tires.as_dict(),
-    script:
-        "../../scripts/rules/reference_fit.py"
+        **forkride_job(
+            reference_tires=STUDY.reference_tires.as_dict(),
+        ),
+    shell:
+        run_script("../../scripts/rules/reference_fit.py")
 
 
 rule ride:
@@ -40,11 +42,13 @@ rule ride:
         mem_mb=1000,
         runtime=10,
     params:
-        vehicle=STUDY.vehicle.as_dict(),
-        road=STUDY.road.as_dict(),
-        analysis=STUDY.analysis.as_dict(),
-    script:
-        "../../scripts/rules/ride.py"
+        **forkride_job(
+            vehicle=STUDY.vehicle.as_dict(),
+            road=STUDY.road.as_dict(),
+            analysis=STUDY.analysis.as_dict(),
+        ),
+    shell:
+        run_script("../../scripts/rules/ride.py")
 
 
 # The figures of one supplier's fits and rides: one job per supplier draws them from the tables, so
@@ -101,13 +105,15 @@ rule supplier_figures:
         mem_mb=1000,
         runtime=10,
     params:
-        supplier=lambda wc: wc.supplier,
-        positions=POSITIONS,
-        cases=CASES,
-        case_labels=CASE_LABELS,
-        band_hz=list(STUDY.analysis.comfort_band_hz),
-    script:
-        "../../scripts/rules/supplier_figures.py"
+        **forkride_job(
+            supplier=lambda wc: wc.supplier,
+            positions=POSITIONS,
+            cases=CASES,
+            case_labels=CASE_LABELS,
+            band_hz=list(STUDY.analysis.comfort_band_hz),
+        ),
+    shell:
+        run_script("../../scripts/rules/supplier_figures.py")
 
 
 rule reference_figures:
@@ -135,13 +141,15 @@ rule reference_figures:
         mem_mb=1000,
         runtime=10,
     params:
-        supplier=REFERENCE,
-        positions=[],
-        cases=CASES,
-        case_labels=CASE_LABELS,
-        band_hz=list(STUDY.analysis.comfort_band_hz),
-    script:
-        "../../scripts/rules/supplier_figures.py"
+        **forkride_job(
+            supplier=REFERENCE,
+            positions=[],
+            cases=CASES,
+            case_labels=CASE_LABELS,
+            band_hz=list(STUDY.analysis.comfort_band_hz),
+        ),
+    shell:
+        run_script("../../scripts/rules/supplier_figures.py")
 
 
 rule parametric:
@@ -162,10 +170,12 @@ rule parametric:
         mem_mb=2000,
         runtime=10,
     params:
-        vehicle=STUDY.vehicle.as_dict(),
-        reference_tires=STUDY.reference_tires.as_dict(),
-        road=STUDY.road.as_dict(),
-        analysis=STUDY.analysis.as_dict(),
-        parametric=STUDY.parametric.as_dict(),
-    script:
-        "../../scripts/rules/parametric.py"
+        **forkride_job(
+            vehicle=STUDY.vehicle.as_dict(),
+            reference_tires=STUDY.reference_tires.as_dict(),
+            road=STUDY.road.as_dict(),
+            analysis=STUDY.analysis.as_dict(),
+            parametric=STUDY.parametric.as_dict(),
+        ),
+    shell:
+        run_script("../../scripts/rules/parametric.py")

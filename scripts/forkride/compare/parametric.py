@@ -139,8 +139,7 @@ def kc_map(p: halfcar.HalfCarParams, road, k_front_n_per_m, c_front_n_s_per_m,
 
 
 def _sweep(p, rd, t, solver, factors, kind, rigid):
-    import pandas as pd
-
+    """The sweep's time series ``{column: values}`` and its summary ``{column: [one value per factor]}``."""
     from forkride.ride import solvers
 
     cols = {"t_s": t}
@@ -165,11 +164,11 @@ def _sweep(p, rd, t, solver, factors, kind, rigid):
                                                 rd.omegas)),
             "com_peak_abs_m_s2": float(np.max(np.abs(out["body_com_acc"]))),
         })
-    return pd.DataFrame(cols), pd.DataFrame(rows)
+    return cols, {key: [r[key] for r in rows] for key in rows[0]} if rows else {}
 
 
 def parametric_study(vehicle, front: dict, rear: dict, road, analysis, parametric,
-                     load_case: str = "unloaded") -> dict:
+                     load_case: str = "unloaded", tables: str = "pandas") -> dict:
     """The paper's tire stiffness and damping sweeps (section 4, Figs 12-13) and a k x c comfort map.
 
     Parameters
@@ -183,12 +182,15 @@ def parametric_study(vehicle, front: dict, rear: dict, road, analysis, parametri
         ``map_c_range_n_s_per_m``.
     load_case : str
         The paper studies the unloaded truck.
+    tables : {"pandas", "dict"}
+        The sweeps and summaries as DataFrames, or as ``{column: values}`` dicts (the same columns, in
+        the same order: what the workflow's job writes, without importing pandas).
 
     Returns
     -------
     dict
-        ``stiffness_sweep``, ``damping_sweep``: DataFrames of t_s and one body CoM acceleration column
-        per factor (both tires scaled together); ``stiffness_summary``, ``damping_summary``: DataFrames
+        ``stiffness_sweep``, ``damping_sweep``: tables of t_s and one body CoM acceleration column
+        per factor (both tires scaled together); ``stiffness_summary``, ``damping_summary``: tables
         of factor, tire constants and steady-state a_w (CoM and seat) per factor; ``kc_map``: dict of
         ``k_n_per_m``, ``c_n_s_per_m`` (front tire axes; the rear tire scaled by the same factor),
         ``a_w_m_s2`` seat grid (nk, nc).
@@ -196,6 +198,8 @@ def parametric_study(vehicle, front: dict, rear: dict, road, analysis, parametri
     from forkride.ride import road as road_mod
     from forkride.study import Analysis, Parametric, Road
 
+    if tables not in ("pandas", "dict"):
+        raise ValueError(f"The parameter 'tables' must be 'pandas' or 'dict', got {tables!r}.")
     s, road, par = Analysis.coerce(analysis), Road.coerce(road), Parametric.coerce(parametric)
     p = halfcar.params_from_config(vehicle, load_case, front, rear)
     rd = road_mod.from_config(road, p.wheelbase_m, front, rear)
@@ -206,5 +210,9 @@ def parametric_study(vehicle, front: dict, rear: dict, road, analysis, parametri
     cs, csum = _sweep(p, rd, t, s.solver, cf, "c", s.rigid_mount)
     kc = kc_map(p, rd, np.linspace(klo, khi, n), np.linspace(clo, chi, n), rigid=s.rigid_mount)
     kc["load_case"] = load_case
+    if tables == "pandas":
+        import pandas as pd
+
+        ks, ksum, cs, csum = (pd.DataFrame(x) for x in (ks, ksum, cs, csum))
     return {"stiffness_sweep": ks, "damping_sweep": cs, "stiffness_summary": ksum,
             "damping_summary": csum, "kc_map": kc}

@@ -68,7 +68,7 @@ def contact_state(tau_s, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg):
 
     Returns
     -------
-    x, v : ndarray
+    x, v : ndarray, or float for scalar ``tau_s`` and ``v0_m_per_s``
         Height of the wheel centre above first touch (m, negative in contact) and its velocity (m/s).
 
     Notes
@@ -76,7 +76,21 @@ def contact_state(tau_s, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg):
     With ``sigma = c / 2m``, ``omega_d = sqrt(k/m - sigma^2)`` and ``delta = m g / k`` (Eq. 3)::
 
         x = exp(-sigma t) [delta cos(omega_d t) + (sigma delta - v0) / omega_d sin(omega_d t)] - delta
+
+    Scalars (the root finders' thousands of calls in a fit) are evaluated with :mod:`math`, the same
+    expressions without numpy's per-call overhead.
     """
+    if isinstance(tau_s, (float, int)) and isinstance(v0_m_per_s, (float, int)):  # np.float64 too
+        tau, v0 = float(tau_s), float(v0_m_per_s)
+        sigma = c_n_s_per_m / (2.0 * mass_kg)
+        omega_d = math.sqrt(k_n_per_m / mass_kg - sigma * sigma)
+        delta = mass_kg * STANDARD_GRAVITY / k_n_per_m
+        b_sin = (sigma * delta - v0) / omega_d
+        e = math.exp(-sigma * tau)
+        cs, sn = math.cos(omega_d * tau), math.sin(omega_d * tau)
+        x = e * (delta * cs + b_sin * sn) - delta
+        v = e * ((omega_d * b_sin - sigma * delta) * cs - (sigma * b_sin + omega_d * delta) * sn)
+        return x, v
     tau = np.asarray(tau_s, dtype=float)
     v0 = np.asarray(v0_m_per_s, dtype=float)
     sigma = c_n_s_per_m / (2.0 * mass_kg)

@@ -62,3 +62,16 @@ def test_read_table_reads_numbers_as_arrays_and_text_as_written(tmp_path):
     assert jsonio.read_table(tmp_path / "e.csv") == {}
     (tmp_path / "h.csv").write_text("t_s,measured_m_s2\n")
     assert {k: len(v) for k, v in jsonio.read_table(tmp_path / "h.csv").items()} == {"t_s": 0, "measured_m_s2": 0}
+
+
+@pytest.mark.parametrize("columns", [
+    {"t_s": np.array([0.0, 1 / 3, 2.5e-12]), "a": np.array([np.nan, -np.inf, 7.5e12])},  # all float arrays
+    {"a": np.array([np.nan, 1.0, 2.0])},  # one float column with an empty cell
+    {"x": np.array([0.1, 0.2], dtype=np.float32), "n": np.array([1, 2]), "s": ["p,q", 'r"s']},  # mixed
+    {"f": [0.1, None, 3.0], "b": [True, False, True], "i": [np.int64(4), 5, 6]},  # Python lists
+])
+def test_csv_of_a_dict_is_the_text_pandas_writes(tmp_path, columns):
+    jsonio.write_csv(tmp_path / "d.csv", columns)
+    text = pd.DataFrame(columns).to_csv(index=False, float_format=f"%.{jsonio.SIGNIFICANT_DIGITS}g",
+                                        lineterminator="\n")
+    assert (tmp_path / "d.csv").read_text() == text

@@ -119,6 +119,15 @@ def _csv_cell(v) -> str:
     return str(v.item() if isinstance(v, np.generic) else v)
 
 
+def _csv_cells(col) -> list[str]:
+    """The cells of one column: a float array formatted in one pass over its values as Python floats
+    (the same text as :func:`_csv_cell`, several times faster on the ride's 40,000-row tables)."""
+    if isinstance(col, np.ndarray) and col.dtype.kind == "f":
+        fmt = f"%.{SIGNIFICANT_DIGITS}g"
+        return ["" if v != v else fmt % v for v in col.tolist()]  # v != v: NaN
+    return [_csv_cell(v) for v in col]
+
+
 def write_csv(path: str | Path, frame) -> None:
     """Write a table with fixed float formatting and no index.
 
@@ -134,7 +143,12 @@ def write_csv(path: str | Path, frame) -> None:
         writer = csv.writer(buf, lineterminator="\n")
         if frame:
             writer.writerow(frame)
-            writer.writerows(zip(*([_csv_cell(v) for v in col] for col in frame.values())))
+            rows = zip(*(_csv_cells(col) for col in frame.values()))
+            if len(frame) > 1 and all(isinstance(c, np.ndarray) and c.dtype.kind == "f" for c in frame.values()):
+                # numbers need no quoting (a lone empty cell would: one column goes through the writer)
+                buf.writelines(",".join(row) + "\n" for row in rows)
+            else:
+                writer.writerows(rows)
         else:
             buf.write("\n")
         atomic_write_text(path, buf.getvalue())

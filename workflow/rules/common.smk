@@ -39,9 +39,9 @@ def workflow_file(rel):
 
 
 # The rules whose inputs are bounded (one supplier, one tire position or load case, the parametric study)
-# run their rule script through forkride.pipeline.run, not `script:`: Snakemake's script preamble
+# run their script through forkride.pipeline.run, not `script:`. Snakemake's script preamble
 # imports Snakemake in every job, about 0.7 x `import numpy` of CPU. The job reaches the script as JSON
-# on the command line (`params.job`, which is also what a config change to the rule is detected by);
+# on the command line (`params.job`; the rule's own params stay params, for Snakemake to compare);
 # the aggregation rules, whose inputs grow with the number of suppliers, keep `script:`. Jobs run with
 # this interpreter, or with the environment's own `python` under conda, a container or env modules.
 JOB_PYTHON = (
@@ -60,7 +60,7 @@ def _job_files(files):
 
 
 def forkride_job(**params):
-    """The params of a rule run by :func:`run_script`: ``params`` themselves (a callable one called with
+    """The params for the command of :func:`run_script`. ``params`` themselves (a callable one called with
     the wildcards), which Snakemake compares between runs to find the jobs a config change re-runs, and
     ``job``, the job's inputs, outputs, wildcards and params as one JSON text for the script (a value
     derived from the files, which Snakemake does not compare)."""

@@ -42,13 +42,17 @@ import atexit, json, os, resource, sys
 def _record():
     script = os.path.basename(sys.argv[0] if sys.argv else "")
     main = getattr(sys.modules.get("__main__"), "__spec__", None)
-    if main is not None and main.name == "forkride.pipeline.run" and script.endswith(".py"):
-        script = "run." + script  # a rule script run by forkride.pipeline.run
-    elif not script.startswith("tmp") or not script.endswith(".py"):
-        return  # neither that nor a script: job (Snakemake's tmpXXXX.<rule script>.py)
+    if not script.endswith(".py"):
+        return
+    if main is not None and main.name == "forkride.pipeline.run":
+        kind = script[:-3]  # a rule script run by forkride.pipeline.run
+    elif script.startswith("tmp"):
+        kind = script.split(".")[-2]  # a script: job (Snakemake's tmpXXXX.<rule script>.py)
+    else:
+        return
     ru = resource.getrusage(resource.RUSAGE_SELF)
     with open(os.environ["FORKRIDE_JOBLOG"], "a") as fh:
-        fh.write(json.dumps({"kind": script.split(".")[-2], "cpu_s": ru.ru_utime + ru.ru_stime,
+        fh.write(json.dumps({"kind": kind, "cpu_s": ru.ru_utime + ru.ru_stime,
                              "modules": [m for m in list(sys.modules) if m != "__main__"]}) + "\\n")
 atexit.register(_record)
 '''

@@ -81,25 +81,16 @@ def contact_state(tau_s, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg):
     expressions without numpy's per-call overhead.
     """
     if isinstance(tau_s, (float, int)) and isinstance(v0_m_per_s, (float, int)):  # np.float64 too
-        tau, v0 = float(tau_s), float(v0_m_per_s)
-        sigma = c_n_s_per_m / (2.0 * mass_kg)
-        omega_d = math.sqrt(k_n_per_m / mass_kg - sigma * sigma)
-        delta = mass_kg * STANDARD_GRAVITY / k_n_per_m
-        b_sin = (sigma * delta - v0) / omega_d
-        e = math.exp(-sigma * tau)
-        cs, sn = math.cos(omega_d * tau), math.sin(omega_d * tau)
-        x = e * (delta * cs + b_sin * sn) - delta
-        v = e * ((omega_d * b_sin - sigma * delta) * cs - (sigma * b_sin + omega_d * delta) * sn)
-        return x, v
-    tau = np.asarray(tau_s, dtype=float)
-    v0 = np.asarray(v0_m_per_s, dtype=float)
+        xp, tau, v0 = math, float(tau_s), float(v0_m_per_s)
+    else:
+        xp, tau, v0 = np, np.asarray(tau_s, dtype=float), np.asarray(v0_m_per_s, dtype=float)
     sigma = c_n_s_per_m / (2.0 * mass_kg)
-    omega_d = np.sqrt(k_n_per_m / mass_kg - sigma**2)
+    omega_d = xp.sqrt(k_n_per_m / mass_kg - sigma**2)
     delta = mass_kg * STANDARD_GRAVITY / k_n_per_m
     a_cos = delta
     b_sin = (sigma * delta - v0) / omega_d
-    e = np.exp(-sigma * tau)
-    cs, sn = np.cos(omega_d * tau), np.sin(omega_d * tau)
+    e = xp.exp(-sigma * tau)
+    cs, sn = xp.cos(omega_d * tau), xp.sin(omega_d * tau)
     x = e * (a_cos * cs + b_sin * sn) - delta
     v = e * ((omega_d * b_sin - sigma * a_cos) * cs - (sigma * b_sin + omega_d * a_cos) * sn)
     return x, v

@@ -119,10 +119,14 @@ def _csv_cell(v) -> str:
     return str(v.item() if isinstance(v, np.generic) else v)
 
 
+def _float_array(col) -> bool:
+    return isinstance(col, np.ndarray) and col.dtype.kind == "f"
+
+
 def _csv_cells(col) -> list[str]:
     """The cells of one column: a float array formatted in one pass over its values as Python floats
     (the same text as :func:`_csv_cell`, several times faster on the ride's 40,000-row tables)."""
-    if isinstance(col, np.ndarray) and col.dtype.kind == "f":
+    if _float_array(col):
         fmt = f"%.{SIGNIFICANT_DIGITS}g"
         return ["" if v != v else fmt % v for v in col.tolist()]  # v != v: NaN
     return [_csv_cell(v) for v in col]
@@ -144,7 +148,7 @@ def write_csv(path: str | Path, frame) -> None:
         if frame:
             writer.writerow(frame)
             rows = zip(*(_csv_cells(col) for col in frame.values()))
-            if len(frame) > 1 and all(isinstance(c, np.ndarray) and c.dtype.kind == "f" for c in frame.values()):
+            if len(frame) > 1 and all(map(_float_array, frame.values())):
                 # numbers need no quoting (a lone empty cell would: one column goes through the writer)
                 buf.writelines(",".join(row) + "\n" for row in rows)
             else:

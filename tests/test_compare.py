@@ -1,6 +1,7 @@
 """Comparison table, ranking, verdicts, data-quality items and plausibility flags."""
 
 import math
+from pathlib import Path
 
 import pytest
 
@@ -24,8 +25,8 @@ def _metrics(aw):
             "hours_to_limit_value": 8 * (1.15 / aw) ** 2}
 
 
-@pytest.fixture
-def study():
+def make_study():
+    """Manifests, fits and rides of three suppliers (cc's files were refused) and the reference."""
     manifests = {s: {"manufacturer": s.upper(), "manifest_path": f"raw_data/{s}/supplier.yaml",
                      "status": "accepted", "reason": "", "positions": {}} for s in ("aa", "bb", "cc")}
     aw = {("aa", "unloaded"): 0.9, ("aa", "loaded"): 1.1, ("bb", "unloaded"): 0.8, ("bb", "loaded"): 1.3,
@@ -42,6 +43,11 @@ def study():
             else:
                 rides[(s, case)] = {"status": "evaluated", "reason": "", "metrics": _metrics(aw[(s, case)])}
     return manifests, fits, rides
+
+
+@pytest.fixture
+def study():
+    return make_study()
 
 
 def _robust(study):
@@ -69,16 +75,65 @@ def test_rank_and_tie_group_come_from_the_ranking_model_paper_rank_from_the_pape
     stats = rank_statistics(compare.ranked_scores(robust), 0.8)
     assert stats["order"] == ["aa", "bb"]  # the reference is shown, not ranked
     table = compare.comparison_rows(*study, "Reference", robust, stats)
-    unloaded = table[table.case == "unloaded"].set_index("supplier")
-    # the paper model ranks bb first unloaded (0.8 < 0.9); the ranking model ranks aa first
-    assert unloaded.loc["bb", "paper_rank"] == 1 and unloaded.loc["aa", "paper_rank"] == 2
-    assert unloaded.loc["aa", "rank"] == 1 and unloaded.loc["bb", "rank"] == 2
-    assert unloaded.loc["aa", "tie_group"] == 1 and unloaded.loc["bb", "tie_group"] == 2
-    assert unloaded.loc["bb", "lift_off_fraction"] == 0.25
-    assert unloaded.loc["aa", "speeds_m_per_s"] == [0.8, 1.0]
-    assert math.isnan(unloaded.loc["cc", "a_w_seat_m_s2"]) and unloaded.loc["cc", "status"] == "skipped"
-    assert unloaded.loc["_reference", "manufacturer"] == "Reference"
-    assert unloaded.loc["aa", "hours_to_action"] == pytest.approx(8 * (0.5 / 0.9) ** 2)
+    assert [(r["case"], r["supplier"]) for r in table] == sorted((r["case"], r["supplier"]) for r in table)
+    assert all(list(r) == compare.COLUMNS for r in table)
+    unloaded = {r["supplier"]: r for r in table if r["case"] == "unloaded"}
+    # the paper model ranks bb first unloaded (0.8 < 0.9 < the reference's 1.0); the ranking model aa
+    assert [unloaded[s]["paper_rank"] for s in ("bb", "aa", "_reference")] == [1, 2, 3]
+    assert unloaded["aa"]["rank"] == 1 and unloaded["bb"]["rank"] == 2
+    assert unloaded["aa"]["tie_group"] == 1 and unloaded["bb"]["tie_group"] == 2
+    assert unloaded["bb"]["lift_off_fraction"] == 0.25
+    assert unloaded["aa"]["speeds_m_per_s"] == [0.8, 1.0]
+    assert unloaded["cc"]["a_w_seat_m_s2"] is None and unloaded["cc"]["status"] == "skipped"
+    assert unloaded["cc"]["paper_rank"] is None and unloaded["cc"]["rank"] is None
+    assert unloaded["_reference"]["manufacturer"] == "Reference"
+    assert unloaded["aa"]["hours_to_action"] == pytest.approx(8 * (0.5 / 0.9) ** 2)
+    loaded = {r["supplier"]: r for r in table if r["case"] == "loaded"}
+    assert [loaded[s]["paper_rank"] for s in ("_reference", "aa", "bb")] == [1, 2, 3]  # 1.0 < 1.1 < 1.3
+
+
+def test_comparison_csv_is_the_text_pandas_writes_for_the_table(study, tmp_path):
+    """The comparison CSV is written without pandas: the same text as ``DataFrame.to_csv`` of the rows
+    (floats at 10 significant digits, whole-number ranks, empty cells, quoted text)."""
+    pd = pytest.importorskip("pandas")
+    from forkride.compare.robust import rank_statistics
+    from forkride.pipeline.jsonio import SIGNIFICANT_DIGITS, write_csv
+
+    manifests, fits, rides = study
+    manifests["aa"]["manufacturer"] = 'Roll, "Smooth" & Co'
+    fits[("aa", "front")]["tire"]["k_n_per_m"] = 2052917.6171234567
+    robust = _robust(study)
+    table = compare.comparison_rows(manifests, fits, rides, "Reference", robust,
+                                    rank_statistics(compare.ranked_scores(robust), 0.8))
+    write_csv(tmp_path / "ours.csv", compare.table_columns(table))
+    frame = pd.DataFrame(table, columns=compare.COLUMNS).drop(columns=compare.LIST_COLUMNS)
+    for col in compare.INT_COLUMNS:
+        frame[col] = frame[col].astype("Int64")
+    expected = frame.to_csv(index=False, float_format=f"%.{SIGNIFICANT_DIGITS}g", lineterminator="\n")
+    assert (tmp_path / "ours.csv").read_text(encoding="utf-8") == expected
+    assert '"Roll, ""Smooth"" & Co"' in expected and "2052917.617," in expected
+
+
+def test_the_comparison_is_made_and_written_without_pandas(tmp_path):
+    """The compare job's table, ranking, verdicts and CSV, in a fresh interpreter: no pandas loaded."""
+    from test_imports import heavy_modules
+
+    code = f"""
+import sys
+sys.path.insert(0, {str(Path(__file__).parent)!r})
+from test_compare import make_study, _robust
+from forkride import compare
+from forkride.compare.robust import rank_statistics
+from forkride.pipeline.jsonio import write_csv, write_json
+study = make_study()
+robust = _robust(study)
+stats = rank_statistics(compare.ranked_scores(robust), 0.8)
+table = compare.comparison_rows(*study, "Reference", robust, stats)
+write_csv({str(tmp_path / "c.csv")!r}, compare.table_columns(table))
+write_json({str(tmp_path / "c.json")!r}, {{"rows": table, "verdicts": compare.verdicts(table, stats, {{}})}})
+"""
+    assert heavy_modules(code, ("pandas",)) == []
+    assert (tmp_path / "c.csv").read_text(encoding="utf-8").count("\n") == len(make_study()[2]) + 1
 
 
 def test_verdicts_name_rank_ties_reference_and_untested_position(study):

@@ -59,15 +59,10 @@ def test_every_rule_script_is_classified():
     assert {p.stem for p in RULES.glob("*.py")} == set(NON_DRAWING) | set(DRAWING) | {"render_report"}
 
 
-#: The one non-drawing job kind that builds a pandas table (the comparison across suppliers).
-PANDAS_TABLES = {"compare"}
-
-
 @pytest.mark.parametrize("kind", sorted(NON_DRAWING))
 def test_non_drawing_job_imports_no_plotting_and_no_scipy_stats(kind):
     statements = script_imports(RULES / f"{kind}.py") + [f"import {m}" for m in NON_DRAWING[kind]]
-    forbidden = FORBIDDEN if kind in PANDAS_TABLES else (*FORBIDDEN, "pandas")
-    heavy = heavy_modules("\n".join(statements), forbidden)
+    heavy = heavy_modules("\n".join(statements), (*FORBIDDEN, "pandas"))
     assert not heavy, f"{kind} job imports {heavy[:5]}"
 
 

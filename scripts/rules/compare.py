@@ -17,7 +17,7 @@ stats = rank_statistics(compare.ranked_scores(robust), float(p.tie_probability))
 table = compare.comparison_rows(manifests, fits, rides, p.reference_name, robust, stats)
 labels = dict(p.case_labels)
 quality = compare.quality_items(manifests, fits, p.refused_folders, rides)
-write_csv(snakemake.output.table, table.drop(columns=compare.LIST_COLUMNS))
+write_csv(snakemake.output.table, compare.table_columns(table))
 scores = {s: {k: r["score"][k] for k in ("median_m_s2", "p05_m_s2", "p95_m_s2")}
           for s, r in robust.items() if r.get("status") == "evaluated"}
 write_json(snakemake.output.summary, {
@@ -28,7 +28,7 @@ write_json(snakemake.output.summary, {
     "p_better_than_next": stats["p_better_than_next"],
     "scores": scores,
     "tie_probability": float(p.tie_probability),
-    "rows": table.astype(object).where(table.notna(), None).to_dict(orient="records"),
+    "rows": table,
     "verdicts": compare.verdicts(table, stats, labels, quality.get("duplicate_of")),
     "duplicate_of": quality.get("duplicate_of") or {},
     "cases": p.cases,

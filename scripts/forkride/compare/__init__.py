@@ -6,12 +6,13 @@
 - :mod:`forkride.compare.robust`      the Monte Carlo over the test track, P(rank), tie groups
 """
 
-__all__ = ["COLUMNS", "LIST_COLUMNS", "REFERENCE", "comparison_rows", "quality_items", "ranked_scores", "verdicts"]
+__all__ = ["COLUMNS", "FLOAT_COLUMNS", "INT_COLUMNS", "LIST_COLUMNS", "REFERENCE", "TEXT_COLUMNS",
+           "comparison_rows", "quality_items", "ranked_scores", "table_columns", "verdicts"]
 
 
 def __getattr__(name):
     """The table's names, imported on first use: the ranking jobs import :mod:`forkride.compare.robust`
-    without pandas."""
+    without the table's imports."""
     if name in __all__:
         from forkride.compare import table
 

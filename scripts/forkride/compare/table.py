@@ -3,13 +3,9 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 from forkride.contracts import REFERENCE
 from forkride.evaluate.iso2631 import EU_ACTION_A8_M_S2, EU_REFERENCE_H
-
-if TYPE_CHECKING:
-    import pandas as pd
 
 
 COLUMNS = [
@@ -22,6 +18,11 @@ COLUMNS = [
 ]
 #: Row columns that hold lists: in comparison.json only, not in the CSV (which keeps the scalars).
 LIST_COLUMNS = ["speeds_m_per_s"]
+#: Row columns of text; of whole numbers (ranks and groups); every other scalar column is a float.
+TEXT_COLUMNS = ["supplier", "manufacturer", "status", "reason", "case", "front_model", "rear_model",
+                "front_source", "rear_source", "comfort_reaction"]
+INT_COLUMNS = ["paper_rank", "rank", "tie_group"]
+FLOAT_COLUMNS = [c for c in COLUMNS if c not in (*TEXT_COLUMNS, *INT_COLUMNS, *LIST_COLUMNS)]
 
 
 def _metric_columns(metrics: dict) -> dict:
@@ -41,8 +42,10 @@ def _metric_columns(metrics: dict) -> dict:
 
 
 def comparison_rows(manifests: dict, fits: dict, rides: dict, reference_name: str, robust: dict | None = None,
-                    stats: dict | None = None) -> pd.DataFrame:
-    """The comparison table: one row per supplier (and the reference) and load case.
+                    stats: dict | None = None) -> list[dict]:
+    """The comparison table: one row per supplier (and the reference) and load case, sorted by case and
+    supplier; each row maps every name of :data:`COLUMNS` to its value, None where there is none
+    (floats in :data:`FLOAT_COLUMNS`, whole numbers in :data:`INT_COLUMNS`).
 
     The paper's periodic model gives the per-case metrics (``a_w_seat_m_s2`` ...) and ``paper_rank``
     (rank in the load case on that model); the ranking model gives ``a_w_seat_median/p05/p95_m_s2``
@@ -64,8 +67,6 @@ def comparison_rows(manifests: dict, fits: dict, rides: dict, reference_name: st
     stats : dict, optional
         The rank statistics of the ranked suppliers.
     """
-    import pandas as pd  # here, not at the top: the report job imports this module for COLUMNS only
-
     robust = robust or {}
     stats = stats or {"order": [], "tie_group": {}}
     rows = []
@@ -97,16 +98,26 @@ def comparison_rows(manifests: dict, fits: dict, rides: dict, reference_name: st
             row.update(status="skipped", reason=rob.get("reason") or row["reason"])
         if supplier in stats["order"]:
             row.update(rank=stats["order"].index(supplier) + 1, tie_group=stats["tie_group"][supplier])
+        for col in FLOAT_COLUMNS:
+            if row[col] is not None:
+                row[col] = float(row[col])
+                if math.isnan(row[col]):
+                    row[col] = None
+        row["paper_rank"] = None
         rows.append(row)
-    table = pd.DataFrame(rows, columns=COLUMNS)
-    ok = (table["status"] == "evaluated") & table["a_w_seat_m_s2"].notna()
-    table["paper_rank"] = pd.NA
-    for case, grp in table[ok].groupby("case"):
-        order = grp.sort_values(["a_w_seat_m_s2", "supplier"]).index
-        table.loc[order, "paper_rank"] = range(1, len(order) + 1)
-    for col in ("paper_rank", "rank", "tie_group"):
-        table[col] = table[col].astype("Int64")
-    return table.sort_values(["case", "supplier"]).reset_index(drop=True)
+    # paper_rank: the rank in the load case on the paper's model, among the rows it evaluated
+    ranked = sorted((r for r in rows if r["status"] == "evaluated" and r["a_w_seat_m_s2"] is not None),
+                    key=lambda r: (r["case"], r["a_w_seat_m_s2"], r["supplier"]))
+    for i, r in enumerate(ranked):
+        r["paper_rank"] = 1 if i == 0 or ranked[i - 1]["case"] != r["case"] else ranked[i - 1]["paper_rank"] + 1
+    return sorted(rows, key=lambda r: (r["case"], r["supplier"]))
+
+
+def table_columns(rows: list[dict], columns: list[str] | None = None) -> dict:
+    """``{column: values}`` of :func:`comparison_rows`' rows (for :func:`forkride.pipeline.jsonio.write_csv`),
+    by default every column but the list columns: the comparison CSV."""
+    columns = columns or [c for c in COLUMNS if c not in LIST_COLUMNS]
+    return {c: [r[c] for r in rows] for c in columns}
 
 
 def ranked_scores(robust: dict) -> dict:
@@ -134,19 +145,23 @@ def _num(x) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
-def verdicts(table: pd.DataFrame, stats: dict, case_labels: dict, duplicate_of: dict | None = None) -> dict:
+def verdicts(table: list[dict], stats: dict, case_labels: dict, duplicate_of: dict | None = None) -> dict:
     """One paragraph per supplier: rank and tie group, seat a_w per load case with its interval, lift-off,
     the reference and the EU action value, on the ranking model. A supplier flagged as repeating an
-    earlier one (``duplicate_of``: same manufacturer, folder or exports) is said to be so."""
+    earlier one (``duplicate_of``: same manufacturer, folder or exports) is said to be so.
+    ``table``: the rows of :func:`comparison_rows`."""
     duplicate_of = duplicate_of or {}
-    ref = {r["case"]: r for r in table[table["supplier"] == REFERENCE].to_dict(orient="records")}
+    ref = {r["case"]: r for r in table if r["supplier"] == REFERENCE}
     order = stats["order"]
     groups = stats["tie_group"]
-    names = {r["supplier"]: r["manufacturer"] for r in table.to_dict(orient="records")}
+    names = {r["supplier"]: r["manufacturer"] for r in table}
     probs = stats.get("rank_probabilities", {})
+    by_supplier: dict[str, dict] = {}
+    for r in table:
+        by_supplier.setdefault(r["supplier"], {})[r["case"]] = r
     out = {}
-    for supplier, grp in table.groupby("supplier"):
-        rows = {r["case"]: r for r in grp.to_dict(orient="records")}
+    for supplier in sorted(by_supplier):
+        rows = by_supplier[supplier]
         name = next(iter(rows.values()))["manufacturer"]
         if supplier != REFERENCE and supplier not in order:
             reason = next((r["reason"] for r in rows.values() if r["reason"]), "not evaluated")

@@ -69,6 +69,36 @@ def test_decimate_keeps_extremes():
     assert np.array_equal(short[1], y[:10])
 
 
+def _decimate_by_loop(x, y, max_points):
+    """Per-bin minimum and maximum, bin by bin (the reference for the vectorised decimation)."""
+    edges = np.linspace(0, x.size, max_points // 2 + 1).astype(int)
+    xs, ys = [], []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        seg = y[lo:hi]
+        if hi <= lo or not np.isfinite(seg).any():
+            continue
+        for i in sorted((lo + int(np.nanargmin(seg)), lo + int(np.nanargmax(seg)))):
+            xs.append(x[i])
+            ys.append(y[i])
+    return np.asarray(xs), np.asarray(ys)
+
+
+@pytest.mark.parametrize("n, max_points", [(40_001, 800), (1_234, 800), (801, 800), (100_000, 1000)])
+def test_decimation_equals_the_bin_by_bin_minimum_and_maximum(n, max_points):
+    rng = np.random.default_rng(n)
+    x = np.arange(n) / 2000.0
+    y = rng.standard_normal(n)
+    y[rng.integers(0, n, n // 50)] = np.nan  # gaps, runs of equal values, a bin with no finite value
+    y[100:110] = 3.0
+    y[200:220] = np.nan
+    y[300] = np.inf
+    y[301:303] = -np.inf
+    xd, yd = style.decimate_minmax(x, y, max_points=max_points)
+    xr, yr = _decimate_by_loop(x, y, max_points)
+    np.testing.assert_array_equal(xd, xr)
+    np.testing.assert_array_equal(yd, yr)
+
+
 def test_bounce_overlay_with_and_without_drops(tmp_path):
     t = np.arange(0, 0.5, 1e-4)
     trace = pd.DataFrame({"t_s": t, "measured_m_s2": np.sin(200 * t), "simulated_m_s2": np.sin(200 * t)})

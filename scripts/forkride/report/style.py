@@ -102,20 +102,19 @@ def decimate_minmax(x, y, max_points: int = MAX_POINTS):
         return x, y
     n_bins = max_points // 2
     edges = np.linspace(0, n, n_bins + 1).astype(int)
-    xs, ys = [], []
-    for lo, hi in zip(edges[:-1], edges[1:]):
-        if hi <= lo:
-            continue
-        seg = y[lo:hi]
-        finite = np.isfinite(seg)
-        if not finite.any():
-            continue
-        i_min = lo + int(np.nanargmin(seg))
-        i_max = lo + int(np.nanargmax(seg))
-        for i in sorted((i_min, i_max)):
-            xs.append(x[i])
-            ys.append(y[i])
-    return np.asarray(xs), np.asarray(ys)
+    lo, hi = edges[:-1], edges[1:]
+    keep = hi > lo
+    lo, hi = lo[keep], hi[keep]
+    # the bins as rows of one padded index matrix (their lengths differ by at most one sample)
+    idx = lo[:, None] + np.arange(int((hi - lo).max()))[None, :]
+    inside = idx < hi[:, None]
+    seg = y[np.minimum(idx, n - 1)]
+    nan = np.isnan(seg) | ~inside
+    i_min = lo + np.argmin(np.where(nan, np.inf, seg), axis=1)  # first minimum, as numpy.nanargmin
+    i_max = lo + np.argmax(np.where(nan, -np.inf, seg), axis=1)
+    rows = (np.isfinite(seg) & inside).any(axis=1)  # a bin without a finite value is left out
+    pairs = np.sort(np.stack([i_min, i_max], axis=1)[rows], axis=1).ravel()
+    return x[pairs], y[pairs]
 
 
 def new_figure(width_in: float = FULL_WIDTH_IN, height_in: float = 2.6, nrows: int = 1,

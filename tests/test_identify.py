@@ -230,6 +230,25 @@ def test_combine_repeat_drops():
         identify.combine_drops([])
 
 
+def test_combined_tire_leaves_out_a_fit_its_own_drop_refused():
+    """A drop whose waveform fit failed its own check (here: no convergence, its k 10 % off) votes for
+    the flight-time method; the tire's waveform k and c are the mean of the other drops' fits only."""
+    m, k, c = 30.0, 1.570e6, 1661.0
+    results = [identify.identify_record(
+        bounce.synthesise(k, c, m, h, fs_hz=12800, noise_rms=2.0, highpass_hz=0.7, seed=s, source=f"d{s}"), m, h)
+        for s, h in [(1, 0.24), (2, 0.25), (3, 0.26)]]
+    bad = results[2]
+    bad["methods"]["waveform"].update(k=1.1 * bad["methods"]["waveform"]["k"], converged=False)
+    bad["recommended"] = {**bad["methods"]["impacts"], "method": "impacts", "reason": "waveform fit not trusted"}
+    rec = identify.combine_drops(results)["recommended"]
+    good = [r["methods"]["waveform"] for r in results[:2]]
+    assert rec["method"] == "waveform" and rec["count"] == 2 and "2 of 3" in rec["reason"]
+    assert rec["k"] == pytest.approx(np.mean([q["k"] for q in good]), rel=1e-12)
+    assert rec["c"] == pytest.approx(np.mean([q["c"] for q in good]), rel=1e-12)
+    assert rec["k_std"] == pytest.approx(np.std([q["k"] for q in good], ddof=1), rel=1e-9)
+    assert _rel(rec["k"], k) < K_TOL
+
+
 def test_validation_trace_figs_4_5(front):
     m, k, c, rec = front
     good = identify.validation_trace(rec, m, 0.25, k, c)

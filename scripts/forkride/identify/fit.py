@@ -191,7 +191,7 @@ def _recommend(methods, max_nrmse, max_ci_rel):
                               f"95 % CI +-{100 * ci_k:.2g} % (k), +-{100 * ci_c:.2g} % (c); it uses "
                               "the whole pulse shape, not only its edges"}
         why = f"waveform fit not trusted (NRMSE {wf['nrmse']:.3g}, CI +-{100 * ci_k:.2g} % k, " \
-              f"+-{100 * ci_c:.2g} % c)"
+              f"+-{100 * ci_c:.2g} % c{'' if wf['converged'] else ', did not converge'})"
     else:
         why = "waveform fit failed"
     if "k" in methods.get("impacts", {}):
@@ -222,7 +222,9 @@ def combine_drops(results: list[dict]) -> dict:
         ``contact_time_s_mean``; ``recommended``: k, c (means of
         the chosen method), k_std, c_std, count, ``k_spread_rel``/``c_spread_rel`` (std / mean),
         ``method`` and ``reason``. The method is the one recommended for most drops (ties go
-        to waveform, then impacts, then paper).
+        to waveform, then impacts, then paper); its k and c are the means over the drops that
+        recommend it, not over a drop whose own check refused that method's fit (a waveform fit
+        with too high an NRMSE, too wide a CI or no convergence).
     """
     if not results:
         raise ValueError("The parameter 'results' must hold at least one drop.")
@@ -241,12 +243,18 @@ def combine_drops(results: list[dict]) -> dict:
     method = max(METHODS, key=lambda m: (votes.count(m), -METHODS.index(m)))
     if method not in per:  # pragma: no cover - a recommended method always has values
         method = next(m for m in METHODS if m in per)
-    s = per[method]
-    rec = {"k": s["k_mean"], "c": s["c_mean"], "k_std": s["k_std"], "c_std": s["c_std"],
-           "count": s["count"], "method": method,
-           "k_spread_rel": s["k_std"] / s["k_mean"], "c_spread_rel": s["c_std"] / s["c_mean"],
+    trusted = [r["methods"][method] for r, v in zip(results, votes) if v == method]
+    if not trusted:  # pragma: no cover - the method with the most votes has at least one
+        trusted = [r["methods"][method] for r in results if "k" in r["methods"].get(method, {})]
+    ks = np.array([q["k"] for q in trusted])
+    cs = np.array([q["c"] for q in trusted])
+    k_std = float(ks.std(ddof=1)) if len(ks) > 1 else 0.0
+    c_std = float(cs.std(ddof=1)) if len(cs) > 1 else 0.0
+    rec = {"k": float(ks.mean()), "c": float(cs.mean()), "k_std": k_std, "c_std": c_std,
+           "count": len(trusted), "method": method,
+           "k_spread_rel": k_std / float(ks.mean()), "c_spread_rel": c_std / float(cs.mean()),
            "reason": f"{votes.count(method)} of {len(results)} drops recommend {method}; "
-                     f"mean of its {s['count']} fits"}
+                     f"mean of {'its fit' if len(trusted) == 1 else f'their {len(trusted)} fits'}"}
     return {"n_drops": len(results), "sources": [r.get("source", "") for r in results],
             "methods": per, "recommended": rec}
 

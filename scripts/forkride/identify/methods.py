@@ -271,11 +271,15 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None)
     # Levenberg-Marquardt (MINPACK, QR-based): for a tall Jacobian of ~1e4 x 14 it is much
     # cheaper per iteration than the SVD of the trust-region solver
     from scipy.optimize import least_squares
-    sol = least_squares(resid, x0, method="lm", x_scale="jac", diff_step=1e-4, xtol=1e-10, ftol=1e-12,
+    sol = least_squares(resid, x0, method="lm", x_scale="jac", diff_step=1e-4, xtol=1e-8, ftol=1e-12,
                         max_nfev=60 * len(x0))
     # diff_step 1e-4 rather than ~1e-8: the sampled model is only piecewise smooth in the
     # touchdown times (a kink wherever an edge crosses a sample boundary), and tiny steps let
-    # the finite-difference Jacobian stall the solver short of the minimum
+    # the finite-difference Jacobian stall the solver short of the minimum. xtol 1e-8 (relative
+    # change of the scaled parameters, about 1e-7 of k and c, far inside their CIs): at a minimum
+    # on such a kink the steps shrink without the cost settling, and a tighter xtol made the
+    # solver creep there to its evaluation limit (hundreds of evaluations for changes of a few
+    # thousandths of the CI).
     parts = model(sol.x)
     r = np.concatenate([q for q, _ in parts])
     y_fit = np.concatenate([win[1] for win in wins])

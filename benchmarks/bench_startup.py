@@ -218,6 +218,17 @@ def main() -> None:
                 ranking = sum(j["cpu_s"] for j in r["jobs"] if j["kind"] in RANKING)
                 print(f"  {label}: {len(r['jobs'])} jobs, CPU {r['cpu_s']:.1f} s ({r['cpu_s'] - ranking:.1f} s without "
                       f"the ranking jobs), wall {r['wall_s']:.1f} s; no-op dry-run CPU {dry_run(tree, work, 3):.2f} s")
+            sums = {label: {} for label in gen}
+            for label, r in gen.items():
+                for j in r["jobs"]:
+                    n, cpu = sums[label].get(j["kind"], (0, 0.0))
+                    sums[label][j["kind"]] = (n + 1, cpu + j["cpu_s"])
+                sums[label]["snakemake"] = (1, r["cpu_s"] - sum(j["cpu_s"] for j in r["jobs"]))
+            print(f"  {'CPU s by kind':16s}" + "".join(f" | {label:>22s}" for label in gen))
+            for kind in KINDS + ["snakemake"]:
+                cells = [sums[label].get(kind) for label in gen]
+                print(f"  {kind:16s}" + "".join(f" | {c[0]:4d} jobs {c[1]:9.1f} s" if c else f" | {'-':>22s}"
+                                                for c in cells))
             if len(gen) == 2:
                 a, b = gen["this tree"], gen["baseline"]
                 a_nr = a["cpu_s"] - sum(j["cpu_s"] for j in a["jobs"] if j["kind"] in RANKING)

@@ -15,6 +15,6 @@ printshellcmds: false
 # Snakemake re-runs its job selection one timespan after every selection round, and each round that
 # finds jobs waiting starts a further timer, so the rounds per second grow with the jobs finished
 # (about 45,000 rounds, 230 s of Snakemake's CPU, on 50 suppliers at the default 100/1s). A 5 s
-# timespan makes those rounds 5 x rarer; jobs still start as soon as one finishes, and a run ends at
-# most 5 s after its last job.
+# timespan: about 16,000 rounds, 141 s. Jobs still start as soon as one finishes; a run ends at most
+# 5 s after its last job.
 max-jobs-per-timespan: 500/5s

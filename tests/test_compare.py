@@ -69,7 +69,7 @@ def _robust(study):
 
 
 def test_rank_and_tie_group_come_from_the_ranking_model_paper_rank_from_the_paper_model(study):
-    from forkride.compare.robust import rank_statistics
+    from forkride.compare.ranking import rank_statistics
 
     robust = _robust(study)
     stats = rank_statistics(compare.ranked_scores(robust), 0.8)
@@ -96,7 +96,7 @@ def test_comparison_csv_is_the_text_pandas_writes_for_the_table(study, tmp_path)
     """The comparison CSV is written without pandas: the same text as ``DataFrame.to_csv`` of the rows
     (floats at 10 significant digits, whole-number ranks, empty cells, quoted text)."""
     pd = pytest.importorskip("pandas")
-    from forkride.compare.robust import rank_statistics
+    from forkride.compare.ranking import rank_statistics
     from forkride.pipeline.jsonio import SIGNIFICANT_DIGITS, write_csv
 
     manifests, fits, rides = study
@@ -123,7 +123,7 @@ import sys
 sys.path.insert(0, {str(Path(__file__).parent)!r})
 from test_compare import make_study, _robust
 from forkride import compare
-from forkride.compare.robust import rank_statistics
+from forkride.compare.ranking import rank_statistics
 from forkride.pipeline.jsonio import write_csv, write_json
 study = make_study()
 robust = _robust(study)
@@ -137,7 +137,7 @@ write_json({str(tmp_path / "c.json")!r}, {{"rows": table, "verdicts": compare.ve
 
 
 def test_verdicts_name_rank_ties_reference_and_untested_position(study):
-    from forkride.compare.robust import rank_statistics
+    from forkride.compare.ranking import rank_statistics
 
     robust = _robust(study)
     robust["bb"]["score"]["draws_m_s2"] = [x - 0.4 for x in robust["bb"]["score"]["draws_m_s2"]]  # now ~1.0

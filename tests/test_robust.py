@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from forkride.compare import robust, uncertainty
+from forkride.compare import ranking, robust, uncertainty
 from forkride.evaluate import iso2631
 from forkride.evaluate.batch import apply_weighting_batch, windowed_metrics
 from forkride.ride import road, track
@@ -148,7 +148,7 @@ def test_rank_probabilities_and_the_tie_rule():
         "c": 1.52 + 0.10 * rng.standard_normal(D),
         "d": 3.0 + 0.10 * rng.standard_normal(D),   # clearly worst
     }
-    st = robust.rank_statistics(scores, 0.8)
+    st = ranking.rank_statistics(scores, 0.8)
     assert st["order"] == ["a", "b", "c", "d"]
     assert st["tie_group"] == {"a": 1, "b": 2, "c": 2, "d": 3}
     for s, p in st["rank_probabilities"].items():
@@ -159,7 +159,7 @@ def test_rank_probabilities_and_the_tie_rule():
     assert st["p_better_than_next"]["b"] == pytest.approx(expect, abs=0.02)
     assert st["p_better_than_next"]["d"] is None
     # a stricter threshold cannot split a group; a looser one (0.51) separates b and c? no: P ~ 0.56
-    assert robust.rank_statistics(scores, 0.55)["tie_group"]["c"] == 3
+    assert ranking.rank_statistics(scores, 0.55)["tie_group"]["c"] == 3
 
 
 def test_supplier_streams_are_independent_of_the_other_suppliers():

@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from forkride import compare
-from forkride.compare.robust import rank_statistics
+from forkride.compare.ranking import rank_statistics
 from forkride.pipeline.jsonio import read_json, write_csv, write_json
 from forkride.pipeline.stages import configure_logging
 

@@ -5,10 +5,8 @@ from log-normal distributions about the identified values with the relative stan
 :mod:`forkride.compare.uncertainty`, runs every draw at every speed over the finite test track in every
 load case with the unilateral-contact half-car (:mod:`forkride.ride.track_ride`), and evaluates ISO 2631-1
 a_w at the seat over each run's window. A draw's score is the median of its seat a_w over the speeds and
-load cases. Across suppliers, :func:`rank_statistics` gives P(rank r) from the draws and the tie groups.
-
-Tie rule: suppliers are ordered by their median score; a supplier joins the group of the one ranked just
-above it unless that one has the lower score in at least ``tie_probability`` of the paired draws.
+load cases. Across suppliers, :func:`forkride.compare.ranking.rank_statistics` gives P(rank r) from the
+draws and the tie groups.
 """
 
 from __future__ import annotations
@@ -180,50 +178,6 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
         "score": {"draws_m_s2": [float(x) for x in score], "median_m_s2": float(np.median(score)),
                   "p05_m_s2": float(np.percentile(score, 5)), "p95_m_s2": float(np.percentile(score, 95))},
     }
-
-
-def rank_statistics(scores: dict, tie_probability: float) -> dict:
-    """P(rank r) and tie groups from paired Monte Carlo draws of each supplier's score.
-
-    Parameters
-    ----------
-    scores : dict
-        supplier -> per-draw scores (lower is better), all of the same length D.
-    tie_probability : float
-        Probability (over the draws) with which the supplier ranked just above must be better for the
-        next one to start a new group.
-
-    Returns
-    -------
-    dict
-        ``order`` (suppliers by median score, ties broken by id), ``rank_probabilities`` (supplier ->
-        list, entry r-1 is P(rank r)), ``tie_group`` (supplier -> group number, groups numbered in rank
-        order from 1), ``p_better_than_next`` (supplier -> P(it beats the next in order), last: None).
-    """
-    if not 0.5 < tie_probability < 1:
-        raise ValueError(f"The parameter 'tie_probability' must lie in (0.5, 1), got {tie_probability!r}.")
-    ids = sorted(scores)
-    if not ids:
-        return {"order": [], "rank_probabilities": {}, "tie_group": {}, "p_better_than_next": {}}
-    S = np.array([np.asarray(scores[s], dtype=float) for s in ids])  # (N, D)
-    N, D = S.shape
-    med = np.median(S, axis=1)
-    order = [ids[i] for i in sorted(range(N), key=lambda i: (round(float(med[i]), 12), ids[i]))]
-    # rank of each supplier in each draw; equal scores share the better rank by id order (stable sort)
-    ranks = np.empty_like(S, dtype=int)
-    ranks[np.argsort(S, axis=0, kind="stable"), np.arange(D)] = np.arange(N)[:, None]
-    probs = {ids[i]: [float(np.mean(ranks[i] == r)) for r in range(N)] for i in range(N)}
-    group, p_next, g = {}, {}, 1
-    for j, s in enumerate(order):
-        if j > 0:
-            prev = order[j - 1]
-            p = float(np.mean(S[ids.index(prev)] < S[ids.index(s)]))
-            p_next[prev] = p
-            if p >= tie_probability:
-                g += 1
-        group[s] = g
-    p_next[order[-1]] = None
-    return {"order": order, "rank_probabilities": probs, "tie_group": group, "p_better_than_next": p_next}
 
 
 def robust_kc_map(front: dict, rear: dict, *, vehicle, ranking, k_range, c_range, points: int,

@@ -50,7 +50,7 @@ def comparison_rows(manifests: dict, fits: dict, rides: dict, reference_name: st
     The paper's periodic model gives the per-case metrics (``a_w_seat_m_s2`` ...) and ``paper_rank``
     (rank in the load case on that model); the ranking model gives ``a_w_seat_median/p05/p95_m_s2``
     (of the per-draw median over speeds), ``speeds_m_per_s``, ``lift_off_fraction`` and the supplier's
-    ``rank`` and ``tie_group`` (from ``stats``, :func:`forkride.compare.robust.rank_statistics`).
+    ``rank`` and ``tie_group`` (from ``stats``, :func:`forkride.compare.ranking.rank_statistics`).
 
     Parameters
     ----------

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import math
 
-from forkride.identify.plausibility import method_disagreement
 
 #: Flags of the signal itself (clipping, interference, dropouts, methods disagreeing): they bias k and
 #: c, so a strict run fails on them.
@@ -45,6 +44,8 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
         ``{"code", "message"}``; flags of one drop's signal (:mod:`forkride.identify.plausibility`)
         add ``item``, the drop's path.
     """
+    from forkride.identify.plausibility import method_disagreement  # the fit job's; not the comparison's
+
     from forkride.study import Protocol
 
     protocol = Protocol.coerce(protocol)

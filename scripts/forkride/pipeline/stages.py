@@ -215,12 +215,12 @@ def rank_fit_folder(fits_dir, *, vehicle, ranking, k_scale: float = 1.0, rigid: 
     """The ranking of every supplier whose fits are in ``fits_dir`` (``results/fits``), the reference
     excluded, with every identified tire stiffness scaled by ``k_scale`` (stability checks).
 
-    Returns :func:`forkride.compare.robust.rank_statistics` of their Monte Carlo scores.
+    Returns :func:`forkride.compare.ranking.rank_statistics` of their Monte Carlo scores.
     """
     import json
     from pathlib import Path
 
-    from forkride.compare.robust import rank_statistics
+    from forkride.compare.ranking import rank_statistics
     from forkride.contracts import POSITIONS, REFERENCE
     from forkride.study import Ranking, Vehicle
 

@@ -3,7 +3,8 @@
 - :mod:`forkride.compare.table`       the comparison table, ranking, verdicts, quality items
 - :mod:`forkride.compare.parametric`  stiffness and damping sweeps, k x c comfort maps (paper model)
 - :mod:`forkride.compare.uncertainty` each tire's standard uncertainty of k and c
-- :mod:`forkride.compare.robust`      the Monte Carlo over the test track, P(rank), tie groups
+- :mod:`forkride.compare.robust`      the Monte Carlo over the test track
+- :mod:`forkride.compare.ranking`     P(rank) and tie groups from the Monte Carlo scores
 """
 
 __all__ = ["COLUMNS", "FLOAT_COLUMNS", "INT_COLUMNS", "LIST_COLUMNS", "REFERENCE", "TEXT_COLUMNS",

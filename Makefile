@@ -2,7 +2,7 @@
 # fonts; see README). Each installs what it needs into .venv, one line per step; pip's output goes
 # to .venv/install.log.
 #   make report      run the pipeline on raw_data/ -> reports/forkride-report.pdf (installs only what that needs)
-#   make test        the whole test suite, about 7 minutes on 2 cores (the workflow end to end included)
+#   make test        the whole test suite, 7-15 minutes on 2 cores (the workflow end to end included)
 #   make test-fast   the tests that do not run the workflow, under 2 minutes
 PYTHON ?= python3
 VENV ?= .venv
@@ -37,11 +37,11 @@ $(VENV)/bin/python:
 	@$(PYTHON) -m venv $(VENV)
 
 report: $(VENV)/.installed-workflow
-	@echo "forkride: running the workflow on raw_data/ with $(CORES) cores (about 2 minutes for the demo data)"
+	@echo "forkride: running the workflow on raw_data/ with $(CORES) cores (2-4 minutes for the demo data)"
 	@$(BIN)/snakemake --cores $(CORES)
 
 test: install
-	@echo "forkride: the whole test suite: about 7 minutes on 2 cores (make test-fast: under 2 minutes)"
+	@echo "forkride: the whole test suite: 7-15 minutes on 2 cores (make test-fast: under 2 minutes)"
 	$(BIN)/python -m pytest
 
 test-fast: install

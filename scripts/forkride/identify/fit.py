@@ -206,6 +206,16 @@ def _recommend(methods, max_nrmse, max_ci_rel):
     return None
 
 
+def _k_c_stats(fits: list[dict]) -> dict:
+    """Mean and sample std (ddof=1; 0 for one fit) of the fits' k and c, and their count."""
+    out = {"count": len(fits)}
+    for p in ("k", "c"):
+        v = np.array([q[p] for q in fits], dtype=float)
+        out[f"{p}_mean"] = float(v.mean())
+        out[f"{p}_std"] = float(v.std(ddof=1)) if len(v) > 1 else 0.0
+    return out
+
+
 def combine_drops(results: list[dict]) -> dict:
     """Combine repeat drops of one tire.
 
@@ -231,14 +241,9 @@ def combine_drops(results: list[dict]) -> dict:
     per = {}
     for m in METHODS:
         ok = [r["methods"][m] for r in results if "k" in r["methods"].get(m, {})]
-        ks = np.array([q["k"] for q in ok])
-        cs = np.array([q["c"] for q in ok])
-        if len(ks):
-            per[m] = {"k_mean": float(ks.mean()), "c_mean": float(cs.mean()), "count": int(len(ks)),
-                      "eps_mean": float(np.nanmean([q["eps"] for q in ok])),
-                      "contact_time_s_mean": float(np.nanmean([q["contact_time_s"] for q in ok])),
-                      "k_std": float(ks.std(ddof=1)) if len(ks) > 1 else 0.0,
-                      "c_std": float(cs.std(ddof=1)) if len(cs) > 1 else 0.0}
+        if ok:
+            per[m] = {**_k_c_stats(ok), "eps_mean": float(np.nanmean([q["eps"] for q in ok])),
+                      "contact_time_s_mean": float(np.nanmean([q["contact_time_s"] for q in ok]))}
     votes = [r["recommended"]["method"] for r in results]
     method = max(METHODS, key=lambda m: (votes.count(m), -METHODS.index(m)))
     if method not in per:  # pragma: no cover - a recommended method always has values
@@ -246,13 +251,10 @@ def combine_drops(results: list[dict]) -> dict:
     trusted = [r["methods"][method] for r, v in zip(results, votes) if v == method]
     if not trusted:  # pragma: no cover - the method with the most votes has at least one
         trusted = [r["methods"][method] for r in results if "k" in r["methods"].get(method, {})]
-    ks = np.array([q["k"] for q in trusted])
-    cs = np.array([q["c"] for q in trusted])
-    k_std = float(ks.std(ddof=1)) if len(ks) > 1 else 0.0
-    c_std = float(cs.std(ddof=1)) if len(cs) > 1 else 0.0
-    rec = {"k": float(ks.mean()), "c": float(cs.mean()), "k_std": k_std, "c_std": c_std,
-           "count": len(trusted), "method": method,
-           "k_spread_rel": k_std / float(ks.mean()), "c_spread_rel": c_std / float(cs.mean()),
+    s = _k_c_stats(trusted)
+    rec = {"k": s["k_mean"], "c": s["c_mean"], "k_std": s["k_std"], "c_std": s["c_std"],
+           "count": s["count"], "method": method,
+           "k_spread_rel": s["k_std"] / s["k_mean"], "c_spread_rel": s["c_std"] / s["c_mean"],
            "reason": f"{votes.count(method)} of {len(results)} drops recommend {method}; "
                      f"mean of {'its fit' if len(trusted) == 1 else f'their {len(trusted)} fits'}"}
     return {"n_drops": len(results), "sources": [r.get("source", "") for r in results],

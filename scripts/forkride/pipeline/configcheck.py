@@ -11,9 +11,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import jsonschema
 import yaml
 
+from forkride.pipeline.safe_yaml import schema_validator
 from forkride.textsafe import console_safe
 
 __all__ = ["config_problem", "type_overrides"]
@@ -47,8 +47,7 @@ def type_overrides(config: dict, overrides: dict, _depth: int = 0) -> None:
 
 def config_problem(config: dict, schema_path: str | Path) -> str | None:
     """The first error of ``config`` against the config schema, naming the key by its full path."""
-    schema = yaml.safe_load(Path(schema_path).read_text(encoding="utf-8"))
-    errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(config),
+    errors = sorted(schema_validator(schema_path).iter_errors(config),
                     key=lambda e: (len(e.absolute_path), list(map(str, e.absolute_path))))
     if not errors:
         return None

@@ -9,7 +9,6 @@ rejects that file only; a problem with the manifest rejects the supplier. Both a
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import math
 import os
@@ -20,7 +19,7 @@ from pathlib import Path, PurePosixPath
 import yaml
 
 from forkride.errors import InputError
-from forkride.pipeline.safe_yaml import MAX_YAML_DEPTH, UniqueKeyLoader, flow_depth
+from forkride.pipeline.safe_yaml import MAX_YAML_DEPTH, UniqueKeyLoader, flow_depth, schema_validator
 from forkride.textsafe import console_safe, normalise_name, text_flags, visible
 
 #: Supplier ids become folder and file names: lower-case letters, digits, ``_`` and ``-`` (the
@@ -266,16 +265,6 @@ def _text_flags(data: dict) -> tuple:
     return tuple(flags)
 
 
-@functools.lru_cache(maxsize=4)
-def _validator(schema_path: str, mtime_ns: int, size: int):
-    """The manifest schema's validator, parsed once per schema file version: the Snakefile loads every
-    supplier's manifest when it builds the jobs, and parsing the YAML schema each time cost more than
-    the manifests themselves."""
-    import jsonschema  # only the manifest job and the Snakefile validate
-
-    return jsonschema.Draft202012Validator(yaml.safe_load(Path(schema_path).read_text(encoding="utf-8")))
-
-
 def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file_bytes: int = 64 * 2**20) -> Manifest:
     """Load and validate ``<supplier_dir>/supplier.yaml``.
 
@@ -329,10 +318,8 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
     if not isinstance(data, dict):
         raise InputError(source, "supplier.yaml", "expected a mapping of manifest fields")
     _check_numbers(source, data, [])
-    schema_path = Path(schema_path)
-    stat = schema_path.stat()
-    validator = _validator(str(schema_path), stat.st_mtime_ns, stat.st_size)
-    errors = sorted(validator.iter_errors(data), key=lambda e: (list(map(str, e.absolute_path)), e.message))
+    errors = sorted(schema_validator(schema_path).iter_errors(data),
+                    key=lambda e: (list(map(str, e.absolute_path)), e.message))
     if errors:
         err = errors[0]
         message = console_safe(err.message)

@@ -7,6 +7,9 @@ YAML nested deeper than :data:`MAX_YAML_DEPTH` or larger than :data:`MAX_YAML_NO
 
 from __future__ import annotations
 
+import functools
+from pathlib import Path
+
 import numpy as np
 import yaml
 
@@ -70,3 +73,18 @@ def _construct_mapping(loader, node, deep=False):
 
 
 UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+
+
+def schema_validator(schema_path: str | Path):
+    """A JSON-schema validator (Draft 2020-12) of the YAML schema at ``schema_path``, parsed once per
+    version of the file: the Snakefile loads every supplier's manifest when it builds the jobs, and
+    parsing the schema each time cost more than the manifests themselves."""
+    stat = Path(schema_path).stat()
+    return _validator(str(schema_path), stat.st_mtime_ns, stat.st_size)
+
+
+@functools.lru_cache(maxsize=8)
+def _validator(schema_path: str, mtime_ns: int, size: int):
+    import jsonschema  # only the manifest job and the Snakefile validate
+
+    return jsonschema.Draft202012Validator(yaml.safe_load(Path(schema_path).read_text(encoding="utf-8")))

@@ -34,16 +34,10 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from forkride.compare.ranking import rank_statistics
+from forkride.compare.ranking import rank_statistics, tie_groups
 from forkride.compare.table import ranked_scores
 
 REPO = Path(__file__).resolve().parents[1]
-
-
-def tie_groups(stats: dict) -> list[list[str]]:
-    """The tie groups of :func:`rank_statistics` as sorted lists, best group first."""
-    g = stats["tie_group"]
-    return [sorted(s for s in g if g[s] == k) for k in sorted(set(g.values()))]
 
 
 def subsample(scores: dict, draws: int, repeats: int, tie_probability: float, rng) -> dict:
@@ -60,8 +54,7 @@ def subsample(scores: dict, draws: int, repeats: int, tie_probability: float, rn
         # P(s beats the supplier after it in the full order), on the subsample's draws
         for a, b in zip(full["order"], full["order"][1:]):
             p_next[a].append(float(np.mean(sub[a] < sub[b])))
-    return {"same": same / repeats, "p_std": max(float(np.std(v)) for v in p_next.values()) if p_next else 0.0,
-            "groups": ref, "p_next": full["p_better_than_next"]}
+    return {"same": same / repeats, "p_std": max(float(np.std(v)) for v in p_next.values()) if p_next else 0.0}
 
 
 def main() -> None:
@@ -79,9 +72,9 @@ def main() -> None:
           f"tie probability {tp}, speeds {len(ranking['speeds_m_per_s'])}")
     results = Path(a.results)
     if a.fresh:
-        for k in range(a.seeds):
-            from forkride.pipeline.stages import rank_fit_folder
+        from forkride.pipeline.stages import rank_fit_folder
 
+        for k in range(a.seeds):
             rk = {**ranking, "draws": a.fresh, "seed": int(ranking["seed"]) + 1 + k}
             t0 = time.process_time()
             st = rank_fit_folder(results / "fits", vehicle=cfg["vehicle"], ranking=rk,

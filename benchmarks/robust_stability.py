@@ -18,6 +18,7 @@ from pathlib import Path
 
 import yaml
 
+from forkride.compare.ranking import tie_groups
 from forkride.pipeline.stages import rank_fit_folder
 
 REPO = Path(__file__).resolve().parents[1]
@@ -50,7 +51,7 @@ def main() -> None:
     for name, c, ks in variants:
         t0 = time.process_time()
         st = run(Path(a.results) / "fits", c, ks)
-        groups = [sorted(s for s in st["order"] if st["tie_group"][s] == g) for g in sorted(set(st["tie_group"].values()))]
+        groups = tie_groups(st)
         results[name] = groups
         p1 = {s: round(st["rank_probabilities"][s][0], 2) for s in st["order"]}
         print(f"{name:22s} groups {groups}  P(rank 1) {p1}  ({time.process_time() - t0:.0f} s CPU)")

@@ -151,6 +151,7 @@ def test_rank_probabilities_and_the_tie_rule():
     st = ranking.rank_statistics(scores, 0.8)
     assert st["order"] == ["a", "b", "c", "d"]
     assert st["tie_group"] == {"a": 1, "b": 2, "c": 2, "d": 3}
+    assert ranking.tie_groups(st) == [["a"], ["b", "c"], ["d"]]
     for s, p in st["rank_probabilities"].items():
         assert sum(p) == pytest.approx(1.0)
     assert st["rank_probabilities"]["a"][0] == 1.0
@@ -212,7 +213,6 @@ def test_tie_groups_survive_a_5_percent_change_of_every_tire_stiffness(demo_run)
     groups = {}
     for scale in (1.0, 0.95, 1.05):
         st = rank_fit_folder(demo_run / "results" / "fits", vehicle=CFG["vehicle"], ranking=rk, k_scale=scale)
-        groups[scale] = [sorted(s for s in st["order"] if st["tie_group"][s] == g)
-                         for g in sorted(set(st["tie_group"].values()))]
+        groups[scale] = ranking.tie_groups(st)
     assert len(groups[1.0]) >= 2  # the ranking separates something
     assert groups[0.95] == groups[1.0] == groups[1.05], groups

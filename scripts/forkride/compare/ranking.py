@@ -53,3 +53,10 @@ def rank_statistics(scores: dict, tie_probability: float) -> dict:
         group[s] = g
     p_next[order[-1]] = None
     return {"order": order, "rank_probabilities": probs, "tie_group": group, "p_better_than_next": p_next}
+
+
+def tie_groups(stats: dict) -> list[list[str]]:
+    """The tie groups of :func:`rank_statistics` as lists of suppliers (sorted), best group first: a group
+    is a set, the order inside it is what the ranking cannot tell."""
+    g = stats["tie_group"]
+    return [sorted(s for s in g if g[s] == k) for k in sorted(set(g.values()))]

@@ -1,0 +1,128 @@
+"""The tire's contact law: a force that can only push, progressive in deflection.
+
+One family holds the linear tire of the paper and the progressive tires of real rubber::
+
+    F(d, d') = max(0, K d^n + C d^p d')     for d > 0,   F = 0 otherwise
+
+with ``d`` the tire's compression (m, positive when loaded), ``d'`` its rate (m/s, positive closing),
+``K`` in N/m^n and ``C`` in N s/m^(1+p).
+
+- ``n = 1, p = 0``: the Kelvin-Voigt tire ``k d + c d'`` (paper Eq. 2), here unable to pull: the force
+  jumps to ``c d'`` at touchdown and the tire leaves the floor where the force returns to zero, before
+  the wheel is back at touch height.
+- ``p = n``: Hunt & Crossley's law ``K d^n (1 + 1.5 alpha d')`` with ``C = 1.5 alpha K``: no jump at
+  touchdown, no tension at release, a restitution that falls with impact speed.
+- ``n = 1.5``: Hertz's elastic contact.
+
+Operating point under a static load ``W`` (the tire carrying its share of the truck and its own wheel):
+the static deflection ``d_s = (W / K)^(1/n)``, the tangent stiffness ``dF/dd = n K d_s^(n-1) = n W / d_s``
+and the tangent damping ``dF/dd' = C d_s^p``. A linear fit of a drop is a secant over the drop's own
+range of deflection; the tangent at the truck's load is what the body rides on.
+
+References
+----------
+.. [1] K. H. Hunt, F. R. E. Crossley, "Coefficient of restitution interpreted as damping in
+   vibroimpact", J. Appl. Mech. 42 (1975) 440-445.
+.. [2] K. L. Johnson, Contact Mechanics, Cambridge University Press (1985), section 11.4: the Hertzian
+   impact ``F = K d^1.5`` without gravity lasts ``t_c = 2.9432 d_max / v``, with
+   ``d_max = (5 m v^2 / 4 K)^(2/5)``: ``t_c = 3.2181 (m^2 / (K^2 v))^(1/5)``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["TireLaw", "linear"]
+
+#: The Kelvin-Voigt exponents.
+LINEAR_N, LINEAR_P = 1.0, 0.0
+
+
+@dataclass(frozen=True)
+class TireLaw:
+    """``F = max(0, K d^n + C d^p d')`` for ``d > 0``: a tire that can only push.
+
+    Attributes
+    ----------
+    K : float
+        Stiffness coefficient, N/m^n (> 0).
+    n : float
+        Stiffness exponent (1: linear, 1.5: Hertz); 0.5 <= n <= 3.
+    C : float
+        Damping coefficient, N s/m^(1+p) (>= 0).
+    p : float
+        Damping exponent (0: viscous dashpot, n: Hunt-Crossley); 0 <= p <= 3.
+    """
+
+    K: float
+    n: float = LINEAR_N
+    C: float = 0.0
+    p: float = LINEAR_P
+
+    def __post_init__(self):
+        for name in ("K", "n", "C", "p"):
+            v = getattr(self, name)
+            if not isinstance(v, (int, float, np.floating, np.integer)) or not math.isfinite(v):
+                raise ValueError(f"The parameter '{name}' must be a finite number, got {v!r}.")
+        if not self.K > 0:
+            raise ValueError(f"The parameter 'K' must be > 0, got {self.K!r}.")
+        if not self.C >= 0:
+            raise ValueError(f"The parameter 'C' cannot be negative, got {self.C!r}.")
+        if not 0.5 <= self.n <= 3.0:
+            raise ValueError(f"The parameter 'n' must lie in [0.5, 3], got {self.n!r}.")
+        if not 0.0 <= self.p <= 3.0:
+            raise ValueError(f"The parameter 'p' must lie in [0, 3], got {self.p!r}.")
+
+    @property
+    def is_linear(self) -> bool:
+        """True for the Kelvin-Voigt exponents (``n = 1``, ``p = 0``)."""
+        return self.n == LINEAR_N and self.p == LINEAR_P
+
+    @property
+    def form(self) -> str:
+        """``kelvin_voigt``, ``hunt_crossley`` (``p = n``) or ``power`` (any other exponents)."""
+        if self.is_linear:
+            return "kelvin_voigt"
+        return "hunt_crossley" if self.p == self.n else "power"
+
+    def force(self, d, d_dot):
+        """Contact force, N: ``max(0, K d^n + C d^p d')`` where ``d > 0``, else 0 (broadcasts)."""
+        d = np.asarray(d, dtype=float)
+        dp = np.clip(d, 0.0, None)
+        f = self.K * dp**self.n + self.C * dp**self.p * np.asarray(d_dot, dtype=float)
+        return np.where(d > 0.0, np.clip(f, 0.0, None), 0.0)
+
+    def static_deflection_m(self, load_n):
+        """Deflection under a static load ``W`` (N): ``(W / K)^(1/n)``."""
+        w = np.asarray(load_n, dtype=float)
+        if np.any(w < 0):
+            raise ValueError("The parameter 'load_n' cannot be negative.")
+        return (w / self.K) ** (1.0 / self.n)
+
+    def tangent_stiffness_n_per_m(self, load_n):
+        """``dF/dd`` at the static point: ``n K d_s^(n-1)`` (``n W / d_s``), N/m."""
+        d = self.static_deflection_m(load_n)
+        return self.n * self.K * d ** (self.n - 1.0)
+
+    def tangent_damping_n_s_per_m(self, load_n):
+        """``dF/dd'`` at the static point: ``C d_s^p``, N s/m."""
+        return self.C * self.static_deflection_m(load_n) ** self.p
+
+    def secant_stiffness_n_per_m(self, d_m):
+        """``F / d`` of the spring part at deflection ``d``: ``K d^(n-1)``, N/m."""
+        return self.K * np.asarray(d_m, dtype=float) ** (self.n - 1.0)
+
+    def as_dict(self) -> dict:
+        return {"K": float(self.K), "n": float(self.n), "C": float(self.C), "p": float(self.p)}
+
+    def units(self) -> dict:
+        """Units of the parameters, as text."""
+        return {"K": f"N/m^{self.n:.4g}", "n": "1", "C": f"N s/m^{1 + self.p:.4g}", "p": "1"}
+
+
+def linear(k_n_per_m: float, c_n_s_per_m: float) -> TireLaw:
+    """The Kelvin-Voigt tire ``k d + c d'`` (that can only push) as a :class:`TireLaw`."""
+    return TireLaw(K=float(k_n_per_m), n=LINEAR_N, C=float(c_n_s_per_m), p=LINEAR_P)

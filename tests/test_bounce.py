@@ -13,25 +13,35 @@ REAR = (30.0, 1.570e6, 1661.0)
 V_025 = np.sqrt(2 * G * 0.25)
 
 
-def _ode_contact(m, k, c, v0):
-    """Contact of Eq. 2 integrated numerically until x returns to 0 (independent of Eq. 3)."""
+def _ode_contact(m, k, c, v0, rule):
+    """Contact of Eq. 2 integrated numerically (independent of Eq. 3) until x returns to 0 (the
+    paper's rule) or the tire force ``-(k x + c x')`` falls to zero (a tire that can only push)."""
 
     def rhs(t, y):
         return [y[1], -(c * y[1] + k * y[0]) / m - G]
 
     def back(t, y):
-        return y[0]
+        return y[0] if rule == "paper" else k * y[0] + c * y[1]
 
     back.terminal, back.direction = True, 1
-    sol = solve_ivp(rhs, (0, 1.0), [0.0, -v0], events=back, rtol=1e-11, atol=1e-14, first_step=1e-7)
-    return sol.t_events[0][0], sol.y_events[0][0][1]
+    sol = solve_ivp(rhs, (1e-9, 1.0), [-v0 * 1e-9, -v0], events=back, rtol=1e-11, atol=1e-14,
+                    first_step=1e-7)
+    return sol.t_events[0][0], sol.y_events[0][0]
 
 
+@pytest.mark.parametrize("rule", ["push", "paper"])
 @pytest.mark.parametrize("m,k,c", [FRONT, REAR, (30.0, 3e6, 900.0), (58.1, 1e6, 3500.0)])
-def test_contact_time_and_restitution_match_ode(m, k, c):
-    t_ode, v1_ode = _ode_contact(m, k, c, V_025)
-    assert bounce.contact_time(V_025, k, c, m) == pytest.approx(t_ode, rel=1e-7)
-    assert bounce.restitution(V_025, k, c, m) == pytest.approx(v1_ode / V_025, rel=1e-7)
+def test_contact_time_and_restitution_match_ode(m, k, c, rule):
+    t_ode, (x1, v1_ode) = _ode_contact(m, k, c, V_025, rule)
+    assert bounce.contact_time(V_025, k, c, m, rule) == pytest.approx(t_ode, rel=1e-7)
+    assert bounce.restitution(V_025, k, c, m, rule) == pytest.approx(v1_ode / V_025, rel=1e-7)
+    cyc = bounce.bounce_cycle(V_025, k, c, m, rule)
+    if rule == "push":  # lifts off below touch height, where the force is zero: x_e = -c x' / k
+        assert cyc["x_lift_m"] == pytest.approx(x1, rel=1e-6) and x1 == pytest.approx(-c * v1_ode / k, rel=1e-6)
+        assert cyc["contact_time_s"] < bounce.contact_time(V_025, k, c, m, "paper")
+    # the flight to the next touchdown at x = 0 by energy: v_next^2 = v1^2 + 2 g x_e
+    assert cyc["v_next_m_per_s"] ** 2 == pytest.approx(v1_ode**2 + 2 * G * min(x1, 0.0), rel=1e-6)
+    assert cyc["flight_time_s"] == pytest.approx((v1_ode + cyc["v_next_m_per_s"]) / G, rel=1e-6)
 
 
 def test_eq3_satisfies_eq2_and_initial_conditions():
@@ -57,27 +67,37 @@ def test_gravity_free_limit_at_high_speed():
     # at impact speeds where m g / k << v0 / omega_d, Eq. 5's assumption holds
     m, k, c = FRONT
     wd = np.sqrt(k / m - (c / (2 * m)) ** 2)
-    assert bounce.contact_time(1000.0, k, c, m) == pytest.approx(np.pi / wd, rel=2e-4)
-    assert bounce.restitution(1000.0, k, c, m) == pytest.approx(bounce.restitution_no_gravity(k, c, m),
-                                                                rel=2e-4)
+    assert bounce.contact_time(1000.0, k, c, m, "paper") == pytest.approx(np.pi / wd, rel=2e-4)
+    assert bounce.restitution(1000.0, k, c, m, "paper") == pytest.approx(
+        bounce.restitution_no_gravity(k, c, m), rel=2e-4)
 
 
 def test_gravity_lengthens_contact_at_low_speed():
     m, k, c = FRONT
     wd = np.sqrt(k / m - (c / (2 * m)) ** 2)
-    assert bounce.contact_time(V_025, k, c, m) > 1.01 * np.pi / wd
-    assert bounce.contact_time(1e-4, k, c, m) == np.inf  # too slow to leave the ground
+    assert bounce.contact_time(V_025, k, c, m, "paper") > 1.01 * np.pi / wd
+    assert bounce.contact_time(1e-4, k, c, m, "paper") == np.inf  # too slow to leave the ground
+    assert bounce.contact_time(1e-4, k, c, m) == np.inf
 
 
 def test_kinematics_flight_times_and_first_touchdown():
     m, k, c = REAR
-    kin = bounce.simulate_kinematics(k, c, m, 0.25, t_release_s=0.1)
+    kin = bounce.simulate_kinematics(k, c, m, 0.25, t_release_s=0.1, rule="paper")
     assert kin.t_touch[0] == pytest.approx(0.1 + np.sqrt(2 * 0.25 / G), rel=1e-12)
     assert kin.v_touch[0] == pytest.approx(V_025, rel=1e-12)
     flights = kin.t_touch[1:] - kin.t_touch[:-1] - kin.contact_time_s[:-1]
     np.testing.assert_allclose(flights, 2 * kin.v_rebound[:-1] / G, rtol=1e-10)
     np.testing.assert_allclose(kin.v_touch[1:], kin.v_rebound[:-1], rtol=1e-12)
     assert np.isinf(kin.contact_time_s[-1]) and 3 <= kin.n_bounces < 30
+    # a tire that can only push: lift-off below touch height, the wheel rises x_e before touching again
+    push = bounce.simulate_kinematics(k, c, m, 0.25, t_release_s=0.1)
+    x_e = push.x_lift[:-1]
+    assert np.all(x_e < 0)
+    np.testing.assert_allclose(x_e, -c * push.v_rebound[:-1] / k, rtol=1e-6)
+    np.testing.assert_allclose(push.v_touch[1:] ** 2, push.v_rebound[:-1] ** 2 + 2 * G * x_e, rtol=1e-10)
+    flights = push.t_touch[1:] - push.t_touch[:-1] - push.contact_time_s[:-1]
+    np.testing.assert_allclose(flights, (push.v_rebound[:-1] + push.v_touch[1:]) / G, rtol=1e-10)
+    assert np.isinf(push.contact_time_s[-1]) and 3 <= push.n_bounces < 30
 
 
 def test_specific_force_levels_and_contact_impulse():
@@ -93,6 +113,11 @@ def test_specific_force_levels_and_contact_impulse():
     tt = np.arange(t0 - 1e-3, t0 + dt + 1e-3, 1 / fs)
     s = bounce.sampled_specific_force(tt, fs, kin)
     assert np.sum(s) / fs == pytest.approx(kin.v_touch[0] + kin.v_rebound[0] + G * dt, rel=1e-5)
+    # the force never pulls: the specific force is never below 0 after touchdown
+    t = np.linspace(t0, kin.t_touch[3], 200001)
+    assert bounce.specific_force(t, kin).min() >= 0.0
+    assert bounce.specific_force(t, bounce.simulate_kinematics(k, c, m, 0.25, t_release_s=0.05,
+                                                               rule="paper")).min() < -0.5 * c * V_025 / m
 
 
 def test_synthesise_ac_coupling_quantisation_noise_units():

@@ -45,8 +45,11 @@ def test_soft_clipping_flagged_and_methods_disagree():
     a = np.minimum(rec.a, 0.8 * rec.a.max()) + np.random.default_rng(0).normal(0, 0.5, len(rec.a))
     res = identify.identify_record(_with(rec, a), 58.1, 0.25)
     assert [f["code"] for f in res["signal_flags"]] == ["clipped_plateau"]
+    # the pulse shape no longer fits the contact model: the waveform fit either disagrees with the
+    # flight times or runs away from the touchdown speed of the drop height and is not used
     flags = plausibility.method_disagreement(res["methods"], 0.15)
-    assert flags and "damping" in flags[0]["message"]
+    assert (flags and "damping" in flags[0]["message"]) or "ran away" in res["methods"]["waveform"]["error"]
+    assert res["recommended"]["method"] != "waveform" or flags
 
 
 @pytest.mark.parametrize("f_hz", [50.0, 60.0, 150.0])

@@ -1,9 +1,15 @@
 """Drop-test physics of a solid tire on its wheel and the drop-record synthesiser.
 
 The wheel is a point mass ``m`` on a linear spring ``k`` and dashpot ``c`` (paper section 2, Fig. 1):
-free flight (Eq. 1) alternates with contacts (Eq. 2) solved in closed form (Eq. 3). A contact ends
-when the wheel centre returns to the height of first touch, ``x = 0`` (the paper's end-of-contact
-rule), and the wheel then flies off with the speed it has at that instant.
+free flight (Eq. 1) alternates with contacts (Eq. 2) solved in closed form (Eq. 3). Two rules end a
+contact:
+
+- ``"push"`` (default, a tire that can only push, as the ranking model's tire): the contact ends where
+  the tire force ``-(k x + c x')`` falls to zero, before the wheel is back at touch height; the wheel
+  flies off from ``x_e = -c x'/k < 0`` and touches down again at ``x = 0`` with the speed
+  ``sqrt(x'^2 + 2 g x_e)``;
+- ``"paper"`` (the paper's Eq. 1-2): the contact lasts until the wheel centre returns to ``x = 0``,
+  the tire pulling the wheel down (force ``-c x'``) just before.
 
 The synthesiser adds what a piezoelectric accelerometer and its data logger do to that motion:
 it senses specific force ``x'' + g``, is AC-coupled (a first-order high-pass), adds noise, samples
@@ -96,8 +102,22 @@ def contact_state(tau_s, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg):
     return x, v
 
 
-def contact_time(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg):
-    """Duration of one contact under the paper's end-of-contact rule (x returns to 0).
+#: The end-of-contact rules (module docstring).
+RULES = ("push", "paper")
+
+
+def _end_function(x, v, k_n_per_m, c_n_s_per_m, rule):
+    """Non-negative where a contact is over: ``k x + c x'`` (the force's negative) or ``x``."""
+    if rule == "push":
+        return k_n_per_m * x + c_n_s_per_m * v
+    if rule == "paper":
+        return x
+    raise ValueError(f"The parameter 'rule' must be one of {RULES}, got {rule!r}.")
+
+
+def contact_time(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg, rule="push"):
+    """Duration of one contact: until the force falls to zero (``rule="push"``) or x returns to 0
+    (``rule="paper"``).
 
     Parameters
     ----------
@@ -106,23 +126,27 @@ def contact_time(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg):
     k_n_per_m, c_n_s_per_m, mass_kg : float
         Tire stiffness, damping and dropped mass.
 
+    rule : {"push", "paper"}
+        End-of-contact rule (module docstring).
+
     Returns
     -------
     float
-        Contact time in s, or ``inf`` if the wheel never returns to ``x = 0`` (it comes to rest).
+        Contact time in s, or ``inf`` if the contact never ends (the wheel comes to rest).
 
     Notes
     -----
-    Without gravity the contact lasts ``pi / omega_d``, which Eq. 5-6 assume; with gravity the
-    wheel oscillates about ``-m g / k`` and spends longer below ``x = 0``, more so at low speed.
+    Without gravity the paper's contact lasts ``pi / omega_d``, which Eq. 5-6 assume; with gravity the
+    wheel oscillates about ``-m g / k`` and spends longer below ``x = 0``, more so at low speed. A tire
+    that can only push lets the wheel go earlier, where ``k x + c x' = 0``.
     """
     _check_tire(k_n_per_m, c_n_s_per_m, mass_kg)
     sigma = c_n_s_per_m / (2.0 * mass_kg)
     omega_d = np.sqrt(k_n_per_m / mass_kg - sigma**2)
-    # The first return to x = 0, if any, happens within one damped period: later maxima are lower.
+    # The first end, if any, happens within one damped period: later maxima are lower.
     tau = np.linspace(0.0, 2.0 * np.pi / omega_d, 257)[1:]
-    x, _ = contact_state(tau, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg)
-    up = np.nonzero(x >= 0.0)[0]
+    x, v = contact_state(tau, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg)
+    up = np.nonzero(_end_function(x, v, k_n_per_m, c_n_s_per_m, rule) >= 0.0)[0]
     if len(up) == 0:
         return float("inf")
     i = int(up[0])
@@ -131,22 +155,67 @@ def contact_time(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg):
         return float(tau[0])
 
     def f(s):
-        return float(contact_state(s, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg)[0])
+        xs, vs = contact_state(s, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg)
+        return float(_end_function(xs, vs, k_n_per_m, c_n_s_per_m, rule))
 
     from scipy.optimize import brentq
     return float(brentq(f, lo, tau[i], xtol=1e-13, rtol=1e-13))
 
 
-def restitution(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg):
+def restitution(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg, rule="push"):
     """Coefficient of restitution ``|v1 / v0|`` of one contact, paper Eq. 4, with gravity.
 
-    Returns 0 if the wheel does not leave the ground.
+    ``v1`` is the speed at the end of the contact (``rule`` as :func:`contact_time`). Returns 0 if the
+    wheel does not leave the ground.
     """
-    dt = contact_time(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg)
+    dt = contact_time(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg, rule)
     if not np.isfinite(dt) or v0_m_per_s <= 0:
         return 0.0
     _, v1 = contact_state(dt, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg)
     return float(abs(v1) / v0_m_per_s)
+
+
+def flight_after(x_lift_m, v_lift_m_per_s):
+    """Flight from lift-off at height ``x_e <= 0`` (above first touch, m) with upward speed ``v1``.
+
+    Returns
+    -------
+    flight_time_s, v_next_m_per_s : float
+        Time to the next touchdown at ``x = 0`` and the speed there: ``v_next = sqrt(v1^2 + 2 g x_e)``,
+        ``t_f = (v1 + v_next) / g``. ``(inf, 0)`` if the wheel does not rise to touch height.
+    """
+    g = STANDARD_GRAVITY
+    s = v_lift_m_per_s**2 + 2.0 * g * x_lift_m
+    if not v_lift_m_per_s > 0 or s <= 0:
+        return float("inf"), 0.0
+    v_next = math.sqrt(s)
+    return (v_lift_m_per_s + v_next) / g, v_next
+
+
+def bounce_cycle(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg, rule="push"):
+    """One contact and the flight after it, from a touchdown at ``v0`` (m/s).
+
+    Returns
+    -------
+    dict
+        ``contact_time_s``, ``v_lift_m_per_s`` (upward speed at the end of contact),
+        ``x_lift_m`` (height there, <= 0), ``flight_time_s`` (to the next touchdown),
+        ``v_next_m_per_s``; infinite times and zero speeds if the wheel comes to rest. A wheel whose
+        lift-off speed is below ``2 c g / k`` would be caught again by the tire below touch height
+        (the candidate force turns positive while still compressed): it is taken to be at rest.
+    """
+    dt = contact_time(v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg, rule)
+    rest = {"contact_time_s": float("inf"), "v_lift_m_per_s": 0.0, "x_lift_m": 0.0,
+            "flight_time_s": float("inf"), "v_next_m_per_s": 0.0}
+    if not np.isfinite(dt):
+        return rest
+    x1, v1 = (float(q) for q in contact_state(dt, v0_m_per_s, k_n_per_m, c_n_s_per_m, mass_kg))
+    x1 = min(x1, 0.0) if rule == "push" else 0.0
+    if rule == "push" and v1 <= 2.0 * c_n_s_per_m * STANDARD_GRAVITY / k_n_per_m:
+        return {**rest, "contact_time_s": dt}
+    tf, vn = flight_after(x1, v1)
+    return {"contact_time_s": dt, "v_lift_m_per_s": v1, "x_lift_m": x1, "flight_time_s": tf,
+            "v_next_m_per_s": vn}
 
 
 def restitution_no_gravity(k_n_per_m, c_n_s_per_m, mass_kg):
@@ -164,6 +233,7 @@ class DropKinematics:
     """Event list of one drop: every contact's touchdown time and speed, duration and rebound.
 
     The last contact has ``contact_time_s = inf``: the wheel stays on the ground (at rest).
+    ``x_lift`` is the height above first touch at each lift-off (0 under the paper's rule).
     """
 
     k: float
@@ -174,6 +244,8 @@ class DropKinematics:
     v_touch: np.ndarray
     contact_time_s: np.ndarray
     v_rebound: np.ndarray
+    x_lift: np.ndarray | None = None
+    rule: str = "push"
 
     @property
     def n_bounces(self) -> int:
@@ -182,7 +254,7 @@ class DropKinematics:
 
 
 def simulate_kinematics(k_n_per_m, c_n_s_per_m, mass_kg, drop_height_m, *, t_release_s=0.0,
-                        max_impacts=10_000):
+                        max_impacts=10_000, rule="push"):
     """Flight and contact sequence of a tire released from rest (paper Eq. 1-3).
 
     Parameters
@@ -195,6 +267,8 @@ def simulate_kinematics(k_n_per_m, c_n_s_per_m, mass_kg, drop_height_m, *, t_rel
         Time of release, s.
     max_impacts : int
         Safety bound on the number of contacts.
+    rule : {"push", "paper"}
+        End-of-contact rule (module docstring).
 
     Returns
     -------
@@ -206,24 +280,27 @@ def simulate_kinematics(k_n_per_m, c_n_s_per_m, mass_kg, drop_height_m, *, t_rel
     g = STANDARD_GRAVITY
     t = t_release_s + np.sqrt(2.0 * drop_height_m / g)
     v = np.sqrt(2.0 * g * drop_height_m)
-    tt, vt, dts, vr = [], [], [], []
+    tt, vt, dts, vr, xl = [], [], [], [], []
     for _ in range(max_impacts):
         tt.append(t)
         vt.append(v)
-        dt = contact_time(v, k_n_per_m, c_n_s_per_m, mass_kg) if v > REST_SPEED_M_PER_S else np.inf
-        if not np.isfinite(dt):
+        cyc = bounce_cycle(v, k_n_per_m, c_n_s_per_m, mass_kg, rule) if v > REST_SPEED_M_PER_S else None
+        if cyc is None or not np.isfinite(cyc["flight_time_s"]):
+            # at rest: the last contact lasts for ever (a push-only lift-off too slow to reach touch
+            # height is caught again at once: held on the ground)
             dts.append(np.inf)
             vr.append(0.0)
+            xl.append(0.0)
             break
-        v1 = float(contact_state(dt, v, k_n_per_m, c_n_s_per_m, mass_kg)[1])
-        dts.append(dt)
-        vr.append(v1)
-        t = t + dt + 2.0 * v1 / g
-        v = v1
+        dts.append(cyc["contact_time_s"])
+        vr.append(cyc["v_lift_m_per_s"])
+        xl.append(cyc["x_lift_m"])
+        t = t + cyc["contact_time_s"] + cyc["flight_time_s"]
+        v = cyc["v_next_m_per_s"]
     else:  # pragma: no cover - only for absurd parameters
         dts[-1] = np.inf
     return DropKinematics(float(k_n_per_m), float(c_n_s_per_m), float(mass_kg), float(t_release_s),
-                          np.array(tt), np.array(vt), np.array(dts), np.array(vr))
+                          np.array(tt), np.array(vt), np.array(dts), np.array(vr), np.array(xl), rule)
 
 
 def velocity(t_s, kin: DropKinematics):
@@ -266,15 +343,18 @@ def specific_force(t_s, kin: DropKinematics):
     return out
 
 
-def sampled_specific_force(t_s, fs_hz, kin: DropKinematics):
+def sampled_specific_force(t_s, fs_hz, kin):
     """Specific force averaged over each sample interval ``[t - 1/2fs, t + 1/2fs]``, m/s^2.
+
+    ``kin``: a :class:`DropKinematics`, or any vectorised velocity function of time (m/s, up positive).
 
     The average of ``x'' + g`` is ``(x'(t+) - x'(t-)) fs + g``: exact, and continuous in the
     touchdown time, as an integrating anti-alias front end would give.
     """
     t = np.asarray(t_s, dtype=float)
     half = 0.5 / fs_hz
-    edges = velocity(np.concatenate([t - half, t[-1:] + half]), kin)
+    tt = np.concatenate([t - half, t[-1:] + half])
+    edges = kin(tt) if callable(kin) else velocity(tt, kin)
     return np.diff(edges) * fs_hz + STANDARD_GRAVITY
 
 
@@ -338,7 +418,7 @@ def sensor_chain(specific_force_m_per_s2, fs_hz, highpass_hz):
 
 def synthesise(k_n_per_m, c_n_s_per_m, mass_kg, drop_height_m, *, fs_hz=25600, duration_s=2.5,
                noise_rms=0.0, highpass_hz=0.7, units="m/s^2", pre_trigger_s=0.05, seed=0,
-               source="synthetic") -> AccelerationRecord:
+               source="synthetic", rule="push") -> AccelerationRecord:
     """Synthesise the accelerometer record of one drop test.
 
     Parameters
@@ -365,26 +445,38 @@ def synthesise(k_n_per_m, c_n_s_per_m, mass_kg, drop_height_m, *, fs_hz=25600, d
         Seed of the noise generator.
     source : str
         Recorded as the record's source.
+    rule : {"push", "paper"}
+        End-of-contact rule (module docstring): a tire that can only push, or the paper's.
 
     Returns
     -------
     AccelerationRecord
         ``fmt = "synthetic"``; ``meta`` holds the true parameters.
     """
-    if units not in UNIT_SCALE:
-        raise ValueError(f"Unknown unit {units!r}; use one of {sorted(UNIT_SCALE)}.")
     if not fs_hz > 0 or not duration_s > 0:
         raise ValueError("The parameters 'fs_hz' and 'duration_s' must be positive.")
-    kin = simulate_kinematics(k_n_per_m, c_n_s_per_m, mass_kg, drop_height_m, t_release_s=pre_trigger_s)
-    n = int(round(duration_s * fs_hz))
-    t = np.arange(n) / fs_hz
-    a = sensor_chain(sampled_specific_force(t, fs_hz, kin), fs_hz, highpass_hz)
-    if noise_rms:
-        a = a + np.random.default_rng(seed).normal(0.0, noise_rms, n)
-    a = np.round(a / ADC_STEP_M_PER_S2) * ADC_STEP_M_PER_S2
+    kin = simulate_kinematics(k_n_per_m, c_n_s_per_m, mass_kg, drop_height_m, t_release_s=pre_trigger_s,
+                              rule=rule)
     meta = {"k_n_per_m": repr(float(k_n_per_m)), "c_n_s_per_m": repr(float(c_n_s_per_m)),
             "mass_kg": repr(float(mass_kg)), "drop_height_m": repr(float(drop_height_m)),
             "highpass_hz": repr(highpass_hz), "noise_rms": repr(float(noise_rms)),
-            "t_release_s": repr(float(pre_trigger_s)), "seed": str(seed)}
+            "t_release_s": repr(float(pre_trigger_s)), "seed": str(seed), "contact_rule": rule}
+    return record_from_velocity(lambda tt: velocity(tt, kin), fs_hz=fs_hz, duration_s=duration_s,
+                                noise_rms=noise_rms, highpass_hz=highpass_hz, units=units, seed=seed,
+                                source=source, meta=meta)
+
+
+def record_from_velocity(velocity_fn, *, fs_hz, duration_s, noise_rms, highpass_hz, units, seed, source,
+                         meta) -> AccelerationRecord:
+    """The sensor chain of :func:`synthesise` applied to a wheel-centre velocity ``velocity_fn(t)``
+    (m/s, up positive, vectorised): sample averaging, AC coupling, noise, quantisation."""
+    if units not in UNIT_SCALE:
+        raise ValueError(f"Unknown unit {units!r}; use one of {sorted(UNIT_SCALE)}.")
+    n = int(round(duration_s * fs_hz))
+    t = np.arange(n) / fs_hz
+    a = sensor_chain(sampled_specific_force(t, fs_hz, velocity_fn), fs_hz, highpass_hz)
+    if noise_rms:
+        a = a + np.random.default_rng(seed).normal(0.0, noise_rms, n)
+    a = np.round(a / ADC_STEP_M_PER_S2) * ADC_STEP_M_PER_S2
     return AccelerationRecord(t=t, a=a, fs=float(fs_hz), source=str(source), fmt="synthetic",
                               channel="Z", unit_in_file=units, scale_to_si=UNIT_SCALE[units], meta=meta)

@@ -31,6 +31,9 @@ MAX_CI_REL = 0.10
 #: Ratio band of waveform impact speeds to flight-time speeds outside which the acceleration
 #: scale (units, sensitivity) is wrong: a g/m/s^2 mix-up gives 9.8.
 SPEED_RATIO_BAND = (0.5, 2.0)
+#: Band of the waveform fit's first touchdown speed over ``sqrt(2 g h0)`` outside which the fit ran
+#: away (the drop height is known to a few centimetres: +-10 % in speed at 0.25 m +- 0.05 m).
+TOUCHDOWN_RATIO_BAND = (0.8, 1.25)
 #: Wider band for the check before any fit, from pulse areas: the high-pass takes a share of a long
 #: pulse's area (about 2 pi f_c dT / 2), so only a gross scale error is refused there.
 AREA_RATIO_BAND = (0.25, 4.0)
@@ -158,6 +161,13 @@ def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz
     except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:
         methods["waveform"] = {"error": str(exc)}
     wf = methods["waveform"]
+    if "k" in wf:
+        first = wf["impact_speed_m_per_s"][0] / v0[0]
+        if not TOUCHDOWN_RATIO_BAND[0] <= first <= TOUCHDOWN_RATIO_BAND[1]:
+            # a failed fit, not a unit error: gross scale errors are refused from the pulse areas above
+            wf = methods["waveform"] = {"error": f"fit ran away: first touchdown at {first:.3g} x "
+                                        "sqrt(2 g h0), outside "
+                                        f"{TOUCHDOWN_RATIO_BAND[0]:g}-{TOUCHDOWN_RATIO_BAND[1]:g}"}
     if "k" in wf and len(wf["impact_speed_m_per_s"]) > 1:
         ratio = float(np.median(np.asarray(wf["impact_speed_m_per_s"][1:]) /
                                 np.asarray(v0[1:len(wf["impact_speed_m_per_s"])])))

@@ -104,48 +104,48 @@ def _usable(impacts):
 
 
 def impacts_method(impacts, mass_kg, drop_height_m, fs_hz):
-    """Restitution from flight times and contact times per impact, combined robustly.
+    """Stiffness and damping from contact and flight times per impact, with the exact contact model.
 
-    Per impact ``i`` the touchdown speed is ``g t_f,i-1 / 2`` (``sqrt(2 g h0)`` for the first), the
-    restitution ``eps_i = t_f,i / t_f,i-1`` and the contact time ``dT_i`` is measured. One (k, c)
-    is fitted to all of them with the exact contact model (gravity and the end-of-contact rule
-    x = 0 included, where Eq. 5-6 neglect gravity) by least squares with a soft-L1 loss, each
-    residual scaled by its timing uncertainty (half a sample at each edge).
+    The tire can only push (:func:`forkride.identify.bounce.bounce_cycle`): each contact ends where the
+    force falls to zero, the wheel lifts off slightly below touch height with speed ``v1`` and touches
+    down again after the flight ``t_f = (v1 + v_next) / g``. The first touchdown speed is
+    ``sqrt(2 g h0)``; each later one follows from the measured flight time before it,
+    ``v_next = g t_f - v1``. One (k, c) is fitted to every impact's contact time and flight time by
+    least squares with a soft-L1 loss, each residual scaled by its timing uncertainty (half a sample
+    at each edge; the first flight also carries the drop height's uncertainty). ``eps`` reports the
+    apparent restitution ``g t_f,i / 2 v_i``.
     """
     use = _usable(impacts)
     if not use:
         raise ValueError("no impact with a measured rebound")
     g = STANDARD_GRAVITY
     sig_t = np.sqrt(2.0) * 0.5 / fs_hz / np.sqrt(3.0)  # two edges, each uniform within one sample
-    v_in, eps, dts, s_eps = [], [], [], []
-    for i in use:
-        tf = impacts[i]["flight_time_s"]
-        if i == 0:
-            vi = np.sqrt(2.0 * g * drop_height_m)
-            rel = np.hypot(sig_t / tf, 0.5 * DROP_HEIGHT_REL_SD)
-        else:
-            tprev = impacts[i - 1]["flight_time_s"]
-            vi = 0.5 * g * tprev
-            rel = sig_t * np.hypot(1.0 / tf, 1.0 / tprev)
-        e = 0.5 * g * tf / vi
-        v_in.append(vi)
-        eps.append(e)
-        dts.append(impacts[i]["contact_time_s"])
-        s_eps.append(max(rel * e, 1e-4))
-    v_in, eps, dts, s_eps = map(np.asarray, (v_in, eps, dts, s_eps))
+    tf = np.array([impacts[i]["flight_time_s"] for i in use])
+    dts = np.array([impacts[i]["contact_time_s"] for i in use])
+    v_first = np.sqrt(2.0 * g * drop_height_m)
+    s_tf = np.full(len(use), sig_t)
+    s_tf[0] = np.hypot(sig_t, tf[0] * 0.5 * DROP_HEIGHT_REL_SD)
+    # apparent restitution of each impact with the symmetric-flight speeds (start values, report)
+    v_sym = np.concatenate([[v_first], 0.5 * g * tf[:-1]])
+    eps = 0.5 * g * tf / v_sym
     e0 = float(np.clip(np.median(eps), 0.05, 0.98))
     k0 = eq6_stiffness(e0, dts[0], mass_kg)
     c0 = eq5_damping(e0, dts[0], mass_kg)
 
     def resid(p):
         k, c = np.exp(p)
+        mt, mf = np.empty(len(use)), np.empty(len(use))
+        v = v_first
         try:
-            mt = np.array([bounce.contact_time(v, k, c, mass_kg) for v in v_in])
-            me = np.array([bounce.restitution(v, k, c, mass_kg) for v in v_in])
+            for j in range(len(use)):
+                cyc = bounce.bounce_cycle(v, k, c, mass_kg)
+                mt[j], mf[j] = cyc["contact_time_s"], cyc["flight_time_s"]
+                v = max(g * tf[j] - cyc["v_lift_m_per_s"], 1e-3)
         except ValueError:  # overdamped trial point
-            return np.full(2 * len(v_in), 1e3)
+            return np.full(2 * len(use), 1e3)
         mt = np.where(np.isfinite(mt), mt, 10.0 * dts)
-        return np.concatenate([(mt - dts) / sig_t, (me - eps) / s_eps])
+        mf = np.where(np.isfinite(mf), mf, 0.0)
+        return np.concatenate([(mt - dts) / sig_t, (mf - tf) / s_tf])
 
     from scipy.optimize import least_squares
     sol = least_squares(resid, np.log([k0, c0]), loss="soft_l1", f_scale=3.0, x_scale=1.0,
@@ -161,15 +161,22 @@ def impacts_method(impacts, mass_kg, drop_height_m, fs_hz):
 
 
 def _liftoff(v0, k, c, m):
-    """Contact time (x returns to 0) by Newton's method from ``pi / omega_d``; NaN if none."""
+    """Contact time of a tire that can only push (``k x + c x' = 0``) by Newton's method; NaN if none.
+
+    Started from the paper rule's ``pi / omega_d`` less the lead ``c / k`` of the zero force over
+    ``x = 0``; falls back on the bracketing root finder where Newton's step is not safe.
+    """
     sigma = c / (2.0 * m)
     wd = np.sqrt(k / m - sigma**2)
-    tau = np.pi / wd
+    tau = np.pi / wd - c / k
+    g = STANDARD_GRAVITY
     for _ in range(8):
         x, v = bounce.contact_state(tau, v0, k, c, m)
-        if not v > 1e-9 * v0:  # not rising through x = 0 here: bracket the root instead
+        h = k * x + c * v
+        dh = k * v - c * g - c / m * h  # d/dt (k x + c x') with x'' = -h/m - g
+        if not (v > 1e-9 * v0 and dh > 0):  # not rising through the zero force here
             return float(bounce.contact_time(v0, k, c, m))
-        step = float(x / v)
+        step = float(h / dh)
         tau -= step
         if abs(step) < 1e-12:
             break
@@ -192,17 +199,33 @@ def _single_contact_velocity(t, t0, v0, k, c, m):
     return out
 
 
-def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None):
+def unmodelled_highpass_bound_hz(highpass_hz):
+    """Largest corner (Hz) the waveform fit may attribute to coupling it does not model.
+
+    A nuisance term must not take up model error: bounded by what the record says of its sensor.
+    With the AC-coupling corner read from the pre-trigger free fall, half a hertz plus half that
+    corner (the free-fall estimate is good to a few per cent); without it (no free fall in the
+    record, or DC coupling), 2 Hz, above the 0.5-1 Hz corners of the accelerometer chains in use.
+    """
+    if highpass_hz is None or not np.isfinite(highpass_hz):
+        return 2.0
+    return 0.5 + 0.5 * float(highpass_hz)
+
+
+def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None,
+                    unmodelled_bound_hz=None):
     """Least-squares fit of the modelled sensor signal over the first impacts.
 
     Model per window around impact ``i``: the sample-averaged specific force of one contact
-    (paper Eq. 2-3) with touchdown time ``t0_i`` and speed ``v_i`` free, shared k and c, passed
-    through the first-order high-pass of the sensor chain (corner ``highpass_hz``, e.g. from the
-    free fall; none if None or 0), plus ``b0 + b1 t + b2 t^2 + b3 W(t)`` with ``W`` the running
-    integral of the modelled specific force. The linear terms (eliminated by variable
-    projection) take the baseline the window inherits (a decaying exponential for a first-order
-    coupling) and, to first order, any coupling the filter does not model: a high-pass of corner
-    ``w_c`` subtracts ``w_c W`` from a pulse. ``-b3 / 2 pi`` is thus the corner left unmodelled.
+    (paper Eq. 2-3, ending where the force falls to zero: the tire can only push) with touchdown
+    time ``t0_i`` and speed ``v_i`` free, shared k and c, passed through the first-order high-pass
+    of the sensor chain (corner ``highpass_hz``, e.g. from the free fall; none if None or 0), plus
+    ``b0 + b1 t + b2 t^2 + b3 W(t)`` with ``W`` the running integral of the modelled specific force.
+    The linear terms (eliminated by variable projection) take the baseline the window inherits (a
+    decaying exponential for a first-order coupling) and, to first order, any coupling the filter
+    does not model: a high-pass of corner ``w_c`` subtracts ``w_c W`` from a pulse. ``-b3 / 2 pi``
+    is thus the corner left unmodelled; it is bounded to ``+-unmodelled_bound_hz`` (default
+    :func:`unmodelled_highpass_bound_hz` of ``highpass_hz``), so that it cannot absorb model error.
 
     Returns
     -------
@@ -237,6 +260,8 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None)
         q0 = np.linalg.qr(np.column_stack([np.ones_like(u), u, u * u]))[0]
         wins.append((t, y_all[lo:hi], edges, tc, q0))
     nw = len(wins)
+    bw_max = 2.0 * np.pi * float(unmodelled_highpass_bound_hz(highpass_hz) if unmodelled_bound_hz is None
+                                 else unmodelled_bound_hz)
     t0_init = np.array([impacts[i]["start_s"] for i in idx])
     v_init = np.array([v0_list[i] for i in idx])
     g = STANDARD_GRAVITY
@@ -257,7 +282,7 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None)
             r = r - q0 @ (q0.T @ r)
             w0 = w - q0 @ (q0.T @ w)
             ww = float(w0 @ w0)
-            b_w = float(w0 @ r) / ww if ww > 0 else 0.0
+            b_w = float(np.clip(float(w0 @ r) / ww, -bw_max, bw_max)) if ww > 0 else 0.0
             out.append((r - b_w * w0, b_w))
         return out
 
@@ -318,5 +343,6 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None)
             "residual_rms_m_per_s2": float(np.sqrt(np.mean(r**2))),
             "touchdown_s": t0_fit.tolist(), "impact_speed_m_per_s": v_fit.tolist(),
             "highpass_hz_modelled": float(highpass_hz or 0.0),
-            "highpass_hz_unmodelled": hp_est, "converged": bool(sol.success),
+            "highpass_hz_unmodelled": hp_est, "highpass_hz_unmodelled_bound": bw_max / (2.0 * np.pi),
+            "converged": bool(sol.success),
             "n_evaluations": int(sol.nfev)}

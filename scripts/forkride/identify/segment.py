@@ -3,8 +3,9 @@
 An AC-coupled accelerometer reads about -1 g at release and its baseline steps at every impact
 (domain notes, section 2). Impacts are found against a running-median baseline; each impact's
 touchdown and lift-off are change points located to a sample: at touchdown the signal leaves a
-flat flight level with a jump ``c v0 / m`` and a ramp, at lift-off it jumps back from the tensile
-``-c v1 / m`` to the flight level (paper Eq. 2-3).
+flat flight level with a jump ``c v0 / m`` and a ramp; at lift-off a tire that can only push runs
+down into the flight level with a kink, and a tire that pulls (the paper's Eq. 2-3 to ``x = 0``)
+jumps back from the tensile ``-c v1 / m``.
 """
 
 from __future__ import annotations
@@ -22,6 +23,10 @@ BASELINE_BLOCKS = 31
 #: An impact's positive lobe must exceed this fraction of the largest one and this many noise sigmas.
 PEAK_FRACTION = 0.03
 PEAK_SIGMAS = 8.0
+#: A tensile dip after a lobe (a tire that pulls) must go this many noise sigmas and this fraction of
+#: the largest lobe below the flight level; otherwise the lift-off is a push-only kink.
+DIP_SIGMAS = 5.0
+DIP_FRACTION = 0.02
 #: Shortest positive lobe taken for an impact, s: a 200 Hz tire's contact lasts 2.5 ms, its
 #: positive lobe about 2 ms; shorter excursions are noise or baseline wiggles.
 MIN_LOBE_S = 1.0e-3
@@ -154,9 +159,19 @@ def find_impacts(record):
         w = max(1, int(1e-4 * fs))
         sm = np.convolve(d[f:hi_end + w], np.ones(w) / w, mode="same") if hi_end > f else d[f:f + 1]
         jmin = f + int(np.argmin(sm[: max(1, hi_end - f)]))
-        half = max(3, ramp_len // 2)
-        i1 = _change_point(d, jmin - ramp_len, min(nxt - 1, jmin + flat_len),
-                           range(jmin - half, jmin + half + 1), flat_after=True)
+        level = float(np.median(d[f + max(2, lobe_len // 8):hi_end])) if hi_end - f > max(2, lobe_len // 8) + 2 \
+            else float(np.median(d[f:hi_end]))
+        if level - float(np.min(sm[: max(1, hi_end - f)])) > max(DIP_SIGMAS * sigma, DIP_FRACTION * top):
+            # a tensile dip before the jump back to the flight level (a tire that pulls, or the
+            # paper's end-of-contact rule)
+            half = max(3, ramp_len // 2)
+            i1 = _change_point(d, jmin - ramp_len, min(nxt - 1, jmin + flat_len),
+                               range(jmin - half, jmin + half + 1), flat_after=True)
+        else:
+            # a tire that can only push: the force runs down into the flight level with a kink
+            i1 = _flank_end(d, peak_i, hi_end, level, float(d[peak_i]), sigma)
+            if i1 is not None and not f - ramp_len <= i1 <= hi_end:
+                i1 = None
         if i0 is None or i1 is None:
             continue
         # integral of the pulse above the flight level before it: v_in + v_out + g dT (Eq. 2)
@@ -182,6 +197,32 @@ def find_impacts(record):
             row["rebound_speed_m_per_s"] = 0.5 * STANDARD_GRAVITY * tf
         out.append(row)
     return out
+
+
+def _flank_end(d, peak_i, hi, level, peak, sigma):
+    """Sample just after the falling flank of a push-only pulse meets the flight level ``level``.
+
+    A quadratic through the flank between 50 % of the peak (above the level) and 4 % of it or three
+    noise sigmas, extrapolated to the level: the force of a tire that can only push falls to zero
+    with a finite slope (a kink, no jump), which the noise hides at the last samples. None if the
+    flank has too few samples.
+    """
+    seg = d[peak_i:hi] - level
+    low = max(0.04 * peak, 3.0 * sigma)
+    below = np.nonzero(seg < low)[0]
+    if not len(below):
+        return None
+    top = np.nonzero(seg[:below[0]] > 0.50 * peak)[0]
+    k = np.arange(top[-1] + 1 if len(top) else 0, below[0])
+    if len(k) < 4:
+        return None
+    coef = np.polyfit(k.astype(float), seg[k], 2)
+    roots = np.roots(coef)
+    roots = roots[np.isreal(roots)].real
+    roots = roots[roots >= k[-1] - 1]
+    if not len(roots):
+        return None
+    return int(peak_i + np.floor(roots.min() + 0.5)) + 1
 
 
 def _longest_run(mask):

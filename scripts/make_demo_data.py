@@ -5,7 +5,9 @@
 
 Every supplier is fictional. ``tablone`` tested the paper's Table 1 tires; the others differ in
 stiffness and damping, in export format (every supported one), sample rate, units, noise and
-high-pass corner, in the number of repeat drops, and one tested only the front tire.
+high-pass corner, in the number of repeat drops, and one tested only the front tire. Every tire can
+only push. Two suppliers' tires are progressive (:data:`PROGRESSIVE`): their drops are written from the
+stated law ``F = K d^n + C d^p d'`` by :func:`forkride.identify.drop_law.synthesise_law`.
 """
 
 from __future__ import annotations
@@ -19,7 +21,8 @@ import numpy as np
 import yaml
 
 from forkride import exports
-from forkride.identify import bounce
+from forkride.identify import bounce, drop_law
+from forkride.tirelaw import TireLaw
 
 #: The paper's Table 1 tires, from their one home: ``reference_tires`` of the repository's config.yaml.
 CONFIG = Path(__file__).resolve().parents[1] / "config.yaml"
@@ -39,6 +42,14 @@ DEMO = {
     "cushionline": ("Cushionline Ltd", "CL Tread",
                     {"front": (0.9, 0.95), "rear": (0.95, 1.0)}, "tsv-rate", 20000, "mm/s^2", 2.0, 0.7, 2),
 }
+
+#: Progressive tires: supplier -> position -> (n, p), with K and C such that the spring's secant
+#: stiffness and the damping at D_REF_M are the DEMO factors times the reference tire's k and c.
+PROGRESSIVE = {
+    "softgrip": {"front": (1.45, 1.45), "rear": (1.45, 1.45)},  # Hunt-Crossley, near Hertz
+    "europneu": {"front": (1.3, 0.5)},
+}
+D_REF_M = 0.010
 
 EXT = {"csv": "csv", "csv-eu": "csv", "tsv-rate": "txt", "pulse": "txt", "uff58": "uff", "uff58b": "uff"}
 DURATION_S = 1.4  # the bounces of a 0.25 m drop die out within about 1.2 s
@@ -79,9 +90,16 @@ def write_supplier(root: Path, sid: str, spec: tuple, seed: int, reference_tires
         for i in range(drops):
             # repeat drops: same tire, small height scatter of a hand-released drop
             h = DROP_HEIGHT_M + float(rng.normal(0.0, 0.002))
-            rec = bounce.synthesise(k0 * kf, c0 * cf, mass, h, fs_hz=fs, duration_s=DURATION_S,
-                                    noise_rms=noise, highpass_hz=hp, units=units,
-                                    seed=int(rng.integers(2**31)))
+            seed_i = int(rng.integers(2**31))
+            law = PROGRESSIVE.get(sid, {}).get(pos)
+            if law is None:
+                rec = bounce.synthesise(k0 * kf, c0 * cf, mass, h, fs_hz=fs, duration_s=DURATION_S,
+                                        noise_rms=noise, highpass_hz=hp, units=units, seed=seed_i)
+            else:
+                n, p = law
+                tl = TireLaw(K=k0 * kf * D_REF_M ** (1.0 - n), n=n, C=c0 * cf * D_REF_M ** (-p), p=p)
+                rec = drop_law.synthesise_law(tl, mass, h, fs_hz=fs, duration_s=DURATION_S, noise_rms=noise,
+                                              highpass_hz=hp, units=units, seed=seed_i)
             name = f"{pos}_drop{i + 1}.{EXT[fmt]}"
             rec = dataclasses.replace(rec, source=name, channel=f"{pos} wheel Z")
             _write(folder / name, rec, fmt, units)

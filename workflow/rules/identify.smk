@@ -48,6 +48,7 @@ rule fit_tire:
         **forkride_job(
             reference_tires=STUDY.reference_tires.as_dict(),
             protocol=STUDY.protocol.as_dict(),
+            vehicle=STUDY.vehicle.as_dict(),
             max_file_bytes=MAX_FILE_BYTES,
             strict=STRICT,
         ),

@@ -1,7 +1,8 @@
 """The robust ranking: tire uncertainty carried by a seeded Monte Carlo to seat a_w, ranks and ties.
 
 For one supplier, :func:`evaluate_supplier` draws the four tire parameters (front and rear k and c)
-from log-normal distributions about the identified values with the relative standard uncertainties of
+from log-normal distributions about the identified values (for a progressive tire, its law's tangent
+stiffness and damping at each load case's static wheel load, :func:`at_case`) with the relative standard uncertainties of
 :mod:`forkride.compare.uncertainty`, runs every draw at every speed over the finite test track in every
 load case with the unilateral-contact half-car (:mod:`forkride.ride.track_ride`), and evaluates ISO 2631-1
 a_w at the seat over each run's window. A draw's score is the median of its seat a_w over the speeds and
@@ -38,8 +39,16 @@ def draw_factors(sigmas: dict, draws: int, rng: np.random.Generator) -> dict:
     return out
 
 
+def at_case(tire: dict, case: str) -> dict:
+    """The tire as the load case's half-car takes it: a progressive tire's stiffness and damping are its
+    law's tangents at the case's static wheel load (``operating_points``); a linear tire is itself."""
+    op = (tire.get("operating_points") or {}).get(case)
+    return tire if op is None else {**tire, "k_n_per_m": op["k_n_per_m"], "c_n_s_per_m": op["c_n_s_per_m"]}
+
+
 def _params(vehicle: Vehicle, case: str, front: dict, rear: dict, f: dict, i: int | None):
     def scaled(tire, pos):
+        tire = at_case(tire, case)
         if i is None:
             return tire
         return {**tire, "k_n_per_m": tire["k_n_per_m"] * f[f"{pos}_k"][i],

@@ -66,6 +66,8 @@ def tire_uncertainty(fit: dict, settings) -> dict:
             out[f"sigma_{p}_rel"] = settings.rel(f"reference_{p}")
             out["parts"][p] = {"reference": settings.rel(f"reference_{p}")}
         return out
+    if tire.get("operating_points"):
+        return _law_uncertainty(fit, settings)
     combined = fit["combined"]
     rec = combined["recommended"]
     method = rec["method"]
@@ -94,4 +96,33 @@ def tire_uncertainty(fit: dict, settings) -> dict:
         out["parts"][p] = parts
         out[f"sigma_{p}_rel"] = math.sqrt(sum(v * v for v in parts.values()))
     out["basis"] = "; ".join(notes) or f"{n} drops, {method} method"
+    return out
+
+
+def _law_uncertainty(fit: dict, settings) -> dict:
+    """A progressive tire's tangent stiffness and damping at the truck's loads: per parameter
+
+        u^2 = u_fit^2 + u_repeat^2 + u_extrapolation^2 + u_transfer^2
+
+    with ``u_fit`` the largest over the load cases of the tangent's relative standard uncertainty from
+    the law fit's covariance (delta method, :func:`forkride.identify.law.operating_points`), ``u_repeat``
+    the repeat drops' spread of the linear tire (as for a linear tire), ``u_extrapolation`` the largest
+    extrapolation term of the operating points (stiffness only) and ``u_transfer`` the configured part.
+    The disagreement of the two linear methods is not a part: it measures the linear model's misfit of a
+    tire the law describes.
+    """
+    from forkride.study import Uncertainty
+
+    settings = Uncertainty.coerce(settings)
+    points = fit["operating_points"]
+    rec = fit["combined"]["recommended"]
+    n = max(int(rec.get("count") or 1), 1)
+    out = {"parts": {}, "basis": f"contact law ({fit['law']['form']}) at the static wheel loads, {n} drop(s)"}
+    for p, key in (("k", "stiffness"), ("c", "damping")):
+        u_fit = max(op[f"tangent_{key}_rel_sd"] for op in points.values())
+        u_rep = float(rec[f"{p}_std"]) / float(rec[p]) if n >= 2 else settings.rel(f"single_drop_repeat_{p}")
+        u_ext = max(op["extrapolation_rel_sd"] for op in points.values()) if p == "k" else 0.0
+        parts = {"fit": u_fit, "repeat": u_rep, "extrapolation": u_ext, "transfer": settings.rel(f"transfer_{p}")}
+        out["parts"][p] = parts
+        out[f"sigma_{p}_rel"] = math.sqrt(sum(v * v for v in parts.values()))
     return out

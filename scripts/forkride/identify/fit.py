@@ -28,8 +28,7 @@ from forkride.contracts import METHODS
 NATURAL_FREQUENCY_BAND_HZ = (5.0, 200.0)
 MAX_NRMSE = 0.15
 MAX_CI_REL = 0.10
-#: Ratio band of waveform impact speeds to flight-time speeds outside which the acceleration
-#: scale (units, sensitivity) is wrong: a g/m/s^2 mix-up gives 9.8.
+#: Ratio band of waveform impact speeds to flight-time speeds outside which the waveform fit failed.
 SPEED_RATIO_BAND = (0.5, 2.0)
 #: Band of the waveform fit's first touchdown speed over ``sqrt(2 g h0)`` outside which the fit ran
 #: away (the drop height is known to a few centimetres: +-10 % in speed at 0.25 m +- 0.05 m).
@@ -162,19 +161,19 @@ def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz
         methods["waveform"] = {"error": str(exc)}
     wf = methods["waveform"]
     if "k" in wf:
+        # a waveform fit whose touchdown speeds leave those of the drop height and the flight times
+        # has absorbed model error: a failed fit, not a unit error (gross scale errors are refused
+        # from the pulse areas above, before any fit)
         first = wf["impact_speed_m_per_s"][0] / v0[0]
-        if not TOUCHDOWN_RATIO_BAND[0] <= first <= TOUCHDOWN_RATIO_BAND[1]:
-            # a failed fit, not a unit error: gross scale errors are refused from the pulse areas above
-            wf = methods["waveform"] = {"error": f"fit ran away: first touchdown at {first:.3g} x "
-                                        "sqrt(2 g h0), outside "
-                                        f"{TOUCHDOWN_RATIO_BAND[0]:g}-{TOUCHDOWN_RATIO_BAND[1]:g}"}
-    if "k" in wf and len(wf["impact_speed_m_per_s"]) > 1:
-        ratio = float(np.median(np.asarray(wf["impact_speed_m_per_s"][1:]) /
-                                np.asarray(v0[1:len(wf["impact_speed_m_per_s"])])))
+        later = wf["impact_speed_m_per_s"][1:]
+        ratio = float(np.median(np.asarray(later) / np.asarray(v0[1:len(later) + 1]))) if later else 1.0
         wf["speed_ratio_to_flight_times"] = ratio
-        if not SPEED_RATIO_BAND[0] <= ratio <= SPEED_RATIO_BAND[1]:
-            raise InputError(src, "acceleration scale", f"impact speeds from the signal are {ratio:.3g} "
-                             "times those from the flight times: wrong units or sensitivity")
+        if not TOUCHDOWN_RATIO_BAND[0] <= first <= TOUCHDOWN_RATIO_BAND[1]:
+            methods["waveform"] = {"error": f"fit ran away: first touchdown at {first:.3g} x sqrt(2 g h0), "
+                                   f"outside {TOUCHDOWN_RATIO_BAND[0]:g}-{TOUCHDOWN_RATIO_BAND[1]:g}"}
+        elif not SPEED_RATIO_BAND[0] <= ratio <= SPEED_RATIO_BAND[1]:
+            methods["waveform"] = {"error": f"fit ran away: touchdown speeds {ratio:.3g} x those of the "
+                                   "flight times"}
     rec = _recommend(methods, max_nrmse, max_ci_rel)
     if rec is None:
         raise InputError(src, "fit", "no identification method succeeded: "
@@ -349,3 +348,19 @@ def format_text(result: dict) -> str:
         lines.append("sensor coupling: DC" if hp == 0 else f"sensor coupling: AC, high-pass {hp:.3g} Hz "
                      "(from the first free fall)")
     return "\n".join(lines) + "\n"
+
+
+def law_inputs(record, result) -> dict:
+    """What :func:`forkride.identify.law_fit.fit_law` needs of one identified drop: the record as
+    analysed (isolated dropouts repaired), its impacts with sample indices, touchdown speeds and
+    white-noise level."""
+    from forkride.identify.segment import baseline, noise_sigma
+
+    a_fixed, repaired = plausibility.repair_dropouts(record.t, record.a, record.fs)
+    if repaired:
+        record = dataclasses.replace(record, a=a_fixed)
+    impacts = find_impacts(record)
+    a = np.asarray(record.a, dtype=float)
+    return {"record": record, "result": result, "impacts": impacts,
+            "speeds": _impact_speeds(impacts, result["drop_height_m"]),
+            "noise_sigma": noise_sigma(a - baseline(a, record.fs))}

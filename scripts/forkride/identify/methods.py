@@ -212,27 +212,17 @@ def unmodelled_highpass_bound_hz(highpass_hz):
     return 0.5 + 0.5 * float(highpass_hz)
 
 
-def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None,
-                    unmodelled_bound_hz=None):
-    """Least-squares fit of the modelled sensor signal over the first impacts.
-
-    Model per window around impact ``i``: the sample-averaged specific force of one contact
-    (paper Eq. 2-3, ending where the force falls to zero: the tire can only push) with touchdown
-    time ``t0_i`` and speed ``v_i`` free, shared k and c, passed through the first-order high-pass
-    of the sensor chain (corner ``highpass_hz``, e.g. from the free fall; none if None or 0), plus
-    ``b0 + b1 t + b2 t^2 + b3 W(t)`` with ``W`` the running integral of the modelled specific force.
-    The linear terms (eliminated by variable projection) take the baseline the window inherits (a
-    decaying exponential for a first-order coupling) and, to first order, any coupling the filter
-    does not model: a high-pass of corner ``w_c`` subtracts ``w_c W`` from a pulse. ``-b3 / 2 pi``
-    is thus the corner left unmodelled; it is bounded to ``+-unmodelled_bound_hz`` (default
-    :func:`unmodelled_highpass_bound_hz` of ``highpass_hz``), so that it cannot absorb model error.
+def fit_windows(record, impacts):
+    """The windows the waveform fits use: one around each of the first strong impacts.
 
     Returns
     -------
-    dict
-        k, c, 95 % CIs (from the Jacobian at the solution), eps and contact time of the first
-        impact at its fitted speed, NRMSE (r.m.s. residual / range of the fitted samples),
-        fitted touchdown times and speeds, high-pass estimate.
+    idx : list of int
+        The impacts fitted (at most :data:`WAVEFORM_MAX_IMPACTS`, each at least
+        :data:`MIN_PEAK_FRACTION` of the first).
+    wins : list of tuple
+        Per window ``(t, y, edges, tc, q0)``: sample times, measured values, sample edges, the
+        window's centre time and an orthonormal basis of the baseline terms 1, t, t^2.
     """
     fs = float(record.fs)
     t_all = np.asarray(record.t, dtype=float)
@@ -259,6 +249,46 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None,
         # orthonormal basis of the fixed baseline terms 1, t, t^2, factored once per window
         q0 = np.linalg.qr(np.column_stack([np.ones_like(u), u, u * u]))[0]
         wins.append((t, y_all[lo:hi], edges, tc, q0))
+    return idx, wins
+
+
+def project_baseline(r, w, q0, bw_max):
+    """Variable projection of one window's residual ``r = y - s``: the baseline terms of ``q0`` and
+    the running integral ``w`` of the model with its coefficient clipped to ``+-bw_max`` (rad/s).
+
+    Returns the residual left and the coefficient of ``w``.
+    """
+    r = r - q0 @ (q0.T @ r)
+    w0 = w - q0 @ (q0.T @ w)
+    ww = float(w0 @ w0)
+    b_w = float(np.clip(float(w0 @ r) / ww, -bw_max, bw_max)) if ww > 0 else 0.0
+    return r - b_w * w0, b_w
+
+
+def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None,
+                    unmodelled_bound_hz=None):
+    """Least-squares fit of the modelled sensor signal over the first impacts.
+
+    Model per window around impact ``i``: the sample-averaged specific force of one contact
+    (paper Eq. 2-3, ending where the force falls to zero: the tire can only push) with touchdown
+    time ``t0_i`` and speed ``v_i`` free, shared k and c, passed through the first-order high-pass
+    of the sensor chain (corner ``highpass_hz``, e.g. from the free fall; none if None or 0), plus
+    ``b0 + b1 t + b2 t^2 + b3 W(t)`` with ``W`` the running integral of the modelled specific force.
+    The linear terms (eliminated by variable projection) take the baseline the window inherits (a
+    decaying exponential for a first-order coupling) and, to first order, any coupling the filter
+    does not model: a high-pass of corner ``w_c`` subtracts ``w_c W`` from a pulse. ``-b3 / 2 pi``
+    is thus the corner left unmodelled; it is bounded to ``+-unmodelled_bound_hz`` (default
+    :func:`unmodelled_highpass_bound_hz` of ``highpass_hz``), so that it cannot absorb model error.
+
+    Returns
+    -------
+    dict
+        k, c, 95 % CIs (from the Jacobian at the solution), eps and contact time of the first
+        impact at its fitted speed, NRMSE (r.m.s. residual / range of the fitted samples),
+        fitted touchdown times and speeds, high-pass estimate.
+    """
+    fs = float(record.fs)
+    idx, wins = fit_windows(record, impacts)
     nw = len(wins)
     bw_max = 2.0 * np.pi * float(unmodelled_highpass_bound_hz(highpass_hz) if unmodelled_bound_hz is None
                                  else unmodelled_bound_hz)
@@ -277,13 +307,7 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None,
             w = ve[1:] + g * (edges[1:] - tc)
             if highpass_hz:  # the window starts in flight (s = 0): a zero filter state is exact
                 s = bounce.highpass(s, highpass_hz, fs)
-            # variable projection: remove the fixed baseline terms, then the W term
-            r = y - s
-            r = r - q0 @ (q0.T @ r)
-            w0 = w - q0 @ (q0.T @ w)
-            ww = float(w0 @ w0)
-            b_w = float(np.clip(float(w0 @ r) / ww, -bw_max, bw_max)) if ww > 0 else 0.0
-            out.append((r - b_w * w0, b_w))
+            out.append(project_baseline(y - s, w, q0, bw_max))
         return out
 
     def resid(p):

@@ -20,7 +20,7 @@ def _flag(code: str, message: str) -> dict:
 
 
 def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], protocol,
-              reference_mass_kg: float) -> list[dict]:
+              reference_mass_kg: float, law: dict | None = None, operating_points: dict | None = None) -> list[dict]:
     """Plausibility flags for one supplier's tire position.
 
     Parameters
@@ -37,6 +37,10 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
         The study's ``protocol`` section.
     reference_mass_kg : float
         The reference wheel mass of this position (paper Table 1), for the mass check.
+    law, operating_points : dict, optional
+        The tire's contact-law record and its operating points on the truck
+        (:mod:`forkride.identify.law`): a law that fell back to the linear tire, and an operating point
+        beyond the drops' deflections, are flagged.
 
     Returns
     -------
@@ -85,6 +89,15 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
                   for f in drop["result"].get("signal_flags") or []]
         flags += [_flag(f["code"], f"{name}: {f['message']}")
                   for f in method_disagreement(drop["result"]["methods"], protocol.max_method_disagreement_rel)]
+    if law is not None and law.get("fallback"):
+        flags.append(_flag("law_fallback", f"contact law: {law['fallback']}; the linear tire is used"))
+    for case, op in sorted((operating_points or {}).items()):
+        if op["extrapolated"]:
+            flags.append(_flag("law_extrapolated",
+                               f"{case}: static deflection {1e3 * op['static_deflection_m']:.1f} mm under "
+                               f"{op['static_load_n'] / 1e3:.1f} kN lies beyond the drops' largest "
+                               f"{1e3 * op['max_drop_deflection_m']:.1f} mm: the law is extrapolated "
+                               f"(tangent stiffness +-{100 * op['extrapolation_rel_sd']:.1f} % added)"))
     spread_max = protocol.max_repeat_spread_rel
     rec = combined.get("recommended", {})
     if rec.get("count", 0) >= 2:

@@ -38,7 +38,7 @@ def reference_tire(reference_tires, position: str) -> dict:
 
 
 def fit_position(manifest: dict, position: str, *, reference_tires, protocol, max_file_bytes: int,
-                 strict: bool = False) -> tuple[dict, dict]:
+                 strict: bool = False, vehicle=None) -> tuple[dict, dict]:
     """Identify one supplier's tire at ``position`` from all its repeat drops.
 
     Parameters
@@ -53,6 +53,9 @@ def fit_position(manifest: dict, position: str, *, reference_tires, protocol, ma
     strict : bool
         Raise :class:`StrictModeError` on the first rejected item, or signal flag
         (:data:`forkride.pipeline.quality.SIGNAL_FLAG_CODES`), instead of recording it.
+    vehicle : forkride.study.Vehicle (or its config.yaml mapping), optional
+        The truck whose static wheel loads give the tire's operating points; without it, the contact
+        law is identified but not taken to the truck.
 
     Returns
     -------
@@ -127,8 +130,14 @@ def fit_position(manifest: dict, position: str, *, reference_tires, protocol, ma
             "diameter_m": float(spec["diameter_m"] if spec.get("diameter_m") is not None
                                 else reference.diameter_m),
             "model": f"{spec['model']} {spec['size']}", "source": "fitted"}
+    law, points = tire_law(accepted, spec, tire, vehicle, position)
+    tire["law_form"] = law["form"]
+    if law["form"] != "kelvin_voigt" and points:
+        tire["operating_points"] = {case: {"k_n_per_m": op["tangent_stiffness_n_per_m"],
+                                           "c_n_s_per_m": op["tangent_damping_n_s_per_m"]}
+                                    for case, op in points.items()}
     flags = fit_flags(tire=tire, spec=spec, combined=combined, drops=[d for _, d in accepted],
-                      protocol=protocol, reference_mass_kg=reference.mass_kg)
+                      protocol=protocol, reference_mass_kg=reference.mass_kg, law=law, operating_points=points)
     for flag in flags:
         if flag["code"] in SIGNAL_FLAG_CODES:
             log.warning("flagged %s %s tire: %s", supplier, position, flag["message"])
@@ -139,8 +148,31 @@ def fit_position(manifest: dict, position: str, *, reference_tires, protocol, ma
                                     tire["c_n_s_per_m"], analysis=first_drop["result"])
     trace = {"t_s": val["t"], "measured_m_s2": val["measured"], "simulated_m_s2": val["simulated"]}
     return {**base, "status": "fitted", "reason": "", "drops": drops, "tire": tire, "combined": combined,
-            "recommended": rec_kc, "flags": flags,
+            "recommended": rec_kc, "flags": flags, "law": law, "operating_points": points,
             "validation": {"path": first_drop["path"], "nrmse": val["nrmse"]}}, trace
+
+
+def tire_law(accepted: list, spec: dict, tire: dict, vehicle, position: str) -> tuple[dict, dict]:
+    """The contact law of one tire from its accepted drops and its operating points on the truck.
+
+    ``accepted``: ``(record, drop)`` pairs of :func:`fit_position`. Returns the ``law`` record
+    (:func:`forkride.identify.law.identify_law`) and the ``operating_points`` per load case (empty
+    without a vehicle).
+    """
+    from forkride.identify.fit import law_inputs
+    from forkride.identify.law import identify_law, operating_points
+    from forkride.ride.halfcar import static_tire_load_n
+    from forkride.study import Vehicle
+
+    law = identify_law([law_inputs(rec, d["result"]) for rec, d in accepted], spec["mass_kg"],
+                       tire["k_n_per_m"], tire["c_n_s_per_m"])
+    if vehicle is None:
+        return law, {}
+    vehicle = Vehicle.coerce(vehicle)
+    loads = {cid: static_tire_load_n(case.body_mass_kg, case.cog_behind_front_axle_m, vehicle.wheelbase_m,
+                                     position, spec["mass_kg"])
+             for cid, case in vehicle.load_cases.items()}
+    return law, operating_points(law, loads)
 
 
 def ride_case(fits: dict, case: str, *, vehicle, road, analysis, supplier: str) -> dict:

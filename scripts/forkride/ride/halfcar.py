@@ -298,9 +298,15 @@ def modes(model: Model) -> list[Mode]:
 
 def static_tire_loads_n(p: HalfCarParams) -> tuple[float, float]:
     """Static front and rear tire loads (N): body weight split by the lever rule plus wheel weight."""
-    L = p.wheelbase_m
-    return (p.body_mass_kg * G * p.l_r / L + p.front_wheel_mass_kg * G,
-            p.body_mass_kg * G * p.l_f / L + p.rear_wheel_mass_kg * G)
+    return (static_tire_load_n(p.body_mass_kg, p.l_f, p.wheelbase_m, "front", p.front_wheel_mass_kg),
+            static_tire_load_n(p.body_mass_kg, p.l_f, p.wheelbase_m, "rear", p.rear_wheel_mass_kg))
+
+
+def static_tire_load_n(body_mass_kg, cog_behind_front_axle_m, wheelbase_m, position, wheel_mass_kg) -> float:
+    """Static load of one tire (N): its axle's share of the body weight (lever rule) plus its wheel."""
+    lf = float(cog_behind_front_axle_m)
+    share = (wheelbase_m - lf) / wheelbase_m if position == "front" else lf / wheelbase_m
+    return float(body_mass_kg * G * share + wheel_mass_kg * G)
 
 
 def outputs(p: HalfCarParams, x, xd, xdd, r, rd) -> dict:

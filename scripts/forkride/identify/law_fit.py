@@ -1,0 +1,343 @@
+"""The tire's contact law identified from the whole waveform of every bounce of all its drops.
+
+Law family (:mod:`forkride.tirelaw`): ``F = max(0, K d^n + C d^p d')``, written about a reference
+deflection ``d_ref`` (half the first impact's peak deflection) so that its parameters are nearly
+independent: ``F = k_ref d_ref (d/d_ref)^n + c_ref (d/d_ref)^p d'``; ``k_ref`` is the secant stiffness
+and ``c_ref`` the damping at ``d_ref``.
+
+Model of each window (as :func:`forkride.identify.methods.waveform_method`): the wheel falls into
+touchdown at ``t0`` with speed ``v0`` (both free per window), the contact is integrated with the law
+(classical Runge-Kutta on a fixed grid of about 80 steps per contact, the force clipped at zero, so
+that lift-off, flight and a slow re-contact follow from the law itself), the sample averages of the
+specific force pass through the sensor's high-pass, and the baseline terms are projected out. All
+windows of all drops of one tire share the law; each drop's residuals are weighted by its noise.
+
+Selection: the linear tire (``n = 1``, ``p = 0``) and the full law are both fitted; the law is chosen
+when the Bayesian information criterion ``BIC = N ln(RSS / N) + q ln N`` (``N`` samples, ``q`` free
+parameters, linear nuisance terms included) is lower by more than :data:`BIC_MARGIN` ("very strong"
+evidence on the scale of Kass & Raftery 1995) and its exponents depart from the linear tire's by a
+material amount (``|n - 1| >= 0.015`` or ``p >= 0.05``: on records of 50 kHz a law with ``n = 0.9996``
+can lower the BIC by fitting the Runge-Kutta scheme's own error at lift-off); otherwise the tire stays
+linear.
+
+References
+----------
+.. [1] R. E. Kass, A. E. Raftery, "Bayes factors", J. Am. Stat. Assoc. 90 (1995) 773-795.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from forkride.contracts import STANDARD_GRAVITY
+from forkride.identify import bounce
+from forkride.identify.methods import fit_windows, project_baseline, unmodelled_highpass_bound_hz
+
+__all__ = ["fit_law", "BIC_MARGIN"]
+
+#: The law must lower the BIC by more than this to replace the linear tire.
+BIC_MARGIN = 10.0
+#: Exponents closer than this to the linear tire's keep it linear whatever the BIC (module docstring).
+N_MATERIAL, P_MATERIAL = 0.015, 0.05
+#: Runge-Kutta steps per contact (of the shortest contact fitted).
+STEPS_PER_CONTACT = 80
+#: Most evaluations of one least-squares fit (each with its Jacobian).
+MAX_EVALUATIONS = 40
+#: Bounds of the exponents (tirelaw.TireLaw's validity range).
+N_BOUNDS, P_BOUNDS = (0.5, 3.0), (0.0, 3.0)
+G = STANDARD_GRAVITY
+
+
+def _accel(d, w, kref, n, cref, p, dref, m):
+    """``d''`` of the compression: ``g - F / m`` with the push-only law (contact from ``d = 0`` closing)."""
+    on = (d > 0) | ((d == 0) & (w > 0))
+    x = np.maximum(d, 0.0) / dref
+    f = kref * dref * x**n + cref * x**p * w
+    return G - np.where(on, np.maximum(f, 0.0), 0.0) / m
+
+
+def _integrate(v0, law, m, h, nsteps):
+    """Compression ``d``, rate ``w`` and ``d''`` on the grid ``tau = j h`` from touchdown (RK4)."""
+    kref, n, cref, p, dref = law
+    d = np.zeros_like(v0)
+    w = v0.copy()
+    D, W, A = np.empty((nsteps + 1,) + v0.shape), np.empty((nsteps + 1,) + v0.shape), np.empty((nsteps + 1,) + v0.shape)
+    for j in range(nsteps + 1):
+        # at touchdown the force's right limit: d^p rises from 0 within a vanishing deflection for a
+        # small p, so the first stage is taken a thousandth of a step into the contact (the law is then
+        # continuous in p at p = 0, where the force jumps to C d')
+        a1 = _accel(d + 1e-3 * h * v0 if j == 0 else d, w, kref, n, cref, p, dref, m)
+        D[j], W[j], A[j] = d, w, a1
+        if j == nsteps:
+            break
+        a2 = _accel(d + 0.5 * h * w, w + 0.5 * h * a1, kref, n, cref, p, dref, m)
+        w2 = w + 0.5 * h * a1
+        a3 = _accel(d + 0.5 * h * w2, w + 0.5 * h * a2, kref, n, cref, p, dref, m)
+        w3 = w + 0.5 * h * a2
+        a4 = _accel(d + h * w3, w + h * a3, kref, n, cref, p, dref, m)
+        w4 = w + h * a3
+        d = d + h / 6.0 * (w + 2 * w2 + 2 * w3 + w4)
+        w = w + h / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
+    return D, W, A
+
+
+def _rate_at(tau, col, W, A, v0, h):
+    """Compression rate at times ``tau`` of trajectory ``col``: free fall before touchdown, cubic
+    Hermite on the grid after it."""
+    nst = W.shape[0] - 1
+    out = v0 + G * tau  # before touchdown (tau < 0)
+    after = tau >= 0
+    x = tau[after] / h
+    i = np.minimum(x.astype(int), nst - 1)
+    s = x - i
+    w0, w1 = W[i, col], W[i + 1, col]
+    a0, a1 = A[i, col], A[i + 1, col]
+    s2, s3 = s * s, s * s * s
+    out[after] = ((2 * s3 - 3 * s2 + 1) * w0 + (s3 - 2 * s2 + s) * h * a0 + (-2 * s3 + 3 * s2) * w1
+                  + (s3 - s2) * h * a1)
+    return out
+
+
+class _Problem:
+    """The windows of all drops of one tire and the model of their samples."""
+
+    def __init__(self, drops, mass_kg):
+        self.m = float(mass_kg)
+        self.wins = []  # (t, y, edges, tc, q0, fs, hp, bw_max, weight, t0, v0)
+        for d in drops:
+            rec, res = d["record"], d["result"]
+            idx, wins = fit_windows(rec, d["impacts"])
+            wf = res["methods"].get("waveform", {})
+            hp = res.get("highpass_hz_free_fall")
+            hp_model = hp if hp is not None and hp >= 0.01 else None
+            bw = 2 * np.pi * unmodelled_highpass_bound_hz(hp)
+            sigma = max(float(d["noise_sigma"]), bounce.ADC_STEP_M_PER_S2)
+            for j, (i, win) in enumerate(zip(idx, wins)):
+                if "k" in wf and j < len(wf["touchdown_s"]):
+                    t0, v0 = wf["touchdown_s"][j], wf["impact_speed_m_per_s"][j]
+                else:
+                    t0, v0 = d["impacts"][i]["start_s"], d["speeds"][i]
+                self.wins.append((*win, float(rec.fs), hp_model, bw, 1.0 / sigma, float(t0), float(v0)))
+        self.nw = len(self.wins)
+        self.n_obs = sum(len(w[0]) for w in self.wins)
+        self.t0 = np.array([w[9] for w in self.wins])
+        self.v0 = np.array([w[10] for w in self.wins])
+        tmax = max(w[2][-1] - w[9] for w in self.wins) + 1e-3
+        self.tmax = tmax
+
+    def grid(self, law):
+        kref, n, cref, p, dref = law
+        # shortest contact: about pi sqrt(m / k_t) at the stiffest point reached
+        t_c = np.pi * np.sqrt(self.m / (max(n, 1.0) * kref * 3.0 ** max(n - 1.0, 0.0)))
+        h = t_c / STEPS_PER_CONTACT
+        return h, int(np.ceil(self.tmax / h)) + 1
+
+    def residuals(self, laws, v_scales, t_shifts):
+        """Weighted residuals per window for each of several parameter sets.
+
+        ``laws``: list of law tuples (one per set), ``v_scales`` (sets, nw), ``t_shifts`` (sets, nw) in
+        samples. Sets sharing a law and speeds share an integration (``t_shifts`` only re-sample).
+        Returns a list (per set) of lists (per window) of residual arrays, and the largest compression.
+        """
+        keys, first = [], {}
+        for law, vs in zip(laws, v_scales):  # one integration per distinct law and speeds
+            key = (law, vs.tobytes())
+            first.setdefault(key, len(first))
+            keys.append(first[key])
+        uniq = sorted(first, key=first.get)
+        h, nst = self.grid(laws[0])
+        cols = [np.array(k[0])[:, None] * np.ones(self.nw) for k in uniq]  # (5, nw) per set
+        par = np.concatenate(cols, axis=1)  # (5, sets * nw)
+        v0 = np.concatenate([self.v0 * np.frombuffer(k[1]) for k in uniq])
+        D, W, A = _integrate(v0, tuple(par), self.m, h, nst)
+        dmax = float(D[:, :self.nw].max()) if first[uniq[0]] == keys[0] else float(D.max())
+        out = []
+        for key_i, ts in zip(keys, t_shifts):
+            res = []
+            for j, (t, y, edges, tc, q0, fs, hp, bw, wt, t0i, _) in enumerate(self.wins):
+                col = key_i * self.nw + j
+                tau = edges - (t0i + ts[j] / fs)
+                u = -_rate_at(tau, col, W, A, v0[col], h)  # wheel velocity, up positive
+                s = np.diff(u) * fs + G
+                if hp:
+                    s = bounce.highpass(s, hp, fs)
+                r, _ = project_baseline(y - s, u[1:] + G * (edges[1:] - tc), q0, bw)
+                res.append(wt * r)
+            out.append(res)
+        return out, dmax
+
+
+def _fit(prob, law0, free, dref):
+    """Least squares of the law (free entries of ``[ln k_ref, n, ln c_ref, p]``) and the windows."""
+    from scipy.optimize import least_squares
+
+    nf, nw = len(free), prob.nw
+    theta0 = np.array(law0, dtype=float)
+    # exponents within their bounds through a logistic map, so that Levenberg-Marquardt (MINPACK's QR,
+    # far cheaper per iteration than the SVD of the bounded trust-region solver) stays unconstrained
+    bounds = {1: N_BOUNDS, 3: P_BOUNDS}
+
+    def to_theta(z):
+        th = theta0.copy()
+        for i, f in enumerate(free):
+            if f in bounds:
+                lo, hi = bounds[f]
+                th[f] = lo + (hi - lo) / (1.0 + np.exp(-np.clip(z[i], -50.0, 50.0)))
+            else:
+                th[f] = z[i]
+        return th
+
+    def to_z(th):
+        z = np.empty(nf)
+        for i, f in enumerate(free):
+            if f in bounds:
+                lo, hi = bounds[f]
+                q = np.clip((th[f] - lo) / (hi - lo), 1e-6, 1 - 1e-6)
+                z[i] = np.log(q / (1 - q))
+            else:
+                z[i] = th[f]
+        return z
+
+    def unpack(x):
+        th = to_theta(x[:nf])
+        return (float(np.exp(th[0])), float(th[1]), float(np.exp(th[2])), float(th[3]), dref), \
+            np.exp(x[nf + nw:]), x[nf:nf + nw]
+
+    def fun(x):
+        law, vs, ts = unpack(x)
+        (res,), _ = prob.residuals([law], vs[None], ts[None])
+        return np.concatenate(res)
+
+    steps = np.concatenate([np.full(nf, 1e-5), np.full(nw, 1e-3), np.full(nw, 1e-5)])
+
+    def jac(x):
+        sets = [x] + [x + np.eye(len(x))[i] * steps[i] for i in range(nf)]
+        vstep = x.copy()
+        vstep[nf + nw:] += steps[nf + nw:]
+        tstep = x.copy()
+        tstep[nf:nf + nw] += steps[nf:nf + nw]
+        sets += [vstep, tstep]
+        unpacked = [unpack(q) for q in sets]
+        res, _ = prob.residuals([u[0] for u in unpacked], np.array([u[1] for u in unpacked]),
+                                np.array([u[2] for u in unpacked]))
+        base = res[0]
+        lens = [len(r) for r in base]
+        offs = np.concatenate([[0], np.cumsum(lens)])
+        J = np.zeros((offs[-1], len(x)))
+        r0 = np.concatenate(base)
+        for i in range(nf):
+            J[:, i] = (np.concatenate(res[1 + i]) - r0) / steps[i]
+        for j in range(nw):
+            sl = slice(offs[j], offs[j + 1])
+            J[sl, nf + nw + j] = (res[nf + 1][j] - base[j]) / steps[nf + nw + j]
+            J[sl, nf + j] = (res[nf + 2][j] - base[j]) / steps[nf + j]
+        return J
+
+    x0 = np.concatenate([to_z(theta0), np.zeros(2 * nw)])
+    sol = least_squares(fun, x0, jac=jac, method="lm", x_scale="jac", xtol=1e-10, ftol=1e-12,
+                        max_nfev=MAX_EVALUATIONS)
+    law, vs, ts = unpack(sol.x)
+    (res,), dmax = prob.residuals([law], vs[None], ts[None])
+    r = np.concatenate(res)
+    J = jac(sol.x)
+    # covariance in the law's own parameters [ln k_ref, n, ln c_ref, p]: the chain rule of the map
+    th = to_theta(sol.x[:nf])
+    dth = np.ones(nf)
+    for i, f in enumerate(free):
+        if f in bounds:
+            lo, hi = bounds[f]
+            q = (th[f] - lo) / (hi - lo)
+            dth[i] = (hi - lo) * q * (1 - q)
+    n_par = len(sol.x) + 4 * nw  # the projected baseline terms count too
+    rss = float(r @ r)
+    s2 = rss / max(1, prob.n_obs - n_par)
+    try:
+        cz = s2 * np.linalg.inv(J.T @ J)[:nf, :nf]
+        cov = cz * np.outer(dth, dth)
+    except np.linalg.LinAlgError:
+        cov = np.full((nf, nf), np.inf)
+    # an exponent at a bound of its range (p = 0, the viscous dashpot, is a law of the family, not a bound)
+    at_bound = any(f in bounds and (bounds[f][1] - th[f] < 1e-3 or (f == 1 and th[f] - bounds[f][0] < 1e-3))
+                   for f in free)
+    bic = prob.n_obs * np.log(rss / prob.n_obs) + n_par * np.log(prob.n_obs)
+    return {"law": law, "cov": cov, "rss": rss, "bic": float(bic), "n_par": n_par, "converged": bool(sol.success),
+            "at_bound": at_bound, "speeds": (prob.v0 * vs).tolist(), "max_deflection_m": dmax,
+            "n_evaluations": int(sol.nfev)}
+
+
+def fit_law(drops, mass_kg, k0, c0):
+    """Identify the contact law of one tire from all its drops and choose its form by evidence.
+
+    Parameters
+    ----------
+    drops : list of dict
+        Per accepted drop: ``record`` (AccelerationRecord), ``result`` (its
+        :func:`forkride.identify.identify_record` output), ``impacts`` (the segmenter's impacts, with
+        sample indices), ``speeds`` (touchdown speed per impact, m/s), ``noise_sigma`` (m/s^2).
+    mass_kg : float
+        Dropped mass, kg.
+    k0, c0 : float
+        The linear tire identified per drop (start values).
+
+    Returns
+    -------
+    dict
+        ``linear`` and ``law``: the two fits (parameters ``K``, ``n``, ``C``, ``p``, covariance of
+        ``[ln k_ref, n, ln c_ref, p]`` at ``d_ref_m``, BIC, RSS, convergence); ``delta_bic``
+        (law - linear); ``chosen`` (``"law"`` or ``"linear"``) and ``reason``; ``max_deflection_m``,
+        the largest compression the fitted drops reached; ``n_windows``.
+    """
+    prob = _Problem(drops, mass_kg)
+    if prob.nw < 2:
+        raise ValueError(f"{prob.nw} bounce(s) strong enough to fit: the exponent cannot be told from "
+                         "the stiffness")
+    d_peak = float(np.max(prob.v0)) * np.sqrt(mass_kg / k0)
+    dref = round(0.5 * d_peak, 4) or 1e-3
+    lin = _fit(prob, [np.log(k0), 1.0, np.log(c0), 0.0], [0, 2], dref)
+    kl, _, cl, _, _ = lin["law"]
+    # started inside the exponents' ranges (the logistic map is flat at its ends), at the linear
+    # tire's force at d_ref: n = 1, p = 0.5 with c_ref = c
+    full = _fit(prob, [np.log(kl), 1.0, np.log(cl), 0.5], [0, 1, 2, 3], dref)
+    delta = full["bic"] - lin["bic"]
+    if not full["converged"] and full["n_evaluations"] >= MAX_EVALUATIONS:
+        chosen, reason = "linear", "the law's fit did not converge"
+    elif full["at_bound"]:
+        chosen, reason = "linear", "an exponent of the law's fit ran to its bound"
+    elif delta < -BIC_MARGIN and not _material(full["law"]):
+        chosen, reason = "linear", (f"BIC lower by {-delta:.1f}, but the exponents (n {full['law'][1]:.3f}, "
+                                    f"p {full['law'][3]:.3f}) are within {N_MATERIAL:g} of 1 and "
+                                    f"{P_MATERIAL:g} of 0: a linear tire")
+    elif delta < -BIC_MARGIN:
+        chosen, reason = "law", f"BIC lower by {-delta:.1f} (> {BIC_MARGIN:g}) than the linear tire's"
+    else:
+        chosen, reason = "linear", f"BIC of the law {delta:+.1f} against the linear tire's (needs < -{BIC_MARGIN:g})"
+
+    def described(fit):
+        kref, n, cref, p, _ = fit["law"]
+        return {"K": kref * dref ** (1.0 - n), "n": n, "C": cref * dref ** (-p), "p": p,
+                "k_ref_n_per_m": kref, "c_ref_n_s_per_m": cref, "d_ref_m": dref,
+                "covariance_parameters": ["ln k_ref", "n", "ln c_ref", "p"],
+                "covariance": _full_cov(fit["cov"], fit is lin).tolist(),
+                "bic": fit["bic"], "rss": fit["rss"], "n_parameters": fit["n_par"],
+                "converged": fit["converged"], "n_evaluations": fit["n_evaluations"]}
+
+    return {"linear": described(lin), "law": described(full), "delta_bic": float(delta), "chosen": chosen,
+            "reason": reason, "max_deflection_m": max(lin["max_deflection_m"], full["max_deflection_m"]),
+            "n_windows": prob.nw, "n_samples": prob.n_obs,
+            "rule": f"law if BIC(law) < BIC(linear) - {BIC_MARGIN:g}, BIC = N ln(RSS/N) + q ln N"}
+
+
+def _material(law) -> bool:
+    """Whether a fitted law departs from the linear tire by more than the fit's own discretisation:
+    ``|n - 1| >= N_MATERIAL`` (1 % in tangent stiffness over a twofold range of deflection) or
+    ``p >= P_MATERIAL``."""
+    return abs(law[1] - 1.0) >= N_MATERIAL or law[3] >= P_MATERIAL
+
+
+def _full_cov(cov, linear):
+    """4 x 4 covariance of ``[ln k_ref, n, ln c_ref, p]`` (exponents fixed: zero rows)."""
+    if not linear:
+        return np.asarray(cov)
+    out = np.zeros((4, 4))
+    out[np.ix_([0, 2], [0, 2])] = cov
+    return out

@@ -1,0 +1,142 @@
+"""The contact-law family against analytic results: Hertzian impact, Hunt-Crossley energy balance,
+power-law static points; the law's identification against drops simulated by solve_ivp."""
+
+import numpy as np
+import pytest
+from scipy.integrate import quad, solve_ivp
+
+from forkride import identify
+from forkride.identify import bounce, drop_law
+from forkride.identify.fit import law_inputs
+from forkride.identify.law import identify_law, operating_points
+from forkride.tirelaw import TireLaw, linear
+
+G = bounce.STANDARD_GRAVITY
+
+
+def test_hertz_impact_contact_time_without_gravity():
+    # Johnson (1985) 11.4: F = K d^1.5, t_c = 3.2181 (m^2 / (K^2 v))^(1/5)
+    law, m = TireLaw(K=2.0e7, n=1.5), 58.1
+    for v in (0.5, 2.2, 5.0):
+        def rhs(_, y):
+            return [y[1], -law.force(y[0], y[1]) / m]  # no gravity
+
+        def out(_, y):
+            return y[0]
+        out.terminal, out.direction = True, -1
+        sol = solve_ivp(rhs, (0, 1), [1e-12, v], events=out, rtol=1e-12, atol=1e-15, max_step=1e-4)
+        t_c = sol.t_events[0][0]
+        assert t_c == pytest.approx(3.2181 * (m**2 / (law.K**2 * v)) ** 0.2, rel=2e-4)
+
+
+def test_hunt_crossley_bounce_energy_balance_and_restitution():
+    # the energy lost in one contact is the damping's work, and for small alpha v, e = 1 - alpha v
+    K, n, alpha, m = 1.5e7, 1.5, 0.02, 30.0
+    law = TireLaw(K=K, n=n, C=1.5 * alpha * K, p=n)
+    for v in (0.5, 1.0, 2.0):
+        def rhs(_, y):
+            return [y[1], -law.force(y[0], y[1]) / m]
+
+        def out(_, y):
+            return y[0]
+        out.terminal, out.direction = True, -1
+        sol = solve_ivp(rhs, (0, 1), [0.0, v], events=out, rtol=1e-12, atol=1e-15, max_step=1e-5,
+                        dense_output=True)
+        v1 = -sol.y_events[0][0][1]
+        e = v1 / v
+        work, _ = quad(lambda t: law.C * sol.sol(t)[0] ** n * sol.sol(t)[1] ** 2, 0, sol.t_events[0][0],
+                       limit=200)
+        assert 0.5 * m * (v**2 - v1**2) == pytest.approx(work, rel=1e-6)
+        assert e == pytest.approx(1 - alpha * v, abs=2 * (alpha * v) ** 2)  # first order in alpha v
+
+
+def test_power_law_static_point_and_tangents():
+    law = TireLaw(K=3.0e7, n=1.4, C=4.0e5, p=0.6)
+    for w in (6.6e3, 14.3e3, 23.0e3, 41.8e3):
+        d = law.static_deflection_m(w)
+        assert law.force(d, 0.0) == pytest.approx(w, rel=1e-12)  # equilibrium
+        h = 1e-7
+        assert law.tangent_stiffness_n_per_m(w) == pytest.approx(
+            (law.force(d + h, 0.0) - law.force(d - h, 0.0)) / (2 * h), rel=1e-6)
+        assert law.tangent_stiffness_n_per_m(w) == pytest.approx(1.4 * w / d, rel=1e-12)
+        assert law.tangent_damping_n_s_per_m(w) == pytest.approx(
+            (law.force(d, 1e-3) - law.force(d, 0.0)) / 1e-3, rel=1e-9)
+    # the linear tire: its k and c everywhere; the force can only push
+    lin = linear(2.0e6, 2500.0)
+    assert lin.tangent_stiffness_n_per_m(1e4) == 2.0e6 and lin.tangent_damping_n_s_per_m(1e4) == 2500.0
+    assert lin.force(0.001, -10.0) == 0.0 and lin.force(-0.001, 1.0) == 0.0
+    with pytest.raises(ValueError, match="'n'"):
+        TireLaw(K=1.0, n=5.0)
+
+
+def test_drop_simulation_of_the_linear_law_is_the_closed_form():
+    # solve_ivp with events against Eq. 3 with the push-only end (two independent integrations)
+    k, c, m = 1.57e6, 1661.0, 30.0
+    motion = drop_law.simulate_drop(linear(k, c), m, 0.25, t_release_s=0.05)
+    kin = bounce.simulate_kinematics(k, c, m, 0.25, t_release_s=0.05)
+    n = 5
+    np.testing.assert_allclose(motion.t_touch[:n], kin.t_touch[:n], rtol=1e-8)
+    np.testing.assert_allclose(motion.v_touch[:n], kin.v_touch[:n], rtol=1e-7)
+    t = np.linspace(0, kin.t_touch[n], 20001)
+    np.testing.assert_allclose(motion.velocity(t), bounce.velocity(t, kin), atol=1e-6)
+
+
+def _drops(law, m, heights, fs=25600, noise=1.0, hp=0.7):
+    out = []
+    for i, h in enumerate(heights):
+        rec = drop_law.synthesise_law(law, m, h, fs_hz=fs, noise_rms=noise, highpass_hz=hp, seed=i)
+        out.append(law_inputs(rec, identify.identify_record(rec, m, h)))
+    return out
+
+
+LOADS = {"loaded_rear": 6.6e3, "unloaded_rear": 14.3e3, "unloaded_front": 23.0e3, "loaded_front": 41.8e3}
+
+
+@pytest.mark.parametrize("name,n,p,m,fs", [("hertz-dashpot", 1.5, 0.0, 58.1, 25600),
+                                          ("hunt-crossley", 1.4, 1.4, 30.0, 51200),
+                                          ("power", 1.3, 0.5, 58.1, 12800)])
+def test_known_progressive_law_recovered_at_the_trucks_loads(name, n, p, m, fs):
+    # done-when: static deflection and tangent stiffness under 6.6-42 kN within 5 % of the truth
+    d_ref = 0.010
+    K = 2.0e6 * d_ref ** (1 - n)  # secant stiffness 2 MN/m at 10 mm
+    C = 1.5 * 0.2 * K if p == n else 2500.0 * d_ref ** (-p)  # Hunt-Crossley alpha = 0.2 s/m, or 2.5 kN s/m at 10 mm
+    truth = TireLaw(K=K, n=n, C=C, p=p)
+    drops = _drops(truth, m, [0.25])
+    k = drops[0]["result"]["recommended"]["k"]
+    c = drops[0]["result"]["recommended"]["c"]
+    rec = identify_law(drops, m, k, c)
+    assert rec["form"] != "kelvin_voigt" and rec["fallback"] is None, rec["evidence"]
+    assert rec["evidence"]["delta_bic"] < -10
+    assert rec["parameters"]["n"] == pytest.approx(n, abs=0.05)
+    got = operating_points(rec, LOADS)
+    for case, w in LOADS.items():
+        assert got[case]["static_deflection_m"] == pytest.approx(truth.static_deflection_m(w), rel=0.05), case
+        assert got[case]["tangent_stiffness_n_per_m"] == pytest.approx(truth.tangent_stiffness_n_per_m(w),
+                                                                        rel=0.05), case
+        # the stated uncertainty covers the error: within 3 sigma of fit plus extrapolation
+        err = abs(np.log(got[case]["tangent_stiffness_n_per_m"] / truth.tangent_stiffness_n_per_m(w)))
+        sd = np.hypot(got[case]["tangent_stiffness_rel_sd"], got[case]["extrapolation_rel_sd"])
+        assert err < max(3 * sd, 0.01), (case, err, sd)
+    # the loaded front wheel works beyond the drop's deflection
+    assert got["loaded_front"]["extrapolated"] and not got["loaded_rear"]["extrapolated"]
+
+
+@pytest.mark.parametrize("fs,m,h", [(12800, 30.0, 0.20), (51200, 58.1, 0.30)])
+def test_linear_tire_stays_linear(fs, m, h):
+    k, c = (1.57e6, 1661.0) if m == 30.0 else (2.053e6, 2497.0)
+    drops = _drops(linear(k, c), m, [h, h - 0.005], fs=fs)
+    rec = identify_law(drops, m, np.mean([d["result"]["recommended"]["k"] for d in drops]),
+                       np.mean([d["result"]["recommended"]["c"] for d in drops]))
+    assert rec["form"] == "kelvin_voigt" and rec["evidence"]["delta_bic"] > -10
+    assert rec["parameters"]["K"] == pytest.approx(k, rel=0.02) and rec["parameters"]["C"] == pytest.approx(c, rel=0.08)
+
+
+def test_one_bounce_falls_back_to_the_linear_tire():
+    law = TireLaw(K=2.0e6 * 0.01 ** -0.5, n=1.5, C=2500.0, p=0.0)
+    drops = _drops(law, 58.1, [0.25])
+    for d in drops:  # only the first impact's window is left
+        d["impacts"] = d["impacts"][:2]
+        d["impacts"][1] = {**d["impacts"][1], "peak_m_per_s2": 0.0}
+    rec = identify_law(drops, 58.1, 2.0e6, 2500.0)
+    assert rec["form"] == "kelvin_voigt" and "not identifiable" in rec["fallback"]
+    assert rec["parameters"]["K"] == 2.0e6

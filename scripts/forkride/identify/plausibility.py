@@ -208,6 +208,12 @@ def method_disagreement(methods: dict, max_rel: float) -> list[dict]:
     """
     wf, imp = methods.get("waveform") or {}, methods.get("impacts") or {}
     flags = []
+    if "ran away" in wf.get("error", "") and "k" in imp:
+        # the pulse shape left the contact model so far that its fit ran away: the widest disagreement
+        return [_flag("method_disagreement",
+                      f"the waveform fit and the flight-time restitution ({imp['k'] / 1e6:.4g} MN/m, "
+                      f"{imp['c'] / 1e3:.4g} kN s/m) differ by more than the fit can hold: the waveform "
+                      f"{wf['error']} (protocol.max_method_disagreement_rel)")]
     if "k" not in wf or "k" not in imp:
         return flags
     for key, label, unit, scale in (("k", "stiffness", "MN/m", 1e6), ("c", "damping", "kN s/m", 1e3)):

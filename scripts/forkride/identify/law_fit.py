@@ -299,7 +299,9 @@ def fit_law(drops, mass_kg, k0, c0):
     # tire's force at d_ref: n = 1, p = 0.5 with c_ref = c
     full = _fit(prob, [np.log(kl), 1.0, np.log(cl), 0.5], [0, 1, 2, 3], dref)
     delta = full["bic"] - lin["bic"]
-    if not full["converged"] and full["n_evaluations"] >= MAX_EVALUATIONS:
+    # a fit still creeping at its evaluation limit (an exponent near p = 0, where the logistic map is
+    # flat) is used when its evidence is decisive anyway
+    if not full["converged"] and full["n_evaluations"] >= MAX_EVALUATIONS and delta > -10 * BIC_MARGIN:
         chosen, reason = "linear", "the law's fit did not converge"
     elif full["at_bound"]:
         chosen, reason = "linear", "an exponent of the law's fit ran to its bound"

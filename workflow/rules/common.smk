@@ -17,6 +17,7 @@ from forkride.pipeline.manifest import (
     POSITIONS,
     discover_suppliers,
     SUPPLIER_ID_PATTERN,
+    strict_problems,
     try_load_manifest,
 )
 from forkride import contracts
@@ -114,19 +115,7 @@ MANIFESTS = {
     for _s in SUPPLIERS
 }
 if STRICT:
-    _problems = [
-        f"{f['item']}: {f['reason']}"
-        for f in REFUSED_FOLDERS
-        if f.get("status", "rejected") == "rejected"
-    ] + [str(m) for m in MANIFESTS.values() if isinstance(m, InputError)]
-    _problems += [
-        f"{f.path or f.name}: {f.reason}"
-        for m in MANIFESTS.values()
-        if not isinstance(m, InputError)
-        for spec in m.positions.values()
-        for f in spec.files
-        if f.status == "rejected"
-    ]
+    _problems = strict_problems(REFUSED_FOLDERS, MANIFESTS)
     if _problems:
         raise WorkflowError(
             "strict: true and bad supplier input:\n  " + "\n  ".join(_problems)

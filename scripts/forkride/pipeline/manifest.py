@@ -382,6 +382,38 @@ def try_load_manifest(supplier_dir: str | Path, schema_path: str | Path, *,
                           f"could not be read ({console_safe(type(exc).__name__)}: {console_safe(exc)[:200]})")
 
 
+def strict_problems(refused_folders: list[dict], manifests: dict) -> list[str]:
+    """One line per bad input that fails a ``strict: true`` run, each naming its supplier.
+
+    Parameters
+    ----------
+    refused_folders : list of dict
+        :func:`discover_suppliers`' refused entries (``skipped`` ones are not problems).
+    manifests : dict
+        supplier id -> :class:`Manifest` or the :class:`InputError` that rejected it.
+
+    Returns
+    -------
+    list of str
+        ``<item>: <field>: <reason>``: a folder by its path, a manifest by its path and the field
+        at fault, a refused export by its manifest and entry (``positions.front.files[1]``) with
+        its path, or its name as written and escaped where it has no path (a name holding control
+        characters), so that a file name that cannot be shown still says whose it is.
+    """
+    lines = [f"{f['item']}: supplier folder: {f['reason']}" for f in refused_folders
+             if f.get("status", "rejected") == "rejected"]
+    for supplier, m in sorted(manifests.items()):
+        if isinstance(m, InputError):
+            lines.append(console_safe(str(m)))
+            continue
+        for pos, spec in sorted(m.positions.items()):
+            for i, f in enumerate(spec.files):
+                if f.status == "rejected":
+                    shown = console_safe(f.path) if f.path else f"'{console_safe(f.name)}'"
+                    lines.append(f"{console_safe(m.path)}: positions.{pos}.files[{i}] ({shown}): {f.reason}")
+    return lines
+
+
 def manifest_record(supplier_dir: str | Path, schema_path: str | Path, *, max_file_bytes: int) -> dict:
     """The ``results/manifests/<supplier>.json`` record: the manifest, or why it was rejected."""
     supplier_dir = Path(supplier_dir)

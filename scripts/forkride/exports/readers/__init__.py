@@ -39,8 +39,12 @@ __all__ = ["read", "open_export", "Export", "ChannelChoiceError", "canonical_uni
 _UFF_TYPES = {15, 18, 55, 58, 82, 151, 164, 1858, 2400, 2411, 2412, 2414, 2420, 2429, 2467}
 
 
+#: The UTF-8 byte-order mark Windows editors put before the first line of a file they save.
+_BOM = b"\xef\xbb\xbf"
+
+
 def _detect(head: bytes) -> str:
-    m = UFF_START.match(head)
+    m = UFF_START.match(head.removeprefix(_BOM))
     if m:
         # a one-column text export of whole numbers ("-1", "5", "3") is not a universal file
         rest = head[m.end():].split(b"\n", 1)[0].strip()
@@ -131,7 +135,8 @@ def open_export(path, *, fs_hz=None, units=None, max_bytes=64 * 2**20) -> Export
     except OSError as exc:
         raise InputError(source, "file", f"cannot be read ({exc.strerror})") from None
     if fmt.startswith("uff"):
-        channels, meta = read_uff(source, raw, units)
+        # a universal file re-saved by a Windows editor: the mark is no content of the first dataset
+        channels, meta = read_uff(source, raw.removeprefix(_BOM), units)
         fmt = meta.pop("format")
         return Export(source, fmt, tuple(channels), meta, fs_hz)
     if fmt == "pulse":

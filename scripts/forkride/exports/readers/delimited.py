@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import csv
 import re
+from itertools import islice
 
 from forkride.errors import InputError
-from forkride.exports.readers._common import (Channel, _check_values, _fs_from_time, _resolve_unit, canonical_unit,
+from forkride.exports.readers._common import (MIN_SAMPLES, Channel, _check_values, _fs_from_time, _resolve_unit, canonical_unit,
                                               read_table, snap_sample_rate)
 
 
@@ -89,6 +90,41 @@ def _same_layout(a, b):
     return b is not None and a[0] == b[0] and a[2] == b[2] and (a[1] is None or b[1] is None or a[1] == b[1])
 
 
+def _refuse_transposed(source, rows: list[str], *, labelled: bool) -> None:
+    """Refuse a transposed export: the samples across a few rows instead of down columns.
+
+    A spreadsheet that holds the record in a row (or a table transposed before saving) writes one
+    line of thousands of values, with its label in the first cell or without one. Read as columns,
+    that is one sample of thousands of channels; the refusal says what the file holds instead.
+    ``rows``: the file's non-blank lines from its first numeric row (``labelled``: all of them, none
+    being numeric throughout, for rows whose first cell is a label).
+    """
+    if not rows or len(rows) >= MIN_SAMPLES:
+        return
+    widths = []
+    for line in rows:
+        if labelled:
+            delim = next((d for d in ("\t", ";", ",") if d in line), None)
+            fields = _split(line, delim)[1:] if delim else []
+            if fields and fields[-1] == "":
+                fields = fields[:-1]
+            lay = _numeric_layout(delim.join(fields)) if len(fields) >= MIN_SAMPLES else None
+            if lay is None or lay[0] != delim:
+                continue
+            widths.append(lay[2])
+        else:
+            lay = _numeric_layout(line)
+            if lay is None:
+                return  # numeric rows interrupted: not this fault
+            widths.append(lay[2])
+    if not widths or max(widths) < MIN_SAMPLES:
+        return
+    what = "one row" if len(widths) == 1 else f"{len(widths)} rows"
+    label = " after a label" if labelled else ""
+    raise InputError(source, "data", f"the file holds {what} of {max(widths)} values{label} and no samples in "
+                     "columns (a transposed export?): export the samples down a column, one row per sample")
+
+
 def _read_delimited(source, text, fs_hz, units) -> tuple[list[Channel], dict]:
     """The signal columns of a delimited export as channels (every column but the time column)."""
     lines = text.splitlines()
@@ -106,10 +142,14 @@ def _read_delimited(source, text, fs_hz, units) -> tuple[list[Channel], dict]:
                 layout = (lay[0], dec, lay[2])
             break
     if start is None:
+        _refuse_transposed(source, [ln for ln in lines[:5000] if ln.strip()], labelled=True)
         if any(_numeric_layout(ln) for ln in lines[:5000]):
             raise InputError(source, "data", "numeric rows are interrupted by non-numeric ones")
         raise InputError(source, "data", "no numeric data rows (header only, or not a data export)")
     delim, dec, ncol = layout
+    if ncol >= MIN_SAMPLES:
+        _refuse_transposed(source, list(islice((ln for ln in lines[start:] if ln.strip()), MIN_SAMPLES)),
+                           labelled=False)
     header = [_unquote(ln, delim) for ln in lines[:start]]
     if delim == "," and ncol == 2 and header and "," not in header[-1] and header[-1].strip():
         # "0,125" under a one-name column header is one value with a decimal comma, not two

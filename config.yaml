@@ -1,5 +1,5 @@
 # forkride study configuration. Every key is described, defaulted and bounded in
-# workflow/schemas/config.schema.yaml; the README lists them all.
+# workflow/schemas/config.schema.yaml; docs/configuration.md lists them all.
 
 # Where supplier folders live (one folder per supplier, each with a supplier.yaml).
 raw_data: raw_data
@@ -9,6 +9,9 @@ strict: false
 
 # Exports larger than this are refused before they are read.
 max_file_mb: 64
+
+# A supplier's drop test older than this (years, on the report's date) is flagged in the report.
+max_test_age_years: 3
 
 # Drop-test protocol the suppliers were asked to follow; departures are flagged, not refused.
 protocol:

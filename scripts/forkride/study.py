@@ -316,7 +316,7 @@ class Track(Section):
 
 @dataclass(frozen=True)
 class Uncertainty(Section):
-    """``ranking.uncertainty``: the relative uncertainty parts of a tire's k and c (README formula)."""
+    """``ranking.uncertainty``: the relative uncertainty parts of a tire's k and c (docs/method.md formula)."""
 
     PATH: typing.ClassVar[str] = "ranking.uncertainty"
     transfer_k_rel: float
@@ -367,6 +367,7 @@ class Study(Section):
     raw_data: str
     strict: bool
     max_file_mb: float
+    max_test_age_years: float
     protocol: Protocol
     reference_tires: ReferenceTires
     vehicle: Vehicle

@@ -4,6 +4,7 @@ from pathlib import Path
 
 from forkride import compare
 from forkride.compare.ranking import rank_statistics
+from forkride.pipeline.dates import report_epoch
 from forkride.pipeline.jsonio import read_json, write_csv, write_json
 from forkride.pipeline.stages import configure_logging
 
@@ -16,7 +17,8 @@ robust = {Path(f).stem: read_json(f) for f in inp.robust}
 stats = rank_statistics(compare.ranked_scores(robust), float(p.tie_probability))
 table = compare.comparison_rows(manifests, fits, rides, p.reference_name, robust, stats)
 labels = dict(p.case_labels)
-quality = compare.quality_items(manifests, fits, p.refused_folders, rides)
+quality = compare.quality_items(manifests, fits, p.refused_folders, rides, as_of_epoch=report_epoch()[0],
+                                max_test_age_years=float(p.max_test_age_years))
 write_csv(snakemake.output.table, compare.table_columns(table))
 scores = {s: {k: r["score"][k] for k in ("median_m_s2", "p05_m_s2", "p95_m_s2")}
           for s, r in robust.items() if r.get("status") == "evaluated"}

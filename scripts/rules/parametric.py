@@ -12,7 +12,7 @@ res = parametric_study(p.vehicle, front, rear, p.road, p.analysis, p.parametric,
 write_csv(snakemake.output.stiffness, res["stiffness_sweep"])
 write_csv(snakemake.output.damping, res["damping_sweep"])
 kc = dict(res["kc_map"])
-kc["a_w"] = kc.pop("a_w_m_s2")  # the file's name for the seat a_w grid, m/s^2 (README, outputs)
+kc["a_w"] = kc.pop("a_w_m_s2")  # the file's name for the seat a_w grid, m/s^2 (docs/outputs.md)
 summary = {
     "kc_map": kc,
     "stiffness_summary": res["stiffness_summary"],

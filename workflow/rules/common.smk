@@ -231,7 +231,8 @@ RUN_STARTED = time.time()
 
 
 def print_rejection_summary(pdf=None, current_only=False):
-    """The run's last lines: where the PDF is, then every rejected and flagged item with its reason.
+    """The run's last lines: where the PDF is, every rejected and flagged input item with its reason,
+    then the model notes apart (they concern the model, not a supplier's data).
 
     ``current_only`` (a failed run): a quality list the run did not write is an earlier run's and
     is not printed as this one's."""
@@ -247,14 +248,23 @@ def print_rejection_summary(pdf=None, current_only=False):
         items = json.loads(path.read_text(encoding="utf-8"))["items"]
         rejected = [i for i in items if i["status"] == "rejected"]
         flagged = [i for i in items if i["status"] == "flagged"]
+        notes = [i for i in items if i["status"] == "note"]
         out.append(
-            f"forkride: {len(rejected)} item(s) rejected, {len(flagged)} flagged "
+            f"forkride: {len(rejected)} item(s) rejected, {len(flagged)} input flag(s) "
             f"(all items: {path})"
         )
         for item in rejected + flagged:
             out.append(
                 f"  {item['status']} {printable(item['item'])}: {printable(item['reason'])}"
             )
+        if notes:
+            out.append(
+                f"forkride: {len(notes)} model note(s), not about the suppliers' data:"
+            )
+            for item in notes:
+                out.append(
+                    f"  note {printable(item['item'])}: {printable(item['reason'])}"
+                )
     if out:
         sys.stdout.flush()
         sys.stderr.flush()

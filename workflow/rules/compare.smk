@@ -36,6 +36,7 @@ rule compare:
         case_labels=CASE_LABELS,
         tie_probability=STUDY.ranking.tie_probability,
         cases=CASES,
+        max_test_age_years=STUDY.max_test_age_years,
     script:
         "../../scripts/rules/compare.py"
 

@@ -44,6 +44,12 @@ properties:
     default: 64
     exclusiveMinimum: 0
     maximum: 4096
+  max_test_age_years:
+    type: number
+    description: A supplier whose drop test (manifest test_date, UFF dataset 151 date) is older than this many years on the report's date is flagged.
+    default: 3
+    exclusiveMinimum: 0
+    maximum: 50
   protocol:
     type: object
     description: The drop-test protocol and the plausibility checks applied to every fit.
@@ -164,7 +170,7 @@ properties:
       map_points: {type: integer, description: Grid points per axis of the k x c map on the ranking model (median over speeds and load cases)., default: 12, minimum: 2, maximum: 60}
       uncertainty:
         type: object
-        description: "Parts of each tire's standard uncertainty that the exports cannot give (relative); the README's formula combines them with the fit interval, the repeat spread and the method disagreement."
+        description: "Parts of each tire's standard uncertainty that the exports cannot give (relative); docs/method.md's formula combines them with the fit interval, the repeat spread and the method disagreement."
         additionalProperties: false
         default: {}
         properties:

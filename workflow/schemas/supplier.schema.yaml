@@ -24,6 +24,13 @@ properties:
     description: Optional notes from the supplier (free text, shown escaped).
     maxLength: 2000
     default: ""
+  test_date:
+    type: string
+    description: >
+      Optional date of the drop tests, ISO 8601 (2025-03-14; a time may follow, 2025-03-14T09:30). The
+      report shows it with the supplier and flags a test older than max_test_age_years of config.yaml.
+    minLength: 10
+    maxLength: 40
   positions:
     type: object
     description: Tested tires by axle position; at least one of front, rear.

@@ -194,12 +194,17 @@ def verdicts(table: list[dict], stats: dict, case_labels: dict, duplicate_of: di
     return out
 
 
-def quality_items(manifests: dict, fits: dict, refused_folders: list[dict], rides: dict | None = None) -> dict:
-    """Every input item with its status (accepted, rejected, flagged) and reason.
+def quality_items(manifests: dict, fits: dict, refused_folders: list[dict], rides: dict | None = None, *,
+                  as_of_epoch: int | None = None, max_test_age_years: float | None = None) -> dict:
+    """Every input item with its status (accepted, rejected, flagged) and reason, and the model notes.
 
-    Ride results are flagged where the linear tire model leaves its range: a tire force that goes
-    tensile means the real wheel would lift off the floor.
+    ``rejected`` and ``flagged`` concern a supplier's data: a file, a manifest, a fit, a test too old
+    (``max_test_age_years`` before ``as_of_epoch``, the report's date). A ``note`` concerns the
+    model, not the data: where the paper's linear tire model leaves its range (a tire force that
+    goes tensile means the real wheel would lift off the floor; the ranking model lets it).
+    ``flagged_count`` counts input flags only, ``note_count`` the notes.
     """
+    from forkride.pipeline.dates import age_years, parse_iso_date, test_dates
     from forkride.pipeline.quality import supplier_items
 
     items = [{"supplier": r["supplier"], "item": r["item"], "kind": "supplier folder",
@@ -220,16 +225,33 @@ def quality_items(manifests: dict, fits: dict, refused_folders: list[dict], ride
             items.append({"supplier": supplier, "item": flag.get("item", f"{supplier} {pos} tire"),
                           "kind": "plausibility", "status": "flagged", "code": flag["code"],
                           "reason": flag["message"]})
+    if as_of_epoch is not None and max_test_age_years is not None:
+        for supplier, man in sorted(manifests.items()):
+            if man.get("status") != "accepted":
+                continue
+            own = [fit for (s, _pos), fit in sorted(fits.items()) if s == supplier]
+            for d in test_dates(man, own):
+                age = age_years(parse_iso_date(d["date"]), as_of_epoch)
+                if age > max_test_age_years:
+                    items.append({"supplier": supplier, "item": d["item"], "kind": "test date", "status": "flagged",
+                                  "code": "old_test",
+                                  "reason": f"tested {d['date']} ({d['source']}): {age:.1f} years before the "
+                                            f"report's date, more than max_test_age_years = {max_test_age_years:g}"})
+                elif age < 0:
+                    items.append({"supplier": supplier, "item": d["item"], "kind": "test date", "status": "flagged",
+                                  "code": "future_test_date",
+                                  "reason": f"test date {d['date']} ({d['source']}) is after the report's date"})
     for (supplier, case), ride in sorted((rides or {}).items()):
         m = ride.get("metrics") or {}
         if m.get("wheel_lift_off"):
             low = min(m["min_tire_force_front_n"], m["min_tire_force_rear_n"])
             items.append({"supplier": supplier, "item": f"{supplier} ride, {case}", "kind": "model validity",
-                          "status": "flagged",
+                          "status": "note", "code": "wheel_lift_off",
                           "reason": f"paper model: the linear tire force goes tensile (minimum {low / 1000:.1f} kN), "
                                     "the wheel would lift off; the ranking model lets it leave the floor"})
     cross, duplicate_of = supplier_items(manifests, fits)
     items += cross
     return {"items": items, "duplicate_of": duplicate_of,
             "rejected_count": sum(i["status"] == "rejected" for i in items),
-            "flagged_count": sum(i["status"] == "flagged" for i in items)}
+            "flagged_count": sum(i["status"] == "flagged" for i in items),
+            "note_count": sum(i["status"] == "note" for i in items)}

@@ -9,6 +9,7 @@ rejects that file only; a problem with the manifest rejects the supplier. Both a
 
 from __future__ import annotations
 
+import datetime as dt
 import hashlib
 import math
 import os
@@ -19,6 +20,7 @@ from pathlib import Path, PurePosixPath
 import yaml
 
 from forkride.errors import InputError
+from forkride.pipeline.dates import parse_iso_date
 from forkride.pipeline.safe_yaml import MAX_YAML_DEPTH, UniqueKeyLoader, flow_depth, schema_validator
 from forkride.textsafe import console_safe, normalise_name, text_flags, visible
 
@@ -78,6 +80,8 @@ class Manifest:
     manufacturer_key: str = ""
     #: hidden characters found in supplier text: ``{"field", "code", "message"}`` each
     text_flags: tuple = ()
+    #: the manifest's ``test_date`` as ``YYYY-MM-DD``, "" if not given
+    test_date: str = ""
 
     def to_dict(self) -> dict:
         return {
@@ -91,6 +95,7 @@ class Manifest:
             "text_flags": [dict(f) for f in self.text_flags],
             "contact": self.contact,
             "notes": self.notes,
+            "test_date": self.test_date,
             "positions": {
                 pos: {
                     "model": spec.model,
@@ -318,6 +323,8 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
     if not isinstance(data, dict):
         raise InputError(source, "supplier.yaml", "expected a mapping of manifest fields")
     _check_numbers(source, data, [])
+    if isinstance(data.get("test_date"), (dt.date, dt.datetime)):  # YAML reads an unquoted date as one
+        data["test_date"] = data["test_date"].isoformat()
     errors = sorted(schema_validator(schema_path).iter_errors(data),
                     key=lambda e: (list(map(str, e.absolute_path)), e.message))
     if errors:
@@ -329,6 +336,13 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
             (f"positions.{pos}.{f}", p[f]) for pos, p in sorted(data["positions"].items()) for f in ("model", "size")]:
         if not normalise_name(value):
             raise InputError(source, fieldname, "is blank (white space or invisible characters only)")
+
+    test_date = ""
+    if "test_date" in data:
+        try:
+            test_date = parse_iso_date(data["test_date"]).isoformat()
+        except ValueError as exc:
+            raise InputError(source, "test_date", console_safe(exc)) from None
 
     seen: dict[str, str] = {}
     positions = {}
@@ -359,6 +373,7 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
         positions=positions,
         manufacturer_key=normalise_name(data["manufacturer"]),
         text_flags=_text_flags(data),
+        test_date=test_date,
     )
 
 
@@ -422,4 +437,5 @@ def manifest_record(supplier_dir: str | Path, schema_path: str | Path, *, max_fi
         return m.to_dict()
     return {"supplier": supplier_dir.name, "status": "rejected", "reason": str(m),
             "manifest_path": (supplier_dir / MANIFEST_NAME).as_posix(), "manufacturer": "",
-            "manufacturer_key": "", "text_flags": [], "contact": "", "notes": "", "positions": {}}
+            "manufacturer_key": "", "text_flags": [], "contact": "", "notes": "", "test_date": "",
+            "positions": {}}

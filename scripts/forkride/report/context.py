@@ -13,6 +13,7 @@ from pathlib import Path
 from forkride import contracts
 from forkride.compare.table import COLUMNS
 from forkride.pipeline import jsonio
+from forkride.pipeline.dates import DATE_FROM_EPOCH, report_epoch, test_dates
 from forkride.evaluate.iso2631 import EU_ACTION_A8_M_S2, EU_LIMIT_A8_M_S2
 from forkride.report.palette import REFERENCE_COLOR, REFERENCE_LABEL, supplier_colors
 from forkride.report.filters import _is_num, basename, fmt_date
@@ -153,6 +154,17 @@ def _figure(path: Path, base: Path) -> str | None:
         return path.resolve().as_uri()
 
 
+def _quality_by_supplier(items) -> list[dict]:
+    """Per supplier: how many of its input items were accepted, rejected, flagged (notes apart)."""
+    out: dict[str, dict] = {}
+    for i in items:
+        row = out.setdefault(str(i.get("supplier")), {"supplier": str(i.get("supplier")), "accepted": 0,
+                                                     "rejected": 0, "flagged": 0, "skipped": 0, "note": 0})
+        if i.get("status") in row:
+            row[i["status"]] += 1
+    return [out[k] for k in sorted(out)]
+
+
 def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=None) -> dict:
     """Everything the template shows, as plain data, from the result files of one run.
 
@@ -170,9 +182,10 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
     comparison = _read(results / "comparison.json", {}) or {}
     quality = _read(results / "quality.json", {"items": []}) or {"items": []}
     provenance = _read(results / "provenance.json", {}) or {}
-    if source_date_epoch is None:
-        source_date_epoch = os.environ.get("SOURCE_DATE_EPOCH") or provenance.get("source_date_epoch")
-    source_date_epoch = int(source_date_epoch) if source_date_epoch not in (None, "") else None
+    # the run's date, unless SOURCE_DATE_EPOCH (given, exported, or recorded by the run) fixes it
+    if source_date_epoch is None and not os.environ.get("SOURCE_DATE_EPOCH"):
+        source_date_epoch = provenance.get("source_date_epoch")
+    epoch, date_source = report_epoch(source_date_epoch)
 
     cases = study.vehicle.report_order
     case_labels = {c: study.vehicle.load_cases[c].label for c in cases}
@@ -197,10 +210,12 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
 
     ref_cfg = config["reference_tires"]
     items = quality.get("items") or []
-    warnings = {}
+    warnings, notes = {}, {}
     for item in items:
         if item.get("status") in ("flagged", "rejected"):
             warnings.setdefault(str(item.get("supplier")), []).append(item)
+        elif item.get("status") == "note":
+            notes.setdefault(str(item.get("supplier")), []).append(item)
     suppliers = []
     for sid in ordinary + [REFERENCE]:
         manifest = manifests.get(sid, {})
@@ -210,9 +225,10 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
         if sid == REFERENCE and not any_row:
             continue
         robust = _read(results / "robust" / f"{sid}.json", {}) or {}
-        positions = []
+        positions, fits = [], []
         for pos in ("front", "rear"):
             fit = _read(results / "fits" / sid / f"{pos}.json", {}) or {}
+            fits.append(fit)
             spec = (manifest.get("positions") or {}).get(pos) or {}
             tire = fit.get("tire") or {}
             if sid == REFERENCE:
@@ -254,6 +270,9 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
             "rows": case_rows, "positions": positions, "ride": ride,
             "warnings": sorted(warnings.get(sid, []), key=lambda i: (i.get("status") != "rejected",
                                                                      str(i.get("item")))),
+            "model_notes": sorted(notes.get(sid, []), key=lambda i: str(i.get("item"))),
+            "test_dates": [{**d, "file": basename(d["item"])} for d in test_dates(manifest, fits)]
+            if sid != REFERENCE else [],
             "evaluated_cases": [c for c in cases if ride[c]["status"] == "evaluated"
                                 or (not ride[c]["status"] and ride[c]["spectrum_figure"])],
             "mean_aw": score.get("median_m_s2"),
@@ -294,10 +313,12 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
         "title": study.report.title,
         "organisation": study.report.organisation,
         "prepared_by": study.report.prepared_by,
-        "date": fmt_date(source_date_epoch),
-        "source_date_epoch": source_date_epoch,
-        "created_iso": (dt.datetime.fromtimestamp(source_date_epoch, dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
-                        if source_date_epoch is not None else None),
+        "date": fmt_date(epoch),
+        "source_date_epoch": epoch,
+        "date_fixed": date_source == DATE_FROM_EPOCH,
+        "date_source": date_source,
+        "created_iso": dt.datetime.fromtimestamp(epoch, dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "max_test_age_years": study.max_test_age_years,
         "config": config, "config_flat": _flatten(config),
         "cases": cases, "case_labels": case_labels, "case_metrics": CASE_METRICS,
         "suppliers": suppliers,
@@ -305,11 +326,15 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
         "n_suppliers": len([s for s in suppliers if not s["is_reference"]]),
         "n_ranked": len(ranking),
         "figures": fig,
-        "quality_items": sorted(items, key=lambda i: (i.get("status") != "rejected",
-                                                      i.get("status") != "flagged",
-                                                      str(i.get("supplier")), str(i.get("item")))),
-        "rejected_count": quality.get("rejected_count", sum(i.get("status") == "rejected" for i in items)),
-        "flagged_count": quality.get("flagged_count", sum(i.get("status") == "flagged" for i in items)),
+        "quality_items": sorted((i for i in items if i.get("status") != "note"),
+                                key=lambda i: (str(i.get("supplier")), i.get("status") != "rejected",
+                                               i.get("status") != "flagged", str(i.get("item")))),
+        "quality_by_supplier": _quality_by_supplier(items),
+        "model_notes": sorted((i for i in items if i.get("status") == "note"),
+                              key=lambda i: (str(i.get("supplier")), str(i.get("item")))),
+        "rejected_count": sum(i.get("status") == "rejected" for i in items),
+        "flagged_count": sum(i.get("status") == "flagged" for i in items),
+        "note_count": sum(i.get("status") == "note" for i in items),
         "provenance": provenance,
         "commit": str(provenance.get("commit") or "unknown"),
         "eu_action": EU_ACTION_A8_M_S2, "eu_limit": EU_LIMIT_A8_M_S2,

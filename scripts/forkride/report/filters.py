@@ -45,8 +45,6 @@ def fmt_ci(ci, scale: float = 1.0, digits: int = 3) -> str:
 
 
 def fmt_date(epoch) -> str:
-    if epoch is None:
-        return "date not recorded"
     return dt.datetime.fromtimestamp(int(epoch), dt.UTC).strftime("%d %B %Y")
 
 

@@ -1,6 +1,6 @@
 """The PDF comparison report: result files in, one reproducible, self-contained PDF out.
 
-:func:`build_context` reads only the pipeline's result files (see the README's output section)
+:func:`build_context` reads only the pipeline's result files (listed in docs/outputs.md)
 and turns them into plain data for the template; :func:`render_report` renders
 ``workflow/templates/report.html.j2`` + ``report.css`` with WeasyPrint.
 
@@ -10,9 +10,10 @@ document are the result figures, and the fetcher of :func:`make_url_fetcher` ser
 network, no ``data:``, no file outside the run's results and figures folders (symlinks are
 resolved before the check).
 
-Reproducibility: the PDF's dates come from ``SOURCE_DATE_EPOCH`` (argument, environment, or the
-run's provenance record), its file identifier from the document content; the figures are
-deterministic SVG (:mod:`forkride.report.figures`). Two renders of the same results are byte-identical.
+Reproducibility: the PDF is dated by the run (the day it is rendered) unless ``SOURCE_DATE_EPOCH``
+(argument, environment, or the run's provenance record) fixes the date; its file identifier comes
+from the document content; the figures are deterministic SVG (:mod:`forkride.report.figures`). Two
+renders of the same results with ``SOURCE_DATE_EPOCH`` set are byte-identical.
 """
 
 from __future__ import annotations
@@ -60,7 +61,8 @@ def render_report(results_dir, config, out_pdf, *, figures_dir=None, source_date
     out_pdf : output path; written through a temporary file and a rename.
     figures_dir : the comparison figures (default ``results_dir/figures``).
     source_date_epoch : seconds since 1970 for the report's date and PDF metadata; default the
-        ``SOURCE_DATE_EPOCH`` environment variable, then the run's provenance record.
+        ``SOURCE_DATE_EPOCH`` environment variable, then the one the run's provenance recorded,
+        then the date of the render (:func:`forkride.pipeline.dates.report_epoch`).
     template_dir : folder of ``report.html.j2`` and ``report.css`` (the workflow's ``workflow/templates``).
     url_fetcher : a fetcher from :func:`make_url_fetcher` (default: one limited to the results and
         figures folders).
@@ -78,10 +80,9 @@ def render_report(results_dir, config, out_pdf, *, figures_dir=None, source_date
     document = weasyprint.HTML(string=html, base_url=results.as_uri() + "/", url_fetcher=fetcher)
     identifier = hashlib.sha256(html.encode("utf-8")).hexdigest()[:32].encode("ascii")
     # The font subsetter stamps each embedded font with "now" unless SOURCE_DATE_EPOCH is set:
-    # pin it for the duration of the render (to the report's date, or 0 if it has none).
-    epoch = context["source_date_epoch"]
+    # pin it for the duration of the render to the report's date.
     saved = os.environ.get("SOURCE_DATE_EPOCH")
-    os.environ["SOURCE_DATE_EPOCH"] = str(epoch if epoch is not None else 0)
+    os.environ["SOURCE_DATE_EPOCH"] = str(context["source_date_epoch"])
     try:
         pdf = document.write_pdf(stylesheets=[css], pdf_identifier=identifier, uncompressed_pdf=False)
     finally:

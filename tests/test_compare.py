@@ -165,10 +165,35 @@ def test_quality_items_list_every_rejection_and_flag():
              ("aa", "unloaded"): {"metrics": {"wheel_lift_off": False}}}
     q = compare.quality_items(man, fits, [{"supplier": "Bad Id", "item": "raw_data/Bad Id", "reason": "slug"}],
                               rides)
-    assert q["rejected_count"] == 3 and q["flagged_count"] == 2
-    assert any("-2.3 kN" in i["reason"] for i in q["items"] if i["kind"] == "model validity")
+    assert q["rejected_count"] == 3 and q["flagged_count"] == 1 and q["note_count"] == 1
+    # the paper model's lift-off is a note on the model, not a flag on the supplier's data
+    notes = [i for i in q["items"] if i["status"] == "note"]
+    assert [i["kind"] for i in notes] == ["model validity"] and "-2.3 kN" in notes[0]["reason"]
+    assert [i["item"] for i in q["items"] if i["status"] == "flagged"] == ["aa rear tire"]
     assert {i["item"] for i in q["items"] if i["status"] == "rejected"} == {
         "raw_data/Bad Id", "raw_data/aa/f1.csv", "aa front tire"}
+
+
+def test_a_test_older_than_the_limit_is_flagged_with_its_date_and_source():
+    epoch = 1767225600  # 2026-01-01
+    man = {"aa": {"manifest_path": "raw_data/aa/supplier.yaml", "status": "accepted", "reason": "",
+                  "test_date": "2022-06-30"},
+           "bb": {"manifest_path": "raw_data/bb/supplier.yaml", "status": "accepted", "reason": "", "test_date": ""}}
+    fits = {("bb", "front"): {"status": "fitted", "reason": "", "flags": [], "drops": [
+        {"path": "raw_data/bb/f1.uff", "status": "accepted", "reason": "",
+         "reader_meta": {"uff_date": "14-Feb-26 10:00:00"}},
+        {"path": "raw_data/bb/f2.uff", "status": "accepted", "reason": "",
+         "reader_meta": {"uff_date": "03-Jan-23 08:12:55"}}]}}
+    q = compare.quality_items(man, fits, [], {}, as_of_epoch=epoch, max_test_age_years=3)
+    old = {i["item"]: i for i in q["items"] if i.get("code") == "old_test"}
+    # 2022-06-30 to 2026-01-01 is 1281 days (3.5 years); 2023-01-03 is 1094 days (3.0 years, not more)
+    assert list(old) == ["raw_data/aa/supplier.yaml"]
+    assert "tested 2022-06-30 (manifest test_date): 3.5 years" in old["raw_data/aa/supplier.yaml"]["reason"]
+    future = [i for i in q["items"] if i.get("code") == "future_test_date"]
+    assert [i["item"] for i in future] == ["raw_data/bb/f1.uff"]
+    assert q["flagged_count"] == 2 and q["note_count"] == 0
+    # no date to judge against: no age flags
+    assert not any(i.get("kind") == "test date" for i in compare.quality_items(man, fits, [], {})["items"])
 
 
 def test_fit_flags():

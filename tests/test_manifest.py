@@ -222,3 +222,23 @@ def test_discovery_of_a_missing_data_folder_fails_naming_it(tmp_path):
     with pytest.raises(InputError, match="raw_dta: raw_data: the supplier data folder does not exist"):
         discover_suppliers(tmp_path / "raw_dta")
     assert discover_suppliers(tmp_path) == ([], [])
+
+
+@pytest.mark.parametrize("line, expected", [
+    ("test_date: 2025-03-14\n", "2025-03-14"),                 # unquoted: YAML reads a date
+    ("test_date: '2025-03-14T09:30:00+01:00'\n", "2025-03-14"),
+    ("test_date: 2025-03-14 09:30:00\n", "2025-03-14"),        # unquoted: YAML reads a timestamp
+    ("", ""),
+])
+def test_test_date_is_optional_and_kept_as_an_iso_date(tmp_path, supplier_schema, line, expected):
+    m = load_manifest(_supplier(tmp_path, line + GOOD), supplier_schema)
+    assert m.test_date == expected
+    assert m.to_dict()["test_date"] == expected
+
+
+@pytest.mark.parametrize("line", ["test_date: 14.03.2025\n", "test_date: '2025-02-30'\n", "test_date: 2025\n",
+                                  "test_date: last spring\n"])
+def test_a_test_date_that_is_not_iso_8601_rejects_the_manifest_naming_the_field(tmp_path, supplier_schema, line):
+    with pytest.raises(InputError) as err:
+        load_manifest(_supplier(tmp_path, line + GOOD), supplier_schema)
+    assert err.value.field == "test_date" and err.value.source.endswith("acme/supplier.yaml")

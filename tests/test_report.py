@@ -194,7 +194,7 @@ def write_results(root, suppliers=None, *, config=None, figures=True) -> dict:
             "supplier": sid, "status": "accepted", "reason": "", "manufacturer": manufacturer,
             "notes": HOSTILE_NOTES if hostile else "Tested at the supplier's lab, March.",
             "positions": positions, "manifest_path": f"raw_data/{sid}/supplier.yaml",
-            "manifest_sha256": "cd" * 32})
+            "manifest_sha256": "cd" * 32, "test_date": "2025-03-14" if sid == "acme-tyres" else ""})
         quality.append({"supplier": sid, "item": f"raw_data/{sid}/supplier.yaml", "kind": "manifest",
                         "status": "accepted", "reason": ""})
         ride(sid, manufacturer, tires["front"], tires["rear"], (aw_u, aw_l))
@@ -209,6 +209,10 @@ def write_results(root, suppliers=None, *, config=None, figures=True) -> dict:
             "tire": tire, "drops": [], "combined": {}, "recommended": {}, "flags": [], "validation": {}})
     ride(REFERENCE, ref["manufacturer"], ref_front, ref_rear, REFERENCE_AW)
 
+    # the paper model's lift-off: a note on the model, not a flag on the supplier's data
+    quality.append({"supplier": "bolt-rubber", "item": "bolt-rubber ride, loaded", "kind": "model validity",
+                    "status": "note", "code": "wheel_lift_off",
+                    "reason": "paper model: the linear tire force goes tensile (minimum -2.3 kN)"})
     bad_id, bad_reason = REJECTED
     jsonio.write_json(root / "manifests" / f"{bad_id}.json", {
         "supplier": bad_id, "status": "rejected", "reason": bad_reason, "manufacturer": "Broken Co",
@@ -399,9 +403,17 @@ def test_supplier_sections_have_fits_metrics_and_reference_note(rendered):
 
 def test_data_quality_and_provenance(rendered):
     text = rendered["text"]
-    quality = next(p for p in rendered["pages"] if p.startswith("5 Data quality") or "5 Data quality Every" in p)
+    quality = " ".join(p for p in rendered["pages"] if "5.1 Input data" in p or "5.2 Model notes" in p)
     assert "2 rejected" in quality and "1 flagged" in quality
     assert "required property missing" in quality
+    # the model note is listed apart, after the input items, and not counted as flagged
+    inputs, notes = quality.split("5.2 Model notes", 1)
+    assert "minimum -2.3 kN" in notes and "minimum -2.3 kN" not in inputs
+    assert "1 note(s)" in notes
+    cover = rendered["pages"][0]
+    assert "Input data 2 item(s) rejected, 1 flagged (section 5.1)" in cover
+    assert "Model notes 1:" in cover
+    assert "fixed by SOURCE_DATE_EPOCH = 1767225600" in text  # the run's provenance record
     assert "1234567890abcdef1234567890abcdef12345678" in text
     assert "0f" * 32 in text.replace(" ", "")
     assert "weasyprint 70.0" in text
@@ -515,3 +527,25 @@ def test_a_supplier_removed_from_raw_data_is_not_in_the_report(tmp_path):
     ctx = render.build_context(results, config)
     assert "ghost-co" not in {s["id"] for s in ctx["suppliers"]}
     assert "Ghost Co" not in render.render_html(ctx, TEMPLATES)
+
+
+def test_supplier_sections_show_the_test_dates(rendered):
+    acme = next(p for p in rendered["pages"] if "Acme Tyres GmbH" in p and "Tested" in p)
+    assert "Tested 2025-03-14 (manifest test_date)" in acme
+    assert "date not given (no test_date in the manifest, no dated export)" in rendered["text"]
+
+
+def test_without_source_date_epoch_the_report_carries_the_date_of_the_run(tmp_path, monkeypatch):
+    monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
+    results = tmp_path / "results"
+    config = write_results(results, suppliers=SUPPLIERS[:1], figures=False)
+    prov = jsonio.read_json(results / "provenance.json")
+    jsonio.write_json(results / "provenance.json", {**prov, "source_date_epoch": ""})  # a run without it
+    import datetime as dt
+    today = dt.datetime.now(dt.UTC)
+    ctx = render.build_context(results, config)
+    assert ctx["date"] in {today.strftime("%d %B %Y"), (today + dt.timedelta(days=1)).strftime("%d %B %Y")}
+    assert not ctx["date_fixed"]
+    html = render.render_html(ctx, TEMPLATES)
+    assert "the date of the run (SOURCE_DATE_EPOCH not set)" in html
+    assert f"<th>Date</th><td>{ctx['date']}</td>" in html

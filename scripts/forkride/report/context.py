@@ -155,11 +155,14 @@ def _figure(path: Path, base: Path) -> str | None:
 
 
 def _quality_by_supplier(items) -> list[dict]:
-    """Per supplier: how many of its input items were accepted, rejected, flagged (notes apart)."""
+    """Per supplier: how many of its input items were accepted, rejected, flagged (model notes are no
+    input items: a supplier with notes only has no row)."""
     out: dict[str, dict] = {}
     for i in items:
+        if i.get("status") == "note":
+            continue
         row = out.setdefault(str(i.get("supplier")), {"supplier": str(i.get("supplier")), "accepted": 0,
-                                                     "rejected": 0, "flagged": 0, "skipped": 0, "note": 0})
+                                                     "rejected": 0, "flagged": 0, "skipped": 0})
         if i.get("status") in row:
             row[i["status"]] += 1
     return [out[k] for k in sorted(out)]

@@ -1,5 +1,5 @@
 # Snakemake reads this workflow profile by default: a bare `snakemake` runs the study on 2 cores.
-# (`--workflow-profile profiles/slurm` replaces it for a cluster run; see README.)
+# (`--workflow-profile profiles/slurm` replaces it for a cluster run; see docs/deployment.md.)
 cores: 2
 # A run killed mid-way (even with SIGKILL) starts again with a bare `snakemake`: outputs it left
 # incomplete are re-made, and the lock the killed run left is cleared because its owner is gone (the

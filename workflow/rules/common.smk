@@ -17,6 +17,7 @@ from forkride.pipeline.manifest import (
     POSITIONS,
     discover_suppliers,
     SUPPLIER_ID_PATTERN,
+    strict_problems,
     try_load_manifest,
 )
 from forkride import contracts
@@ -114,19 +115,7 @@ MANIFESTS = {
     for _s in SUPPLIERS
 }
 if STRICT:
-    _problems = [
-        f"{f['item']}: {f['reason']}"
-        for f in REFUSED_FOLDERS
-        if f.get("status", "rejected") == "rejected"
-    ] + [str(m) for m in MANIFESTS.values() if isinstance(m, InputError)]
-    _problems += [
-        f"{f.path or f.name}: {f.reason}"
-        for m in MANIFESTS.values()
-        if not isinstance(m, InputError)
-        for spec in m.positions.values()
-        for f in spec.files
-        if f.status == "rejected"
-    ]
+    _problems = strict_problems(REFUSED_FOLDERS, MANIFESTS)
     if _problems:
         raise WorkflowError(
             "strict: true and bad supplier input:\n  " + "\n  ".join(_problems)
@@ -242,7 +231,8 @@ RUN_STARTED = time.time()
 
 
 def print_rejection_summary(pdf=None, current_only=False):
-    """The run's last lines: where the PDF is, then every rejected and flagged item with its reason.
+    """The run's last lines: where the PDF is, every rejected and flagged input item with its reason,
+    then the model notes apart (they concern the model, not a supplier's data).
 
     ``current_only`` (a failed run): a quality list the run did not write is an earlier run's and
     is not printed as this one's."""
@@ -258,14 +248,23 @@ def print_rejection_summary(pdf=None, current_only=False):
         items = json.loads(path.read_text(encoding="utf-8"))["items"]
         rejected = [i for i in items if i["status"] == "rejected"]
         flagged = [i for i in items if i["status"] == "flagged"]
+        notes = [i for i in items if i["status"] == "note"]
         out.append(
-            f"forkride: {len(rejected)} item(s) rejected, {len(flagged)} flagged "
+            f"forkride: {len(rejected)} item(s) rejected, {len(flagged)} input flag(s) "
             f"(all items: {path})"
         )
         for item in rejected + flagged:
             out.append(
                 f"  {item['status']} {printable(item['item'])}: {printable(item['reason'])}"
             )
+        if notes:
+            out.append(
+                f"forkride: {len(notes)} model note(s), not about the suppliers' data:"
+            )
+            for item in notes:
+                out.append(
+                    f"  note {printable(item['item'])}: {printable(item['reason'])}"
+                )
     if out:
         sys.stdout.flush()
         sys.stderr.flush()

@@ -9,6 +9,7 @@ rejects that file only; a problem with the manifest rejects the supplier. Both a
 
 from __future__ import annotations
 
+import datetime as dt
 import hashlib
 import math
 import os
@@ -19,6 +20,7 @@ from pathlib import Path, PurePosixPath
 import yaml
 
 from forkride.errors import InputError
+from forkride.pipeline.dates import parse_iso_date
 from forkride.pipeline.safe_yaml import MAX_YAML_DEPTH, UniqueKeyLoader, flow_depth, schema_validator
 from forkride.textsafe import console_safe, normalise_name, text_flags, visible
 
@@ -78,6 +80,8 @@ class Manifest:
     manufacturer_key: str = ""
     #: hidden characters found in supplier text: ``{"field", "code", "message"}`` each
     text_flags: tuple = ()
+    #: the manifest's ``test_date`` as ``YYYY-MM-DD``, "" if not given
+    test_date: str = ""
 
     def to_dict(self) -> dict:
         return {
@@ -91,6 +95,7 @@ class Manifest:
             "text_flags": [dict(f) for f in self.text_flags],
             "contact": self.contact,
             "notes": self.notes,
+            "test_date": self.test_date,
             "positions": {
                 pos: {
                     "model": spec.model,
@@ -318,6 +323,8 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
     if not isinstance(data, dict):
         raise InputError(source, "supplier.yaml", "expected a mapping of manifest fields")
     _check_numbers(source, data, [])
+    if isinstance(data.get("test_date"), (dt.date, dt.datetime)):  # YAML reads an unquoted date as one
+        data["test_date"] = data["test_date"].isoformat()
     errors = sorted(schema_validator(schema_path).iter_errors(data),
                     key=lambda e: (list(map(str, e.absolute_path)), e.message))
     if errors:
@@ -329,6 +336,13 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
             (f"positions.{pos}.{f}", p[f]) for pos, p in sorted(data["positions"].items()) for f in ("model", "size")]:
         if not normalise_name(value):
             raise InputError(source, fieldname, "is blank (white space or invisible characters only)")
+
+    test_date = ""
+    if "test_date" in data:
+        try:
+            test_date = parse_iso_date(data["test_date"]).isoformat()
+        except ValueError as exc:
+            raise InputError(source, "test_date", console_safe(exc)) from None
 
     seen: dict[str, str] = {}
     positions = {}
@@ -359,6 +373,7 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
         positions=positions,
         manufacturer_key=normalise_name(data["manufacturer"]),
         text_flags=_text_flags(data),
+        test_date=test_date,
     )
 
 
@@ -382,6 +397,38 @@ def try_load_manifest(supplier_dir: str | Path, schema_path: str | Path, *,
                           f"could not be read ({console_safe(type(exc).__name__)}: {console_safe(exc)[:200]})")
 
 
+def strict_problems(refused_folders: list[dict], manifests: dict) -> list[str]:
+    """One line per bad input that fails a ``strict: true`` run, each naming its supplier.
+
+    Parameters
+    ----------
+    refused_folders : list of dict
+        :func:`discover_suppliers`' refused entries (``skipped`` ones are not problems).
+    manifests : dict
+        supplier id -> :class:`Manifest` or the :class:`InputError` that rejected it.
+
+    Returns
+    -------
+    list of str
+        ``<item>: <field>: <reason>``: a folder by its path, a manifest by its path and the field
+        at fault, a refused export by its manifest and entry (``positions.front.files[1]``) with
+        its path, or its name as written and escaped where it has no path (a name holding control
+        characters), so that a file name that cannot be shown still says whose it is.
+    """
+    lines = [f"{f['item']}: supplier folder: {f['reason']}" for f in refused_folders
+             if f.get("status", "rejected") == "rejected"]
+    for supplier, m in sorted(manifests.items()):
+        if isinstance(m, InputError):
+            lines.append(console_safe(str(m)))
+            continue
+        for pos, spec in sorted(m.positions.items()):
+            for i, f in enumerate(spec.files):
+                if f.status == "rejected":
+                    shown = console_safe(f.path) if f.path else f"'{console_safe(f.name)}'"
+                    lines.append(f"{console_safe(m.path)}: positions.{pos}.files[{i}] ({shown}): {f.reason}")
+    return lines
+
+
 def manifest_record(supplier_dir: str | Path, schema_path: str | Path, *, max_file_bytes: int) -> dict:
     """The ``results/manifests/<supplier>.json`` record: the manifest, or why it was rejected."""
     supplier_dir = Path(supplier_dir)
@@ -390,4 +437,5 @@ def manifest_record(supplier_dir: str | Path, schema_path: str | Path, *, max_fi
         return m.to_dict()
     return {"supplier": supplier_dir.name, "status": "rejected", "reason": str(m),
             "manifest_path": (supplier_dir / MANIFEST_NAME).as_posix(), "manufacturer": "",
-            "manufacturer_key": "", "text_flags": [], "contact": "", "notes": "", "positions": {}}
+            "manufacturer_key": "", "text_flags": [], "contact": "", "notes": "", "test_date": "",
+            "positions": {}}

@@ -201,11 +201,12 @@ def quality_items(manifests: dict, fits: dict, refused_folders: list[dict], ride
     ``rejected`` and ``flagged`` concern a supplier's data: a file, a manifest, a fit, a test too old
     (``max_test_age_years`` before ``as_of_epoch``, the report's date). A ``note`` concerns the
     model, not the data: where the paper's linear tire model leaves its range (a tire force that
-    goes tensile means the real wheel would lift off the floor; the ranking model lets it).
+    goes tensile means the real wheel would lift off the floor; the ranking model lets it), or where a
+    tire's operating point on the truck lies beyond the deflections its drops reached.
     ``flagged_count`` counts input flags only, ``note_count`` the notes.
     """
     from forkride.pipeline.dates import age_years, parse_iso_date, test_dates
-    from forkride.pipeline.quality import supplier_items
+    from forkride.pipeline.quality import MODEL_NOTE_CODES, supplier_items
 
     items = [{"supplier": r["supplier"], "item": r["item"], "kind": "supplier folder",
               "status": r.get("status", "rejected"), "reason": r["reason"]} for r in refused_folders]
@@ -222,8 +223,10 @@ def quality_items(manifests: dict, fits: dict, refused_folders: list[dict], ride
             items.append({"supplier": supplier, "item": f"{supplier} {pos} tire", "kind": "tire fit",
                           "status": "rejected", "reason": fit["reason"]})
         for flag in fit.get("flags", []):
+            note = flag["code"] in MODEL_NOTE_CODES
             items.append({"supplier": supplier, "item": flag.get("item", f"{supplier} {pos} tire"),
-                          "kind": "plausibility", "status": "flagged", "code": flag["code"],
+                          "kind": "model validity" if note else "plausibility",
+                          "status": "note" if note else "flagged", "code": flag["code"],
                           "reason": flag["message"]})
     if as_of_epoch is not None and max_test_age_years is not None:
         for supplier, man in sorted(manifests.items()):

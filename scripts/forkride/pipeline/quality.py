@@ -15,6 +15,10 @@ SIGNAL_FLAG_CODES = frozenset({"clipped_plateau", "spectral_line", "dropout_repa
                                "method_disagreement"})
 
 
+#: Fit flags that concern the model, not the supplier's data: listed as model notes.
+MODEL_NOTE_CODES = frozenset({"law_extrapolated"})
+
+
 def _flag(code: str, message: str) -> dict:
     return {"code": code, "message": message}
 
@@ -93,11 +97,13 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
         flags.append(_flag("law_fallback", f"contact law: {law['fallback']}; the linear tire is used"))
     for case, op in sorted((operating_points or {}).items()):
         if op["extrapolated"]:
+            what = (f"the law is extrapolated (tangent stiffness +-{100 * op['extrapolation_rel_sd']:.1f} % "
+                    "added)" if law and law.get("form") != "kelvin_voigt"
+                    else "the linear tire is assumed beyond the drops' range")
             flags.append(_flag("law_extrapolated",
                                f"{case}: static deflection {1e3 * op['static_deflection_m']:.1f} mm under "
                                f"{op['static_load_n'] / 1e3:.1f} kN lies beyond the drops' largest "
-                               f"{1e3 * op['max_drop_deflection_m']:.1f} mm: the law is extrapolated "
-                               f"(tangent stiffness +-{100 * op['extrapolation_rel_sd']:.1f} % added)"))
+                               f"{1e3 * op['max_drop_deflection_m']:.1f} mm: {what}"))
     spread_max = protocol.max_repeat_spread_rel
     rec = combined.get("recommended", {})
     if rec.get("count", 0) >= 2:

@@ -1,0 +1,336 @@
+"""The ranking model with progressive tires: the half-car on push-only tires of any contact law.
+
+Model
+-----
+Coordinates, track, inputs and sample conventions are those of :mod:`forkride.ride.contact` and
+:mod:`forkride.ride.track_ride`; only the tire differs. Each tire ``w`` follows a
+:class:`forkride.tirelaw.TireLaw`::
+
+    d_w  = d_s,w + r_w - x_w,            d_s,w = (P_w / K_w)^(1 / n_w)
+    F_w  = max(0, K_w d_w^n_w + C_w d_w^p_w d_w')   if d_w > 0,   else 0
+    M q'' + C0 q' + K0 q = W^T (F - P)
+
+with ``P_w`` the static tire load (:func:`forkride.ride.halfcar.static_tire_loads_n`), ``x_w = W_w q``
+the wheel centre, ``r_w`` the floor under it (first-order hold between samples) and ``M, C0, K0`` the
+half-car without its tires (masses and the body-to-axle mounts). At ``q = 0`` on a flat floor every tire
+sits at its static deflection and carries ``P_w``: static equilibrium from the law. A tire leaves the
+floor where its force falls to zero and touches again where ``d_w > 0`` with a positive force.
+
+Method
+------
+Where every law of every run is linear (``n = 1, p = 0``) :func:`simulate_runs_law` calls today's exact
+piecewise-linear solver (:func:`forkride.ride.track_ride.simulate_runs`). Otherwise it integrates with the
+exponential trapezoidal rule (ETD2, Cox & Matthews [1]_), vectorised over runs. With ``z = [q, q']``::
+
+    z' = A0 z + B (F - P),       A0 = [[0, I], [-M^-1 K0, -M^-1 C0]],   B = [0; M^-1 W^T]
+
+the linear part, the stiff mounts with their wheel-hop modes near 200-300 Hz included, is propagated
+exactly over a substep ``h`` and the tire force is interpolated linearly in time over it::
+
+    z*      = Phi z_j + G0 (F_j - P)                    (predictor, force held)
+    z_{j+1} = z* + G1 (F(z*) - F_j)                     (corrector, force linear in time)
+    Phi = e^{A0 h},   G0 = int_0^h e^{A0 (h - s)} ds B,   G1 = int_0^h e^{A0 (h - s)} (s / h) ds B
+
+(one augmented matrix exponential per distinct half-car gives all three). Local error O(h^3) where the
+force is smooth.
+
+Contact switches: the force is not smooth where a tire touches or lifts off (a kink, or for ``p = 0`` a
+jump to ``C d'`` at touchdown). In a substep whose two ends differ in a tire's contact state, the switch
+instant ``theta h`` is located by linear interpolation of ``g = min(K sd^n, K sd^n + C |d|^p d')``
+(``sd^n = sign(d) |d|^n``; ``g > 0`` exactly where the tire pushes), the force is taken as linear on the
+part of the substep in contact (from its end value to the value just inside the switch: ``C d'`` at a
+``p = 0`` touchdown, 0 otherwise) and zero on the rest, and this piecewise force replaces the linear
+interpolation through its first two moments on the substep (``m0 = int f dtau``, ``m1 = int tau f dtau``,
+``tau = s / h``; equivalent linear force ``alpha + beta tau`` with ``alpha = 4 m0 - 6 m1``,
+``beta = 12 m1 - 6 m0``): the impulse and its first moment of the switching substep are kept. A tire that
+separates and touches again within one substep is not seen.
+
+Outputs at the samples ``t_k = k / fs`` are right limits as in :mod:`forkride.ride.contact`: the force at
+``t_k`` uses the floor slope of ``[t_k, t_k+1]``.
+
+References
+----------
+.. [1] S. M. Cox, P. C. Matthews, "Exponential time differencing for stiff systems", J. Comput. Phys.
+   176 (2002) 430-455, Eq. (20)-(22) (ETD2RK).
+.. [2] K. H. Hunt, F. R. E. Crossley, "Coefficient of restitution interpreted as damping in
+   vibroimpact", J. Appl. Mech. 42 (1975) 440-445.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+import scipy.linalg
+
+from forkride.ride import contact, halfcar, track, track_ride
+from forkride.tirelaw import TireLaw
+
+__all__ = ["simulate_runs_law", "SUBSTEPS", "law_arrays", "linear_parts", "tangent_params"]
+
+#: Substeps per sample interval of the integrator (chosen by the measured agreement with solve_ivp:
+#: see tests/test_law_ride.py and benchmarks/bench_law_ride.py).
+SUBSTEPS = 2
+#: Samples of outputs gathered before they are written to the (B, 2, nt) output.
+_BLOCK = 256
+
+
+def tangent_params(p: halfcar.HalfCarParams, front: TireLaw, rear: TireLaw) -> halfcar.HalfCarParams:
+    """``p`` with the tires' tangent stiffness and damping at the static loads (``n W / d_s``, ``C d_s^p``).
+
+    The linearisation of the laws about the static point: the linear tire that agrees with the law to
+    first order in small motions about static equilibrium.
+    """
+    Pf, Pr = halfcar.static_tire_loads_n(p)
+    return p.with_tires(k_wf=float(front.tangent_stiffness_n_per_m(Pf)), c_wf=float(front.tangent_damping_n_s_per_m(Pf)),
+                        k_wr=float(rear.tangent_stiffness_n_per_m(Pr)), c_wr=float(rear.tangent_damping_n_s_per_m(Pr)))
+
+
+def law_arrays(laws: Sequence) -> dict:
+    """``K, n, C, p`` of (front, rear) laws per run as arrays of shape (B, 2)."""
+    out = {k: np.empty((len(laws), 2)) for k in ("K", "n", "C", "p")}
+    for b, pair in enumerate(laws):
+        if len(pair) != 2 or not all(isinstance(law, TireLaw) for law in pair):
+            raise ValueError(f"The parameter 'laws' must hold a (front, rear) pair of TireLaw per run; "
+                             f"run {b} holds {pair!r}.")
+        for w, law in enumerate(pair):
+            for k in out:
+                out[k][b, w] = getattr(law, k)
+    return out
+
+
+def linear_parts(model: halfcar.Model, outputs) -> dict:
+    """The substep matrices of one half-car without its tires, for a substep ``h``-independent cache.
+
+    Returns ``A0`` (2n, 2n), ``B`` (2n, 2) (as in the module notes), ``Wxv`` (2n, 4) giving
+    ``[x_w, x_w']`` from ``z`` and the rows ``Rz`` (p, 2n), ``RF`` (p, 2) giving ``outputs @ q''``
+    from ``z`` and ``F - P``.
+    """
+    cm = contact.from_halfcar([model])
+    M, C0, K0, W = cm.M[0], cm.C0[0], cm.K0[0], cm.W[0]
+    n = M.shape[0]
+    Minv = np.linalg.inv(M)
+    A0 = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K0, -Minv @ C0]])
+    B = np.vstack([np.zeros((n, 2)), Minv @ W.T])
+    Z = np.zeros((n, 2))
+    Wxv = np.hstack([np.vstack([W.T, Z]), np.vstack([Z, W.T])])
+    O = np.asarray(outputs, dtype=float)
+    return {"A0": A0, "B": B, "Wxv": Wxv, "Rz": O @ A0[n:], "RF": O @ B[n:], "P": cm.static_load[0]}
+
+
+def _substep_matrices(A0, B, h):
+    """``Phi, G0, G1`` of the module notes from one exponential of the augmented matrix."""
+    N, m = A0.shape[0], B.shape[1]
+    E = np.zeros((N + 2 * m, N + 2 * m))
+    E[:N, :N] = A0 * h
+    E[:N, N:N + m] = B * h
+    E[N:N + m, N + m:] = np.eye(m)
+    X = scipy.linalg.expm(E)
+    return X[:N, :N], X[:N, N:N + m], X[:N, N + m:]
+
+
+def _force(d, dd, K, n, C, p, power):
+    """Tire force ``max(0, K d^n + C d^p d')`` for ``d > 0``, else 0 (``power``: exponents not all linear)."""
+    dp = np.maximum(d, 0.0)
+    if power:
+        f = K * dp**n + C * dp**p * dd
+    else:
+        f = K * dp + C * dd
+    np.maximum(f, 0.0, out=f)
+    f *= d > 0
+    return f
+
+
+def _switch_moments(d0, dd0, F0, d1, dd1, F1, c0, c1, on0, C, p):
+    """Equivalent linear force ``alpha + beta tau`` on a substep where the contact state changes.
+
+    The switch is where the first condition of contact fails (lift-off) or the last one is met
+    (touchdown): ``d = 0`` at ``theta_d = d0 / (d0 - d1)``, the candidate force ``c = K sd^n + C |d|^p d'``
+    at ``theta_c = c0 / (c0 - c1)`` (linear interpolation; a condition that holds at both ends counts
+    as met throughout).
+    """
+    def cross(a0, a1):
+        crosses = (a0 > 0) != (a1 > 0)
+        return crosses, np.clip(a0 / np.where(crosses, a0 - a1, 1.0), 0.0, 1.0)
+
+    xd, th_d = cross(d0, d1)
+    xc, th_c = cross(c0, c1)
+    th_d = np.where(xd, th_d, np.where(on0, 1.0, 0.0))
+    th_c = np.where(xc, th_c, np.where(on0, 1.0, 0.0))
+    theta = np.where(on0, np.minimum(th_d, th_c), np.maximum(th_d, th_c))
+    by_d = xd & np.where(on0, th_d <= th_c, th_d >= th_c)
+    dd_t = dd0 + theta * (dd1 - dd0)
+    f_t = np.where(by_d & (p == 0.0), np.maximum(C * dd_t, 0.0), 0.0)  # the jump to C d' at d = 0
+    # on at the start: force from F0 (tau = 0) to f_t (theta); on at the end: from f_t (theta) to F1 (1)
+    a = np.where(on0, 0.0, theta)
+    b = np.where(on0, theta, 1.0)
+    fa = np.where(on0, F0, f_t)
+    fb = np.where(on0, f_t, F1)
+    m0 = (b - a) * (fa + fb) / 2
+    m1 = (b - a) * (fa * (2 * a + b) + fb * (a + 2 * b)) / 6
+    return 4 * m0 - 6 * m1, 12 * m1 - 6 * m0
+
+
+def _candidate(d, dd, K, n, C, p):
+    """The candidate force ``K sd^n + C |d|^p d'`` (``sd^n = sign(d) |d|^n``), continuous through d = 0."""
+    ad = np.abs(d)
+    return K * np.sign(d) * ad**n + C * ad**p * dd
+
+
+def integrate(groups, lawa, ds, r, rd, road, fs, substeps, acc, window, order=None):
+    """The ETD2 integration of :func:`simulate_runs_law` (see the module notes).
+
+    ``groups``: list of (slice of runs, :func:`linear_parts` dict); runs sorted so each group is a slice.
+    ``r, rd``: floor and right slope per road row, (nt + 1, R, 2); ``road`` (B,) row per run. Writes
+    ``acc`` (B, p, nt) (run ``order[i]`` of it holds sorted run ``i``); returns the largest force over the window (B, 2) and the off samples (B,).
+    """
+    B, p_out, nt = acc.shape
+    h = 1.0 / (fs * substeps)
+    K, n, C, p = lawa["K"], lawa["n"], lawa["C"], lawa["p"]
+    fmax = np.zeros((B, 2))
+    n_off = np.zeros(B, dtype=np.int64)
+    kk = np.arange(nt)
+    for sl, lp in groups:
+        Phi, G0, G1 = _substep_matrices(lp["A0"], lp["B"], h)
+        PhiT, G0T, G1T, Wxv = Phi.T.copy(), G0.T.copy(), G1.T.copy(), lp["Wxv"]
+        RzT, RFT = lp["Rz"].T.copy(), lp["RF"].T.copy()
+        Kg, ng, Cg, pg, dsg = K[sl], n[sl], C[sl], p[sl], ds[sl]
+        power = bool(np.any(ng != 1.0) or np.any(pg != 0.0))
+        Pg = np.broadcast_to(lp["P"], Kg.shape)
+        cP = -(Pg @ G0T)  # the static load's constant drive over a substep
+        rows = road[sl]
+        Bg = Kg.shape[0]
+        z = np.zeros((Bg, PhiT.shape[0]))
+        xv = z @ Wxv
+        F = _force(dsg + r[0, rows] - xv[:, :2], rd[0, rows] - xv[:, 2:], Kg, ng, Cg, pg, power)
+        buf = np.empty((_BLOCK, Bg, p_out))
+        fbuf = np.empty((_BLOCK, Bg, 2))
+        win = window[sl]
+        dest = sl if order is None else order[sl]  # the runs' rows of acc
+        for k0 in range(0, nt, _BLOCK):
+            L = min(_BLOCK, nt - k0)
+            for j in range(L):
+                k = k0 + j
+                buf[j] = z @ RzT + (F - Pg) @ RFT
+                fbuf[j] = F
+                if k == nt - 1:
+                    break
+                r_k, r_k1, sd = r[k, rows], r[k + 1, rows], rd[k, rows]
+                for i in range(substeps):
+                    tau = (i + 1) / substeps
+                    r_end = r_k + tau * (r_k1 - r_k)
+                    zs = z @ PhiT + F @ G0T + cP
+                    xv = zs @ Wxv
+                    d1, dd1 = dsg + r_end - xv[:, :2], sd - xv[:, 2:]
+                    F1 = _force(d1, dd1, Kg, ng, Cg, pg, power)
+                    sw = (F1 > 0) != (F > 0)
+                    if sw.any():
+                        idx = np.flatnonzero(sw.any(axis=1))
+                        xv0 = z[idx] @ Wxv
+                        r_beg = r_k[idx] + (tau - 1.0 / substeps) * (r_k1[idx] - r_k[idx])
+                        d0, dd0 = dsg[idx] + r_beg - xv0[:, :2], sd[idx] - xv0[:, 2:]
+                        a_ = (Kg[idx], ng[idx], Cg[idx], pg[idx])
+                        alpha, beta = _switch_moments(
+                            d0, dd0, F[idx], d1[idx], dd1[idx], F1[idx], _candidate(d0, dd0, *a_),
+                            _candidate(d1[idx], dd1[idx], *a_), F[idx] > 0, Cg[idx], pg[idx])
+                        swi = sw[idx]
+                        alpha = np.where(swi, alpha, F[idx])
+                        beta = np.where(swi, beta, F1[idx] - F[idx])
+                        zn = zs + (F1 - F) @ G1T
+                        zn[idx] = zs[idx] + (alpha - F[idx]) @ G0T + beta @ G1T
+                        z = zn
+                    else:
+                        z = zs + (F1 - F) @ G1T
+                    xv = z @ Wxv
+                    F = _force(dsg + r_end - xv[:, :2], sd - xv[:, 2:], Kg, ng, Cg, pg, power)
+                # the right limit at the next sample: the slope of the next interval
+                sd1 = rd[k + 1, rows]
+                if np.any(sd1 != sd):
+                    F = _force(dsg + r_k1 - xv[:, :2], sd1 - xv[:, 2:], Kg, ng, Cg, pg, power)
+            acc[dest, :, k0:k0 + L] = buf[:L].transpose(1, 2, 0)
+            kw = kk[k0:k0 + L]
+            inside = (kw >= win[:, :1]) & (kw < win[:, 1:])  # (Bg, L)
+            fb = fbuf[:L].transpose(1, 2, 0)  # (Bg, 2, L)
+            np.maximum(fmax[sl], np.where(inside[:, None, :], fb, 0.0).max(axis=2), out=fmax[sl])
+            n_off[sl] += (inside & ~(fb > 0).all(axis=1)).sum(axis=1)
+    return fmax, n_off
+
+
+def simulate_runs_law(params: list, laws: Sequence, spec: track.TrackSpec, speeds, fs: float, radii, *,
+                      rigid: bool = False, edges=None, floors=None, nt: int | None = None, out=None,
+                      method: str = "auto", substeps: int = SUBSTEPS) -> track_ride.TrackResponse:
+    """Runs over the track with tires of any :class:`~forkride.tirelaw.TireLaw`, one half-car per run.
+
+    Parameters
+    ----------
+    params : list of HalfCarParams
+        One per run: the body, mount and wheel masses, geometry and seat. Their tire constants
+        ``k_wf, c_wf, k_wr, c_wr`` are used only where the laws are all linear (and are then replaced by
+        the laws' ``K, C``); :func:`tangent_params` gives the laws' tangent values.
+    laws : sequence of (TireLaw, TireLaw)
+        Front and rear law per run.
+    spec, speeds, fs, radii, rigid, edges, floors, nt, out
+        As :func:`forkride.ride.track_ride.simulate_runs`.
+    method : {"auto", "integrate"}
+        ``auto``: today's exact solver where every law is linear, else the integrator; ``integrate``:
+        the integrator always (to check it against the exact solver).
+    substeps : int
+        Integrator substeps per sample interval (default :data:`SUBSTEPS`).
+
+    Returns
+    -------
+    TrackResponse
+        Seat and body accelerations (m/s^2), largest tire forces (N) and lift-off share over each run's
+        window, as :func:`forkride.ride.track_ride.simulate_runs`.
+    """
+    if len(params) != len(speeds) or len(laws) != len(params):
+        raise ValueError("The parameters 'params', 'laws' and 'speeds' must have one entry per run.")
+    if method not in ("auto", "integrate"):
+        raise ValueError(f"The parameter 'method' must be 'auto' or 'integrate', got {method!r}.")
+    if int(substeps) != substeps or substeps < 1:
+        raise ValueError(f"The parameter 'substeps' must be an integer >= 1, got {substeps!r}.")
+    lawa = law_arrays(laws)
+    if method == "auto" and np.all(lawa["n"] == 1.0) and np.all(lawa["p"] == 0.0):
+        lin = [p.with_tires(k_wf=fl.K, c_wf=fl.C, k_wr=rl.K, c_wr=rl.C) for p, (fl, rl) in zip(params, laws)]
+        return track_ride.simulate_runs(lin, spec, speeds, fs, radii, rigid=rigid, edges=edges, floors=floors,
+                                        nt=nt, out=out)
+    p0 = params[0]
+    runs = track.build_runs(spec, speeds, fs, p0.wheelbase_m, radii, edges=edges, floors=floors, nt=nt)
+    B, nt = len(params), runs.r.shape[2]
+    acc = np.empty((B, 2, nt)) if out is None else out
+    if acc.shape != (B, 2, nt):
+        raise ValueError(f"The parameter 'out' must have shape {(B, 2, nt)}, got {acc.shape}.")
+    # runs grouped by their half-car without tires (the tire constants of params play no part)
+    keys, parts = [], {}
+    for p in params:
+        bare = p.with_tires(k_wf=1.0, c_wf=0.0, k_wr=1.0, c_wr=0.0)
+        keys.append(bare)
+        if bare not in parts:
+            mdl = halfcar.build(bare, rigid)
+            Y = np.stack([mdl.T[1] + bare.seat_offset_m * mdl.T[0], mdl.T[1]])  # seat, centre of mass
+            parts[bare] = linear_parts(mdl, Y)
+    uniq = list(parts)
+    gid = np.array([uniq.index(k) for k in keys])
+    order = np.argsort(gid, kind="stable")
+    lawo = {k: v[order] for k, v in lawa.items()}
+    P = np.stack([parts[keys[b]]["P"] for b in order])
+    ds = (P / lawo["K"]) ** (1.0 / lawo["n"])
+    groups, lo = [], 0
+    for g, key in enumerate(uniq):
+        cnt = int(np.count_nonzero(gid == g))
+        groups.append((slice(lo, lo + cnt), parts[key]))
+        lo += cnt
+    # floor rows padded by linear extrapolation, with the right slope of every interval, (nt + 1, R, 2)
+    rr = runs.r
+    rp = np.concatenate([rr, rr[:, :, -1:] + (rr[:, :, -1:] - rr[:, :, -2:-1])], axis=2)
+    rdp = np.diff(rp, axis=2) * fs
+    rdp = np.concatenate([rdp, rdp[:, :, -1:]], axis=2)
+    fmax, n_off = integrate(groups, lawo, ds, np.ascontiguousarray(rp.transpose(2, 0, 1)),
+                            np.ascontiguousarray(rdp.transpose(2, 0, 1)), runs.road[order], fs, int(substeps),
+                            acc, runs.window[order], None if np.all(order == np.arange(B)) else order)
+    inv = np.empty(B, dtype=np.int64)
+    inv[order] = np.arange(B)
+    span = np.maximum(runs.window[:, 1] - runs.window[:, 0], 1)
+    return track_ride.TrackResponse(seat_acc=acc[:, 0], com_acc=acc[:, 1], force_max=fmax[inv],
+                                    lift_off=n_off[inv] / span, window=runs.window, fs=float(fs),
+                                    speeds=runs.speeds)

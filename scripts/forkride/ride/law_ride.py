@@ -36,14 +36,19 @@ force is smooth.
 
 Contact switches: the force is not smooth where a tire touches or lifts off (a kink, or for ``p = 0`` a
 jump to ``C d'`` at touchdown). In a substep whose two ends differ in a tire's contact state, the switch
-instant ``theta h`` is located by linear interpolation of ``g = min(K sd^n, K sd^n + C |d|^p d')``
-(``sd^n = sign(d) |d|^n``; ``g > 0`` exactly where the tire pushes), the force is taken as linear on the
+instant ``theta h`` is located by linear interpolation of ``d`` (``d = 0``) and of the candidate force
+``K sd^n + C |d|^p d'`` (``sd^n = sign(d) |d|^n``) between the ends; the force is taken as linear on the
 part of the substep in contact (from its end value to the value just inside the switch: ``C d'`` at a
 ``p = 0`` touchdown, 0 otherwise) and zero on the rest, and this piecewise force replaces the linear
 interpolation through its first two moments on the substep (``m0 = int f dtau``, ``m1 = int tau f dtau``,
 ``tau = s / h``; equivalent linear force ``alpha + beta tau`` with ``alpha = 4 m0 - 6 m1``,
-``beta = 12 m1 - 6 m0``): the impulse and its first moment of the switching substep are kept. A tire that
-separates and touches again within one substep is not seen.
+``beta = 12 m1 - 6 m0``): the impulse and its first moment of the switching substep are kept, and the
+scheme stays second order through lift-off (measured against solve_ivp: relative seat a_w error
+about 2e-3 at one substep per 1 ms sample, 5e-4 at two, 1.2e-4 at four, bouncing runs included). A tire
+that separates and touches again within one substep is not seen.
+
+Cost: about 25 small array operations per substep and run group, vectorised over the runs; the half-cars
+without tires (one per load case) are stacked so that one batched product serves them all.
 
 Outputs at the samples ``t_k = k / fs`` are right limits as in :mod:`forkride.ride.contact`: the force at
 ``t_k`` uses the floor slope of ``[t_k, t_k+1]``.
@@ -68,9 +73,10 @@ from forkride.tirelaw import TireLaw
 
 __all__ = ["simulate_runs_law", "SUBSTEPS", "law_arrays", "linear_parts", "tangent_params"]
 
-#: Substeps per sample interval of the integrator (chosen by the measured agreement with solve_ivp:
-#: see tests/test_law_ride.py and benchmarks/bench_law_ride.py).
-SUBSTEPS = 2
+#: Substeps per sample interval of the integrator: at the ranking's 1 kHz, one substep keeps the seat
+#: a_w within about 0.25 % of solve_ivp (tests/test_law_ride.py), inside the 0.5 % asked, at about
+#: 1.5 x the exact linear solver's CPU (benchmarks/bench_law_ride.py); the error falls as 1/substeps^2.
+SUBSTEPS = 1
 #: Samples of outputs gathered before they are written to the (B, 2, nt) output.
 _BLOCK = 256
 
@@ -129,16 +135,48 @@ def _substep_matrices(A0, B, h):
     return X[:N, :N], X[:N, N:N + m], X[:N, N + m:]
 
 
-def _force(d, dd, K, n, C, p, power):
-    """Tire force ``max(0, K d^n + C d^p d')`` for ``d > 0``, else 0 (``power``: exponents not all linear)."""
-    dp = np.maximum(d, 0.0)
-    if power:
-        f = K * dp**n + C * dp**p * dd
-    else:
-        f = K * dp + C * dd
-    np.maximum(f, 0.0, out=f)
-    f *= d > 0
-    return f
+def _pow(x, e):
+    """``x^e`` for ``x >= 0`` with a scalar or per-element exponent; the cheap forms where they exist."""
+    if np.ndim(e) == 0:
+        if e == 1.0:
+            return x
+        if e == 1.5:
+            return x * np.sqrt(x)
+        if e == 2.0:
+            return x * x
+        if e == 0.0:
+            return np.ones_like(x)
+    return x**e
+
+
+class _Law:
+    """One group's tire laws, with the exponents reduced to scalars where the group shares them."""
+
+    def __init__(self, K, n, C, p):
+        self.K, self.C = K, C
+        self.n = float(n.flat[0]) if np.all(n == n.flat[0]) else n
+        self.p = float(p.flat[0]) if np.all(p == p.flat[0]) else p
+        self.hunt = bool(np.all(n == p))  # d^p = d^n: one power serves both terms
+        self.viscous = bool(np.all(p == 0.0))
+
+    def force(self, d, dd):
+        """Tire force ``max(0, K d^n + C d^p d')`` for ``d > 0``, else 0."""
+        dp = np.maximum(d, 0.0)
+        dn = _pow(dp, self.n)
+        if self.viscous:
+            f = self.K * dn
+            f += self.C * dd
+        elif self.hunt:
+            f = self.C * dd
+            f *= dn
+            f += self.K * dn
+        else:
+            f = self.C * _pow(dp, self.p)
+            f *= dd
+            f += self.K * dn
+        np.maximum(f, 0.0, out=f)
+        f *= d > 0
+        return f
 
 
 def _switch_moments(d0, dd0, F0, d1, dd1, F1, c0, c1, on0, C, p):
@@ -181,79 +219,95 @@ def integrate(groups, lawa, ds, r, rd, road, fs, substeps, acc, window, order=No
     """The ETD2 integration of :func:`simulate_runs_law` (see the module notes).
 
     ``groups``: list of (slice of runs, :func:`linear_parts` dict); runs sorted so each group is a slice.
-    ``r, rd``: floor and right slope per road row, (nt + 1, R, 2); ``road`` (B,) row per run. Writes
-    ``acc`` (B, p, nt) (run ``order[i]`` of it holds sorted run ``i``); returns the largest force over the window (B, 2) and the off samples (B,).
+    The groups are stacked on a leading axis (padded to the largest with copies of their first run), so
+    that one batched product serves them all. ``r, rd``: floor and right slope per road row,
+    (nt + 1, R, 2); ``road`` (B,) row per run. Writes ``acc`` (B, p, nt) (row ``order[i]`` holds sorted
+    run ``i``); returns the largest force over the window (B, 2) and the off samples (B,).
     """
     B, p_out, nt = acc.shape
     h = 1.0 / (fs * substeps)
-    K, n, C, p = lawa["K"], lawa["n"], lawa["C"], lawa["p"]
-    fmax = np.zeros((B, 2))
-    n_off = np.zeros(B, dtype=np.int64)
-    kk = np.arange(nt)
-    for sl, lp in groups:
+    G, Bm = len(groups), max(sl.stop - sl.start for sl, _ in groups)
+    pick = np.array([[min(sl.start + i, sl.stop - 1) for i in range(Bm)] for sl, _ in groups])  # (G, Bm)
+    mats = {k: [] for k in ("PhiX", "G0X", "G1X", "RzT", "RFT")}
+    for _, lp in groups:
         Phi, G0, G1 = _substep_matrices(lp["A0"], lp["B"], h)
-        PhiT, G0T, G1T, Wxv = Phi.T.copy(), G0.T.copy(), G1.T.copy(), lp["Wxv"]
-        RzT, RFT = lp["Rz"].T.copy(), lp["RF"].T.copy()
-        Kg, ng, Cg, pg, dsg = K[sl], n[sl], C[sl], p[sl], ds[sl]
-        power = bool(np.any(ng != 1.0) or np.any(pg != 0.0))
-        Pg = np.broadcast_to(lp["P"], Kg.shape)
-        cP = -(Pg @ G0T)  # the static load's constant drive over a substep
-        rows = road[sl]
-        Bg = Kg.shape[0]
-        z = np.zeros((Bg, PhiT.shape[0]))
-        xv = z @ Wxv
-        F = _force(dsg + r[0, rows] - xv[:, :2], rd[0, rows] - xv[:, 2:], Kg, ng, Cg, pg, power)
-        buf = np.empty((_BLOCK, Bg, p_out))
-        fbuf = np.empty((_BLOCK, Bg, 2))
-        win = window[sl]
-        dest = sl if order is None else order[sl]  # the runs' rows of acc
-        for k0 in range(0, nt, _BLOCK):
-            L = min(_BLOCK, nt - k0)
-            for j in range(L):
-                k = k0 + j
-                buf[j] = z @ RzT + (F - Pg) @ RFT
-                fbuf[j] = F
-                if k == nt - 1:
-                    break
-                r_k, r_k1, sd = r[k, rows], r[k + 1, rows], rd[k, rows]
-                for i in range(substeps):
-                    tau = (i + 1) / substeps
-                    r_end = r_k + tau * (r_k1 - r_k)
-                    zs = z @ PhiT + F @ G0T + cP
-                    xv = zs @ Wxv
-                    d1, dd1 = dsg + r_end - xv[:, :2], sd - xv[:, 2:]
-                    F1 = _force(d1, dd1, Kg, ng, Cg, pg, power)
-                    sw = (F1 > 0) != (F > 0)
-                    if sw.any():
-                        idx = np.flatnonzero(sw.any(axis=1))
-                        xv0 = z[idx] @ Wxv
-                        r_beg = r_k[idx] + (tau - 1.0 / substeps) * (r_k1[idx] - r_k[idx])
-                        d0, dd0 = dsg[idx] + r_beg - xv0[:, :2], sd[idx] - xv0[:, 2:]
-                        a_ = (Kg[idx], ng[idx], Cg[idx], pg[idx])
-                        alpha, beta = _switch_moments(
-                            d0, dd0, F[idx], d1[idx], dd1[idx], F1[idx], _candidate(d0, dd0, *a_),
-                            _candidate(d1[idx], dd1[idx], *a_), F[idx] > 0, Cg[idx], pg[idx])
-                        swi = sw[idx]
-                        alpha = np.where(swi, alpha, F[idx])
-                        beta = np.where(swi, beta, F1[idx] - F[idx])
-                        zn = zs + (F1 - F) @ G1T
-                        zn[idx] = zs[idx] + (alpha - F[idx]) @ G0T + beta @ G1T
-                        z = zn
-                    else:
-                        z = zs + (F1 - F) @ G1T
-                    xv = z @ Wxv
-                    F = _force(dsg + r_end - xv[:, :2], sd - xv[:, 2:], Kg, ng, Cg, pg, power)
-                # the right limit at the next sample: the slope of the next interval
-                sd1 = rd[k + 1, rows]
-                if np.any(sd1 != sd):
-                    F = _force(dsg + r_k1 - xv[:, :2], sd1 - xv[:, 2:], Kg, ng, Cg, pg, power)
-            acc[dest, :, k0:k0 + L] = buf[:L].transpose(1, 2, 0)
-            kw = kk[k0:k0 + L]
-            inside = (kw >= win[:, :1]) & (kw < win[:, 1:])  # (Bg, L)
-            fb = fbuf[:L].transpose(1, 2, 0)  # (Bg, 2, L)
-            np.maximum(fmax[sl], np.where(inside[:, None, :], fb, 0.0).max(axis=2), out=fmax[sl])
-            n_off[sl] += (inside & ~(fb > 0).all(axis=1)).sum(axis=1)
-    return fmax, n_off
+        Wxv = lp["Wxv"]
+        # [z, x_w, x_w'] after a substep from z and the force: the state and the wheels in one product
+        mats["PhiX"].append(np.hstack([Phi.T, Phi.T @ Wxv]))
+        mats["G0X"].append(np.hstack([G0.T, G0.T @ Wxv]))
+        mats["G1X"].append(np.hstack([G1.T, G1.T @ Wxv]))
+        mats["RzT"].append(lp["Rz"].T)
+        mats["RFT"].append(lp["RF"].T)
+    PhiX, G0X, G1X, RzT, RFT = (np.stack(mats[k]) for k in ("PhiX", "G0X", "G1X", "RzT", "RFT"))
+    N = PhiX.shape[1]
+    law = _Law(*(lawa[k][pick] for k in ("K", "n", "C", "p")))
+    dsg = ds[pick]  # (G, Bm, 2)
+    Pg = np.stack([np.broadcast_to(lp["P"], (Bm, 2)) for _, lp in groups])
+    cP = -(Pg @ G0X)  # the static load's constant drive over a substep
+    cA = -(Pg @ RFT)
+    rows = road[pick]
+    win = window[pick]
+    z = np.zeros((G, Bm, N + 4))  # [z, x_w, x_w']
+    F = law.force(dsg + r[0, rows], rd[0, rows].copy())
+    buf = np.empty((_BLOCK, G, Bm, p_out))
+    fbuf = np.empty((_BLOCK, G, Bm, 2))
+    fmax = np.zeros((G, Bm, 2))
+    n_off = np.zeros((G, Bm), dtype=np.int64)
+    kk = np.arange(nt)
+    taus = [(i + 1) / substeps for i in range(substeps)]
+    for k0 in range(0, nt, _BLOCK):
+        L = min(_BLOCK, nt - k0)
+        rb = r[k0:k0 + L + 1][:, rows] + dsg  # d_s + r at the block's samples, (L + 1, G, Bm, 2)
+        sb = rd[k0:k0 + L + 1][:, rows]
+        for j in range(L):
+            k = k0 + j
+            buf[j] = z[..., :N] @ RzT + F @ RFT + cA
+            fbuf[j] = F
+            if k == nt - 1:
+                break
+            ra, rb1, sd = rb[j], rb[j + 1], sb[j]
+            on = F > 0
+            for tau in taus:
+                rend = rb1 if tau == 1.0 else ra + tau * (rb1 - ra)
+                zs = z[..., :N] @ PhiX
+                zs += F @ G0X
+                zs += cP
+                d1, dd1 = rend - zs[..., N:N + 2], sd - zs[..., N + 2:]
+                F1 = law.force(d1, dd1)
+                on1 = F1 > 0
+                dF = F1 - F
+                if np.not_equal(on1, on).any():
+                    sw = on1 != on
+                    gi, bi = np.nonzero(sw.any(axis=2))
+                    rbeg = ra[gi, bi] + (tau - 1.0 / substeps) * (rb1[gi, bi] - ra[gi, bi])
+                    d0, dd0 = rbeg - z[gi, bi, N:N + 2], sd[gi, bi] - z[gi, bi, N + 2:]
+                    a_ = tuple(v if np.ndim(v) == 0 else v[gi, bi] for v in (law.K, law.n, law.C, law.p))
+                    alpha, beta = _switch_moments(
+                        d0, dd0, F[gi, bi], d1[gi, bi], dd1[gi, bi], F1[gi, bi], _candidate(d0, dd0, *a_),
+                        _candidate(d1[gi, bi], dd1[gi, bi], *a_), on[gi, bi], a_[2], a_[3])
+                    swi = sw[gi, bi]
+                    corr = np.where(swi, alpha, F[gi, bi]) - F[gi, bi]
+                    zs[gi, bi] += np.einsum("si,sij->sj", corr, G0X[gi])
+                    dF[gi, bi] = np.where(swi, beta, dF[gi, bi])
+                zs += dF @ G1X
+                z = zs
+                F = law.force(rend - z[..., N:N + 2], sd - z[..., N + 2:])
+                on = F > 0
+            # the right limit at the next sample: the slope of the next interval
+            sd1 = sb[j + 1]
+            if np.any(sd1 != sd):
+                F = law.force(rb1 - z[..., N:N + 2], sd1 - z[..., N + 2:])
+        kw = kk[k0:k0 + L]
+        inside = (kw >= win[..., :1]) & (kw < win[..., 1:])  # (G, Bm, L)
+        fb = fbuf[:L].transpose(1, 2, 3, 0)  # (G, Bm, 2, L)
+        np.maximum(fmax, np.where(inside[:, :, None, :], fb, 0.0).max(axis=3), out=fmax)
+        n_off += (inside & ~(fb > 0).all(axis=2)).sum(axis=2)
+        for g, (sl, _) in enumerate(groups):
+            cnt = sl.stop - sl.start
+            dest = sl if order is None else order[sl]  # the runs' rows of acc
+            acc[dest, :, k0:k0 + L] = buf[:L, g, :cnt].transpose(1, 2, 0)
+    keep = np.concatenate([np.arange(sl.stop - sl.start) + g * Bm for g, (sl, _) in enumerate(groups)])
+    return fmax.reshape(G * Bm, 2)[keep], n_off.reshape(G * Bm)[keep]
 
 
 def simulate_runs_law(params: list, laws: Sequence, spec: track.TrackSpec, speeds, fs: float, radii, *,

@@ -73,9 +73,9 @@ from forkride.tirelaw import TireLaw
 
 __all__ = ["simulate_runs_law", "SUBSTEPS", "law_arrays", "linear_parts", "tangent_params"]
 
-#: Substeps per sample interval of the integrator: at the ranking's 1 kHz, one substep keeps the seat
-#: a_w within about 0.25 % of solve_ivp (tests/test_law_ride.py), inside the 0.5 % asked, at about
-#: 1.5 x the exact linear solver's CPU (benchmarks/bench_law_ride.py); the error falls as 1/substeps^2.
+#: Substeps per sample interval of the integrator: at the ranking's 1 kHz one substep keeps the seat a_w
+#: within about 1e-4 of solve_ivp on non-bouncing runs and 6e-4 on runs with lift-off
+#: (tests/test_law_ride.py); the error falls as 1/substeps^2.
 SUBSTEPS = 1
 #: Samples of outputs gathered before they are written to the (B, 2, nt) output.
 _BLOCK = 256
@@ -105,23 +105,27 @@ def law_arrays(laws: Sequence) -> dict:
     return out
 
 
-def linear_parts(model: halfcar.Model, outputs) -> dict:
-    """The substep matrices of one half-car without its tires, for a substep ``h``-independent cache.
+def linear_parts(model: halfcar.Model, outputs, k_ref=(0.0, 0.0), c_ref=(0.0, 0.0)) -> dict:
+    """The linear part of one half-car: its mounts and masses plus reference tires ``k_ref, c_ref``.
 
-    Returns ``A0`` (2n, 2n), ``B`` (2n, 2) (as in the module notes), ``Wxv`` (2n, 4) giving
-    ``[x_w, x_w']`` from ``z`` and the rows ``Rz`` (p, 2n), ``RF`` (p, 2) giving ``outputs @ q''``
-    from ``z`` and ``F - P``.
+    Returns ``A0`` (2n, 2n) (the module notes' ``A0`` with ``W^T diag(k_ref) W`` and
+    ``W^T diag(c_ref) W`` added to ``K0`` and ``C0``), ``B`` (2n, 2), ``Wxv`` (2n, 4) giving
+    ``[x_w, x_w']`` from ``z``, the rows ``Rz`` (p, 2n), ``RF`` (p, 2) giving ``outputs @ q''`` from ``z``
+    and the input ``F - P + k_ref x_w + c_ref x_w'``, the static loads ``P`` and ``k_ref, c_ref``.
     """
     cm = contact.from_halfcar([model])
     M, C0, K0, W = cm.M[0], cm.C0[0], cm.K0[0], cm.W[0]
     n = M.shape[0]
     Minv = np.linalg.inv(M)
-    A0 = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K0, -Minv @ C0]])
+    kr, cr = np.asarray(k_ref, dtype=float), np.asarray(c_ref, dtype=float)
+    A0 = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ (K0 + W.T @ (kr[:, None] * W)),
+                                                  -Minv @ (C0 + W.T @ (cr[:, None] * W))]])
     B = np.vstack([np.zeros((n, 2)), Minv @ W.T])
     Z = np.zeros((n, 2))
     Wxv = np.hstack([np.vstack([W.T, Z]), np.vstack([Z, W.T])])
     O = np.asarray(outputs, dtype=float)
-    return {"A0": A0, "B": B, "Wxv": Wxv, "Rz": O @ A0[n:], "RF": O @ B[n:], "P": cm.static_load[0]}
+    return {"A0": A0, "B": B, "Wxv": Wxv, "Rz": O @ A0[n:], "RF": O @ B[n:], "P": cm.static_load[0],
+            "k_ref": kr, "c_ref": cr}
 
 
 def _substep_matrices(A0, B, h):
@@ -243,12 +247,20 @@ def integrate(groups, lawa, ds, r, rd, road, fs, substeps, acc, window, order=No
     law = _Law(*(lawa[k][pick] for k in ("K", "n", "C", "p")))
     dsg = ds[pick]  # (G, Bm, 2)
     Pg = np.stack([np.broadcast_to(lp["P"], (Bm, 2)) for _, lp in groups])
-    cP = -(Pg @ G0X)  # the static load's constant drive over a substep
-    cA = -(Pg @ RFT)
+    kref = np.stack([lp["k_ref"] for _, lp in groups])[:, None, :]  # (G, 1, 2)
+    cref = np.stack([lp["c_ref"] for _, lp in groups])[:, None, :]
+
+    def s_of(zx):  # the reference tires' force in the linear part, moved to the input: -P + k x_w + c x_w'
+        out = zx[..., N:N + 2] * kref
+        out += zx[..., N + 2:] * cref
+        out -= Pg
+        return out
+
     rows = road[pick]
     win = window[pick]
     z = np.zeros((G, Bm, N + 4))  # [z, x_w, x_w']
     F = law.force(dsg + r[0, rows], rd[0, rows].copy())
+    S = s_of(z)
     buf = np.empty((_BLOCK, G, Bm, p_out))
     fbuf = np.empty((_BLOCK, G, Bm, 2))
     fmax = np.zeros((G, Bm, 2))
@@ -261,7 +273,7 @@ def integrate(groups, lawa, ds, r, rd, road, fs, substeps, acc, window, order=No
         sb = rd[k0:k0 + L + 1][:, rows]
         for j in range(L):
             k = k0 + j
-            buf[j] = z[..., :N] @ RzT + F @ RFT + cA
+            buf[j] = z[..., :N] @ RzT + (F + S) @ RFT
             fbuf[j] = F
             if k == nt - 1:
                 break
@@ -270,11 +282,11 @@ def integrate(groups, lawa, ds, r, rd, road, fs, substeps, acc, window, order=No
             for tau in taus:
                 rend = rb1 if tau == 1.0 else ra + tau * (rb1 - ra)
                 zs = z[..., :N] @ PhiX
-                zs += F @ G0X
-                zs += cP
+                zs += (F + S) @ G0X
                 d1, dd1 = rend - zs[..., N:N + 2], sd - zs[..., N + 2:]
                 F1 = law.force(d1, dd1)
                 on1 = F1 > 0
+                S1 = s_of(zs)
                 dF = F1 - F
                 if np.not_equal(on1, on).any():
                     sw = on1 != on
@@ -289,8 +301,11 @@ def integrate(groups, lawa, ds, r, rd, road, fs, substeps, acc, window, order=No
                     corr = np.where(swi, alpha, F[gi, bi]) - F[gi, bi]
                     zs[gi, bi] += np.einsum("si,sij->sj", corr, G0X[gi])
                     dF[gi, bi] = np.where(swi, beta, dF[gi, bi])
+                dF += S1
+                dF -= S
                 zs += dF @ G1X
                 z = zs
+                S = s_of(z)
                 F = law.force(rend - z[..., N:N + 2], sd - z[..., N + 2:])
                 on = F > 0
             # the right limit at the next sample: the slope of the next interval
@@ -362,18 +377,21 @@ def simulate_runs_law(params: list, laws: Sequence, spec: track.TrackSpec, speed
         if bare not in parts:
             mdl = halfcar.build(bare, rigid)
             Y = np.stack([mdl.T[1] + bare.seat_offset_m * mdl.T[0], mdl.T[1]])  # seat, centre of mass
-            parts[bare] = linear_parts(mdl, Y)
+            parts[bare] = (mdl, Y)
     uniq = list(parts)
     gid = np.array([uniq.index(k) for k in keys])
     order = np.argsort(gid, kind="stable")
     lawo = {k: v[order] for k, v in lawa.items()}
-    P = np.stack([parts[keys[b]]["P"] for b in order])
+    P = np.array([halfcar.static_tire_loads_n(keys[b]) for b in order])
     ds = (P / lawo["K"]) ** (1.0 / lawo["n"])
+    kt = lawo["n"] * lawo["K"] * ds ** (lawo["n"] - 1.0)  # tangent stiffness and damping at the static loads
+    ct = lawo["C"] * ds ** lawo["p"]
     groups, lo = [], 0
     for g, key in enumerate(uniq):
-        cnt = int(np.count_nonzero(gid == g))
-        groups.append((slice(lo, lo + cnt), parts[key]))
-        lo += cnt
+        sl = slice(lo, lo + int(np.count_nonzero(gid == g)))
+        mdl, Y = parts[key]
+        groups.append((sl, linear_parts(mdl, Y, np.median(kt[sl], axis=0), np.median(ct[sl], axis=0))))
+        lo = sl.stop
     # floor rows padded by linear extrapolation, with the right slope of every interval, (nt + 1, R, 2)
     rr = runs.r
     rp = np.concatenate([rr, rr[:, :, -1:] + (rr[:, :, -1:] - rr[:, :, -2:-1])], axis=2)

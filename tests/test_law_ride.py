@@ -59,11 +59,14 @@ def test_integrator_with_linear_laws_agrees_with_the_exact_solver(case):
     laws = [(linear(p.k_wf, p.c_wf), linear(p.k_wr, p.c_wr))] * 3
     ref = track_ride.simulate_runs([p] * 3, SHORT, speeds, FS, RADII)
     # exact where no tire lifts off (the linear part holds the tires), second order through lift-off
-    for substeps, tol in ((1, 1e-9 if case == "unloaded" else 2e-3), (4, 2.5e-4)):
+    for substeps, tol in ((1, 1e-4 if case == "unloaded" else 2e-3), (4, 2.5e-4)):
         got = law_ride.simulate_runs_law([p] * 3, laws, SHORT, speeds, FS, RADII, method="integrate",
                                          substeps=substeps)
         np.testing.assert_allclose(a_w(got.seat_acc, got.window), a_w(ref.seat_acc, ref.window), rtol=tol)
         np.testing.assert_allclose(got.lift_off, ref.lift_off, atol=3e-3)
+        exact = ref.lift_off == 0  # no switch: the linear part holds the tires, nothing is interpolated
+        np.testing.assert_allclose(a_w(got.seat_acc[exact], got.window[exact]),
+                                   a_w(ref.seat_acc[exact], ref.window[exact]), rtol=1e-9)
     if case == "loaded":
         assert ref.lift_off.max() > 0.05  # the check covers lift-off and re-contact
 
@@ -85,7 +88,6 @@ def test_progressive_laws_agree_with_solve_ivp_unloaded(n, p):
     np.testing.assert_allclose(got.force_max[0], ref["force"][:, win].max(axis=1), rtol=5e-3)
 
 
-@pytest.mark.slow
 def test_progressive_law_with_lift_off_agrees_with_solve_ivp():
     """A loaded truck whose rear wheel leaves the floor over two bars (few contacts: not yet chaotic)."""
     params = truck("loaded")
@@ -100,7 +102,7 @@ def test_progressive_law_with_lift_off_agrees_with_solve_ivp():
 @pytest.mark.parametrize("n, p", [(1.5, 1.5), (1.2, 0.0)])
 @pytest.mark.parametrize("rigid", [False, True])
 def test_static_equilibrium_on_a_flat_floor(n, p, rigid):
-    """No bar within reach: the truck stays at rest, each tire carrying the lever-rule load."""
+    """Bars of 1e-13 m: the truck stays at rest, each tire carrying the lever-rule load."""
     g = 9.80665
     out = []
     for case in ("unloaded", "loaded"):
@@ -109,11 +111,11 @@ def test_static_equilibrium_on_a_flat_floor(n, p, rigid):
         loads = (prm.body_mass_kg * g * (L - lf) / L + prm.front_wheel_mass_kg * g,
                  prm.body_mass_kg * g * lf / L + prm.rear_wheel_mass_kg * g)
         out.append((prm, laws_for(prm, n, p), loads))
-    far = [np.array([1e6])] * 2
-    res = law_ride.simulate_runs_law([o[0] for o in out], [o[1] for o in out], SHORT, [1.0, 1.0], FS, RADII,
-                                     rigid=rigid, edges=far, nt=2000)
+    flat = track.TrackSpec(bars=2, first_bar_m=0.5, spacing_m=0.8, height_m=1e-13, width_m=0.025, run_out_s=1.0)
+    res = law_ride.simulate_runs_law([o[0] for o in out], [o[1] for o in out], flat, [1.0, 1.0], FS, RADII,
+                                     rigid=rigid)
     assert np.abs(res.seat_acc).max() < 1e-9 and np.abs(res.com_acc).max() < 1e-9
-    np.testing.assert_allclose(res.force_max, [o[2] for o in out], rtol=1e-12)
+    np.testing.assert_allclose(res.force_max, [o[2] for o in out], rtol=1e-9)
     assert np.all(res.lift_off == 0.0)
     # about 23 / 14 kN unloaded and 42 / 6.6 kN loaded (domain notes, section 7)
     np.testing.assert_allclose(res.force_max, [[23.0e3, 14.3e3], [41.8e3, 6.6e3]], rtol=0.01)

@@ -13,6 +13,11 @@ The batch is timed twice, as the ranking calls it (accelerations into a buffer, 
 summarised): first into freshly allocated memory (its first touch is part of the cost on some
 virtual machines), then into the same buffer again; the ratio uses the second.
 
+3. the nonlinear case: the same 1,000 half-cars with Hunt-Crossley tires (``n = p = 1.5``, the same tangent
+   stiffness and damping at the static loads) over the same floor, integrated by
+   :func:`forkride.ride.law_ride.integrate` (the ranking's law integrator), its CPU beside the linear
+   batch's, and one run against the solve_ivp reference :func:`forkride.ride.law_reference.reference_run`.
+
 Targets: <= 3 s on one core for 1,000 runs; >= 100 x faster than solve_ivp. ``--load-case`` and
 ``--bar-height`` change how many runs lift off (the loaded truck's light rear lifts off on 4.5 mm bars
 for most tires; ``--bar-height 0.0005``: none does).
@@ -120,6 +125,7 @@ def main():
         print(f"  solve_ivp run {i}: wall {times[-1]:.2f} s, CPU {cpus[-1]:.2f} s, off share {res.off_fraction[i]:.4f}, "
               f"switches {res.n_switches[i]} (ref {ref['switches']}), seat a_w rel. difference "
               f"{abs(aw - aw_ref) / aw_ref:.2e}")
+    nonlinear(mdls, r, fs, rows, cpu, res)
     if not times:
         return
     per_case, per_case_cpu = float(np.mean(times)), float(np.mean(cpus))
@@ -127,6 +133,43 @@ def main():
           f"{per_case * args.runs:.0f} s wall, {per_case_cpu * args.runs:.0f} s CPU for {args.runs} runs (extrapolated)")
     print(f"  ratio: {per_case * args.runs / wall:.0f} x faster (wall), "
           f"{per_case_cpu * args.runs / cpu:.0f} x faster (CPU)")
+
+
+def nonlinear(mdls, r, fs, rows, cpu_linear, res_linear):
+    """The batch with Hunt-Crossley tires through the law integrator (same models, floor and outputs)."""
+    from forkride.ride import law_reference, law_ride
+    from forkride.tirelaw import TireLaw
+
+    def hc(k, c, load, n=1.5):
+        ds = n * load / k
+        return TireLaw(K=load / ds**n, n=n, C=c / ds**n, p=n)
+
+    P = [halfcar.static_tire_loads_n(m.params) for m in mdls]
+    laws = [(hc(m.params.k_wf, m.params.c_wf, Pf), hc(m.params.k_wr, m.params.c_wr, Pr)) for m, (Pf, Pr) in zip(mdls, P)]
+    lawa = law_ride.law_arrays(laws)
+    Pa = np.array(P)
+    ds = (Pa / lawa["K"]) ** (1.0 / lawa["n"])
+    kt, ct = lawa["n"] * lawa["K"] * ds ** (lawa["n"] - 1), lawa["C"] * ds ** lawa["p"]
+    lp = law_ride.linear_parts(mdls[0], rows[0], np.median(kt, axis=0), np.median(ct, axis=0))
+    B, nt = len(mdls), r.shape[1]
+    rp = np.concatenate([r, r[:, -1:] + (r[:, -1:] - r[:, -2:-1])], axis=1)
+    rd = np.diff(rp, axis=1) * fs
+    rd = np.concatenate([rd, rd[:, -1:]], axis=1)
+    acc = np.empty((B, 2, nt))
+    t0, c0 = time.perf_counter(), time.process_time()
+    fmax, n_off = law_ride.integrate([(slice(0, B), lp)], lawa, ds, rp.T[:, None, :].copy(), rd.T[:, None, :].copy(),
+                                     np.zeros(B, dtype=np.int64), fs, law_ride.SUBSTEPS, acc,
+                                     np.array([[0, nt]] * B))
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    print(f"nonlinear case (Hunt-Crossley n = p = 1.5, same tangents): law integrator wall {wall:.2f} s, CPU {cpu:.2f} s "
+          f"({cpu / cpu_linear:.2f} x the linear batch's CPU), {int(np.sum(n_off > 0))} runs with a contact off")
+    i = int(np.argmax(n_off))
+    t1 = time.process_time()
+    ref = law_reference.reference_run(mdls[i].params, laws[i], r, fs)
+    aw = iso2631.evaluate(acc[i, 0], fs)["a_w_m_s2"]
+    aw_ref = iso2631.evaluate(ref["acc"][0], fs)["a_w_m_s2"]
+    print(f"  solve_ivp (DOP853, rtol 1e-10, events) run {i}: CPU {time.process_time() - t1:.2f} s, switches "
+          f"{ref['switches']}, seat a_w rel. difference {abs(aw - aw_ref) / aw_ref:.2e}")
 
 
 if __name__ == "__main__":

@@ -147,3 +147,13 @@ def test_bad_laws_are_refused():
         law_ride.simulate_runs_law([p], [(linear(1e6, 1e3),)], SHORT, [1.0], FS, RADII)
     with pytest.raises(ValueError, match="one entry per run"):
         law_ride.simulate_runs_law([p, p], [(linear(1e6, 1e3), linear(1e6, 1e3))], SHORT, [1.0, 1.0], FS, RADII)
+
+
+def test_track_ride_dispatch():
+    p = truck("unloaded")
+    laws = [laws_for(p, 1.5, 1.5)]
+    a = track_ride.simulate_runs_laws([p], SHORT, [1.0], FS, RADII, laws=laws)
+    b = law_ride.simulate_runs_law([p], laws, SHORT, [1.0], FS, RADII)
+    c = track_ride.simulate_runs_laws([p], SHORT, [1.0], FS, RADII)
+    d = track_ride.simulate_runs([p], SHORT, [1.0], FS, RADII)
+    assert np.array_equal(a.seat_acc, b.seat_acc) and np.array_equal(c.seat_acc, d.seat_acc)

@@ -82,3 +82,15 @@ def simulate_runs(params: list, spec: track.TrackSpec, speeds, fs: float, radii,
     return TrackResponse(seat_acc=res.acc[:, 0], com_acc=res.acc[:, 1], force_max=res.force_max,
                          lift_off=res.off_fraction, window=runs.window, fs=float(fs), speeds=runs.speeds)
 
+
+
+def simulate_runs_laws(params: list, spec: track.TrackSpec, speeds, fs: float, radii, *, laws=None,
+                       **kwargs) -> TrackResponse:
+    """:func:`simulate_runs` with linear tires from ``params`` (``laws=None``), or with a (front, rear)
+    :class:`forkride.tirelaw.TireLaw` per run through :func:`forkride.ride.law_ride.simulate_runs_law`
+    (today's exact solver where every law is linear). ``kwargs``: as :func:`simulate_runs`."""
+    if laws is None:
+        return simulate_runs(params, spec, speeds, fs, radii, **kwargs)
+    from forkride.ride import law_ride  # it imports this module
+
+    return law_ride.simulate_runs_law(params, laws, spec, speeds, fs, radii, **kwargs)

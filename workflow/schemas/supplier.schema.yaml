@@ -91,10 +91,20 @@ $defs:
           - {type: integer, minimum: 1, maximum: 1000}
       files:
         type: array
-        description: Export files of repeat drops of this tire (relative to the supplier folder).
+        description: >-
+          Export files of the drops of this tire (relative to the supplier folder): a file name, or
+          {file, drop_height_m} for a drop from another height than the position's drop_height_m
+          (all drops of a tire are fitted together; two heights widen the deflections seen).
         minItems: 1
         maxItems: 50
         items:
-          type: string
-          minLength: 1
-          maxLength: 200
+          oneOf:
+            - type: string
+              minLength: 1
+              maxLength: 200
+            - type: object
+              additionalProperties: false
+              required: [file]
+              properties:
+                file: {type: string, minLength: 1, maxLength: 200}
+                drop_height_m: {type: number, exclusiveMinimum: 0, maximum: 2.0}

@@ -2,7 +2,8 @@
 
 For one supplier, :func:`evaluate_supplier` draws the four tire parameters (front and rear k and c)
 from log-normal distributions about the identified values (for a progressive tire, its law's tangent
-stiffness and damping at each load case's static wheel load, :func:`at_case`) with the relative standard uncertainties of
+stiffness and damping at each load case's static wheel load, :func:`at_case`; the run then rides the
+full law with those tangents, :func:`law_draw` and :mod:`forkride.ride.law_ride`) with the relative standard uncertainties of
 :mod:`forkride.compare.uncertainty`, runs every draw at every speed over the finite test track in every
 load case with the unilateral-contact half-car (:mod:`forkride.ride.track_ride`), and evaluates ISO 2631-1
 a_w at the seat over each run's window. A draw's score is the median of its seat a_w over the speeds and
@@ -47,16 +48,36 @@ def at_case(tire: dict, case: str) -> dict:
 
 
 def _params(vehicle: Vehicle, case: str, front: dict, rear: dict, f: dict, i: int | None):
+    """The half-car of one run (load case, draw ``i`` or None for the identified tires) and, where a tire
+    has a progressive law, the (front, rear) laws of the run (else None)."""
     def scaled(tire, pos):
         tire = at_case(tire, case)
         if i is None:
             return tire
         return {**tire, "k_n_per_m": tire["k_n_per_m"] * f[f"{pos}_k"][i],
                 "c_n_s_per_m": tire["c_n_s_per_m"] * f[f"{pos}_c"][i]}
-    return halfcar.params_from_config(vehicle, case, scaled(front, "front"), scaled(rear, "rear"))
+    p = halfcar.params_from_config(vehicle, case, scaled(front, "front"), scaled(rear, "rear"))
+    if not (front.get("law") or rear.get("law")):
+        return p, None
+    return p, tuple(law_draw(tire, 1.0 if i is None else f[f"{pos}_k"][i], 1.0 if i is None else f[f"{pos}_c"][i])
+                    for tire, pos in ((front, "front"), (rear, "rear")))
 
 
-def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail, work):
+def law_draw(tire: dict, k_factor: float, c_factor: float):
+    """The tire's contact law with its tangent stiffness and damping at every static load scaled by
+    ``k_factor`` and ``c_factor`` (a draw of the Monte Carlo): ``K f^n`` and ``C g f^p``, since
+    ``d_s = (W/K)^(1/n)`` gives ``k_t = n W / d_s`` proportional to ``K^(1/n)`` and ``c_t = C d_s^p``.
+    A linear tire's law is its own k and c, scaled."""
+    from forkride.tirelaw import TireLaw, linear
+
+    law = tire.get("law")
+    if not law:
+        return linear(tire["k_n_per_m"] * k_factor, tire["c_n_s_per_m"] * c_factor)
+    n, p = float(law["n"]), float(law["p"])
+    return TireLaw(K=float(law["K"]) * k_factor**n, n=n, C=float(law["C"]) * c_factor * k_factor**p, p=p)
+
+
+def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail, work, laws=None):
     """Metrics of a batch of runs: seat a_w and the lift-off share of every run; for the runs where
     ``detail`` is set also the seat VDV and largest weighted value, the body's a_w and the largest tire
     forces. ``work``: a dict holding the acceleration buffer reused from batch to batch."""
@@ -66,7 +87,8 @@ def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail,
     buf = work.get("acc")
     if buf is None or buf.shape[0] < B or buf.shape[2] < nt:
         buf = work["acc"] = np.empty((max(B, CHUNK_RUNS), 2, nt))
-    res = track_ride.simulate_runs(params, spec, speeds, fs, radii, rigid=rigid, edges=edges, floors=floors,
+    res = track_ride.simulate_runs_laws(params, spec, speeds, fs, radii, laws=laws, rigid=rigid, edges=edges,
+                                        floors=floors,
                                    nt=nt, out=buf[:B, :, :nt])
     seat = {k: np.empty(B) for k in ("a_w_m_s2", "vdv_m_s175", "max_abs_m_s2")}
     for lo in range(0, B, BLOCK_RECORDS):  # weighted records block by block: no batch-sized copies
@@ -146,18 +168,20 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
     results = {}
     work = {}
     for chunk, nt in _batches(runs, speeds, radii, spec, L, fs):
-        params = []
+        params, laws = [], []
         for c, i, _ in chunk:
             if (c, i) not in params_of:
                 params_of[(c, i)] = _params(vehicle, c, front, rear, f, i)
-            params.append(params_of[(c, i)])
+            params.append(params_of[(c, i)][0])
+            laws.append(params_of[(c, i)][1])
         sp = speeds[[s for *_, s in chunk]]
         edges = [edges_d[i] if (jitter and i is not None) else nominal_edges for _, i, _ in chunk]
         floors = None
         if floors_d is not None:
             floors = [floors_d[0 if i is None else i] for _, i, _ in chunk]
         m = _evaluate(params, spec, sp, fs, radii, rigid, edges, floors, nt,
-                      np.array([i is None for _, i, _ in chunk]), work)
+                      np.array([i is None for _, i, _ in chunk]), work,
+                      laws=None if laws[0] is None else laws)
         results.update(zip(chunk, m))
     cases = {}
     for case in case_ids:

@@ -10,7 +10,7 @@ from forkride.evaluate.iso2631 import EU_ACTION_A8_M_S2, EU_REFERENCE_H
 
 COLUMNS = [
     "supplier", "manufacturer", "status", "reason", "case", "front_model", "rear_model",
-    "front_source", "rear_source", "k_front_n_per_m", "c_front_n_s_per_m", "k_rear_n_per_m",
+    "front_source", "rear_source", "front_tire_law", "rear_tire_law", "k_front_n_per_m", "c_front_n_s_per_m", "k_rear_n_per_m",
     "c_rear_n_s_per_m", "a_w_seat_m_s2", "a_w_com_m_s2", "vdv_seat_m_s1_75", "mtvv_seat_m_s2",
     "crest_factor", "peak_com_m_s2", "peak_com_hz", "comfort_reaction", "hours_to_action",
     "hours_to_limit", "paper_rank", "a_w_seat_median_m_s2", "a_w_seat_p05_m_s2", "a_w_seat_p95_m_s2",
@@ -20,9 +20,17 @@ COLUMNS = [
 LIST_COLUMNS = ["speeds_m_per_s"]
 #: Row columns of text; of whole numbers (ranks and groups); every other scalar column is a float.
 TEXT_COLUMNS = ["supplier", "manufacturer", "status", "reason", "case", "front_model", "rear_model",
-                "front_source", "rear_source", "comfort_reaction"]
+                "front_source", "rear_source", "front_tire_law", "rear_tire_law", "comfort_reaction"]
 INT_COLUMNS = ["paper_rank", "rank", "tie_group"]
 FLOAT_COLUMNS = [c for c in COLUMNS if c not in (*TEXT_COLUMNS, *INT_COLUMNS, *LIST_COLUMNS)]
+
+
+def tire_law_text(tire: dict) -> str:
+    """The tire's contact law in a table cell: ``kelvin_voigt``, or the form with its exponents."""
+    law = tire.get("law")
+    if not law:
+        return "kelvin_voigt"
+    return f"{tire.get('law_form', 'power')} n={law['n']:.3f} p={law['p']:.3f}"
 
 
 def _metric_columns(metrics: dict) -> dict:
@@ -83,6 +91,7 @@ def comparison_rows(manifests: dict, fits: dict, rides: dict, reference_name: st
                 row[f"{pos}_model"] = tire["model"]
                 row[f"k_{pos}_n_per_m"] = tire["k_n_per_m"]
                 row[f"c_{pos}_n_s_per_m"] = tire["c_n_s_per_m"]
+                row[f"{pos}_tire_law"] = tire_law_text(tire)
             elif supplier in manifests and pos in manifests[supplier].get("positions", {}):
                 spec = manifests[supplier]["positions"][pos]
                 row[f"{pos}_model"] = f"{spec['model']} {spec['size']}"

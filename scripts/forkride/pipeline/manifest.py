@@ -9,6 +9,7 @@ rejects that file only; a problem with the manifest rejects the supplier. Both a
 
 from __future__ import annotations
 
+import dataclasses
 import datetime as dt
 import hashlib
 import math
@@ -47,6 +48,7 @@ class ExportFile:
     reason: str = ""
     sha256: str = ""
     bytes: int = 0
+    drop_height_m: float | None = None  # this drop's own height; None: the position's
 
 
 @dataclass(frozen=True)
@@ -108,7 +110,8 @@ class Manifest:
                     "channel": spec.channel,
                     # content hashes are recorded by the jobs that read the files (and in
                     # provenance): a manifest record must not go stale when an export changes
-                    "files": [{"name": f.name, "path": f.path, "status": f.status, "reason": f.reason}
+                    "files": [{"name": f.name, "path": f.path, "status": f.status, "reason": f.reason,
+                               "drop_height_m": spec.drop_height_m if f.drop_height_m is None else f.drop_height_m}
                               for f in spec.files],
                 }
                 for pos, spec in sorted(self.positions.items())
@@ -350,7 +353,12 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
         if pos not in data["positions"]:
             continue
         p = data["positions"][pos]
-        files = tuple(_check_file(supplier_dir, pos, name, max_file_bytes, seen) for name in p["files"])
+        files = tuple(
+            _check_file(supplier_dir, pos, entry, max_file_bytes, seen) if isinstance(entry, str)
+            else dataclasses.replace(_check_file(supplier_dir, pos, entry["file"], max_file_bytes, seen),
+                                     drop_height_m=float(entry["drop_height_m"]) if "drop_height_m" in entry
+                                     else None)
+            for entry in p["files"])
         positions[pos] = PositionSpec(
             position=pos,
             model=visible(p["model"]),

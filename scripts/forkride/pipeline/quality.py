@@ -72,6 +72,7 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
     if abs(m - reference_mass_kg) > tol * reference_mass_kg:
         flags.append(_flag("mass", f"tested mass {m:.1f} kg departs from the reference wheel "
                                    f"{reference_mass_kg:.1f} kg by more than {tol:.0%}"))
+    progressive = bool(law and law.get("form") != "kelvin_voigt")
     max_ci = protocol.max_ci_rel
     max_nrmse = protocol.max_nrmse
     for drop in drops:
@@ -91,19 +92,19 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
         # signal faults concern one file: the flag names it as its item
         flags += [{**_flag(f["code"], f"{name}: {f['message']}"), "item": name}
                   for f in drop["result"].get("signal_flags") or []]
-        flags += [_flag(f["code"], f"{name}: {f['message']}")
-                  for f in method_disagreement(drop["result"]["methods"], protocol.max_method_disagreement_rel)]
+        if not progressive:  # the linear fits of a progressive tire disagree by its law: not the data's fault
+            flags += [_flag(f["code"], f"{name}: {f['message']}")
+                      for f in method_disagreement(drop["result"]["methods"], protocol.max_method_disagreement_rel)]
     if law is not None and law.get("fallback"):
         flags.append(_flag("law_fallback", f"contact law: {law['fallback']}; the linear tire is used"))
-    for case, op in sorted((operating_points or {}).items()):
-        if op["extrapolated"]:
-            what = (f"the law is extrapolated (tangent stiffness +-{100 * op['extrapolation_rel_sd']:.1f} % "
-                    "added)" if law and law.get("form") != "kelvin_voigt"
-                    else "the linear tire is assumed beyond the drops' range")
-            flags.append(_flag("law_extrapolated",
-                               f"{case}: static deflection {1e3 * op['static_deflection_m']:.1f} mm under "
-                               f"{op['static_load_n'] / 1e3:.1f} kN lies beyond the drops' largest "
-                               f"{1e3 * op['max_drop_deflection_m']:.1f} mm: {what}"))
+    beyond = [(case, op) for case, op in sorted((operating_points or {}).items()) if op["extrapolated"]]
+    if beyond:
+        where = "; ".join(f"{case} {1e3 * op['static_deflection_m']:.1f} mm under {op['static_load_n'] / 1e3:.1f} kN"
+                          + (f" (tangent stiffness +-{100 * op['extrapolation_rel_sd']:.1f} % added)"
+                             if progressive else "") for case, op in beyond)
+        what = "the law is extrapolated" if progressive else "the linear tire is assumed beyond the drops' range"
+        flags.append(_flag("law_extrapolated", f"static deflection beyond the drops' largest "
+                                               f"{1e3 * beyond[0][1]['max_drop_deflection_m']:.1f} mm: {where}: {what}"))
     spread_max = protocol.max_repeat_spread_rel
     rec = combined.get("recommended", {})
     if rec.get("count", 0) >= 2:

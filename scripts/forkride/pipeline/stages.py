@@ -97,7 +97,7 @@ def fit_position(manifest: dict, position: str, *, reference_tires, protocol, ma
                 rec = readers.read(f["path"], fs_hz=spec["fs_hz"], units=spec["units"], channel=spec["channel"],
                                    max_bytes=max_file_bytes)
                 result = identify.identify_record(
-                    rec, mass_kg=spec["mass_kg"], drop_height_m=spec["drop_height_m"],
+                    rec, mass_kg=spec["mass_kg"], drop_height_m=f.get("drop_height_m", spec["drop_height_m"]),
                     natural_frequency_band_hz=protocol.natural_frequency_band_hz,
                     max_nrmse=protocol.max_nrmse, max_ci_rel=protocol.max_ci_rel)
             except InputError as exc:  # reasons may quote file content: shown escaped everywhere
@@ -132,6 +132,8 @@ def fit_position(manifest: dict, position: str, *, reference_tires, protocol, ma
             "model": f"{spec['model']} {spec['size']}", "source": "fitted"}
     law, points = tire_law(accepted, spec, tire, vehicle, position)
     tire["law_form"] = law["form"]
+    if law["form"] != "kelvin_voigt":
+        tire["law"] = dict(law["parameters"])
     if law["form"] != "kelvin_voigt" and points:
         tire["operating_points"] = {case: {"k_n_per_m": op["tangent_stiffness_n_per_m"],
                                            "c_n_s_per_m": op["tangent_damping_n_s_per_m"]}
@@ -144,7 +146,7 @@ def fit_position(manifest: dict, position: str, *, reference_tires, protocol, ma
             if strict:
                 raise StrictModeError(flag["message"])
     first_rec, first_drop = accepted[0]
-    val = identify.validation_trace(first_rec, spec["mass_kg"], spec["drop_height_m"], tire["k_n_per_m"],
+    val = identify.validation_trace(first_rec, spec["mass_kg"], first_drop["result"]["drop_height_m"], tire["k_n_per_m"],
                                     tire["c_n_s_per_m"], analysis=first_drop["result"])
     trace = {"t_s": val["t"], "measured_m_s2": val["measured"], "simulated_m_s2": val["simulated"]}
     return {**base, "status": "fitted", "reason": "", "drops": drops, "tire": tire, "combined": combined,

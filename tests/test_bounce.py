@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from forkride.identify import bounce
+from forkride.identify import bounce, sensor
 from forkride.identify.bounce import STANDARD_GRAVITY as G
 
 # Paper Table 1 (front, rear): mass kg, k N/m, c N s/m
@@ -129,7 +129,7 @@ def test_synthesise_ac_coupling_quantisation_noise_units():
     i = int(0.15 * fs)
     assert abs(r.a[int(0.02 * fs)]) < 1e-3
     assert r.a[i] == pytest.approx(-G * np.exp(-2 * np.pi * hp * (r.t[i] - 0.05)), rel=2e-3)
-    q = r.a / bounce.ADC_STEP_M_PER_S2
+    q = r.a / sensor.ADC_STEP_M_PER_S2
     np.testing.assert_allclose(q, np.round(q), atol=1e-6)
     peak = r.a.max()
     assert 20 * G < peak < 70 * G  # domain notes: peaks 30-70 g (front wheel at 0.25 m ~ 37 g)
@@ -156,4 +156,4 @@ def test_numpy_highpass_is_scipys_first_order_butterworth(fc, fs, n):
 
     x = np.random.default_rng(7).standard_normal((2, n)) + 9.80665
     ref = signal.sosfilt(signal.butter(1, fc, btype="highpass", fs=fs, output="sos"), x, axis=-1)
-    np.testing.assert_allclose(bounce.highpass(x, fc, fs), ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+    np.testing.assert_allclose(sensor.highpass(x, fc, fs), ref, rtol=0, atol=1e-12 * np.abs(ref).max())

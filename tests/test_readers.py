@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from forkride import exports
+from forkride.contracts import UNIT_SCALE
 from forkride.identify import bounce
 from forkride.exports import readers
 from forkride.errors import InputError
@@ -24,7 +25,7 @@ def _same(got, want, fmt, unit="m/s^2", atol=1e-5):
     np.testing.assert_allclose(got.t, want.t, atol=1e-9)
     np.testing.assert_allclose(got.a, want.a, rtol=1e-7, atol=atol)
     assert got.unit_in_file == unit
-    assert got.scale_to_si == bounce.UNIT_SCALE[unit]
+    assert got.scale_to_si == UNIT_SCALE[unit]
 
 
 @pytest.mark.parametrize("delimiter,decimal,units", [(",", ".", "m/s^2"), (";", ",", "g"),

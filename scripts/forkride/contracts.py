@@ -17,6 +17,8 @@ POSITIONS = ("front", "rear")
 METHODS = ("waveform", "impacts", "paper")
 #: Standard acceleration of gravity, m/s^2 (CGPM 1901, exact; the value of ``scipy.constants.g``).
 STANDARD_GRAVITY = 9.80665
+#: Factor to m/s^2 of each acceleration unit an export may state (readers, writers, synthesisers).
+UNIT_SCALE = {"m/s^2": 1.0, "g": STANDARD_GRAVITY, "mm/s^2": 1e-3}
 
 
 @dataclass(frozen=True)

@@ -12,8 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from forkride.identify.bounce import UNIT_SCALE
-from forkride.contracts import AccelerationRecord
+from forkride.contracts import UNIT_SCALE, AccelerationRecord
 
 #: Significant digits of exported values: 9 keeps 24-bit data and 1/fs time steps exact enough.
 DIGITS = 9

@@ -11,9 +11,8 @@ contact:
 - ``"paper"`` (the paper's Eq. 1-2): the contact lasts until the wheel centre returns to ``x = 0``,
   the tire pulling the wheel down (force ``-c x'``) just before.
 
-The synthesiser adds what a piezoelectric accelerometer and its data logger do to that motion:
-it senses specific force ``x'' + g``, is AC-coupled (a first-order high-pass), adds noise, samples
-with an integrating anti-alias front end and quantises.
+The synthesiser passes that motion through what a piezoelectric accelerometer and its data logger do
+(:mod:`forkride.identify.sensor`).
 
 References
 ----------
@@ -25,22 +24,18 @@ References
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from forkride.contracts import STANDARD_GRAVITY, AccelerationRecord
-
-#: Quantisation step of the synthetic logger: 24-bit converter over +-200 g, in m/s^2.
-ADC_STEP_M_PER_S2 = 2 * 200 * STANDARD_GRAVITY / 2**24
+from forkride.identify import sensor
 
 #: Rebound speed below which the wheel is taken to be at rest, m/s. Flights of such rebounds last
 #: 2 v / g < 0.2 ms, far below anything an accelerometer export resolves.
 REST_SPEED_M_PER_S = 1e-3
 
-UNIT_SCALE = {"m/s^2": 1.0, "g": STANDARD_GRAVITY, "mm/s^2": 1e-3}
 
 
 def _check_tire(k_n_per_m, c_n_s_per_m, mass_kg):
@@ -343,77 +338,10 @@ def specific_force(t_s, kin: DropKinematics):
     return out
 
 
-def sampled_specific_force(t_s, fs_hz, kin):
-    """Specific force averaged over each sample interval ``[t - 1/2fs, t + 1/2fs]``, m/s^2.
-
-    ``kin``: a :class:`DropKinematics`, or any vectorised velocity function of time (m/s, up positive).
-
-    The average of ``x'' + g`` is ``(x'(t+) - x'(t-)) fs + g``: exact, and continuous in the
-    touchdown time, as an integrating anti-alias front end would give.
-    """
-    t = np.asarray(t_s, dtype=float)
-    half = 0.5 / fs_hz
-    tt = np.concatenate([t - half, t[-1:] + half])
-    edges = kin(tt) if callable(kin) else velocity(tt, kin)
-    return np.diff(edges) * fs_hz + STANDARD_GRAVITY
-
-
-def highpass(x, highpass_hz, fs_hz):
-    """First-order high-pass of an AC-coupled (CCLD/IEPE) input, from a zero state, along the last axis.
-
-    The same filter (bilinear transform of ``s / (s + 2 pi f_c)`` with pre-warping) as
-    ``scipy.signal.butter(1, ..., btype="highpass")`` run by ``lfilter``, evaluated in numpy: the
-    recursion ``y_n = p y_(n-1) + b0 (x_n - x_(n-1))`` is summed in blocks short enough that ``p^-j``
-    stays below 1e3 (to ~1e-13 of the signal), chained from block to block.
-    """
-    x = np.asarray(x, dtype=float)
-    n = x.shape[-1]
-    if n == 0:
-        return x.copy()
-    b0, p, L, up, down = _highpass_terms(float(highpass_hz), float(fs_hz), n)
-    g = np.diff(x, axis=-1, prepend=0.0)
-    g *= b0
-    if p == 0.0:
-        return g
-    nb = -(-n // L)
-    if nb == 1:  # one block (the fits' windows): no padding, no chaining
-        return np.cumsum(g * down[:n], axis=-1) * up[:n]
-    G = np.zeros(g.shape[:-1] + (nb * L,))
-    G[..., :n] = g
-    G = G.reshape(g.shape[:-1] + (nb, L))
-    local = np.cumsum(G * down, axis=-1) * up  # each block from a zero state
-    carry = np.zeros(g.shape[:-1] + (nb,))  # the output just before each block
-    pL = p ** L
-    for b in range(1, nb):
-        carry[..., b] = local[..., b - 1, -1] + pL * carry[..., b - 1]
-    y = local + carry[..., None] * (up * p)
-    return y.reshape(g.shape[:-1] + (nb * L,))[..., :n]
-
-
-@functools.lru_cache(maxsize=64)
-def _highpass_terms(highpass_hz, fs_hz, n):
-    """Coefficients of :func:`highpass`, its block length and the powers ``p^j``, ``p^-j`` (cached)."""
-    K = math.tan(math.pi * highpass_hz / fs_hz)
-    b0, p = 1.0 / (1.0 + K), (1.0 - K) / (1.0 + K)
-    L = int(max(1, min(4096, n, math.log(1e3) / -math.log(abs(p)) if 0 < abs(p) < 1 else 4096)))
-    j = np.arange(L)
-    up = p ** j if p else np.zeros(L)
-    down = p ** -j.astype(float) if p else np.zeros(L)
-    for arr in (up, down):
-        arr.flags.writeable = False
-    return b0, p, L, up, down
-
-
-def sensor_chain(specific_force_m_per_s2, fs_hz, highpass_hz):
-    """What an AC-coupled accelerometer reports for a sampled specific force.
-
-    The record starts with the wheel held at rest (``+g``), where a high-pass has settled to 0; so
-    ``g`` is removed before filtering from a zero state. ``highpass_hz`` of None or 0: DC-coupled.
-    """
-    s = np.asarray(specific_force_m_per_s2, dtype=float)
-    if not highpass_hz:
-        return s.copy()
-    return highpass(s - STANDARD_GRAVITY, highpass_hz, fs_hz)
+def sampled_specific_force(t_s, fs_hz, kin: DropKinematics):
+    """Specific force of the drop ``kin`` averaged over each sample interval, m/s^2
+    (:func:`forkride.identify.sensor.sampled_specific_force`)."""
+    return sensor.sampled_specific_force(t_s, fs_hz, lambda tt: velocity(tt, kin))
 
 
 def synthesise(k_n_per_m, c_n_s_per_m, mass_kg, drop_height_m, *, fs_hz=25600, duration_s=2.5,
@@ -461,22 +389,6 @@ def synthesise(k_n_per_m, c_n_s_per_m, mass_kg, drop_height_m, *, fs_hz=25600, d
             "mass_kg": repr(float(mass_kg)), "drop_height_m": repr(float(drop_height_m)),
             "highpass_hz": repr(highpass_hz), "noise_rms": repr(float(noise_rms)),
             "t_release_s": repr(float(pre_trigger_s)), "seed": str(seed), "contact_rule": rule}
-    return record_from_velocity(lambda tt: velocity(tt, kin), fs_hz=fs_hz, duration_s=duration_s,
+    return sensor.record_from_velocity(lambda tt: velocity(tt, kin), fs_hz=fs_hz, duration_s=duration_s,
                                 noise_rms=noise_rms, highpass_hz=highpass_hz, units=units, seed=seed,
                                 source=source, meta=meta)
-
-
-def record_from_velocity(velocity_fn, *, fs_hz, duration_s, noise_rms, highpass_hz, units, seed, source,
-                         meta) -> AccelerationRecord:
-    """The sensor chain of :func:`synthesise` applied to a wheel-centre velocity ``velocity_fn(t)``
-    (m/s, up positive, vectorised): sample averaging, AC coupling, noise, quantisation."""
-    if units not in UNIT_SCALE:
-        raise ValueError(f"Unknown unit {units!r}; use one of {sorted(UNIT_SCALE)}.")
-    n = int(round(duration_s * fs_hz))
-    t = np.arange(n) / fs_hz
-    a = sensor_chain(sampled_specific_force(t, fs_hz, velocity_fn), fs_hz, highpass_hz)
-    if noise_rms:
-        a = a + np.random.default_rng(seed).normal(0.0, noise_rms, n)
-    a = np.round(a / ADC_STEP_M_PER_S2) * ADC_STEP_M_PER_S2
-    return AccelerationRecord(t=t, a=a, fs=float(fs_hz), source=str(source), fmt="synthetic",
-                              channel="Z", unit_in_file=units, scale_to_si=UNIT_SCALE[units], meta=meta)

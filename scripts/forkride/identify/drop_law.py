@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from forkride.contracts import STANDARD_GRAVITY
-from forkride.identify import bounce
+from forkride.identify import bounce, sensor
 from forkride.tirelaw import TireLaw
 
 __all__ = ["simulate_drop", "synthesise_law"]
@@ -133,6 +133,6 @@ def synthesise_law(law: TireLaw, mass_kg: float, drop_height_m: float, *, fs_hz=
             "drop_height_m": repr(float(drop_height_m)), "highpass_hz": repr(highpass_hz),
             "noise_rms": repr(float(noise_rms)), "t_release_s": repr(float(pre_trigger_s)), "seed": str(seed),
             "contact_rule": "push"}
-    return bounce.record_from_velocity(velocity, fs_hz=fs_hz, duration_s=duration_s, noise_rms=noise_rms,
+    return sensor.record_from_velocity(velocity, fs_hz=fs_hz, duration_s=duration_s, noise_rms=noise_rms,
                                        highpass_hz=highpass_hz, units=units, seed=seed, source=source,
                                        meta=meta)

@@ -15,7 +15,7 @@ import dataclasses
 import numpy as np
 
 from forkride.contracts import STANDARD_GRAVITY
-from forkride.identify import bounce, plausibility
+from forkride.identify import bounce, plausibility, sensor
 from forkride.errors import InputError
 from forkride.identify.methods import eq5_damping, eq6_stiffness, impacts_method, paper_method, waveform_method
 from forkride.identify.segment import find_impacts, free_fall_highpass_hz, release_time
@@ -305,7 +305,7 @@ def validation_trace(record, mass_kg, drop_height_m, k, c, *, analysis: dict | N
     # start the sensor chain at rest before the release, even if the record starts later
     n_pre = max(0, int(np.ceil((t[0] - t_rel) * fs)) + 1)
     t_ext = np.concatenate([t[0] - np.arange(n_pre, 0, -1) / fs, t])
-    sim = bounce.sensor_chain(bounce.sampled_specific_force(t_ext, fs, kin), fs, hp)[n_pre:]
+    sim = sensor.sensor_chain(bounce.sampled_specific_force(t_ext, fs, kin), fs, hp)[n_pre:]
     meas = np.asarray(record.a, dtype=float)
     nrmse = float(np.sqrt(np.mean((meas - sim) ** 2)) / (np.max(meas) - np.min(meas)))
     return {"t": t, "measured": meas, "simulated": sim, "nrmse": nrmse, "highpass_hz": hp,

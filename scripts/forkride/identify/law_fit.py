@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from forkride.contracts import STANDARD_GRAVITY
-from forkride.identify import bounce
+from forkride.identify import sensor
 from forkride.identify.methods import fit_windows, project_baseline, unmodelled_highpass_bound_hz
 
 __all__ = ["fit_law", "BIC_MARGIN"]
@@ -111,7 +111,7 @@ class _Problem:
             hp = res.get("highpass_hz_free_fall")
             hp_model = hp if hp is not None and hp >= 0.01 else None
             bw = 2 * np.pi * unmodelled_highpass_bound_hz(hp)
-            sigma = max(float(d["noise_sigma"]), bounce.ADC_STEP_M_PER_S2)
+            sigma = max(float(d["noise_sigma"]), sensor.ADC_STEP_M_PER_S2)
             for j, (i, win) in enumerate(zip(idx, wins)):
                 if "k" in wf and j < len(wf["touchdown_s"]):
                     t0, v0 = wf["touchdown_s"][j], wf["impact_speed_m_per_s"][j]
@@ -160,7 +160,7 @@ class _Problem:
                 u = -_rate_at(tau, col, W, A, v0[col], h)  # wheel velocity, up positive
                 s = np.diff(u) * fs + G
                 if hp:
-                    s = bounce.highpass(s, hp, fs)
+                    s = sensor.highpass(s, hp, fs)
                 r, _ = project_baseline(y - s, u[1:] + G * (edges[1:] - tc), q0, bw)
                 res.append(wt * r)
             out.append(res)

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from forkride.contracts import STANDARD_GRAVITY
-from forkride.identify import bounce
+from forkride.identify import bounce, sensor
 
 #: Two-sided 95 % normal quantile for the confidence intervals.
 Z95 = 1.959963984540054
@@ -306,7 +306,7 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None,
             s = np.diff(ve) * fs + g
             w = ve[1:] + g * (edges[1:] - tc)
             if highpass_hz:  # the window starts in flight (s = 0): a zero filter state is exact
-                s = bounce.highpass(s, highpass_hz, fs)
+                s = sensor.highpass(s, highpass_hz, fs)
             out.append(project_baseline(y - s, w, q0, bw_max))
         return out
 

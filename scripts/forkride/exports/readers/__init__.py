@@ -22,7 +22,7 @@ import re
 import stat
 from dataclasses import dataclass
 
-from forkride.identify.bounce import UNIT_SCALE
+from forkride.contracts import UNIT_SCALE
 from forkride.errors import InputError
 from forkride.exports.readers._common import (FS_RANGE_HZ, FS_SNAP_REL, MAX_SAMPLES, MIN_SAMPLES, _HEAD_BYTES, Channel,
                                               ChannelChoiceError, _check_fs, _make_record, canonical_unit,

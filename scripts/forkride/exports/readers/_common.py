@@ -9,7 +9,7 @@ from typing import Callable
 
 import numpy as np
 
-from forkride.identify.bounce import UNIT_SCALE
+from forkride.contracts import UNIT_SCALE
 from forkride.errors import InputError
 from forkride.contracts import AccelerationRecord
 
@@ -37,7 +37,7 @@ _UNIT_ALIASES = {
 
 
 def canonical_unit(source, text: str) -> str:
-    """The unit key of :data:`forkride.identify.bounce.UNIT_SCALE` for a unit as spelt in a file."""
+    """The unit key of :data:`forkride.contracts.UNIT_SCALE` for a unit as spelt in a file."""
     key = " ".join(text.strip().strip("[]()").split()).lower()
     if key in _UNIT_ALIASES:
         return _UNIT_ALIASES[key]

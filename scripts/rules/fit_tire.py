@@ -9,4 +9,5 @@ record, trace = fit_position(read_json(snakemake.input.manifest), snakemake.wild
                              reference_tires=p.reference_tires, protocol=p.protocol,
                              max_file_bytes=p.max_file_bytes, strict=p.strict, vehicle=p.vehicle)
 write_json(snakemake.output.fit, record, schema="forkride.fit")
-write_csv(snakemake.output.trace, trace)
+write_csv(snakemake.output.trace, trace["bounce"])
+write_csv(snakemake.output.law, trace["law"])

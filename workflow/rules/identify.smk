@@ -30,6 +30,7 @@ rule fit_tire:
     output:
         fit="results/fits/{supplier}/{position}.json",
         trace="results/fits/{supplier}/{position}_bounce.csv",
+        law="results/fits/{supplier}/{position}_law.csv",
     log:
         "logs/fit/{supplier}/{position}.log",
     benchmark:

@@ -25,9 +25,10 @@ rule report:
             "results/robust/{supplier}.json", supplier=SUPPLIERS + [REFERENCE]
         ),
         fits=expand(
-            "results/fits/{supplier}/{position}_bounce.svg",
+            "results/fits/{supplier}/{position}_{kind}.svg",
             supplier=SUPPLIERS,
             position=POSITIONS,
+            kind=["bounce", "law"],
         ),
         rides=expand(
             "results/ride/{supplier}/{case}_{kind}.svg",

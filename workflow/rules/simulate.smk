@@ -79,6 +79,7 @@ rule supplier_figures:
         traces=expand(
             "results/fits/{{supplier}}/{position}_bounce.csv", position=POSITIONS
         ),
+        laws=expand("results/fits/{{supplier}}/{position}_law.csv", position=POSITIONS),
         timeseries=expand("results/ride/{{supplier}}/{case}_timeseries.csv", case=CASES),
         spectra=expand("results/ride/{{supplier}}/{case}_spectrum.csv", case=CASES),
     output:
@@ -86,6 +87,15 @@ rule supplier_figures:
             f"bounce_{position}": report(
                 f"results/fits/{{supplier}}/{position}_bounce.svg",
                 caption="../report/bounce.rst",
+                category="Tire identification",
+                labels={"supplier": "{supplier}", "position": position},
+            )
+            for position in POSITIONS
+        },
+        **{
+            f"law_{position}": report(
+                f"results/fits/{{supplier}}/{position}_law.svg",
+                caption="../report/law.rst",
                 category="Tire identification",
                 labels={"supplier": "{supplier}", "position": position},
             )

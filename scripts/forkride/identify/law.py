@@ -141,3 +141,39 @@ def operating_points(record: dict, loads_n: dict) -> dict:
                      "tangent_damping_rel_sd": sd_c, "extrapolated": extrap, "extrapolation_rel_sd": extra,
                      "max_drop_deflection_m": d_max}
     return out
+
+
+#: Columns of the measured force-deflection trace (``results/fits/<supplier>/<position>_law.csv``).
+LOOP_COLUMNS = ["impact", "deflection_m", "deflection_rate_m_per_s", "force_n"]
+
+
+def measured_loops(drop: dict, mass_kg: float, max_impacts: int = 3) -> dict:
+    """The tire's force against its compression and compression rate as one drop measured them.
+
+    Per impact (the first ``max_impacts``): the force ``m s`` from the specific force ``s`` read above
+    the flight level just before the touchdown, and the compression from integrating ``g - s`` twice from
+    the touchdown at the speed the flight before it gives (``sqrt(2 g h0)`` for the first). The AC
+    coupling's drift over one contact (a few hundredths of a per cent of the pulse at the corners in use)
+    is neglected.
+
+    ``drop``: :func:`forkride.identify.fit.law_inputs` of the drop. Returns ``{column: list}``
+    (:data:`LOOP_COLUMNS`).
+    """
+    from forkride.contracts import STANDARD_GRAVITY as g
+
+    rec, impacts, speeds = drop["record"], drop["impacts"], drop["speeds"]
+    a = np.asarray(rec.a, dtype=float)
+    fs = float(rec.fs)
+    flat = max(4, int(1e-3 * fs))
+    out = {c: [] for c in LOOP_COLUMNS}
+    for j, imp in enumerate(impacts[:max_impacts]):
+        i0, i1 = imp["i0"], imp["i1"]
+        level = float(np.mean(a[max(0, i0 - flat):i0])) if i0 > 0 else 0.0
+        s = a[i0:i1] - level
+        w = speeds[j] + np.cumsum(g - s) / fs  # closing speed at the end of each sample
+        d = np.cumsum(w) / fs
+        out["impact"] += [j + 1] * len(s)
+        out["deflection_m"] += d.tolist()
+        out["deflection_rate_m_per_s"] += w.tolist()
+        out["force_n"] += (mass_kg * s).tolist()
+    return out

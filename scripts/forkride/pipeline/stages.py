@@ -62,7 +62,8 @@ def fit_position(manifest: dict, position: str, *, reference_tires, protocol, ma
     record : dict
         The ``results/fits/<supplier>/<position>.json`` record (see the README's output section).
     trace : dict
-        Measured and re-simulated bounce of the first accepted drop (paper Figs 4-5).
+        ``bounce``: measured and re-simulated bounce of the first accepted drop (paper Figs 4-5);
+        ``law``: its measured force against compression and rate per impact (the law figure).
     """
     from forkride import identify
     from forkride.exports import readers
@@ -75,7 +76,9 @@ def fit_position(manifest: dict, position: str, *, reference_tires, protocol, ma
     supplier = manifest["supplier"]
     base = {"supplier": supplier, "position": position, "drops": [], "combined": {},
             "recommended": {}, "flags": [], "validation": {}}
-    empty_trace = {c: [] for c in TRACE_COLUMNS}
+    from forkride.identify.law import LOOP_COLUMNS
+
+    empty_trace = {"bounce": {c: [] for c in TRACE_COLUMNS}, "law": {c: [] for c in LOOP_COLUMNS}}
 
     if manifest["status"] != "accepted":
         if strict:
@@ -130,7 +133,7 @@ def fit_position(manifest: dict, position: str, *, reference_tires, protocol, ma
             "diameter_m": float(spec["diameter_m"] if spec.get("diameter_m") is not None
                                 else reference.diameter_m),
             "model": f"{spec['model']} {spec['size']}", "source": "fitted"}
-    law, points = tire_law(accepted, spec, tire, vehicle, position)
+    law, points, loops = tire_law(accepted, spec, tire, vehicle, position)
     tire["law_form"] = law["form"]
     if law["form"] != "kelvin_voigt":
         tire["law"] = dict(law["parameters"])
@@ -148,7 +151,8 @@ def fit_position(manifest: dict, position: str, *, reference_tires, protocol, ma
     first_rec, first_drop = accepted[0]
     val = identify.validation_trace(first_rec, spec["mass_kg"], first_drop["result"]["drop_height_m"], tire["k_n_per_m"],
                                     tire["c_n_s_per_m"], analysis=first_drop["result"])
-    trace = {"t_s": val["t"], "measured_m_s2": val["measured"], "simulated_m_s2": val["simulated"]}
+    trace = {"bounce": {"t_s": val["t"], "measured_m_s2": val["measured"], "simulated_m_s2": val["simulated"]},
+             "law": loops}
     return {**base, "status": "fitted", "reason": "", "drops": drops, "tire": tire, "combined": combined,
             "recommended": rec_kc, "flags": flags, "law": law, "operating_points": points,
             "validation": {"path": first_drop["path"], "nrmse": val["nrmse"]}}, trace
@@ -158,23 +162,25 @@ def tire_law(accepted: list, spec: dict, tire: dict, vehicle, position: str) -> 
     """The contact law of one tire from its accepted drops and its operating points on the truck.
 
     ``accepted``: ``(record, drop)`` pairs of :func:`fit_position`. Returns the ``law`` record
-    (:func:`forkride.identify.law.identify_law`) and the ``operating_points`` per load case (empty
-    without a vehicle).
+    (:func:`forkride.identify.law.identify_law`), the ``operating_points`` per load case (empty
+    without a vehicle) and the first drop's measured force-deflection loops
+    (:func:`forkride.identify.law.measured_loops`).
     """
     from forkride.identify.fit import law_inputs
-    from forkride.identify.law import identify_law, operating_points
+    from forkride.identify.law import identify_law, measured_loops, operating_points
     from forkride.ride.halfcar import static_tire_load_n
     from forkride.study import Vehicle
 
-    law = identify_law([law_inputs(rec, d["result"]) for rec, d in accepted], spec["mass_kg"],
-                       tire["k_n_per_m"], tire["c_n_s_per_m"])
+    inputs = [law_inputs(rec, d["result"]) for rec, d in accepted]
+    law = identify_law(inputs, spec["mass_kg"], tire["k_n_per_m"], tire["c_n_s_per_m"])
+    loops = measured_loops(inputs[0], spec["mass_kg"])
     if vehicle is None:
-        return law, {}
+        return law, {}, loops
     vehicle = Vehicle.coerce(vehicle)
     loads = {cid: static_tire_load_n(case.body_mass_kg, case.cog_behind_front_axle_m, vehicle.wheelbase_m,
                                      position, spec["mass_kg"])
              for cid, case in vehicle.load_cases.items()}
-    return law, operating_points(law, loads)
+    return law, operating_points(law, loads), loops
 
 
 def ride_case(fits: dict, case: str, *, vehicle, road, analysis, supplier: str) -> dict:

@@ -76,6 +76,11 @@ def _envelope(intervals) -> list | None:
     return [min(ci[0] for ci in ok), max(ci[1] for ci in ok)] if ok else None
 
 
+def _operating_rows(fit: dict) -> list[dict]:
+    """The tire's static operating points on the truck, one row per load case."""
+    return [{"case": case, **op} for case, op in sorted((fit.get("operating_points") or {}).items())]
+
+
 def _method_rows(fit: dict) -> list[dict]:
     """The three identification methods side by side, combined over repeat drops."""
     combined = (fit.get("combined") or {}).get("methods") or {}
@@ -245,6 +250,8 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
                 "flags": fit.get("flags") or [], "recommended": fit.get("recommended") or {},
                 "nrmse": (fit.get("validation") or {}).get("nrmse"),
                 "bounce_figure": _figure(results / "fits" / sid / f"{pos}_bounce.svg", results),
+                "law_figure": _figure(results / "fits" / sid / f"{pos}_law.svg", results),
+                "law": fit.get("law") or {}, "operating_points": _operating_rows(fit),
             })
         ride = {}
         for c in cases:

@@ -118,9 +118,12 @@ def decimate_minmax(x, y, max_points: int = MAX_POINTS):
 
 
 def new_figure(width_in: float = FULL_WIDTH_IN, height_in: float = 2.6, nrows: int = 1,
-                sharex: bool = True):
+                sharex: bool = True, ncols: int = 1):
+    """A figure of ``nrows`` stacked axes sharing x (or ``ncols`` side by side, each its own x)."""
     fig = Figure(figsize=(width_in, height_in), layout="constrained")
     fig.get_layout_engine().set(h_pad=0.04, w_pad=0.04, hspace=0.02, wspace=0.02)
+    if ncols > 1:
+        return fig, fig.subplots(nrows, ncols, squeeze=False).ravel()
     axes = fig.subplots(nrows, 1, sharex=sharex, squeeze=False)[:, 0]
     return fig, axes
 

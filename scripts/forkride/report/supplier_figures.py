@@ -119,3 +119,66 @@ def ride_spectrum(spec, path, *, title: str, band_hz=(2.5, 5.5)):
         ax.set_ylabel(f"amplitude [{A_UNIT}]")
         ax.legend(loc="upper right", bbox_to_anchor=(1.0, 0.9), fontsize=6.8, handlelength=1.6)
         return save(fig, path)
+
+
+def law_curves(fit: dict, loops, path, *, title: str):
+    """The tire's measured force against compression and compression rate, with its contact law and the
+    linear fit over it; the truck's static operating points marked and the drops' range shaded.
+
+    Parameters
+    ----------
+    fit : the ``results/fits/<supplier>/<position>.json`` record (``law``, ``operating_points``, ``tire``).
+    loops : table with ``impact``, ``deflection_m``, ``deflection_rate_m_per_s``, ``force_n``
+        (:func:`forkride.identify.law.measured_loops`); may be empty.
+    path : output SVG path.
+    title : figure title.
+    """
+    from forkride.identify.law import law_of
+
+    with matplotlib.rc_context(STYLE):
+        fig, axes = new_figure(width_in=FULL_WIDTH_IN, height_in=2.5, ncols=2)
+        set_title(axes[0], title, FULL_WIDTH_IN)
+        law = fit.get("law")
+        if not law or not has_data(loops, ["deflection_m", "force_n"]):
+            for ax in axes:
+                empty_message(ax, "no contact law identified")
+            return save(fig, path)
+        tl = law_of(law)
+        k, c = fit["tire"]["k_n_per_m"], fit["tire"]["c_n_s_per_m"]
+        d, w, f = (values_of(loops, col) for col in ("deflection_m", "deflection_rate_m_per_s", "force_n"))
+        imp = values_of(loops, "impact")
+        points = fit.get("operating_points") or {}
+        d_top = max([float(np.nanmax(d))] + [op["static_deflection_m"] for op in points.values()]) * 1.1
+        dd = np.linspace(0.0, d_top, 200)
+        ax = axes[0]
+        d_max = law.get("max_deflection_m")
+        if d_max:
+            ax.axvspan(0.0, 1e3 * d_max, color="#999999", alpha=0.15, lw=0, label="drops' range")
+        for j in np.unique(imp):
+            sel = imp == j
+            ax.plot(1e3 * d[sel], 1e-3 * f[sel], color="#0072B2", lw=0.7, alpha=0.8,
+                    label="measured (first drop)" if j == imp[0] else None)
+        form = "linear" if tl.is_linear else f"law n {tl.n:.2f}, p {tl.p:.2f}"
+        ax.plot(1e3 * dd, 1e-3 * tl.force(dd, 0.0), color="#D55E00", lw=1.2, label=f"spring of the {form}")
+        ax.plot(1e3 * dd, 1e-3 * k * dd, color="#009E73", lw=1.0, ls="--", label="linear fit k d")
+        for case, op in sorted(points.items()):
+            ax.plot(1e3 * op["static_deflection_m"], 1e-3 * op["static_load_n"], marker="o", ms=4,
+                    color="#CC79A7", ls="none")
+            ax.annotate(case, (1e3 * op["static_deflection_m"], 1e-3 * op["static_load_n"]), fontsize=6,
+                        xytext=(3, -8), textcoords="offset points")
+        ax.set_xlabel("compression d [mm]")
+        ax.set_ylabel("tire force [kN]")
+        ax.set_xlim(0.0, 1e3 * d_top)
+        ax.set_ylim(bottom=0.0)
+        ax.legend(loc="upper left", fontsize=6.2, handlelength=1.4)
+        ax = axes[1]
+        spring = tl.force(d, 0.0)
+        ax.plot(w, 1e-3 * (f - spring), color="#0072B2", lw=0.7, alpha=0.8, label="measured - spring")
+        ax.plot(w, 1e-3 * (tl.force(d, w) - spring), color="#D55E00", lw=1.0, label="law's damping")
+        ax.plot(w, 1e-3 * (np.maximum(k * d + c * w, 0.0) - k * d), color="#009E73", lw=1.0, ls="--",
+                label="linear fit c d'")
+        ax.axhline(0.0, color="#666666", lw=0.5)
+        ax.set_xlabel("compression rate d' [m/s]")
+        ax.set_ylabel("force beyond the spring [kN]")
+        ax.legend(loc="upper left", fontsize=6.2, handlelength=1.4)
+        return save(fig, path)

@@ -242,3 +242,15 @@ def test_a_test_date_that_is_not_iso_8601_rejects_the_manifest_naming_the_field(
     with pytest.raises(InputError) as err:
         load_manifest(_supplier(tmp_path, line + GOOD), supplier_schema)
     assert err.value.field == "test_date" and err.value.source.endswith("acme/supplier.yaml")
+
+
+def test_a_drop_may_state_its_own_height(tmp_path, supplier_schema):
+    text = GOOD.replace("files: [front_1.csv, sub/front_2.csv]",
+                        "files: [front_1.csv, {file: sub/front_2.csv, drop_height_m: 0.15}]")
+    rec = manifest_record(_supplier(tmp_path, text), supplier_schema, max_file_bytes=2**20)
+    assert rec["status"] == "accepted", rec["reason"]
+    assert [f["drop_height_m"] for f in rec["positions"]["front"]["files"]] == [0.25, 0.15]
+    bad = GOOD.replace("files: [front_1.csv, sub/front_2.csv]",
+                       "files: [front_1.csv, {file: sub/front_2.csv, drop_height_m: -1}]")
+    got = manifest_record(_supplier(tmp_path / "b", bad), supplier_schema, max_file_bytes=2**20)
+    assert got["status"] == "rejected" and "files" in got["reason"]

@@ -216,3 +216,19 @@ def test_tie_groups_survive_a_5_percent_change_of_every_tire_stiffness(demo_run)
         groups[scale] = ranking.tie_groups(st)
     assert len(groups[1.0]) >= 2  # the ranking separates something
     assert groups[0.95] == groups[1.0] == groups[1.05], groups
+
+
+@pytest.mark.parametrize("n,p", [(1.0, 0.0), (1.45, 1.45), (1.3, 0.5)])
+def test_a_law_draw_scales_the_tangents_at_every_static_load(n, p):
+    # the Monte Carlo's factors are on the tangent stiffness and damping: K f^n, C g f^p must scale the
+    # tangents n W / d_s and C d_s^p by f and g whatever the load (tirelaw's own derivatives, analytic)
+    from forkride.tirelaw import TireLaw
+
+    law = TireLaw(K=2.0e6 * 0.01 ** (1 - n), n=n, C=2500.0 * 0.01 ** (-p), p=p)
+    tire = {"k_n_per_m": 2.0e6, "c_n_s_per_m": 2500.0, "law": law.as_dict()}
+    drawn = robust.law_draw(tire, 1.07, 0.9)
+    for w in (6.6e3, 14.3e3, 41.8e3):
+        assert drawn.tangent_stiffness_n_per_m(w) == pytest.approx(1.07 * law.tangent_stiffness_n_per_m(w), rel=1e-12)
+        assert drawn.tangent_damping_n_s_per_m(w) == pytest.approx(0.9 * law.tangent_damping_n_s_per_m(w), rel=1e-12)
+    lin = robust.law_draw({"k_n_per_m": 2.0e6, "c_n_s_per_m": 2500.0}, 1.07, 0.9)
+    assert lin.is_linear and lin.K == pytest.approx(2.14e6) and lin.C == pytest.approx(2250.0)

@@ -152,6 +152,14 @@ def test_verdicts_name_rank_ties_reference_and_untested_position(study):
     assert "a wheel off the floor 25% of the time" in v["bb"]
     assert "rear tire is the reference tire" in v["bb"]
     assert v["cc"].startswith("CC is not ranked: not evaluated: bad file")
+    # the pairwise probability behind the tie rule, counted over the paired draws
+    p_next = sum(a < b for a, b in zip(robust[first]["score"]["draws_m_s2"], robust[other]["score"]["draws_m_s2"]))
+    p_next /= len(robust[first]["score"]["draws_m_s2"])
+    assert "paired draws" not in v[first]  # not stated without the threshold
+    v = compare.verdicts(table, stats, {}, tie_probability=0.8)
+    assert f"It scores lower than {other.upper()} in {100 * p_next:.0f}% of the paired draws" in v[first]
+    assert ("can go either way" in v[first]) == (abs(p_next - 0.8) < compare.table.MARGINAL_P)
+    assert "paired draws" not in v[other]  # the last one has no next
 
 
 def test_quality_items_list_every_rejection_and_flag():

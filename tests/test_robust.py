@@ -207,15 +207,32 @@ def test_monte_carlo_is_reproducible_and_each_supplier_has_its_own_stream():
 
 @pytest.mark.slow
 def test_tie_groups_survive_a_5_percent_change_of_every_tire_stiffness(demo_run):
-    """The point of the ranking model: k x 0.95 or x 1.05 for every tire does not change the tie groups
-    (reduced Monte Carlo: 40 draws; benchmarks/robust_stability.py runs the full study)."""
+    """The point of the ranking model: k x 0.95 or x 1.05 for every tire (its tangents at every load for a
+    progressive tire) reverses no pair of suppliers the ranking separates, keeps every clear boundary
+    between groups and splits no clear tie (reduced Monte Carlo: 40 draws; benchmarks/robust_stability.py
+    runs the full study). The tie rule is a threshold on P(better than the next): a boundary whose P lies
+    within the draws' binomial noise (0.063 at 40 draws) and the shift's reach of it (MARGIN) can cross it
+    either way; those are the marginal verdicts the report prints with their P."""
+    MARGIN = 0.15
     rk = {**CFG["ranking"], "draws": 40}
-    groups = {}
-    for scale in (1.0, 0.95, 1.05):
-        st = rank_fit_folder(demo_run / "results" / "fits", vehicle=CFG["vehicle"], ranking=rk, k_scale=scale)
-        groups[scale] = ranking.tie_groups(st)
-    assert len(groups[1.0]) >= 2  # the ranking separates something
-    assert groups[0.95] == groups[1.0] == groups[1.05], groups
+    t = CFG["ranking"]["tie_probability"]
+    stats = {scale: rank_fit_folder(demo_run / "results" / "fits", vehicle=CFG["vehicle"], ranking=rk,
+                                    k_scale=scale) for scale in (1.0, 0.95, 1.05)}
+    nominal = stats[1.0]
+    order, p_next = nominal["order"], nominal["p_better_than_next"]
+    cuts = [j for j in range(1, len(order)) if p_next[order[j - 1]] >= t + MARGIN]
+    ties = [j for j in range(1, len(order)) if p_next[order[j - 1]] <= t - MARGIN]
+    assert cuts, nominal  # the ranking separates something clearly
+    for scale in (0.95, 1.05):
+        g0, g = nominal["tie_group"], stats[scale]["tie_group"]
+        for a in order:
+            for b in order:
+                assert not (g0[a] < g0[b] and g[a] > g[b]), (scale, a, b, stats[scale])  # no reversal
+        for j in cuts:
+            above, below = order[:j], order[j:]
+            assert max(g[s] for s in above) < min(g[s] for s in below), (scale, j, stats[scale])
+        for j in ties:
+            assert g[order[j - 1]] == g[order[j]], (scale, j, stats[scale])
 
 
 @pytest.mark.parametrize("n,p", [(1.0, 0.0), (1.45, 1.45), (1.3, 0.5)])
@@ -232,3 +249,25 @@ def test_a_law_draw_scales_the_tangents_at_every_static_load(n, p):
         assert drawn.tangent_damping_n_s_per_m(w) == pytest.approx(0.9 * law.tangent_damping_n_s_per_m(w), rel=1e-12)
     lin = robust.law_draw({"k_n_per_m": 2.0e6, "c_n_s_per_m": 2500.0}, 1.07, 0.9)
     assert lin.is_linear and lin.K == pytest.approx(2.14e6) and lin.C == pytest.approx(2250.0)
+
+
+def test_a_scaled_tire_moves_every_operating_point_alike():
+    # the stability check's perturbation (k x 1.05 for every tire) must reach a progressive tire's law and
+    # operating points as it reaches a linear tire's k: the scaled law's tangents at the static loads are
+    # 1.05 x the law's own (tirelaw's derivatives), and the operating points' tangents follow
+    from forkride.tirelaw import TireLaw
+
+    law = TireLaw(K=2.0e6 * 0.01 ** (1 - 1.4), n=1.4, C=2500.0 * 0.01 ** -0.6, p=0.6)
+    loads = {"unloaded": 14.3e3, "loaded": 41.8e3}
+    ops = {case: {"k_n_per_m": law.tangent_stiffness_n_per_m(w), "c_n_s_per_m": law.tangent_damping_n_s_per_m(w)}
+           for case, w in loads.items()}
+    tire = {"k_n_per_m": 2.0e6, "c_n_s_per_m": 2500.0, "law": law.as_dict(), "operating_points": ops}
+    out = robust.scaled_tire(tire, 1.05)
+    moved = TireLaw(**out["law"])
+    for case, w in loads.items():
+        assert moved.tangent_stiffness_n_per_m(w) == pytest.approx(1.05 * ops[case]["k_n_per_m"], rel=1e-12)
+        assert moved.tangent_damping_n_s_per_m(w) == pytest.approx(ops[case]["c_n_s_per_m"], rel=1e-12)
+        assert robust.at_case(out, case)["k_n_per_m"] == pytest.approx(1.05 * ops[case]["k_n_per_m"], rel=1e-12)
+    assert out["k_n_per_m"] == pytest.approx(2.1e6) and tire["law"]["K"] == law.K  # the input is not changed
+    assert robust.scaled_tire({"k_n_per_m": 2.0e6, "c_n_s_per_m": 2500.0}, 0.95) == {
+        "k_n_per_m": 1.9e6, "c_n_s_per_m": 2500.0}

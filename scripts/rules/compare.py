@@ -31,7 +31,8 @@ write_json(snakemake.output.summary, {
     "scores": scores,
     "tie_probability": float(p.tie_probability),
     "rows": table,
-    "verdicts": compare.verdicts(table, stats, labels, quality.get("duplicate_of")),
+    "verdicts": compare.verdicts(table, stats, labels, quality.get("duplicate_of"),
+                                 tie_probability=float(p.tie_probability)),
     "duplicate_of": quality.get("duplicate_of") or {},
     "cases": p.cases,
 }, schema="forkride.comparison")

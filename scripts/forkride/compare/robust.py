@@ -63,6 +63,21 @@ def _params(vehicle: Vehicle, case: str, front: dict, rear: dict, f: dict, i: in
                     for tire, pos in ((front, "front"), (rear, "rear")))
 
 
+def scaled_tire(tire: dict, k_factor: float, c_factor: float = 1.0) -> dict:
+    """The fit record's tire with its stiffness scaled by ``k_factor`` and its damping by ``c_factor``
+    at every operating point: the linear k and c, the law's tangents (as :func:`law_draw`) and the
+    operating points' tangents alike (stability checks, a supplier's tires moved as a whole)."""
+    out = {**tire, "k_n_per_m": tire["k_n_per_m"] * k_factor, "c_n_s_per_m": tire["c_n_s_per_m"] * c_factor}
+    if tire.get("law"):
+        law = law_draw(tire, k_factor, c_factor)
+        out["law"] = {**tire["law"], "K": law.K, "C": law.C}
+    if tire.get("operating_points"):
+        out["operating_points"] = {case: {**op, "k_n_per_m": op["k_n_per_m"] * k_factor,
+                                          "c_n_s_per_m": op["c_n_s_per_m"] * c_factor}
+                                   for case, op in tire["operating_points"].items()}
+    return out
+
+
 def law_draw(tire: dict, k_factor: float, c_factor: float):
     """The tire's contact law with its tangent stiffness and damping at every static load scaled by
     ``k_factor`` and ``c_factor`` (a draw of the Monte Carlo): ``K f^n`` and ``C g f^p``, since

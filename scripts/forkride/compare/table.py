@@ -25,6 +25,12 @@ INT_COLUMNS = ["paper_rank", "rank", "tie_group"]
 FLOAT_COLUMNS = [c for c in COLUMNS if c not in (*TEXT_COLUMNS, *INT_COLUMNS, *LIST_COLUMNS)]
 
 
+#: A P(better than the next) this close to the tie rule's threshold is a marginal verdict: a 5 % change of
+#: every tire's stiffness moved the demo's by up to 0.28 at 40 draws and 0.1 at 200
+#: (tests/test_robust.py, docs/method.md).
+MARGINAL_P = 0.1
+
+
 def tire_law_text(tire: dict) -> str:
     """The tire's contact law in a table cell: ``kelvin_voigt``, or the form with its exponents."""
     law = tire.get("law")
@@ -154,11 +160,13 @@ def _num(x) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
-def verdicts(table: list[dict], stats: dict, case_labels: dict, duplicate_of: dict | None = None) -> dict:
+def verdicts(table: list[dict], stats: dict, case_labels: dict, duplicate_of: dict | None = None, *,
+             tie_probability: float | None = None) -> dict:
     """One paragraph per supplier: rank and tie group, seat a_w per load case with its interval, lift-off,
     the reference and the EU action value, on the ranking model. A supplier flagged as repeating an
     earlier one (``duplicate_of``: same manufacturer, folder or exports) is said to be so.
-    ``table``: the rows of :func:`comparison_rows`."""
+    ``table``: the rows of :func:`comparison_rows`. With the tie rule's ``tie_probability``, each ranked
+    supplier's P(better than the next) is stated, and called marginal within :data:`MARGINAL_P` of it."""
     duplicate_of = duplicate_of or {}
     ref = {r["case"]: r for r in table if r["supplier"] == REFERENCE}
     order = stats["order"]
@@ -187,6 +195,13 @@ def verdicts(table: list[dict], stats: dict, case_labels: dict, duplicate_of: di
             peers = [names[o] for o in order if o != supplier and groups[o] == groups[supplier]]
             parts[0] += (f"; indistinguishable from {', '.join(peers)} (tie group {groups[supplier]})." if peers
                          else "; separated from its neighbours in the ranking.")
+            p_next = (stats.get("p_better_than_next") or {}).get(supplier)
+            if _num(p_next) and tie_probability is not None:
+                nxt = order[rank]
+                parts.append(f"It scores lower than {names[nxt]} in {100 * p_next:.0f}% of the paired draws "
+                             f"(a new tie group starts at {100 * tie_probability:.0f}%"
+                             + ("; a verdict this close to the threshold can go either way)."
+                                if abs(p_next - tie_probability) < MARGINAL_P else ")."))
         for case, row in rows.items():
             if _num(row.get("a_w_seat_median_m_s2")):
                 parts.append(f"{case_labels.get(case, case)}: "

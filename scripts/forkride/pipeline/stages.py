@@ -253,7 +253,8 @@ def robust_supplier(fits: dict, supplier: str, *, vehicle, ranking, rigid: bool 
 
 def rank_fit_folder(fits_dir, *, vehicle, ranking, k_scale: float = 1.0, rigid: bool = False) -> dict:
     """The ranking of every supplier whose fits are in ``fits_dir`` (``results/fits``), the reference
-    excluded, with every identified tire stiffness scaled by ``k_scale`` (stability checks).
+    excluded, with every identified tire's stiffness scaled by ``k_scale`` at every operating point
+    (:func:`forkride.compare.robust.scaled_tire`; stability checks).
 
     Returns :func:`forkride.compare.ranking.rank_statistics` of their Monte Carlo scores.
     """
@@ -261,6 +262,7 @@ def rank_fit_folder(fits_dir, *, vehicle, ranking, k_scale: float = 1.0, rigid: 
     from pathlib import Path
 
     from forkride.compare.ranking import rank_statistics
+    from forkride.compare.robust import scaled_tire
     from forkride.contracts import POSITIONS, REFERENCE
     from forkride.study import Ranking, Vehicle
 
@@ -271,7 +273,7 @@ def rank_fit_folder(fits_dir, *, vehicle, ranking, k_scale: float = 1.0, rigid: 
         fits = {pos: json.loads((folder / f"{pos}.json").read_text(encoding="utf-8")) for pos in POSITIONS}
         for f in fits.values():
             if f.get("tire"):
-                f["tire"] = {**f["tire"], "k_n_per_m": f["tire"]["k_n_per_m"] * k_scale}
+                f["tire"] = scaled_tire(f["tire"], k_scale)
         rec = robust_supplier(fits, folder.name, vehicle=vehicle, ranking=ranking, rigid=rigid)
         if rec["status"] == "evaluated":
             scores[folder.name] = rec["score"]["draws_m_s2"]

@@ -3,7 +3,7 @@
 Runs the ranking model's Monte Carlo on the tire fits of a finished run (``results/fits``) for the
 demo suppliers, once as identified and once with every tire's k scaled by 0.95 and by 1.05 (and,
 with ``--more``, bar spacing x 0.95 and the speed range shifted by +0.03 m/s), and prints the
-order, the tie groups and P(rank 1) of each variant.
+order, the tie groups, P(rank 1) and P(better than the next) of each variant.
 
     python benchmarks/robust_stability.py [--results results] [--draws 200] [--more]
 """
@@ -54,7 +54,9 @@ def main() -> None:
         groups = tie_groups(st)
         results[name] = groups
         p1 = {s: round(st["rank_probabilities"][s][0], 2) for s in st["order"]}
-        print(f"{name:22s} groups {groups}  P(rank 1) {p1}  ({time.process_time() - t0:.0f} s CPU)")
+        pn = {s: round(p, 2) for s, p in st["p_better_than_next"].items() if p is not None}
+        print(f"{name:22s} groups {groups}  P(rank 1) {p1}  P(better than the next) {pn}  "
+              f"({time.process_time() - t0:.0f} s CPU)", flush=True)
     base = results["as identified"]
     # a group is a set: the order inside a tie group is what the ranking cannot tell
     print("tie groups unchanged by every perturbation:", all(g == base for g in results.values()))

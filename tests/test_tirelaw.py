@@ -127,7 +127,12 @@ def test_linear_tire_stays_linear(fs, m, h):
     drops = _drops(linear(k, c), m, [h, h - 0.005], fs=fs)
     rec = identify_law(drops, m, np.mean([d["result"]["recommended"]["k"] for d in drops]),
                        np.mean([d["result"]["recommended"]["c"] for d in drops]))
-    assert rec["form"] == "kelvin_voigt" and rec["evidence"]["delta_bic"] > -10
+    assert rec["form"] == "kelvin_voigt"
+    # the rule's two gates: no decisive evidence, or evidence for exponents that are a linear tire's
+    # (a 50 kHz record can lower the BIC by fitting the integrator's own error at lift-off)
+    fitted = rec["evidence"]["law_fitted"]
+    assert rec["evidence"]["delta_bic"] > -10 or (abs(fitted["n"] - 1) < 0.015 and fitted["p"] < 0.05)
+    assert fitted["n"] == pytest.approx(1.0, abs=0.015) and fitted["p"] < 0.05
     assert rec["parameters"]["K"] == pytest.approx(k, rel=0.02) and rec["parameters"]["C"] == pytest.approx(c, rel=0.08)
 
 

@@ -145,3 +145,62 @@ def test_one_bounce_falls_back_to_the_linear_tire():
     rec = identify_law(drops, 58.1, 2.0e6, 2500.0)
     assert rec["form"] == "kelvin_voigt" and "not identifiable" in rec["fallback"]
     assert rec["parameters"]["K"] == 2.0e6
+
+
+def test_clipped_drops_fall_back_to_the_linear_tire():
+    # a progressive tire whose every drop has its peaks flattened (an overloaded sensor's soft limit):
+    # the pulse shape is the sensor's, not the law's, so the linear tire is kept and says why
+    import dataclasses
+    law = TireLaw(K=2.0e6 * 0.01 ** -0.5, n=1.5, C=2500.0, p=0.0)
+    rec = drop_law.synthesise_law(law, 58.1, 0.25, fs_hz=25600, noise_rms=1.0, highpass_hz=0.7, seed=3)
+    a = np.minimum(rec.a, 0.8 * rec.a.max()) + np.random.default_rng(0).normal(0, 0.5, len(rec.a))
+    rec = dataclasses.replace(rec, a=a)
+    res = identify.identify_record(rec, 58.1, 0.25)
+    assert "clipped_plateau" in [f["code"] for f in res["signal_flags"]]
+    out = identify_law([law_inputs(rec, res)], 58.1, res["recommended"]["k"], res["recommended"]["c"])
+    assert out["form"] == "kelvin_voigt" and "clipped" in out["fallback"]
+    assert out["parameters"]["K"] == res["recommended"]["k"] and out["evidence"] is None
+
+
+def test_clipped_supplier_is_fitted_linear_with_a_flag(tmp_path, monkeypatch):
+    # end to end through the fit stage: the fit record keeps the linear tire, says why in its law and
+    # carries a law_fallback flag; the rear tire of the same supplier still gets its law
+    import dataclasses
+    from pathlib import Path
+
+    import yaml
+
+    from forkride import exports
+    from forkride.pipeline import stages
+    from forkride.pipeline.manifest import manifest_record
+
+    repo = Path(__file__).resolve().parents[1]
+    cfg = yaml.safe_load((repo / "config.yaml").read_text(encoding="utf-8"))
+    folder = tmp_path / "raw_data" / "clipco"
+    folder.mkdir(parents=True)
+    positions = {}
+    for pos, m, clip in (("front", 58.1, True), ("rear", 30.0, False)):
+        law = TireLaw(K=2.0e6 * 0.01 ** -0.5, n=1.5, C=2500.0, p=0.0)
+        files = []
+        for i, h in enumerate((0.25, 0.24)):
+            rec = drop_law.synthesise_law(law, m, h, fs_hz=25600, noise_rms=1.0, highpass_hz=0.7, seed=10 + i)
+            if clip:
+                a = np.minimum(rec.a, 0.8 * rec.a.max()) + np.random.default_rng(i).normal(0, 0.5, len(rec.a))
+                rec = dataclasses.replace(rec, a=a)
+            files.append(f"{pos}_{i}.csv")
+            exports.write_delimited(folder / files[-1], rec, units="m/s^2")
+        positions[pos] = {"model": "C1", "size": "6.00-9", "mass_kg": m, "drop_height_m": 0.25, "files": files}
+    (folder / "supplier.yaml").write_text(yaml.safe_dump({"manufacturer": "ClipCo", "positions": positions}),
+                                          encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    man = manifest_record(Path("raw_data") / "clipco", repo / "workflow" / "schemas" / "supplier.schema.yaml",
+                          max_file_bytes=2**26)
+    fits = {pos: stages.fit_position(man, pos, reference_tires=cfg["reference_tires"], protocol=cfg["protocol"],
+                                     max_file_bytes=2**26, vehicle=cfg["vehicle"])[0] for pos in ("front", "rear")}
+    front, rear = fits["front"], fits["rear"]
+    assert front["status"] == "fitted" and front["law"]["form"] == "kelvin_voigt"
+    assert "clipped" in front["law"]["fallback"]
+    (flag,) = [f for f in front["flags"] if f["code"] == "law_fallback"]
+    assert "clipped" in flag["message"] and "linear tire is used" in flag["message"]
+    assert rear["law"]["form"] != "kelvin_voigt" and rear["law"]["fallback"] is None
+    assert not [f for f in rear["flags"] if f["code"] == "law_fallback"]

@@ -11,7 +11,7 @@ import os
 from pathlib import Path
 
 from forkride import contracts
-from forkride.compare.table import COLUMNS
+from forkride.compare.table import COLUMNS, MARGINAL_P
 from forkride.pipeline import jsonio
 from forkride.pipeline.dates import DATE_FROM_EPOCH, report_epoch, test_dates
 from forkride.evaluate.iso2631 import EU_ACTION_A8_M_S2, EU_LIMIT_A8_M_S2
@@ -347,7 +347,7 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
         "note_count": sum(i.get("status") == "note" for i in items),
         "provenance": provenance,
         "commit": str(provenance.get("commit") or "unknown"),
-        "eu_action": EU_ACTION_A8_M_S2, "eu_limit": EU_LIMIT_A8_M_S2,
+        "eu_action": EU_ACTION_A8_M_S2, "eu_limit": EU_LIMIT_A8_M_S2, "marginal_p": MARGINAL_P,
         "ranking_cfg": config["ranking"],
         "tie_probability": comparison.get("tie_probability"),
         "n_groups": len(set(groups.values())),

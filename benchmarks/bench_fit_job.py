@@ -1,6 +1,6 @@
 """CPU of the tire fits and the ranking on the demo data, side by side with an earlier checkout.
 
-Run: ``python benchmarks/bench_fit_job.py --baseline DIR [--repeat 3]``, where ``DIR`` is another
+Run: ``python benchmarks/bench_fit_job.py --baseline DIR [--repeat 3] [--only SUPPLIER ...] [--fits-only]``, where ``DIR`` is another
 checkout (e.g. ``git worktree add /tmp/forkride-base <commit>``). For every demo supplier (raw_data/) it
 runs, in a fresh interpreter with this checkout's package and then with the baseline's, alternately
 ``--repeat`` times: the fit stage of both tire positions (manifest to fit record) and the ranking's
@@ -39,19 +39,21 @@ for pos in ("front", "rear"):
         fits[pos] = stages.fit_position(man, pos, **kw)[0]
     out[pos] = time.process_time() - t0
 t0 = time.process_time()
-stages.robust_supplier(fits, sys.argv[4], vehicle=cfg["vehicle"], ranking=cfg["ranking"])
+if sys.argv[5] == "rank":
+    stages.robust_supplier(fits, sys.argv[4], vehicle=cfg["vehicle"], ranking=cfg["ranking"])
 out["rank"] = time.process_time() - t0
 out["imports"] = t0 - sum(out[p] for p in ("front", "rear"))
 print(json.dumps(out))
 """
 
 
-def timings(checkout: Path, supplier: Path) -> dict:
+def timings(checkout: Path, supplier: Path, rank: bool = True) -> dict:
     """CPU seconds of one supplier's two fits and its ranking Monte Carlo, in a fresh interpreter."""
     env = {**os.environ, "PYTHONPATH": str(checkout / "scripts"), "OMP_NUM_THREADS": "1",
            "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "MPLBACKEND": "Agg"}
     res = subprocess.run([sys.executable, "-c", JOB, str(checkout / "config.yaml"), str(supplier),
-                          str(checkout / "workflow" / "schemas" / "supplier.schema.yaml"), supplier.name],
+                          str(checkout / "workflow" / "schemas" / "supplier.schema.yaml"), supplier.name,
+                          "rank" if rank else "no-rank"],
                          check=True, env=env, cwd=ROOT, capture_output=True, text=True)
     return json.loads(res.stdout.strip().splitlines()[-1])
 
@@ -60,28 +62,32 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--baseline", type=Path, required=True)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--only", nargs="+", default=None, help="these demo suppliers only")
+    ap.add_argument("--fits-only", action="store_true", help="time the fits, not the ranking")
     args = ap.parse_args()
     print(f"machine: {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} CPUs, "
           f"Python {platform.python_version()}; baseline {args.baseline}")
-    suppliers = sorted(f for f in (ROOT / "raw_data").iterdir() if (f / "supplier.yaml").is_file())
+    suppliers = sorted(f for f in (ROOT / "raw_data").iterdir() if (f / "supplier.yaml").is_file()
+                       and (args.only is None or f.name in args.only))
     tot = {k: {"this": 0.0, "baseline": 0.0} for k in ("fit", "rank")}
     print(f"{'supplier':12s} {'fit (both positions, s)':>26s} {'ranking Monte Carlo (s)':>26s}")
     print(f"{'':12s} {'this':>8s} {'base':>8s} {'ratio':>8s} {'this':>8s} {'base':>8s} {'ratio':>8s}")
+    stages_shown = ("fit",) if args.fits_only else ("fit", "rank")
     for folder in suppliers:
         runs = {"this": [], "baseline": []}
         for _ in range(args.repeat):  # alternately, so that a change of machine load falls on both
-            runs["this"].append(timings(ROOT, folder))
-            runs["baseline"].append(timings(args.baseline.resolve(), folder))
-        best = {k: {"fit": min(r["front"] + r["rear"] for r in v), "rank": min(r["rank"] for r in v)}
+            runs["this"].append(timings(ROOT, folder, not args.fits_only))
+            runs["baseline"].append(timings(args.baseline.resolve(), folder, not args.fits_only))
+        best = {k: {"fit": min(r["front"] + r["rear"] for r in v), "rank": max(1e-9, min(r["rank"] for r in v))}
                 for k, v in runs.items()}
         for stage in tot:
             for k in ("this", "baseline"):
                 tot[stage][k] += best[k][stage]
         print(f"{folder.name:12s} " + " ".join(
             f"{best['this'][st]:8.2f} {best['baseline'][st]:8.2f} {best['this'][st] / best['baseline'][st]:8.2f}"
-            for st in ("fit", "rank")))
+            for st in stages_shown))
     print(f"{'all':12s} " + " ".join(f"{tot[st]['this']:8.2f} {tot[st]['baseline']:8.2f} "
-                                      f"{tot[st]['this'] / tot[st]['baseline']:8.2f}" for st in ("fit", "rank")))
+                                      f"{tot[st]['this'] / tot[st]['baseline']:8.2f}" for st in stages_shown))
     print("fit: CPU of fit_position for both tire positions (the law's fit included), imports excluded; "
           "ranking: robust_supplier (config.yaml ranking)")
 

@@ -56,26 +56,63 @@ def _accel(d, w, kref, n, cref, p, dref, m):
     return G - np.where(on, np.maximum(f, 0.0), 0.0) / m
 
 
+def _accel_fn(law, m):
+    """:func:`_accel` for one integration, with the same arithmetic in fewer array operations where the
+    exponents allow: the linear tire (``n = 1``, ``p = 0``: no powers) and a law with ``p > 0`` in every
+    column (the force then vanishes by itself out of contact: no contact mask)."""
+    kref, n, cref, p, dref = law
+    kd = kref * dref
+    if np.all(n == 1.0) and np.all(p == 0.0):
+        def accel(d, w):
+            on = (d > 0) | ((d == 0) & (w > 0))
+            x = np.maximum(d, 0.0)
+            x /= dref
+            f = kd * x
+            f += cref * w
+            np.maximum(f, 0.0, out=f)
+            f = np.where(on, f, 0.0)
+            f /= m
+            return G - f
+    elif np.all(p > 0.0) and np.all(n > 0.0):
+        def accel(d, w):
+            x = np.maximum(d, 0.0)
+            x /= dref
+            f = x**n
+            f *= kd
+            g = x**p
+            g *= cref
+            g *= w
+            f += g
+            np.maximum(f, 0.0, out=f)
+            f /= m
+            return G - f
+    else:
+        def accel(d, w):
+            return _accel(d, w, kref, n, cref, p, dref, m)
+    return accel
+
+
 def _integrate(v0, law, m, h, nsteps):
     """Compression ``d``, rate ``w`` and ``d''`` on the grid ``tau = j h`` from touchdown (RK4)."""
-    kref, n, cref, p, dref = law
+    accel = _accel_fn(law, m)
     d = np.zeros_like(v0)
     w = v0.copy()
     D, W, A = np.empty((nsteps + 1,) + v0.shape), np.empty((nsteps + 1,) + v0.shape), np.empty((nsteps + 1,) + v0.shape)
+    hh = 0.5 * h
     for j in range(nsteps + 1):
         # at touchdown the force's right limit: d^p rises from 0 within a vanishing deflection for a
         # small p, so the first stage is taken a thousandth of a step into the contact (the law is then
         # continuous in p at p = 0, where the force jumps to C d')
-        a1 = _accel(d + 1e-3 * h * v0 if j == 0 else d, w, kref, n, cref, p, dref, m)
+        a1 = accel(d + 1e-3 * h * v0 if j == 0 else d, w)
         D[j], W[j], A[j] = d, w, a1
         if j == nsteps:
             break
-        a2 = _accel(d + 0.5 * h * w, w + 0.5 * h * a1, kref, n, cref, p, dref, m)
-        w2 = w + 0.5 * h * a1
-        a3 = _accel(d + 0.5 * h * w2, w + 0.5 * h * a2, kref, n, cref, p, dref, m)
-        w3 = w + 0.5 * h * a2
-        a4 = _accel(d + h * w3, w + h * a3, kref, n, cref, p, dref, m)
+        w2 = w + hh * a1
+        a2 = accel(d + hh * w, w2)
+        w3 = w + hh * a2
+        a3 = accel(d + hh * w2, w3)
         w4 = w + h * a3
+        a4 = accel(d + h * w3, w4)
         d = d + h / 6.0 * (w + 2 * w2 + 2 * w3 + w4)
         w = w + h / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
     return D, W, A

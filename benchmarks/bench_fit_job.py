@@ -73,13 +73,17 @@ def main():
     print(f"{'supplier':12s} {'fit (both positions, s)':>26s} {'ranking Monte Carlo (s)':>26s}")
     print(f"{'':12s} {'this':>8s} {'base':>8s} {'ratio':>8s} {'this':>8s} {'base':>8s} {'ratio':>8s}")
     stages_shown = ("fit",) if args.fits_only else ("fit", "rank")
+    jobs = []
     for folder in suppliers:
         runs = {"this": [], "baseline": []}
         for _ in range(args.repeat):  # alternately, so that a change of machine load falls on both
             runs["this"].append(timings(ROOT, folder, not args.fits_only))
             runs["baseline"].append(timings(args.baseline.resolve(), folder, not args.fits_only))
-        best = {k: {"fit": min(r["front"] + r["rear"] for r in v), "rank": max(1e-9, min(r["rank"] for r in v))}
+        best = {k: {"fit": min(r["front"] + r["rear"] for r in v), "rank": max(1e-9, min(r["rank"] for r in v)),
+                    # a fit job of the workflow: one position, with the interpreter's start-up and imports
+                    **{f"job_{pos}": min(r["imports"] + r[pos] for r in v) for pos in ("front", "rear")}}
                 for k, v in runs.items()}
+        jobs.append((folder.name, best))
         for stage in tot:
             for k in ("this", "baseline"):
                 tot[stage][k] += best[k][stage]
@@ -88,6 +92,11 @@ def main():
             for st in stages_shown))
     print(f"{'all':12s} " + " ".join(f"{tot[st]['this']:8.2f} {tot[st]['baseline']:8.2f} "
                                       f"{tot[st]['this'] / tot[st]['baseline']:8.2f}" for st in stages_shown))
+    print("fit jobs (one position each, start-up and imports included), CPU s: this / base = ratio")
+    for name, best in jobs:
+        print(f"  {name:12s} " + "  ".join(
+            f"{pos} {best['this'][f'job_{pos}']:.2f} / {best['baseline'][f'job_{pos}']:.2f} = "
+            f"{best['this'][f'job_{pos}'] / best['baseline'][f'job_{pos}']:.2f}" for pos in ("front", "rear")))
     print("fit: CPU of fit_position for both tire positions (the law's fit included), imports excluded; "
           "ranking: robust_supplier (config.yaml ranking)")
 

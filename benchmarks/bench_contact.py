@@ -16,7 +16,9 @@ virtual machines), then into the same buffer again; the ratio uses the second.
 3. the nonlinear case: the same 1,000 half-cars with Hunt-Crossley tires (``n = p = 1.5``, the same tangent
    stiffness and damping at the static loads) over the same floor, integrated by
    :func:`forkride.ride.law_ride.integrate` (the ranking's law integrator), its CPU beside the linear
-   batch's, and one run against the solve_ivp reference :func:`forkride.ride.law_reference.reference_run`.
+   batch's, and the most and the least bouncing run against the solve_ivp reference
+   :func:`forkride.ride.law_reference.reference_run` (a bouncing one also with the bars 0.1 % higher in the
+   reference, the yardstick of its chaos).
 
 Targets: <= 3 s on one core for 1,000 runs; >= 100 x faster than solve_ivp. ``--load-case`` and
 ``--bar-height`` change how many runs lift off (the loaded truck's light rear lifts off on 4.5 mm bars
@@ -163,13 +165,21 @@ def nonlinear(mdls, r, fs, rows, cpu_linear, res_linear):
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     print(f"nonlinear case (Hunt-Crossley n = p = 1.5, same tangents): law integrator wall {wall:.2f} s, CPU {cpu:.2f} s "
           f"({cpu / cpu_linear:.2f} x the linear batch's CPU), {int(np.sum(n_off > 0))} runs with a contact off")
-    i = int(np.argmax(n_off))
-    t1 = time.process_time()
-    ref = law_reference.reference_run(mdls[i].params, laws[i], r, fs)
-    aw = iso2631.evaluate(acc[i, 0], fs)["a_w_m_s2"]
-    aw_ref = iso2631.evaluate(ref["acc"][0], fs)["a_w_m_s2"]
-    print(f"  solve_ivp (DOP853, rtol 1e-10, events) run {i}: CPU {time.process_time() - t1:.2f} s, switches "
-          f"{ref['switches']}, seat a_w rel. difference {abs(aw - aw_ref) / aw_ref:.2e}")
+    # the most bouncing run, and the one whose wheels stay on the floor longest (fewest off samples)
+    for label, i in (("most lift-off", int(np.argmax(n_off))), ("least lift-off", int(np.argmin(n_off)))):
+        t1 = time.process_time()
+        ref = law_reference.reference_run(mdls[i].params, laws[i], r, fs)
+        aw = iso2631.evaluate(acc[i, 0], fs)["a_w_m_s2"]
+        aw_ref = iso2631.evaluate(ref["acc"][0], fs)["a_w_m_s2"]
+        print(f"  solve_ivp (DOP853, rtol 1e-10, events) run {i} ({label}, {int(n_off[i])} samples off): CPU "
+              f"{time.process_time() - t1:.2f} s, switches {ref['switches']}, seat a_w rel. difference "
+              f"{abs(aw - aw_ref) / aw_ref:.2e}")
+        if n_off[i] > 0:
+            # the yardstick of a bouncing run: the reference itself with the floor 0.1 % higher
+            ref2 = law_reference.reference_run(mdls[i].params, laws[i], r * 1.001, fs)
+            aw2 = iso2631.evaluate(ref2["acc"][0], fs)["a_w_m_s2"]
+            print(f"    solve_ivp with the bars 0.1 % higher: seat a_w moves by {abs(aw2 - aw_ref) / aw_ref:.2e} "
+                  "(a bouncing run is chaotic: the ranking takes statistics over speeds and draws)")
 
 
 if __name__ == "__main__":

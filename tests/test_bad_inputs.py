@@ -27,7 +27,8 @@ import yaml
 
 from forkride.exports import readers
 from forkride.errors import InputError
-from forkride.pipeline.manifest import discover_suppliers, load_manifest, manifest_record
+from forkride.pipeline.manifest import load_manifest, manifest_record
+from forkride.pipeline.suppliers import discover_suppliers
 
 TESTS = Path(__file__).resolve().parent
 REPO = TESTS.parent

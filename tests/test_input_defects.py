@@ -15,7 +15,8 @@ import pytest
 
 from forkride.errors import InputError
 from forkride.exports.readers import read
-from forkride.pipeline.manifest import discover_suppliers, strict_problems, try_load_manifest
+from forkride.pipeline.manifest import try_load_manifest
+from forkride.pipeline.suppliers import discover_suppliers, strict_problems
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow" / "schemas" / "supplier.schema.yaml"

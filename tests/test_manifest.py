@@ -5,7 +5,8 @@ import os
 import pytest
 
 from forkride.errors import InputError
-from forkride.pipeline.manifest import discover_suppliers, load_manifest, manifest_record
+from forkride.pipeline.manifest import load_manifest, manifest_record
+from forkride.pipeline.suppliers import discover_suppliers
 
 GOOD = """\
 manufacturer: Acme Tyres

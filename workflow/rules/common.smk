@@ -15,11 +15,10 @@ from pathlib import Path
 from forkride.pipeline.manifest import (
     MANIFEST_NAME,
     POSITIONS,
-    discover_suppliers,
     SUPPLIER_ID_PATTERN,
-    strict_problems,
     try_load_manifest,
 )
+from forkride.pipeline.suppliers import discover_suppliers, strict_problems
 from forkride import contracts
 from forkride.errors import InputError
 from forkride.textsafe import console_safe

@@ -1,6 +1,7 @@
 """Workflow glue: one function per Snakemake job and the records they exchange.
 
-- :mod:`forkride.pipeline.manifest`    supplier discovery and manifest validation
+- :mod:`forkride.pipeline.suppliers`   the data folder: which entries are suppliers, strict-mode problems
+- :mod:`forkride.pipeline.manifest`    one supplier's manifest and export files, validated
 - :mod:`forkride.pipeline.safe_yaml`   the bounded, plain-YAML loader of the manifests
 - :mod:`forkride.pipeline.stages`      the stages (fit a tire position, ride a load case)
 - :mod:`forkride.pipeline.quality`     plausibility flags

@@ -69,6 +69,8 @@ def main():
           f"Python {platform.python_version()}; baseline {args.baseline}")
     suppliers = sorted(f for f in (ROOT / "raw_data").iterdir() if (f / "supplier.yaml").is_file()
                        and (args.only is None or f.name in args.only))
+    if not suppliers:
+        ap.error(f"no demo supplier folder in raw_data/ matches --only {' '.join(args.only)}")
     tot = {k: {"this": 0.0, "baseline": 0.0} for k in ("fit", "rank")}
     print(f"{'supplier':12s} {'fit (both positions, s)':>26s} {'ranking Monte Carlo (s)':>26s}")
     print(f"{'':12s} {'this':>8s} {'base':>8s} {'ratio':>8s} {'this':>8s} {'base':>8s} {'ratio':>8s}")

@@ -136,6 +136,41 @@ def test_one_drop_uses_the_configured_repeat_spread_and_reference_tires_their_ow
     assert (ref["sigma_k_rel"], ref["sigma_c_rel"]) == (0.05, 0.15)
 
 
+def test_repeat_and_fit_correlations_combine_by_the_summed_covariance():
+    # three drops whose c rises exactly with k (repeat correlation 1), each fit with its own k-c
+    # correlation of -0.5; the method, transfer parts uncorrelated
+    ks, cs = [2.0e6, 2.1e6, 2.2e6], [2400.0, 2500.0, 2600.0]
+    fit = _fit(ks, cs, 2.1e6, 2500.0)
+    for d in fit["drops"]:
+        d["result"]["methods"]["waveform"]["kc_correlation"] = -0.5
+    fit["combined"]["recommended"]["kc_correlation"] = float(np.corrcoef(ks, cs)[0, 1])
+    u = uncertainty.tire_uncertainty(fit, UNC)
+    assert u["correlation_parts"] == {"fit": -0.5, "repeat": pytest.approx(1.0), "method": 0.0, "transfer": 0.0}
+    pk, pc = u["parts"]["k"], u["parts"]["c"]
+    cov = -0.5 * pk["fit"] * pc["fit"] + pk["repeat"] * pc["repeat"]
+    assert u["correlation"] == pytest.approx(cov / (u["sigma_k_rel"] * u["sigma_c_rel"]), rel=1e-12)
+    assert 0 < u["correlation"] < 1
+    # two drops always lie on a line: no repeat correlation is taken from them
+    two = uncertainty.tire_uncertainty(_fit(ks[:2], cs[:2], 2.05e6, 2450.0), UNC)
+    assert two["correlation_parts"]["repeat"] == 0.0 and two["correlation"] == 0.0
+
+
+def test_correlated_draws_have_the_stated_correlation_and_keep_the_independent_stream():
+    sig = {"front": {"sigma_k_rel": 0.05, "sigma_c_rel": 0.12, "correlation": 0.7},
+           "rear": {"sigma_k_rel": 0.04, "sigma_c_rel": 0.10}}
+    f = robust.draw_factors(sig, 20000, np.random.default_rng(3))
+    lk, lc = np.log(f["front_k"]), np.log(f["front_c"])
+    # sampling error of r: (1 - rho^2) / sqrt(N) = 0.004
+    assert np.corrcoef(lk, lc)[0, 1] == pytest.approx(0.7, abs=0.02)
+    assert np.std(lk) == pytest.approx(0.05, rel=0.02) and np.std(lc) == pytest.approx(0.12, rel=0.02)
+    # the same normal numbers in the same order as uncorrelated draws
+    rng = np.random.default_rng(3)
+    z = [rng.standard_normal(20000) for _ in range(4)]
+    assert np.array_equal(f["front_k"], np.exp(0.05 * z[0]))
+    assert np.array_equal(f["rear_k"], np.exp(0.04 * z[2])) and np.array_equal(f["rear_c"], np.exp(0.10 * z[3]))
+    assert abs(np.corrcoef(np.log(f["rear_k"]), np.log(f["rear_c"]))[0, 1]) < 0.03
+
+
 # ------------------------------------------------------------------------------ rank and ties
 
 

@@ -69,6 +69,32 @@ def test_power_law_static_point_and_tangents():
         TireLaw(K=1.0, n=5.0)
 
 
+def test_operating_point_uncertainty_and_correlation_match_a_monte_carlo_of_the_law():
+    # the delta method of operating_points against the law's parameters drawn from their covariance
+    # and solved for the static point directly, draw by draw
+    law, d_ref = TireLaw(K=3.0e7, n=1.4, C=4.0e5, p=0.6), 0.007
+    theta = np.array([np.log(law.K * d_ref ** (law.n - 1)), law.n, np.log(law.C * d_ref**law.p), law.p])
+    sd = np.array([0.004, 0.003, 0.01, 0.008])
+    corr = np.array([[1, 0.3, 0.8, -0.2], [0.3, 1, 0.4, -0.1], [0.8, 0.4, 1, -0.5], [-0.2, -0.1, -0.5, 1]])
+    cov = corr * np.outer(sd, sd)
+    record = {"form": "power", "parameters": law.as_dict(), "covariance": cov.tolist(), "d_ref_m": d_ref,
+              "max_deflection_m": 0.05}
+    loads = {"unloaded_front": 23.0e3, "loaded_rear": 6.6e3}
+    got = operating_points(record, loads)
+    draws = np.random.default_rng(7).multivariate_normal(theta, cov, 4000)
+    for case, w in loads.items():
+        kt, ct = [], []
+        for lk, n, lc, p in draws:
+            dr = TireLaw(K=np.exp(lk) * d_ref ** (1 - n), n=n, C=np.exp(lc) * d_ref ** (-p), p=p)
+            kt.append(dr.tangent_stiffness_n_per_m(w))
+            ct.append(dr.tangent_damping_n_s_per_m(w))
+        lk_t, lc_t = np.log(kt), np.log(ct)
+        op = got[case]
+        assert op["tangent_stiffness_rel_sd"] == pytest.approx(np.std(lk_t), rel=0.06), case
+        assert op["tangent_damping_rel_sd"] == pytest.approx(np.std(lc_t), rel=0.06), case
+        assert op["tangent_correlation"] == pytest.approx(np.corrcoef(lk_t, lc_t)[0, 1], abs=0.04), case
+
+
 def test_drop_simulation_of_the_linear_law_is_the_closed_form():
     # solve_ivp with events against Eq. 3 with the push-only end (two independent integrations)
     k, c, m = 1.57e6, 1661.0, 30.0

@@ -3,11 +3,12 @@
 For one supplier, :func:`evaluate_supplier` draws the four tire parameters (front and rear k and c)
 from log-normal distributions about the identified values (for a progressive tire, its law's tangent
 stiffness and damping at each load case's static wheel load, :func:`at_case`; the run then rides the
-full law with those tangents, :func:`law_draw` and :mod:`forkride.ride.law_ride`) with the relative standard uncertainties of
-:mod:`forkride.compare.uncertainty`, runs every draw at every speed over the finite test track in every
-load case with the unilateral-contact half-car (:mod:`forkride.ride.track_ride`), and evaluates ISO 2631-1
-a_w at the seat over each run's window. A draw's score is the median of its seat a_w over the speeds and
-load cases. Across suppliers, :func:`forkride.compare.ranking.rank_statistics` gives P(rank r) from the
+full law with those tangents, :func:`law_draw` and :mod:`forkride.ride.law_ride`) with the relative
+standard uncertainties and the k-c correlation of :mod:`forkride.compare.uncertainty`
+(:func:`draw_factors`), runs every draw at every speed over the finite test track in every load case
+with the unilateral-contact half-car (:mod:`forkride.ride.track_ride`), and evaluates ISO 2631-1 a_w at
+the seat over each run's window. A draw's score is the median of its seat a_w over the speeds and load
+cases. Across suppliers, :func:`forkride.compare.ranking.rank_statistics` gives P(rank r) from the
 draws and the tie groups.
 """
 
@@ -32,11 +33,20 @@ def supplier_seed(seed: int, supplier: str) -> np.random.SeedSequence:
 
 
 def draw_factors(sigmas: dict, draws: int, rng: np.random.Generator) -> dict:
-    """Log-normal factors (median 1) on each tire parameter, shape (draws,) per ``{pos}_{k|c}``."""
+    """Log-normal factors (median 1) on each tire parameter, shape (draws,) per ``{pos}_{k|c}``.
+
+    A position's k and c deviates are correlated by its ``correlation`` (0 where absent):
+    ``z_c = rho z_k + sqrt(1 - rho^2) e``, from the same normal numbers in the same order as
+    independent draws, so that uncorrelated tires draw what they always drew."""
     out = {}
     for pos in ("front", "rear"):
-        for p in ("k", "c"):
-            out[f"{pos}_{p}"] = np.exp(float(sigmas[pos][f"sigma_{p}_rel"]) * rng.standard_normal(draws))
+        rho = float(sigmas[pos].get("correlation") or 0.0)
+        z_k = rng.standard_normal(draws)
+        z_c = rng.standard_normal(draws)
+        if rho:
+            z_c = rho * z_k + np.sqrt(1.0 - rho * rho) * z_c
+        out[f"{pos}_k"] = np.exp(float(sigmas[pos]["sigma_k_rel"]) * z_k)
+        out[f"{pos}_c"] = np.exp(float(sigmas[pos]["sigma_c_rel"]) * z_c)
     return out
 
 

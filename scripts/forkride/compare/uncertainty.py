@@ -20,6 +20,16 @@ in quadrature:
 
 Tires not measured by the supplier (the paper's Table 1 values, reference row or stand-in) get the
 configured ``reference_*_rel``.
+
+k and c of one tire are not known independently: a fit trades a stiffer tire for more damping, and
+repeat drops move both. Each part carries the correlation of its k and c deviations (``fit``: from the
+fit's covariance, averaged over the drops or the load cases; ``repeat``: the sample correlation of three
+or more drops, else 0; the method, extrapolation and transfer parts are taken as uncorrelated: nothing
+measures their joint behaviour), and the tire's correlation is that of the summed covariance,
+
+    rho = sum(rho_part u_k,part u_c,part) / (u_k u_c),
+
+which :func:`forkride.compare.robust.draw_factors` gives to the Monte Carlo's k and c draws.
 """
 
 from __future__ import annotations
@@ -53,8 +63,10 @@ def tire_uncertainty(fit: dict, settings) -> dict:
     Returns
     -------
     dict
-        ``sigma_k_rel``, ``sigma_c_rel`` and ``parts``: per parameter ``fit``, ``repeat``, ``method``,
-        ``transfer`` (relative), plus ``basis`` (how each part was obtained).
+        ``sigma_k_rel``, ``sigma_c_rel``, ``correlation`` (of the k and c deviations, module
+        docstring) and ``parts``: per parameter ``fit``, ``repeat``, ``method``, ``transfer``
+        (relative; for a progressive tire ``fit``, ``repeat``, ``extrapolation``, ``transfer``), plus
+        ``correlation_parts`` (per part) and ``basis`` (how each part was obtained).
     """
     from forkride.study import Uncertainty
 
@@ -65,7 +77,7 @@ def tire_uncertainty(fit: dict, settings) -> dict:
         for p in PARAMETERS:
             out[f"sigma_{p}_rel"] = settings.rel(f"reference_{p}")
             out["parts"][p] = {"reference": settings.rel(f"reference_{p}")}
-        return out
+        return _with_correlation(out, {})
     if tire.get("operating_points"):
         return _law_uncertainty(fit, settings)
     combined = fit["combined"]
@@ -96,6 +108,21 @@ def tire_uncertainty(fit: dict, settings) -> dict:
         out["parts"][p] = parts
         out[f"sigma_{p}_rel"] = math.sqrt(sum(v * v for v in parts.values()))
     out["basis"] = "; ".join(notes) or f"{n} drops, {method} method"
+    rhos = [d["methods"].get(method, {}).get("kc_correlation") for d in drops]
+    rhos = [r for r in rhos if r is not None and math.isfinite(r)]
+    return _with_correlation(out, {"fit": sum(rhos) / len(rhos) if rhos else 0.0,
+                                   "repeat": rec.get("kc_correlation") if n >= 2 else None})
+
+
+def _with_correlation(out: dict, rho_parts: dict) -> dict:
+    """``out`` with ``correlation_parts`` (every part's correlation; 0 where none is known) and the
+    ``correlation`` of the summed covariance (module docstring)."""
+    parts_k, parts_c = out["parts"]["k"], out["parts"]["c"]
+    rho_parts = {name: float(rho_parts.get(name) or 0.0) for name in parts_k}
+    cov = sum(rho_parts[name] * parts_k[name] * parts_c.get(name, 0.0) for name in parts_k)
+    sk, sc = out["sigma_k_rel"], out["sigma_c_rel"]
+    out["correlation_parts"] = rho_parts
+    out["correlation"] = float(min(1.0, max(-1.0, cov / (sk * sc)))) if sk > 0 and sc > 0 else 0.0
     return out
 
 
@@ -105,7 +132,8 @@ def _law_uncertainty(fit: dict, settings) -> dict:
         u^2 = u_fit^2 + u_repeat^2 + u_extrapolation^2 + u_transfer^2
 
     with ``u_fit`` the largest over the load cases of the tangent's relative standard uncertainty from
-    the law fit's covariance (delta method, :func:`forkride.identify.law.operating_points`), ``u_repeat``
+    the law fit's covariance (delta method, :func:`forkride.identify.law.operating_points`; its
+    correlation the mean over the load cases of the tangents' correlation), ``u_repeat``
     the repeat drops' spread of the linear tire (as for a linear tire), ``u_extrapolation`` the largest
     extrapolation term of the operating points (stiffness only) and ``u_transfer`` the configured part.
     The disagreement of the two linear methods is not a part: it measures the linear model's misfit of a
@@ -125,4 +153,7 @@ def _law_uncertainty(fit: dict, settings) -> dict:
         parts = {"fit": u_fit, "repeat": u_rep, "extrapolation": u_ext, "transfer": settings.rel(f"transfer_{p}")}
         out["parts"][p] = parts
         out[f"sigma_{p}_rel"] = math.sqrt(sum(v * v for v in parts.values()))
-    return out
+    rho_fit = [op.get("tangent_correlation") for op in points.values()]
+    rho_fit = [r for r in rho_fit if r is not None and math.isfinite(r)]
+    return _with_correlation(out, {"fit": sum(rho_fit) / len(rho_fit) if rho_fit else 0.0,
+                                   "repeat": rec.get("kc_correlation") if n >= 2 else None})

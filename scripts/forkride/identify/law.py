@@ -104,7 +104,8 @@ def operating_points(record: dict, loads_n: dict) -> dict:
     dict
         Per load case ``static_load_n``, ``static_deflection_m``, ``tangent_stiffness_n_per_m``,
         ``tangent_damping_n_s_per_m``, their relative standard uncertainties from the fit's covariance
-        (``tangent_stiffness_rel_sd``, ``tangent_damping_rel_sd``, by the delta method), ``extrapolated``
+        (``tangent_stiffness_rel_sd``, ``tangent_damping_rel_sd``, by the delta method) and the
+        correlation of their logarithms (``tangent_correlation``), ``extrapolated``
         (deflection beyond the drops' largest) and ``extrapolation_rel_sd``: for an extrapolated point,
         the tangent stiffness between the drops' largest deflection and the static one, taken as a
         rectangular distribution over that range (``|k_t(d_s) - k_t(d_max)| / k_t / sqrt(3)``): the law's
@@ -119,7 +120,7 @@ def operating_points(record: dict, loads_n: dict) -> dict:
         d_s = float(law.static_deflection_m(w))
         k_t = float(law.tangent_stiffness_n_per_m(w))
         c_t = float(law.tangent_damping_n_s_per_m(w))
-        sd_k = sd_c = 0.0
+        sd_k = sd_c = rho = 0.0
         if d_ref and np.all(np.isfinite(cov)) and np.any(cov):
             theta = np.array([math.log(law.K * d_ref ** (law.n - 1.0)), law.n, math.log(law.C * d_ref ** law.p)
                               if law.C > 0 else -30.0, law.p])
@@ -129,8 +130,10 @@ def operating_points(record: dict, loads_n: dict) -> dict:
                 e = np.zeros(4)
                 e[i] = 1e-6
                 grad[:, i] = (np.log(_tangents(theta + e, d_ref, w)[1:]) - base) / 1e-6
-            var = np.einsum("ij,jk,ik->i", grad, cov, grad)
-            sd_k, sd_c = (float(math.sqrt(max(v, 0.0))) for v in var)
+            cov_t = grad @ cov @ grad.T  # of ln k_t, ln c_t
+            sd_k, sd_c = (float(math.sqrt(max(v, 0.0))) for v in np.diag(cov_t))
+            if sd_k > 0 and sd_c > 0:
+                rho = float(np.clip(cov_t[0, 1] / (sd_k * sd_c), -1.0, 1.0))
         extrap = bool(d_max is not None and d_s > d_max)
         extra = 0.0
         if extrap:
@@ -138,7 +141,7 @@ def operating_points(record: dict, loads_n: dict) -> dict:
             extra = abs(k_t - k_edge) / k_t / math.sqrt(3.0)
         out[case] = {"static_load_n": float(w), "static_deflection_m": d_s, "tangent_stiffness_n_per_m": k_t,
                      "tangent_damping_n_s_per_m": c_t, "tangent_stiffness_rel_sd": sd_k,
-                     "tangent_damping_rel_sd": sd_c, "extrapolated": extrap, "extrapolation_rel_sd": extra,
+                     "tangent_damping_rel_sd": sd_c, "tangent_correlation": rho, "extrapolated": extrap, "extrapolation_rel_sd": extra,
                      "max_drop_deflection_m": d_max}
     return out
 

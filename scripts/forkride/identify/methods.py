@@ -283,9 +283,10 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None,
     Returns
     -------
     dict
-        k, c, 95 % CIs (from the Jacobian at the solution), eps and contact time of the first
-        impact at its fitted speed, NRMSE (r.m.s. residual / range of the fitted samples),
-        fitted touchdown times and speeds, high-pass estimate.
+        k, c, 95 % CIs (from the Jacobian at the solution) and the correlation of ln k and ln c
+        (``kc_correlation``), eps and contact time of the first impact at its fitted speed, NRMSE
+        (r.m.s. residual / range of the fitted samples), fitted touchdown times and speeds, high-pass
+        estimate.
     """
     fs = float(record.fs)
     idx, wins = fit_windows(record, impacts)
@@ -346,8 +347,10 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None,
     try:
         cov = s2 * np.linalg.inv(jac.T @ jac)
         sd = np.sqrt(np.clip(np.diag(cov)[:2], 0.0, None))
+        rho = float(np.clip(cov[0, 1] / (sd[0] * sd[1]), -1.0, 1.0)) if np.all(sd > 0) else 0.0
     except np.linalg.LinAlgError:
         sd = np.array([np.inf, np.inf])
+        rho = 0.0
     k, c = map(float, np.exp(sol.x[:2]))
     t0_fit = t0_init + sol.x[2:2 + nw] / fs
     v_fit = v_init * np.exp(sol.x[2 + nw:])
@@ -362,6 +365,7 @@ def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None,
     return {"k": k, "c": c,
             "k_ci95": [k * float(np.exp(-Z95 * sd[0])), k * float(np.exp(Z95 * sd[0]))],
             "c_ci95": [c * float(np.exp(-Z95 * sd[1])), c * float(np.exp(Z95 * sd[1]))],
+            "kc_correlation": rho,
             "eps": eps, "contact_time_s": dt, "n_bounces": len(impacts), "n_used": nw,
             "nrmse": float(np.sqrt(np.mean(r**2)) / (np.max(y_fit) - np.min(y_fit))),
             "residual_rms_m_per_s2": float(np.sqrt(np.mean(r**2))),

@@ -133,6 +133,15 @@ def test_known_progressive_law_recovered_at_the_trucks_loads(name, n, p, m, fs):
     rec = identify_law(drops, m, k, c)
     assert rec["form"] != "kelvin_voigt" and rec["fallback"] is None, rec["evidence"]
     assert rec["evidence"]["delta_bic"] < -10
+    # a law of the family with a damping that vanishes at touchdown (p > 0) fits to the noise: no lack
+    # of fit. (With a dashpot, p = 0, the drop simulator lets the tire spring back at once after
+    # lift-off while the fit's contact, like the ride's, keeps the clipped force until the wheel is
+    # back at touch height: residuals 1.65 times the noise variance, and the fit says so.)
+    chi2 = rec["evidence"]["reduced_chi_square"]["law"]
+    if p > 0:
+        assert not rec["evidence"]["lack_of_fit"] and rec["range_split"] is None and chi2 < 1.2, chi2
+    else:
+        assert rec["evidence"]["lack_of_fit"] == (chi2 > 1.5)
     assert rec["parameters"]["n"] == pytest.approx(n, abs=0.05)
     got = operating_points(rec, LOADS)
     for case, w in LOADS.items():
@@ -145,6 +154,56 @@ def test_known_progressive_law_recovered_at_the_trucks_loads(name, n, p, m, fs):
         assert err < max(3 * sd, 0.01), (case, err, sd)
     # the loaded front wheel works beyond the drop's deflection
     assert got["loaded_front"]["extrapolated"] and not got["loaded_rear"]["extrapolated"]
+
+
+class _OffFamily:
+    """A tire outside the law family: F = max(0, spring(d) + c d'), for drop_law.simulate_drop."""
+
+    def __init__(self, spring, slope, c):
+        self.spring, self.slope, self.c, self.K = spring, slope, c, slope(0.01)
+
+    def unclipped_force(self, d, d_dot):
+        return self.spring(max(float(d), 0.0)) + self.c * float(d_dot)
+
+    def as_dict(self):
+        return {"c": self.c}
+
+    def tangent_stiffness_n_per_m(self, load_n):
+        from scipy.optimize import brentq
+        return self.slope(brentq(lambda d: self.spring(d) - load_n, 0.0, 0.2))
+
+
+def _cubic(k_ref, c):  # stiffening by a cubic term: secant k_ref at 10 mm
+    k1, k3 = 0.6 * k_ref, 0.4 * k_ref / 1e-4
+    return _OffFamily(lambda d: k1 * d + k3 * d**3, lambda d: k1 + 3 * k3 * d * d, c)
+
+
+def _hertz_then_linear(k_ref, c, d1=0.006):  # K d^1.5 to 6 mm, then its tangent line: secant k_ref at 10 mm
+    K = k_ref * 0.01 / (d1**1.5 + 1.5 * d1**0.5 * (0.01 - d1))
+    return _OffFamily(lambda d: K * d**1.5 if d < d1 else K * d1**1.5 + 1.5 * K * d1**0.5 * (d - d1),
+                      lambda d: 1.5 * K * min(d, d1) ** 0.5, c)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("make", [_cubic, _hertz_then_linear], ids=["cubic", "hertz-then-linear"])
+@pytest.mark.parametrize("m,k_ref,c", [(58.1, 2.053e6, 2497.0), (30.0, 1.57e6, 1661.0)], ids=["front", "rear"])
+def test_a_tire_outside_the_family_is_flagged_and_its_uncertainty_covers_the_truth(make, m, k_ref, c):
+    # no K d^n + C d^p d' follows these tires over the truck's loads: the fit's covariance (noise only)
+    # says 0.3-1.4 % where the tangent is 13-32 % off; the lack of fit must show, and the stated
+    # uncertainty of the tangent (fit, extrapolation, form; 90 %) must cover the truth
+    truth = make(k_ref, c)
+    drops = _drops(truth, m, [0.25, 0.24])
+    rec = identify_law(drops, m, np.mean([d["result"]["recommended"]["k"] for d in drops]),
+                       np.mean([d["result"]["recommended"]["c"] for d in drops]))
+    assert rec["evidence"]["lack_of_fit"] and rec["evidence"]["reduced_chi_square"]["law"] > 1.5
+    assert rec["form"] != "kelvin_voigt" and rec["range_split"] is not None
+    loads = {k: v for k, v in LOADS.items() if k.endswith("front" if m > 50 else "rear")}
+    for case, op in operating_points(rec, loads).items():
+        err = abs(np.log(op["tangent_stiffness_n_per_m"] / truth.tangent_stiffness_n_per_m(loads[case])))
+        sd = np.sqrt(op["tangent_stiffness_rel_sd"] ** 2 + op["extrapolation_rel_sd"] ** 2
+                     + op["form_stiffness_rel_sd"] ** 2)
+        assert op["form_stiffness_rel_sd"] > 0
+        assert err < 1.645 * sd, (case, err, sd)
 
 
 @pytest.mark.parametrize("fs,m,h", [(12800, 30.0, 0.20), (51200, 58.1, 0.30)])

@@ -95,6 +95,12 @@ class TireLaw:
         f = self.K * dp**self.n + self.C * dp**self.p * np.asarray(d_dot, dtype=float)
         return np.where(d > 0.0, np.clip(f, 0.0, None), 0.0)
 
+    def unclipped_force(self, d, d_dot):
+        """``K d^n + C d^p d'`` with ``d`` clipped at 0, before the push-only clip (the contact ends
+        where it falls to zero), N."""
+        dp = np.clip(np.asarray(d, dtype=float), 0.0, None)
+        return self.K * dp**self.n + self.C * dp**self.p * np.asarray(d_dot, dtype=float)
+
     def static_deflection_m(self, load_n):
         """Deflection under a static load ``W`` (N): ``(W / K)^(1/n)``."""
         w = np.asarray(load_n, dtype=float)

@@ -129,13 +129,16 @@ def _with_correlation(out: dict, rho_parts: dict) -> dict:
 def _law_uncertainty(fit: dict, settings) -> dict:
     """A progressive tire's tangent stiffness and damping at the truck's loads: per parameter
 
-        u^2 = u_fit^2 + u_repeat^2 + u_extrapolation^2 + u_transfer^2
+        u^2 = u_fit^2 + u_repeat^2 + u_extrapolation^2 + u_transfer^2 (+ u_form^2)
 
     with ``u_fit`` the largest over the load cases of the tangent's relative standard uncertainty from
     the law fit's covariance (delta method, :func:`forkride.identify.law.operating_points`; its
     correlation the mean over the load cases of the tangents' correlation), ``u_repeat``
     the repeat drops' spread of the linear tire (as for a linear tire), ``u_extrapolation`` the largest
-    extrapolation term of the operating points (stiffness only) and ``u_transfer`` the configured part.
+    extrapolation term of the operating points (stiffness only), ``u_transfer`` the configured part and,
+    where the drops are not described by the law family (its lack of fit), ``u_form``: the largest
+    over the load cases of the difference between the laws fitted to the deeper and the shallower
+    bounces (:func:`forkride.identify.law.operating_points`).
     The disagreement of the two linear methods is not a part: it measures the linear model's misfit of a
     tire the law describes.
     """
@@ -150,7 +153,10 @@ def _law_uncertainty(fit: dict, settings) -> dict:
         u_fit = max(op[f"tangent_{key}_rel_sd"] for op in points.values())
         u_rep = float(rec[f"{p}_std"]) / float(rec[p]) if n >= 2 else settings.rel(f"single_drop_repeat_{p}")
         u_ext = max(op["extrapolation_rel_sd"] for op in points.values()) if p == "k" else 0.0
+        u_form = max(op.get(f"form_{key}_rel_sd", 0.0) for op in points.values())
         parts = {"fit": u_fit, "repeat": u_rep, "extrapolation": u_ext, "transfer": settings.rel(f"transfer_{p}")}
+        if u_form > 0:
+            parts["form"] = u_form
         out["parts"][p] = parts
         out[f"sigma_{p}_rel"] = math.sqrt(sum(v * v for v in parts.values()))
     rho_fit = [op.get("tangent_correlation") for op in points.values()]

@@ -58,6 +58,9 @@ def simulate_drop(law: TireLaw, mass_kg: float, drop_height_m: float, *, t_relea
                   t_end_s: float = 3.0, max_impacts: int = 200) -> DropMotion:
     """The motion of a dropped wheel on a tire of contact law ``law`` (module docstring).
 
+    ``law`` may be any object with ``unclipped_force(d, d_dot)`` (the force before the push-only clip,
+    N) and a stiffness scale ``K`` (a tire outside the law family, to test the identification on).
+
     Returns
     -------
     DropMotion
@@ -75,8 +78,7 @@ def simulate_drop(law: TireLaw, mass_kg: float, drop_height_m: float, *, t_relea
     touch, lift, dmax = [], [], []
 
     def candidate(d, w):
-        dp = max(d, 0.0)
-        return law.K * dp**law.n + law.C * dp**law.p * w
+        return float(law.unclipped_force(d, w))
 
     def rhs(_, y):  # in contact from d = 0 closing: a dashpot's force jumps at touchdown
         f = candidate(y[0], y[1]) if y[0] > 0 or (y[0] == 0 and y[1] > 0) else 0.0

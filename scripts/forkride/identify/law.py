@@ -62,13 +62,16 @@ def identify_law(drops: list[dict], mass_kg: float, k_n_per_m: float, c_n_s_per_
     law = TireLaw(part["K"], part["n"], part["C"], part["p"]) if chosen else lin
     if not chosen and ("did not converge" in fit["reason"] or "bound" in fit["reason"]):
         fallback = f"linear tire kept: {fit['reason']}"
-    evidence = {"bic_linear": fit["linear"]["bic"], "bic_law": fit["law"]["bic"], "delta_bic": fit["delta_bic"],
+    evidence = {"lack_of_fit": fit["lack_of_fit"], "bic_linear": fit["linear"]["bic"], "bic_law": fit["law"]["bic"], "delta_bic": fit["delta_bic"],
                 "rule": fit["rule"], "reason": fit["reason"], "n_windows": fit["n_windows"],
                 "n_samples": fit["n_samples"],
+                "reduced_chi_square": {"law": fit["law"]["reduced_chi_square"],
+                                       "linear": fit["linear"]["reduced_chi_square"]},
                 "law_fitted": {k: fit["law"][k] for k in ("K", "n", "C", "p")},
                 "linear_fitted": {k: fit["linear"][k] for k in ("K", "C")}}
     return {**_describe(law, np.asarray(part["covariance"]), part["d_ref_m"]), "evidence": evidence,
-            "fallback": fallback, "max_deflection_m": fit["max_deflection_m"]}
+            "fallback": fallback, "max_deflection_m": fit["max_deflection_m"],
+            "range_split": fit["range_split"] if chosen else None}
 
 
 def _describe(law: TireLaw, cov, d_ref):
@@ -105,16 +108,21 @@ def operating_points(record: dict, loads_n: dict) -> dict:
         Per load case ``static_load_n``, ``static_deflection_m``, ``tangent_stiffness_n_per_m``,
         ``tangent_damping_n_s_per_m``, their relative standard uncertainties from the fit's covariance
         (``tangent_stiffness_rel_sd``, ``tangent_damping_rel_sd``, by the delta method) and the
-        correlation of their logarithms (``tangent_correlation``), ``extrapolated``
+        correlation of their logarithms (``tangent_correlation``); where the law lacks fit (its
+        ``range_split``), ``form_stiffness_rel_sd`` and ``form_damping_rel_sd``: ``|ln ratio|`` of the
+        tangents of the laws fitted to the deeper and to the shallower bounces, taken as one standard
+        uncertainty (the family does not describe the tire, so the law's tangent at a point is known no
+        better than the two halves agree), else 0; ``extrapolated``
         (deflection beyond the drops' largest) and ``extrapolation_rel_sd``: for an extrapolated point,
         the tangent stiffness between the drops' largest deflection and the static one, taken as a
-        rectangular distribution over that range (``|k_t(d_s) - k_t(d_max)| / k_t / sqrt(3)``): the law's
-        form is tested only inside the drops' range.
+        rectangular distribution over that range (``|k_t(d_s) - k_t(d_max)| / k_t / sqrt(3)``; where the
+        law lacks fit, that half-width itself): the law's form is tested only inside the drops' range.
     """
     law = law_of(record)
     cov = np.asarray(record["covariance"], dtype=float)
     d_ref = record["d_ref_m"]
     d_max = record["max_deflection_m"]
+    split = record.get("range_split") or {}
     out = {}
     for case, w in loads_n.items():
         d_s = float(law.static_deflection_m(w))
@@ -134,15 +142,25 @@ def operating_points(record: dict, loads_n: dict) -> dict:
             sd_k, sd_c = (float(math.sqrt(max(v, 0.0))) for v in np.diag(cov_t))
             if sd_k > 0 and sd_c > 0:
                 rho = float(np.clip(cov_t[0, 1] / (sd_k * sd_c), -1.0, 1.0))
+        form_k = form_c = 0.0
+        if split.get("deep") and split.get("shallow"):
+            (kd, cd), (ks, cs) = ((float(g.tangent_stiffness_n_per_m(w)), float(g.tangent_damping_n_s_per_m(w)))
+                                  for g in (TireLaw(**{q: split[h][q] for q in ("K", "n", "C", "p")})
+                                            for h in ("deep", "shallow")))
+            form_k = abs(math.log(kd / ks))
+            form_c = abs(math.log(cd / cs)) if cd > 0 and cs > 0 else 0.0
         extrap = bool(d_max is not None and d_s > d_max)
         extra = 0.0
         if extrap:
             k_edge = float(law.n * law.K * d_max ** (law.n - 1.0))
-            extra = abs(k_t - k_edge) / k_t / math.sqrt(3.0)
+            # rectangular over that range; where the law lacks fit its form beyond the range is not
+            # known either: the half-width is taken as the standard uncertainty
+            extra = abs(k_t - k_edge) / k_t / (1.0 if split else math.sqrt(3.0))
         out[case] = {"static_load_n": float(w), "static_deflection_m": d_s, "tangent_stiffness_n_per_m": k_t,
                      "tangent_damping_n_s_per_m": c_t, "tangent_stiffness_rel_sd": sd_k,
-                     "tangent_damping_rel_sd": sd_c, "tangent_correlation": rho, "extrapolated": extrap, "extrapolation_rel_sd": extra,
-                     "max_drop_deflection_m": d_max}
+                     "tangent_damping_rel_sd": sd_c, "tangent_correlation": rho,
+                     "form_stiffness_rel_sd": form_k, "form_damping_rel_sd": form_c, "extrapolated": extrap,
+                     "extrapolation_rel_sd": extra, "max_drop_deflection_m": d_max}
     return out
 
 

@@ -20,12 +20,22 @@ material amount (``|n - 1| >= 0.015`` or ``p >= 0.05``: on records of 50 kHz a l
 can lower the BIC by fitting the Runge-Kutta scheme's own error at lift-off); otherwise the tire stays
 linear.
 
+Lack of fit: the BIC compares two forms; it does not say that the better one describes the tire. The
+residuals are in units of each record's noise, so the chosen fit's reduced chi-square is about 1 on drops
+of a law of the family; above :data:`CHI2_LACK_OF_FIT` the tire is not of the family (a stiffening
+that no single power follows, a damping that is no power of the deflection times its rate), and the
+law is fitted again to the deeper and to the shallower half of the bounces: the difference of the two
+says how much the law's tangents depend on the range they are fitted over, which the fit's covariance
+(a statement about noise) does not.
+
 References
 ----------
 .. [1] R. E. Kass, A. E. Raftery, "Bayes factors", J. Am. Stat. Assoc. 90 (1995) 773-795.
 """
 
 from __future__ import annotations
+
+import copy
 
 import numpy as np
 
@@ -48,6 +58,10 @@ MAX_EVALUATIONS = 40
 #: At a minimum on a kink of the sampled model (a touchdown crossing a sample edge) the steps shrink
 #: without the RSS settling; tighter values let the solver creep there for a third more evaluations.
 XTOL, FTOL = 1e-7, 1e-9
+#: Reduced chi-square (residuals in units of each record's noise) of the chosen law above which the
+#: drops are taken as not described by the law family (noise estimates err by tens of per cent, not
+#: by half: on drops of laws of the family it is 0.9-1.0).
+CHI2_LACK_OF_FIT = 1.5
 #: Bounds of the exponents (tirelaw.TireLaw's validity range).
 N_BOUNDS, P_BOUNDS = (0.5, 3.0), (0.0, 3.0)
 G = STANDARD_GRAVITY
@@ -210,11 +224,21 @@ class _Problem:
         tmax = max(w[2][-1] - w[9] for w in self.wins) + 1e-3
         self.tmax = tmax
 
+    def subset(self, idx):
+        """The problem of the windows ``idx`` only."""
+        sub = copy.copy(self)
+        sub.wins = [self.wins[i] for i in idx]
+        sub.nw = len(sub.wins)
+        sub.n_obs = sum(len(w[0]) for w in sub.wins)
+        sub.t0, sub.v0 = self.t0[idx], self.v0[idx]
+        sub.tmax = max(w[2][-1] - w[9] for w in sub.wins) + 1e-3
+        return sub
+
     def grid(self, law):
         kref, n, cref, p, dref = law
         # shortest contact: about pi sqrt(m / k_t) at the stiffest point reached
         t_c = np.pi * np.sqrt(self.m / (max(n, 1.0) * kref * 3.0 ** max(n - 1.0, 0.0)))
-        h = t_c / STEPS_PER_CONTACT
+        h = t_c / getattr(self, "steps_per_contact", STEPS_PER_CONTACT)
         return h, int(np.ceil(self.tmax / h)) + 1
 
     def residuals(self, laws, v_scales, t_shifts):
@@ -359,7 +383,7 @@ def _fit(prob, law0, free, dref):
     bic = prob.n_obs * np.log(rss / prob.n_obs) + n_par * np.log(prob.n_obs)
     return {"law": law, "cov": cov, "rss": rss, "bic": float(bic), "n_par": n_par, "converged": bool(sol.success),
             "at_bound": at_bound, "speeds": (prob.v0 * vs).tolist(), "max_deflection_m": dmax,
-            "n_evaluations": int(sol.nfev)}
+            "n_evaluations": int(sol.nfev), "nuisance": (vs, ts)}
 
 
 def fit_law(drops, mass_kg, k0, c0):
@@ -382,7 +406,10 @@ def fit_law(drops, mass_kg, k0, c0):
         ``linear`` and ``law``: the two fits (parameters ``K``, ``n``, ``C``, ``p``, covariance of
         ``[ln k_ref, n, ln c_ref, p]`` at ``d_ref_m``, BIC, RSS, convergence); ``delta_bic``
         (law - linear); ``chosen`` (``"law"`` or ``"linear"``) and ``reason``; ``max_deflection_m``,
-        the largest compression the fitted drops reached; ``n_windows``.
+        the largest compression the fitted drops reached; ``n_windows``; ``reduced_chi_square`` of
+        the chosen fit and ``lack_of_fit`` (above :data:`CHI2_LACK_OF_FIT`); ``range_split``: where a
+        chosen law lacks fit, the law fitted to the deeper and the shallower half of the bounces
+        (:func:`_range_split`), else None.
     """
     prob = _Problem(drops, mass_kg)
     if prob.nw < 2:
@@ -411,6 +438,10 @@ def fit_law(drops, mass_kg, k0, c0):
     else:
         chosen, reason = "linear", f"BIC of the law {delta:+.1f} against the linear tire's (needs < -{BIC_MARGIN:g})"
 
+    chosen_fit = full if chosen == "law" else lin
+    chi2 = chosen_fit["rss"] / max(1, prob.n_obs - chosen_fit["n_par"])
+    split = _range_split(prob, full, dref) if chosen == "law" and chi2 > CHI2_LACK_OF_FIT else None
+
     def described(fit):
         kref, n, cref, p, _ = fit["law"]
         return {"K": kref * dref ** (1.0 - n), "n": n, "C": cref * dref ** (-p), "p": p,
@@ -418,12 +449,34 @@ def fit_law(drops, mass_kg, k0, c0):
                 "covariance_parameters": ["ln k_ref", "n", "ln c_ref", "p"],
                 "covariance": _full_cov(fit["cov"], fit is lin).tolist(),
                 "bic": fit["bic"], "rss": fit["rss"], "n_parameters": fit["n_par"],
+                "reduced_chi_square": fit["rss"] / max(1, prob.n_obs - fit["n_par"]),
                 "converged": fit["converged"], "n_evaluations": fit["n_evaluations"]}
 
     return {"linear": described(lin), "law": described(full), "delta_bic": float(delta), "chosen": chosen,
             "reason": reason, "max_deflection_m": max(lin["max_deflection_m"], full["max_deflection_m"]),
-            "n_windows": prob.nw, "n_samples": prob.n_obs,
+            "n_windows": prob.nw, "n_samples": prob.n_obs, "reduced_chi_square": chi2,
+            "lack_of_fit": bool(chi2 > CHI2_LACK_OF_FIT), "range_split": split,
             "rule": f"law if BIC(law) < BIC(linear) - {BIC_MARGIN:g}, BIC = N ln(RSS/N) + q ln N"}
+
+
+def _range_split(prob, full, dref):
+    """The law fitted again to the deeper and to the shallower half of the bounces (by touchdown
+    speed), where the drops are not described by the family: how much the law depends on the range of
+    deflection it is fitted over. None with fewer than two bounces in a half."""
+    order = np.argsort(-prob.v0, kind="stable")
+    half = prob.nw // 2
+    if half < 2:
+        return None
+    kref, n, cref, p, _ = full["law"]
+    out = {}
+    for name, idx in (("deep", order[:half]), ("shallow", order[half:])):
+        sub = prob.subset(np.sort(idx))
+        fit = _fit(sub, [np.log(kref), n, np.log(cref), max(p, 1e-3)], [0, 1, 2, 3], dref)
+        k2, n2, c2, p2, _ = fit["law"]
+        out[name] = {"K": k2 * dref ** (1.0 - n2), "n": n2, "C": c2 * dref ** (-p2), "p": p2,
+                     "speeds_m_per_s": [float(sub.v0.min()), float(sub.v0.max())],
+                     "max_deflection_m": fit["max_deflection_m"], "n_windows": sub.nw}
+    return out
 
 
 def _material(law) -> bool:

@@ -16,7 +16,7 @@ SIGNAL_FLAG_CODES = frozenset({"clipped_plateau", "spectral_line", "dropout_repa
 
 
 #: Fit flags that concern the model, not the supplier's data: listed as model notes.
-MODEL_NOTE_CODES = frozenset({"law_extrapolated"})
+MODEL_NOTE_CODES = frozenset({"law_extrapolated", "law_lack_of_fit"})
 
 
 def _flag(code: str, message: str) -> dict:
@@ -97,6 +97,14 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
                       for f in method_disagreement(drop["result"]["methods"], protocol.max_method_disagreement_rel)]
     if law is not None and law.get("fallback"):
         flags.append(_flag("law_fallback", f"contact law: {law['fallback']}; the linear tire is used"))
+    evidence = (law or {}).get("evidence") or {}
+    if evidence.get("lack_of_fit"):
+        chi2 = evidence["reduced_chi_square"]["law" if progressive else "linear"]
+        form = max((op.get("form_stiffness_rel_sd", 0.0) for op in (operating_points or {}).values()), default=0.0)
+        flags.append(_flag("law_lack_of_fit", f"the drops are not described by the contact law's family: residuals "
+                                              f"{chi2:.1f} times the noise variance (limit 1.5)"
+                           + (f"; the laws of the deeper and the shallower bounces differ by up to {100 * form:.0f} % "
+                              "in tangent stiffness, added to its uncertainty" if progressive and form else "")))
     beyond = [(case, op) for case, op in sorted((operating_points or {}).items()) if op["extrapolated"]]
     if beyond:
         where = "; ".join(f"{case} {1e3 * op['static_deflection_m']:.1f} mm under {op['static_load_n'] / 1e3:.1f} kN"

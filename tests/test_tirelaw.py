@@ -127,7 +127,7 @@ def test_known_progressive_law_recovered_at_the_trucks_loads(name, n, p, m, fs):
     K = 2.0e6 * d_ref ** (1 - n)  # secant stiffness 2 MN/m at 10 mm
     C = 1.5 * 0.2 * K if p == n else 2500.0 * d_ref ** (-p)  # Hunt-Crossley alpha = 0.2 s/m, or 2.5 kN s/m at 10 mm
     truth = TireLaw(K=K, n=n, C=C, p=p)
-    drops = _drops(truth, m, [0.25])
+    drops = _drops(truth, m, [0.25], fs=fs)
     k = drops[0]["result"]["recommended"]["k"]
     c = drops[0]["result"]["recommended"]["c"]
     rec = identify_law(drops, m, k, c)

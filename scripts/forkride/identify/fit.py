@@ -144,13 +144,15 @@ def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz
         methods["impacts"] = impacts_method(impacts, mass_kg, drop_height_m, record.fs)
     except (ValueError, FloatingPointError) as exc:
         methods["impacts"] = {"error": str(exc)}
-    start = next((methods[m] for m in ("impacts", "paper") if "k" in methods[m]), None)
+    dt = impacts[0]["contact_time_s"]
+    starts = [methods[m] for m in ("impacts", "paper") if "k" in methods[m]]
+    starts.append({"k": eq6_stiffness(0.7, dt, mass_kg), "c": eq5_damping(0.7, dt, mass_kg)})
+    # the first start whose natural frequency is plausible; none: the record's scale is wrong
+    start = next((s for s in starts if 0.5 * band[0] <= bounce.natural_frequency_hz(s["k"], mass_kg)
+                  <= 2.0 * band[1]), None)
     if start is None:
-        dt = impacts[0]["contact_time_s"]
-        start = {"k": eq6_stiffness(0.7, dt, mass_kg), "c": eq5_damping(0.7, dt, mass_kg)}
-    fn0 = bounce.natural_frequency_hz(start["k"], mass_kg)
-    if not 0.5 * band[0] <= fn0 <= 2.0 * band[1]:
-        _check_fn(src, start["k"], mass_kg, "contact-time", band)
+        _check_fn(src, starts[-1]["k"], mass_kg, "contact-time", band)
+        start = starts[-1]
     v0 = _impact_speeds(impacts, drop_height_m)
     try:
         c_start = min(start["c"], 0.9 * 2.0 * np.sqrt(start["k"] * mass_kg))

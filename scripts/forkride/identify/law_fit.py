@@ -60,7 +60,7 @@ MAX_EVALUATIONS = 40
 XTOL, FTOL = 1e-7, 1e-9
 #: Reduced chi-square (residuals in units of each record's noise) of the chosen law above which the
 #: drops are taken as not described by the law family (noise estimates err by tens of per cent, not
-#: by half: on drops of laws of the family it is 0.9-1.0).
+#: by half: on drops of laws of the family it is 0.86-1.0).
 CHI2_LACK_OF_FIT = 1.5
 #: Bounds of the exponents (tirelaw.TireLaw's validity range).
 N_BOUNDS, P_BOUNDS = (0.5, 3.0), (0.0, 3.0)

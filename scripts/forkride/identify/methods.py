@@ -151,6 +151,10 @@ def impacts_method(impacts, mass_kg, drop_height_m, fs_hz):
     sol = least_squares(resid, np.log([k0, c0]), loss="soft_l1", f_scale=3.0, x_scale=1.0,
                         diff_step=1e-7, xtol=1e-12, ftol=1e-12)
     k, c = map(float, np.exp(sol.x))
+    if c >= 2.0 * np.sqrt(k * mass_kg):
+        # the residuals are a constant plateau where a trial tire is overdamped: a fit ending there
+        # has run away from the impacts (a tire whose restitution and contact time follow no linear law)
+        raise ValueError(f"the flight-time fit ran to an overdamped tire (k {k:.3g} N/m, c {c:.3g} N s/m)")
     return {"k": k, "c": c, "eps": float(np.median(eps)), "eps_per_impact": eps.tolist(),
             "contact_time_s": float(dts[0]), "contact_time_per_impact_s": dts.tolist(),
             "n_bounces": len(impacts), "n_used": len(use), "converged": bool(sol.success)}

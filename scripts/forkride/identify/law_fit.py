@@ -62,6 +62,8 @@ XTOL, FTOL = 1e-7, 1e-9
 #: drops are taken as not described by the law family (noise estimates err by tens of per cent, not
 #: by half: on drops of laws of the family it is 0.86-1.0).
 CHI2_LACK_OF_FIT = 1.5
+#: Damping exponent the law's fit restarts from when its first fit ends above the linear tire's RSS.
+P_RESTART = 0.01
 #: Bounds of the exponents (tirelaw.TireLaw's validity range).
 N_BOUNDS, P_BOUNDS = (0.5, 3.0), (0.0, 3.0)
 G = STANDARD_GRAVITY
@@ -422,6 +424,12 @@ def fit_law(drops, mass_kg, k0, c0):
     # started inside the exponents' ranges (the logistic map is flat at its ends), at the linear
     # tire's force at d_ref: n = 1, p = 0.5 with c_ref = c
     full = _fit(prob, [np.log(kl), 1.0, np.log(cl), 0.5], [0, 1, 2, 3], dref)
+    if full["rss"] > lin["rss"]:
+        # the family contains the linear tire: a law fit that ends above it has stopped short (p near
+        # 0, where the logistic map is flat); started again next to the linear tire, the better one
+        again = _fit(prob, [np.log(kl), 1.0, np.log(cl), P_RESTART], [0, 1, 2, 3], dref)
+        if again["rss"] < full["rss"]:
+            full = again
     delta = full["bic"] - lin["bic"]
     # a fit still creeping at its evaluation limit (an exponent near p = 0, where the logistic map is
     # flat) is used when its evidence is decisive anyway

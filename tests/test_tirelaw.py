@@ -289,3 +289,50 @@ def test_clipped_supplier_is_fitted_linear_with_a_flag(tmp_path, monkeypatch):
     assert "clipped" in flag["message"] and "linear tire is used" in flag["message"]
     assert rear["law"]["form"] != "kelvin_voigt" and rear["law"]["fallback"] is None
     assert not [f for f in rear["flags"] if f["code"] == "law_fallback"]
+
+
+@pytest.mark.slow
+def test_a_supplier_outside_the_family_carries_a_note_and_a_wider_ranking_interval(tmp_path, monkeypatch):
+    # end to end through the fit stage and the ranking's uncertainty: the cubic-stiffening front tire
+    # gets a law_lack_of_fit note (a model note, not an input flag) and a form part in its stiffness
+    # uncertainty; the rear tire, a power law of the family, gets neither
+    from pathlib import Path
+
+    import yaml
+
+    from forkride import exports
+    from forkride.compare.uncertainty import tire_uncertainty
+    from forkride.pipeline import stages
+    from forkride.pipeline.manifest import manifest_record
+    from forkride.pipeline.quality import MODEL_NOTE_CODES
+
+    repo = Path(__file__).resolve().parents[1]
+    cfg = yaml.safe_load((repo / "config.yaml").read_text(encoding="utf-8"))
+    folder = tmp_path / "raw_data" / "offco"
+    folder.mkdir(parents=True)
+    positions = {}
+    laws = {"front": _cubic(2.053e6, 2497.0), "rear": TireLaw(K=1.57e6 * 0.01**-0.3, n=1.3, C=1661.0 * 0.01**-0.5,
+                                                                   p=0.5)}
+    for pos, m in (("front", 58.1), ("rear", 30.0)):
+        files = []
+        for i, h in enumerate((0.25, 0.24)):
+            rec = drop_law.synthesise_law(laws[pos], m, h, fs_hz=25600, noise_rms=1.0, highpass_hz=0.7, seed=20 + i)
+            files.append(f"{pos}_{i}.csv")
+            exports.write_delimited(folder / files[-1], rec, units="m/s^2")
+        positions[pos] = {"model": "O1", "size": "6.00-9", "mass_kg": m, "drop_height_m": 0.25, "files": files}
+    (folder / "supplier.yaml").write_text(yaml.safe_dump({"manufacturer": "OffCo", "positions": positions}),
+                                          encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    man = manifest_record(Path("raw_data") / "offco", repo / "workflow" / "schemas" / "supplier.schema.yaml",
+                          max_file_bytes=2**26)
+    fits = {pos: stages.fit_position(man, pos, reference_tires=cfg["reference_tires"], protocol=cfg["protocol"],
+                                     max_file_bytes=2**26, vehicle=cfg["vehicle"])[0] for pos in ("front", "rear")}
+    (note,) = [f for f in fits["front"]["flags"] if f["code"] == "law_lack_of_fit"]
+    assert "law_lack_of_fit" in MODEL_NOTE_CODES and "not described" in note["message"]
+    assert not [f for f in fits["rear"]["flags"] if f["code"] == "law_lack_of_fit"]
+    u = {pos: tire_uncertainty(fits[pos], cfg["ranking"]["uncertainty"]) for pos in fits}
+    assert u["front"]["parts"]["k"]["form"] > 0.1 and u["front"]["sigma_k_rel"] > 0.2
+    assert "form" not in u["rear"]["parts"]["k"]
+    # the ranking takes it: a few draws of the supplier's Monte Carlo run with the widened uncertainty
+    rec = stages.robust_supplier(fits, "offco", vehicle=cfg["vehicle"], ranking={**cfg["ranking"], "draws": 2})
+    assert rec["status"] == "evaluated" and rec["uncertainty"]["front"]["parts"]["k"]["form"] > 0.1

@@ -240,7 +240,7 @@ class _Problem:
         kref, n, cref, p, dref = law
         # shortest contact: about pi sqrt(m / k_t) at the stiffest point reached
         t_c = np.pi * np.sqrt(self.m / (max(n, 1.0) * kref * 3.0 ** max(n - 1.0, 0.0)))
-        h = t_c / getattr(self, "steps_per_contact", STEPS_PER_CONTACT)
+        h = t_c / STEPS_PER_CONTACT
         return h, int(np.ceil(self.tmax / h)) + 1
 
     def residuals(self, laws, v_scales, t_shifts):
@@ -385,7 +385,7 @@ def _fit(prob, law0, free, dref):
     bic = prob.n_obs * np.log(rss / prob.n_obs) + n_par * np.log(prob.n_obs)
     return {"law": law, "cov": cov, "rss": rss, "bic": float(bic), "n_par": n_par, "converged": bool(sol.success),
             "at_bound": at_bound, "speeds": (prob.v0 * vs).tolist(), "max_deflection_m": dmax,
-            "n_evaluations": int(sol.nfev), "nuisance": (vs, ts)}
+            "n_evaluations": int(sol.nfev)}
 
 
 def fit_law(drops, mass_kg, k0, c0):

@@ -157,3 +157,20 @@ def test_track_ride_dispatch():
     c = track_ride.simulate_runs_laws([p], SHORT, [1.0], FS, RADII)
     d = track_ride.simulate_runs([p], SHORT, [1.0], FS, RADII)
     assert np.array_equal(a.seat_acc, b.seat_acc) and np.array_equal(c.seat_acc, d.seat_acc)
+
+
+def test_reference_takes_a_law_outside_the_family_as_its_own():
+    """The solve_ivp reference with a generic spring and dashpot written as K d^n + c d' gives the
+    family's answer (the truths of benchmarks/off_family_truth.py ride such laws)."""
+    from forkride.tirelaw import SpringDashpot
+
+    params = truck("unloaded")
+    laws = laws_for(params, 1.3, 0.0)
+    generic = tuple(SpringDashpot(lambda d, K=law.K: K * d**1.3, lambda d, K=law.K: 1.3 * K * d**0.3, law.C)
+                    for law in laws)
+    spec = track.TrackSpec(bars=1, first_bar_m=0.5, spacing_m=0.8, height_m=0.0045, width_m=0.025, run_out_s=1.0)
+    runs = track.build_runs(spec, [0.9], FS, params.wheelbase_m, RADII)
+    ref = law_reference.reference_run(params, laws, runs.r[runs.road[0]], FS)
+    gen = law_reference.reference_run(params, generic, runs.r[runs.road[0]], FS)
+    np.testing.assert_allclose(gen["acc"], ref["acc"], rtol=1e-6, atol=1e-6)
+    assert isinstance(laws[0], TireLaw) and gen["switches"] == ref["switches"]

@@ -9,7 +9,7 @@ from forkride import identify
 from forkride.identify import bounce, drop_law
 from forkride.identify.fit import law_inputs
 from forkride.identify.law import identify_law, operating_points
-from forkride.tirelaw import TireLaw, linear
+from forkride.tirelaw import TireLaw, cubic_stiffening, hertz_then_linear, linear
 
 G = bounce.STANDARD_GRAVITY
 
@@ -156,36 +156,8 @@ def test_known_progressive_law_recovered_at_the_trucks_loads(name, n, p, m, fs):
     assert got["loaded_front"]["extrapolated"] and not got["loaded_rear"]["extrapolated"]
 
 
-class _OffFamily:
-    """A tire outside the law family: F = max(0, spring(d) + c d'), for drop_law.simulate_drop."""
-
-    def __init__(self, spring, slope, c):
-        self.spring, self.slope, self.c, self.K = spring, slope, c, slope(0.01)
-
-    def unclipped_force(self, d, d_dot):
-        return self.spring(max(float(d), 0.0)) + self.c * float(d_dot)
-
-    def as_dict(self):
-        return {"c": self.c}
-
-    def tangent_stiffness_n_per_m(self, load_n):
-        from scipy.optimize import brentq
-        return self.slope(brentq(lambda d: self.spring(d) - load_n, 0.0, 0.2))
-
-
-def _cubic(k_ref, c):  # stiffening by a cubic term: secant k_ref at 10 mm
-    k1, k3 = 0.6 * k_ref, 0.4 * k_ref / 1e-4
-    return _OffFamily(lambda d: k1 * d + k3 * d**3, lambda d: k1 + 3 * k3 * d * d, c)
-
-
-def _hertz_then_linear(k_ref, c, d1=0.006):  # K d^1.5 to 6 mm, then its tangent line: secant k_ref at 10 mm
-    K = k_ref * 0.01 / (d1**1.5 + 1.5 * d1**0.5 * (0.01 - d1))
-    return _OffFamily(lambda d: K * d**1.5 if d < d1 else K * d1**1.5 + 1.5 * K * d1**0.5 * (d - d1),
-                      lambda d: 1.5 * K * min(d, d1) ** 0.5, c)
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("make", [_cubic, _hertz_then_linear], ids=["cubic", "hertz-then-linear"])
+@pytest.mark.parametrize("make", [cubic_stiffening, hertz_then_linear], ids=["cubic", "hertz-then-linear"])
 @pytest.mark.parametrize("m,k_ref,c", [(58.1, 2.053e6, 2497.0), (30.0, 1.57e6, 1661.0)], ids=["front", "rear"])
 def test_a_tire_outside_the_family_is_flagged_and_its_uncertainty_covers_the_truth(make, m, k_ref, c):
     # no K d^n + C d^p d' follows these tires over the truck's loads: the fit's covariance (noise only)
@@ -311,7 +283,7 @@ def test_a_supplier_outside_the_family_carries_a_note_and_a_wider_ranking_interv
     folder = tmp_path / "raw_data" / "offco"
     folder.mkdir(parents=True)
     positions = {}
-    laws = {"front": _cubic(2.053e6, 2497.0), "rear": TireLaw(K=1.57e6 * 0.01**-0.3, n=1.3, C=1661.0 * 0.01**-0.5,
+    laws = {"front": cubic_stiffening(2.053e6, 2497.0), "rear": TireLaw(K=1.57e6 * 0.01**-0.3, n=1.3, C=1661.0 * 0.01**-0.5,
                                                                    p=0.5)}
     for pos, m in (("front", 58.1), ("rear", 30.0)):
         files = []

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["TireLaw", "linear"]
+__all__ = ["TireLaw", "linear", "SpringDashpot", "cubic_stiffening", "hertz_then_linear"]
 
 #: The Kelvin-Voigt exponents.
 LINEAR_N, LINEAR_P = 1.0, 0.0
@@ -95,6 +95,10 @@ class TireLaw:
         f = self.K * dp**self.n + self.C * dp**self.p * np.asarray(d_dot, dtype=float)
         return np.where(d > 0.0, np.clip(f, 0.0, None), 0.0)
 
+    def spring_force(self, d):
+        """The elastic part ``K d^n`` at compression ``d >= 0``, N."""
+        return self.K * np.asarray(d, dtype=float) ** self.n
+
     def unclipped_force(self, d, d_dot):
         """``K d^n + C d^p d'`` with ``d`` clipped at 0, before the push-only clip (the contact ends
         where it falls to zero), N."""
@@ -132,3 +136,55 @@ class TireLaw:
 def linear(k_n_per_m: float, c_n_s_per_m: float) -> TireLaw:
     """The Kelvin-Voigt tire ``k d + c d'`` (that can only push) as a :class:`TireLaw`."""
     return TireLaw(K=float(k_n_per_m), n=LINEAR_N, C=float(c_n_s_per_m), p=LINEAR_P)
+
+
+class SpringDashpot:
+    """A tire outside the family: any elastic curve plus a viscous dashpot, ``F = max(0, f(d) + c d')``.
+
+    For testing what the identification and the ranking make of a tire no ``K d^n + C d^p d'`` follows
+    (:func:`forkride.identify.drop_law.simulate_drop`, :func:`forkride.ride.law_reference.reference_run`
+    take it). ``spring`` and ``slope``: ``f(d)`` (N) and ``f'(d)`` (N/m) for ``d >= 0``, increasing.
+    ``K`` is the slope at 10 mm, a stiffness scale for event functions.
+    """
+
+    def __init__(self, spring, slope, c_n_s_per_m: float, name: str = "spring-dashpot"):
+        self.spring, self.slope, self.c, self.name = spring, slope, float(c_n_s_per_m), name
+        self.K = float(slope(0.01))
+
+    def spring_force(self, d):
+        return self.spring(max(float(d), 0.0))
+
+    def unclipped_force(self, d, d_dot):
+        return self.spring(max(float(d), 0.0)) + self.c * float(d_dot)
+
+    def static_deflection_m(self, load_n):
+        from scipy.optimize import brentq
+
+        return brentq(lambda d: self.spring(d) - float(load_n), 0.0, 0.5, xtol=1e-15)
+
+    def tangent_stiffness_n_per_m(self, load_n):
+        return float(self.slope(self.static_deflection_m(load_n)))
+
+    def tangent_damping_n_s_per_m(self, load_n):
+        return self.c
+
+    def as_dict(self) -> dict:
+        return {"name": self.name, "c": self.c}
+
+
+def cubic_stiffening(k_ref: float, c: float) -> SpringDashpot:
+    """``0.6 k d + 0.4 k d^3 / (10 mm)^2 + c d'``: secant ``k_ref`` at 10 mm, stiffening faster than any
+    single power over the truck's loads."""
+    k1, k3 = 0.6 * k_ref, 0.4 * k_ref / 1e-4
+    return SpringDashpot(lambda d: k1 * d + k3 * d**3, lambda d: k1 + 3 * k3 * d * d, c, "cubic stiffening")
+
+
+def hertz_then_linear(k_ref: float, c: float, d1: float = 0.006) -> SpringDashpot:
+    """Hertz's ``K d^1.5`` up to ``d1``, then its tangent line, ``+ c d'``: secant ``k_ref`` at 10 mm
+    (a press-on tire whose band stops stiffening)."""
+    K = k_ref * 0.01 / (d1**1.5 + 1.5 * d1**0.5 * (0.01 - d1))
+
+    def spring(d):
+        return K * d**1.5 if d < d1 else K * d1**1.5 + 1.5 * K * d1**0.5 * (d - d1)
+
+    return SpringDashpot(spring, lambda d: 1.5 * K * min(d, d1) ** 0.5, c, "Hertz then linear")

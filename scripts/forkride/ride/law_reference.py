@@ -10,6 +10,11 @@ with a terminal event at each contact switch, after which the integration restar
 state ``sigma`` flipped: a tire in contact leaves when ``g = min(K sd^n, K sd^n + C |d|^p d')`` falls to
 zero, one off the floor touches when it rises through zero (``sd^n = sign(d) |d|^n``). Seconds per run:
 for tests on a few short runs, not for the ranking.
+
+A tire may also be any law with ``spring_force(d)`` (the elastic part, N, for ``d >= 0``),
+``unclipped_force(d, d')`` (elastic plus dissipative before the push-only clip) and
+``static_deflection_m(load)``: a tire outside the family ``K d^n + C d^p d'``, for truths the ranking
+model cannot give.
 """
 
 from __future__ import annotations
@@ -32,7 +37,7 @@ def reference_run(params: halfcar.HalfCarParams, laws: tuple[TireLaw, TireLaw], 
     params : HalfCarParams
         The truck (its tire constants play no part).
     laws : (TireLaw, TireLaw)
-        Front and rear tire.
+        Front and rear tire (or laws outside the family: module docstring).
     r : array_like, shape (2, nt)
         Floor height under the front and rear wheel at ``t_k = k / fs`` (first-order hold), m.
     fs : float
@@ -52,11 +57,15 @@ def reference_run(params: halfcar.HalfCarParams, laws: tuple[TireLaw, TireLaw], 
     cm = contact.from_halfcar([mdl])
     M, C0, K0, W, P = cm.M[0], cm.C0[0], cm.K0[0], cm.W[0], cm.static_load[0]
     Y = np.stack([mdl.T[1] + params.seat_offset_m * mdl.T[0], mdl.T[1]])
-    K = np.array([laws[0].K, laws[1].K])
-    nn = np.array([laws[0].n, laws[1].n])
-    C = np.array([laws[0].C, laws[1].C])
-    pp = np.array([laws[0].p, laws[1].p])
-    ds = (P / K) ** (1.0 / nn)
+    family = all(isinstance(law, TireLaw) for law in laws)
+    if family:
+        K = np.array([laws[0].K, laws[1].K])
+        nn = np.array([laws[0].n, laws[1].n])
+        C = np.array([laws[0].C, laws[1].C])
+        pp = np.array([laws[0].p, laws[1].p])
+        ds = (P / K) ** (1.0 / nn)
+    else:
+        ds = np.array([float(law.static_deflection_m(w)) for law, w in zip(laws, P)])
     n = M.shape[0]
     Minv = np.linalg.inv(M)
     r = np.asarray(r, dtype=float)
@@ -70,11 +79,18 @@ def reference_run(params: halfcar.HalfCarParams, laws: tuple[TireLaw, TireLaw], 
         return d, rd[:, kseg] - W @ s[n:]
 
     def law_force(d, dd):
+        if not family:
+            return np.array([float(law.unclipped_force(x, v)) for law, x, v in zip(laws, d, dd)])
         dp = np.maximum(d, 0.0)
         return K * dp**nn + C * dp**pp * dd
 
     def g_fun(d, dd):
         ad = np.abs(d)
+        if not family:
+            el = np.array([float(law.spring_force(x)) for law, x in zip(laws, ad)])
+            diss = np.array([float(law.unclipped_force(x, v)) for law, x, v in zip(laws, ad, dd)]) - el
+            sp = np.sign(d) * el
+            return np.minimum(sp, sp + diss)
         sp = K * np.sign(d) * ad**nn
         return np.minimum(sp, sp + C * ad**pp * dd)
 

@@ -219,10 +219,10 @@ def test_clipped_drops_fall_back_to_the_linear_tire():
     assert out["parameters"]["K"] == res["recommended"]["k"] and out["evidence"] is None
 
 
-def test_clipped_supplier_is_fitted_linear_with_a_flag(tmp_path, monkeypatch):
-    # end to end through the fit stage: the fit record keeps the linear tire, says why in its law and
-    # carries a law_fallback flag; the rear tire of the same supplier still gets its law
-    import dataclasses
+def _fit_supplier(tmp_path, monkeypatch, name, records):
+    """Write a supplier folder of delimited exports (``records``: position -> (mass, [records])) with its
+    supplier.yaml, and run the fit stage on both positions as the workflow does. Returns the fits and
+    config.yaml."""
     from pathlib import Path
 
     import yaml
@@ -233,27 +233,41 @@ def test_clipped_supplier_is_fitted_linear_with_a_flag(tmp_path, monkeypatch):
 
     repo = Path(__file__).resolve().parents[1]
     cfg = yaml.safe_load((repo / "config.yaml").read_text(encoding="utf-8"))
-    folder = tmp_path / "raw_data" / "clipco"
+    folder = tmp_path / "raw_data" / name.lower()
     folder.mkdir(parents=True)
     positions = {}
+    for pos, (m, recs) in records.items():
+        files = [f"{pos}_{i}.csv" for i in range(len(recs))]
+        for fname, rec in zip(files, recs):
+            exports.write_delimited(folder / fname, rec, units="m/s^2")
+        positions[pos] = {"model": "T1", "size": "6.00-9", "mass_kg": m, "drop_height_m": 0.25, "files": files}
+    (folder / "supplier.yaml").write_text(yaml.safe_dump({"manufacturer": name, "positions": positions}),
+                                          encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    man = manifest_record(Path("raw_data") / folder.name, repo / "workflow" / "schemas" / "supplier.schema.yaml",
+                          max_file_bytes=2**26)
+    fits = {pos: stages.fit_position(man, pos, reference_tires=cfg["reference_tires"], protocol=cfg["protocol"],
+                                     max_file_bytes=2**26, vehicle=cfg["vehicle"])[0] for pos in records}
+    return fits, cfg
+
+
+def test_clipped_supplier_is_fitted_linear_with_a_flag(tmp_path, monkeypatch):
+    # end to end through the fit stage: the fit record keeps the linear tire, says why in its law and
+    # carries a law_fallback flag; the rear tire of the same supplier still gets its law
+    import dataclasses
+
+    law = TireLaw(K=2.0e6 * 0.01 ** -0.5, n=1.5, C=2500.0, p=0.0)
+    records = {}
     for pos, m, clip in (("front", 58.1, True), ("rear", 30.0, False)):
-        law = TireLaw(K=2.0e6 * 0.01 ** -0.5, n=1.5, C=2500.0, p=0.0)
-        files = []
+        recs = []
         for i, h in enumerate((0.25, 0.24)):
             rec = drop_law.synthesise_law(law, m, h, fs_hz=25600, noise_rms=1.0, highpass_hz=0.7, seed=10 + i)
             if clip:
                 a = np.minimum(rec.a, 0.8 * rec.a.max()) + np.random.default_rng(i).normal(0, 0.5, len(rec.a))
                 rec = dataclasses.replace(rec, a=a)
-            files.append(f"{pos}_{i}.csv")
-            exports.write_delimited(folder / files[-1], rec, units="m/s^2")
-        positions[pos] = {"model": "C1", "size": "6.00-9", "mass_kg": m, "drop_height_m": 0.25, "files": files}
-    (folder / "supplier.yaml").write_text(yaml.safe_dump({"manufacturer": "ClipCo", "positions": positions}),
-                                          encoding="utf-8")
-    monkeypatch.chdir(tmp_path)
-    man = manifest_record(Path("raw_data") / "clipco", repo / "workflow" / "schemas" / "supplier.schema.yaml",
-                          max_file_bytes=2**26)
-    fits = {pos: stages.fit_position(man, pos, reference_tires=cfg["reference_tires"], protocol=cfg["protocol"],
-                                     max_file_bytes=2**26, vehicle=cfg["vehicle"])[0] for pos in ("front", "rear")}
+            recs.append(rec)
+        records[pos] = (m, recs)
+    fits, _ = _fit_supplier(tmp_path, monkeypatch, "ClipCo", records)
     front, rear = fits["front"], fits["rear"]
     assert front["status"] == "fitted" and front["law"]["form"] == "kelvin_voigt"
     assert "clipped" in front["law"]["fallback"]
@@ -268,37 +282,16 @@ def test_a_supplier_outside_the_family_carries_a_note_and_a_wider_ranking_interv
     # end to end through the fit stage and the ranking's uncertainty: the cubic-stiffening front tire
     # gets a law_lack_of_fit note (a model note, not an input flag) and a form part in its stiffness
     # uncertainty; the rear tire, a power law of the family, gets neither
-    from pathlib import Path
-
-    import yaml
-
-    from forkride import exports
     from forkride.compare.uncertainty import tire_uncertainty
     from forkride.pipeline import stages
-    from forkride.pipeline.manifest import manifest_record
     from forkride.pipeline.quality import MODEL_NOTE_CODES
 
-    repo = Path(__file__).resolve().parents[1]
-    cfg = yaml.safe_load((repo / "config.yaml").read_text(encoding="utf-8"))
-    folder = tmp_path / "raw_data" / "offco"
-    folder.mkdir(parents=True)
-    positions = {}
-    laws = {"front": cubic_stiffening(2.053e6, 2497.0), "rear": TireLaw(K=1.57e6 * 0.01**-0.3, n=1.3, C=1661.0 * 0.01**-0.5,
-                                                                   p=0.5)}
-    for pos, m in (("front", 58.1), ("rear", 30.0)):
-        files = []
-        for i, h in enumerate((0.25, 0.24)):
-            rec = drop_law.synthesise_law(laws[pos], m, h, fs_hz=25600, noise_rms=1.0, highpass_hz=0.7, seed=20 + i)
-            files.append(f"{pos}_{i}.csv")
-            exports.write_delimited(folder / files[-1], rec, units="m/s^2")
-        positions[pos] = {"model": "O1", "size": "6.00-9", "mass_kg": m, "drop_height_m": 0.25, "files": files}
-    (folder / "supplier.yaml").write_text(yaml.safe_dump({"manufacturer": "OffCo", "positions": positions}),
-                                          encoding="utf-8")
-    monkeypatch.chdir(tmp_path)
-    man = manifest_record(Path("raw_data") / "offco", repo / "workflow" / "schemas" / "supplier.schema.yaml",
-                          max_file_bytes=2**26)
-    fits = {pos: stages.fit_position(man, pos, reference_tires=cfg["reference_tires"], protocol=cfg["protocol"],
-                                     max_file_bytes=2**26, vehicle=cfg["vehicle"])[0] for pos in ("front", "rear")}
+    laws = {"front": cubic_stiffening(2.053e6, 2497.0),
+            "rear": TireLaw(K=1.57e6 * 0.01**-0.3, n=1.3, C=1661.0 * 0.01**-0.5, p=0.5)}
+    records = {pos: (m, [drop_law.synthesise_law(laws[pos], m, h, fs_hz=25600, noise_rms=1.0, highpass_hz=0.7,
+                                                 seed=20 + i) for i, h in enumerate((0.25, 0.24))])
+               for pos, m in (("front", 58.1), ("rear", 30.0))}
+    fits, cfg = _fit_supplier(tmp_path, monkeypatch, "OffCo", records)
     (note,) = [f for f in fits["front"]["flags"] if f["code"] == "law_lack_of_fit"]
     assert "law_lack_of_fit" in MODEL_NOTE_CODES and "not described" in note["message"]
     assert not [f for f in fits["rear"]["flags"] if f["code"] == "law_lack_of_fit"]

@@ -259,14 +259,17 @@ def fit_windows(record, impacts):
 def project_baseline(r, w, q0, bw_max):
     """Variable projection of one window's residual ``r = y - s``: the baseline terms of ``q0`` and
     the running integral ``w`` of the model with its coefficient clipped to ``+-bw_max`` (rad/s).
+    ``r`` and ``w`` may hold one row per model (along the last axis: the window's samples).
 
-    Returns the residual left and the coefficient of ``w``.
+    Returns the residual left and the coefficient of ``w`` (one per row).
     """
-    r = r - q0 @ (q0.T @ r)
-    w0 = w - q0 @ (q0.T @ w)
-    ww = float(w0 @ w0)
-    b_w = float(np.clip(float(w0 @ r) / ww, -bw_max, bw_max)) if ww > 0 else 0.0
-    return r - b_w * w0, b_w
+    r = r - (r @ q0) @ q0.T
+    w0 = w - (w @ q0) @ q0.T
+    ww = np.einsum("...i,...i->...", w0, w0)
+    rw = np.einsum("...i,...i->...", w0, r)
+    b_w = np.clip(np.divide(rw, ww, out=np.zeros_like(rw), where=ww > 0), -bw_max, bw_max)
+    left = r - b_w[..., None] * w0
+    return (left, float(b_w)) if np.ndim(b_w) == 0 else (left, b_w)
 
 
 def waveform_method(record, impacts, mass_kg, k0, c0, v0_list, highpass_hz=None,

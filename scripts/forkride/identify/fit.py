@@ -150,9 +150,8 @@ def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz
     # the first start whose natural frequency is plausible; none: the record's scale is wrong
     start = next((s for s in starts if 0.5 * band[0] <= bounce.natural_frequency_hz(s["k"], mass_kg)
                   <= 2.0 * band[1]), None)
-    if start is None:
+    if start is None:  # outside twice the band is outside the band: this raises
         _check_fn(src, starts[-1]["k"], mass_kg, "contact-time", band)
-        start = starts[-1]
     v0 = _impact_speeds(impacts, drop_height_m)
     try:
         c_start = min(start["c"], 0.9 * 2.0 * np.sqrt(start["k"] * mass_kg))

@@ -1,0 +1,224 @@
+"""The driver's seat: a suspension carrying the driver, from the seat base (the body) to the seat pad.
+
+A suspension seat with its driver is, to first order, a mass on a spring and a damper excited at its
+base: from seat-base acceleration ``a_b`` to seat-pad acceleration ``a_p``::
+
+    H(s) = (2 zeta w_n s + w_n^2) / (s^2 + 2 zeta w_n s + w_n^2),    w_n = 2 pi f_n
+
+(the same ratio as from base to mass displacement). ``|H| = 1`` at 0 Hz, a resonance near ``f_n``
+(1.5-2.5 Hz for a suspension seat with its driver) and isolation above ``sqrt(2) f_n``.
+
+- :func:`transmissibility` is that closed form;
+- :func:`pad_acceleration` drives it with any seat-base acceleration (the ride model's), from rest,
+  exactly for a seat-base acceleration that is linear between samples (first-order hold, scipy.signal);
+- :func:`h1_estimate` is the measured transmissibility of one or more rides, the H1 estimate
+  ``S_bp / S_bb`` with its coherence (scipy.signal.csd and welch, segments pooled over the rides);
+- :func:`fit_seat` fits ``f_n`` and ``zeta`` to it, weighted by the coherence's random error, with each
+  parameter's uncertainty and a lack-of-fit statistic in those error units.
+
+The seat is driven by the body's motion and its load back onto the body is left out (one way): a 75 kg
+seat and driver against a 3.7-4.9 t body. The truth of the truck's tests rides the seat coupled
+(:mod:`forkride.truck.testtrack`); the calibration's tests measure what the one-way seat costs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["SeatModel", "SeatFit", "transmissibility", "pad_acceleration", "h1_estimate", "fit_seat"]
+
+#: Welch segment of the H1 estimate, s (0.25 Hz resolution: a 2 Hz seat resonance over several bins).
+SEGMENT_S = 4.0
+#: Points of the measured transmissibility that enter the fit: coherence at least this.
+MIN_COHERENCE = 0.8
+#: The seat's band: where a seat's transmissibility is defined by its test (EN 13490: 1-20 Hz) and the
+#: suspension's dynamics lie; above, the measured ratio is the engine's and the cushion's.
+SEAT_BAND_HZ = (0.8, 10.0)
+#: A fit whose reduced chi-square (in the coherence's error units) exceeds this does not describe the
+#: seat as a single suspension: the seat is still used, with a note and its uncertainty scaled.
+MAX_SEAT_CHI2 = 4.0
+
+
+@dataclass(frozen=True)
+class SeatModel:
+    """A suspension seat carrying its driver (base-excited single degree of freedom).
+
+    Attributes
+    ----------
+    natural_frequency_hz : float
+        ``f_n``, undamped natural frequency, Hz.
+    damping_ratio : float
+        ``zeta``.
+    """
+
+    natural_frequency_hz: float
+    damping_ratio: float
+
+    def __post_init__(self):
+        f, z = self.natural_frequency_hz, self.damping_ratio
+        if not (isinstance(f, (int, float)) and math.isfinite(f) and f > 0):
+            raise ValueError(f"The parameter 'natural_frequency_hz' must be a finite number > 0, got {f!r}.")
+        if not (isinstance(z, (int, float)) and math.isfinite(z) and z >= 0):
+            raise ValueError(f"The parameter 'damping_ratio' must be a finite number >= 0, got {z!r}.")
+
+    def transfer_function(self) -> tuple[np.ndarray, np.ndarray]:
+        """Numerator and denominator of ``H(s)`` (highest power first, as scipy.signal takes them)."""
+        w = 2 * math.pi * self.natural_frequency_hz
+        z = self.damping_ratio
+        return np.array([2 * z * w, w * w]), np.array([1.0, 2 * z * w, w * w])
+
+
+def transmissibility(seat: SeatModel, f_hz) -> np.ndarray:
+    """Complex seat-base to seat-pad transmissibility ``H(j 2 pi f)`` (closed form)."""
+    r = np.asarray(f_hz, dtype=float) / seat.natural_frequency_hz
+    z = seat.damping_ratio
+    return (1 + 2j * z * r) / (1 - r * r + 2j * z * r)
+
+
+def pad_acceleration(seat: SeatModel, base_acc, fs: float) -> np.ndarray:
+    """Seat-pad acceleration for the seat-base accelerations ``base_acc`` (..., nt), m/s^2, from rest.
+
+    The seat starts at rest in its static position (the ride model's runs start at rest); the
+    discretisation is exact for a seat-base acceleration linear between samples (scipy.signal's
+    first-order-hold ``cont2discrete``), applied along the last axis by ``lfilter``.
+    """
+    import scipy.signal
+
+    num, den = seat.transfer_function()
+    bd, ad, _ = scipy.signal.cont2discrete((num, den), 1.0 / float(fs), method="foh")
+    return scipy.signal.lfilter(np.ravel(bd), ad, np.asarray(base_acc, dtype=float), axis=-1)
+
+
+def h1_estimate(bases, pads, fs: float, *, segment_s: float = SEGMENT_S) -> dict:
+    """The measured transmissibility ``H1 = S_bp / S_bb`` and coherence of one or more rides.
+
+    Parameters
+    ----------
+    bases, pads : sequence of array_like
+        Seat-base and seat-pad accelerations of each ride (same length within a ride), m/s^2.
+    fs : float
+        Sample rate, Hz (the same for every ride).
+    segment_s : float
+        Welch segment length, s (Hann window, 50 % overlap).
+
+    Returns
+    -------
+    dict
+        ``f_hz``, ``H`` (complex), ``coherence``, ``segments`` (the number of Welch segments pooled),
+        ``s_bb``, ``s_pp`` (auto-spectra, (m/s^2)^2/Hz). The rides' spectra are pooled by their segment
+        counts, so a long ride weighs more, as a longer record would.
+    """
+    import scipy.signal
+
+    nper = int(round(segment_s * fs))
+    acc = {"bb": 0.0, "pp": 0.0, "bp": 0.0}
+    total = 0
+    f = None
+    for b, p in zip(bases, pads):
+        b, p = np.asarray(b, dtype=float), np.asarray(p, dtype=float)
+        n = min(b.size, p.size)
+        if n < nper:
+            continue
+        nseg = 1 + (n - nper) // (nper // 2)
+        kw = dict(fs=fs, nperseg=nper, noverlap=nper // 2, window="hann", detrend="constant")
+        f, s_bb = scipy.signal.welch(b[:n], **kw)
+        _, s_pp = scipy.signal.welch(p[:n], **kw)
+        _, s_bp = scipy.signal.csd(b[:n], p[:n], **kw)
+        acc["bb"] = acc["bb"] + nseg * s_bb
+        acc["pp"] = acc["pp"] + nseg * s_pp
+        acc["bp"] = acc["bp"] + nseg * s_bp
+        total += nseg
+    if total == 0:
+        raise ValueError(f"The rides are shorter than one segment of {segment_s} s: no transmissibility.")
+    s_bb, s_pp, s_bp = (acc[k] / total for k in ("bb", "pp", "bp"))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        H = s_bp / s_bb
+        coh = np.abs(s_bp) ** 2 / (s_bb * s_pp)
+    return {"f_hz": f, "H": H, "coherence": np.nan_to_num(coh), "segments": total, "s_bb": s_bb, "s_pp": s_pp}
+
+
+@dataclass(frozen=True)
+class SeatFit:
+    """A seat model fitted to a measured transmissibility.
+
+    Attributes
+    ----------
+    model : SeatModel
+    std : (float, float)
+        Standard uncertainty of ``f_n`` (Hz) and ``zeta``.
+    correlation : float
+        Correlation of the two.
+    chi2_reduced : float
+        Mean squared residual in the coherence's error units (about 1 where the model holds).
+    points : int
+        Frequencies used (coherence at least :data:`MIN_COHERENCE` inside :data:`SEAT_BAND_HZ`).
+    band_hz : (float, float)
+        Lowest and highest frequency used.
+    """
+
+    model: SeatModel
+    std: tuple
+    correlation: float
+    chi2_reduced: float
+    points: int
+    band_hz: tuple
+
+    @property
+    def lack_of_fit(self) -> bool:
+        return self.chi2_reduced > MAX_SEAT_CHI2
+
+
+def _relative_error(coherence, segments):
+    """Random relative error of an H1 estimate's magnitude (and its phase, rad): Bendat & Piersol,
+    ``sqrt(1 - gamma^2) / (|gamma| sqrt(2 n_d))``."""
+    g2 = np.clip(coherence, 1e-6, 1.0 - 1e-9)
+    return np.sqrt(1.0 - g2) / (np.sqrt(g2) * math.sqrt(2.0 * segments))
+
+
+def fit_seat(estimate: dict, *, band_hz=SEAT_BAND_HZ, min_coherence: float = MIN_COHERENCE) -> SeatFit:
+    """Fit ``f_n`` and ``zeta`` to a measured transmissibility (:func:`h1_estimate`).
+
+    The residuals are the log-magnitude and the phase differences at the frequencies where the coherence
+    is at least ``min_coherence`` inside ``band_hz``, each divided by the estimate's random error
+    (:func:`_relative_error`); the covariance is the Gauss-Newton one, scaled by the reduced chi-square
+    where that exceeds 1 (errors the coherence does not see: the seat's nonlinearity, a second input).
+
+    Raises
+    ------
+    ValueError
+        Fewer than four usable frequencies (no seat-pad signal that follows the seat base).
+    """
+    import scipy.optimize
+
+    f, H, coh = estimate["f_hz"], estimate["H"], estimate["coherence"]
+    use = (f >= band_hz[0]) & (f <= band_hz[1]) & (coh >= min_coherence) & np.isfinite(H) & (np.abs(H) > 0)
+    if use.sum() < 4:
+        raise ValueError(
+            f"seat_pad: only {int(use.sum())} frequencies in {band_hz[0]}-{band_hz[1]} Hz with a coherence of "
+            f"at least {min_coherence} with the seat base: the seat's transmissibility cannot be fitted.")
+    f, H = f[use], H[use]
+    sig = _relative_error(coh[use], estimate["segments"])
+    logm, ph = np.log(np.abs(H)), np.angle(H)
+    # start: the magnitude's peak (f_n near it) and its height (|H|max ~ 1 / (2 zeta) for a light seat)
+    i = int(np.argmax(np.abs(H)))
+    z0 = float(np.clip(0.5 / max(np.abs(H[i]), 1.01), 0.05, 0.9))
+    x0 = np.array([f[i], z0])
+
+    def resid(x):
+        Hm = transmissibility(SeatModel(float(x[0]), float(x[1])), f)
+        dph = np.angle(Hm / H)
+        return np.concatenate([(np.log(np.abs(Hm)) - logm) / sig, dph / sig])
+
+    sol = scipy.optimize.least_squares(resid, x0, bounds=([0.05, 0.0], [50.0, 5.0]), x_scale=[1.0, 0.1],
+                                       xtol=1e-12, ftol=1e-12)
+    dof = max(sol.fun.size - 2, 1)
+    chi2 = float(sol.fun @ sol.fun / dof)
+    J = sol.jac
+    cov = np.linalg.pinv(J.T @ J) * max(chi2, 1.0)
+    std = np.sqrt(np.diag(cov))
+    rho = float(cov[0, 1] / (std[0] * std[1])) if std.all() else 0.0
+    return SeatFit(model=SeatModel(float(sol.x[0]), float(sol.x[1])), std=(float(std[0]), float(std[1])),
+                   correlation=rho, chi2_reduced=chi2, points=int(f.size), band_hz=(float(f[0]), float(f[-1])))

@@ -1,0 +1,691 @@
+"""The truck as measured: the half-car's mounts and the driver's seat calibrated on test-track rides.
+
+A ride of the truck folder (:mod:`forkride.truck.folder`) is the truck, on a supplier's tires, driven
+over the ranking's track with a seat-base and (optionally) a seat-pad accelerometer. Per ride:
+
+1. **Speed and alignment.** The ride model (the ranking's: push-only tires riding their identified laws,
+   the configured truck) is run at speeds about the nominal one; the envelope of its seat-base
+   acceleration (3-20 Hz) is correlated with the measured envelope at every lag. The speed and lag of
+   the best correlation (refined between grid points) place the model's run in the record: the bar
+   hits of the front and the rear wheel, ``wheelbase / v`` apart and a pitch apart, set both.
+2. **Window and band.** The model's evaluation window (from the first bar to the run-out) in the
+   record; a record that does not cover it is left out. Both the measured and the model accelerations
+   pass through the same zero-phase band-pass of :data:`BAND_HZ` before any a_w is compared: what the
+   model does not hold (the engine's firing tone and its harmonics above, sensor noise, the AC
+   coupling's drift below) is not compared.
+3. **The seat** (:mod:`forkride.ride.seat`): the H1 transmissibility from seat base to seat pad of all
+   rides with a pad channel, pooled, and a suspension seat (natural frequency, damping ratio) fitted to
+   it with its uncertainty. The model's seat pad is that seat driven by the model's seat base.
+4. **The mounts.** The four mount values (front and rear stiffness and damping, log scale) minimise the
+   log band-energy differences (1/6-octave bands, :data:`FIT_BAND_HZ`) between the model's and the
+   measured seat-base acceleration over every ride's window. Band energies do not depend on the phase
+   of a wheel's chaotic bouncing, only on its statistics. Start: the best of a grid of stiffnesses. A
+   parameter whose uncertainty exceeds its value, that is correlated beyond :data:`MAX_CORRELATION`
+   with another, or that runs to its bound is not identified: it is kept at its configured value and
+   the others fitted again.
+5. **Validation.** Each ride is predicted by the truck and the seat fitted without it (leave one ride
+   out). A ride whose seat-base a_w the fitted model misses by more than :data:`OUTLIER_FACTOR` times the
+   others' median error (and by more than :data:`MAX_RIDE_ERROR_REL`) disagrees with the others: flagged
+   and left out. A calibration whose rides the model still misses by more than
+   :data:`MAX_RIDE_ERROR_REL`, or whose predictions miss by more than :data:`MAX_PREDICTION_ERROR_REL`,
+   is refused with its reason, and the configured truck is used.
+
+The parameters' covariance is the larger (by trace, log scale) of the Gauss-Newton one, scaled by the
+residual variance, and the leave-one-out jackknife's: the rides' disagreement is part of it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from fractions import Fraction
+
+import numpy as np
+
+from forkride.ride import halfcar, seat as seat_mod, track
+
+#: The band the ride model represents, Hz: a_w of model and record are compared after this band-pass.
+BAND_HZ = (0.7, 20.0)
+#: The band of the mount fit's band energies, Hz (the body's modes and their bar-passing lines).
+FIT_BAND_HZ = (2.0, 20.0)
+BANDS_PER_OCTAVE = 6
+#: Speeds tried about the nominal (relative span and step); refined between the grid's points.
+SPEED_SPAN_REL = 0.08
+SPEED_STEP_REL = 0.01
+#: Refusal and outlier limits.
+MAX_RIDE_ERROR_REL = 0.10
+MAX_PREDICTION_ERROR_REL = 0.20
+OUTLIER_FACTOR = 3.0
+MAX_CORRELATION = 0.95
+#: log-scale standard uncertainty above which a parameter is not identified: a log-normal whose standard
+#: deviation exceeds its mean (sqrt(exp(s^2) - 1) > 1)
+MAX_LOG_STD = math.sqrt(math.log(2.0))
+#: Bounds of the mount values (log fit), SI.
+K_BOUNDS = (2.0e5, 1.0e9)
+C_BOUNDS = (1.0e2, 1.0e6)
+
+MOUNT_NAMES = ("mount_k_front_n_per_m", "mount_k_rear_n_per_m", "mount_c_front_n_s_per_m",
+               "mount_c_rear_n_s_per_m")
+MOUNT_FIELDS = ("k_bf", "k_br", "c_bf", "c_br")
+CONFIG_FIELDS = ("k_front_n_per_m", "k_rear_n_per_m", "c_front_n_s_per_m", "c_rear_n_s_per_m")
+SEAT_NAMES = ("seat_natural_frequency_hz", "seat_damping_ratio")
+UNITS = {"mount_k_front_n_per_m": "N/m", "mount_k_rear_n_per_m": "N/m", "mount_c_front_n_s_per_m": "N s/m",
+         "mount_c_rear_n_s_per_m": "N s/m", "seat_natural_frequency_hz": "Hz", "seat_damping_ratio": "1"}
+
+
+# ---------------------------------------------------------------------------------------------------------
+# signals
+
+
+def resample(x, fs_in: float, fs_out: float) -> np.ndarray:
+    """``x`` at ``fs_out`` (scipy.signal.resample_poly, its anti-aliasing filter)."""
+    import scipy.signal
+
+    if abs(fs_in - fs_out) < 1e-9 * fs_out:
+        return np.asarray(x, dtype=float)
+    q = Fraction(fs_out / fs_in).limit_denominator(1000)
+    return scipy.signal.resample_poly(np.asarray(x, dtype=float), q.numerator, q.denominator, axis=-1)
+
+
+def bandpass(x, fs: float, band=BAND_HZ) -> np.ndarray:
+    """Zero-phase 4th-order Butterworth band-pass along the last axis."""
+    import scipy.signal
+
+    sos = scipy.signal.butter(4, band, "bandpass", fs=fs, output="sos")
+    return scipy.signal.sosfiltfilt(sos, np.asarray(x, dtype=float), axis=-1)
+
+
+def envelope(x, fs: float) -> np.ndarray:
+    """Envelope of the bar hits: |analytic signal| of the 3-20 Hz band, smoothed below 4 Hz."""
+    import scipy.signal
+
+    e = np.abs(scipy.signal.hilbert(bandpass(x, fs, (3.0, 20.0)), axis=-1))
+    sos = scipy.signal.butter(2, 4.0, fs=fs, output="sos")
+    return scipy.signal.sosfiltfilt(sos, e, axis=-1)
+
+
+def band_edges_hz(band=FIT_BAND_HZ, per_octave: int = BANDS_PER_OCTAVE) -> np.ndarray:
+    n = int(round(per_octave * math.log2(band[1] / band[0])))
+    return band[0] * 2.0 ** (np.arange(n + 1) / per_octave)
+
+
+def band_energies(x, fs: float, window, edges) -> np.ndarray:
+    """Energy of ``x`` (B, nt) over each record's window in the bands between ``edges``, (m/s^2)^2 s."""
+    x = np.atleast_2d(x)
+    out = np.empty((x.shape[0], len(edges) - 1))
+    for b, (lo, hi) in enumerate(np.asarray(window).reshape(-1, 2).tolist()):
+        seg = x[b, lo:hi] - x[b, lo:hi].mean()
+        nfft = 1 << int(math.ceil(math.log2(max(seg.size, 2) * 4)))
+        spec = np.abs(np.fft.rfft(seg, nfft)) ** 2 / fs
+        f = np.fft.rfftfreq(nfft, 1.0 / fs)
+        idx = np.searchsorted(f, edges)
+        csum = np.concatenate([[0.0], np.cumsum(spec)])
+        out[b] = (csum[idx[1:]] - csum[idx[:-1]]) * (f[1] - f[0])
+    return out
+
+
+def weighted_aw(x, fs: float, window) -> np.ndarray:
+    """ISO 2631-1 a_w (Wk) of band-passed records over their windows."""
+    from forkride.evaluate.batch import apply_weighting_batch, windowed_metrics
+
+    return windowed_metrics(apply_weighting_batch(bandpass(x, fs), fs, "Wk"), fs, window)["a_w_m_s2"]
+
+
+# ---------------------------------------------------------------------------------------------------------
+# the ride model
+
+
+@dataclass(frozen=True)
+class RideModel:
+    """What the ride model needs besides the truck's parameters: the tires as the load cases take them,
+    the track, the rate and the wheels' radii."""
+
+    vehicle: object          # forkride.study.Vehicle
+    front: dict              # the tires' fit records' "tire"
+    rear: dict
+    spec: track.TrackSpec
+    fs: float
+    radii: tuple
+    seat_behind_front_axle_m: float
+
+    def params(self, case: str, mounts: dict | None = None) -> tuple:
+        """The half-car of a load case (its seat point the seat base's) and its tire laws (or None)."""
+        from forkride.compare.robust import _params
+
+        p, laws = _params(self.vehicle, case, self.front, self.rear, {}, None)
+        p = replace(p, seat_behind_front_axle_m=self.seat_behind_front_axle_m)
+        if mounts:
+            p = replace(p, **mounts)
+        return p, laws
+
+    def run(self, cases, speeds, mounts_list, nt: int):
+        """Seat-base accelerations (B, nt) and windows (B, 2) of runs (case, speed, mounts) from rest."""
+        from forkride.ride import track_ride
+
+        ps, laws = [], []
+        for case, m in zip(cases, mounts_list):
+            p, lw = self.params(case, m)
+            ps.append(p)
+            laws.append(lw)
+        law_arg = None if all(lw is None for lw in laws) else [
+            lw if lw is not None else _linear_laws(p) for lw, p in zip(laws, ps)]
+        res = track_ride.simulate_runs_laws(ps, self.spec, np.asarray(speeds, dtype=float), self.fs, self.radii,
+                                            laws=law_arg, nt=nt)
+        return res.seat_acc.copy(), res.window.copy(), res.lift_off.copy()
+
+
+def _linear_laws(p):
+    from forkride.tirelaw import linear
+
+    return (linear(p.k_wf, p.c_wf), linear(p.k_wr, p.c_wr))
+
+
+# ---------------------------------------------------------------------------------------------------------
+# rides
+
+
+@dataclass
+class Ride:
+    """One measured ride placed against the model."""
+
+    file: str
+    load_case: str
+    speed_nominal: float
+    base: np.ndarray               # measured, at the model's rate
+    pad: np.ndarray | None
+    fs: float
+    speed: float = float("nan")    # estimated
+    lag: int = 0                   # record sample of the model's sample 0
+    correlation: float = float("nan")
+    nt: int = 0                    # model samples
+    window: tuple = (0, 0)         # the model's evaluation window, model samples
+    problem: str = ""
+
+    def aligned(self, x) -> np.ndarray:
+        """The record ``x`` on the model's time axis (zeros where the record does not reach)."""
+        out = np.zeros(self.nt)
+        lo, hi = max(0, -self.lag), min(self.nt, x.size - self.lag)
+        if hi > lo:
+            out[lo:hi] = x[lo + self.lag:hi + self.lag]
+        return out
+
+
+def prepare_ride(measured, fs_model: float) -> Ride:
+    """A :class:`forkride.truck.folder.MeasuredRide` at the model's rate."""
+    base = resample(measured.seat_base, measured.fs_hz, fs_model)
+    pad = None if measured.seat_pad is None else resample(measured.seat_pad, measured.fs_hz, fs_model)
+    return Ride(file=measured.file, load_case=measured.load_case, speed_nominal=float(measured.speed_m_per_s),
+                base=base, pad=pad, fs=fs_model)
+
+
+def run_samples(model: RideModel, speed: float) -> int:
+    return int(math.ceil(track.duration_s(model.spec, speed, model.vehicle.wheelbase_m, model.radii) * model.fs)) + 1
+
+
+def locate(rides: list, model: RideModel, mounts: dict | None = None) -> None:
+    """Estimate every ride's speed and lag (in place): the model's envelope at a grid of speeds about the
+    nominal one correlated with the record's at every lag; the best speed refined by a parabola through
+    its neighbours' correlations, its lag found again at that speed."""
+    import scipy.signal
+
+    grid = np.arange(-SPEED_SPAN_REL, SPEED_SPAN_REL + 1e-12, SPEED_STEP_REL)
+    cases, speeds, owner = [], [], []
+    for i, r in enumerate(rides):
+        for g in grid:
+            cases.append(r.load_case)
+            speeds.append(r.speed_nominal * (1 + g))
+            owner.append(i)
+    nt = max(run_samples(model, v) for v in speeds)
+    acc, win, _ = model.run(cases, speeds, [mounts] * len(cases), nt)
+    env = envelope(acc, model.fs)
+    scores = {}
+    for n, i in enumerate(owner):
+        meas = envelope(rides[i].base, model.fs)
+        mod = env[n, :win[n, 1]] - env[n, :win[n, 1]].mean()
+        m = meas - meas.mean()
+        c = scipy.signal.correlate(m, mod, mode="full", method="fft")
+        lags = np.arange(-mod.size + 1, m.size)
+        # normalised: the record's energy over the model's span at each lag
+        e2 = np.concatenate([[0.0], np.cumsum(m * m)])
+        lo = np.clip(lags, 0, m.size)
+        hi = np.clip(lags + mod.size, 0, m.size)
+        norm = np.sqrt(np.maximum(e2[hi] - e2[lo], 1e-30) * float(mod @ mod))
+        rho = c / norm
+        j = int(np.argmax(rho))
+        scores.setdefault(i, []).append((float(rho[j]), int(lags[j])))
+    for i, r in enumerate(rides):
+        rho = np.array([s[0] for s in scores[i]])
+        j = int(np.argmax(rho))
+        g = grid[j]
+        if 0 < j < grid.size - 1:
+            y0, y1, y2 = rho[j - 1], rho[j], rho[j + 1]
+            den = y0 - 2 * y1 + y2
+            if den < 0:
+                g = grid[j] + 0.5 * (y0 - y2) / den * SPEED_STEP_REL
+        r.speed = float(r.speed_nominal * (1 + g))
+        r.correlation = float(rho[j])
+    # the lag again at the refined speed
+    nt = max(run_samples(model, r.speed) for r in rides)
+    acc, win, _ = model.run([r.load_case for r in rides], [r.speed for r in rides], [mounts] * len(rides), nt)
+    env = envelope(acc, model.fs)
+    for n, r in enumerate(rides):
+        meas = envelope(r.base, model.fs)
+        mod = env[n, :win[n, 1]] - env[n, :win[n, 1]].mean()
+        c = scipy.signal.correlate(meas - meas.mean(), mod, mode="full", method="fft")
+        r.lag = int(np.argmax(c)) - mod.size + 1
+        r.nt = run_samples(model, r.speed)
+        r.window = (int(win[n, 0]), int(min(win[n, 1], r.nt)))
+        if r.lag + r.window[0] < 0:
+            r.problem = (f"{r.file}: seat_base: the record starts {(-(r.lag + r.window[0])) / model.fs:.2f} s after "
+                         f"the front wheel met the first bar: it does not cover the bars")
+        elif r.lag + r.window[1] > r.base.size:
+            r.problem = (f"{r.file}: seat_base: the record ends {(r.lag + r.window[1] - r.base.size) / model.fs:.2f} s "
+                         f"before the truck settled after the last bar: it does not cover the run-out")
+
+
+# ---------------------------------------------------------------------------------------------------------
+# the fit
+
+
+def _mounts_from(x, free, fixed) -> dict:
+    vals = dict(fixed)
+    for name, v in zip(free, np.exp(x)):
+        vals[name] = float(v)
+    return vals
+
+
+class _Objective:
+    """Log band-energy residuals of the rides for the free mount values (log scale)."""
+
+    def __init__(self, rides, model, free, fixed):
+        self.rides, self.model, self.free, self.fixed = rides, model, free, fixed
+        self.edges = band_edges_hz()
+        self.nt = max(r.nt for r in rides)
+        win = np.array([r.window for r in rides])
+        meas = np.stack([np.pad(r.aligned(r.base), (0, self.nt - r.nt)) for r in rides])
+        self.window = win
+        self.meas_e = np.log(band_energies(meas, model.fs, win, self.edges))
+        self.evaluations = 0
+
+    def model_base(self, mounts):
+        acc, _, lift = self.model.run([r.load_case for r in self.rides], [r.speed for r in self.rides],
+                                      [mounts] * len(self.rides), self.nt)
+        self.evaluations += 1
+        return acc, lift
+
+    def __call__(self, x):
+        acc, _ = self.model_base(_mounts_from(x, self.free, self.fixed))
+        e = np.log(np.maximum(band_energies(acc, self.model.fs, self.window, self.edges), 1e-300))
+        return (e - self.meas_e).ravel()
+
+
+def _bounds(free):
+    lo = [math.log(K_BOUNDS[0] if n.startswith("k") else C_BOUNDS[0]) for n in free]
+    hi = [math.log(K_BOUNDS[1] if n.startswith("k") else C_BOUNDS[1]) for n in free]
+    return np.array(lo), np.array(hi)
+
+
+def fit_mounts(rides, model: RideModel, configured: dict, *, start: dict | None = None) -> dict:
+    """The mount values that match the rides' seat-base band energies (module docstring, step 4).
+
+    Returns ``{"values", "free", "log_cov" (free x free), "rss", "residuals", "evaluations",
+    "not_identified": {name: reason}}``.
+    """
+    import scipy.optimize
+
+    free = list(MOUNT_FIELDS)
+    not_identified = {}
+    evaluations = 0
+    x_start = dict(start or {})
+    while True:
+        fixed = {n: configured[n] for n in MOUNT_FIELDS if n not in free}
+        obj = _Objective(rides, model, free, fixed)
+        if not free:
+            r = obj(np.array([]))
+            evaluations += obj.evaluations
+            return {"values": dict(fixed), "free": [], "log_cov": np.zeros((0, 0)), "rss": float(r @ r),
+                    "residuals": r, "evaluations": evaluations, "not_identified": not_identified}
+        lo, hi = _bounds(free)
+        if x_start:
+            x0 = np.array([math.log(x_start.get(n, configured[n])) for n in free])
+        else:
+            x0 = _grid_start(obj, free, configured)
+        x0 = np.clip(x0, lo + 1e-6, hi - 1e-6)
+        sol = scipy.optimize.least_squares(obj, x0, bounds=(lo, hi), diff_step=0.03, x_scale=1.0,
+                                           xtol=1e-4, ftol=1e-6, max_nfev=60)
+        evaluations += obj.evaluations
+        dof = max(sol.fun.size - len(free), 1)
+        s2 = float(sol.fun @ sol.fun) / dof
+        cov = np.linalg.pinv(sol.jac.T @ sol.jac) * s2
+        std = np.sqrt(np.maximum(np.diag(cov), 0.0))
+        drop = _unidentified(free, sol.x, std, cov, lo, hi)
+        if not drop:
+            vals = _mounts_from(sol.x, free, fixed)
+            return {"values": vals, "free": free, "log_cov": cov, "rss": float(sol.fun @ sol.fun),
+                    "residuals": sol.fun, "evaluations": evaluations, "not_identified": not_identified}
+        name, reason = drop
+        not_identified[name] = reason
+        import logging; logging.getLogger("forkride").warning("%s %s %s", name, reason, np.exp(sol.x))
+        free.remove(name)
+        x_start = {n: float(v) for n, v in zip(free + [name], np.exp(sol.x))}
+
+
+def _grid_start(obj, free, configured):
+    """The best of a coarse grid of mount stiffnesses (the damping at its configured value)."""
+    grid = [1.0e6, 3.0e6, 1.0e7, 3.0e7, 1.0e8]
+    kf = [g for g in grid] if "k_bf" in free else [configured["k_bf"]]
+    kr = [g for g in grid] if "k_br" in free else [configured["k_br"]]
+    best, x_best = math.inf, None
+    for a in kf:
+        for b in kr:
+            vals = {"k_bf": a, "k_br": b, "c_bf": configured["c_bf"], "c_br": configured["c_br"]}
+            x = np.array([math.log(vals[n]) for n in free])
+            r = obj(x)
+            cost = float(r @ r)
+            if cost < best:
+                best, x_best = cost, x
+    return x_best
+
+
+def _unidentified(free, x, std, cov, lo, hi):
+    """The first free parameter the rides do not identify, with its reason (or None)."""
+    for i, n in enumerate(free):
+        if x[i] <= lo[i] + 1e-3 or x[i] >= hi[i] - 1e-3:
+            return n, f"runs to its bound ({math.exp(x[i]):.3g}): the rides do not bound it"
+    worst = int(np.argmax(std))
+    if std[worst] > MAX_LOG_STD:
+        rel = math.sqrt(math.expm1(min(float(std[worst]), 5.0) ** 2))
+        return free[worst], (f"uncertainty {'over 1e5' if std[worst] >= 5.0 else f'{100 * rel:.0f}'} % of its value: "
+                             f"the rides do not identify it")
+    if len(free) > 1:
+        corr = cov / np.outer(std, std)
+        np.fill_diagonal(corr, 0.0)
+        i, j = np.unravel_index(int(np.argmax(np.abs(corr))), corr.shape)
+        if abs(corr[i, j]) > MAX_CORRELATION:
+            k = i if std[i] >= std[j] else j
+            other = free[j if k == i else i]
+            return free[k], (f"correlation {corr[i, j]:+.3f} with {dict(zip(MOUNT_FIELDS, MOUNT_NAMES))[other]}: "
+                             f"the rides identify only their combination")
+    return None
+
+
+# ---------------------------------------------------------------------------------------------------------
+# metrics of the rides under a truck and a seat
+
+
+def ride_metrics(rides, model: RideModel, mounts: dict, seat: seat_mod.SeatModel | None) -> list[dict]:
+    """Measured and model a_w (seat base, seat pad) of each ride over its window, after :data:`BAND_HZ`."""
+    nt = max(r.nt for r in rides)
+    acc, _, lift = model.run([r.load_case for r in rides], [r.speed for r in rides], [mounts] * len(rides), nt)
+    out = []
+    for n, r in enumerate(rides):
+        win = np.array([r.window])
+        mb = acc[n, :r.nt][None]
+        row = {"measured_seat_base_aw_m_s2": float(weighted_aw(r.aligned(r.base)[None], model.fs, win)[0]),
+               "model_seat_base_aw_m_s2": float(weighted_aw(mb, model.fs, win)[0]),
+               "measured_seat_pad_aw_m_s2": None, "model_seat_pad_aw_m_s2": None,
+               "lift_off_fraction": float(lift[n])}
+        if seat is not None:
+            row["model_seat_pad_aw_m_s2"] = float(weighted_aw(seat_mod.pad_acceleration(seat, mb, model.fs),
+                                                              model.fs, win)[0])
+        if r.pad is not None:
+            row["measured_seat_pad_aw_m_s2"] = float(weighted_aw(r.aligned(r.pad)[None], model.fs, win)[0])
+        out.append(row)
+    return out
+
+
+def fit_seat_on(rides):
+    """The seat fitted to the pooled transmissibility of the rides with a pad channel (or None)."""
+    with_pad = [r for r in rides if r.pad is not None]
+    if not with_pad:
+        return None, None
+    est = seat_mod.h1_estimate([r.base for r in with_pad], [r.pad for r in with_pad], with_pad[0].fs)
+    return seat_mod.fit_seat(est), est
+
+
+def _rel(a, b):
+    return abs(a / b - 1.0) if (a is not None and b) else None
+
+
+# ---------------------------------------------------------------------------------------------------------
+# the calibration
+
+
+def configured_mounts(vehicle) -> dict:
+    m = vehicle.mount
+    return {f: float(getattr(m, c)) for f, c in zip(MOUNT_FIELDS, CONFIG_FIELDS)}
+
+
+def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") -> dict:
+    """Calibrate the truck and its seat on the rides of a truck folder.
+
+    Parameters
+    ----------
+    folder : forkride.truck.folder.TruckFolder
+    fits : dict
+        ``{"front": fit record, "rear": fit record}`` of the supplier whose tires were on the truck.
+    vehicle, ranking : forkride.study.Vehicle, Ranking (or their config.yaml mappings)
+    tires_problem : str
+        Why the tires cannot be used (their supplier absent or rejected): the calibration is refused.
+
+    Returns
+    -------
+    dict
+        The calibration record (docs/outputs.md, ``results/truck/calibration.json``) and, under
+        ``"series"``, the rides' time series and the seat's transmissibility for the report's figures.
+    """
+    from forkride.study import Ranking, Vehicle
+
+    vehicle, ranking = Vehicle.coerce(vehicle), Ranking.coerce(ranking)
+    conf = configured_mounts(vehicle)
+    conf_seat = getattr(vehicle, "seat", None)
+    base = {"truck": folder.truck, "tires": folder.tires, "test_date": folder.test_date, "seat": folder.seat,
+            "problems": list(folder.problems), "flags": [], "rides": [], "series": {}}
+    seat_x = (folder.seat_behind_front_axle_m if folder.seat_behind_front_axle_m is not None
+              else vehicle.seat_behind_front_axle_m)
+    base["seat_behind_front_axle_m"] = float(seat_x)
+
+    def refused(reason):
+        return {**base, "status": "refused", "reason": reason,
+                "parameters": _parameters(conf, conf, None, None, {}, conf_seat), "correlation": [],
+                "evaluation_point": "seat_pad" if conf_seat is not None else "seat_base"}
+
+    if tires_problem:
+        return refused(tires_problem)
+    missing = [p for p in ("front", "rear") if not (fits.get(p) or {}).get("tire")]
+    if missing:
+        return refused(f"tires: {folder.tires}: no identified {' and '.join(missing)} tire to ride the rides on")
+    front, rear = fits["front"]["tire"], fits["rear"]["tire"]
+    spec = track.from_config(ranking.track)
+    model = RideModel(vehicle=vehicle, front=front, rear=rear, spec=spec, fs=float(ranking.fs_hz),
+                      radii=(float(front["diameter_m"]) / 2, float(rear["diameter_m"]) / 2),
+                      seat_behind_front_axle_m=float(seat_x))
+    lo_v, hi_v = min(ranking.speeds_m_per_s), max(ranking.speeds_m_per_s)
+    rides = []
+    for m in folder.rides:
+        if m.flags:
+            base["problems"].extend(m.flags)
+            continue
+        if not (lo_v <= m.speed_m_per_s <= hi_v):
+            base["problems"].append(f"{m.file}: speed_m_per_s: {m.speed_m_per_s} m/s lies outside the ranking's "
+                                    f"speeds ({lo_v}-{hi_v} m/s): the ride is not used")
+            continue
+        rides.append(prepare_ride(m, model.fs))
+    if not rides:
+        return refused("rides: no ride can be used" + (f" ({'; '.join(base['problems'])})" if base["problems"] else ""))
+    locate(rides, model, conf)
+    for r in rides:
+        if r.problem:
+            base["problems"].append(r.problem)
+    rides = [r for r in rides if not r.problem]
+    if len(rides) < 2:
+        return refused(f"rides: {len(rides)} ride(s) cover the bars; the calibration needs at least two")
+
+    fit = fit_mounts(rides, model, conf)
+    seat_fit, _ = fit_seat_on(rides)
+    seat = seat_fit.model if seat_fit is not None else conf_seat_model(conf_seat)
+    metrics = ride_metrics(rides, model, fit["values"], seat)
+    # a ride that disagrees with the others: flagged and left out, the rest fitted again
+    errs = np.array([_rel(m["model_seat_base_aw_m_s2"], m["measured_seat_base_aw_m_s2"]) for m in metrics])
+    worst = int(np.argmax(errs))
+    others = np.delete(errs, worst)
+    if (len(rides) >= 3 and errs[worst] > MAX_RIDE_ERROR_REL
+            and errs[worst] > OUTLIER_FACTOR * max(float(np.median(others)), 1e-3)):
+        r = rides[worst]
+        base["flags"].append(
+            f"{r.file}: seat_base: the ride disagrees with the others (model a_w {metrics[worst]['model_seat_base_aw_m_s2']:.3f} "
+            f"against measured {metrics[worst]['measured_seat_base_aw_m_s2']:.3f} m/s^2, {100 * errs[worst]:.0f} % off; "
+            f"the others' median {100 * float(np.median(others)):.1f} %): flagged and left out")
+        rides.pop(worst)
+        fit = fit_mounts(rides, model, conf, start=fit["values"])
+        seat_fit, _ = fit_seat_on(rides)
+        seat = seat_fit.model if seat_fit is not None else conf_seat_model(conf_seat)
+        metrics = ride_metrics(rides, model, fit["values"], seat)
+
+    # leave one ride out
+    loo, jack = [], []
+    for i, r in enumerate(rides):
+        rest = rides[:i] + rides[i + 1:]
+        f_i = fit_mounts(rest, model, conf, start=fit["values"])
+        s_i = None
+        if r.pad is not None:
+            sf_i, _ = fit_seat_on(rest)
+            s_i = sf_i.model if sf_i is not None else seat
+        m_i = ride_metrics([r], model, f_i["values"], s_i if s_i is not None else seat)[0]
+        loo.append(m_i)
+        jack.append([math.log(f_i["values"][n]) for n in fit["free"]])
+    cov = _covariance(fit, jack)
+    rows = []
+    for r, m, p in zip(rides, metrics, loo):
+        rows.append({"file": r.file, "load_case": r.load_case, "speed_m_per_s": r.speed_nominal,
+                     "speed_estimated_m_per_s": round(r.speed, 4), "lag_s": r.lag / model.fs,
+                     "alignment_correlation": r.correlation, **m,
+                     "predicted_seat_base_aw_m_s2": p["model_seat_base_aw_m_s2"],
+                     "predicted_seat_pad_aw_m_s2": p["model_seat_pad_aw_m_s2"] if r.pad is not None else None})
+        if r.pad is None:
+            rows[-1]["model_seat_pad_aw_m_s2"] = None
+    base["rides"] = rows
+    params = _parameters(fit["values"], conf, cov, fit["free"], fit["not_identified"], conf_seat, seat_fit)
+    out = {**base, "parameters": params, "correlation": _correlation(params, fit["free"], cov, seat_fit),
+           "evaluation_point": "seat_pad" if seat is not None else "seat_base",
+           "seat_fit": None if seat_fit is None else {
+               "chi2_reduced": seat_fit.chi2_reduced, "points": seat_fit.points, "band_hz": list(seat_fit.band_hz),
+               "lack_of_fit": seat_fit.lack_of_fit},
+           "fit": {"band_hz": list(FIT_BAND_HZ), "compare_band_hz": list(BAND_HZ),
+                   "bands_per_octave": BANDS_PER_OCTAVE, "rss": fit["rss"], "residuals": fit["residuals"].size,
+                   "evaluations": fit["evaluations"]},
+           "limits": {"max_ride_error_rel": MAX_RIDE_ERROR_REL, "max_prediction_error_rel": MAX_PREDICTION_ERROR_REL}}
+    if seat_fit is not None and seat_fit.lack_of_fit:
+        out["flags"].append(f"seat_pad: the transmissibility departs from a single suspension (reduced chi-square "
+                            f"{seat_fit.chi2_reduced:.1f} > {seat_mod.MAX_SEAT_CHI2}): its uncertainty is scaled")
+    reason = _refusal(rows)
+    out["status"] = "refused" if reason else "calibrated"
+    out["reason"] = reason
+    out["series"] = _series(rides, model, fit["values"], seat)
+    return out
+
+
+def conf_seat_model(conf_seat):
+    if conf_seat is None:
+        return None
+    return seat_mod.SeatModel(float(conf_seat.natural_frequency_hz), float(conf_seat.damping_ratio))
+
+
+def _covariance(fit, jack):
+    gn = fit["log_cov"]
+    if len(jack) < 3 or not fit["free"]:
+        return gn
+    J = np.asarray(jack)
+    n = J.shape[0]
+    cj = (n - 1) / n * (J - J.mean(axis=0)).T @ (J - J.mean(axis=0))
+    return cj if np.trace(cj) > np.trace(gn) else gn
+
+
+def _refusal(rows) -> str:
+    bad = []
+    for r in rows:
+        for kind in ("seat_base", "seat_pad"):
+            e = _rel(r[f"model_{kind}_aw_m_s2"], r[f"measured_{kind}_aw_m_s2"])
+            if e is not None and e > MAX_RIDE_ERROR_REL:
+                bad.append(f"{r['file']}: model {kind.replace('_', '-')} a_w {100 * e:.0f} % off the measured "
+                           f"(limit {100 * MAX_RIDE_ERROR_REL:.0f} %)")
+        e = _rel(r["predicted_seat_pad_aw_m_s2"], r["measured_seat_pad_aw_m_s2"])
+        if e is not None and e > MAX_PREDICTION_ERROR_REL:
+            bad.append(f"{r['file']}: the leave-one-out seat-pad a_w {100 * e:.0f} % off the measured "
+                       f"(limit {100 * MAX_PREDICTION_ERROR_REL:.0f} %)")
+    return "; ".join(bad)
+
+
+def _parameters(values, conf, cov, free, not_identified, conf_seat, seat_fit=None) -> dict:
+    out = {}
+    free = free or []
+    for f, name in zip(MOUNT_FIELDS, MOUNT_NAMES):
+        v = float(values[f])
+        std = None
+        if cov is not None and f in free:
+            i = free.index(f)
+            s = math.sqrt(max(cov[i, i], 0.0))
+            std = v * math.sqrt(math.expm1(min(s, 5.0) ** 2))
+        out[name] = {"value": v, "std": std, "configured": float(conf[f]), "unit": UNITS[name],
+                     "identified": f in free, "note": not_identified.get(f, "" if f in free else "configured")}
+    if seat_fit is not None:
+        for name, v, s in zip(SEAT_NAMES, (seat_fit.model.natural_frequency_hz, seat_fit.model.damping_ratio),
+                              seat_fit.std):
+            c = None if conf_seat is None else float(conf_seat.natural_frequency_hz if name.endswith("hz")
+                                                     else conf_seat.damping_ratio)
+            out[name] = {"value": float(v), "std": float(s), "configured": c, "unit": UNITS[name],
+                         "identified": True, "note": ""}
+    elif conf_seat is not None:
+        for name in SEAT_NAMES:
+            c = float(conf_seat.natural_frequency_hz if name.endswith("hz") else conf_seat.damping_ratio)
+            out[name] = {"value": c, "std": None, "configured": c, "unit": UNITS[name], "identified": False,
+                         "note": "configured (vehicle.seat): no seat-pad channel"}
+    return out
+
+
+def _correlation(params, free, cov, seat_fit) -> list:
+    names = list(params)
+    n = len(names)
+    C = np.eye(n)
+    fields = dict(zip(MOUNT_NAMES, MOUNT_FIELDS))
+    if cov is not None and len(free) > 1:
+        std = np.sqrt(np.maximum(np.diag(cov), 1e-300))
+        corr = cov / np.outer(std, std)
+        for a, na in enumerate(names):
+            for b, nb in enumerate(names):
+                fa, fb = fields.get(na), fields.get(nb)
+                if fa in free and fb in free:
+                    C[a, b] = corr[free.index(fa), free.index(fb)]
+    if seat_fit is not None and all(s in names for s in SEAT_NAMES):
+        a, b = names.index(SEAT_NAMES[0]), names.index(SEAT_NAMES[1])
+        C[a, b] = C[b, a] = seat_fit.correlation
+    return [[round(float(x), 6) for x in row] for row in C]
+
+
+def _series(rides, model, mounts, seat) -> dict:
+    """Time series (decimated to 200 Hz) of every ride over its window and the seat's transmissibility."""
+    nt = max(r.nt for r in rides)
+    acc, _, _ = model.run([r.load_case for r in rides], [r.speed for r in rides], [mounts] * len(rides), nt)
+    step = max(int(round(model.fs / 200.0)), 1)
+    out = {"rides": []}
+    for n, r in enumerate(rides):
+        lo, hi = r.window
+        lo = max(lo - int(0.5 * model.fs), 0)
+        mb = bandpass(acc[n, :r.nt], model.fs)
+        item = {"file": r.file, "load_case": r.load_case, "t0_s": lo / model.fs, "dt_s": step / model.fs,
+                "measured_seat_base": bandpass(r.aligned(r.base), model.fs)[lo:hi:step].tolist(),
+                "model_seat_base": mb[lo:hi:step].tolist()}
+        if seat is not None:
+            item["model_seat_pad"] = bandpass(seat_mod.pad_acceleration(seat, acc[n, :r.nt], model.fs),
+                                              model.fs)[lo:hi:step].tolist()
+        if r.pad is not None:
+            item["measured_seat_pad"] = bandpass(r.aligned(r.pad), model.fs)[lo:hi:step].tolist()
+        out["rides"].append(item)
+    with_pad = [r for r in rides if r.pad is not None]
+    if with_pad:
+        est = seat_mod.h1_estimate([r.base for r in with_pad], [r.pad for r in with_pad], model.fs)
+        keep = est["f_hz"] <= 20.0
+        out["transmissibility"] = {"f_hz": est["f_hz"][keep].tolist(), "magnitude": np.abs(est["H"][keep]).tolist(),
+                                   "phase_deg": np.degrees(np.angle(est["H"][keep])).tolist(),
+                                   "coherence": est["coherence"][keep].tolist()}
+    return out

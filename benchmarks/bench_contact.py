@@ -15,9 +15,9 @@ virtual machines), then into the same buffer again; the ratio uses the second.
 
 3. the nonlinear case: the same 1,000 half-cars with Hunt-Crossley tires (``n = p = 1.5``, the same tangent
    stiffness and damping at the static loads) over the same floor, integrated by
-   :func:`forkride.ride.law_ride.integrate` (the ranking's law integrator), its CPU beside the linear
+   :func:`forkride.ride.law.integrator.integrate` (the ranking's law integrator), its CPU beside the linear
    batch's, and the most and the least bouncing run against the solve_ivp reference
-   :func:`forkride.ride.law_reference.reference_run` (a bouncing one also with the bars 0.1 % higher in the
+   :func:`forkride.ride.law.reference.reference_run` (a bouncing one also with the bars 0.1 % higher in the
    reference, the yardstick of its chaos).
 
 Targets: <= 3 s on one core for 1,000 runs; >= 100 x faster than solve_ivp. ``--load-case`` and
@@ -139,7 +139,7 @@ def main():
 
 def nonlinear(mdls, r, fs, rows, cpu_linear, res_linear):
     """The batch with Hunt-Crossley tires through the law integrator (same models, floor and outputs)."""
-    from forkride.ride import law_reference, law_ride
+    from forkride.ride.law import integrator, reference
     from forkride.tirelaw import TireLaw
 
     def hc(k, c, load, n=1.5):
@@ -148,27 +148,27 @@ def nonlinear(mdls, r, fs, rows, cpu_linear, res_linear):
 
     P = [halfcar.static_tire_loads_n(m.params) for m in mdls]
     laws = [(hc(m.params.k_wf, m.params.c_wf, Pf), hc(m.params.k_wr, m.params.c_wr, Pr)) for m, (Pf, Pr) in zip(mdls, P)]
-    lawa = law_ride.law_arrays(laws)
+    lawa = integrator.law_arrays(laws)
     Pa = np.array(P)
     ds = (Pa / lawa["K"]) ** (1.0 / lawa["n"])
     kt, ct = lawa["n"] * lawa["K"] * ds ** (lawa["n"] - 1), lawa["C"] * ds ** lawa["p"]
-    lp = law_ride.linear_parts(mdls[0], rows[0], np.median(kt, axis=0), np.median(ct, axis=0))
+    lp = integrator.linear_parts(mdls[0], rows[0], np.median(kt, axis=0), np.median(ct, axis=0))
     B, nt = len(mdls), r.shape[1]
     rp = np.concatenate([r, r[:, -1:] + (r[:, -1:] - r[:, -2:-1])], axis=1)
     rd = np.diff(rp, axis=1) * fs
     rd = np.concatenate([rd, rd[:, -1:]], axis=1)
     acc = np.empty((B, 2, nt))
     t0, c0 = time.perf_counter(), time.process_time()
-    fmax, n_off = law_ride.integrate([(slice(0, B), lp)], lawa, ds, rp.T[:, None, :].copy(), rd.T[:, None, :].copy(),
-                                     np.zeros(B, dtype=np.int64), fs, law_ride.SUBSTEPS, acc,
-                                     np.array([[0, nt]] * B))
+    fmax, n_off = integrator.integrate([(slice(0, B), lp)], lawa, ds, rp.T[:, None, :].copy(),
+                                       rd.T[:, None, :].copy(), np.zeros(B, dtype=np.int64), fs, integrator.SUBSTEPS,
+                                       acc, np.array([[0, nt]] * B))
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     print(f"nonlinear case (Hunt-Crossley n = p = 1.5, same tangents): law integrator wall {wall:.2f} s, CPU {cpu:.2f} s "
           f"({cpu / cpu_linear:.2f} x the linear batch's CPU), {int(np.sum(n_off > 0))} runs with a contact off")
     # the most bouncing run, and the one whose wheels stay on the floor longest (fewest off samples)
     for label, i in (("most lift-off", int(np.argmax(n_off))), ("least lift-off", int(np.argmin(n_off)))):
         t1 = time.process_time()
-        ref = law_reference.reference_run(mdls[i].params, laws[i], r, fs)
+        ref = reference.reference_run(mdls[i].params, laws[i], r, fs)
         aw = iso2631.evaluate(acc[i, 0], fs)["a_w_m_s2"]
         aw_ref = iso2631.evaluate(ref["acc"][0], fs)["a_w_m_s2"]
         print(f"  solve_ivp (DOP853, rtol 1e-10, events) run {i} ({label}, {int(n_off[i])} samples off): CPU "
@@ -176,7 +176,7 @@ def nonlinear(mdls, r, fs, rows, cpu_linear, res_linear):
               f"{abs(aw - aw_ref) / aw_ref:.2e}")
         if n_off[i] > 0:
             # the yardstick of a bouncing run: the reference itself with the floor 0.1 % higher
-            ref2 = law_reference.reference_run(mdls[i].params, laws[i], r * 1.001, fs)
+            ref2 = reference.reference_run(mdls[i].params, laws[i], r * 1.001, fs)
             aw2 = iso2631.evaluate(ref2["acc"][0], fs)["a_w_m_s2"]
             print(f"    solve_ivp with the bars 0.1 % higher: seat a_w moves by {abs(aw2 - aw_ref) / aw_ref:.2e} "
                   "(a bouncing run is chaotic: the ranking takes statistics over speeds and draws)")

@@ -1,7 +1,7 @@
 """The ranking of progressive tires against a truth simulated with the true laws, end to end.
 
 Run: ``python benchmarks/law_truth.py [--draws 100] [--noise 1.0]``. For the five suppliers of
-``bench_law_ride.py`` (drop secants about the paper's Table 1 tires, laws n 1.0-1.6 with viscous, power
+``bench_law.py`` (drop secants about the paper's Table 1 tires, laws n 1.0-1.6 with viscous, power
 or Hunt-Crossley damping) it
 
 1. synthesises two drops per tire from the true law (solve_ivp with events,
@@ -44,9 +44,9 @@ from forkride.study import Ranking  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 CFG = yaml.safe_load((ROOT / "config.yaml").read_text(encoding="utf-8"))
 SCHEMA = ROOT / "workflow" / "schemas" / "supplier.schema.yaml"
-_spec = importlib.util.spec_from_file_location("bench_law_ride", Path(__file__).with_name("bench_law_ride.py"))
-bench_law_ride = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(bench_law_ride)
+_spec = importlib.util.spec_from_file_location("bench_law", Path(__file__).with_name("bench_law.py"))
+bench_law = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(bench_law)
 
 
 def write_supplier(folder: Path, name: str, laws: dict, noise: float, seed: int) -> None:
@@ -98,11 +98,11 @@ def main():
         cwd = os.getcwd()
         os.chdir(tmp)
         try:
-            for i, (name, n, p, kf, cf) in enumerate(bench_law_ride.SUPPLIERS):
+            for i, (name, n, p, kf, cf) in enumerate(bench_law.SUPPLIERS):
                 laws = {}
                 for pos in ("front", "rear"):
                     t = CFG["reference_tires"][pos]
-                    laws[pos], _ = bench_law_ride.drop_secant_law(t["k_n_per_m"] * kf, t["c_n_s_per_m"] * cf,
+                    laws[pos], _ = bench_law.drop_secant_law(t["k_n_per_m"] * kf, t["c_n_s_per_m"] * cf,
                                                                   t["mass_kg"], n, p)
                 write_supplier(Path("raw_data") / name, name, laws, args.noise, 1000 + i)
                 t0 = time.process_time()

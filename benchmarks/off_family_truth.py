@@ -10,7 +10,7 @@ n 1.3, p 0.5). For each it
    24-bit; as ``benchmarks/law_truth.py``) and runs the pipeline's stages on them: the manifest, the fit
    (law, lack of fit, operating points) and the ranking's Monte Carlo with ``--draws`` draws;
 2. rides the true laws over the nominal test track at every speed and load case with the ``solve_ivp``
-   reference (:func:`forkride.ride.law_reference.reference_run`, which takes any force law), ISO 2631-1
+   reference (:func:`forkride.ride.law.reference.reference_run`, which takes any force law), ISO 2631-1
    Wk at the seat over each run's window: the true score is the median seat a_w;
 3. for the control, also rides its true law with the ranking's own integrator: the truth harness must
    agree with it, or its verdict on the others means nothing;
@@ -39,7 +39,8 @@ from forkride.compare import robust  # noqa: E402
 from forkride.evaluate.batch import apply_weighting_batch, windowed_metrics  # noqa: E402
 from forkride.pipeline import stages  # noqa: E402
 from forkride.pipeline.manifest import manifest_record  # noqa: E402
-from forkride.ride import halfcar, law_reference, track  # noqa: E402
+from forkride.ride import halfcar, track  # noqa: E402
+from forkride.ride.law import reference  # noqa: E402
 from forkride.study import Ranking, Vehicle  # noqa: E402
 from forkride.tirelaw import TireLaw, cubic_stiffening, hertz_then_linear  # noqa: E402
 
@@ -56,7 +57,7 @@ def _module(name):
 
 
 law_truth = _module("law_truth")
-bench_law_ride = _module("bench_law_ride")
+bench_law = _module("bench_law")
 
 
 def laws_of(name: str) -> dict:
@@ -68,7 +69,7 @@ def laws_of(name: str) -> dict:
         elif name == "hertzlin":
             out[pos] = hertz_then_linear(t["k_n_per_m"], t["c_n_s_per_m"])
         else:
-            out[pos], _ = bench_law_ride.drop_secant_law(t["k_n_per_m"], t["c_n_s_per_m"], t["mass_kg"], 1.3, 0.5)
+            out[pos], _ = bench_law.drop_secant_law(t["k_n_per_m"], t["c_n_s_per_m"], t["mass_kg"], 1.3, 0.5)
     return out
 
 
@@ -83,7 +84,7 @@ def true_score(laws: dict, ranking: Ranking, vehicle: Vehicle, speeds) -> tuple[
         params = halfcar.params_from_config(vehicle, case, tires["front"], tires["rear"])
         runs = track.build_runs(spec, speeds, fs, vehicle.wheelbase_m, radii)
         for b in range(len(speeds)):
-            ref = law_reference.reference_run(params, (laws["front"], laws["rear"]), runs.r[runs.road[b]], fs)
+            ref = reference.reference_run(params, (laws["front"], laws["rear"]), runs.r[runs.road[b]], fs)
             m = windowed_metrics(apply_weighting_batch(ref["acc"][:1], fs, "Wk"), fs, runs.window[b:b + 1])
             aws.append(float(m["a_w_m_s2"][0]))
     return float(np.median(aws)), aws

@@ -330,7 +330,7 @@ def test_runs_proven_in_contact_match_the_checked_path(monkeypatch):
     """All-on runs on a flat floor that the modal bound keeps in contact skip the check and get their outputs
     in closed form: the same trajectory, switches and contact states as the checked path, the same outputs
     to rounding, with and without histories."""
-    from forkride.ride import contact_free, contact_rounds
+    from forkride.ride.contact import free, rounds
 
     fs, speed = 2000.0, 0.9
     models = [truck("loaded", k_scale=s, c_scale=cs) for s, cs in ((1.5, 0.6), (1.0, 1.0), (0.8, 1.3), (0.6, 1.5))]
@@ -341,13 +341,13 @@ def test_runs_proven_in_contact_match_the_checked_path(monkeypatch):
     rows = seat_rows(p)[None]
     window = np.array([[0, t.size], [1000, 5000], [0, 2000], [500, 5500]])
     calls = []
-    free_group = contact_rounds.free_group
-    monkeypatch.setattr(contact_rounds, "free_group", lambda a, idx, *args: calls.append(idx.size) or
+    free_group = rounds.free_group
+    monkeypatch.setattr(rounds, "free_group", lambda a, idx, *args: calls.append(idx.size) or
                         free_group(a, idx, *args))
     fast = contact.simulate(cm, r[None], fs, outputs=rows, window=window, keep_states=True)
     short = contact.simulate(cm, r[None], fs, outputs=rows, window=window, histories=False)
     assert sum(calls) > 2 * len(models) * t.size / 100 / 3  # most of the flat chunks of every run
-    monkeypatch.setattr(contact_free, "MARGIN", np.inf)  # no run is proven: every one is checked
+    monkeypatch.setattr(free, "MARGIN", np.inf)  # no run is proven: every one is checked
     calls.clear()
     checked = contact.simulate(cm, r[None], fs, outputs=rows, window=window, keep_states=True)
     assert not calls and checked.n_switches.max() > 0
@@ -367,7 +367,7 @@ def test_runs_proven_in_contact_match_the_checked_path(monkeypatch):
 @pytest.mark.parametrize("reps", [1, 20])  # one slice per run, or the masked write of many runs
 def test_write_segment_broadcasts_values_constant_over_the_samples(reps):
     """Runs starting at different samples, values given per sample, per run, or one for all the runs."""
-    from forkride.ride.contact_chunk import write_segment
+    from forkride.ride.contact.chunk import write_segment
     m, Lc, j0 = 2, 10, 2
     rel = np.tile([0, 3, 5], reps)
     S = rel.size
@@ -390,7 +390,7 @@ def test_flat_floor_closed_form_equals_stepping(monkeypatch):
     """Runs off the floor (or with one tire off) on a flat stretch are propagated in closed form from the
     powers of their one-step transitions: the same switches and, to rounding, the same outputs as stepping
     the transition sample by sample."""
-    from forkride.ride import contact_chunk, contact_rounds
+    from forkride.ride.contact import chunk, rounds
 
     fs, speed = 2000.0, 0.9
     models = [truck("loaded", k_scale=s, c_scale=cs) for s, cs in ((1.5, 0.6), (1.0, 1.0), (0.6, 1.5))]
@@ -400,8 +400,8 @@ def test_flat_floor_closed_form_equals_stepping(monkeypatch):
     cm = contact.from_halfcar(models)
     rows = seat_rows(p)[None]
     calls = []
-    flat = contact_rounds.propagate_flat
-    monkeypatch.setattr(contact_rounds, "propagate_flat", lambda fp, idx, *args: calls.append(idx.size) or
+    flat = rounds.propagate_flat
+    monkeypatch.setattr(rounds, "propagate_flat", lambda fp, idx, *args: calls.append(idx.size) or
                         flat(fp, idx, *args))
     closed = contact.simulate(cm, r[None], fs, outputs=rows, keep_states=True)
     assert len(calls) > 10
@@ -409,9 +409,9 @@ def test_flat_floor_closed_form_equals_stepping(monkeypatch):
     def stepped(fp, idx, ci, st, x0, Lc, O_rows):
         U = np.zeros((1, Lc + 1, 2 * fp.sysm.m + 1))
         U[..., -1] = 1.0  # r = r' = 0
-        return contact_chunk.propagate_general(fp.sysm, idx, ci, st, x0, U, None, Lc, O_rows)
+        return chunk.propagate_general(fp.sysm, idx, ci, st, x0, U, None, Lc, O_rows)
 
-    monkeypatch.setattr(contact_rounds, "propagate_flat", stepped)
+    monkeypatch.setattr(rounds, "propagate_flat", stepped)
     ref = contact.simulate(cm, r[None], fs, outputs=rows, keep_states=True)
     assert ref.n_switches.max() > 0
     np.testing.assert_array_equal(closed.n_switches, ref.n_switches)

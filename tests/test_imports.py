@@ -9,6 +9,7 @@ rule script imports, plus the modules its stage function imports when it runs.
 from __future__ import annotations
 
 import ast
+import graphlib
 import json
 import subprocess
 import sys
@@ -18,6 +19,7 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 RULES = REPO / "scripts" / "rules"
+RIDE = REPO / "scripts" / "forkride" / "ride"
 
 #: Job kind -> the modules its stage call imports inside the function (lazily) besides the script's own.
 NON_DRAWING = {
@@ -208,3 +210,75 @@ assert list(res["stiffness_summary"]) == ["factor", "k_front_n_per_m", "k_rear_n
 """
     heavy = heavy_modules(code, (*FORBIDDEN, "scipy.signal", "pandas"))
     assert not heavy, f"the parametric job imports {heavy[:5]}"
+
+
+def package_modules(root: Path) -> dict:
+    """Every module of the package in folder ``root`` (``scripts/forkride/ride``): dotted name -> source file."""
+    out = {}
+    for path in sorted(root.rglob("*.py")):
+        parts = path.relative_to(root.parents[1]).with_suffix("").parts
+        out[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
+    return out
+
+
+def import_graph(root: Path) -> dict:
+    """Module -> the modules of the same package that its source imports anywhere: at module level or inside
+    a function (a lazy import closes a circle as well). An import names the longest module it reaches
+    (``from forkride.ride.contact.solver import simulate`` -> ``forkride.ride.contact.solver``,
+    ``from forkride.ride import contact`` -> the package ``forkride.ride.contact``, its ``__init__``)."""
+    modules = package_modules(root)
+    graph = {}
+    for name, path in modules.items():
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        targets = []
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), filename=str(path))):
+            if isinstance(node, ast.Import):
+                targets += [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                base = node.module or ""
+                if node.level:
+                    up = package.split(".")[:len(package.split(".")) - node.level + 1]
+                    base = ".".join(up + ([node.module] if node.module else []))
+                targets += [f"{base}.{alias.name}" for alias in node.names]
+        graph[name] = set()
+        for target in targets:
+            while target and target not in modules:
+                target = target.rpartition(".")[0]
+            if target and target != name:
+                graph[name].add(target)
+    return graph
+
+
+def test_no_module_of_the_ride_model_imports_one_that_imports_it_back():
+    """The import graph of ``forkride.ride`` (every import statement of its sources, lazy ones included) has
+    no circle, and it holds every module that a fresh interpreter finds and imports."""
+    graph = import_graph(RIDE)
+    try:
+        order = list(graphlib.TopologicalSorter(graph).static_order())
+    except graphlib.CycleError as err:
+        pytest.fail(f"import circle in forkride.ride: {' -> '.join(err.args[1])}")
+    assert set(order) == set(graph)
+    code = ("import importlib, json, pkgutil, sys\nimport forkride.ride as ride\n"
+            "names = sorted(['forkride.ride'] + [m.name for m in pkgutil.walk_packages(ride.__path__, 'forkride.ride.')])\n"
+            "for name in names:\n    importlib.import_module(name)\n"
+            "print(json.dumps([names, sorted(m for m in sys.modules if m.split('.')[:2] == ['forkride', 'ride'])]))\n")
+    res = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-2000:]
+    found, loaded = json.loads(res.stdout.splitlines()[-1])
+    assert set(found) == set(loaded) == set(graph)
+
+
+def test_the_import_graph_sees_a_lazy_circle(tmp_path):
+    """The graph above on a package whose modules import each other, one of them inside a function."""
+    pkg = tmp_path / "forkride" / "ride"
+    (pkg / "law").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("")
+    (pkg / "law" / "__init__.py").write_text("from .integrator import simulate\n")
+    (pkg / "law" / "integrator.py").write_text("from forkride.ride.runs import TrackResponse\ndef simulate(): pass\n")
+    (pkg / "runs.py").write_text("import numpy\nclass TrackResponse: pass\n"
+                                 "def simulate_runs():\n    from forkride.ride import law\n")
+    graph = import_graph(pkg)
+    assert graph == {"forkride.ride": set(), "forkride.ride.law": {"forkride.ride.law.integrator"},
+                     "forkride.ride.law.integrator": {"forkride.ride.runs"}, "forkride.ride.runs": {"forkride.ride.law"}}
+    with pytest.raises(graphlib.CycleError):
+        list(graphlib.TopologicalSorter(graph).static_order())

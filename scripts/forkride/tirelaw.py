@@ -142,7 +142,7 @@ class SpringDashpot:
     """A tire outside the family: any elastic curve plus a viscous dashpot, ``F = max(0, f(d) + c d')``.
 
     For testing what the identification and the ranking make of a tire no ``K d^n + C d^p d'`` follows
-    (:func:`forkride.identify.drop_law.simulate_drop`, :func:`forkride.ride.law_reference.reference_run`
+    (:func:`forkride.identify.drop_law.simulate_drop`, :func:`forkride.ride.law.reference.reference_run`
     take it). ``spring`` and ``slope``: ``f(d)`` (N) and ``f'(d)`` (N/m) for ``d >= 0``, increasing.
     ``K`` is the slope at 10 mm, a stiffness scale for event functions.
     """

@@ -3,10 +3,10 @@
 For one supplier, :func:`evaluate_supplier` draws the four tire parameters (front and rear k and c)
 from log-normal distributions about the identified values (for a progressive tire, its law's tangent
 stiffness and damping at each load case's static wheel load, :func:`at_case`; the run then rides the
-full law with those tangents, :func:`law_draw` and :mod:`forkride.ride.law_ride`) with the relative
+full law with those tangents, :func:`law_draw` and :mod:`forkride.ride.law`) with the relative
 standard uncertainties and the k-c correlation of :mod:`forkride.compare.uncertainty`
 (:func:`draw_factors`), runs every draw at every speed over the finite test track in every load case
-with the unilateral-contact half-car (:mod:`forkride.ride.track_ride`), and evaluates ISO 2631-1 a_w at
+with the unilateral-contact half-car (:mod:`forkride.ride.runs`), and evaluates ISO 2631-1 a_w at
 the seat over each run's window. A draw's score is the median of its seat a_w over the speeds and load
 cases. Across suppliers, :func:`forkride.compare.ranking.rank_statistics` gives P(rank r) from the
 draws and the tie groups.
@@ -106,15 +106,14 @@ def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail,
     """Metrics of a batch of runs: seat a_w and the lift-off share of every run; for the runs where
     ``detail`` is set also the seat VDV and largest weighted value, the body's a_w and the largest tire
     forces. ``work``: a dict holding the acceleration buffer reused from batch to batch."""
-    from forkride.ride import track_ride  # the contact solver (scipy.linalg): not for a ranking table
+    from forkride.ride.runs import simulate_runs  # the contact solver (scipy.linalg): not for a ranking table
 
     B = len(params)
     buf = work.get("acc")
     if buf is None or buf.shape[0] < B or buf.shape[2] < nt:
         buf = work["acc"] = np.empty((max(B, CHUNK_RUNS), 2, nt))
-    res = track_ride.simulate_runs_laws(params, spec, speeds, fs, radii, laws=laws, rigid=rigid, edges=edges,
-                                        floors=floors,
-                                   nt=nt, out=buf[:B, :, :nt])
+    res = simulate_runs(params, spec, speeds, fs, radii, laws=laws, rigid=rigid, edges=edges, floors=floors, nt=nt,
+                        out=buf[:B, :, :nt])
     seat = {k: np.empty(B) for k in ("a_w_m_s2", "vdv_m_s175", "max_abs_m_s2")}
     for lo in range(0, B, BLOCK_RECORDS):  # weighted records block by block: no batch-sized copies
         sl = slice(lo, min(lo + BLOCK_RECORDS, B))

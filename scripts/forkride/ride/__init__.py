@@ -1,12 +1,24 @@
 """The ride model: the half-car (paper Eq. 8-15), its road inputs and exact solvers.
 
+The truck and its inputs:
+
 - :mod:`forkride.ride.halfcar`  the 4-DOF half-car and its rigid-mount limit
 - :mod:`forkride.ride.road`     obstacle-track inputs (paper Eq. 16 and beyond)
-- :mod:`forkride.ride.solvers`  exact linear solvers (harmonic, periodic steady state, from rest)
-- :mod:`forkride.ride.paper`    the paper's model: one load case over the periodic track -> Response
-- :mod:`forkride.ride.contact`  exact piecewise-linear solver for tires that can only push (batched)
-- :mod:`forkride.ride.contact_chunk`   its speculative propagation of a chunk of samples
-- :mod:`forkride.ride.contact_events`  its configurations' matrices and the exact event-locating step
 - :mod:`forkride.ride.track`    the ranking model's finite test track (bars, ISO 8608 floor, geometry)
-- :mod:`forkride.ride.track_ride`  runs of the half-car with push-only tires over that track
+
+The paper's model (linear tires that stay on the floor, the periodic track):
+
+- :mod:`forkride.ride.solvers`  exact linear solvers (harmonic, periodic steady state, from rest)
+- :mod:`forkride.ride.paper`    one load case over the periodic track -> Response
+
+The ranking model (tires that can only push, the finite track):
+
+- :mod:`forkride.ride.contact`   the exact piecewise-linear solver for linear tires (a package)
+- :mod:`forkride.ride.law`       the integrator for tires of any contact law, and its solve_ivp reference
+  (a package)
+- :mod:`forkride.ride.response`  :class:`~forkride.ride.response.TrackResponse`, what both return
+- :mod:`forkride.ride.runs`      the ranking's batch of runs: linear tires to ``contact``, laws to ``law``
+
+Imports run one way: ``runs`` -> ``law`` -> ``contact`` -> ``response``, ``track``, ``halfcar``; no module
+imports one that imports it back (tests/test_imports.py).
 """

@@ -3,7 +3,7 @@
 :func:`simulate` returns a :class:`Response` (time histories, the harmonic amplitudes, modes, tire
 forces); :func:`forkride.evaluate.ride.evaluate` turns it into spectra and ISO 2631-1 metrics. One
 harmonic solve and one modal analysis per case. The ranking uses its own model
-(:mod:`forkride.ride.track_ride`); this one reproduces the paper's study.
+(:mod:`forkride.ride.runs`); this one reproduces the paper's study.
 """
 
 from __future__ import annotations

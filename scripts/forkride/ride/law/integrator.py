@@ -3,7 +3,7 @@
 Model
 -----
 Coordinates, track, inputs and sample conventions are those of :mod:`forkride.ride.contact` and
-:mod:`forkride.ride.track_ride`; only the tire differs. Each tire ``w`` follows a
+:mod:`forkride.ride.contact.runs`; only the tire differs. Each tire ``w`` follows a
 :class:`forkride.tirelaw.TireLaw`::
 
     d_w  = d_s,w + r_w - x_w,            d_s,w = (P_w / K_w)^(1 / n_w)
@@ -19,7 +19,7 @@ floor where its force falls to zero and touches again where ``d_w > 0`` with a p
 Method
 ------
 Where every law of every run is linear (``n = 1, p = 0``) :func:`simulate_runs_law` calls today's exact
-piecewise-linear solver (:func:`forkride.ride.track_ride.simulate_runs`). Otherwise it integrates with the
+piecewise-linear solver (:func:`forkride.ride.contact.simulate_runs`). Otherwise it integrates with the
 exponential trapezoidal rule (ETD2, Cox & Matthews [1]_), vectorised over runs. With ``z = [q, q']``::
 
     z' = A0 z + B (F - P),       A0 = [[0, I], [-M^-1 K0, -M^-1 C0]],   B = [0; M^-1 W^T]
@@ -68,14 +68,15 @@ from typing import Sequence
 import numpy as np
 import scipy.linalg
 
-from forkride.ride import contact, halfcar, track, track_ride
+from forkride.ride import contact, halfcar, track
+from forkride.ride.response import TrackResponse
 from forkride.tirelaw import TireLaw
 
 __all__ = ["simulate_runs_law", "SUBSTEPS", "law_arrays", "linear_parts", "tangent_params"]
 
 #: Substeps per sample interval of the integrator: at the ranking's 1 kHz one substep keeps the seat a_w
 #: within about 1e-4 of solve_ivp on non-bouncing runs and 6e-4 on runs with lift-off
-#: (tests/test_law_ride.py); the error falls as 1/substeps^2.
+#: (tests/test_law.py); the error falls as 1/substeps^2.
 SUBSTEPS = 1
 #: Samples of outputs gathered before they are written to the (B, 2, nt) output.
 _BLOCK = 256
@@ -327,7 +328,7 @@ def integrate(groups, lawa, ds, r, rd, road, fs, substeps, acc, window, order=No
 
 def simulate_runs_law(params: list, laws: Sequence, spec: track.TrackSpec, speeds, fs: float, radii, *,
                       rigid: bool = False, edges=None, floors=None, nt: int | None = None, out=None,
-                      method: str = "auto", substeps: int = SUBSTEPS) -> track_ride.TrackResponse:
+                      method: str = "auto", substeps: int = SUBSTEPS) -> TrackResponse:
     """Runs over the track with tires of any :class:`~forkride.tirelaw.TireLaw`, one half-car per run.
 
     Parameters
@@ -339,7 +340,7 @@ def simulate_runs_law(params: list, laws: Sequence, spec: track.TrackSpec, speed
     laws : sequence of (TireLaw, TireLaw)
         Front and rear law per run.
     spec, speeds, fs, radii, rigid, edges, floors, nt, out
-        As :func:`forkride.ride.track_ride.simulate_runs`.
+        As :func:`forkride.ride.contact.simulate_runs`.
     method : {"auto", "integrate"}
         ``auto``: today's exact solver where every law is linear, else the integrator; ``integrate``:
         the integrator always (to check it against the exact solver).
@@ -350,7 +351,7 @@ def simulate_runs_law(params: list, laws: Sequence, spec: track.TrackSpec, speed
     -------
     TrackResponse
         Seat and body accelerations (m/s^2), largest tire forces (N) and lift-off share over each run's
-        window, as :func:`forkride.ride.track_ride.simulate_runs`.
+        window, as :func:`forkride.ride.contact.simulate_runs`.
     """
     if len(params) != len(speeds) or len(laws) != len(params):
         raise ValueError("The parameters 'params', 'laws' and 'speeds' must have one entry per run.")
@@ -361,8 +362,8 @@ def simulate_runs_law(params: list, laws: Sequence, spec: track.TrackSpec, speed
     lawa = law_arrays(laws)
     if method == "auto" and np.all(lawa["n"] == 1.0) and np.all(lawa["p"] == 0.0):
         lin = [p.with_tires(k_wf=fl.K, c_wf=fl.C, k_wr=rl.K, c_wr=rl.C) for p, (fl, rl) in zip(params, laws)]
-        return track_ride.simulate_runs(lin, spec, speeds, fs, radii, rigid=rigid, edges=edges, floors=floors,
-                                        nt=nt, out=out)
+        return contact.simulate_runs(lin, spec, speeds, fs, radii, rigid=rigid, edges=edges, floors=floors, nt=nt,
+                                     out=out)
     p0 = params[0]
     runs = track.build_runs(spec, speeds, fs, p0.wheelbase_m, radii, edges=edges, floors=floors, nt=nt)
     B, nt = len(params), runs.r.shape[2]
@@ -403,6 +404,5 @@ def simulate_runs_law(params: list, laws: Sequence, spec: track.TrackSpec, speed
     inv = np.empty(B, dtype=np.int64)
     inv[order] = np.arange(B)
     span = np.maximum(runs.window[:, 1] - runs.window[:, 0], 1)
-    return track_ride.TrackResponse(seat_acc=acc[:, 0], com_acc=acc[:, 1], force_max=fmax[inv],
-                                    lift_off=n_off[inv] / span, window=runs.window, fs=float(fs),
-                                    speeds=runs.speeds)
+    return TrackResponse(seat_acc=acc[:, 0], com_acc=acc[:, 1], force_max=fmax[inv], lift_off=n_off[inv] / span,
+                         window=runs.window, fs=float(fs), speeds=runs.speeds)

@@ -1,6 +1,6 @@
 """Reference solution of the progressive-tire half-car by ``scipy.integrate.solve_ivp``, for checks.
 
-The model of :mod:`forkride.ride.law_ride`, written again from its equations of motion::
+The model of :mod:`forkride.ride.law.integrator`, written again from its equations of motion::
 
     M q'' + C0 q' + K0 q = W^T (F - P),   F_w = sigma_w (K_w d_w^n_w + C_w d_w^p_w d_w')
 

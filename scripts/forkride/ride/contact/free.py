@@ -1,13 +1,13 @@
 """The free decay of all-on runs on a flat floor, for :func:`forkride.ride.contact.simulate`.
 
 On a flat floor (``r = r' = 0``) the all-on motion is ``s_j = phi^j s_0`` in modal coordinates
-(:class:`forkride.ride.contact_chunk.Modal`), so ``k d`` and the candidate force of each contact are
+(:class:`forkride.ride.contact.chunk.Modal`), so ``k d`` and the candidate force of each contact are
 their static values plus ``Re(sum_i C_i s_0,i phi_i^j)``, at most ``sum_i |C_i| |s_0,i|`` from them
 (``|phi_i| < 1``). A run whose bound keeps both above zero (with a margin far above rounding) keeps every
 contact on to the chunk's end: it needs no check, and its outputs are ``Re((C s_0) phi^j)`` in closed
 form. Its forces are needed only for the histories, or where the bound does not keep them under the
 largest force of the run's window so far. Its state at the chunk's end is formed exactly as
-:func:`forkride.ride.contact_chunk.propagate_modal` forms it (``phi^j s_0``), so the trajectory is the
+:func:`forkride.ride.contact.chunk.propagate_modal` forms it (``phi^j s_0``), so the trajectory is the
 one of the checked path to the last bit.
 """
 
@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from forkride.ride.contact_chunk import interleave, write_segment
+from forkride.ride.contact.chunk import interleave, write_segment
 
 MARGIN = 1e-9  # relative margin of the bounds over rounding
 

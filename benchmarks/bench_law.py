@@ -1,14 +1,14 @@
 """The ranking model with progressive tires: its CPU against today's exact linear solver, and whether the
 linearisation about the static point ranks tires as the full law does.
 
-Run: ``python benchmarks/bench_law_ride.py [--draws 50] [--repeat 2]`` (one core: OMP_NUM_THREADS=1 etc.
+Run: ``python benchmarks/bench_law.py [--draws 50] [--repeat 2]`` (one core: OMP_NUM_THREADS=1 etc.
 are set here). Prints the machine, then
 
 1. CPU seconds of one supplier's Monte Carlo as the ranking runs it (config.yaml ``ranking``: every speed,
    both load cases, the nominal tires and ``--draws`` draws, in batches of
    :data:`forkride.compare.robust.CHUNK_RUNS`): today's exact solver
-   (:func:`forkride.ride.track_ride.simulate_runs`, linear tires) and the integrator
-   (:func:`forkride.ride.law_ride.simulate_runs_law`, Hunt-Crossley tires ``n = p = 1.5`` with the same
+   (:func:`forkride.ride.contact.simulate_runs`, linear tires) and the integrator
+   (:func:`forkride.ride.law.simulate_runs_law`, Hunt-Crossley tires ``n = p = 1.5`` with the same
    tangent stiffness and damping at the static loads), alternately ``--repeat`` times in this one process,
    with the ISO 2631-1 weighting and a_w of the ranking's evaluation, and their ratios;
 2. the truth experiment: five suppliers whose drop tests (0.25 m, paper Table 1 wheel masses) give nearly
@@ -36,7 +36,8 @@ import yaml  # noqa: E402
 
 from forkride.compare.robust import CHUNK_RUNS  # noqa: E402
 from forkride.evaluate.batch import BLOCK_RECORDS, apply_weighting_batch, windowed_metrics  # noqa: E402
-from forkride.ride import halfcar, law_ride, track, track_ride  # noqa: E402
+from forkride.ride import contact, halfcar, track  # noqa: E402
+from forkride.ride.law import simulate_runs_law, tangent_params  # noqa: E402
 from forkride.study import Ranking  # noqa: E402
 from forkride.tirelaw import TireLaw  # noqa: E402
 
@@ -103,9 +104,9 @@ def cost(draws: int, repeat: int):
                 params, laws, sp = [r[0] for r in b], [r[1] for r in b], [r[2] for r in b]
                 out = buf[:len(b), :, :nt]
                 if label == "exact linear":
-                    res = track_ride.simulate_runs(params, spec, sp, fs, radii, nt=nt, out=out)
+                    res = contact.simulate_runs(params, spec, sp, fs, radii, nt=nt, out=out)
                 else:
-                    res = law_ride.simulate_runs_law(params, laws, spec, sp, fs, radii, nt=nt, out=out)
+                    res = simulate_runs_law(params, laws, spec, sp, fs, radii, nt=nt, out=out)
                 c1 = time.process_time()
                 a_all.append(scores(res.seat_acc, res.window, fs))
                 l_all.append(res.lift_off)
@@ -160,15 +161,15 @@ def truth():
         runs_law, runs_tan, runs_sec, tangent = [], [], [], {}
         for case in cases:
             p_sec = halfcar.params_from_config(CFG["vehicle"], case, secant[0], secant[1])
-            p_tan = law_ride.tangent_params(p_sec, laws[0], laws[1])
+            p_tan = tangent_params(p_sec, laws[0], laws[1])
             tangent[case] = (p_tan.k_wf, p_tan.k_wr)
             runs_law += [p_tan] * len(speeds)
             runs_sec += [p_sec] * len(speeds)
         sp = speeds * len(cases)
         res = {
-            "law": law_ride.simulate_runs_law(runs_law, [tuple(laws)] * len(sp), spec, sp, fs, radii),
-            "tangent": track_ride.simulate_runs(runs_law, spec, sp, fs, radii),
-            "secant": track_ride.simulate_runs(runs_sec, spec, sp, fs, radii),
+            "law": simulate_runs_law(runs_law, [tuple(laws)] * len(sp), spec, sp, fs, radii),
+            "tangent": contact.simulate_runs(runs_law, spec, sp, fs, radii),
+            "secant": contact.simulate_runs(runs_sec, spec, sp, fs, radii),
         }
         sc = {k: float(np.median(scores(v.seat_acc, v.window, fs))) for k, v in res.items()}
         lo = float(np.mean(res["law"].lift_off))

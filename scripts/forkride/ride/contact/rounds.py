@@ -2,7 +2,7 @@
 
 In a round every pending run is propagated speculatively from its start sample to the chunk's end in
 the configuration in force at its start (the all-on group in modal form, :func:`propagate_modal`, or
-proven in contact by a bound and then in closed form, :mod:`forkride.ride.contact_free`; the others
+proven in contact by a bound and then in closed form, :mod:`forkride.ride.contact.free`; the others
 with their one-step transitions, :func:`propagate_general`, or on a flat floor in closed form,
 :func:`propagate_flat`); a run keeps its samples up to its first
 violation, and the switches of all the runs of the round are located together (:func:`event_step`).
@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from forkride.ride.contact_chunk import (first_violation, propagate_flat, propagate_general, propagate_modal,
+from forkride.ride.contact.chunk import (first_violation, propagate_flat, propagate_general, propagate_modal,
                                          write_segment)
-from forkride.ride.contact_events import config_index, event_step
-from forkride.ride.contact_free import free_group, free_runs
+from forkride.ride.contact.events import config_index, event_step
+from forkride.ride.contact.free import free_group, free_runs
 
 
 def _config(a, idx, xs, u):

@@ -35,7 +35,7 @@ Taylor series ``sum_j tau^j F^j z / j!`` (8 to 64 terms, the fewest that reprodu
 switch inside a step is found as a sign change of ``g_w`` between the step's ends and located by
 safeguarded Newton iterations on that exact intra-step solution (``g_w`` is then a polynomial in
 tau; to ~1e-13 of the step); the rest of the step is propagated exactly in the new configuration
-(:mod:`forkride.ride.contact_events`; the chunks: :mod:`forkride.ride.contact_chunk`).
+(:mod:`forkride.ride.contact.events`; the chunks: :mod:`forkride.ride.contact.chunk`).
 
 Scheme: time is processed in chunks of samples, each in rounds. In a round every pending run is
 propagated speculatively from its start sample to the chunk's end in the configuration in force at
@@ -47,11 +47,11 @@ sample (both one-sided limits of ``r'``). A run whose configuration holds to the
 done; otherwise it keeps its samples up to the first violation, the switch is located inside that
 step (or taken at the sample, where only the slope jumps), and the run starts the next round from
 there. All the runs that switch in a round are located together (both groups,
-:mod:`forkride.ride.contact_rounds`). Switches are detected from the signs of ``g`` at the ends of
+:mod:`forkride.ride.contact.rounds`). Switches are detected from the signs of ``g`` at the ends of
 each step: a contact that separates and re-contacts (or the reverse) entirely within one sample
 interval is not seen. An all-on run on a flat floor whose modal amplitudes bound ``k d`` and the
 candidate force above zero to the chunk's end needs no check: its outputs are taken in closed form
-and its state is formed as the checked path forms it (:mod:`forkride.ride.contact_free`); it starts
+and its state is formed as the checked path forms it (:mod:`forkride.ride.contact.free`); it starts
 the next chunk on without a check either.
 
 Energy: the force falls to zero at separation while ``d > 0`` (the damper cancels the spring), so
@@ -79,9 +79,9 @@ from typing import Sequence
 import numpy as np
 
 from forkride.contracts import STANDARD_GRAVITY
-from forkride.ride.contact_chunk import CHUNK, FlatPowers, Modal
-from forkride.ride.contact_events import System
-from forkride.ride.contact_rounds import initial_config, rounds
+from forkride.ride.contact.chunk import CHUNK, FlatPowers, Modal
+from forkride.ride.contact.events import System
+from forkride.ride.contact.rounds import initial_config, rounds
 
 G = STANDARD_GRAVITY  # m/s^2, for the static tire loads of :func:`from_halfcar`
 
@@ -297,7 +297,7 @@ def simulate(model: ContactModel, r, fs: float, *, road=None, outputs=None, q0=N
     nsw = np.zeros(B, dtype=np.int64)
     n_off = np.zeros(B, dtype=np.int64)
     fmax = np.zeros((B, m))
-    # the batch's model, outputs and per-run state, for :func:`forkride.ride.contact_rounds.rounds`
+    # the batch's model, outputs and per-run state, for :func:`forkride.ride.contact.rounds.rounds`
     a = SimpleNamespace(sysm=sysm, mod=mod, fp=FlatPowers(sysm), B=B, m=m, n=n, p=p, R=R, road=road, acc=acc,
                         qs=qs, qds=qds, keep_states=keep_states, histories=histories, x=x, nsw=nsw, fmax=fmax, win=win,
                         s_modal=np.zeros((B, mod.ns), dtype=complex),  # modal state of the runs carried all on

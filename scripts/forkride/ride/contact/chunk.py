@@ -48,7 +48,7 @@ class Modal:
         Cz = np.concatenate(rows, axis=1)
         self.Cz = np.stack([Cz.real, -Cz.imag], axis=3).reshape(B, Cz.shape[1], 2 * ns)  # on interleaved s
         self.Czc = Cz  # the same rows on s (complex), for the free decay in closed form
-        # The free decay in closed form (:mod:`forkride.ride.contact_free`): rows of the outputs, of the
+        # The free decay in closed form (:mod:`forkride.ride.contact.free`): rows of the outputs, of the
         # candidate force and of the state on s (complex); magnitudes of the k d and force rows; phi^j as
         # (B, 2 ns, CHUNK + 1), real parts over imaginary parts; the static k d and force (B, 2m).
         self.Ca = O @ (F_on[:, n:2 * n, :2 * n] @ self.V)

@@ -259,7 +259,7 @@ def test_no_module_of_the_ride_model_imports_one_that_imports_it_back():
         pytest.fail(f"import circle in forkride.ride: {' -> '.join(err.args[1])}")
     assert set(order) == set(graph)
     code = ("import importlib, json, pkgutil, sys\nimport forkride.ride as ride\n"
-            "names = sorted(['forkride.ride'] + [m.name for m in pkgutil.walk_packages(ride.__path__, 'forkride.ride.')])\n"
+            "names = ['forkride.ride'] + [m.name for m in pkgutil.walk_packages(ride.__path__, 'forkride.ride.')]\n"
             "for name in names:\n    importlib.import_module(name)\n"
             "print(json.dumps([names, sorted(m for m in sys.modules if m.split('.')[:2] == ['forkride', 'ride'])]))\n")
     res = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True)
@@ -279,6 +279,7 @@ def test_the_import_graph_sees_a_lazy_circle(tmp_path):
                                  "def simulate_runs():\n    from forkride.ride import law\n")
     graph = import_graph(pkg)
     assert graph == {"forkride.ride": set(), "forkride.ride.law": {"forkride.ride.law.integrator"},
-                     "forkride.ride.law.integrator": {"forkride.ride.runs"}, "forkride.ride.runs": {"forkride.ride.law"}}
+                     "forkride.ride.law.integrator": {"forkride.ride.runs"},
+                     "forkride.ride.runs": {"forkride.ride.law"}}
     with pytest.raises(graphlib.CycleError):
         list(graphlib.TopologicalSorter(graph).static_order())

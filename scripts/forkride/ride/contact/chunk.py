@@ -3,7 +3,7 @@
 The all-on configuration in modal form (:class:`Modal`), the propagation of a group of runs from their
 start samples to the chunk's end in the all-on configuration (:func:`propagate_modal`) or in any other
 (:func:`propagate_general`), and the writing of each segment's samples (:func:`write_segment`). See
-:mod:`forkride.ride.contact` for the model and the scheme.
+:mod:`forkride.ride.contact.solver` for the model and the scheme.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Per-run matrices of the contact configurations and the exact event-locating step.
 
-Used by :func:`forkride.ride.contact.simulate` (see its module for the model and the method): the
+Used by :func:`forkride.ride.contact.solver.simulate` (see that module for the model and the method): the
 augmented system ``z' = F_sigma z`` of each configuration, its exact one-step transition
 ``expm(F_sigma h)``, Taylor terms of the intra-step solution (computed on first use, per run), the
 root finder that locates a contact switch inside a step, and the step that applies it.

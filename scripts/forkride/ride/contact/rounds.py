@@ -6,7 +6,7 @@ proven in contact by a bound and then in closed form, :mod:`forkride.ride.contac
 with their one-step transitions, :func:`propagate_general`, or on a flat floor in closed form,
 :func:`propagate_flat`); a run keeps its samples up to its first
 violation, and the switches of all the runs of the round are located together (:func:`event_step`).
-See :mod:`forkride.ride.contact` for the model and the scheme.
+See :mod:`forkride.ride.contact.solver` for the model and the scheme.
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 Model
 -----
-Coordinates, track, inputs and sample conventions are those of :mod:`forkride.ride.contact` and
+Coordinates, track, inputs and sample conventions are those of :mod:`forkride.ride.contact.solver` and
 :mod:`forkride.ride.contact.runs`; only the tire differs. Each tire ``w`` follows a
 :class:`forkride.tirelaw.TireLaw`::
 
@@ -50,7 +50,7 @@ that separates and touches again within one substep is not seen.
 Cost: about 25 small array operations per substep and run group, vectorised over the runs; the half-cars
 without tires (one per load case) are stacked so that one batched product serves them all.
 
-Outputs at the samples ``t_k = k / fs`` are right limits as in :mod:`forkride.ride.contact`: the force at
+Outputs at the samples ``t_k = k / fs`` are right limits as in :mod:`forkride.ride.contact.solver`: the force at
 ``t_k`` uses the floor slope of ``[t_k, t_k+1]``.
 
 References

@@ -4,6 +4,10 @@
 # Where supplier folders live (one folder per supplier, each with a supplier.yaml).
 raw_data: raw_data
 
+# Where the truck's measured test-track rides live: truck.yaml and the ride exports (docs/truck.md).
+# Relative to the study's folder, as raw_data. Without that folder the configured vehicle below is used.
+truck_data: truck
+
 # Fail the run on the first rejected file or manifest instead of quarantining it.
 strict: false
 
@@ -52,6 +56,10 @@ vehicle:
     k_rear_n_per_m: 1.0e+8
     c_front_n_s_per_m: 2.0e+4
     c_rear_n_s_per_m: 2.0e+4
+  # A stated seat for studies without a measured seat-pad ride: a suspension carrying the driver, e.g.
+  # {natural_frequency_hz: 1.9, damping_ratio: 0.3, source: "EN 13490 data sheet"}. null: the seat is a
+  # rigid point of the body, as in the paper.
+  seat: null
   load_cases:
     unloaded:
       label: "No load"

@@ -120,3 +120,31 @@ def test_schema_and_study_both_refuse_a_zero_sweep_factor(key):
     assert problem is not None and f"parametric.{key}" in problem, problem
     with pytest.raises(ValueError, match=f"parametric.{key}"):
         Study.from_config(config)
+
+
+def test_the_seat_is_none_by_default_and_a_stated_seat_round_trips():
+    """vehicle.seat: null in config.yaml (the paper's rigid seat point); a stated seat is typed and
+    survives as_dict/coerce; its keys are the schema's; out-of-range values are named by path."""
+    s = Study.from_config(CONFIG)
+    assert s.vehicle.seat is None and s.truck_data == "truck"
+    seat_schema = SCHEMA["properties"]["vehicle"]["properties"]["seat"]
+    assert set(seat_schema["properties"]) == {f.name for f in dataclasses.fields(st.SeatSpec)}
+    vehicle = copy.deepcopy(CONFIG["vehicle"])
+    vehicle["seat"] = {"natural_frequency_hz": 1.9, "damping_ratio": 0.3, "source": "EN 13490 data sheet"}
+    v = st.Vehicle.coerce(vehicle)
+    assert isinstance(v.seat, st.SeatSpec) and v.seat.natural_frequency_hz == 1.9
+    assert v.as_dict() == vehicle and st.Vehicle.coerce(v.as_dict()) == v
+    vehicle["seat"] = {"natural_frequency_hz": 1.9, "damping_ratio": 0.3}  # source is optional
+    assert st.Vehicle.coerce(vehicle).seat.source == ""
+    vehicle["seat"]["damping_ratio"] = 3.0
+    with pytest.raises(ValueError, match=r"'vehicle.seat.damping_ratio' must lie in \[0.02, 2\]"):
+        st.Vehicle.coerce(vehicle)
+    vehicle["seat"] = {"damping_ratio": 0.3}
+    with pytest.raises(ValueError, match="'vehicle.seat.natural_frequency_hz' is missing"):
+        st.Vehicle.coerce(vehicle)
+
+
+def test_truck_data_resolves_as_raw_data_does():
+    s = Study.from_config(CONFIG)
+    assert s.truck_folder() == Path("truck") and s.truck_folder("my-study") == Path("my-study/truck")
+    assert st.resolve_data_folder("/data/truck", "my-study") == Path("/data/truck")

@@ -16,8 +16,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import types
 import typing
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Mapping
 
 T = typing.TypeVar("T", bound="Section")
@@ -61,6 +63,14 @@ def _convert(tp, value, path: str):
     origin = typing.get_origin(tp)
     if isinstance(tp, type) and issubclass(tp, Section):
         return _build(tp, value, path)
+    if origin in (typing.Union, types.UnionType):  # ``X | None``: a section or value that may be null
+        args = typing.get_args(tp)
+        if value is None and type(None) in args:
+            return None
+        others = [a for a in args if a is not type(None)]
+        if len(others) != 1:
+            raise TypeError(f"{path}: no conversion for {tp!r}")
+        return _convert(others[0], value, path)
     if origin is tuple:
         if isinstance(value, (str, bytes)) or not isinstance(value, (list, tuple)):
             raise ValueError(f"The parameter '{path}' must be a list, got {value!r}.")
@@ -93,14 +103,17 @@ def _build(cls, value, path: str):
     if not isinstance(value, Mapping):
         raise ValueError(f"The parameter '{path}' must be a mapping, got {type(value).__name__}.")
     hints = typing.get_type_hints(cls)
-    names = [f.name for f in dataclasses.fields(cls)]
+    fields = dataclasses.fields(cls)
+    names = [f.name for f in fields]
     unknown = sorted(set(value) - set(names))
     if unknown:
         raise ValueError(f"The parameter '{_join(path, unknown[0])}' is not a setting of this study.")
-    missing = [n for n in names if n not in value]
+    # a field with a default is an optional key of the schema (vehicle.seat, vehicle.seat.source)
+    missing = [f.name for f in fields if f.name not in value
+               and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING]
     if missing:
         raise ValueError(f"The parameter '{_join(path, missing[0])}' is missing.")
-    return cls(**{n: _convert(hints[n], value[n], _join(path, n)) for n in names})
+    return cls(**{n: _convert(hints[n], value[n], _join(path, n)) for n in names if n in value})
 
 
 def _join(path: str, key: str) -> str:
@@ -184,6 +197,34 @@ class LoadCase(Section):
     pitch_inertia_kg_m2: float
 
 
+#: Bounds of ``vehicle.seat`` (as the schema's): a suspension seat carrying a driver resonates near 1.5-2.5 Hz
+#: with a damping ratio of about 0.2-0.5; the bounds leave room for a stiff cushion seat and an overdamped one.
+SEAT_FREQUENCY_RANGE_HZ = (0.5, 10.0)
+SEAT_DAMPING_RATIO_RANGE = (0.02, 2.0)
+
+
+@dataclass(frozen=True)
+class SeatSpec(Section):
+    """``vehicle.seat``: a stated seat, a suspension carrying the driver as one base-excited degree of freedom.
+
+    Used where no measured ride has a seat-pad channel; ``None`` (the default) keeps the seat a rigid
+    point of the body, as in the paper.
+    """
+
+    PATH: typing.ClassVar[str] = "vehicle.seat"
+    natural_frequency_hz: float
+    damping_ratio: float
+    source: str = ""  # where the values come from, e.g. "EN 13490 data sheet"
+
+    def __post_init__(self):
+        for name, (low, high), unit in (("natural_frequency_hz", SEAT_FREQUENCY_RANGE_HZ, " Hz"),
+                                        ("damping_ratio", SEAT_DAMPING_RATIO_RANGE, "")):
+            value = getattr(self, name)
+            if not low <= value <= high:
+                raise ValueError(f"The parameter 'vehicle.seat.{name}' must lie in [{low:g}, {high:g}]{unit}, "
+                                 f"got {value!r}.")
+
+
 @dataclass(frozen=True)
 class Vehicle(Section):
     """``vehicle``: the truck (paper Table 3) and its load cases."""
@@ -194,6 +235,7 @@ class Vehicle(Section):
     seat_behind_front_axle_m: float
     mount: Mount
     load_cases: dict[str, LoadCase]
+    seat: SeatSpec | None = None  # None: the seat is a rigid point of the body (the paper's)
 
     def __post_init__(self):
         if not self.load_cases:
@@ -365,6 +407,7 @@ class Study(Section):
     """The whole validated configuration, one typed section per config.yaml section."""
 
     raw_data: str
+    truck_data: str
     strict: bool
     max_file_mb: float
     max_test_age_years: float
@@ -386,3 +429,18 @@ class Study(Section):
     def max_file_bytes(self) -> int:
         """The size cap of an export, in bytes."""
         return int(self.max_file_mb * 2**20)
+
+    def truck_folder(self, workdir: str | Path = ".") -> Path:
+        """The truck folder (``truck_data``) as the workflow finds it: see :func:`resolve_data_folder`."""
+        return resolve_data_folder(self.truck_data, workdir)
+
+
+def resolve_data_folder(folder: str | Path, workdir: str | Path = ".") -> Path:
+    """A data folder of the study (``raw_data``, ``truck_data``) as the workflow resolves it.
+
+    The workflow runs in the study's folder (Snakemake's working directory, ``--directory``) and names
+    its data folders from there (``workflow/rules/common.smk``: ``Path(STUDY.raw_data)``): a relative
+    ``folder`` is taken relative to ``workdir``, an absolute one as given.
+    """
+    folder = Path(folder)
+    return folder if folder.is_absolute() else Path(workdir) / folder

@@ -34,6 +34,13 @@ properties:
     type: string
     description: Folder holding one sub-folder per supplier, each with a supplier.yaml.
     default: raw_data
+  truck_data:
+    type: string
+    description: >-
+      Folder holding the truck's measured test-track rides (truck.yaml and the ride exports, docs/truck.md),
+      relative to the study's folder as raw_data is. Without that folder the configured vehicle is used and
+      the report says the truck is not calibrated.
+    default: truck
   strict:
     type: boolean
     description: Fail the run on any rejected file or manifest instead of quarantining it.
@@ -93,6 +100,18 @@ properties:
           k_rear_n_per_m: {type: number, description: Rear mount stiffness (N/m)., default: 1.0e+8, exclusiveMinimum: 0, maximum: 1.0e+12}
           c_front_n_s_per_m: {type: number, description: Front mount damping (N s/m)., default: 2.0e+4, minimum: 0, maximum: 1.0e+9}
           c_rear_n_s_per_m: {type: number, description: Rear mount damping (N s/m)., default: 2.0e+4, minimum: 0, maximum: 1.0e+9}
+      seat:
+        type: [object, "null"]
+        description: >-
+          A stated seat, used where no measured ride has a seat-pad channel: a suspension carrying the driver
+          (one base-excited degree of freedom). null: the seat is a rigid point of the body, as in the paper.
+        default: null
+        additionalProperties: false
+        required: [natural_frequency_hz, damping_ratio]
+        properties:
+          natural_frequency_hz: {type: number, description: "Natural frequency of the seat carrying the driver, Hz (a suspension seat: about 1.5-2.5 Hz).", minimum: 0.5, maximum: 10}
+          damping_ratio: {type: number, description: "Damping ratio of the seat carrying the driver (a suspension seat: about 0.2-0.5).", minimum: 0.02, maximum: 2}
+          source: {type: string, description: "Where the values come from, text for the report, e.g. EN 13490 data sheet.", maxLength: 200}
       load_cases:
         type: object
         description: Load cases by key (the keys become file names).

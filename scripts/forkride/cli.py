@@ -1,4 +1,4 @@
-"""Command line for test engineers: forkride fit, forkride check and forkride evaluate.
+"""Command line for test engineers: forkride fit, forkride check (a supplier or truck folder) and forkride evaluate.
 
 Same readers and the same code as the pipeline. Exit status: 0 pass, 3 flagged (fit) or warnings
 only (check), 2 refused input; bad input prints one line per problem (file: field: reason) on
@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import re
 import sys
 from pathlib import Path
@@ -63,12 +64,15 @@ def _parser() -> argparse.ArgumentParser:
                      help="write the measured versus simulated bounce of the first drop (.svg or .png)")
     fit.add_argument("--json", action="store_true", help="print the result as JSON (SI units)")
 
-    chk = sub.add_parser("check", help="validate a supplier folder and read every export without fitting",
-                         description="Validate raw_data/<supplier>/supplier.yaml against the schema and read "
-                                     "every export it names; print one row per file.")
-    chk.add_argument("folder", metavar="FOLDER", help="the supplier folder, e.g. raw_data/acme")
+    chk = sub.add_parser("check", help="validate a supplier or truck folder and read every export without fitting",
+                         description="Validate raw_data/<supplier>/supplier.yaml, or a truck folder's truck.yaml "
+                                     "(docs/truck.md), against its schema and read every export it names; print "
+                                     "one row per file.")
+    chk.add_argument("folder", metavar="FOLDER", help="the supplier folder, e.g. raw_data/acme, or a truck folder "
+                                                      "(one holding truck.yaml), e.g. truck")
     chk.add_argument("--schema", default=None, metavar="FILE",
-                     help="supplier schema (default: the project's workflow/schemas/supplier.schema.yaml)")
+                     help="supplier schema (default: the project's workflow/schemas/supplier.schema.yaml; for a "
+                          "truck folder truck.schema.yaml)")
     chk.add_argument("--config", default=None, metavar="FILE",
                      help="study configuration for the protocol warnings (default: config.yaml here, else "
                           "the project's)")
@@ -234,6 +238,8 @@ def run_check(args) -> tuple[int, str]:
     folder = Path(args.folder)
     if not folder.is_dir():
         raise InputError(str(folder), "folder", "not a supplier folder (not a directory)")
+    if os.path.lexists(folder / "truck.yaml"):
+        return _check_truck(args, folder)
     schema = _find(args.schema, "workflow", "schemas", "supplier.schema.yaml")
     max_bytes = int(args.max_file_mb * 2**20)
     manifest = load_manifest(folder, schema, max_file_bytes=max_bytes)
@@ -282,6 +288,33 @@ def run_check(args) -> tuple[int, str]:
         lines.append(f"{r['position']:<8} {r['file']:<28} {r['format'] or '-':<9} {r['channel'] or '-':<16} {fs} "
                      f"{dur} {r['unit'] or '-':<7} {r['verdict']}" + (f": {r['reason']}" if r["reason"] else ""))
     return status, "\n".join(lines) + "\n"
+
+
+def _check_truck(args, folder: Path) -> tuple[int, str]:
+    """``forkride check`` of a truck folder: its rides against the load cases of the configuration, its
+    tires against the accepted suppliers of the configuration's raw_data (beside config.yaml)."""
+    import yaml
+
+    from forkride.study import resolve_data_folder
+    from forkride.truck import folder as truck
+
+    config = _find(args.config, "config.yaml")
+    try:
+        data = yaml.safe_load(config.read_text(encoding="utf-8"))
+        load_cases = sorted(data["vehicle"]["load_cases"])
+    except OSError as exc:
+        raise InputError(str(config), "file", f"cannot be read ({exc.strerror})") from None
+    except (UnicodeDecodeError, yaml.YAMLError, TypeError, KeyError) as exc:
+        raise InputError(str(config), "vehicle.load_cases", f"not a readable configuration ({type(exc).__name__})") from None
+    raw = resolve_data_folder(data.get("raw_data", "raw_data"), config.parent)
+    suppliers = truck.accepted_suppliers(raw, _find(None, "workflow", "schemas", "supplier.schema.yaml"))
+    report = truck.check_truck_folder(folder, load_cases=load_cases, suppliers=suppliers,
+                                      max_file_bytes=int(args.max_file_mb * 2**20),
+                                      schema_path=_find(args.schema, "workflow", "schemas", "truck.schema.yaml"))
+    status = {"ok": EXIT_PASS, "warning": EXIT_FLAGGED, "refused": EXIT_REFUSED}[report["status"]]
+    if args.json:
+        return status, _dumps({"schema": "forkride.cli.check_truck", **report})
+    return status, truck.format_check(report)
 
 
 # -- evaluate -----------------------------------------------------------------------------------

@@ -1,7 +1,8 @@
 """The truck stage: the truck's measured test-track rides, and the calibration of the half-car and its
 seat on them (docs/truck.md).
 
-- :mod:`forkride.truck.folder`  the truck folder: ``truck.yaml`` and the ride exports, read and validated
+- :mod:`forkride.truck.folder`    the truck folder: ``truck.yaml`` and the ride exports, read and validated
+- :mod:`forkride.truck.clipping`  the flat tops of an overloaded channel
 
 Modules are imported from here by name (``from forkride.truck import folder``); nothing is imported
 eagerly, so a job pays only for the modules it uses.

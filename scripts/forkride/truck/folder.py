@@ -11,7 +11,8 @@ rates).
 
 A problem with ``truck.yaml`` itself raises :class:`~forkride.errors.InputError`; a problem with one
 ride leaves that ride out, with one line (file, field, problem) in :attr:`TruckFolder.problems`; a
-ride whose channel clips is read but flagged (:attr:`MeasuredRide.flags`).
+ride whose channel clips is read but flagged (:attr:`MeasuredRide.flags`,
+:func:`forkride.truck.clipping.flat_tops`).
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from __future__ import annotations
 import datetime as dt
 import os
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
 import numpy as np
@@ -32,22 +33,16 @@ from forkride.pipeline.dates import parse_iso_date
 from forkride.pipeline.manifest import _check_numbers, _path_of, os_reason
 from forkride.pipeline.safe_yaml import MAX_YAML_DEPTH, UniqueKeyLoader, flow_depth, schema_validator
 from forkride.textsafe import console_safe, normalise_name, text_flags, visible
+from forkride.truck.clipping import flat_tops
 
 __all__ = ["MeasuredRide", "TruckFolder", "read_truck_folder", "truck_folder_problems", "check_truck_folder",
-           "format_check", "accepted_suppliers", "truck_inputs", "flat_tops", "TRUCK_NAME", "SCHEMA_PATH"]
+           "format_check", "accepted_suppliers", "truck_inputs", "TRUCK_NAME", "SCHEMA_PATH"]
 
 TRUCK_NAME = "truck.yaml"
 #: The schema of ``truck.yaml``, among the workflow's sources beside the package's folder.
 SCHEMA_PATH = Path(__file__).resolve().parents[3] / "workflow" / "schemas" / "truck.schema.yaml"
 #: ``truck.yaml`` is a few kilobytes; anything this large is not one (as a supplier manifest's cap).
 MAX_TRUCK_YAML_BYTES = 256 * 1024
-#: Clipping: a run of at least CLIP_MIN_RUN samples within CLIP_BAND_REL x max |a| of the channel's extreme.
-CLIP_BAND_REL = 1e-3
-CLIP_MIN_RUN = 3
-#: ... that the record enters and leaves by a step of at least CLIP_STEP_BANDS bands and CLIP_STEP_SPREAD
-#: times the run's own spread: a rail, not the rounded top of a smooth peak (see :func:`flat_tops`).
-CLIP_STEP_BANDS = 2.0
-CLIP_STEP_SPREAD = 5.0
 _CHANNEL_KEYS = ("seat_base", "seat_pad")
 _HIDDEN_WORDS = {"bidi": "bidirectional control characters", "invisible": "zero-width characters",
                  "control": "control characters"}
@@ -233,52 +228,6 @@ def _choose(source: str, export, key: str, choice) -> int:
         raise InputError(source, f"channels.{key}", exc.reason) from None
 
 
-def flat_tops(a, *, band_rel: float = CLIP_BAND_REL, min_run: int = CLIP_MIN_RUN) -> list[tuple[int, int, float]]:
-    """Where a record holds its extreme value as an overloaded channel does: the flat tops of clipping.
-
-    A flat top is a run of at least ``min_run`` consecutive samples within ``band_rel`` x max |a| of the
-    record's largest (or smallest) value that the record enters and leaves by a step of at least
-    :data:`CLIP_STEP_BANDS` bands and :data:`CLIP_STEP_SPREAD` times the run's own spread. The steps tell a
-    rail from the rounded top of a smooth peak: a sine of frequency f sampled at fs stays within 0.1 % of
-    its crest for about 0.014 fs / f samples (7 samples of a 2 Hz seat motion at 1 kHz) but creeps in and
-    out of that band by steps of the order of the band itself, while a clipped hit arrives at the rail
-    from far below it and stays there.
-
-    Parameters
-    ----------
-    a : array_like
-        The record, any unit.
-    band_rel : float
-        Width of the band below the extreme, relative to max |a|.
-    min_run : int
-        Fewest samples held at the extreme that make a flat top.
-
-    Returns
-    -------
-    list of (start, stop, value)
-        Sample ranges ``a[start:stop]`` of the flat tops and the extreme they hold, in record order.
-    """
-    a = np.asarray(a, dtype=float)
-    peak = float(np.max(np.abs(a))) if a.size else 0.0
-    if not peak > 0:
-        return []
-    band = band_rel * peak
-    tops = []
-    for sign in (1.0, -1.0):
-        x = sign * a
-        near = x >= x.max() - band
-        edges = np.diff(np.concatenate(([0], near.astype(np.int8), [0])))
-        for start, stop in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
-            if stop - start < min_run:
-                continue
-            run = x[start:stop]
-            steps = ([abs(x[start] - x[start - 1])] if start > 0 else []) + \
-                ([abs(x[stop - 1] - x[stop])] if stop < len(x) else [])
-            if not steps or min(steps) >= max(CLIP_STEP_BANDS * band, CLIP_STEP_SPREAD * float(np.ptp(run))):
-                tops.append((int(start), int(stop), float(sign * x.max())))
-    return sorted(tops)
-
-
 def _clip_flag(source: str, key: str, name: str, a: np.ndarray) -> str | None:
     tops = flat_tops(a)
     if not tops:
@@ -389,9 +338,13 @@ def read_truck_folder(folder, *, load_cases, max_file_bytes: int = 64 * 2**20, s
     """
     tf, rows = _read(folder, load_cases, max_file_bytes, schema_path)
     if not tf.rides:
-        source = console_safe((Path(folder) / TRUCK_NAME).as_posix())
-        raise InputError(source, "rides", f"none of the {len(rows)} ride(s) could be read; first: {rows[0]['reason']}")
+        raise _none_read(folder, rows)
     return tf
+
+
+def _none_read(folder, rows) -> InputError:
+    return InputError(console_safe((Path(folder) / TRUCK_NAME).as_posix()), "rides",
+                      f"none of the {len(rows)} ride(s) could be read; first: {rows[0]['reason']}")
 
 
 def _tires_problem(tf: TruckFolder, suppliers) -> str | None:
@@ -432,6 +385,8 @@ def check_truck_folder(folder, *, load_cases, suppliers=None, max_file_bytes: in
     problems = []
     for r in rows:
         problems += [r["reason"]] if r["verdict"] == "refused" else r["flags"]
+    if not tf.rides:
+        problems.append(str(_none_read(folder, rows)))
     tires = _tires_problem(tf, suppliers)
     problems += [tires] if tires else []
     notes = []
@@ -451,7 +406,8 @@ def truck_folder_problems(folder, *, load_cases, suppliers, max_file_bytes: int 
     """Every problem line of a truck folder, as ``forkride check`` prints them (empty: none).
 
     ``truck.yaml`` missing or invalid is one line; else one per ride left out, one per flag (clipping),
-    one if ``tires`` names none of ``suppliers`` (the accepted supplier ids of raw_data: the calibration is
+    one if no ride could be read (the line :func:`read_truck_folder` raises), one if ``tires`` names none
+    of ``suppliers`` (the accepted supplier ids of raw_data: the calibration is
     refused for it). Parameters are those of :func:`check_truck_folder`.
     """
     try:

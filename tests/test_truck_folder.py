@@ -72,6 +72,8 @@ def truck(tmp_path):
     # the project's writers: one channel per file, the seat base only (no seat pad)
     exports.write_delimited(d / "unloaded_120.csv", AccelerationRecord(t=T, a=BASE, fs=FS, channel="floor Z"))
     exports.write_pulse(d / "loaded_120.txt", AccelerationRecord(t=T, a=BASE, fs=FS, channel="floor Z"), units="g")
+    # another recording, not named by truck.yaml: the bad rides below name it
+    _csv(d / "spare.csv", T, [("floor Z", 0.9 * BASE / G), ("seat pad Z", 0.9 * PAD / G)])
     (d / "truck.yaml").write_text(
         TRUCK_HEAD
         + _ride("unloaded_080.csv", channels={"seat_base": "floor Z", "seat_pad": "seat pad Z"}, units="g")
@@ -147,24 +149,27 @@ def _two_records_of_different_length(d):
 
 
 @pytest.mark.parametrize("ride, make, expected", [
-    (_ride("unloaded_080.csv", "heavy", channels={"seat_base": "floor Z"}, units="g"), None,
-     "truck/unloaded_080.csv: load_case: 'heavy' is not a load case of vehicle.load_cases (known: loaded, unloaded)"),
+    (_ride("spare.csv", "heavy", channels={"seat_base": "floor Z"}, units="g"), None,
+     "truck/spare.csv: load_case: 'heavy' is not a load case of vehicle.load_cases (known: loaded, unloaded)"),
     (_ride("unloaded_100.csv"), None, "truck/unloaded_100.csv: file: file not found"),
+    (_ride("unloaded_080.csv", channels={"seat_base": "floor Z"}, units="g"), None,
+     "truck/unloaded_080.csv: file: the same recording as truck/unloaded_080.csv (same content): each ride is a "
+     "recording of its own"),
     (_ride("../raw_data/x.csv"), None, "truck/../raw_data/x.csv: file: '..' and empty path parts are not allowed"),
-    (_ride("unloaded_080.csv", channels={"seat_base": "floor Y"}, units="g"), None,
-     "truck/unloaded_080.csv: channels.seat_base: no channel 'floor Y' in the file; it holds: 1 'floor Z', "
+    (_ride("spare.csv", channels={"seat_base": "floor Y"}, units="g"), None,
+     "truck/spare.csv: channels.seat_base: no channel 'floor Y' in the file; it holds: 1 'floor Z', "
      "2 'seat pad Z'"),
-    (_ride("unloaded_080.csv", channels={"seat_base": 1, "seat_pad": 3}, units="g"), None,
-     "truck/unloaded_080.csv: channels.seat_pad: channel number 3 is out of range: the file holds 2 channel(s): "
+    (_ride("spare.csv", channels={"seat_base": 1, "seat_pad": 3}, units="g"), None,
+     "truck/spare.csv: channels.seat_pad: channel number 3 is out of range: the file holds 2 channel(s): "
      "1 'floor Z', 2 'seat pad Z'"),
-    (_ride("unloaded_080.csv", units="g"), None,
-     "truck/unloaded_080.csv: channels.seat_base: 2 acceleration channels and none chosen: 1 'floor Z', "
+    (_ride("spare.csv", units="g"), None,
+     "truck/spare.csv: channels.seat_base: 2 acceleration channels and none chosen: 1 'floor Z', "
      "2 'seat pad Z'; name the seat base (and the seat pad) under the ride's channels: in truck.yaml, by name or "
      "number"),
-    (_ride("unloaded_080.csv", channels={"seat_base": "floor Z", "seat_pad": 1}, units="g"), None,
-     "truck/unloaded_080.csv: channels: seat_base and seat_pad name the same channel 1 'floor Z'"),
-    (_ride("unloaded_080.csv", channels={"seat_base": "floor Z"}), None,
-     "truck/unloaded_080.csv: units: the file does not state the acceleration unit; give it (--units m/s^2, g or "
+    (_ride("spare.csv", channels={"seat_base": "floor Z", "seat_pad": 1}, units="g"), None,
+     "truck/spare.csv: channels: seat_base and seat_pad name the same channel 1 'floor Z'"),
+    (_ride("spare.csv", channels={"seat_base": "floor Z"}), None,
+     "truck/spare.csv: units: the file does not state the acceleration unit; give it (--units m/s^2, g or "
      "mm/s^2)"),
     (_ride("short.uff", channels={"seat_base": "floor Z", "seat_pad": "seat pad Z"}), _two_records_of_different_length,
      "truck/short.uff: channels: seat_base 'floor Z' has 1200 samples at 200 Hz from 0 s, seat_pad 'seat pad Z' "

@@ -30,7 +30,7 @@ from forkride.errors import InputError
 from forkride.exports.readers import ChannelChoiceError, open_export
 from forkride.exports.readers._common import channel_list, select_channel
 from forkride.pipeline.dates import parse_iso_date
-from forkride.pipeline.manifest import _check_numbers, _path_of, os_reason
+from forkride.pipeline.manifest import _check_numbers, _path_of, os_reason, sha256_file
 from forkride.pipeline.safe_yaml import MAX_YAML_DEPTH, UniqueKeyLoader, flow_depth, schema_validator
 from forkride.textsafe import console_safe, normalise_name, text_flags, visible
 from forkride.truck.clipping import flat_tops
@@ -238,8 +238,12 @@ def _clip_flag(source: str, key: str, name: str, a: np.ndarray) -> str | None:
             f"held for up to {longest} samples; the calibration leaves this ride out")
 
 
-def _read_ride(folder: Path, entry: dict, load_cases, max_bytes: int) -> tuple[MeasuredRide | None, dict]:
-    """One ride of ``truck.yaml``: the ride (None if left out) and its row for ``forkride check``."""
+def _read_ride(folder: Path, entry: dict, load_cases, max_bytes: int, seen: dict) -> tuple[MeasuredRide | None, dict]:
+    """One ride of ``truck.yaml``: the ride (None if left out) and its row for ``forkride check``.
+
+    ``seen`` maps the content hash of each ride file read so far to its path (updated here): a recording named twice
+    (by two names, or twice by one) would count twice in the calibration, and is left out the second time.
+    """
     name = entry["file"]
     source = console_safe((folder / PurePosixPath(name)).as_posix())
     row = {"file": console_safe(name), "load_case": entry["load_case"], "speed_m_per_s": float(entry["speed_m_per_s"]),
@@ -250,6 +254,10 @@ def _read_ride(folder: Path, entry: dict, load_cases, max_bytes: int) -> tuple[M
             raise InputError(source, "load_case", f"{entry['load_case']!r} is not a load case of vehicle.load_cases "
                              f"(known: {', '.join(sorted(load_cases))})")
         path = _ride_file(folder, name, max_bytes)
+        digest = sha256_file(path)
+        if digest in seen:
+            raise InputError(source, "file", f"the same recording as {seen[digest]} (same content): each ride "
+                             "is a recording of its own")
         export = open_export(path, fs_hz=entry.get("fs_hz"), units=entry.get("units"), max_bytes=max_bytes)
         row.update(format=export.fmt, channels_held=export.names)
         chosen = entry.get("channels") or {}
@@ -263,6 +271,10 @@ def _read_ride(folder: Path, entry: dict, load_cases, max_bytes: int) -> tuple[M
     except InputError as exc:
         row["reason"] = str(exc)
         return None, row
+    except Exception as exc:  # noqa: BLE001 - a failure the readers did not foresee leaves this ride out, not all
+        row["reason"] = str(InputError(source, "file", f"could not be read ({console_safe(type(exc).__name__)}: "
+                                       f"{console_safe(exc)[:200]})"))
+        return None, row
     base = records["seat_base"]
     pad = records.get("seat_pad")
     used = {key: (rec.channel or f"channel {picks[key] + 1}") for key, rec in records.items()}
@@ -275,6 +287,7 @@ def _read_ride(folder: Path, entry: dict, load_cases, max_bytes: int) -> tuple[M
                                        f"{len(pad.a)} at {pad.fs:g} Hz from {pad.t[0]:g} s: both channels of a ride "
                                        "must have the same rate, start and length"))
         return None, row
+    seen[digest] = source
     flags = tuple(f for key, rec in records.items() if (f := _clip_flag(source, key, used[key], rec.a)))
     row.update(verdict="warning" if flags else "ok", flags=list(flags), reason="; ".join(flags))
     ride = MeasuredRide(file=name, load_case=entry["load_case"], speed_m_per_s=float(entry["speed_m_per_s"]),
@@ -288,9 +301,9 @@ def _read_ride(folder: Path, entry: dict, load_cases, max_bytes: int) -> tuple[M
 def _read(folder, load_cases, max_file_bytes, schema_path) -> tuple[TruckFolder, list[dict]]:
     folder_p = Path(folder)
     data = _validated(folder_p, SCHEMA_PATH if schema_path is None else schema_path)
-    rides, rows = [], []
+    rides, rows, seen = [], [], {}
     for entry in data["rides"]:
-        ride, row = _read_ride(folder_p, entry, load_cases, max_file_bytes)
+        ride, row = _read_ride(folder_p, entry, load_cases, max_file_bytes, seen)
         rows.append(row)
         if ride is not None:
             rides.append(ride)
@@ -328,7 +341,7 @@ def read_truck_folder(folder, *, load_cases, max_file_bytes: int = 64 * 2**20, s
     TruckFolder
         The rides that could be read, and one line per ride left out. A ride is left out for an unknown
         load case, a missing file, a missing or ambiguous channel (the file's channels listed), a bad unit
-        or rate, channels of different rate, start or length.
+        or rate, channels of different rate, start or length, a recording another ride already named.
 
     Raises
     ------

@@ -174,7 +174,8 @@ def _two_records_of_different_length(d):
     (_ride("short.uff", channels={"seat_base": "floor Z", "seat_pad": "seat pad Z"}), _two_records_of_different_length,
      "truck/short.uff: channels: seat_base 'floor Z' has 1200 samples at 200 Hz from 0 s, seat_pad 'seat pad Z' "
      "1100 at 200 Hz from 0 s: both channels of a ride must have the same rate, start and length"),
-])
+], ids=["unknown load case", "missing file", "duplicate recording", "outside the folder", "missing channel",
+        "channel number out of range", "ambiguous channel", "same channel twice", "no unit", "different lengths"])
 def test_a_bad_ride_is_left_out_with_its_line(truck, monkeypatch, ride, make, expected):
     monkeypatch.chdir(truck.parent)
     if make:

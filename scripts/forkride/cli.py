@@ -74,8 +74,8 @@ def _parser() -> argparse.ArgumentParser:
                      help="supplier schema (default: the project's workflow/schemas/supplier.schema.yaml; for a "
                           "truck folder truck.schema.yaml)")
     chk.add_argument("--config", default=None, metavar="FILE",
-                     help="study configuration for the protocol warnings (default: config.yaml here, else "
-                          "the project's)")
+                     help="study configuration for the protocol warnings, or a truck folder's load cases and "
+                          "raw_data suppliers (default: config.yaml here, else the project's)")
     chk.add_argument("--max-file-mb", type=float, default=64.0, metavar="MB",
                      help="largest export accepted, MiB (default 64)")
     chk.add_argument("--json", action="store_true", help="print the table as JSON")

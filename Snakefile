@@ -65,6 +65,7 @@ container: "docker://forkride/forkride:0.1.0"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/identify.smk"
+include: "workflow/rules/truck.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/robust.smk"
 include: "workflow/rules/compare.smk"

@@ -4,6 +4,7 @@ from pathlib import Path
 
 from forkride import compare
 from forkride.compare.ranking import rank_statistics
+from forkride.compare.truck_effect import truck_side_by_side
 from forkride.pipeline.dates import report_epoch
 from forkride.pipeline.jsonio import read_json, write_csv, write_json
 from forkride.pipeline.stages import configure_logging
@@ -22,7 +23,13 @@ quality = compare.quality_items(manifests, fits, p.refused_folders, rides, as_of
 write_csv(snakemake.output.table, compare.table_columns(table))
 scores = {s: {k: r["score"][k] for k in ("median_m_s2", "p05_m_s2", "p95_m_s2")}
           for s, r in robust.items() if r.get("status") == "evaluated"}
+calibration = read_json(inp.truck) if inp.get("truck") else None
+evaluated = {s: r for s, r in robust.items() if r.get("status") == "evaluated"}
+points = sorted({r.get("evaluation_point", "seat_base") for r in evaluated.values()}) or ["seat_base"]
 write_json(snakemake.output.summary, {
+    "evaluation_point": points[0],
+    "truck": "calibrated" if (calibration or {}).get("status") == "calibrated" else "configured",
+    "truck_comparison": truck_side_by_side(evaluated),
     "ranking": stats["order"],
     "suppliers": sorted(manifests),
     "rank_probabilities": stats["rank_probabilities"],

@@ -6,5 +6,7 @@ from forkride.pipeline.stages import configure_logging, robust_supplier
 configure_logging(snakemake.log[0])
 p = snakemake.params
 fits = {"front": read_json(snakemake.input.front), "rear": read_json(snakemake.input.rear)}
-record = robust_supplier(fits, snakemake.wildcards.supplier, vehicle=p.vehicle, ranking=p.ranking, rigid=p.rigid)
+truck = read_json(snakemake.input.truck) if snakemake.input.get("truck") else None
+record = robust_supplier(fits, snakemake.wildcards.supplier, vehicle=p.vehicle, ranking=p.ranking, rigid=p.rigid,
+                         truck=truck)
 write_json(snakemake.output[0], record, schema="forkride.robust")

@@ -17,6 +17,7 @@ rule compare:
         robust=expand(
             "results/robust/{supplier}.json", supplier=SUPPLIERS + [REFERENCE]
         ),
+        truck=truck_calibration_input(),
     output:
         table=report(
             "results/comparison.csv",

@@ -36,6 +36,7 @@ rule report:
             case=CASES,
             kind=["time", "spectrum"],
         ),
+        truck=truck_report_inputs(),
         template=workflow_file("../templates/report.html.j2"),
         stylesheet=workflow_file("../templates/report.css"),
     output:

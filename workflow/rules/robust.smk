@@ -6,6 +6,7 @@ rule robust:
     input:
         front="results/fits/{supplier}/front.json",
         rear="results/fits/{supplier}/rear.json",
+        truck=truck_calibration_input(),
     output:
         "results/robust/{supplier}.json",
     log:

@@ -14,6 +14,7 @@ draws and the tie groups.
 
 from __future__ import annotations
 
+import math
 import zlib
 
 import numpy as np
@@ -57,9 +58,10 @@ def at_case(tire: dict, case: str) -> dict:
     return tire if op is None else {**tire, "k_n_per_m": op["k_n_per_m"], "c_n_s_per_m": op["c_n_s_per_m"]}
 
 
-def _params(vehicle: Vehicle, case: str, front: dict, rear: dict, f: dict, i: int | None):
+def _params(vehicle: Vehicle, case: str, front: dict, rear: dict, f: dict, i: int | None, truck=None):
     """The half-car of one run (load case, draw ``i`` or None for the identified tires) and, where a tire
-    has a progressive law, the (front, rear) laws of the run (else None)."""
+    has a progressive law, the (front, rear) laws of the run (else None). ``truck``: a
+    :class:`TruckDraws` (the calibrated truck and its draws), or None for the configured truck."""
     def scaled(tire, pos):
         tire = at_case(tire, case)
         if i is None:
@@ -67,10 +69,71 @@ def _params(vehicle: Vehicle, case: str, front: dict, rear: dict, f: dict, i: in
         return {**tire, "k_n_per_m": tire["k_n_per_m"] * f[f"{pos}_k"][i],
                 "c_n_s_per_m": tire["c_n_s_per_m"] * f[f"{pos}_c"][i]}
     p = halfcar.params_from_config(vehicle, case, scaled(front, "front"), scaled(rear, "rear"))
+    if truck is not None:
+        p = truck.apply(p, i)
     if not (front.get("law") or rear.get("law")):
         return p, None
     return p, tuple(law_draw(tire, 1.0 if i is None else f[f"{pos}_k"][i], 1.0 if i is None else f[f"{pos}_c"][i])
                     for tire, pos in ((front, "front"), (rear, "rear")))
+
+
+class TruckDraws:
+    """The calibrated truck (``results/truck/calibration.json``) and its Monte Carlo draws.
+
+    The mounts' and the seat's values are drawn log-normal about the calibrated values, with the
+    calibration's standard uncertainties and correlation, from the truck's own stream (seed and the name
+    ``truck``): every supplier's draw ``i`` rides the same truck, so that the truck's uncertainty is
+    shared by all suppliers and cancels in their paired comparison. A parameter the rides do not
+    identify is kept at its configured value (no spread).
+    """
+
+    MOUNTS = {"mount_k_front_n_per_m": "k_bf", "mount_k_rear_n_per_m": "k_br",
+              "mount_c_front_n_s_per_m": "c_bf", "mount_c_rear_n_s_per_m": "c_br"}
+    SEAT = ("seat_natural_frequency_hz", "seat_damping_ratio")
+
+    def __init__(self, calibration: dict, draws: int, seed: int):
+        par = calibration["parameters"]
+        names = list(par)
+        sig = np.array([math.sqrt(math.log1p((par[n]["std"] / par[n]["value"]) ** 2))
+                        if par[n].get("std") and par[n]["value"] > 0 else 0.0 for n in names])
+        corr = np.asarray(calibration.get("correlation") or np.eye(len(names)), dtype=float)
+        if corr.shape != (len(names), len(names)):
+            corr = np.eye(len(names))
+        cov = corr * np.outer(sig, sig)
+        w, V = np.linalg.eigh(cov)  # a square root that takes a singular (unidentified) row
+        root = V * np.sqrt(np.clip(w, 0.0, None))
+        rng = np.random.default_rng(np.random.SeedSequence([int(seed), zlib.crc32(b"truck")]))
+        z = rng.standard_normal((draws, len(names))) @ root.T
+        self.names = names
+        self.nominal = {n: float(par[n]["value"]) for n in names}
+        self.factors = np.exp(z)
+        self.seat_behind_front_axle_m = float(calibration["seat_behind_front_axle_m"])
+
+    def value(self, name: str, i: int | None) -> float:
+        v = self.nominal[name]
+        return v if i is None else v * float(self.factors[i, self.names.index(name)])
+
+    def apply(self, p, i):
+        from dataclasses import replace
+
+        mounts = {f: self.value(n, i) for n, f in self.MOUNTS.items() if n in self.nominal}
+        return replace(p, seat_behind_front_axle_m=self.seat_behind_front_axle_m, **mounts)
+
+    def seat(self, i, fallback=None):
+        from forkride.ride.seat import SeatModel
+
+        if all(n in self.nominal for n in self.SEAT):
+            return SeatModel(self.value(self.SEAT[0], i), self.value(self.SEAT[1], i))
+        return fallback
+
+
+def seat_of(vehicle: Vehicle):
+    """The configured seat (``vehicle.seat``) as a :class:`forkride.ride.seat.SeatModel`, or None."""
+    if getattr(vehicle, "seat", None) is None:
+        return None
+    from forkride.ride.seat import SeatModel
+
+    return SeatModel(float(vehicle.seat.natural_frequency_hz), float(vehicle.seat.damping_ratio))
 
 
 def scaled_tire(tire: dict, k_factor: float, c_factor: float = 1.0) -> dict:
@@ -102,10 +165,12 @@ def law_draw(tire: dict, k_factor: float, c_factor: float):
     return TireLaw(K=float(law["K"]) * k_factor**n, n=n, C=float(law["C"]) * c_factor * k_factor**p, p=p)
 
 
-def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail, work, laws=None):
+def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail, work, laws=None, seats=None):
     """Metrics of a batch of runs: seat a_w and the lift-off share of every run; for the runs where
     ``detail`` is set also the seat VDV and largest weighted value, the body's a_w and the largest tire
-    forces. ``work``: a dict holding the acceleration buffer reused from batch to batch."""
+    forces. ``work``: a dict holding the acceleration buffer reused from batch to batch. ``seats``: a
+    :class:`forkride.ride.seat.SeatModel` per run (or None: the seat base is the evaluation point); the
+    seat's a_w is then the seat pad's, the seat model driven by the run's seat-base acceleration."""
     from forkride.ride.runs import simulate_runs  # the contact solver (scipy.linalg): not for a ranking table
 
     B = len(params)
@@ -114,6 +179,11 @@ def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail,
         buf = work["acc"] = np.empty((max(B, CHUNK_RUNS), 2, nt))
     res = simulate_runs(params, spec, speeds, fs, radii, laws=laws, rigid=rigid, edges=edges, floors=floors, nt=nt,
                         out=buf[:B, :, :nt])
+    if seats is not None:
+        from forkride.ride.seat import pad_acceleration
+
+        for n, st in enumerate(seats):  # in place: the seat base's acceleration is not needed after
+            res.seat_acc[n] = pad_acceleration(st, res.seat_acc[n], fs)
     seat = {k: np.empty(B) for k in ("a_w_m_s2", "vdv_m_s175", "max_abs_m_s2")}
     for lo in range(0, B, BLOCK_RECORDS):  # weighted records block by block: no batch-sized copies
         sl = slice(lo, min(lo + BLOCK_RECORDS, B))
@@ -145,7 +215,7 @@ def _batches(runs, speeds, radii, spec, L, fs):
 
 
 def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, vehicle, ranking,
-                      rigid: bool = False) -> dict:
+                      rigid: bool = False, truck: dict | None = None) -> dict:
     """Monte Carlo of one supplier's tires over the test track at every speed and load case.
 
     Parameters
@@ -159,6 +229,12 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
         The study's ``vehicle`` section.
     ranking : forkride.study.Ranking (or its mapping)
         The study's ``ranking`` section (``track``, ``speeds_m_per_s``, ``fs_hz``, ``draws``, ``seed``).
+    truck : dict, optional
+        The truck's calibration (``results/truck/calibration.json``). Where its status is
+        ``calibrated`` the runs ride the calibrated mounts at the measured seat position, each draw a
+        draw of the truck (:class:`TruckDraws`), and the seat a_w is the seat pad's; otherwise the
+        configured truck, at the seat pad where ``vehicle.seat`` states a seat. Without either, the
+        evaluation point is the seat base (the rigid point of the body), as in the paper.
 
     Returns
     -------
@@ -173,6 +249,10 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
     fs, D = ranking.fs_hz, ranking.draws
     rng = np.random.default_rng(supplier_seed(ranking.seed, supplier))
     f = draw_factors(sigmas, D, rng)
+    calibrated = bool(truck) and truck.get("status") == "calibrated"
+    truck_d = TruckDraws(truck, D, ranking.seed) if calibrated else None
+    conf_seat = seat_of(vehicle)
+    has_seat = conf_seat is not None or (truck_d is not None and truck_d.seat(None) is not None)
     radii = (float(front["diameter_m"]) / 2, float(rear["diameter_m"]) / 2)
     # per draw: its own track realisation (bar-spacing jitter) and floor, shared by its speeds and cases
     jitter = spec.spacing_jitter_rel > 0
@@ -195,7 +275,7 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
         params, laws = [], []
         for c, i, _ in chunk:
             if (c, i) not in params_of:
-                params_of[(c, i)] = _params(vehicle, c, front, rear, f, i)
+                params_of[(c, i)] = _params(vehicle, c, front, rear, f, i, truck_d)
             params.append(params_of[(c, i)][0])
             laws.append(params_of[(c, i)][1])
         sp = speeds[[s for *_, s in chunk]]
@@ -203,10 +283,25 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
         floors = None
         if floors_d is not None:
             floors = [floors_d[0 if i is None else i] for _, i, _ in chunk]
+        seats = None
+        if has_seat:
+            seats = [truck_d.seat(i, conf_seat) if truck_d is not None else conf_seat for _, i, _ in chunk]
         m = _evaluate(params, spec, sp, fs, radii, rigid, edges, floors, nt,
                       np.array([i is None for _, i, _ in chunk]), work,
-                      laws=None if laws[0] is None else laws)
+                      laws=None if laws[0] is None else laws, seats=seats)
         results.update(zip(chunk, m))
+    configured = None
+    if has_seat or calibrated:
+        # the identified tires on the configured truck at the body's seat point (the paper's evaluation):
+        # the ranking's other side, shown beside the one at the seat pad
+        configured = {}
+        for case in case_ids:
+            p_l = [_params(vehicle, case, front, rear, f, None) for _ in range(speeds.size)]
+            nt = int(np.ceil(track.duration_s(spec, float(speeds.min()), L, radii) * fs)) + 1
+            m = _evaluate([p for p, _ in p_l], spec, speeds, fs, radii, rigid, [nominal_edges] * speeds.size,
+                          None if floors_d is None else [floors_d[0]] * speeds.size, nt,
+                          np.zeros(speeds.size, dtype=bool), {}, laws=None if p_l[0][1] is None else [lw for _, lw in p_l])
+            configured[case] = [r["a_w_seat_m_s2"] for r in m]
     cases = {}
     for case in case_ids:
         nom = {k: [results[(case, None, s)][k] for s in range(speeds.size)] for k in results[(case, None, 0)]}
@@ -231,6 +326,11 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
                   "bar_width_m": spec.width_m, "run_out_s": spec.run_out_s,
                   "spacing_jitter_rel": spec.spacing_jitter_rel},
         "factors": {k: [float(x) for x in v] for k, v in f.items()},
+        "evaluation_point": "seat_pad" if has_seat else "seat_base",
+        "truck": "calibrated" if calibrated else "configured",
+        "configured_truck": None if configured is None else {
+            "evaluation_point": "seat_base", "a_w_seat_m_s2": configured,
+            "score_m_s2": float(np.median(np.concatenate([configured[c] for c in case_ids])))},
         "cases": cases,
         "score": {"draws_m_s2": [float(x) for x in score], "median_m_s2": float(np.median(score)),
                   "p05_m_s2": float(np.percentile(score, 5)), "p95_m_s2": float(np.percentile(score, 95))},

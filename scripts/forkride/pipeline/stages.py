@@ -222,7 +222,8 @@ def configure_logging(path: str) -> None:
     logging.captureWarnings(True)
 
 
-def robust_supplier(fits: dict, supplier: str, *, vehicle, ranking, rigid: bool = False) -> dict:
+def robust_supplier(fits: dict, supplier: str, *, vehicle, ranking, rigid: bool = False,
+                    truck: dict | None = None) -> dict:
     """The ranking model's Monte Carlo for one supplier's tires (``results/robust/<supplier>.json``).
 
     Parameters
@@ -233,6 +234,8 @@ def robust_supplier(fits: dict, supplier: str, *, vehicle, ranking, rigid: bool 
         Sections of the study.
     rigid : bool
         The study's ``analysis.rigid_mount``.
+    truck : dict, optional
+        The truck's calibration record (``results/truck/calibration.json``), where the study has one.
     """
     from forkride.compare import robust
     from forkride.compare.uncertainty import tire_uncertainty
@@ -246,7 +249,7 @@ def robust_supplier(fits: dict, supplier: str, *, vehicle, ranking, rigid: bool 
         return {"supplier": supplier, "status": "skipped", "reason": f"not evaluated: {reasons}"}
     sigmas = {pos: tire_uncertainty(fits[pos], ranking.uncertainty) for pos in ("front", "rear")}
     out = robust.evaluate_supplier(supplier, fits["front"]["tire"], fits["rear"]["tire"], sigmas,
-                                   vehicle=vehicle, ranking=ranking, rigid=rigid)
+                                   vehicle=vehicle, ranking=ranking, rigid=rigid, truck=truck)
     return {**out, "status": "evaluated", "reason": "", "uncertainty": sigmas,
             "front": fits["front"]["tire"], "rear": fits["rear"]["tire"]}
 
@@ -278,3 +281,37 @@ def rank_fit_folder(fits_dir, *, vehicle, ranking, k_scale: float = 1.0, rigid: 
         if rec["status"] == "evaluated":
             scores[folder.name] = rec["score"]["draws_m_s2"]
     return rank_statistics(scores, Ranking.coerce(ranking).tie_probability)
+
+
+def calibrate_truck(folder, fit_paths, *, vehicle, ranking, max_file_bytes: int, tires_problem: str = "") -> dict:
+    """The truck's calibration (``results/truck/calibration.json``) from its folder and the fit records of
+    the tires it rode on; a folder that cannot be read gives a refused calibration with its reason, so
+    that the suppliers' ranking goes on with the configured truck."""
+    import json
+    from pathlib import Path
+
+    from forkride.errors import InputError
+    from forkride.study import Ranking, Vehicle
+    from forkride.truck import calibrate, folder as truck_folder
+
+    vehicle, ranking = Vehicle.coerce(vehicle), Ranking.coerce(ranking)
+    log = logging.getLogger("forkride")
+    try:
+        data = truck_folder.read_truck_folder(folder, load_cases=vehicle.case_ids, max_file_bytes=max_file_bytes)
+    except InputError as exc:
+        log.warning("%s", exc)
+        return {"truck": None, "tires": None, "status": "refused", "reason": str(exc), "parameters": {},
+                "correlation": [], "rides": [], "problems": [str(exc)], "flags": [],
+                "evaluation_point": "seat_pad" if getattr(vehicle, "seat", None) else "seat_base", "series": {}}
+    fits = {Path(p).stem: json.loads(Path(p).read_text(encoding="utf-8")) for p in fit_paths}
+    problem = tires_problem
+    if not problem:
+        refused = [f"{pos}: {fits[pos].get('reason')}" for pos in ("front", "rear")
+                   if pos in fits and not fits[pos].get("tire")]
+        if refused:
+            problem = f"tires: supplier '{data.tires}' has no identified tire ({'; '.join(refused)})"
+    out = calibrate.calibrate(data, fits, vehicle=vehicle, ranking=ranking, tires_problem=problem)
+    for line in out.get("problems", []) + out.get("flags", []):
+        log.warning("%s", line)
+    log.info("truck %s: %s %s", data.truck, out["status"], out.get("reason", ""))
+    return out

@@ -351,4 +351,21 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
         "ranking_cfg": config["ranking"],
         "tie_probability": comparison.get("tie_probability"),
         "n_groups": len(set(groups.values())),
+        "truck": _truck_context(results, figures, comparison, name_of),
     }
+
+
+def _truck_context(results: Path, figures: Path, comparison: dict, name_of: dict) -> dict:
+    """The truck section: the calibration (or why there is none), its figures and the side-by-side
+    ranking on the configured and on the used truck."""
+    cal = _read(results / "truck" / "calibration.json", None)
+    side = comparison.get("truck_comparison")
+    out = {"present": cal is not None, "evaluation_point": comparison.get("evaluation_point", "seat_base"),
+           "status": comparison.get("truck", "configured"), "calibration": cal or {}, "side": side,
+           "figures": {k: _figure(figures / f"truck_{k}.svg", results) for k in ("rides", "spectra", "transmissibility")}}
+    if side:
+        out["side_rows"] = [{"supplier": s, "name": name_of.get(s, s), "configured": side["configured"][s],
+                             "used": side["used"][s], "configured_rank": side["configured_order"].index(s) + 1,
+                             "used_rank": side["used_order"].index(s) + 1} for s in side["used_order"]]
+        out["changed_pairs"] = [[name_of.get(a, a), name_of.get(b, b)] for a, b in side["changed_pairs"]]
+    return out

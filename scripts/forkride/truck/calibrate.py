@@ -160,7 +160,7 @@ class RideModel:
 
     def run(self, cases, speeds, mounts_list, nt: int):
         """Seat-base accelerations (B, nt) and windows (B, 2) of runs (case, speed, mounts) from rest."""
-        from forkride.ride import track_ride
+        from forkride.ride import runs
 
         ps, laws = [], []
         for case, m in zip(cases, mounts_list):
@@ -169,7 +169,7 @@ class RideModel:
             laws.append(lw)
         law_arg = None if all(lw is None for lw in laws) else [
             lw if lw is not None else _linear_laws(p) for lw, p in zip(laws, ps)]
-        res = track_ride.simulate_runs_laws(ps, self.spec, np.asarray(speeds, dtype=float), self.fs, self.radii,
+        res = runs.simulate_runs(ps, self.spec, np.asarray(speeds, dtype=float), self.fs, self.radii,
                                             laws=law_arg, nt=nt)
         return res.seat_acc.copy(), res.window.copy(), res.lift_off.copy()
 
@@ -365,7 +365,6 @@ def fit_mounts(rides, model: RideModel, configured: dict, *, start: dict | None 
                     "residuals": sol.fun, "evaluations": evaluations, "not_identified": not_identified}
         name, reason = drop
         not_identified[name] = reason
-        import logging; logging.getLogger("forkride").warning("%s %s %s", name, reason, np.exp(sol.x))
         free.remove(name)
         x_start = {n: float(v) for n, v in zip(free + [name], np.exp(sol.x))}
 

@@ -15,7 +15,7 @@ import dataclasses
 import numpy as np
 
 from forkride.contracts import STANDARD_GRAVITY
-from forkride.identify import bounce, plausibility, sensor
+from forkride.identify import bounce, drop_checks, plausibility, sensor
 from forkride.errors import InputError
 from forkride.identify.methods import eq5_damping, eq6_stiffness, impacts_method, paper_method, waveform_method
 from forkride.identify.segment import find_impacts, free_fall_highpass_hz, release_time
@@ -36,6 +36,9 @@ TOUCHDOWN_RATIO_BAND = (0.8, 1.25)
 #: Wider band for the check before any fit, from pulse areas: the high-pass takes a share of a long
 #: pulse's area (about 2 pi f_c dT / 2), so only a gross scale error is refused there.
 AREA_RATIO_BAND = (0.25, 4.0)
+#: Default of config.yaml ``protocol.drop_height_tolerance_m``: the first fall in the record must be
+#: the stated drop height within it (:func:`forkride.identify.drop_checks.first_fall`).
+DROP_HEIGHT_TOLERANCE_M = 0.05
 
 
 def _impact_speeds(impacts, drop_height_m):
@@ -81,8 +84,13 @@ def _check_fn(source, k, mass_kg, method, band):
     return fn
 
 
+def _refuse(source, refusals):
+    raise InputError(source, refusals[0]["field"], "; ".join(p["message"] for p in refusals))
+
+
 def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz=NATURAL_FREQUENCY_BAND_HZ,
-                    max_nrmse=MAX_NRMSE, max_ci_rel=MAX_CI_REL) -> dict:
+                    max_nrmse=MAX_NRMSE, max_ci_rel=MAX_CI_REL,
+                    drop_height_tolerance_m=DROP_HEIGHT_TOLERANCE_M) -> dict:
     """Identify tire stiffness and damping from one drop record by three methods.
 
     Parameters
@@ -98,6 +106,8 @@ def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz
     max_nrmse, max_ci_rel : float
         The waveform fit is recommended only below this NRMSE and relative 95 % CI half-width
         (config ``protocol``); otherwise the flight-time restitution is.
+    drop_height_tolerance_m : float
+        The first fall in the record must match ``drop_height_m`` within this (config ``protocol``).
 
     Returns
     -------
@@ -112,14 +122,18 @@ def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz
         ``drop_height_from_record_m``, ``g t^2 / 2`` from the release seen in the record to the
         first touchdown (None if the record starts after the release); ``signal_flags``
         (:mod:`forkride.identify.plausibility`: dropouts repaired, clipped plateaus, spectral
-        lines), ``repaired_samples``.
+        lines; :mod:`forkride.identify.drop_checks`: the release not in the record; a tire left to the
+        paper's Eq. 5-7 alone), ``repaired_samples``.
 
     Raises
     ------
     InputError
         Clipped impacts, downward (inverted) pulses, fewer than two impacts, natural frequency
         outside ``natural_frequency_band_hz``, an acceleration scale inconsistent with the flight times (units or
-        sensitivity wrong), bad mass or drop height, or no method succeeding.
+        sensitivity wrong), bad mass or drop height, a record that is not a drop of this wheel as
+        stated (:func:`forkride.identify.drop_checks.screen`: energy gained, no bounce decay, a start
+        inside a contact, no free fall, a first fall other than the stated height), or no method
+        succeeding.
     """
     src = record.source
     _check_inputs(src, mass_kg, drop_height_m)
@@ -132,6 +146,16 @@ def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz
     _check_scale(src, impacts)
     t_r = release_time(record, impacts[0]["start_s"])  # once per drop: the corner and the height use it
     hp = free_fall_highpass_hz(record, impacts[0]["start_s"], drop_height_m, release_s=t_r)
+    # is it a drop of this wheel at all? before any fit: the fits assume a fall from the stated height
+    problems = drop_checks.screen(record, impacts, drop_height_m, float(drop_height_tolerance_m),
+                                  release_s=t_r, highpass_hz=hp)
+    refusals = [p for p in problems if p["refuse"]]
+    # a tire outside the natural-frequency band (contacts as long as the baseline window, or far
+    # shorter than a sample's worth of them) is not segmented as a drop: its fits say why (units,
+    # filtering), before the drop checks, whose reading of its impacts means little
+    fn_contact = bounce.natural_frequency_hz(eq6_stiffness(0.7, impacts[0]["contact_time_s"], mass_kg), mass_kg)
+    if refusals and band[0] <= fn_contact <= band[1]:
+        _refuse(src, refusals)
     signal_flags = plausibility.dropout_flags(repaired)
     signal_flags += plausibility.soft_clipping(record.a, record.fs, impacts)
     signal_flags += plausibility.spectral_lines(record.a, record.fs, impacts, hp if np.isfinite(hp) else 0.0)
@@ -177,9 +201,21 @@ def identify_record(record, mass_kg, drop_height_m, *, natural_frequency_band_hz
                                    "flight times"}
     rec = _recommend(methods, max_nrmse, max_ci_rel)
     if rec is None:
+        if refusals:
+            _refuse(src, refusals)
         raise InputError(src, "fit", "no identification method succeeded: "
                          + "; ".join(f"{m}: {methods[m].get('error', '')}" for m in METHODS))
     fn = _check_fn(src, rec["k"], mass_kg, rec["method"], band)
+    if refusals:
+        _refuse(src, refusals)
+    signal_flags += [{"code": p["code"], "message": p["message"]} for p in problems]
+    if rec["method"] == "paper":
+        # Eq. 7 is ill-conditioned in n (domain notes, section 1): never the sole ground for a good tire
+        signal_flags.append({"code": "paper_method_only", "message": (
+            "neither the waveform fit nor the flight-time restitution identified the tire (waveform: "
+            f"{methods['waveform'].get('error', 'not trusted')}; flight times: "
+            f"{methods['impacts'].get('error', '')}): k and c rest on the paper's Eq. 5-7 alone, which is "
+            "ill-conditioned in the bounce count")})
     public = [{k: v for k, v in imp.items() if k not in ("i0", "i1", "area")} for imp in impacts]
     h_rec = None if t_r is None else 0.5 * STANDARD_GRAVITY * (impacts[0]["start_s"] - t_r) ** 2
     return {"source": src, "mass_kg": float(mass_kg), "drop_height_m": float(drop_height_m),

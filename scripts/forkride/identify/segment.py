@@ -33,6 +33,8 @@ MIN_LOBE_S = 1.0e-3
 #: Samples equal to an impact's maximum (to this relative tolerance) in a row that mark clipping.
 CLIP_RUN = 3
 CLIP_REL_TOL = 1e-9
+#: After a release the reading stays 1 g down: its mean over this time (s) after the step is checked.
+RELEASE_HOLD_S = 5.0e-3
 #: Edge windows of the change-point fits, s.
 EDGE_FLAT_S = 1.0e-3
 EDGE_RAMP_S = 1.0e-3
@@ -82,6 +84,62 @@ def _change_point(y, lo, hi, cand, flat_after):
     return best_j
 
 
+def _lobes(record):
+    """The record above its baseline, its noise sigma, its largest lobe and its positive lobes.
+
+    Returns ``(d, sigma, top, lobes)``: ``lobes`` are ``[rise, fall)`` sample ranges above the impact
+    threshold (at least :data:`MIN_LOBE_S` long), in time order.
+
+    Raises
+    ------
+    InputError
+        Downward (inverted) pulses.
+    """
+    a = np.asarray(record.a, dtype=float)
+    fs = float(record.fs)
+    d = a - baseline(a, fs)
+    sigma = noise_sigma(d)
+    top = float(np.max(d))
+    if -float(np.min(d)) > 2.0 * top:
+        raise InputError(record.source, "polarity", "the impacts point downwards: sensor mounted upside down or "
+                         "sign inverted in the export (contact pulses must be positive)")
+    thr = max(PEAK_FRACTION * top, PEAK_SIGMAS * sigma)
+    above = d > thr
+    if not np.any(above):
+        return d, sigma, top, []
+    edges = np.diff(above.astype(np.int8))
+    rises = list(np.nonzero(edges == 1)[0] + 1)
+    falls = list(np.nonzero(edges == -1)[0] + 1)
+    if above[0]:
+        rises = [0] + rises
+    if above[-1]:
+        falls = falls + [len(a)]
+    # merge lobes split by noise near the threshold (gaps far shorter than any flight)
+    gap = max(2, int(0.5e-3 * fs))
+    lobes = []
+    for r, f in zip(rises, falls):
+        if lobes and r - lobes[-1][1] <= gap:
+            lobes[-1][1] = f
+        else:
+            lobes.append([r, f])
+    return d, sigma, top, [lb for lb in lobes if lb[1] - lb[0] >= MIN_LOBE_S * fs]
+
+
+def leading_lobe(record):
+    """``(end_s, peak)`` of a contact lobe the record starts in (time from the record's start to its
+    end, s; its height above the flight level, m/s^2), or None if the record starts outside a contact.
+
+    A lobe that begins at the first sample has no touchdown in the record: the trigger came inside
+    the contact. Such a lobe is not among :func:`find_impacts`' impacts (no touchdown to locate).
+    """
+    d, _, _, lobes = _lobes(record)
+    if not lobes or lobes[0][0] != 0:
+        return None
+    r, f = lobes[0]
+    t = np.asarray(record.t, dtype=float)
+    return float(t[min(f, len(t) - 1)] - t[0]), float(np.max(d[r:f]))
+
+
 def find_impacts(record):
     """Segment the impacts of a drop record.
 
@@ -107,32 +165,7 @@ def find_impacts(record):
     fs = float(record.fs)
     t = np.asarray(record.t, dtype=float)
     src = record.source
-    d = a - baseline(a, fs)
-    sigma = noise_sigma(d)
-    top = float(np.max(d))
-    if -float(np.min(d)) > 2.0 * top:
-        raise InputError(src, "polarity", "the impacts point downwards: sensor mounted upside down or "
-                         "sign inverted in the export (contact pulses must be positive)")
-    thr = max(PEAK_FRACTION * top, PEAK_SIGMAS * sigma)
-    above = d > thr
-    if not np.any(above):
-        raise InputError(src, "impacts", "no impact found in the record")
-    edges = np.diff(above.astype(np.int8))
-    rises = list(np.nonzero(edges == 1)[0] + 1)
-    falls = list(np.nonzero(edges == -1)[0] + 1)
-    if above[0]:
-        rises = [0] + rises
-    if above[-1]:
-        falls = falls + [len(a)]
-    # merge lobes split by noise near the threshold (gaps far shorter than any flight)
-    gap = max(2, int(0.5e-3 * fs))
-    lobes = []
-    for r, f in zip(rises, falls):
-        if lobes and r - lobes[-1][1] <= gap:
-            lobes[-1][1] = f
-        else:
-            lobes.append([r, f])
-    lobes = [lb for lb in lobes if lb[1] - lb[0] >= MIN_LOBE_S * fs]
+    d, sigma, top, lobes = _lobes(record)
     if not lobes:
         raise InputError(src, "impacts", "no impact found in the record")
     flat_len = max(4, int(EDGE_FLAT_S * fs))
@@ -250,7 +283,12 @@ def release_time(record, touchdown_s):
     w = max(1, int(2e-4 * fs))
     sm = np.convolve(a[:i_end], np.ones(w) / w, mode="same")
     level = float(np.median(a[:n_lead]))
-    below = np.nonzero(sm[n_lead:] < level - 0.5 * g)[0]
+    # a release is a step that stays down: the mean of the next RELEASE_HOLD_S is below the threshold
+    # too (a trough of hum or vibration on the rest reading is not a release)
+    hold = max(1, int(RELEASE_HOLD_S * fs))
+    ahead = np.convolve(a[:i_end], np.ones(hold) / hold, mode="full")[hold - 1:]  # mean of a[j:j+hold]
+    thr = level - 0.5 * g
+    below = np.nonzero((sm[n_lead:] < thr) & (ahead[n_lead:] < thr))[0]
     if len(below) == 0:
         return None
     j = n_lead + int(below[0])

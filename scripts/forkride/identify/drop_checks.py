@@ -47,11 +47,11 @@ DECAY_MAX_RATIO = 0.97
 DECAY_MIN_RATIOS = 3
 #: An AC-coupled free fall reads ``-g exp(-w t)``: a mean over its first ``FREE_FALL_START_S`` below
 #: ``-(1 + FREE_FALL_MARGIN) g`` (less four noise sigmas of that mean) is not one; neither is a reading
-#: whose r.m.s. departure from the free-fall model exceeds ``FREE_FALL_RMS`` (in g) beyond the white
-#: noise (hum of 0.3 g, flagged by the signal checks, stays below it).
+#: whose mean departs from the free-fall model by more than ``FREE_FALL_MEAN`` (in g). Means, not
+#: r.m.s.: hum or vibration on a free fall (the signal checks flag it) does not move them.
 FREE_FALL_MARGIN = 0.2
 FREE_FALL_START_S = 0.02
-FREE_FALL_RMS = 0.25
+FREE_FALL_MEAN = 0.25
 #: Edges of the free fall left out of the check, s (release step and touchdown).
 FREE_FALL_TRIM_S = 2e-3
 #: A first fall longer than a fall from the stated height plus the height tolerance, by more than this
@@ -158,12 +158,13 @@ def free_fall(record, impacts, drop_height_m, *, release_s, highpass_hz) -> list
                          f"before the first impact (at {t1:.4f} s) the sensor reads {low / g:.3g} g: below the "
                          "-1 g of a free fall (AC-coupled) or the 0 g (DC-coupled); the wheel is not falling "
                          "from release (a bounce before the record started?)", True)]
-    excess = float(np.sqrt(max(np.mean((y - model) ** 2) - sigma**2, 0.0)))
-    if excess > FREE_FALL_RMS * g:
+    off = float(np.mean(y - model))
+    if abs(off) > FREE_FALL_MEAN * g:
         return [_problem("no_free_fall", "free fall",
                          f"before the first impact (at {t1:.4f} s) the reading departs from a free fall "
-                         f"({'DC: 0 g' if hp == 0 else f'AC: -1 g decaying at {hp:.3g} Hz'}) by {excess / g:.3g} g "
-                         f"r.m.s. beyond the noise (limit {FREE_FALL_RMS:g} g): no free fall before it", True)]
+                         f"({'DC: 0 g' if hp == 0 else f'AC: -1 g decaying at {hp:.3g} Hz'}) by {off / g:+.3g} g "
+                         f"on average over {1e3 * n / fs:.0f} ms (limit {FREE_FALL_MEAN:g} g): no free fall "
+                         "before it", True)]
     return []
 
 

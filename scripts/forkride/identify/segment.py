@@ -33,8 +33,9 @@ MIN_LOBE_S = 1.0e-3
 #: Samples equal to an impact's maximum (to this relative tolerance) in a row that mark clipping.
 CLIP_RUN = 3
 CLIP_REL_TOL = 1e-9
-#: After a release the reading stays 1 g down: its mean over this time (s) after the step is checked.
-RELEASE_HOLD_S = 5.0e-3
+#: After a release the reading stays 1 g down: its mean over this time (s) after the step is checked
+#: (20 ms: a period of 50 Hz hum, more than one of 60 Hz).
+RELEASE_HOLD_S = 0.02
 #: Edge windows of the change-point fits, s.
 EDGE_FLAT_S = 1.0e-3
 EDGE_RAMP_S = 1.0e-3
@@ -284,11 +285,16 @@ def release_time(record, touchdown_s):
     sm = np.convolve(a[:i_end], np.ones(w) / w, mode="same")
     level = float(np.median(a[:n_lead]))
     # a release is a step that stays down: the mean of the next RELEASE_HOLD_S is below the threshold
-    # too (a trough of hum or vibration on the rest reading is not a release)
+    # and half a g below the mean of the RELEASE_HOLD_S before (a trough of hum or vibration on the
+    # rest reading is not a release)
     hold = max(1, int(RELEASE_HOLD_S * fs))
-    ahead = np.convolve(a[:i_end], np.ones(hold) / hold, mode="full")[hold - 1:]  # mean of a[j:j+hold]
+    c = np.concatenate([[0.0], np.cumsum(a[:i_end])])
+    j = np.arange(i_end)
+    ahead = (c[np.minimum(j + hold, i_end)] - c[j]) / np.maximum(np.minimum(j + hold, i_end) - j, 1)
+    behind = (c[j] - c[np.maximum(j - hold, 0)]) / np.maximum(j - np.maximum(j - hold, 0), 1)
     thr = level - 0.5 * g
-    below = np.nonzero((sm[n_lead:] < thr) & (ahead[n_lead:] < thr))[0]
+    step = (sm < thr) & (ahead < thr) & (ahead < behind - 0.5 * g)
+    below = np.nonzero(step[n_lead:])[0]
     if len(below) == 0:
         return None
     j = n_lead + int(below[0])

@@ -62,11 +62,17 @@ def test_fit_several_drops_pass_with_plot(drops, tmp_path, capsys):
     assert out["schema_version"] == 1 and out["verdict"] == "PASS" and out["position"] == "rear"
 
 
-def test_fit_flagged_exit_3_each_flag_on_its_line(drops, capsys):
-    # drop height 10 % off the protocol's 0.25 m would pass a 0.05 m tolerance: use 0.32 m
-    assert main(["fit", drops[0], "--mass", "30", "--drop-height", "0.32", "--position", "rear"]) == 3
+def test_fit_flagged_exit_3_each_flag_on_its_line(drops, tmp_path, capsys):
+    # drop height 10 % off the protocol's 0.25 m would pass a 0.05 m tolerance: a drop from 0.32 m
+    high = tmp_path / "rear_high.csv"
+    exports.write_delimited(high, bounce.synthesise(K, C, M, 0.32, fs_hz=12800, noise_rms=1.0, highpass_hz=0.7,
+                                                    seed=5), units="g")
+    assert main(["fit", str(high), "--mass", "30", "--drop-height", "0.32", "--position", "rear"]) == 3
     out = capsys.readouterr().out
     assert "verdict   FLAGGED" in out and "flag      drop_height:" in out
+    # a 0.25 m drop stated as 0.32 m: its fall from release says otherwise, and it is refused
+    assert main(["fit", drops[0], "--mass", "30", "--drop-height", "0.32", "--position", "rear"]) == 2
+    assert "first fall: the fall from the release to the first touchdown is 0.250 m" in capsys.readouterr().err
     assert main(["fit", drops[0], "--mass", "5000", "--drop-height", "0.25", "--position", "rear",
                  "--json"]) in (2, 3)
 

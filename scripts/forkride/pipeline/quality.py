@@ -12,7 +12,7 @@ import math
 #: Flags of the signal itself (clipping, interference, dropouts, methods disagreeing): they bias k and
 #: c, so a strict run fails on them.
 SIGNAL_FLAG_CODES = frozenset({"clipped_plateau", "spectral_line", "dropout_repaired", "dropout_samples",
-                               "method_disagreement"})
+                               "method_disagreement", "release_not_recorded", "paper_method_only"})
 
 
 #: Fit flags that concern the model, not the supplier's data: listed as model notes.
@@ -36,7 +36,8 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
     combined : dict
         :func:`forkride.identify.combine_drops` output.
     drops : list of dict
-        Accepted drops, each with ``result`` from :func:`forkride.identify.identify_record`.
+        Accepted drops, each with ``path``, ``result`` from :func:`forkride.identify.identify_record` and
+        ``flags``, its verdict's (:func:`forkride.identify.verdict.judge_record`).
     protocol : forkride.study.Protocol (or its config.yaml mapping)
         The study's ``protocol`` section.
     reference_mass_kg : float
@@ -73,25 +74,10 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
         flags.append(_flag("mass", f"tested mass {m:.1f} kg departs from the reference wheel "
                                    f"{reference_mass_kg:.1f} kg by more than {tol:.0%}"))
     progressive = bool(law and law.get("form") != "kelvin_voigt")
-    max_ci = protocol.max_ci_rel
-    max_nrmse = protocol.max_nrmse
     for drop in drops:
-        wf = drop["result"]["methods"].get("waveform") or {}
         name = drop["path"]
-        for key, label in (("k", "stiffness"), ("c", "damping")):
-            ci = wf.get(f"{key}_ci95")
-            val = wf.get(key)
-            if ci and val and all(x is not None for x in ci):
-                half = 0.5 * (ci[1] - ci[0]) / abs(val)
-                if half > max_ci:
-                    flags.append(_flag("wide_ci", f"{name}: 95 % confidence interval of {label} is "
-                                                  f"+/-{half:.1%}, above {max_ci:.0%}"))
-        nrmse = wf.get("nrmse")
-        if nrmse is not None and nrmse > max_nrmse:
-            flags.append(_flag("poor_fit", f"{name}: waveform fit NRMSE {nrmse:.3f} above {max_nrmse:g}"))
-        # signal faults concern one file: the flag names it as its item
-        flags += [{**_flag(f["code"], f"{name}: {f['message']}"), "item": name}
-                  for f in drop["result"].get("signal_flags") or []]
+        # a record's own flags (its verdict's) concern one file: the flag names it as its item
+        flags += [{**_flag(f["code"], f"{name}: {f['message']}"), "item": name} for f in drop["flags"]]
         if not progressive:  # the linear fits of a progressive tire disagree by its law: not the data's fault
             flags += [_flag(f["code"], f"{name}: {f['message']}")
                       for f in method_disagreement(drop["result"]["methods"], protocol.max_method_disagreement_rel)]
@@ -122,6 +108,12 @@ def fit_flags(*, tire: dict, spec: dict, combined: dict, drops: list[dict], prot
                 flags.append(_flag("repeat_spread", f"repeat drops disagree: {label} spread "
                                                     f"{spread:.1%} above {spread_max:.0%}"))
     return flags
+
+
+def tire_status(flags: list[dict]) -> str:
+    """``flagged`` if any of a tire's :func:`fit_flags` concerns its data (not a model note), else
+    ``accepted``: the verdict ``forkride fit`` prints and the report's quality list gives."""
+    return "flagged" if any(f["code"] not in MODEL_NOTE_CODES for f in flags) else "accepted"
 
 
 def supplier_items(manifests: dict, fits: dict) -> tuple[list[dict], dict]:

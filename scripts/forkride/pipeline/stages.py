@@ -66,7 +66,7 @@ def fit_position(manifest: dict, position: str, *, reference_tires, protocol, ma
         ``law``: its measured force against compression and rate per impact (the law figure).
     """
     from forkride import identify
-    from forkride.exports import readers
+    from forkride.identify.verdict import judge_file
     from forkride.pipeline.manifest import sha256_file
     from forkride.pipeline.quality import SIGNAL_FLAG_CODES, fit_flags
     from forkride.study import Protocol, ReferenceTires
@@ -93,16 +93,15 @@ def fit_position(manifest: dict, position: str, *, reference_tires, protocol, ma
 
     drops, accepted = [], []
     for f in spec["files"]:
-        drop = {"path": f["path"] or f["name"], "sha256": "", "status": f["status"], "reason": f["reason"]}
+        drop = {"path": f["path"] or f["name"], "sha256": "", "status": f["status"], "reason": f["reason"],
+                "verdict": "rejected", "flags": []}
         if f["status"] == "accepted":
             try:
                 drop["sha256"] = sha256_file(f["path"])
-                rec = readers.read(f["path"], fs_hz=spec["fs_hz"], units=spec["units"], channel=spec["channel"],
-                                   max_bytes=max_file_bytes)
-                result = identify.identify_record(
-                    rec, mass_kg=spec["mass_kg"], drop_height_m=f.get("drop_height_m", spec["drop_height_m"]),
-                    natural_frequency_band_hz=protocol.natural_frequency_band_hz,
-                    max_nrmse=protocol.max_nrmse, max_ci_rel=protocol.max_ci_rel)
+                # the record's verdict: the same function as forkride fit's
+                rec, verdict = judge_file(f["path"], spec["mass_kg"], f.get("drop_height_m", spec["drop_height_m"]),
+                                          protocol, fs_hz=spec["fs_hz"], units=spec["units"], channel=spec["channel"],
+                                          max_bytes=max_file_bytes)
             except InputError as exc:  # reasons may quote file content: shown escaped everywhere
                 drop.update(status="rejected", reason=console_safe(exc))
             except Exception as exc:  # noqa: BLE001 - one unreadable file must not cost the others
@@ -112,9 +111,13 @@ def fit_position(manifest: dict, position: str, *, reference_tires, protocol, ma
                 drop.update(status="rejected", reason=console_safe(
                     f"{f['path']}: analysis: could not be analysed ({type(exc).__name__}: {exc})"))
             else:
-                drop.update(fmt=rec.fmt, fs_hz=rec.fs, unit_in_file=rec.unit_in_file, channel=rec.channel,
-                            channels=list(rec.channels), reader_meta=reader_meta(rec), result=result)
-                accepted.append((rec, drop))
+                if verdict["status"] == "rejected":
+                    drop.update(status="rejected", reason=verdict["reason"])
+                else:
+                    drop.update(fmt=rec.fmt, fs_hz=rec.fs, unit_in_file=rec.unit_in_file, channel=rec.channel,
+                                channels=list(rec.channels), reader_meta=reader_meta(rec), result=verdict["result"],
+                                verdict=verdict["status"], flags=verdict["flags"])
+                    accepted.append((rec, drop))
         if drop["status"] == "rejected":
             log.warning("rejected %s: %s", drop["path"], drop["reason"])
             if strict:

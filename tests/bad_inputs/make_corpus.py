@@ -712,6 +712,116 @@ def write_signal_cases(root: Path) -> None:
                                       "(protocol.max_method_disagreement_rel)")
 
 
+#: Records that are not a drop of the stated wheel (issue 29), made by :func:`not_a_drop`.
+NOT_A_DROP_KINDS = ("sine", "chirp", "noise", "square", "random_impacts", "upside_down", "late_first_missing",
+                    "late_mid_contact", "other_mass")
+
+
+def _drop_motion(rng, pos, fs, duration, noise, hp, *, t_release=0.05, mass=None):
+    """A real drop of a tire of ``pos`` (linear, or progressive one time in three) and its contact events:
+    ``(record, touchdown times, lift-off times)``."""
+    from forkride.identify import drop_law
+    from forkride.tirelaw import TireLaw
+
+    k, c, m = TIRE[pos]
+    k, c = k * rng.uniform(0.6, 1.5), c * rng.uniform(0.6, 1.4)
+    m = m if mass is None else mass
+    seed = int(rng.integers(2**31))
+    if rng.uniform() < 1 / 3:  # a Hunt-Crossley tire: its restitution falls with the impact speed
+        from forkride.identify import sensor
+
+        n = rng.uniform(1.2, 1.5)
+        law = TireLaw(K=k * 0.01 ** (1 - n), n=n, C=c * 0.01 ** (-n), p=n)
+        # drop_law.synthesise_law's record, from the one simulation that also gives the contact events
+        motion = drop_law.simulate_drop(law, m, DROP_HEIGHT_M, t_release_s=t_release, t_end_s=duration + 0.01)
+        rec = sensor.record_from_velocity(motion.velocity, fs_hz=fs, duration_s=duration, noise_rms=noise,
+                                          highpass_hz=hp, units="m/s^2", seed=seed, source="drop", meta={})
+        return rec, motion.t_touch, motion.t_lift
+    rec = bounce.synthesise(k, c, m, DROP_HEIGHT_M, fs_hz=fs, duration_s=duration, noise_rms=noise, highpass_hz=hp,
+                            pre_trigger_s=t_release, seed=seed)
+    kin = bounce.simulate_kinematics(k, c, m, DROP_HEIGHT_M, t_release_s=t_release)
+    return rec, kin.t_touch, kin.t_touch + kin.contact_time_s
+
+
+def not_a_drop(kind: str, rng: np.random.Generator, *, fs: float = 4000.0, duration: float = 1.2):
+    """A record that is not a drop of the stated wheel, of ``kind`` (:data:`NOT_A_DROP_KINDS`).
+
+    Returns ``(record, stated, what)``: the record (m/s^2, as a sensor reports it), what the supplier
+    states of it (``position``, ``mass_kg``, ``drop_height_m``: the protocol's 0.25 m and the
+    position's reference wheel) and a one-line description. Drops come from the project's
+    synthesisers (:func:`forkride.identify.bounce.synthesise`,
+    :func:`forkride.identify.drop_law.synthesise_law`), excitations through its sensor chain
+    (:func:`forkride.identify.sensor.sensor_chain`: AC-coupled at 0.3-7 Hz, or DC).
+    """
+    from scipy import signal
+
+    from forkride.contracts import AccelerationRecord
+    from forkride.identify import sensor
+
+    g = 9.80665
+    pos = str(rng.choice(["front", "rear"]))
+    stated = {"position": pos, "mass_kg": TIRE[pos][2], "drop_height_m": DROP_HEIGHT_M}
+    n = int(round(duration * fs))
+    t = np.arange(n) / fs
+    noise = float(rng.uniform(0.1, 2.0))
+    hp = float(rng.choice([0.0, 0.3, 0.7, 1.0, 7.0]))
+    amp = float(rng.uniform(0.5, 10.0)) * g
+
+    def sensed(specific_force, what):
+        a = sensor.sensor_chain(specific_force, fs, hp) + rng.normal(0.0, noise, n)
+        return AccelerationRecord(t=t, a=a, fs=float(fs), source=f"{kind}.csv", fmt="synthetic"), stated, what
+
+    if kind == "sine":
+        f = float(rng.uniform(5.0, 150.0))
+        return sensed(g + amp * np.sin(2 * np.pi * f * t + rng.uniform(0, 2 * np.pi)),
+                      f"shaker sine {f:.0f} Hz, {amp / g:.1f} g")
+    if kind == "chirp":
+        f0, f1 = float(rng.uniform(5.0, 30.0)), float(rng.uniform(50.0, 0.4 * fs))
+        method = str(rng.choice(["linear", "logarithmic"]))
+        return sensed(g + amp * signal.chirp(t, f0, t[-1], f1, method=method),
+                      f"shaker {method} chirp {f0:.0f}-{f1:.0f} Hz, {amp / g:.1f} g")
+    if kind == "noise":
+        x = rng.normal(0.0, 1.0, n)
+        if rng.uniform() < 0.5:
+            lo = float(rng.uniform(5.0, 50.0))
+            x = signal.sosfilt(signal.butter(4, [lo, min(lo * rng.uniform(2, 20), 0.45 * fs)], "bandpass", fs=fs,
+                                             output="sos"), x)
+            x /= np.std(x)
+        return sensed(g + amp * x, f"broadband noise, {amp / g:.1f} g r.m.s.")
+    if kind == "square":
+        f = float(rng.uniform(2.0, 50.0))
+        duty = float(rng.uniform(0.1, 0.9))
+        return sensed(g + amp * signal.square(2 * np.pi * f * t, duty), f"square wave {f:.1f} Hz, {amp / g:.1f} g")
+    if kind == "random_impacts":
+        force = np.full(n, g)
+        count = int(rng.integers(3, 15))
+        for t0 in np.sort(rng.uniform(0.0, duration - 0.03, count)):
+            width, peak = rng.uniform(0.008, 0.025), rng.uniform(20.0, 60.0) * g
+            sel = (t >= t0) & (t < t0 + width)
+            force[sel] += peak * np.sin(np.pi * (t[sel] - t0) / width)
+        return sensed(force, f"{count} impacts at random times")
+    if kind == "upside_down":
+        rec, _, _ = _drop_motion(rng, pos, fs, duration, noise, hp)
+        return dataclasses.replace(rec, a=-rec.a, source="upside_down.csv"), stated, "a drop recorded upside down"
+    if kind in ("late_first_missing", "late_mid_contact"):
+        rec, touch, lift = _drop_motion(rng, pos, fs, duration + 0.6, noise, hp)
+        if kind == "late_first_missing":  # the trigger in the first flight: impact 1 never recorded
+            t0 = lift[0] + rng.uniform(0.005, 0.9 * (touch[1] - lift[0]))
+            what = f"late trigger {1e3 * (t0 - lift[0]):.0f} ms after the first lift-off: first impact missing"
+        else:
+            t0 = touch[0] + rng.uniform(0.15, 0.85) * (lift[0] - touch[0])
+            what = "late trigger inside the first contact"
+        i = int(np.ceil(t0 * fs))
+        return (dataclasses.replace(rec, t=rec.t[i:i + n] - rec.t[i], a=rec.a[i:i + n], source=f"{kind}.csv"),
+                stated, what)
+    if kind == "other_mass":  # the stated mass departs from the wheel's beyond protocol.mass_tolerance_rel
+        m = TIRE[pos][2] * float(rng.choice([rng.uniform(0.3, 0.7), rng.uniform(1.4, 3.0)]))
+        rec, _, _ = _drop_motion(rng, pos, fs, duration, noise, hp, mass=m)
+        return dataclasses.replace(rec, source="other_mass.csv"), {**stated, "mass_kg": round(m, 1)}, \
+            f"a {m:.1f} kg wheel stated as such for the {pos} tire (reference wheel {TIRE[pos][2]} kg)"
+    raise ValueError(f"unknown kind {kind!r}; use one of {NOT_A_DROP_KINDS}")
+
+
 def write_disagreement_cases(root: Path) -> None:
     """Manifest fs_hz and units disagreeing with what the files state (reader side)."""
     rng = np.random.default_rng(SEED + 4)

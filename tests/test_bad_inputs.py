@@ -500,6 +500,65 @@ def test_cli_fit_good_file_of_the_corpus(corpus, bad_manifest, item, e, capsys):
     assert out and err == ""
 
 
+@pytest.fixture(scope="module")
+def corpus_drops(corpus, staged_fits, signal_fits):
+    """Every export the fit stage read, over every corpus supplier: path -> (drop record, position spec)."""
+    from forkride.pipeline import stages
+
+    raw, _, _ = corpus
+    records = {BAD: staged_fits, "zz-s-signal": signal_fits}
+    suppliers = sorted({e["supplier"] for e in EXPECTED.values() if e.get("file")
+                        and e["stage"] in ("reader", "identify", "accepted", "signal")})
+    out = {}
+    cwd = os.getcwd()
+    os.chdir(raw.parent)
+    try:
+        for supplier in suppliers:
+            if supplier in records:
+                record, fits = records[supplier]
+            else:
+                record = manifest_record(Path("raw_data") / supplier, SCHEMA, max_file_bytes=MAX_BYTES)
+                fits = {pos: stages.fit_position(record, pos, reference_tires=CONFIG["reference_tires"],
+                                                 protocol=CONFIG["protocol"], max_file_bytes=MAX_BYTES)[0]
+                        for pos in record["positions"]}
+            for pos, fit in fits.items():
+                for drop in fit["drops"]:
+                    if drop["sha256"]:  # read by the fit stage (the manifest's own refusals never are)
+                        out[drop["path"]] = (drop, pos, record["positions"][pos])
+    finally:
+        os.chdir(cwd)
+    return out
+
+
+def test_cli_and_fit_stage_give_every_export_the_same_verdict(corpus, corpus_drops, capsys, monkeypatch):
+    """One verdict: ``forkride fit`` on each export of the corpus gives the fit stage's verdict and reasons."""
+    from forkride import cli
+
+    raw, _, _ = corpus
+    monkeypatch.chdir(raw.parent)
+    assert len(corpus_drops) >= 50
+    problems = []
+    for path, (drop, pos, spec) in sorted(corpus_drops.items()):
+        args = ["fit", path, "--mass", repr(spec["mass_kg"]), "--drop-height", repr(spec["drop_height_m"]),
+                "--position", pos, "--json"]
+        for opt, key in (("--units", "units"), ("--fs", "fs_hz"), ("--channel", "channel")):
+            if spec.get(key) is not None:
+                args += [opt, str(spec[key])]
+        code = cli.main(args)
+        out, err = capsys.readouterr()
+        if drop["status"] == "rejected":
+            got = ("rejected", err.removeprefix("forkride: error: ").rstrip("\n"), [])
+            want = ("rejected", drop["reason"], [])
+            ok = code == 2
+        else:
+            one = json.loads(out)["drops"][0]
+            got, want = (one["verdict"], "", one["flags"]), (drop["verdict"], "", drop["flags"])
+            ok = code in (0, 3)
+        if got != want or not ok:
+            problems.append(f"{path}: CLI {code} {got}, fit stage {want}")
+    assert problems == []
+
+
 def test_cli_console_script_bad_files(corpus):
     """The installed ``forkride`` command: exit status 2, one line on stderr, no traceback."""
     raw, _, _ = corpus

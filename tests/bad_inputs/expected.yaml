@@ -1354,6 +1354,72 @@ cases:
     stage: quality
     format: manifest
     what: byte-for-byte copy of another supplier's export
+  raw_data/zz-n-not-a-drop/shaker_sine.csv:
+    case: zz-n-not-a-drop:shaker_sine.csv
+    supplier: zz-n-not-a-drop
+    status: rejected
+    reason: gain energy
+    stage: identify
+    format: delimited
+    what: 'a shaker''s 30 Hz, 2 g sine with noise: no drop at all'
+    field: restitution
+    file: shaker_sine.csv
+    position: front
+  raw_data/zz-n-not-a-drop/late_trigger.uff:
+    case: zz-n-not-a-drop:late_trigger.uff
+    supplier: zz-n-not-a-drop
+    status: rejected
+    reason: first impact missing
+    stage: identify
+    format: uff58b
+    what: 'trigger 60 ms after the first lift-off: the first impact is missing'
+    field: free fall
+    file: late_trigger.uff
+    position: front
+  raw_data/zz-n-not-a-drop/mid_contact.uff:
+    case: zz-n-not-a-drop:mid_contact.uff
+    supplier: zz-n-not-a-drop
+    status: rejected
+    reason: starts inside a contact
+    stage: identify
+    format: uff58b
+    what: trigger inside the first contact
+    field: first impact
+    file: mid_contact.uff
+    position: front
+  raw_data/zz-n-not-a-drop/square_wave.uff:
+    case: zz-n-not-a-drop:square_wave.uff
+    supplier: zz-n-not-a-drop
+    status: rejected
+    reason:
+    - gain energy
+    - no impact
+    - impact(s) found
+    - point downwards
+    stage: identify
+    format: uff58b
+    what: a 12 Hz, 3 g square wave
+    file: square_wave.uff
+    position: rear
+  raw_data/zz-n-not-a-drop/upside_down.txt:
+    case: zz-n-not-a-drop:upside_down.txt
+    supplier: zz-n-not-a-drop
+    status: rejected
+    reason: point downwards
+    stage: identify
+    format: pulse
+    what: a drop recorded upside down
+    field: polarity
+    file: upside_down.txt
+    position: rear
+  raw_data/zz-n-not-a-drop/supplier.yaml:
+    case: zz-n-not-a-drop
+    supplier: zz-n-not-a-drop
+    status: accepted
+    reason: ''
+    stage: manifest
+    format: manifest
+    what: manifest of the supplier whose exports are not drops
   raw_data/.hidden-supplier:
     case: .hidden-supplier
     supplier: .hidden-supplier

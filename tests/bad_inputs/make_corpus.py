@@ -822,6 +822,53 @@ def not_a_drop(kind: str, rng: np.random.Generator, *, fs: float = 4000.0, durat
     raise ValueError(f"unknown kind {kind!r}; use one of {NOT_A_DROP_KINDS}")
 
 
+def write_not_a_drop_cases(root: Path) -> None:
+    """One supplier whose exports are not drops of its wheels (issue 29): each is refused by the
+    identification's physics checks, naming the check (:mod:`forkride.identify.drop_checks`)."""
+    rng = np.random.default_rng(SEED + 6)
+    sid = "zz-n-not-a-drop"
+    d = root / sid
+    d.mkdir(parents=True)
+    files = {"front": [], "rear": []}
+    g = 9.80665
+    fs = SIGNAL_FS
+    t = np.arange(int(1.2 * fs)) / fs
+
+    def add(pos, name, rec, fmt, reason, what, field):
+        ext, write = WRITERS[fmt]
+        write(d / f"{name}{ext}", dataclasses.replace(rec, channel=f"{pos} wheel Z"))
+        files[pos].append(f"{name}{ext}")
+        case(supplier=sid, file=f"{name}{ext}", position=pos, stage="identify", fmt=fmt, field=field, reason=reason,
+             what=what)
+
+    # the issue's records: a shaker's 30 Hz, 2 g sine with noise; a trigger 60 ms after the first lift-off
+    base = record("front", fs=fs, duration=1.2, seed=int(rng.integers(2**31)))
+    add("front", "shaker_sine", with_a(base, 2 * g * np.sin(2 * np.pi * 30 * t) + rng.normal(0, 0.5, len(t))),
+        "delimited", "gain energy", "a shaker's 30 Hz, 2 g sine with noise: no drop at all", "restitution")
+    k, c, m = TIRE["front"]
+    kin = bounce.simulate_kinematics(k, c, m, DROP_HEIGHT_M, t_release_s=0.05)
+    full = record("front", fs=fs, duration=1.8, seed=int(rng.integers(2**31)))
+    for name, t0, reason, what, field in (
+            ("late_trigger", kin.t_touch[0] + kin.contact_time_s[0] + 0.060, "first impact missing",
+             "trigger 60 ms after the first lift-off: the first impact is missing", "free fall"),
+            ("mid_contact", kin.t_touch[0] + 0.5 * kin.contact_time_s[0], "starts inside a contact",
+             "trigger inside the first contact", "first impact")):
+        i = int(np.ceil(t0 * fs))
+        add("front", name, dataclasses.replace(full, t=full.t[i:i + len(t)] - full.t[i], a=full.a[i:i + len(t)]),
+            "uff58b", reason, what, field)
+    add("rear", "square_wave", with_a(base, 3 * g * np.sign(np.sin(2 * np.pi * 12 * t + 0.3))
+                                      + rng.normal(0, 0.5, len(t))),
+        "uff58b", ["gain energy", "no impact", "impact(s) found", "point downwards"], "a 12 Hz, 3 g square wave",
+        "")
+    rear = record("rear", fs=fs, duration=1.2, seed=int(rng.integers(2**31)))
+    add("rear", "upside_down", with_a(rear, -rear.a), "pulse", "point downwards", "a drop recorded upside down",
+        "polarity")
+    _manifest(d, "Not A Drop Test Rigs", {pos: {"files": f} for pos, f in files.items()},
+              notes="Exports that are not drops of the stated wheels: each must be refused.")
+    case(supplier=sid, stage="manifest", fmt="manifest", status="accepted", reason="",
+         what="manifest of the supplier whose exports are not drops")
+
+
 def write_disagreement_cases(root: Path) -> None:
     """Manifest fs_hz and units disagreeing with what the files state (reader side)."""
     rng = np.random.default_rng(SEED + 4)
@@ -914,6 +961,7 @@ def build() -> None:
     write_signal_cases(SUPPLIERS)
     write_disagreement_cases(SUPPLIERS)
     write_duplicate_cases(SUPPLIERS)
+    write_not_a_drop_cases(SUPPLIERS)
     write_folder_cases(SUPPLIERS)
     size = sum(f.stat().st_size for f in SUPPLIERS.rglob("*") if f.is_file())
     if size > MAX_CORPUS_BYTES:

@@ -2,7 +2,9 @@
 
 Each writer produces what the corresponding instrument software writes (see the domain notes,
 section 3), so a file written here and read back by :func:`forkride.exports.readers.read` exercises the
-same code path as a supplier's export.
+same code path as a supplier's export. A writer takes one record, or several records sharing one time
+axis (a test-track ride's seat-base and seat-pad channels): each is then a channel named by its
+``channel`` (a column, a PULSE y column, a UFF dataset 58 record).
 """
 
 from __future__ import annotations
@@ -27,23 +29,40 @@ def _values_in(record: AccelerationRecord, units: str) -> np.ndarray:
     return np.asarray(record.a, dtype=float) / UNIT_SCALE[units]
 
 
-def _fmt(values: np.ndarray, decimal: str) -> list[str]:
-    out = [f"{v:.{DIGITS}g}" for v in values.tolist()]
+def _records(record) -> list[AccelerationRecord]:
+    """One record, or several sharing one time axis, each named (distinct ``channel``)."""
+    recs = [record] if isinstance(record, AccelerationRecord) else list(record)
+    if not recs:
+        raise ValueError("The parameter 'record' must hold at least one record.")
+    if len(recs) > 1:
+        first = recs[0]
+        for r in recs[1:]:
+            if r.fs != first.fs or len(r.a) != len(first.a) or not np.array_equal(r.t, first.t):
+                raise ValueError("The records of one export must share one time axis (rate, length, start).")
+        names = [r.channel for r in recs]
+        if not all(names) or len(set(names)) < len(names):
+            raise ValueError(f"The records of one export must have distinct channel names, got {names}.")
+    return recs
+
+
+def _fmt(values: np.ndarray, decimal: str, digits: int = DIGITS) -> list[str]:
+    out = [f"{v:.{digits}g}" for v in values.tolist()]
     if decimal != ".":
         out = [s.replace(".", decimal) for s in out]
     return out
 
 
-def write_delimited(path, record: AccelerationRecord, *, delimiter=",", decimal=".", units="m/s^2",
-                    time_column=True, header_lines=None) -> None:
+def write_delimited(path, record, *, delimiter=",", decimal=".", units="m/s^2",
+                    time_column=True, header_lines=None, digits=DIGITS) -> None:
     """Write a delimited text export (CSV, semicolon or tab separated).
 
     Parameters
     ----------
     path : str or Path
         File to write.
-    record : AccelerationRecord
-        The record; its acceleration is written in ``units``.
+    record : AccelerationRecord or sequence of AccelerationRecord
+        The record; its acceleration is written in ``units``. Several records sharing one time axis
+        are written as one column each, named ``"<channel> [<units>]"``.
     delimiter : {",", ";", "\\t"}
         Column separator.
     decimal : {".", ","}
@@ -56,6 +75,8 @@ def write_delimited(path, record: AccelerationRecord, *, delimiter=",", decimal=
     header_lines : list of str, optional
         Lines written before the column names instead of the default header (title, sample rate).
         Pass ``[]`` for none.
+    digits : int
+        Significant digits of the acceleration values.
     """
     if delimiter not in (",", ";", "\t"):
         raise ValueError("The parameter 'delimiter' must be ',', ';' or a tab.")
@@ -63,38 +84,45 @@ def write_delimited(path, record: AccelerationRecord, *, delimiter=",", decimal=
         raise ValueError("The parameter 'decimal' must be '.' or ','.")
     if decimal == "," and delimiter == ",":
         raise ValueError("A decimal comma needs ';' or a tab as delimiter.")
-    a = _fmt(_values_in(record, units), decimal)
+    recs = _records(record)
+    record = recs[0]
+    cols = [_fmt(_values_in(r, units), decimal, digits) for r in recs]
     if header_lines is None:
         fs = f"{record.fs:.{DIGITS}g}".replace(".", decimal)
-        header_lines = ["Drop test export", f"Channel{delimiter}{record.channel or 'Z'}",
+        header_lines = ["Drop test export", f"Channel{delimiter}" + delimiter.join(r.channel or "Z" for r in recs),
                         f"Sample rate{delimiter}{fs} Hz"]
-    names = (["Time [s]"] if time_column else []) + [f"Acceleration [{units}]"]
+    signal = [f"Acceleration [{units}]"] if len(recs) == 1 else [f"{r.channel} [{units}]" for r in recs]
+    names = (["Time [s]"] if time_column else []) + signal
     lines = list(header_lines) + [delimiter.join(names)]
     if time_column:
-        t = _fmt(np.asarray(record.t, dtype=float), decimal)
-        lines += [f"{ti}{delimiter}{ai}" for ti, ai in zip(t, a)]
-    else:
-        lines += a
+        cols.insert(0, _fmt(np.asarray(record.t, dtype=float), decimal))
+    lines += [delimiter.join(row) for row in zip(*cols)] if len(cols) > 1 else cols[0]
     Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
-def write_pulse(path, record: AccelerationRecord, *, overrun=False, units="m/s^2", decimal=".") -> None:
+def write_pulse(path, record, *, overrun=False, units="m/s^2", decimal=".", digits=DIGITS) -> None:
     """Write a B&K PULSE LabShop ASCII export (``Key:<TAB>Value`` header, index/x/y rows).
 
     Parameters
     ----------
     path : str or Path
         File to write.
-    record : AccelerationRecord
-        The record.
+    record : AccelerationRecord or sequence of AccelerationRecord
+        The record; several sharing one time axis are written as further y columns, their names
+        tab-separated in ``Channel``.
     overrun : bool
         Value of the ``Overrun`` flag (True marks an overloaded, untrustworthy record).
     units : {"m/s^2", "g", "mm/s^2"}
         ``SignalUnit`` of the written values.
     decimal : {".", ","}
         ``Decimal Symbol`` of the export.
+    digits : int
+        Significant digits of the acceleration values.
     """
-    y = _fmt(_values_in(record, units), decimal)
+    recs = _records(record)
+    record = recs[0]
+    ys = [_fmt(_values_in(r, units), decimal, digits) for r in recs]
+    y = ["\t".join(row) for row in zip(*ys)] if len(ys) > 1 else ys[0]
     x = _fmt(np.asarray(record.t, dtype=float), decimal)
     dx = f"{1.0 / record.fs:.{DIGITS}g}".replace(".", decimal)
     x0 = f"{float(record.t[0]):.{DIGITS}g}".replace(".", decimal)
@@ -102,7 +130,7 @@ def write_pulse(path, record: AccelerationRecord, *, overrun=False, units="m/s^2
         ("Title", "Drop test"),
         ("Decimal Symbol", decimal),
         ("Function", "Time(Response)"),
-        ("Channel", record.channel or "Z"),
+        ("Channel", "\t".join(r.channel or "Z" for r in recs)),
         ("X-Axis size", str(len(y))),
         ("X-Axis unit", "s"),
         ("X-Axis first value", x0),
@@ -116,15 +144,16 @@ def write_pulse(path, record: AccelerationRecord, *, overrun=False, units="m/s^2
     Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
-def write_uff(path, record: AccelerationRecord, *, binary=False, units="m/s^2") -> None:
+def write_uff(path, record, *, binary=False, units="m/s^2") -> None:
     """Write a UFF dataset 58 time record (ASCII ``58`` or binary ``58b``) through pyuff.
 
     Parameters
     ----------
     path : str or Path
         File to write (replaced if it exists).
-    record : AccelerationRecord
-        The record: function type 1 (time response), abscissa 17 (time), ordinate 12
+    record : AccelerationRecord or sequence of AccelerationRecord
+        The record, or several: one dataset 58 each (response nodes 1, 2, ...), named by ID line 2.
+        Each: function type 1 (time response), abscissa 17 (time), ordinate 12
         (acceleration), response direction 3 (+Z).
     binary : bool
         Write ``58b`` (binary, double precision) instead of ASCII ``58``.
@@ -141,15 +170,15 @@ def write_uff(path, record: AccelerationRecord, *, binary=False, units="m/s^2") 
     path = Path(path)
     if path.exists():
         os.unlink(path)
-    y = _values_in(record, units)
-    x = np.asarray(record.t, dtype=float)
-    ds = pyuff.prepare_58(
-        binary=1 if binary else 0,
-        id1="Drop test", id2=record.channel or "Z", id3="", id4="", id5="",
-        func_type=1, rsp_node=1, rsp_dir=3, ref_node=0, ref_dir=0,
-        abscissa_spacing=1, abscissa_spec_data_type=17, abscissa_axis_units_lab="s",
-        ordinate_spec_data_type=12, ordinate_axis_units_lab=_UNIT_LABEL[units],
-        orddenom_spec_data_type=0, z_axis_spec_data_type=0,
-        data=y, x=x,
-    )
-    pyuff.UFF(str(path)).write_sets([ds], mode="add")
+    sets = []
+    for node, rec in enumerate(_records(record), start=1):
+        sets.append(pyuff.prepare_58(
+            binary=1 if binary else 0,
+            id1="Drop test", id2=rec.channel or "Z", id3="", id4="", id5="",
+            func_type=1, rsp_node=node, rsp_dir=3, ref_node=0, ref_dir=0,
+            abscissa_spacing=1, abscissa_spec_data_type=17, abscissa_axis_units_lab="s",
+            ordinate_spec_data_type=12, ordinate_axis_units_lab=_UNIT_LABEL[units],
+            orddenom_spec_data_type=0, z_axis_spec_data_type=0,
+            data=_values_in(rec, units), x=np.asarray(rec.t, dtype=float),
+        ))
+    pyuff.UFF(str(path)).write_sets(sets, mode="add")

@@ -1,6 +1,6 @@
-"""Write the demo suppliers of raw_data/ from the drop-record synthesiser (seeded, reproducible).
+"""Write the demo suppliers of raw_data/ and the demo truck/ (seeded, reproducible).
 
-    python scripts/make_demo_data.py                     # the demo suppliers into raw_data/
+    python scripts/make_demo_data.py                     # the demo suppliers into raw_data/, the truck into truck/
     python scripts/make_demo_data.py --out DIR --generated 50   # 50 extra generated suppliers (benchmarks)
 
 Every supplier is fictional. ``tablone`` tested the paper's Table 1 tires; the others differ in
@@ -8,6 +8,14 @@ stiffness and damping, in export format (every supported one), sample rate, unit
 high-pass corner, in the number of repeat drops, and one tested only the front tire. Every tire can
 only push. Two suppliers' tires are progressive (:data:`PROGRESSIVE`): their drops are written from the
 stated law ``F = K d^n + C d^p d'`` by :func:`forkride.identify.drop_law.synthesise_law`.
+
+The demo truck (:func:`write_truck`): the configured truck (``vehicle`` of config.yaml: wheelbase, load
+cases) as it was "measured", with the stated mounts (:data:`TRUCK_MOUNT`), suspension seat
+(:data:`TRUCK_SEAT`) and seat point (:data:`TRUCK_SEAT_BEHIND_FRONT_AXLE_M`), on cushionline's true tires
+(:data:`DEMO` factors times the reference tires), ridden by :func:`forkride.truck.testtrack.simulate_test_ride`
+over the configured ranking track (``ranking.track``) on a smooth ISO 8608 floor, at true speeds a few %
+off the nominal ones and after an unknown pre-roll (:data:`TRUCK_RIDES`, stated here and not in
+truck.yaml), then through the sensor chain (:data:`TRUCK_SENSOR`): the engine's tone, noise, AC coupling.
 """
 
 from __future__ import annotations
@@ -22,7 +30,9 @@ import yaml
 
 from forkride import exports
 from forkride.identify import bounce, drop_law
-from forkride.tirelaw import TireLaw
+from forkride.ride import halfcar, track
+from forkride.tirelaw import TireLaw, linear
+from forkride.truck import testtrack
 
 #: The paper's Table 1 tires, from their one home: ``reference_tires`` of the repository's config.yaml.
 CONFIG = Path(__file__).resolve().parents[1] / "config.yaml"
@@ -122,17 +132,98 @@ def generated_suppliers(n: int, seed: int) -> dict:
     return out
 
 
+#: The demo truck's mounts (body to axle), as measured; config.yaml's are effectively rigid guesses.
+TRUCK_MOUNT = {"k_front_n_per_m": 2.0e7, "c_front_n_s_per_m": 2.0e4,
+               "k_rear_n_per_m": 5.0e6, "c_rear_n_s_per_m": 5.0e3}
+#: The demo truck's suspension seat carrying its driver: 1.90 Hz, damping ratio 0.30, 75 kg suspended.
+TRUCK_SEAT = testtrack.SeatTruth(natural_frequency_hz=1.90, damping_ratio=0.30, mass_kg=75.0)
+#: Where the seat base sits, behind the front axle, m (truck.yaml states it).
+TRUCK_SEAT_BEHIND_FRONT_AXLE_M = 0.95
+#: The raw_data supplier whose tires were on the truck.
+TRUCK_TIRES = "cushionline"
+#: The test track's floor under the bars: ISO 8608 Gd(n0) of a smooth factory floor, m^3.
+TRUCK_FLOOR_GD_N0_M3 = 4e-6
+#: Track positions the floor covers, m (the track's coordinates: the first bar at ranking.track.first_bar_m).
+TRUCK_FLOOR_SPAN_M = (-6.0, 30.0)
+#: Settling recorded after the rear tire leaves the last bar, s.
+TRUCK_RUN_OUT_S = 5.0
+#: The accelerometers on the running truck (forkride.truck.testtrack.sensor_chain).
+TRUCK_SENSOR = {"ac_corner_hz": 0.5, "noise_rms_m_s2": 0.02, "engine_hz": 27.0, "engine_amp_m_s2": 0.3,
+                "engine_harmonics": (1.0, 0.4)}
+#: file, load case, nominal speed (m/s), true / nominal speed, pre-roll (s), format, rate (Hz),
+#: pad channel written first and both channels named by number in truck.yaml
+TRUCK_RIDES = (
+    ("unloaded_080.csv", "unloaded", 0.80, 1.030, 1.6, "csv", 500.0, False),
+    ("unloaded_095.csv", "unloaded", 0.95, 0.975, 2.4, "csv", 1000.0, False),
+    ("unloaded_110.txt", "unloaded", 1.10, 1.020, 1.2, "pulse", 500.0, True),
+    ("loaded_080.uff", "loaded", 0.80, 0.970, 2.8, "uff58", 500.0, False),
+    ("loaded_095.uff", "loaded", 0.95, 1.035, 1.9, "uff58", 500.0, False),
+    ("loaded_110.csv", "loaded", 1.10, 0.985, 2.2, "csv-eu", 500.0, False),
+)
+
+
+def truck_truth(config: dict, seed: int) -> list[dict]:
+    """The demo truck's rides as simulated (true accelerations) and as recorded (through the sensor chain)."""
+    reference_tires = config["reference_tires"]
+    vehicle = {**config["vehicle"], "mount": TRUCK_MOUNT, "seat_behind_front_axle_m": TRUCK_SEAT_BEHIND_FRONT_AXLE_M}
+    tires = {}
+    for pos, (kf, cf) in DEMO[TRUCK_TIRES][2].items():
+        ref = reference_tires[pos]
+        tires[pos] = {**ref, "k_n_per_m": ref["k_n_per_m"] * kf, "c_n_s_per_m": ref["c_n_s_per_m"] * cf}
+    laws = tuple(linear(tires[pos]["k_n_per_m"], tires[pos]["c_n_s_per_m"]) for pos in ("front", "rear"))
+    radii = (tires["front"]["diameter_m"] / 2, tires["rear"]["diameter_m"] / 2)
+    spec = track.from_config(config["ranking"]["track"])
+    rng = np.random.default_rng(seed)
+    floor = testtrack.smooth_floor(*TRUCK_FLOOR_SPAN_M, TRUCK_FLOOR_GD_N0_M3, rng)  # one floor, every ride
+    rides = []
+    for i, (name, case, v, rel, pre, fmt, fs, pad_first) in enumerate(TRUCK_RIDES):
+        params = halfcar.params_from_config(vehicle, case, tires["front"], tires["rear"])
+        truth = testtrack.simulate_test_ride(params, laws, spec, v * rel, radii, seat=TRUCK_SEAT, fs_hz=fs,
+                                             pre_roll_s=pre, run_out_s=TRUCK_RUN_OUT_S, floor=floor)
+        ride_rng = np.random.default_rng([seed, i])
+        sensor = dict(TRUCK_SENSOR)
+        harm = np.asarray(sensor.pop("engine_harmonics"))
+        phase = ride_rng.uniform(0.0, 2 * np.pi, harm.size)
+        base = testtrack.sensor_chain(truth["seat_base"], fs, ride_rng, engine_harmonics=harm,
+                                      engine_phase_rad=phase, **sensor)
+        # the engine shakes the body: the pad feels its tone through the seat
+        H = TRUCK_SEAT.transmissibility(sensor["engine_hz"] * np.arange(1, harm.size + 1))
+        pad = testtrack.sensor_chain(truth["seat_pad"], fs, ride_rng, engine_harmonics=harm * np.abs(H),
+                                     engine_phase_rad=phase + np.angle(H), **sensor)
+        rides.append({"file": name, "load_case": case, "speed_m_per_s": v, "true_speed_m_per_s": v * rel,
+                      "pre_roll_s": pre, "fmt": fmt, "fs_hz": fs, "pad_first": pad_first, "by_number": pad_first,
+                      "seat_base": base, "seat_pad": pad, "truth": truth})
+    return rides
+
+
+def write_truck(root: Path, config: dict, seed: int) -> list[dict]:
+    """Write the demo truck folder (truck.yaml and its rides) into ``root``; returns the rides."""
+    if root.exists():
+        shutil.rmtree(root)
+    rides = truck_truth(config, seed)
+    testtrack.write_truck_folder(root, rides, truck_name="TCM 25 counterbalance truck, demo unit (fictional)",
+                                 tires=TRUCK_TIRES, seat_behind_front_axle_m=TRUCK_SEAT_BEHIND_FRONT_AXLE_M,
+                                 seat_text="Mechanical suspension seat, driver 78 kg (fictional)",
+                                 test_date="2026-10-20")
+    return rides
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="raw_data", type=Path)
     ap.add_argument("--generated", type=int, default=0, help="write this many generated suppliers instead")
     ap.add_argument("--seed", type=int, default=20261213)
     ap.add_argument("--config", type=Path, default=CONFIG, help="config whose reference_tires the tires scale")
+    ap.add_argument("--truck", type=Path, default=Path("truck"),
+                    help="where the demo truck folder goes (not written with --generated)")
     args = ap.parse_args(argv)
-    reference_tires = yaml.safe_load(args.config.read_text(encoding="utf-8"))["reference_tires"]
+    config = yaml.safe_load(args.config.read_text(encoding="utf-8"))
+    reference_tires = config["reference_tires"]
     suppliers = generated_suppliers(args.generated, args.seed) if args.generated else DEMO
     for i, (sid, spec) in enumerate(sorted(suppliers.items())):
         write_supplier(args.out, sid, spec, seed=args.seed + i, reference_tires=reference_tires)
+    if not args.generated:
+        write_truck(args.truck, config, seed=args.seed)
 
 
 if __name__ == "__main__":

@@ -100,7 +100,8 @@ def write_delimited(path, record, *, delimiter=",", decimal=".", units="m/s^2",
     Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
-def write_pulse(path, record, *, overrun=False, units="m/s^2", decimal=".", digits=DIGITS) -> None:
+def write_pulse(path, record, *, overrun=False, units="m/s^2", decimal=".", digits=DIGITS,
+                title="Drop test") -> None:
     """Write a B&K PULSE LabShop ASCII export (``Key:<TAB>Value`` header, index/x/y rows).
 
     Parameters
@@ -118,6 +119,8 @@ def write_pulse(path, record, *, overrun=False, units="m/s^2", decimal=".", digi
         ``Decimal Symbol`` of the export.
     digits : int
         Significant digits of the acceleration values.
+    title : str
+        ``Title`` of the export.
     """
     recs = _records(record)
     record = recs[0]
@@ -127,7 +130,7 @@ def write_pulse(path, record, *, overrun=False, units="m/s^2", decimal=".", digi
     dx = f"{1.0 / record.fs:.{DIGITS}g}".replace(".", decimal)
     x0 = f"{float(record.t[0]):.{DIGITS}g}".replace(".", decimal)
     header = [
-        ("Title", "Drop test"),
+        ("Title", title),
         ("Decimal Symbol", decimal),
         ("Function", "Time(Response)"),
         ("Channel", "\t".join(r.channel or "Z" for r in recs)),
@@ -144,7 +147,7 @@ def write_pulse(path, record, *, overrun=False, units="m/s^2", decimal=".", digi
     Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
-def write_uff(path, record, *, binary=False, units="m/s^2") -> None:
+def write_uff(path, record, *, binary=False, units="m/s^2", title="Drop test") -> None:
     """Write a UFF dataset 58 time record (ASCII ``58`` or binary ``58b``) through pyuff.
 
     Parameters
@@ -159,6 +162,8 @@ def write_uff(path, record, *, binary=False, units="m/s^2") -> None:
         Write ``58b`` (binary, double precision) instead of ASCII ``58``.
     units : {"m/s^2", "g", "mm/s^2"}
         Ordinate unit written in the axis label.
+    title : str
+        ID line 1 of each record.
 
     Notes
     -----
@@ -174,7 +179,7 @@ def write_uff(path, record, *, binary=False, units="m/s^2") -> None:
     for node, rec in enumerate(_records(record), start=1):
         sets.append(pyuff.prepare_58(
             binary=1 if binary else 0,
-            id1="Drop test", id2=rec.channel or "Z", id3="", id4="", id5="",
+            id1=title, id2=rec.channel or "Z", id3="", id4="", id5="",
             func_type=1, rsp_node=node, rsp_dir=3, ref_node=0, ref_dir=0,
             abscissa_spacing=1, abscissa_spec_data_type=17, abscissa_axis_units_lab="s",
             ordinate_spec_data_type=12, ordinate_axis_units_lab=_UNIT_LABEL[units],

@@ -542,3 +542,78 @@ def sensor_chain(acc, fs_hz: float, rng: np.random.Generator, *, ac_corner_hz: f
     if ac_corner_hz:
         x = scipy.signal.sosfilt(scipy.signal.butter(1, ac_corner_hz, "highpass", fs=fs_hz, output="sos"), x)
     return x[lead:]
+
+
+def write_truck_folder(root, rides, *, truck_name: str, tires: str, seat_behind_front_axle_m: float | None = None,
+                       seat_text: str | None = None, fmt: str = "csv", test_date: str | None = None,
+                       digits: int = 6) -> dict:
+    """Write a truck folder (``truck.yaml`` and one export per ride) as issue 28's contract lays it out.
+
+    Parameters
+    ----------
+    root : str or Path
+        The folder (created; files of the same names are replaced).
+    rides : sequence of mapping
+        One per ride: ``file`` (name, with its extension), ``load_case``, ``speed_m_per_s`` (nominal),
+        ``fs_hz``, ``seat_base`` (recorded, m/s^2) and optionally ``seat_pad`` (None or absent: no pad
+        channel), ``fmt`` (overrides ``fmt``), ``pad_first`` (the pad's channel written first),
+        ``by_number`` (truck.yaml names the channels by number), ``units`` (of the file, default m/s^2).
+    truck_name, tires, seat_behind_front_axle_m, seat_text, test_date
+        truck.yaml's ``truck``, ``tires`` (a raw_data supplier id), ``seat_behind_front_axle_m``, ``seat``
+        and ``test_date`` (ISO 8601 text); None leaves an optional key out.
+    fmt : str
+        One of :data:`FORMATS`: comma-separated with a time column, ``csv-eu`` (semicolons, decimal
+        comma), ``tsv-rate`` (tab-separated, the rate in the header), B&K PULSE, UFF 58 ASCII or binary.
+    digits : int
+        Significant digits of the text formats' values.
+
+    Returns
+    -------
+    dict
+        truck.yaml's content.
+    """
+    import yaml
+
+    from forkride import exports
+    from forkride.contracts import AccelerationRecord
+
+    root = Path(root)
+    root.mkdir(parents=True, exist_ok=True)
+    entries = []
+    for ride in rides:
+        kind = ride.get("fmt", fmt)
+        if kind not in FORMATS:
+            raise ValueError(f"The parameter 'fmt' must be one of {sorted(FORMATS)}, got {kind!r}.")
+        fs, units = float(ride["fs_hz"]), ride.get("units", "m/s^2")
+        order = [k for k in ("seat_base", "seat_pad") if ride.get(k) is not None]
+        if ride.get("pad_first"):
+            order.reverse()
+        t = np.arange(len(ride["seat_base"])) / fs
+        recs = [AccelerationRecord(t=t, a=np.asarray(ride[k], dtype=float), fs=fs, fmt="synthetic",
+                                   channel=CHANNEL_NAMES[k]) for k in order]
+        path = root / ride["file"]
+        title = "Test-track ride"
+        if kind in ("csv", "csv-eu", "tsv-rate"):
+            delim, dec = {"csv": (",", "."), "csv-eu": (";", ","), "tsv-rate": ("\t", ".")}[kind]
+            head = [f"{title} export", f"Sample rate{delim}{f'{fs:.9g}'.replace('.', dec)} Hz"]
+            exports.write_delimited(path, recs, delimiter=delim, decimal=dec, units=units, digits=digits,
+                                    time_column=kind != "tsv-rate", header_lines=head)
+        elif kind == "pulse":
+            exports.write_pulse(path, recs, units=units, digits=digits, title=title)
+        else:
+            exports.write_uff(path, recs, binary=kind == "uff58b", units=units, title=title)
+        channels = {k: (order.index(k) + 1 if ride.get("by_number") else CHANNEL_NAMES[k])
+                    for k in ("seat_base", "seat_pad") if k in order}
+        entries.append({"file": ride["file"], "load_case": ride["load_case"],
+                        "speed_m_per_s": float(ride["speed_m_per_s"]), "channels": channels})
+    manifest = {"truck": truck_name}
+    if test_date is not None:
+        manifest["test_date"] = str(test_date)
+    manifest["tires"] = tires
+    if seat_behind_front_axle_m is not None:
+        manifest["seat_behind_front_axle_m"] = float(seat_behind_front_axle_m)
+    if seat_text is not None:
+        manifest["seat"] = seat_text
+    manifest["rides"] = entries
+    (root / "truck.yaml").write_text(yaml.safe_dump(manifest, sort_keys=False, allow_unicode=True), encoding="utf-8")
+    return manifest

@@ -30,18 +30,19 @@ def _values_in(record: AccelerationRecord, units: str) -> np.ndarray:
 
 
 def _records(record) -> list[AccelerationRecord]:
-    """One record, or several sharing one time axis, each named (distinct ``channel``)."""
-    recs = [record] if isinstance(record, AccelerationRecord) else list(record)
+    """One record, or a sequence of records sharing one time axis, each named (distinct ``channel``)."""
+    if isinstance(record, AccelerationRecord):
+        return [record]
+    recs = list(record)
     if not recs:
         raise ValueError("The parameter 'record' must hold at least one record.")
-    if len(recs) > 1:
-        first = recs[0]
-        for r in recs[1:]:
-            if r.fs != first.fs or len(r.a) != len(first.a) or not np.array_equal(r.t, first.t):
-                raise ValueError("The records of one export must share one time axis (rate, length, start).")
-        names = [r.channel for r in recs]
-        if not all(names) or len(set(names)) < len(names):
-            raise ValueError(f"The records of one export must have distinct channel names, got {names}.")
+    first = recs[0]
+    for r in recs[1:]:
+        if r.fs != first.fs or len(r.a) != len(first.a) or not np.array_equal(r.t, first.t):
+            raise ValueError("The records of one export must share one time axis (rate, length, start).")
+    names = [r.channel for r in recs]
+    if not all(names) or len(set(names)) < len(names):
+        raise ValueError(f"The records of one export must have distinct channel names, got {names}.")
     return recs
 
 
@@ -61,8 +62,9 @@ def write_delimited(path, record, *, delimiter=",", decimal=".", units="m/s^2",
     path : str or Path
         File to write.
     record : AccelerationRecord or sequence of AccelerationRecord
-        The record; its acceleration is written in ``units``. Several records sharing one time axis
-        are written as one column each, named ``"<channel> [<units>]"``.
+        The record; its acceleration is written in ``units`` in a column named ``Acceleration``. A
+        sequence of records sharing one time axis is written as one column each, named
+        ``"<channel> [<units>]"``.
     delimiter : {",", ";", "\\t"}
         Column separator.
     decimal : {".", ","}
@@ -85,13 +87,14 @@ def write_delimited(path, record, *, delimiter=",", decimal=".", units="m/s^2",
     if decimal == "," and delimiter == ",":
         raise ValueError("A decimal comma needs ';' or a tab as delimiter.")
     recs = _records(record)
-    record = recs[0]
     cols = [_fmt(_values_in(r, units), decimal, digits) for r in recs]
     if header_lines is None:
-        fs = f"{record.fs:.{DIGITS}g}".replace(".", decimal)
+        fs = f"{recs[0].fs:.{DIGITS}g}".replace(".", decimal)
         header_lines = ["Drop test export", f"Channel{delimiter}" + delimiter.join(r.channel or "Z" for r in recs),
                         f"Sample rate{delimiter}{fs} Hz"]
-    signal = [f"Acceleration [{units}]"] if len(recs) == 1 else [f"{r.channel} [{units}]" for r in recs]
+    single = isinstance(record, AccelerationRecord)
+    record = recs[0]
+    signal = [f"Acceleration [{units}]"] if single else [f"{r.channel} [{units}]" for r in recs]
     names = (["Time [s]"] if time_column else []) + signal
     lines = list(header_lines) + [delimiter.join(names)]
     if time_column:

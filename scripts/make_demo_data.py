@@ -146,7 +146,7 @@ TRUCK_FLOOR_GD_N0_M3 = 4e-6
 #: Track positions the floor covers, m (the track's coordinates: the first bar at ranking.track.first_bar_m).
 TRUCK_FLOOR_SPAN_M = (-6.0, 30.0)
 #: Settling recorded after the rear tire leaves the last bar, s.
-TRUCK_RUN_OUT_S = 5.0
+TRUCK_RUN_OUT_S = 8.0
 #: The accelerometers on the running truck (forkride.truck.testtrack.sensor_chain).
 TRUCK_SENSOR = {"ac_corner_hz": 0.5, "noise_rms_m_s2": 0.02, "engine_hz": 27.0, "engine_amp_m_s2": 0.3,
                 "engine_harmonics": (1.0, 0.4)}

@@ -195,3 +195,25 @@ def test_truck_folder_read_back_by_channel_name_and_number(tmp_path, fmt):
         two.record(None)
     np.testing.assert_allclose(readers.read(tmp_path / man["rides"][0]["file"], channel=2).a, pad, rtol=6e-6,
                                atol=1e-6)
+
+
+def test_rolling_bars_in_closed_form_are_the_ranking_tracks_wheel_centre_path():
+    """The simulator's own floor input (closed form, piece by piece) against forkride.ride.track.bar_height
+    and its slope against finite differences, under both wheels, and the first touch at pre_roll_s."""
+    sp = spec(bars=3)
+    edges = track.bar_edges(sp)
+    v, L, pre = 0.9, 1.354, 1.2
+    fl = tt._Floor(sp, edges, v, RADII, L, pre, 1000.0, None, t_end=6.0)
+    t = np.linspace(0.0, 6.0, 60001)
+    cuts = np.concatenate([[0.0], fl.breaks, [6.0]])
+    r, rd = np.empty((2, t.size)), np.empty((2, t.size))
+    for ta, tb in zip(cuts[:-1], cuts[1:]):
+        k = (t >= ta) & (t < tb) if tb < 6.0 else (t >= ta)
+        r[:, k], rd[:, k] = fl.at(t[k], fl.branch(0.5 * (ta + tb)))
+    x0 = edges[0] - np.sqrt(2 * RADII[0] * sp.height_m - sp.height_m**2) - v * pre
+    for w, off in enumerate((0.0, L)):
+        want = track.bar_height(x0 + v * t - off, edges, sp, RADII[w])
+        np.testing.assert_allclose(r[w], want, atol=1e-15)
+        smooth = np.abs(np.gradient(want, t) - rd[w])[2:-2]
+        assert np.median(smooth) < 1e-9 and np.count_nonzero(smooth > 1e-4) <= 4 * 4 * sp.bars  # kinks only
+    assert np.all(r[0][t < pre] == 0) and r[0][np.searchsorted(t, pre) + 5] > 0

@@ -3,6 +3,8 @@ seat on them (docs/truck.md).
 
 - :mod:`forkride.truck.folder`    the truck folder: ``truck.yaml`` and the ride exports, read and validated
 - :mod:`forkride.truck.clipping`  the flat tops of an overloaded channel
+- :mod:`forkride.truck.calibrate` the calibration of the half-car and its seat on the rides
+- :mod:`forkride.truck.testtrack` a test-track ride simulator (solve_ivp, the seat coupled) for truths and the demo
 
 Modules are imported from here by name (``from forkride.truck import folder``); nothing is imported
 eagerly, so a job pays only for the modules it uses.

@@ -207,9 +207,13 @@ def test_a_test_older_than_the_limit_is_flagged_with_its_date_and_source():
 def test_fit_flags():
     k = (2 * math.pi * 70.0) ** 2 * 58.1  # 70 Hz: outside the 15-60 Hz sanity band
     wf = {"k": k, "c": 2000.0, "k_ci95": [0.7 * k, 1.3 * k], "c_ci95": [1990.0, 2010.0], "nrmse": 0.3}
+    from forkride.identify.verdict import record_flags
+
+    result = {"methods": {"waveform": wf}}
+    # a record's own flags come from its verdict (the CLI's and the pipeline's one function)
     flags = fit_flags(tire=_tire(k), spec={"mass_kg": 90.0, "drop_height_m": 0.40},
                       combined={"recommended": {"count": 3, "k_spread_rel": 0.2, "c_spread_rel": 0.01}},
-                      drops=[{"path": "d1.csv", "result": {"methods": {"waveform": wf}}}],
+                      drops=[{"path": "d1.csv", "result": result, "flags": record_flags(result, PROTOCOL)}],
                       protocol=PROTOCOL, reference_mass_kg=58.1)
     codes = sorted(f["code"] for f in flags)
     assert codes == ["drop_height", "mass", "natural_frequency", "poor_fit", "repeat_spread", "wide_ci"]

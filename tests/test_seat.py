@@ -8,6 +8,8 @@ import scipy.signal
 
 from forkride.ride import seat
 
+REPO = __import__("pathlib").Path(__file__).resolve().parents[1]
+
 
 def test_transmissibility_is_the_base_excited_single_degree_of_freedom():
     s = seat.SeatModel(1.9, 0.3)
@@ -105,3 +107,70 @@ def test_fit_seat_refuses_a_pad_that_does_not_follow_the_base():
     pad = rng.standard_normal(base.size)
     with pytest.raises(ValueError, match="coherence"):
         seat.fit_seat(seat.h1_estimate([base], [pad], fs))
+
+
+# ---- the seat coupled to the half-car: the ranking model against the test-track truth (solve_ivp)
+
+
+def _truck(seat=True):
+    from dataclasses import replace
+
+    from forkride.ride import halfcar
+    from forkride.study import Study
+    import yaml
+
+    study = Study.from_config(yaml.safe_load((REPO / "config.yaml").read_text()))
+    ref = study.reference_tires.as_dict()
+    p = halfcar.params_from_config(study.vehicle, "unloaded", ref["front"], ref["rear"])
+    p = replace(p, k_bf=2e7, k_br=5e6, c_bf=2e4, c_br=5e3, seat_behind_front_axle_m=0.95)
+    if seat:
+        p = replace(p, seat_natural_frequency_hz=1.9, seat_damping_ratio=0.3, seat_mass_kg=75.0)
+    return study, p
+
+
+def test_a_stiff_light_seat_gives_back_the_truck_without_a_seat():
+    from dataclasses import replace
+
+    from forkride.ride import halfcar
+
+    _, p = _truck(seat=False)
+    bare = halfcar.modes(halfcar.build(p))
+    stiff = halfcar.modes(halfcar.build(replace(p, seat_natural_frequency_hz=400.0, seat_damping_ratio=0.05,
+                                                seat_mass_kg=1e-3)))
+    body = [m.natural_frequency_hz for m in bare][:2]
+    np.testing.assert_allclose([m.natural_frequency_hz for m in stiff][:2], body, rtol=1e-5)
+    # the seat's mass is taken out of the body: the static axle loads are the configured lever rule's
+    seated = halfcar.build(replace(p, seat_natural_frequency_hz=1.9, seat_damping_ratio=0.3, seat_mass_kg=75.0))
+    ones = np.zeros(seated.n)
+    ones[1] = 1.0  # a unit heave of the body with the seat following (the seat's coordinate is absolute)
+    ones[-1] = 1.0
+    if not seated.rigid:
+        ones[2] = ones[3] = 1.0
+    assert ones @ seated.M @ ones == pytest.approx(p.body_mass_kg + p.front_wheel_mass_kg + p.rear_wheel_mass_kg)
+
+
+@pytest.mark.parametrize("progressive", [False, True])
+def test_the_ranking_model_with_the_seat_matches_the_coupled_truth(progressive):
+    """The seat as a coordinate of the ranking's half-car (exact contact solver; law integrator) against the
+    test-track truth, an independent solve_ivp of the same coupled truck, over the bars."""
+    from forkride.ride import runs, track
+    from forkride.tirelaw import TireLaw, linear
+    from forkride.truck import testtrack
+
+    study, p = _truck()
+    spec = track.from_config(study.ranking.track)
+    laws = ((TireLaw(K=3e7, n=1.4, C=2500.0, p=0.0), TireLaw(K=2e7, n=1.4, C=1700.0, p=0.0)) if progressive
+            else (linear(p.k_wf, p.c_wf), linear(p.k_wr, p.c_wr)))
+    v, fs, radii = 0.9, 1000.0, (0.32, 0.255)
+    res = runs.simulate_runs([p], spec, [v], fs, radii, laws=[laws], rows=("base", "pad"))
+    truth = testtrack.simulate_test_ride(p, laws, spec, v, radii, seat=testtrack.SeatTruth(1.9, 0.3, 75.0),
+                                         fs_hz=fs, pre_roll_s=1.0, run_out_s=spec.run_out_s)
+    lo, hi = res.window[0]
+    # the truth starts its clock at the first touch of the bar's corner: align on the first motion
+    first = lambda x: int(np.argmax(np.abs(x) > 1e-6 * np.abs(x).max()))  # noqa: E731
+    shift = first(truth["seat_base"]) - first(res.seat_acc[0])
+    n = min(hi, truth["seat_base"].size - shift)
+    for model, ref in ((res.seat_acc[0], truth["seat_base"]), (res.com_acc[0], truth["seat_pad"])):
+        a, b = model[lo:n], ref[lo + shift:n + shift]
+        assert np.sqrt(np.mean(a * a)) == pytest.approx(np.sqrt(np.mean(b * b)), rel=0.01)
+        assert np.corrcoef(a, b)[0, 1] > 0.995

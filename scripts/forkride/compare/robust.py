@@ -58,10 +58,11 @@ def at_case(tire: dict, case: str) -> dict:
     return tire if op is None else {**tire, "k_n_per_m": op["k_n_per_m"], "c_n_s_per_m": op["c_n_s_per_m"]}
 
 
-def _params(vehicle: Vehicle, case: str, front: dict, rear: dict, f: dict, i: int | None, truck=None):
+def _params(vehicle: Vehicle, case: str, front: dict, rear: dict, f: dict, i: int | None, truck=None, seat=None):
     """The half-car of one run (load case, draw ``i`` or None for the identified tires) and, where a tire
     has a progressive law, the (front, rear) laws of the run (else None). ``truck``: a
-    :class:`TruckDraws` (the calibrated truck and its draws), or None for the configured truck."""
+    :class:`TruckDraws` (the calibrated truck and its draws), or None for the configured truck; ``seat``: the
+    configured seat (:func:`seat_of`), coupled to the body where given."""
     def scaled(tire, pos):
         tire = at_case(tire, case)
         if i is None:
@@ -70,7 +71,9 @@ def _params(vehicle: Vehicle, case: str, front: dict, rear: dict, f: dict, i: in
                 "c_n_s_per_m": tire["c_n_s_per_m"] * f[f"{pos}_c"][i]}
     p = halfcar.params_from_config(vehicle, case, scaled(front, "front"), scaled(rear, "rear"))
     if truck is not None:
-        p = truck.apply(p, i)
+        p = truck.apply(p, i, seat)
+    elif seat is not None:
+        p = with_seat(p, seat)
     if not (front.get("law") or rear.get("law")):
         return p, None
     return p, tuple(law_draw(tire, 1.0 if i is None else f[f"{pos}_k"][i], 1.0 if i is None else f[f"{pos}_c"][i])
@@ -87,9 +90,10 @@ class TruckDraws:
     identify is kept at its configured value (no spread).
     """
 
-    MOUNTS = {"mount_k_front_n_per_m": "k_bf", "mount_k_rear_n_per_m": "k_br",
-              "mount_c_front_n_s_per_m": "c_bf", "mount_c_rear_n_s_per_m": "c_br"}
-    SEAT = ("seat_natural_frequency_hz", "seat_damping_ratio")
+    FIELDS = {"mount_k_front_n_per_m": "k_bf", "mount_k_rear_n_per_m": "k_br",
+              "mount_c_front_n_s_per_m": "c_bf", "mount_c_rear_n_s_per_m": "c_br",
+              "seat_natural_frequency_hz": "seat_natural_frequency_hz", "seat_damping_ratio": "seat_damping_ratio",
+              "seat_suspended_mass_kg": "seat_mass_kg"}
 
     def __init__(self, calibration: dict, draws: int, seed: int):
         par = calibration["parameters"]
@@ -113,18 +117,15 @@ class TruckDraws:
         v = self.nominal[name]
         return v if i is None else v * float(self.factors[i, self.names.index(name)])
 
-    def apply(self, p, i):
+    def apply(self, p, i, seat=None):
+        """The half-car ``p`` on the calibrated truck (draw ``i``, or None for the calibrated values); its seat
+        the calibrated one, else ``seat`` (the configured one, as :func:`with_seat` gives it), else none."""
         from dataclasses import replace
 
-        mounts = {f: self.value(n, i) for n, f in self.MOUNTS.items() if n in self.nominal}
-        return replace(p, seat_behind_front_axle_m=self.seat_behind_front_axle_m, **mounts)
-
-    def seat(self, i, fallback=None):
-        from forkride.ride.seat import SeatModel
-
-        if all(n in self.nominal for n in self.SEAT):
-            return SeatModel(self.value(self.SEAT[0], i), self.value(self.SEAT[1], i))
-        return fallback
+        if seat is not None:
+            p = with_seat(p, seat)
+        vals = {f: self.value(n, i) for n, f in self.FIELDS.items() if n in self.nominal}
+        return replace(p, seat_behind_front_axle_m=self.seat_behind_front_axle_m, **vals)
 
 
 def seat_of(vehicle: Vehicle):
@@ -134,6 +135,18 @@ def seat_of(vehicle: Vehicle):
     from forkride.ride.seat import SeatModel
 
     return SeatModel(float(vehicle.seat.natural_frequency_hz), float(vehicle.seat.damping_ratio))
+
+
+def with_seat(p, seat, mass_kg: float | None = None):
+    """The half-car ``p`` with the suspension seat ``seat`` (a :class:`forkride.ride.seat.SeatModel`) coupled to
+    its body at the seat point, of suspended mass ``mass_kg`` (default
+    :data:`forkride.truck.calibrate.SEAT_MASS_KG`)."""
+    from dataclasses import replace
+
+    from forkride.truck.calibrate import SEAT_MASS_KG
+
+    return replace(p, seat_natural_frequency_hz=seat.natural_frequency_hz, seat_damping_ratio=seat.damping_ratio,
+                   seat_mass_kg=SEAT_MASS_KG if mass_kg is None else float(mass_kg))
 
 
 def scaled_tire(tire: dict, k_factor: float, c_factor: float = 1.0) -> dict:
@@ -165,12 +178,11 @@ def law_draw(tire: dict, k_factor: float, c_factor: float):
     return TireLaw(K=float(law["K"]) * k_factor**n, n=n, C=float(law["C"]) * c_factor * k_factor**p, p=p)
 
 
-def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail, work, laws=None, seats=None):
+def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail, work, laws=None):
     """Metrics of a batch of runs: seat a_w and the lift-off share of every run; for the runs where
     ``detail`` is set also the seat VDV and largest weighted value, the body's a_w and the largest tire
-    forces. ``work``: a dict holding the acceleration buffer reused from batch to batch. ``seats``: a
-    :class:`forkride.ride.seat.SeatModel` per run (or None: the seat base is the evaluation point); the
-    seat's a_w is then the seat pad's, the seat model driven by the run's seat-base acceleration."""
+    forces. ``work``: a dict holding the acceleration buffer reused from batch to batch. The seat's a_w is
+    the evaluation point's: the seat pad where the half-car has a seat, else the seat point of the body."""
     from forkride.ride.runs import simulate_runs  # the contact solver (scipy.linalg): not for a ranking table
 
     B = len(params)
@@ -179,11 +191,6 @@ def _evaluate(params, spec, speeds, fs, radii, rigid, edges, floors, nt, detail,
         buf = work["acc"] = np.empty((max(B, CHUNK_RUNS), 2, nt))
     res = simulate_runs(params, spec, speeds, fs, radii, laws=laws, rigid=rigid, edges=edges, floors=floors, nt=nt,
                         out=buf[:B, :, :nt])
-    if seats is not None:
-        from forkride.ride.seat import pad_acceleration
-
-        for n, st in enumerate(seats):  # in place: the seat base's acceleration is not needed after
-            res.seat_acc[n] = pad_acceleration(st, res.seat_acc[n], fs)
     seat = {k: np.empty(B) for k in ("a_w_m_s2", "vdv_m_s175", "max_abs_m_s2")}
     for lo in range(0, B, BLOCK_RECORDS):  # weighted records block by block: no batch-sized copies
         sl = slice(lo, min(lo + BLOCK_RECORDS, B))
@@ -252,7 +259,7 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
     calibrated = bool(truck) and truck.get("status") == "calibrated"
     truck_d = TruckDraws(truck, D, ranking.seed) if calibrated else None
     conf_seat = seat_of(vehicle)
-    has_seat = conf_seat is not None or (truck_d is not None and truck_d.seat(None) is not None)
+    has_seat = conf_seat is not None or (truck_d is not None and "seat_natural_frequency_hz" in truck_d.nominal)
     radii = (float(front["diameter_m"]) / 2, float(rear["diameter_m"]) / 2)
     # per draw: its own track realisation (bar-spacing jitter) and floor, shared by its speeds and cases
     jitter = spec.spacing_jitter_rel > 0
@@ -275,7 +282,7 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
         params, laws = [], []
         for c, i, _ in chunk:
             if (c, i) not in params_of:
-                params_of[(c, i)] = _params(vehicle, c, front, rear, f, i, truck_d)
+                params_of[(c, i)] = _params(vehicle, c, front, rear, f, i, truck_d, conf_seat)
             params.append(params_of[(c, i)][0])
             laws.append(params_of[(c, i)][1])
         sp = speeds[[s for *_, s in chunk]]
@@ -283,12 +290,9 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
         floors = None
         if floors_d is not None:
             floors = [floors_d[0 if i is None else i] for _, i, _ in chunk]
-        seats = None
-        if has_seat:
-            seats = [truck_d.seat(i, conf_seat) if truck_d is not None else conf_seat for _, i, _ in chunk]
         m = _evaluate(params, spec, sp, fs, radii, rigid, edges, floors, nt,
                       np.array([i is None for _, i, _ in chunk]), work,
-                      laws=None if laws[0] is None else laws, seats=seats)
+                      laws=None if laws[0] is None else laws)
         results.update(zip(chunk, m))
     configured = None
     if has_seat or calibrated:

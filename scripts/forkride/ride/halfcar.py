@@ -45,6 +45,10 @@ class HalfCarParams:
         Body-to-axle (mount) stiffness (N/m) and damping (N s/m). Not in the paper.
     seat_behind_front_axle_m : float
         Driver's seat reference point along the body, behind the front wheel centre. Not in the paper.
+    seat_natural_frequency_hz, seat_damping_ratio, seat_mass_kg : float
+        A suspension seat carrying its driver at the seat point (:func:`with_seat`), or none (0, the
+        default: the seat point is a rigid point of the body, as in the paper). The body's mass and
+        inertia are the whole truck's, seat and driver included.
     """
 
     body_mass_kg: float
@@ -62,6 +66,9 @@ class HalfCarParams:
     c_bf: float
     c_br: float
     seat_behind_front_axle_m: float
+    seat_natural_frequency_hz: float = 0.0
+    seat_damping_ratio: float = 0.0
+    seat_mass_kg: float = 0.0
 
     def __post_init__(self):
         for f in fields(self):
@@ -73,7 +80,8 @@ class HalfCarParams:
         for name in positive:
             if getattr(self, name) <= 0:
                 raise ValueError(f"The parameter '{name}' must be > 0, got {getattr(self, name)!r}.")
-        for name in ("c_wf", "c_wr", "c_bf", "c_br"):
+        for name in ("c_wf", "c_wr", "c_bf", "c_br", "seat_natural_frequency_hz", "seat_damping_ratio",
+                     "seat_mass_kg"):
             if getattr(self, name) < 0:
                 raise ValueError(f"The parameter '{name}' must be >= 0, got {getattr(self, name)!r}.")
         L = self.wheelbase_m
@@ -85,6 +93,11 @@ class HalfCarParams:
             raise ValueError(
                 f"The parameter 'seat_behind_front_axle_m' must lie on the wheelbase, "
                 f"0 <= value <= {L} m (wheelbase_m), got {self.seat_behind_front_axle_m!r}.")
+
+    @property
+    def has_seat(self) -> bool:
+        """A suspension seat is on the body (else the seat point is a rigid point of the body)."""
+        return self.seat_mass_kg > 0 and self.seat_natural_frequency_hz > 0
 
     @property
     def l_f(self) -> float:
@@ -221,6 +234,7 @@ class Model:
     T: np.ndarray
     params: HalfCarParams
     rigid: bool
+    seat: bool = False
 
     @property
     def n(self) -> int:
@@ -252,8 +266,69 @@ def rigid_mount(p: HalfCarParams) -> Model:
 
 
 def build(p: HalfCarParams, rigid: bool = False) -> Model:
-    """The 4-DOF model, or its rigid-mount limit when ``rigid``."""
-    return rigid_mount(p) if rigid else four_dof(p)
+    """The 4-DOF model, or its rigid-mount limit when ``rigid``; with the seat (:func:`with_seat`) where
+    ``p`` has one."""
+    model = rigid_mount(p) if rigid else four_dof(p)
+    return with_seat(model, p) if p.has_seat else model
+
+
+def with_seat(model: Model, p: HalfCarParams) -> Model:
+    """The model with a suspension seat carrying its driver as one more coordinate, the last.
+
+    The seat is a mass ``m_s`` on a spring ``k_s = m_s w_n^2`` and a damper ``c_s = 2 zeta m_s w_n``
+    standing on the body point ``y = x_b + e theta`` (``e``: the seat point behind the centre of mass).
+    The configured body is the whole truck, seat and driver included: the seat's mass is taken out of
+    the body at the seat point (``M_body - m_s y y^T``, the parallel-axis rule), so the static axle loads
+    stay the configured lever rule's and a stiff seat gives back the truck without a seat. The seat's
+    force acts back on the body's bounce and pitch.
+    """
+    n = model.n
+    T = np.asarray(model.T, dtype=float)
+    y = T[1] + p.seat_offset_m * T[0]  # the seat base in the generalised coordinates
+    m = float(p.seat_mass_kg)
+    w = 2 * math.pi * float(p.seat_natural_frequency_hz)
+    k_s, c_s = m * w * w, 2 * float(p.seat_damping_ratio) * m * w
+    M = np.zeros((n + 1, n + 1))
+    M[:n, :n] = model.M - m * np.outer(y, y)
+    M[n, n] = m
+    v = np.concatenate([-y, [1.0]])
+    K = np.zeros((n + 1, n + 1))
+    K[:n, :n] = model.K
+    C = np.zeros((n + 1, n + 1))
+    C[:n, :n] = model.C
+    K += k_s * np.outer(v, v)
+    C += c_s * np.outer(v, v)
+    b = np.vstack([model.b, np.zeros((1, model.b.shape[1]))])
+    Tn = np.hstack([T, np.zeros((4, 1))])
+    return Model(M, C, K, b, Tn, p, model.rigid, True)
+
+
+def output_rows(model: Model, rows=("seat", "com")) -> np.ndarray:
+    """Rows on the generalised coordinates whose second derivatives are the named accelerations:
+    ``base`` the seat point of the body, ``pad`` the seat pad (the seat's mass), ``seat`` the pad where
+    the model has a seat and the seat point otherwise (the evaluation point), ``com`` the body's centre
+    of mass. Shape (len(rows), n)."""
+    T = np.asarray(model.T, dtype=float)
+    base = T[1] + model.params.seat_offset_m * T[0]
+    pad = None
+    if model.seat:
+        pad = np.zeros(model.n)
+        pad[-1] = 1.0
+    out = []
+    for r in rows:
+        if r == "base":
+            out.append(base)
+        elif r == "com":
+            out.append(T[1])
+        elif r == "pad":
+            if pad is None:
+                raise ValueError("The output 'pad' needs a model with a seat (seat_mass_kg > 0).")
+            out.append(pad)
+        elif r == "seat":
+            out.append(pad if pad is not None else base)
+        else:
+            raise ValueError(f"The output rows must be 'seat', 'base', 'pad' or 'com', got {r!r}.")
+    return np.stack(out)
 
 
 def state_matrices(model: Model) -> tuple[np.ndarray, np.ndarray]:

@@ -67,9 +67,14 @@ C_BOUNDS = (1.0e2, 1.0e6)
 MOUNT_NAMES = ("mount_k_front_n_per_m", "mount_k_rear_n_per_m", "mount_c_front_n_s_per_m",
                "mount_c_rear_n_s_per_m")
 MOUNT_FIELDS = ("k_bf", "k_br", "c_bf", "c_br")
+#: The seat's suspended mass (the seat top and the driver's share on it), kg: its start and, where the
+#: rides do not identify it, its value. Its load on the body moves the body's lightly damped modes.
+SEAT_MASS_KG = 75.0
+SEAT_MASS_BOUNDS = (5.0, 300.0)
+FIELD_NAMES = {**dict(zip(MOUNT_FIELDS, MOUNT_NAMES)), "seat_mass_kg": "seat_suspended_mass_kg"}
 CONFIG_FIELDS = ("k_front_n_per_m", "k_rear_n_per_m", "c_front_n_s_per_m", "c_rear_n_s_per_m")
 SEAT_NAMES = ("seat_natural_frequency_hz", "seat_damping_ratio")
-UNITS = {"mount_k_front_n_per_m": "N/m", "mount_k_rear_n_per_m": "N/m", "mount_c_front_n_s_per_m": "N s/m",
+UNITS = {"seat_suspended_mass_kg": "kg", "mount_k_front_n_per_m": "N/m", "mount_k_rear_n_per_m": "N/m", "mount_c_front_n_s_per_m": "N s/m",
          "mount_c_rear_n_s_per_m": "N s/m", "seat_natural_frequency_hz": "Hz", "seat_damping_ratio": "1"}
 
 
@@ -135,7 +140,7 @@ def weighted_aw(x, fs: float, window) -> np.ndarray:
 # the ride model
 
 
-@dataclass(frozen=True)
+@dataclass
 class RideModel:
     """What the ride model needs besides the truck's parameters: the tires as the load cases take them,
     the track, the rate and the wheels' radii."""
@@ -147,19 +152,28 @@ class RideModel:
     fs: float
     radii: tuple
     seat_behind_front_axle_m: float
+    seat: seat_mod.SeatModel | None = None
+    seat_mass_kg: float = 0.0
 
     def params(self, case: str, mounts: dict | None = None) -> tuple:
-        """The half-car of a load case (its seat point the seat base's) and its tire laws (or None)."""
+        """The half-car of a load case (its seat point the seat base's, the seat on it where known) and its
+        tire laws (or None). ``mounts`` may also hold ``seat_mass_kg``."""
         from forkride.compare.robust import _params
 
         p, laws = _params(self.vehicle, case, self.front, self.rear, {}, None)
         p = replace(p, seat_behind_front_axle_m=self.seat_behind_front_axle_m)
+        mounts = dict(mounts or {})
+        m_s = float(mounts.pop("seat_mass_kg", self.seat_mass_kg))
+        if self.seat is not None and m_s > 0:
+            p = replace(p, seat_natural_frequency_hz=self.seat.natural_frequency_hz,
+                        seat_damping_ratio=self.seat.damping_ratio, seat_mass_kg=m_s)
         if mounts:
             p = replace(p, **mounts)
         return p, laws
 
     def run(self, cases, speeds, mounts_list, nt: int):
-        """Seat-base accelerations (B, nt) and windows (B, 2) of runs (case, speed, mounts) from rest."""
+        """Seat-base accelerations (B, nt), windows (B, 2), lift-off shares (B,) and, with a seat, the
+        seat-pad accelerations (B, nt) (else None) of runs (case, speed, mounts) from rest."""
         from forkride.ride import runs
 
         ps, laws = [], []
@@ -169,9 +183,21 @@ class RideModel:
             laws.append(lw)
         law_arg = None if all(lw is None for lw in laws) else [
             lw if lw is not None else _linear_laws(p) for lw, p in zip(laws, ps)]
+        seat = ps[0].has_seat
         res = runs.simulate_runs(ps, self.spec, np.asarray(speeds, dtype=float), self.fs, self.radii,
-                                            laws=law_arg, nt=nt)
-        return res.seat_acc.copy(), res.window.copy(), res.lift_off.copy()
+                                 laws=law_arg, nt=nt, rows=("base", "pad" if seat else "com"))
+        return ModelRuns(base=res.seat_acc.copy(), pad=res.com_acc.copy() if seat else None,
+                         window=res.window.copy(), lift_off=res.lift_off.copy())
+
+
+@dataclass(frozen=True)
+class ModelRuns:
+    """Seat-base and (with a seat) seat-pad accelerations (B, nt), windows (B, 2) and lift-off shares."""
+
+    base: np.ndarray
+    pad: np.ndarray | None
+    window: np.ndarray
+    lift_off: np.ndarray
 
 
 def _linear_laws(p):
@@ -222,59 +248,65 @@ def run_samples(model: RideModel, speed: float) -> int:
     return int(math.ceil(track.duration_s(model.spec, speed, model.vehicle.wheelbase_m, model.radii) * model.fs)) + 1
 
 
-def locate(rides: list, model: RideModel, mounts: dict | None = None) -> None:
-    """Estimate every ride's speed and lag (in place): the model's envelope at a grid of speeds about the
-    nominal one correlated with the record's at every lag; the best speed refined by a parabola through
-    its neighbours' correlations, its lag found again at that speed."""
+def _best_lag(meas, mod):
+    """Normalised cross-correlation of a record with a model run: its largest value and lag."""
     import scipy.signal
 
-    grid = np.arange(-SPEED_SPAN_REL, SPEED_SPAN_REL + 1e-12, SPEED_STEP_REL)
+    m = meas - meas.mean()
+    mod = mod - mod.mean()
+    c = scipy.signal.correlate(m, mod, mode="full", method="fft")
+    lags = np.arange(-mod.size + 1, m.size)
+    e2 = np.concatenate([[0.0], np.cumsum(m * m)])  # the record's energy over the model's span at each lag
+    lo = np.clip(lags, 0, m.size)
+    hi = np.clip(lags + mod.size, 0, m.size)
+    rho = c / np.sqrt(np.maximum(e2[hi] - e2[lo], 1e-30) * float(mod @ mod))
+    j = int(np.argmax(rho))
+    return float(rho[j]), int(lags[j])
+
+
+def _signal(x, fs, kind):
+    return envelope(x, fs) if kind == "envelope" else bandpass(x, fs, (2.0, 20.0))
+
+
+def locate(rides: list, model: RideModel, mounts: dict | None = None, *, span: float = SPEED_SPAN_REL,
+           step: float = SPEED_STEP_REL, kind: str = "envelope") -> None:
+    """Estimate every ride's speed and lag (in place): the model's seat base (its envelope, or its 2-20 Hz
+    waveform) at a grid of speeds about the ride's current speed (the nominal one at first) correlated
+    with the record's at every lag; the best speed refined by a parabola through its neighbours'
+    correlations, its lag found again at that speed."""
+    grid = np.arange(-span, span + 1e-12, step)
+    centre = [r.speed if math.isfinite(r.speed) else r.speed_nominal for r in rides]
     cases, speeds, owner = [], [], []
     for i, r in enumerate(rides):
         for g in grid:
             cases.append(r.load_case)
-            speeds.append(r.speed_nominal * (1 + g))
+            speeds.append(centre[i] * (1 + g))
             owner.append(i)
     nt = max(run_samples(model, v) for v in speeds)
-    acc, win, _ = model.run(cases, speeds, [mounts] * len(cases), nt)
-    env = envelope(acc, model.fs)
+    res = model.run(cases, speeds, [mounts] * len(cases), nt)
+    sig = _signal(res.base, model.fs, kind)
+    meas = [_signal(r.base, model.fs, kind) for r in rides]
     scores = {}
     for n, i in enumerate(owner):
-        meas = envelope(rides[i].base, model.fs)
-        mod = env[n, :win[n, 1]] - env[n, :win[n, 1]].mean()
-        m = meas - meas.mean()
-        c = scipy.signal.correlate(m, mod, mode="full", method="fft")
-        lags = np.arange(-mod.size + 1, m.size)
-        # normalised: the record's energy over the model's span at each lag
-        e2 = np.concatenate([[0.0], np.cumsum(m * m)])
-        lo = np.clip(lags, 0, m.size)
-        hi = np.clip(lags + mod.size, 0, m.size)
-        norm = np.sqrt(np.maximum(e2[hi] - e2[lo], 1e-30) * float(mod @ mod))
-        rho = c / norm
-        j = int(np.argmax(rho))
-        scores.setdefault(i, []).append((float(rho[j]), int(lags[j])))
+        scores.setdefault(i, []).append(_best_lag(meas[i], sig[n, :res.window[n, 1]])[0])
     for i, r in enumerate(rides):
-        rho = np.array([s[0] for s in scores[i]])
+        rho = np.array(scores[i])
         j = int(np.argmax(rho))
         g = grid[j]
         if 0 < j < grid.size - 1:
             y0, y1, y2 = rho[j - 1], rho[j], rho[j + 1]
             den = y0 - 2 * y1 + y2
             if den < 0:
-                g = grid[j] + 0.5 * (y0 - y2) / den * SPEED_STEP_REL
-        r.speed = float(r.speed_nominal * (1 + g))
-        r.correlation = float(rho[j])
-    # the lag again at the refined speed
+                g = grid[j] + 0.5 * (y0 - y2) / den * step
+        r.speed = float(centre[i] * (1 + g))
     nt = max(run_samples(model, r.speed) for r in rides)
-    acc, win, _ = model.run([r.load_case for r in rides], [r.speed for r in rides], [mounts] * len(rides), nt)
-    env = envelope(acc, model.fs)
+    res = model.run([r.load_case for r in rides], [r.speed for r in rides], [mounts] * len(rides), nt)
+    sig = _signal(res.base, model.fs, kind)
     for n, r in enumerate(rides):
-        meas = envelope(r.base, model.fs)
-        mod = env[n, :win[n, 1]] - env[n, :win[n, 1]].mean()
-        c = scipy.signal.correlate(meas - meas.mean(), mod, mode="full", method="fft")
-        r.lag = int(np.argmax(c)) - mod.size + 1
+        r.correlation, r.lag = _best_lag(meas[n], sig[n, :res.window[n, 1]])
         r.nt = run_samples(model, r.speed)
-        r.window = (int(win[n, 0]), int(min(win[n, 1], r.nt)))
+        r.window = (int(res.window[n, 0]), int(min(res.window[n, 1], r.nt)))
+        r.problem = ""
         if r.lag + r.window[0] < 0:
             r.problem = (f"{r.file}: seat_base: the record starts {(-(r.lag + r.window[0])) / model.fs:.2f} s after "
                          f"the front wheel met the first bar: it does not cover the bars")
@@ -307,22 +339,17 @@ class _Objective:
         self.meas_e = np.log(band_energies(meas, model.fs, win, self.edges))
         self.evaluations = 0
 
-    def model_base(self, mounts):
-        acc, _, lift = self.model.run([r.load_case for r in self.rides], [r.speed for r in self.rides],
-                                      [mounts] * len(self.rides), self.nt)
-        self.evaluations += 1
-        return acc, lift
-
     def __call__(self, x):
-        acc, _ = self.model_base(_mounts_from(x, self.free, self.fixed))
-        e = np.log(np.maximum(band_energies(acc, self.model.fs, self.window, self.edges), 1e-300))
+        res = self.model.run([r.load_case for r in self.rides], [r.speed for r in self.rides],
+                             [_mounts_from(x, self.free, self.fixed)] * len(self.rides), self.nt)
+        self.evaluations += 1
+        e = np.log(np.maximum(band_energies(res.base, self.model.fs, self.window, self.edges), 1e-300))
         return (e - self.meas_e).ravel()
 
 
 def _bounds(free):
-    lo = [math.log(K_BOUNDS[0] if n.startswith("k") else C_BOUNDS[0]) for n in free]
-    hi = [math.log(K_BOUNDS[1] if n.startswith("k") else C_BOUNDS[1]) for n in free]
-    return np.array(lo), np.array(hi)
+    b = [SEAT_MASS_BOUNDS if n == "seat_mass_kg" else K_BOUNDS if n.startswith("k") else C_BOUNDS for n in free]
+    return np.log([x[0] for x in b]), np.log([x[1] for x in b])
 
 
 def fit_mounts(rides, model: RideModel, configured: dict, *, start: dict | None = None) -> dict:
@@ -333,12 +360,12 @@ def fit_mounts(rides, model: RideModel, configured: dict, *, start: dict | None 
     """
     import scipy.optimize
 
-    free = list(MOUNT_FIELDS)
+    free = [n for n in configured]
     not_identified = {}
     evaluations = 0
     x_start = dict(start or {})
     while True:
-        fixed = {n: configured[n] for n in MOUNT_FIELDS if n not in free}
+        fixed = {n: configured[n] for n in configured if n not in free}
         obj = _Objective(rides, model, free, fixed)
         if not free:
             r = obj(np.array([]))
@@ -377,7 +404,7 @@ def _grid_start(obj, free, configured):
     best, x_best = math.inf, None
     for a in kf:
         for b in kr:
-            vals = {"k_bf": a, "k_br": b, "c_bf": configured["c_bf"], "c_br": configured["c_br"]}
+            vals = {**configured, "k_bf": a, "k_br": b}
             x = np.array([math.log(vals[n]) for n in free])
             r = obj(x)
             cost = float(r @ r)
@@ -403,7 +430,7 @@ def _unidentified(free, x, std, cov, lo, hi):
         if abs(corr[i, j]) > MAX_CORRELATION:
             k = i if std[i] >= std[j] else j
             other = free[j if k == i else i]
-            return free[k], (f"correlation {corr[i, j]:+.3f} with {dict(zip(MOUNT_FIELDS, MOUNT_NAMES))[other]}: "
+            return free[k], (f"correlation {corr[i, j]:+.3f} with {FIELD_NAMES[other]}: "
                              f"the rides identify only their combination")
     return None
 
@@ -412,21 +439,19 @@ def _unidentified(free, x, std, cov, lo, hi):
 # metrics of the rides under a truck and a seat
 
 
-def ride_metrics(rides, model: RideModel, mounts: dict, seat: seat_mod.SeatModel | None) -> list[dict]:
+def ride_metrics(rides, model: RideModel, mounts: dict) -> list[dict]:
     """Measured and model a_w (seat base, seat pad) of each ride over its window, after :data:`BAND_HZ`."""
     nt = max(r.nt for r in rides)
-    acc, _, lift = model.run([r.load_case for r in rides], [r.speed for r in rides], [mounts] * len(rides), nt)
+    res = model.run([r.load_case for r in rides], [r.speed for r in rides], [mounts] * len(rides), nt)
     out = []
     for n, r in enumerate(rides):
         win = np.array([r.window])
-        mb = acc[n, :r.nt][None]
         row = {"measured_seat_base_aw_m_s2": float(weighted_aw(r.aligned(r.base)[None], model.fs, win)[0]),
-               "model_seat_base_aw_m_s2": float(weighted_aw(mb, model.fs, win)[0]),
+               "model_seat_base_aw_m_s2": float(weighted_aw(res.base[n, :r.nt][None], model.fs, win)[0]),
                "measured_seat_pad_aw_m_s2": None, "model_seat_pad_aw_m_s2": None,
-               "lift_off_fraction": float(lift[n])}
-        if seat is not None:
-            row["model_seat_pad_aw_m_s2"] = float(weighted_aw(seat_mod.pad_acceleration(seat, mb, model.fs),
-                                                              model.fs, win)[0])
+               "lift_off_fraction": float(res.lift_off[n])}
+        if res.pad is not None:
+            row["model_seat_pad_aw_m_s2"] = float(weighted_aw(res.pad[n, :r.nt][None], model.fs, win)[0])
         if r.pad is not None:
             row["measured_seat_pad_aw_m_s2"] = float(weighted_aw(r.aligned(r.pad)[None], model.fs, win)[0])
         out.append(row)
@@ -512,6 +537,11 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
         rides.append(prepare_ride(m, model.fs))
     if not rides:
         return refused("rides: no ride can be used" + (f" ({'; '.join(base['problems'])})" if base["problems"] else ""))
+    # the seat first: its transmissibility does not depend on the truck
+    seat_fit, _ = fit_seat_on(rides)
+    model.seat = seat_fit.model if seat_fit is not None else conf_seat_model(conf_seat)
+    model.seat_mass_kg = SEAT_MASS_KG if model.seat is not None else 0.0
+    start = dict(conf, **({"seat_mass_kg": SEAT_MASS_KG} if model.seat is not None else {}))
     locate(rides, model, conf)
     for r in rides:
         if r.problem:
@@ -519,11 +549,11 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     rides = [r for r in rides if not r.problem]
     if len(rides) < 2:
         return refused(f"rides: {len(rides)} ride(s) cover the bars; the calibration needs at least two")
-
-    fit = fit_mounts(rides, model, conf)
-    seat_fit, _ = fit_seat_on(rides)
-    seat = seat_fit.model if seat_fit is not None else conf_seat_model(conf_seat)
-    metrics = ride_metrics(rides, model, fit["values"], seat)
+    fit = fit_mounts(rides, model, start)
+    # the speeds and lags again on the fitted truck, from the waveforms, and the truck fitted again
+    locate(rides, model, fit["values"], span=2.5 * SPEED_STEP_REL, step=SPEED_STEP_REL / 4, kind="waveform")
+    fit = fit_mounts(rides, model, start, start=fit["values"])
+    metrics = ride_metrics(rides, model, fit["values"])
     # a ride that disagrees with the others: flagged and left out, the rest fitted again
     errs = np.array([_rel(m["model_seat_base_aw_m_s2"], m["measured_seat_base_aw_m_s2"]) for m in metrics])
     worst = int(np.argmax(errs))
@@ -536,22 +566,20 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
             f"against measured {metrics[worst]['measured_seat_base_aw_m_s2']:.3f} m/s^2, {100 * errs[worst]:.0f} % off; "
             f"the others' median {100 * float(np.median(others)):.1f} %): flagged and left out")
         rides.pop(worst)
-        fit = fit_mounts(rides, model, conf, start=fit["values"])
         seat_fit, _ = fit_seat_on(rides)
-        seat = seat_fit.model if seat_fit is not None else conf_seat_model(conf_seat)
-        metrics = ride_metrics(rides, model, fit["values"], seat)
+        if seat_fit is not None:
+            model.seat = seat_fit.model
+        fit = fit_mounts(rides, model, start, start=fit["values"])
+        metrics = ride_metrics(rides, model, fit["values"])
 
-    # leave one ride out
+    # leave one ride out: the seat and the truck fitted without it predict it
     loo, jack = [], []
     for i, r in enumerate(rides):
         rest = rides[:i] + rides[i + 1:]
-        f_i = fit_mounts(rest, model, conf, start=fit["values"])
-        s_i = None
-        if r.pad is not None:
-            sf_i, _ = fit_seat_on(rest)
-            s_i = sf_i.model if sf_i is not None else seat
-        m_i = ride_metrics([r], model, f_i["values"], s_i if s_i is not None else seat)[0]
-        loo.append(m_i)
+        sf_i, _ = fit_seat_on(rest)
+        m_i = replace(model, seat=sf_i.model) if sf_i is not None else model
+        f_i = fit_mounts(rest, m_i, start, start=fit["values"])
+        loo.append(ride_metrics([r], m_i, f_i["values"])[0])
         jack.append([math.log(f_i["values"][n]) for n in fit["free"]])
     cov = _covariance(fit, jack)
     rows = []
@@ -564,14 +592,14 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
         if r.pad is None:
             rows[-1]["model_seat_pad_aw_m_s2"] = None
     base["rides"] = rows
-    params = _parameters(fit["values"], conf, cov, fit["free"], fit["not_identified"], conf_seat, seat_fit)
+    params = _parameters(fit["values"], start, cov, fit["free"], fit["not_identified"], conf_seat, seat_fit)
     out = {**base, "parameters": params, "correlation": _correlation(params, fit["free"], cov, seat_fit),
-           "evaluation_point": "seat_pad" if seat is not None else "seat_base",
+           "evaluation_point": "seat_pad" if model.seat is not None else "seat_base",
            "seat_fit": None if seat_fit is None else {
                "chi2_reduced": seat_fit.chi2_reduced, "points": seat_fit.points, "band_hz": list(seat_fit.band_hz),
                "lack_of_fit": seat_fit.lack_of_fit},
            "fit": {"band_hz": list(FIT_BAND_HZ), "compare_band_hz": list(BAND_HZ),
-                   "bands_per_octave": BANDS_PER_OCTAVE, "rss": fit["rss"], "residuals": fit["residuals"].size,
+                   "bands_per_octave": BANDS_PER_OCTAVE, "rss": fit["rss"], "residuals": int(fit["residuals"].size),
                    "evaluations": fit["evaluations"]},
            "limits": {"max_ride_error_rel": MAX_RIDE_ERROR_REL, "max_prediction_error_rel": MAX_PREDICTION_ERROR_REL}}
     if seat_fit is not None and seat_fit.lack_of_fit:
@@ -580,7 +608,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     reason = _refusal(rows)
     out["status"] = "refused" if reason else "calibrated"
     out["reason"] = reason
-    out["series"] = _series(rides, model, fit["values"], seat)
+    out["series"] = _series(rides, model, fit["values"])
     return out
 
 
@@ -618,7 +646,8 @@ def _refusal(rows) -> str:
 def _parameters(values, conf, cov, free, not_identified, conf_seat, seat_fit=None) -> dict:
     out = {}
     free = free or []
-    for f, name in zip(MOUNT_FIELDS, MOUNT_NAMES):
+    for f in values:
+        name = FIELD_NAMES[f]
         v = float(values[f])
         std = None
         if cov is not None and f in free:
@@ -646,7 +675,7 @@ def _correlation(params, free, cov, seat_fit) -> list:
     names = list(params)
     n = len(names)
     C = np.eye(n)
-    fields = dict(zip(MOUNT_NAMES, MOUNT_FIELDS))
+    fields = {v: k for k, v in FIELD_NAMES.items()}
     if cov is not None and len(free) > 1:
         std = np.sqrt(np.maximum(np.diag(cov), 1e-300))
         corr = cov / np.outer(std, std)
@@ -661,22 +690,21 @@ def _correlation(params, free, cov, seat_fit) -> list:
     return [[round(float(x), 6) for x in row] for row in C]
 
 
-def _series(rides, model, mounts, seat) -> dict:
+def _series(rides, model, mounts) -> dict:
     """Time series (decimated to 200 Hz) of every ride over its window and the seat's transmissibility."""
     nt = max(r.nt for r in rides)
-    acc, _, _ = model.run([r.load_case for r in rides], [r.speed for r in rides], [mounts] * len(rides), nt)
+    res = model.run([r.load_case for r in rides], [r.speed for r in rides], [mounts] * len(rides), nt)
     step = max(int(round(model.fs / 200.0)), 1)
     out = {"rides": []}
     for n, r in enumerate(rides):
         lo, hi = r.window
         lo = max(lo - int(0.5 * model.fs), 0)
-        mb = bandpass(acc[n, :r.nt], model.fs)
+        mb = bandpass(res.base[n, :r.nt], model.fs)
         item = {"file": r.file, "load_case": r.load_case, "t0_s": lo / model.fs, "dt_s": step / model.fs,
                 "measured_seat_base": bandpass(r.aligned(r.base), model.fs)[lo:hi:step].tolist(),
                 "model_seat_base": mb[lo:hi:step].tolist()}
-        if seat is not None:
-            item["model_seat_pad"] = bandpass(seat_mod.pad_acceleration(seat, acc[n, :r.nt], model.fs),
-                                              model.fs)[lo:hi:step].tolist()
+        if res.pad is not None:
+            item["model_seat_pad"] = bandpass(res.pad[n, :r.nt], model.fs)[lo:hi:step].tolist()
         if r.pad is not None:
             item["measured_seat_pad"] = bandpass(r.aligned(r.pad), model.fs)[lo:hi:step].tolist()
         out["rides"].append(item)

@@ -17,7 +17,7 @@ from forkride.ride.response import TrackResponse
 
 
 def simulate_runs(params: list, spec: track.TrackSpec, speeds, fs: float, radii, *, rigid: bool = False,
-                  edges=None, floors=None, nt: int | None = None, out=None) -> TrackResponse:
+                  edges=None, floors=None, nt: int | None = None, out=None, rows=("seat", "com")) -> TrackResponse:
     """Simulate runs over the track, one half-car and one speed per run.
 
     Parameters
@@ -36,6 +36,10 @@ def simulate_runs(params: list, spec: track.TrackSpec, speeds, fs: float, radii,
         As :func:`forkride.ride.track.build_runs`.
     out : ndarray, shape (B, 2, nt), optional
         Buffer for the seat and body accelerations (reused over batches).
+    rows : (str, str)
+        The two accelerations returned as ``seat_acc`` and ``com_acc``
+        (:func:`forkride.ride.halfcar.output_rows`): by default the evaluation point (the seat pad where
+        the half-car has a seat, else the seat point of the body) and the centre of mass.
     """
     if len(params) != len(speeds):
         raise ValueError("The parameters 'params' and 'speeds' must have one entry per run.")
@@ -43,10 +47,10 @@ def simulate_runs(params: list, spec: track.TrackSpec, speeds, fs: float, radii,
     runs = track.build_runs(spec, speeds, fs, p0.wheelbase_m, radii, edges=edges, floors=floors, nt=nt)
     models = [halfcar.build(p, rigid) for p in params]
     cm = from_halfcar(models)
-    T = models[0].T
-    Y = np.stack([T[1] + p.seat_offset_m * T[0] for p in params] if len({p.seat_offset_m for p in params}) > 1
-                 else [T[1] + p0.seat_offset_m * T[0]])[:, None, :]
-    Y = np.concatenate([Y, np.broadcast_to(T[1], Y.shape)], axis=1)  # (B or 1, 2, n): seat, centre of mass
+    if len({(p.seat_offset_m, p.has_seat) for p in params}) > 1:
+        Y = np.stack([halfcar.output_rows(m, rows) for m in models])  # (B, 2, n)
+    else:
+        Y = halfcar.output_rows(models[0], rows)[None]  # (1, 2, n)
     res = simulate(cm, runs.r, fs, road=runs.road, outputs=Y, window=runs.window, histories=False, out=out)
     return TrackResponse(seat_acc=res.acc[:, 0], com_acc=res.acc[:, 1], force_max=res.force_max,
                          lift_off=res.off_fraction, window=runs.window, fs=float(fs), speeds=runs.speeds)

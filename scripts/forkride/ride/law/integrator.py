@@ -328,7 +328,7 @@ def integrate(groups, lawa, ds, r, rd, road, fs, substeps, acc, window, order=No
 
 def simulate_runs_law(params: list, laws: Sequence, spec: track.TrackSpec, speeds, fs: float, radii, *,
                       rigid: bool = False, edges=None, floors=None, nt: int | None = None, out=None,
-                      method: str = "auto", substeps: int = SUBSTEPS) -> TrackResponse:
+                      method: str = "auto", substeps: int = SUBSTEPS, rows=("seat", "com")) -> TrackResponse:
     """Runs over the track with tires of any :class:`~forkride.tirelaw.TireLaw`, one half-car per run.
 
     Parameters
@@ -339,7 +339,7 @@ def simulate_runs_law(params: list, laws: Sequence, spec: track.TrackSpec, speed
         the laws' ``K, C``); :func:`tangent_params` gives the laws' tangent values.
     laws : sequence of (TireLaw, TireLaw)
         Front and rear law per run.
-    spec, speeds, fs, radii, rigid, edges, floors, nt, out
+    spec, speeds, fs, radii, rigid, edges, floors, nt, out, rows
         As :func:`forkride.ride.contact.simulate_runs`.
     method : {"auto", "integrate"}
         ``auto``: today's exact solver where every law is linear, else the integrator; ``integrate``:
@@ -363,7 +363,7 @@ def simulate_runs_law(params: list, laws: Sequence, spec: track.TrackSpec, speed
     if method == "auto" and np.all(lawa["n"] == 1.0) and np.all(lawa["p"] == 0.0):
         lin = [p.with_tires(k_wf=fl.K, c_wf=fl.C, k_wr=rl.K, c_wr=rl.C) for p, (fl, rl) in zip(params, laws)]
         return contact.simulate_runs(lin, spec, speeds, fs, radii, rigid=rigid, edges=edges, floors=floors, nt=nt,
-                                     out=out)
+                                     out=out, rows=rows)
     p0 = params[0]
     runs = track.build_runs(spec, speeds, fs, p0.wheelbase_m, radii, edges=edges, floors=floors, nt=nt)
     B, nt = len(params), runs.r.shape[2]
@@ -377,7 +377,7 @@ def simulate_runs_law(params: list, laws: Sequence, spec: track.TrackSpec, speed
         keys.append(bare)
         if bare not in parts:
             mdl = halfcar.build(bare, rigid)
-            Y = np.stack([mdl.T[1] + bare.seat_offset_m * mdl.T[0], mdl.T[1]])  # seat, centre of mass
+            Y = halfcar.output_rows(mdl, rows)  # the evaluation point (seat), centre of mass
             parts[bare] = (mdl, Y)
     uniq = list(parts)
     gid = np.array([uniq.index(k) for k in keys])

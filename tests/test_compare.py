@@ -147,7 +147,7 @@ def test_verdicts_name_rank_ties_reference_and_untested_position(study):
     first = stats["order"][0]
     other = "bb" if first == "aa" else "aa"
     assert v[first].startswith(f"{first.upper()} ranks 1 of 2")
-    assert f"indistinguishable from {other.upper()} (tie group 1)" in v[first]
+    assert f"indistinguishable from {other.upper()} (tie group 1, letters a)" in v[first]
     assert "-17% against the reference tires" in v["aa"]  # 1.0 vs 1.2
     assert "a wheel off the floor 25% of the time" in v["bb"]
     assert "rear tire is the reference tire" in v["bb"]

@@ -27,6 +27,8 @@ write_json(snakemake.output.summary, {
     "suppliers": sorted(manifests),
     "rank_probabilities": stats["rank_probabilities"],
     "tie_group": stats["tie_group"],
+    "tie_letters": stats["tie_letters"],
+    "pairwise_p_better": stats["pairwise_p_better"],
     "p_better_than_next": stats["p_better_than_next"],
     "scores": scores,
     "tie_probability": float(p.tie_probability),

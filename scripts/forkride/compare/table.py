@@ -162,15 +162,21 @@ def _num(x) -> bool:
 
 def verdicts(table: list[dict], stats: dict, case_labels: dict, duplicate_of: dict | None = None, *,
              tie_probability: float | None = None) -> dict:
-    """One paragraph per supplier: rank and tie group, seat a_w per load case with its interval, lift-off,
-    the reference and the EU action value, on the ranking model. A supplier flagged as repeating an
-    earlier one (``duplicate_of``: same manufacturer, folder or exports) is said to be so.
-    ``table``: the rows of :func:`comparison_rows`. With the tie rule's ``tie_probability``, each ranked
-    supplier's P(better than the next) is stated, and called marginal within :data:`MARGINAL_P` of it."""
+    """One paragraph per supplier: rank, tie group and letters, whom the draws cannot tell it apart from,
+    seat a_w per load case with its interval, lift-off, the reference and the EU action value, on the
+    ranking model. A supplier flagged as repeating an earlier one (``duplicate_of``: same manufacturer,
+    folder or exports) is said to be so.
+
+    ``table``: the rows of :func:`comparison_rows`; ``stats``: :func:`forkride.compare.ranking.rank_statistics`.
+    Who is indistinguishable from whom comes from the pairwise results (``indistinguishable``), not from
+    the neighbours in the ranking. With the tie rule's ``tie_probability``, each ranked supplier's
+    P(better than the next) is stated, and every pair it heads whose P lies within :data:`MARGINAL_P` of
+    the threshold is named as a verdict that can go either way."""
     duplicate_of = duplicate_of or {}
     ref = {r["case"]: r for r in table if r["supplier"] == REFERENCE}
     order = stats["order"]
     groups = stats["tie_group"]
+    letters, peers_of, pairwise = stats["tie_letters"], stats["indistinguishable"], stats["pairwise_p_better"]
     names = {r["supplier"]: r["manufacturer"] for r in table}
     probs = stats.get("rank_probabilities", {})
     by_supplier: dict[str, dict] = {}
@@ -192,16 +198,27 @@ def verdicts(table: list[dict], stats: dict, case_labels: dict, duplicate_of: di
             p = probs.get(supplier, [None] * rank)[rank - 1]
             if _num(p):
                 parts[0] += f" (P(rank {rank}) = {p:.2f})"
-            peers = [names[o] for o in order if o != supplier and groups[o] == groups[supplier]]
-            parts[0] += (f"; indistinguishable from {', '.join(peers)} (tie group {groups[supplier]})." if peers
-                         else "; separated from its neighbours in the ranking.")
+            where = f"tie group {groups[supplier]}, letters {letters[supplier]}"
+            peers = peers_of[supplier]
+            parts[0] += (f"; indistinguishable from {', '.join(names[o] for o in peers)} ({where})." if peers
+                         else f"; told apart from every other supplier ({where}).")
+            across = [o for o in peers if groups[o] != groups[supplier]]
+            if across:
+                parts.append(f"Of these, {', '.join(f'{names[o]} (group {groups[o]})' for o in across)} "
+                             f"{'sits' if len(across) == 1 else 'sit'} in another tie group: the groups overlap, "
+                             "the shared letters say where.")
             p_next = (stats.get("p_better_than_next") or {}).get(supplier)
             if _num(p_next) and tie_probability is not None:
                 nxt = order[rank]
                 parts.append(f"It scores lower than {names[nxt]} in {100 * p_next:.0f}% of the paired draws "
-                             f"(a new tie group starts at {100 * tie_probability:.0f}%"
+                             f"(two suppliers are told apart at {100 * tie_probability:.0f}%"
                              + ("; a verdict this close to the threshold can go either way)."
                                 if abs(p_next - tie_probability) < MARGINAL_P else ")."))
+                close = [(o, pairwise[supplier][o]) for o in order[rank + 1:]
+                         if abs(pairwise[supplier][o] - tie_probability) < MARGINAL_P]
+                if close:
+                    parts.append("Also close to the threshold, either way: lower than "
+                                 + ", ".join(f"{names[o]} in {100 * q:.0f}%" for o, q in close) + ".")
         for case, row in rows.items():
             if _num(row.get("a_w_seat_median_m_s2")):
                 parts.append(f"{case_labels.get(case, case)}: "

@@ -252,6 +252,9 @@ def write_results(root, suppliers=None, *, config=None, figures=True) -> dict:
         "suppliers": sorted([sid for sid, *_ in suppliers] + [bad_id]),
         "scores": {s: {"median_m_s2": v, "p05_m_s2": 0.9 * v, "p95_m_s2": 1.1 * v} for s, v in score.items()},
         "tie_group": {s: i + 1 for i, s in enumerate(ranking)},
+        "tie_letters": {s: "abcdefghijklmnopqrstuvwxyz"[i] for i, s in enumerate(ranking)},
+        "pairwise_p_better": {a: {b: float(i < j) for j, b in enumerate(ranking) if b != a}
+                              for i, a in enumerate(ranking)},
         "rank_probabilities": {s: [float(i == j) for j in range(len(ranking))] for i, s in enumerate(ranking)},
         "tie_probability": 0.8})
     frame = pd.DataFrame(rows)

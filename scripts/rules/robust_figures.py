@@ -1,4 +1,4 @@
-"""Rule robust_figures: P(rank), seat a_w against speed and the k x c map of the ranking model."""
+"""Rule robust_figures: pairwise separability, P(rank), seat a_w against speed and the ranking model's k x c map."""
 
 from pathlib import Path
 
@@ -13,8 +13,10 @@ comparison = read_json(inp.comparison)
 robust = {Path(f).stem: read_json(f) for f in inp.robust}
 names = {r["supplier"]: r["manufacturer"] for r in comparison["rows"]}
 names[REFERENCE] = style.REFERENCE_LABEL
+robust_figures.pairwise_p_better(comparison["ranking"], comparison["pairwise_p_better"], comparison["tie_group"],
+                                 comparison["tie_letters"], names, comparison["tie_probability"], out.pairwise)
 robust_figures.rank_probabilities(comparison["ranking"], comparison["rank_probabilities"], comparison["tie_group"],
-                                  names, out.rank_probabilities)
+                                  names, out.rank_probabilities, letters=comparison["tie_letters"])
 robust_figures.aw_vs_speed(robust, list(p.cases), p.case_labels, names, out.aw_vs_speed)
 kc = dict(read_json(inp.kc_map))
 kc["label"] = "ranking model"

@@ -69,6 +69,11 @@ rule robust_figures:
         ),
         kc_map="results/parametric/robust_kc_map.json",
     output:
+        pairwise=report(
+            "results/figures/pairwise_p_better.svg",
+            caption="../report/pairwise_p_better.rst",
+            category="Ranking",
+        ),
         rank_probabilities=report(
             "results/figures/rank_probabilities.svg",
             caption="../report/rank_probabilities.rst",

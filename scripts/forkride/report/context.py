@@ -11,6 +11,7 @@ import os
 from pathlib import Path
 
 from forkride import contracts
+from forkride.compare.ranking import indistinguishable
 from forkride.compare.table import COLUMNS, MARGINAL_P
 from forkride.pipeline import jsonio
 from forkride.pipeline.dates import DATE_FROM_EPOCH, report_epoch, test_dates
@@ -209,6 +210,9 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
         if m is not None:
             manifests[str(m.get("supplier", sid))] = m
     groups = comparison.get("tie_group") or {}
+    letters = comparison["tie_letters"]
+    # whom each supplier cannot be told apart from: the pairwise results, not the neighbours in the ranking
+    peers_of = indistinguishable(comparison["pairwise_p_better"], ranking, comparison["tie_probability"])
     rank_probs = comparison.get("rank_probabilities") or {}
     scores = comparison.get("scores") or {}
     ids = sorted({r["supplier"] for r in rows} | set(manifests) | set(ranking))
@@ -264,7 +268,7 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
             }
         ranked = sid in ranking
         score = scores.get(sid) or {}
-        peers = [p for p in ranking if p != sid and sid in groups and groups.get(p) == groups[sid]]
+        peers = peers_of.get(sid, [])
         suppliers.append({
             "id": sid, "anchor": "s-" + sid.strip("_"),
             "is_reference": sid == REFERENCE,
@@ -286,7 +290,8 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
             "evaluated_cases": [c for c in cases if ride[c]["status"] == "evaluated"
                                 or (not ride[c]["status"] and ride[c]["spectrum_figure"])],
             "mean_aw": score.get("median_m_s2"),
-            "score": score, "tie_group": groups.get(sid), "peers": peers,
+            "score": score, "tie_group": groups.get(sid), "tie_letters": letters.get(sid), "peers": peers,
+            "peers_outside_group": [p for p in peers if groups.get(p) != groups.get(sid)],
             "rank_probability": (rank_probs.get(sid) or [None] * len(ranking))[ranking.index(sid)]
             if ranked else None,
             "uncertainty": robust.get("uncertainty") or {},
@@ -299,12 +304,13 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
     name_of = {s["id"]: s["name"] for s in suppliers}
     for s in suppliers:
         s["peer_names"] = [name_of.get(p, p) for p in s["peers"]]
+        s["peer_outside_names"] = [name_of.get(p, p) for p in s["peers_outside_group"]]
 
     fig = {}
     for c in cases:
         fig[f"spectra_{c}"] = _figure(figures / f"spectra_overlay_{c}.svg", results)
-    for name in ("aw_by_supplier", "kc_map", "parametric_stiffness", "parametric_damping", "rank_probabilities",
-                 "aw_vs_speed", "robust_kc_map"):
+    for name in ("aw_by_supplier", "kc_map", "parametric_stiffness", "parametric_damping", "pairwise_p_better",
+                 "rank_probabilities", "aw_vs_speed", "robust_kc_map"):
         fig[name] = _figure(figures / f"{name}.svg", results)
 
     # Ranks are the comparison's (the reference row is ranked with the suppliers when the
@@ -318,6 +324,7 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
                    and s["mean_aw"] > reference["mean_aw"]), len(summary))
         summary.insert(at, reference)
     unranked = [s for s in suppliers if s["rank"] is None and not s["is_reference"]]
+    best_group = [s for s in ranked if s["tie_group"] == 1]
 
     return {
         "title": study.report.title,
@@ -332,7 +339,7 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
         "config": config, "config_flat": _flatten(config),
         "cases": cases, "case_labels": case_labels, "case_metrics": CASE_METRICS,
         "suppliers": suppliers,
-        "ranked": ranked, "summary": summary + unranked, "unranked": unranked, "reference": reference,
+        "ranked": ranked, "summary": summary + unranked, "best_group": best_group, "unranked": unranked, "reference": reference,
         "n_suppliers": len([s for s in suppliers if not s["is_reference"]]),
         "n_ranked": len(ranking),
         "figures": fig,
@@ -351,4 +358,5 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
         "ranking_cfg": config["ranking"],
         "tie_probability": comparison.get("tie_probability"),
         "n_groups": len(set(groups.values())),
+        "overlapping_groups": any(len(v) > 1 for v in letters.values()),
     }

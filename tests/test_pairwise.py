@@ -147,3 +147,22 @@ def test_thirty_suppliers_disjoint_intervals_never_share_a_group():
 def test_tie_probability_outside_the_open_interval_is_refused():
     with pytest.raises(ValueError, match="'tie_probability' must lie in"):
         ranking.rank_statistics({"a": [1.0], "b": [2.0]}, 0.5)
+
+
+def test_verdicts_say_whom_the_draws_cannot_tell_apart_not_the_neighbours():
+    """The hand-worked chain: A's verdict names B only, B's names A and C, C's says that B sits in group 1."""
+    from forkride import compare
+
+    scores = {"a": [0.0] * 10, "b": [1.0] * 7 + [-0.2] * 3,
+              "c": [3.0, 3.0, 3.0, 0.5, 0.5, 0.5, 3.0, 3.0, 3.0, 3.0]}
+    st = ranking.rank_statistics(scores, 0.8)
+    rows = [{**dict.fromkeys(compare.COLUMNS), "supplier": s, "manufacturer": s.upper(), "case": "loaded",
+             "reason": "", "front_source": "fitted", "rear_source": "fitted"} for s in scores]
+    v = compare.verdicts(rows, st, {}, tie_probability=0.8)
+    assert v["a"].startswith("A ranks 1 of 3 (P(rank 1) = 0.70); indistinguishable from B (tie group 1, letters a).")
+    assert "indistinguishable from A, C (tie group 1, letters ab)" in v["b"]
+    assert "Of these, C (group 2) sits in another tie group" in v["b"]
+    assert "indistinguishable from B (tie group 2, letters b)" in v["c"]
+    assert "It scores lower than B in 70% of the paired draws (two suppliers are told apart at 80%)." in v["a"]
+    # a ~ c is 100 %: far from the threshold, not named as close
+    assert "Close to the threshold" not in v["a"]

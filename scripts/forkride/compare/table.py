@@ -217,8 +217,10 @@ def verdicts(table: list[dict], stats: dict, case_labels: dict, duplicate_of: di
                 close = [(o, pairwise[supplier][o]) for o in order[rank + 1:]
                          if abs(pairwise[supplier][o] - tie_probability) < MARGINAL_P]
                 if close:
-                    parts.append("Also close to the threshold, either way: lower than "
-                                 + ", ".join(f"{names[o]} in {100 * q:.0f}%" for o, q in close) + ".")
+                    parts.append("Close to the threshold as well, so either way with a few per cent of stiffness or "
+                                 "another set of draws: lower than " + ", ".join(
+                                     f"{names[o]} in {100 * q:.0f}% ({'told apart' if q >= tie_probability else 'not told apart'})"
+                                     for o, q in close) + ".")
         for case, row in rows.items():
             if _num(row.get("a_w_seat_median_m_s2")):
                 parts.append(f"{case_labels.get(case, case)}: "

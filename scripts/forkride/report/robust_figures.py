@@ -55,7 +55,7 @@ def pairwise_p_better(order: list[str], pairwise: dict, groups: dict, letters: d
     t = float(tie_probability)
     with matplotlib.rc_context(STYLE):
         fig, (ax,) = new_figure(height_in=_matrix_height(n), sharex=False)
-        ax.set_title("Who can be told apart: P(row scores lower than column) over the paired draws")
+        ax.set_title("P(row scores lower than column) over the paired draws")
         if n == 0:
             empty_message(ax, "no supplier ranked")
             return save(fig, path)

@@ -109,7 +109,7 @@ ranking:
   fs_hz: 1000.0
   draws: 200
   seed: 2631
-  tie_probability: 0.8        # tied unless the supplier above is better in at least 80 % of the draws
+  tie_probability: 0.8        # two suppliers are told apart when one is better in at least 80 % of the draws
   map_points: 12
   uncertainty:                # relative; see the README for the formula
     transfer_k_rel: 0.03

@@ -166,7 +166,7 @@ properties:
       fs_hz: {type: number, description: "Sample rate of the ranking simulations (Hz; >= 1 kHz keeps the ISO weighting in tolerance; the contact solver is exact for the sampled floor at any rate).", default: 1000.0, minimum: 1000, maximum: 20000}
       draws: {type: integer, description: Monte Carlo draws of the four tire parameters per supplier., default: 200, minimum: 2, maximum: 20000}
       seed: {type: integer, description: Seed of the Monte Carlo (each supplier draws from its own stream derived from it and its id)., default: 2631, minimum: 0}
-      tie_probability: {type: number, description: "A supplier is tied with the one ranked just above it unless that one is better in at least this share of the paired draws.", default: 0.8, exclusiveMinimum: 0.5, exclusiveMaximum: 1}
+      tie_probability: {type: number, description: "Two suppliers are told apart when one is better in at least this share of the paired draws; no tie group holds two that are (docs/method.md).", default: 0.8, exclusiveMinimum: 0.5, exclusiveMaximum: 1}
       map_points: {type: integer, description: Grid points per axis of the k x c map on the ranking model (median over speeds and load cases)., default: 12, minimum: 2, maximum: 60}
       uncertainty:
         type: object

@@ -97,7 +97,8 @@ def report_run(run: Path, t: float) -> None:
     total = sum(sum(v) for v in cpu.values())
     without_report = total - sum(cpu.get("report", []))
     t0 = time.process_time()
-    robust = {p.stem: json.loads(p.read_text(encoding="utf-8")) for p in sorted((run / "results" / "robust").glob("*.json"))}
+    robust = {p.stem: json.loads(p.read_text(encoding="utf-8"))
+              for p in sorted((run / "results" / "robust").glob("*.json"))}
     scores = compare.ranked_scores(robust)
     read_s = time.process_time() - t0
     stage = compare_stage(scores, t)

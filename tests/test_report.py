@@ -285,6 +285,12 @@ def write_results(root, suppliers=None, *, config=None, figures=True) -> dict:
                      **{n: fig / f"{n}.svg" for n in ("aw_by_supplier", "kc_map", "parametric_stiffness",
                                                       "parametric_damping")}},
             case_labels={c: config["vehicle"]["load_cases"][c]["label"] for c in cases})
+        from forkride.report import robust_figures
+
+        comparison = jsonio.read_json(root / "comparison.json")
+        robust_figures.pairwise_p_better(ranking, comparison["pairwise_p_better"], comparison["tie_group"],
+                                         comparison["tie_letters"], {r["supplier"]: r["manufacturer"] for r in rows},
+                                         0.8, fig / "pairwise_p_better.svg")
     return config
 
 
@@ -358,6 +364,19 @@ def test_ranking_in_the_pdf_agrees_with_the_comparison(rendered):
     assert "0.465" in table and "0.573" in table and "0.680" in table and "0.525" in table
     cover = rendered["pages"][0]
     assert "most comfortable ride" in cover.lower() and "Bolt Rubber Ltd." in cover
+
+
+def test_cover_and_summary_name_the_best_group_and_the_pairwise_figure_is_in(rendered):
+    """The fixture's three ranked suppliers are each told apart from the others (P 1 or 0 for every pair):
+    three groups of one, one letter each, and the best alone in group 1."""
+    cover = rendered["pages"][0]
+    assert "Told apart from every other supplier: alone in tie group 1." in cover
+    assert re.search(r"Rank Tie group Letters Supplier", cover)
+    summary = _summary_page(rendered["pages"])
+    assert "Best group (tie group 1): Bolt Rubber Ltd. a." in summary and "3 tie groups in all." in summary
+    assert "overlap" not in summary.split("Verdicts")[0]
+    assert "Who can be told apart from whom" in summary
+    assert any(u.endswith("figures/pairwise_p_better.svg") for u in rendered["fetcher"].requested)
 
 
 def test_page_count_is_sane(rendered):

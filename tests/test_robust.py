@@ -247,7 +247,9 @@ def test_tie_groups_survive_a_5_percent_change_of_every_tire_stiffness(demo_run)
     between groups and splits no clear tie (reduced Monte Carlo: 40 draws; benchmarks/robust_stability.py
     runs the full study). The tie rule is a threshold on P(better than the next): a boundary whose P lies
     within the draws' binomial noise (0.063 at 40 draws) and the shift's reach of it (MARGIN) can cross it
-    either way; those are the marginal verdicts the report prints with their P."""
+    either way; those are the marginal verdicts the report prints with their P. Groups do not chain: a
+    clear tie of neighbours may still be split, but only by a member of the group above that the shifted
+    draws separate from the second and that was no clear tie with it either."""
     MARGIN = 0.15
     rk = {**CFG["ranking"], "draws": 40}
     t = CFG["ranking"]["tie_probability"]
@@ -266,8 +268,13 @@ def test_tie_groups_survive_a_5_percent_change_of_every_tire_stiffness(demo_run)
         for j in cuts:
             above, below = order[:j], order[j:]
             assert max(g[s] for s in above) < min(g[s] for s in below), (scale, j, stats[scale])
+        P, P0 = stats[scale]["pairwise_p_better"], nominal["pairwise_p_better"]
         for j in ties:
-            assert g[order[j - 1]] == g[order[j]], (scale, j, stats[scale])
+            a, b = order[j - 1], order[j]
+            if g[a] != g[b]:
+                split_by = [x for x in g if g[x] == g[a] and max(P[x][b], P[b][x]) >= t]
+                assert split_by, (scale, j, stats[scale])
+                assert all(max(P0[x][b], P0[b][x]) > t - MARGIN for x in split_by), (scale, j, stats[scale])
 
 
 @pytest.mark.parametrize("n,p", [(1.0, 0.0), (1.45, 1.45), (1.3, 0.5)])

@@ -219,7 +219,8 @@ def verdicts(table: list[dict], stats: dict, case_labels: dict, duplicate_of: di
                 if close:
                     parts.append("Close to the threshold as well, so either way with a few per cent of stiffness or "
                                  "another set of draws: lower than " + ", ".join(
-                                     f"{names[o]} in {100 * q:.0f}% ({'told apart' if q >= tie_probability else 'not told apart'})"
+                                     f"{names[o]} in {100 * q:.0f}% "
+                                     f"({'told apart' if q >= tie_probability else 'not told apart'})"
                                      for o, q in close) + ".")
         for case, row in rows.items():
             if _num(row.get("a_w_seat_median_m_s2")):

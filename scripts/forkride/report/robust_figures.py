@@ -170,7 +170,7 @@ def aw_vs_speed(robust: dict, cases: list[str], case_labels: dict, names: dict, 
                 colour, ls = colors.get(s, (REFERENCE_COLOR, "--"))
                 draws = np.asarray(rc["draws"]["a_w_seat_m_s2"], dtype=float)
                 lo, hi = np.percentile(draws, [5, 95], axis=0)
-                ax.fill_between(v, lo, hi, color=colour, alpha=0.15, lw=0)
+                ax.fill_between(v, lo, hi, color=colour, alpha=0.15 if len(ids) <= 8 else 0.05, lw=0)
                 ax.plot(v, rc["nominal"]["a_w_seat_m_s2"], color=colour, ls=ls, marker="o", ms=2.5,
                         label=short(names.get(s, s), 28) if case == cases[0] else None)
             ax.set_ylabel(f"seat a_w [{A_UNIT}]")

@@ -5,8 +5,11 @@
 
 A run folder is a copy of the repository in which the workflow ran. ``--fresh N`` writes N suppliers of the
 same mix, the six demo suppliers and N - 6 generated ones (``scripts/make_demo_data.py --generated``), into a
-copy of the repository with the study's full ranking settings and runs Snakemake there: 6 suppliers take
-some 5 minutes of CPU, 30 some 25 (2 cores).
+copy of the repository with the study's full ranking settings and runs Snakemake there. Measured on
+2026-12-23 (x86_64, 2 shared cores): the benchmarked jobs of 6 suppliers took 181 s of CPU (166 s without the
+report, 27.7 s per supplier), those of 30 suppliers 782 s (727 s without the report, 24.2 s per supplier;
+the whole 30-supplier run, Snakemake and the unbenchmarked jobs included, 1,197 s of CPU and 31 min wall on
+a loaded machine); the pairwise part took 0.3 ms and 4.3 ms of it, under 0.001 %.
 
 What it prints, per run:
 

@@ -67,11 +67,11 @@ LOWPASS_HZ = 40.0
 #: Window of the detector's running normalisation, s.
 NORM_S = 1.0
 #: Gaussian smoothing (standard deviation) of the detector for the coarse search, s.
-SMOOTH_S = 0.006
+SMOOTH_S = 0.012
 #: Relative step of the coarse speed grid.
 GRID_STEP_REL = 5e-4
 #: Events further than this from the fitted train are left out of the fit, s.
-OUTLIER_S = 0.012
+OUTLIER_S = 0.006
 #: The first-touch fit's window before and after the touch, s.
 PRE_FIT_S = 0.4
 #: The quiet record is taken to end this long before the detector's first touch, s.
@@ -80,9 +80,17 @@ QUIET_BEFORE_S = 0.06
 RISE_FRACTION = 0.4
 #: Weight of bar ``i`` in the template and the fit: ``1 / (1 + i / EARLY_BARS)``.
 EARLY_BARS = 2.0
+#: Half-width of the corner fit of the detector, s.
+KINK_HALF_S = 0.03
 #: The detector's first and last seconds are left out (the filters' edges), s.
 EDGE_S = 0.15
 DETECT_ABS = True
+#: How far from the coarse train the first corner search reaches (the second: a third of it), s.
+SEARCH_S = 0.024
+#: Half-width of the detector's centroid about a peak, s.
+CENTROID_S = 0.006
+#: Scale of the robust loss of the train's fit, s.
+ROBUST_S = 0.003
 #: A detector peak at least this high (over its running median) is a clear hit.
 STRONG = 2.0
 #: Below this quality the record is taken to show no bar train.
@@ -159,13 +167,22 @@ def _clean(x: np.ndarray, fs: float, f0: float | None) -> np.ndarray:
     return scipy.signal.sosfiltfilt(scipy.signal.butter(4, fc, "lowpass", fs=fs, output="sos"), y)
 
 
+def _kink_kernel(fs: float) -> np.ndarray:
+    """Correlation kernel whose output at sample ``k`` is the least-squares ``J`` of ``a + b u + c u^2 +
+    J u_+`` (``u = t - t_k``) fitted over ``|u| <= KINK_HALF_S``: the corner's size there."""
+    m = max(3, int(round(KINK_HALF_S * fs)))
+    u = np.arange(-m, m + 1) / fs
+    A = np.column_stack([np.ones_like(u), u, u * u, np.maximum(u, 0.0)])
+    return np.linalg.pinv(A)[-1]
+
+
 def _detector(y: np.ndarray, fs: float) -> np.ndarray:
-    """Positive snap over its running median absolute value (module docstring, step 2)."""
-    snap = np.gradient(np.gradient(y)) * fs * fs
+    """The corners' size over its running median absolute value (module docstring, step 2)."""
+    jerk = scipy.signal.correlate(y, _kink_kernel(fs), mode="same")
     win = max(3, int(NORM_S * fs) | 1)
-    scale = scipy.ndimage.median_filter(np.abs(snap), size=win, mode="nearest")
-    scale = np.maximum(scale, 1e-3 * max(float(np.median(np.abs(snap))), 1e-12))
-    out = (np.abs(snap) if DETECT_ABS else np.maximum(snap, 0.0)) / scale
+    scale = scipy.ndimage.median_filter(np.abs(jerk), size=win, mode="nearest")
+    scale = np.maximum(scale, 1e-3 * max(float(np.median(np.abs(jerk))), 1e-12))
+    out = np.abs(jerk) / scale
     edge = int(EDGE_S * fs)
     out[:edge] = 0.0
     out[out.size - edge:] = 0.0
@@ -235,6 +252,52 @@ def _first_touch(x: np.ndarray, fs: float, f0: float | None, guess_s: float) -> 
     return float(cands[i])
 
 
+def _corners(d: np.ndarray, dsn: np.ndarray, fs: float, pred: np.ndarray, reach_s: float):
+    """Each event's corner: the detector's weighted centroid about its highest peak within ``reach_s``
+    of the prediction (nan where none); and that peak's height."""
+    found = np.full(pred.size, np.nan)
+    strength = np.zeros(pred.size)
+    half = max(1, int(round(CENTROID_S * fs)))
+    r = max(1, int(round(reach_s * fs)))
+    for k, tp in enumerate(pred):
+        c = int(round(tp * fs))
+        a0, b0 = max(c - r, 0), min(c + r + 1, d.size)
+        if b0 - a0 < 3:
+            continue
+        pk = a0 + int(np.argmax(dsn[a0:b0]))
+        a1, b1 = max(pk - half, 0), min(pk + half + 1, d.size)
+        wgt = d[a1:b1]
+        if wgt.sum() <= 0:
+            continue
+        found[k] = float(np.sum(wgt * np.arange(a1, b1)) / wgt.sum()) / fs
+        strength[k] = dsn[pk]
+    return found, strength
+
+
+def _fit_train(found, strength, dist, kind, weight, inv_v, offs):
+    """``found ~ offs[kind] + dist inv_v`` by weighted least squares (soft-L1 loss), then again without
+    the events more than :data:`OUTLIER_S` off. Returns ``inv_v, offs, ok``."""
+    ok = np.isfinite(found)
+    kinds = sorted(set(kind[ok]))
+    if np.count_nonzero(ok) < len(kinds) + 2:
+        return inv_v, offs, ok
+    offs = offs.copy()
+    w = np.sqrt(weight) * np.maximum(strength, 1e-6)
+    for robust in (True, False):
+        A = np.column_stack([dist[ok]] + [(kind[ok] == q).astype(float) for q in kinds])
+        x0 = np.concatenate([[inv_v], offs[kinds]])
+        sol = scipy.optimize.least_squares(lambda p: (A @ p - found[ok]) * w[ok], x0,
+                                           loss="soft_l1" if robust else "linear",
+                                           f_scale=ROBUST_S * float(np.median(w[ok])), x_scale=np.abs(x0) + 1e-3)
+        inv_v = float(sol.x[0])
+        offs[kinds] = sol.x[1:]
+        new = np.isfinite(found) & (np.abs(found - (offs[kind] + dist * inv_v)) < OUTLIER_S)
+        if np.count_nonzero(new) < len(kinds) + 2 or set(kind[new]) != set(kinds):
+            break
+        ok = new
+    return inv_v, offs, ok
+
+
 def estimate_speed(seat_base, fs_hz: float, *, spec: track.TrackSpec, wheelbase_m: float, radii,
                    speed_nominal_m_per_s: float, span_rel: float = 0.08) -> dict:
     """The true speed of a ride over the test track and when its front tire first touched the bars.
@@ -296,6 +359,7 @@ def estimate_speed(seat_base, fs_hz: float, *, spec: track.TrackSpec, wheelbase_
     y = _clean(x, fs, f0)
     d = _detector(y, fs)
     ds = scipy.ndimage.gaussian_filter1d(d, SMOOTH_S * fs)
+    dsn = scipy.ndimage.gaussian_filter1d(d, 0.5 * CENTROID_S * fs)
 
     # coarse: grid over speed and start
     nv = int(math.ceil(span_rel / GRID_STEP_REL))
@@ -310,40 +374,14 @@ def estimate_speed(seat_base, fs_hz: float, *, spec: track.TrackSpec, wheelbase_
     rival = float(np.max(best_per_v[far])) if far.any() else 0.0
     contrast = float(np.clip((best_per_v[a] - rival) / best_per_v[a] * 4.0, 0.0, 1.0)) if best_per_v[a] > 0 else 0.0
 
-    # refine: each event's corner, then a weighted least-squares train
+    # refine: each event's corner, then a weighted least-squares train, twice (the second search
+    # narrower, about the first fit's train)
     pred = t0_c + dist / v_c
-    found = np.full(dist.size, np.nan)
-    strength = np.zeros(dist.size)
-    half = int(round(0.5 * 0.025 * fs))
-    for k, tp in enumerate(pred):
-        c = int(round(tp * fs))
-        a0, b0 = max(c - 2 * half, 0), min(c + 2 * half + 1, d.size)
-        if b0 - a0 < 3:
-            continue
-        pk = a0 + int(np.argmax(ds[a0:b0]))
-        a1, b1 = max(pk - half, 0), min(pk + half + 1, d.size)
-        wgt = d[a1:b1]
-        if wgt.sum() <= 0:
-            continue
-        found[k] = float(np.sum(wgt * np.arange(a1, b1)) / wgt.sum()) / fs
-        strength[k] = ds[pk]
-    ok = np.isfinite(found)
-    inv_v, offs = 1.0 / v_c, np.zeros(4)
-    for _ in range(6):
-        if np.count_nonzero(ok) < 4 or len(set(kind[ok])) < 1:
-            break
-        kinds = sorted(set(kind[ok]))
-        A = np.column_stack([dist[ok]] + [(kind[ok] == q).astype(float) for q in kinds])
-        w = np.sqrt(weight[ok] * np.maximum(strength[ok], 1e-6))
-        sol = np.linalg.lstsq(A * w[:, None], found[ok] * w, rcond=None)[0]
-        inv_v = sol[0]
-        for q, o in zip(kinds, sol[1:]):
-            offs[q] = o
-        resid = found - (offs[kind] + dist * inv_v)
-        new = np.isfinite(found) & (np.abs(resid) < OUTLIER_S)
-        if np.array_equal(new, ok):
-            break
-        ok = new
+    inv_v, offs = 1.0 / v_c, np.full(4, t0_c) + np.array([0.0, 0.0, 0.0, 0.0])
+    for reach in (SEARCH_S, SEARCH_S / 3):
+        found, strength = _corners(d, dsn, fs, pred, reach)
+        inv_v, offs, ok = _fit_train(found, strength, dist, kind, weight, inv_v, offs)
+        pred = offs[kind] + dist * inv_v
     v = 1.0 / inv_v if inv_v > 0 else v_c
     if not (abs(v / v0 - 1) <= span_rel) or not np.isfinite(v):
         v = v_c

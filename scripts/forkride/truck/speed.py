@@ -92,9 +92,9 @@ CENTROID_S = 0.006
 #: Scale of the robust loss of the train's fit, s.
 ROBUST_S = 0.003
 #: A detector peak at least this high (over its running median) is a clear hit.
-STRONG = 2.0
+STRONG = 4.0
 #: Below this quality the record is taken to show no bar train.
-MIN_QUALITY = 0.15
+MIN_QUALITY = 0.3
 
 
 def event_distances_m(spec: track.TrackSpec, wheelbase_m: float, radii) -> tuple[np.ndarray, np.ndarray,

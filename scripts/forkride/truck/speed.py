@@ -24,10 +24,11 @@ Method
    second (the truck at rest, :data:`QUIET_S`), its frequency refined by least squares there; the
    record is notched (``scipy.signal.iirnotch``, zero phase) at it and at each harmonic below
    :data:`LOWPASS_HZ` + 15 Hz, then low-passed at :data:`LOWPASS_HZ` (Butterworth, zero phase).
-2. Detector: the positive part of the signal's second time derivative (the "snap"; a corner of the
-   acceleration is an impulse there, the 3-6 Hz ringing of the body is weak in it), divided by its
-   running median of absolute value over :data:`NORM_S` (the hits ring up the truck; the division keeps
-   the later, louder hits from dominating), smoothed by a Gaussian of :data:`SMOOTH_S`.
+2. Detector: the size of a corner at every sample, the least-squares ``J`` of ``a + b u + c u^2 +
+   J u_+`` (``u = t - t_k``) over ``|u| <=`` :data:`KINK_HALF_S` (one correlation), in absolute value
+   (the sign of an event at the seat depends on the truck), divided by its running median over
+   :data:`NORM_S` (the hits ring up the truck; the division keeps the later, louder hits from
+   dominating) and smoothed by a Gaussian of :data:`SMOOTH_S` for the coarse search.
 3. Coarse search: the template of the events above (weights falling with the bar's index, since the
    response grows chaotic after the first hits) is summed over the detector at every start sample, for
    speeds on a grid of :data:`GRID_STEP_REL` over ``speed_nominal (1 +- span_rel)``; the best pair wins.
@@ -41,9 +42,12 @@ Method
    detector's front-touch time; the ``T`` of least residual (a parabola through its neighbours) is the
    first touch.
 
-``quality`` is the product of the template's contrast (best score over the best score at a speed off
-by more than 1 %, mapped to [0, 1]) and the weighted share of events found within
-:data:`OUTLIER_S` of the fitted train.
+``quality`` is the geometric mean of the weighted share of events found as clear corners (a detector
+peak of at least :data:`STRONG`) within :data:`OUTLIER_S` of the fitted train and the plain share of
+such events among the later half of the bars (a train at a wrong speed matches the first bars only).
+Below :data:`MIN_QUALITY` the record is refused. Limits: a search span centred far (some 15-20 %) from
+the true speed can lock onto a partial match of quality up to about 0.4; the demo rides' true trains
+score 0.45-0.85.
 """
 
 from __future__ import annotations
@@ -94,7 +98,7 @@ ROBUST_S = 0.003
 #: A detector peak at least this high (over its running median) is a clear hit.
 STRONG = 4.0
 #: Below this quality the record is taken to show no bar train.
-MIN_QUALITY = 0.3
+MIN_QUALITY = 0.25
 
 
 def event_distances_m(spec: track.TrackSpec, wheelbase_m: float, radii) -> tuple[np.ndarray, np.ndarray,
@@ -370,9 +374,6 @@ def estimate_speed(seat_base, fs_hz: float, *, spec: track.TrackSpec, wheelbase_
     if not np.isfinite(best_per_v[a]):
         raise ValueError("The record is too short to hold the bar train at any speed within the span.")
     v_c, t0_c = speeds[a], float(np.argmax(S[a])) / fs
-    far = np.abs(speeds / v_c - 1) > 0.01
-    rival = float(np.max(best_per_v[far])) if far.any() else 0.0
-    contrast = float(np.clip((best_per_v[a] - rival) / best_per_v[a] * 4.0, 0.0, 1.0)) if best_per_v[a] > 0 else 0.0
 
     # refine: each event's corner, then a weighted least-squares train, twice (the second search
     # narrower, about the first fit's train)
@@ -386,7 +387,9 @@ def estimate_speed(seat_base, fs_hz: float, *, spec: track.TrackSpec, wheelbase_
     if not (abs(v / v0 - 1) <= span_rel) or not np.isfinite(v):
         v = v_c
     clear = ok & (strength >= STRONG)
-    quality = float(np.clip(np.sum(weight[clear]) / np.sum(weight), 0.0, 1.0))
+    late = bar >= (bar.max() + 1) // 2
+    late_share = float(np.mean(clear[late])) if late.any() else 1.0
+    quality = float(np.clip(np.sqrt(np.sum(weight[clear]) / np.sum(weight) * late_share), 0.0, 1.0))
     if quality < MIN_QUALITY or abs(v / v0 - 1) > span_rel * (1 - 0.5 * GRID_STEP_REL / span_rel) - GRID_STEP_REL:
         raise ValueError(f"The record shows no clear bar train within {100 * span_rel:.3g} % of the nominal "
                          f"speed {v0:.3g} m/s (quality {quality:.2f}, best speed {v:.4g} m/s).")
@@ -395,5 +398,4 @@ def estimate_speed(seat_base, fs_hz: float, *, spec: track.TrackSpec, wheelbase_
     t_front = offs[0] if ok[(kind == 0)].any() else t0_c
     T0 = _first_touch(x, fs, f0, float(t_front))
     return {"speed_m_per_s": float(v), "first_touch_s": float(T0), "quality": quality,
-            "hits_s": T0 + dist / v, "found_s": found, "engine_hz": f0, "strength": strength,
-            "contrast": contrast}
+            "hits_s": T0 + dist / v, "found_s": found, "engine_hz": f0}

@@ -32,7 +32,8 @@ Method
 3. Coarse search: the template of the events above (weights falling with the bar's index, since the
    response grows chaotic after the first hits) is summed over the detector at every start sample, for
    speeds on a grid of :data:`GRID_STEP_REL` over ``speed_nominal (1 +- span_rel)``; the best pair wins.
-4. Refinement: each event's corner time is the detector's weighted centroid about its peak near the
+4. Refinement, of each of the :data:`CANDIDATES` best local maxima over speed (the one of highest
+   ``quality`` is kept): each event's corner time is the detector's weighted centroid about its peak near the
    coarse prediction; the times are fitted by weighted least squares with ``1 / v`` common and one
    offset per kind of event (the detector may lag the corner differently for the front and the rear),
    iteratively dropping events more than :data:`OUTLIER_S` off.
@@ -95,6 +96,8 @@ SEARCH_S = 0.024
 CENTROID_S = 0.006
 #: Scale of the robust loss of the train's fit, s.
 ROBUST_S = 0.003
+#: Coarse candidates refined (the best local maxima over speed, at least CANDIDATE_SEP_REL apart).
+CANDIDATES, CANDIDATE_SEP_REL = 5, 0.002
 #: A detector peak at least this high (over its running median) is a clear hit.
 STRONG = 4.0
 #: Below this quality the record is taken to show no bar train.
@@ -302,6 +305,25 @@ def _fit_train(found, strength, dist, kind, weight, inv_v, offs):
     return inv_v, offs, ok
 
 
+def _refine(d, dsn, fs, dist, kind, bar, weight, v_c, t0_c, v0, span_rel):
+    """Steps 4 and the quality of the module docstring from one coarse train ``(v_c, t0_c)``.
+    Returns ``quality, v, offs, ok, found, t0_c``."""
+    pred = t0_c + dist / v_c
+    inv_v, offs = 1.0 / v_c, np.full(4, t0_c)
+    for reach in (SEARCH_S, SEARCH_S / 3):
+        found, strength = _corners(d, dsn, fs, pred, reach)
+        inv_v, offs, ok = _fit_train(found, strength, dist, kind, weight, inv_v, offs)
+        pred = offs[kind] + dist * inv_v
+    v = 1.0 / inv_v if inv_v > 0 else v_c
+    if not (abs(v / v0 - 1) <= span_rel) or not np.isfinite(v):
+        v = v_c
+    clear = ok & (strength >= STRONG)
+    late = bar >= (bar.max() + 1) // 2
+    late_share = float(np.mean(clear[late])) if late.any() else 1.0
+    quality = float(np.clip(np.sqrt(np.sum(weight[clear]) / np.sum(weight) * late_share), 0.0, 1.0))
+    return quality, float(v), offs, ok, found, t0_c
+
+
 def estimate_speed(seat_base, fs_hz: float, *, spec: track.TrackSpec, wheelbase_m: float, radii,
                    speed_nominal_m_per_s: float, span_rel: float = 0.08) -> dict:
     """The true speed of a ride over the test track and when its front tire first touched the bars.
@@ -373,23 +395,16 @@ def estimate_speed(seat_base, fs_hz: float, *, spec: track.TrackSpec, wheelbase_
     a = int(np.argmax(best_per_v))
     if not np.isfinite(best_per_v[a]):
         raise ValueError("The record is too short to hold the bar train at any speed within the span.")
-    v_c, t0_c = speeds[a], float(np.argmax(S[a])) / fs
-
-    # refine: each event's corner, then a weighted least-squares train, twice (the second search
-    # narrower, about the first fit's train)
-    pred = t0_c + dist / v_c
-    inv_v, offs = 1.0 / v_c, np.full(4, t0_c) + np.array([0.0, 0.0, 0.0, 0.0])
-    for reach in (SEARCH_S, SEARCH_S / 3):
-        found, strength = _corners(d, dsn, fs, pred, reach)
-        inv_v, offs, ok = _fit_train(found, strength, dist, kind, weight, inv_v, offs)
-        pred = offs[kind] + dist * inv_v
-    v = 1.0 / inv_v if inv_v > 0 else v_c
-    if not (abs(v / v0 - 1) <= span_rel) or not np.isfinite(v):
-        v = v_c
-    clear = ok & (strength >= STRONG)
-    late = bar >= (bar.max() + 1) // 2
-    late_share = float(np.mean(clear[late])) if late.any() else 1.0
-    quality = float(np.clip(np.sqrt(np.sum(weight[clear]) / np.sum(weight) * late_share), 0.0, 1.0))
+    # the best few local maxima over speed, each refined; the clearest train wins
+    peaks = scipy.signal.find_peaks(np.where(np.isfinite(best_per_v), best_per_v, -1e300),
+                                    distance=max(1, int(round(CANDIDATE_SEP_REL / GRID_STEP_REL))))[0]
+    peaks = peaks[np.argsort(best_per_v[peaks])[::-1][:CANDIDATES]] if peaks.size else np.array([a])
+    best = None
+    for c in peaks:
+        trial = _refine(d, dsn, fs, dist, kind, bar, weight, speeds[c], float(np.argmax(S[c])) / fs, v0, span_rel)
+        if best is None or trial[0] > best[0]:
+            best = trial
+    quality, v, offs, ok, found, t0_c = best
     if quality < MIN_QUALITY or abs(v / v0 - 1) > span_rel * (1 - 0.5 * GRID_STEP_REL / span_rel) - GRID_STEP_REL:
         raise ValueError(f"The record shows no clear bar train within {100 * span_rel:.3g} % of the nominal "
                          f"speed {v0:.3g} m/s (quality {quality:.2f}, best speed {v:.4g} m/s).")

@@ -33,10 +33,12 @@ NON_DRAWING = {
     "parametric": [],
     "compare": [],
     "provenance": [],
+    "truck": ["forkride.truck.calibrate", "forkride.truck.folder", "forkride.ride.runs", "forkride.compare.robust"],
 }
 FORBIDDEN = ("matplotlib", "scipy.stats")
 #: Drawing job kind -> the modules its figure functions import inside the function (lazily).
-DRAWING = {"supplier_figures": [], "figures": ["matplotlib.lines"], "robust_figures": ["matplotlib.lines"]}
+DRAWING = {"supplier_figures": [], "figures": ["matplotlib.lines"], "robust_figures": ["matplotlib.lines"],
+           "truck_figures": ["forkride.ride.seat"]}
 #: What the report job imports when it renders, besides its script's imports.
 REPORT = ["forkride.study", "weasyprint", "weasyprint.urls"]
 

@@ -33,9 +33,12 @@ def light_ranking(config_path: Path) -> None:
     config_path.write_text(yaml.safe_dump(cfg, sort_keys=False, allow_unicode=True), encoding="utf-8")
 
 
-def copy_repo(dest: Path, *, raw_data: bool = True, full_ranking: bool = False) -> Path:
-    """Copy the workflow, config and (optionally) the demo data to ``dest``."""
+def copy_repo(dest: Path, *, raw_data: bool = True, full_ranking: bool = False, truck: bool = False) -> Path:
+    """Copy the workflow, config and (optionally) the demo data to ``dest``. The demo truck folder only
+    where ``truck`` is set: its calibration is tested on the clean demo run, the other runs skip its cost."""
     shutil.copytree(REPO, dest, ignore=_IGNORE, symlinks=True)
+    if not truck and (dest / "truck").exists():
+        shutil.rmtree(dest / "truck")
     if not raw_data:
         shutil.rmtree(dest / "raw_data")
         (dest / "raw_data").mkdir()

@@ -80,6 +80,16 @@ def _parser() -> argparse.ArgumentParser:
                      help="largest export accepted, MiB (default 64)")
     chk.add_argument("--json", action="store_true", help="print the table as JSON")
 
+    ride = sub.add_parser("ride", help="one measured ride of a truck folder: its true speed, its seat a_w and its seat",
+                          description="Read one ride of a truck folder (docs/truck.md) and show what it gives by "
+                                      "itself: the true speed and the first touch from the bar hits, the seat-base and "
+                                      "seat-pad a_w over the track, and the seat fitted to its transmissibility.")
+    ride.add_argument("folder", metavar="FOLDER", help="the truck folder (holding truck.yaml), e.g. truck")
+    ride.add_argument("file", metavar="FILE", help="the ride's file as truck.yaml names it")
+    ride.add_argument("--config", default=None, metavar="FILE",
+                      help="study configuration: load cases and the track (default: config.yaml here, else the project's)")
+    ride.add_argument("--json", action="store_true", help="print the result as JSON (SI units)")
+
     ev = sub.add_parser("evaluate", help="ISO 2631-1 metrics of a measured acceleration record, tri-axial included",
                         description="ISO 2631-1 metrics of measured seat acceleration: one axis, or x, y and z "
                                     "(three files, three channels of one file, or a file whose channels are "
@@ -322,6 +332,49 @@ def _check_truck(args, folder: Path) -> tuple[int, str]:
     return status, truck.format_check(report)
 
 
+def run_ride(args) -> tuple[int, str]:
+    """``forkride ride FOLDER FILE``: one ride of a truck folder fitted by itself."""
+    import yaml
+
+    from forkride.study import Study
+    from forkride.truck import calibrate, folder as truck
+
+    config = _find(args.config, "config.yaml")
+    try:
+        study = Study.from_config(yaml.safe_load(config.read_text(encoding="utf-8")))
+    except (OSError, yaml.YAMLError, ValueError, TypeError) as exc:
+        raise InputError(str(config), "config", f"not a readable configuration ({type(exc).__name__})") from None
+    data = truck.read_truck_folder(args.folder, load_cases=study.vehicle.case_ids,
+                                   schema_path=_find(None, "workflow", "schemas", "truck.schema.yaml"))
+    ride = next((r for r in data.rides if r.file == args.file), None)
+    if ride is None:
+        left = [p for p in data.problems if f"/{args.file}:" in p or p.startswith(f"{args.file}:")]
+        raise InputError(f"{args.folder}/{args.file}", "file",
+                         left[0].split(": ", 1)[-1] if left else
+                         f"not a ride of truck.yaml (rides: {', '.join(r.file for r in data.rides)})")
+    try:
+        out = calibrate.ride_summary(ride, vehicle=study.vehicle, ranking=study.ranking)
+    except ValueError as exc:
+        raise InputError(f"{args.folder}/{args.file}", "seat_base", str(exc)) from None
+    status = EXIT_FLAGGED if (out["flags"] or not out["covers_run_out"] or (out["seat"] or {}).get("lack_of_fit")) \
+        else EXIT_PASS
+    if args.json:
+        return status, _dumps({"schema": "forkride.cli.ride", **out})
+    lines = [f"{out['file']} ({out['load_case']}): speed {out['speed_m_per_s']:.3f} m/s nominal, "
+             f"{out['speed_estimated_m_per_s']:.4f} m/s from the bar hits; first touch at {out['first_touch_s']:.3f} s",
+             f"  seat base a_w {out['seat_base_aw_m_s2']:.3f} m/s^2 over {out['window_s'][0]:.2f}-{out['window_s'][1]:.2f} s"
+             + ("" if out["covers_run_out"] else " (the record ends before the run-out)")]
+    if out["seat_pad_aw_m_s2"] is not None:
+        lines.append(f"  seat pad  a_w {out['seat_pad_aw_m_s2']:.3f} m/s^2 (SEAT {out['seat_pad_aw_m_s2'] / out['seat_base_aw_m_s2']:.2f})")
+    if out["seat"]:
+        s = out["seat"]
+        lines.append(f"  seat: natural frequency {s['natural_frequency_hz']:.3f} +/- {s['natural_frequency_std_hz']:.3f} Hz, "
+                     f"damping ratio {s['damping_ratio']:.3f} +/- {s['damping_ratio_std']:.3f}"
+                     + (" (lack of fit: more than one suspension)" if s["lack_of_fit"] else ""))
+    lines += [f"  flag: {f}" for f in out["flags"]]
+    return status, "\n".join(lines) + "\n"
+
+
 # -- evaluate -----------------------------------------------------------------------------------
 
 def _records(files, args):
@@ -407,7 +460,7 @@ def run_evaluate(args) -> tuple[int, str]:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    run = {"fit": run_fit, "check": run_check, "evaluate": run_evaluate}[args.command]
+    run = {"fit": run_fit, "check": run_check, "ride": run_ride, "evaluate": run_evaluate}[args.command]
     try:
         status, text = run(args)
     except InputError as exc:

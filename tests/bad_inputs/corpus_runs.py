@@ -40,9 +40,9 @@ def demo_suppliers(work: Path) -> list[str]:
     return sorted(p.name for p in (work / "raw_data").iterdir() if (p / "supplier.yaml").is_file())
 
 
-def make_copy(dest: Path) -> Path:
+def make_copy(dest: Path, *, truck: bool = False) -> Path:
     """A work copy of the repository with the demo suppliers (generated if raw_data/ is empty)."""
-    work = copy_repo(dest)
+    work = copy_repo(dest, truck=truck)
     if not demo_suppliers(work):
         subprocess.run([sys.executable, "scripts/make_demo_data.py", "--out", "raw_data"], cwd=work, check=True)
     return work
@@ -77,7 +77,7 @@ def clean_run(tmp_path_factory) -> Run:
     """The demo suppliers alone, run once per test process and shared by the test modules."""
     if "run" not in _CLEAN:
         root = tmp_path_factory.mktemp("clean")
-        work = make_copy(root / "forkride")
+        work = make_copy(root / "forkride", truck=True)
         _CLEAN["run"] = snakemake(work, "--cores", "2", scratch=root / "scratch")
     return _CLEAN["run"]
 

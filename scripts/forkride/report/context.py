@@ -27,6 +27,7 @@ METHOD_LABELS = {
     "waveform": "Waveform least squares (Eq. 1-3 + sensor model)",
 }
 #: Per-case metrics of the comparison table, in report order: (column, label, unit, digits).
+#: (a simulated test-track value is not a daily exposure: no time to the EU values is printed from it)
 CASE_METRICS = (
     ("a_w_seat_m_s2", "Seat a_w (W_k)", "m/s²", 3),
     ("a_w_com_m_s2", "Body CoM a_w (W_k)", "m/s²", 3),
@@ -36,8 +37,6 @@ CASE_METRICS = (
     ("peak_com_m_s2", "Peak CoM spectral magnitude in the peak band", "m/s²", 3),
     ("peak_com_hz", "Frequency of that peak", "Hz", 2),
     ("comfort_reaction", "Comfort reaction (ISO 2631-1 Annex C)", "", None),
-    ("hours_to_action", "Daily driving to the EU action value (0.5 m/s²)", "h", 1),
-    ("hours_to_limit", "Daily driving to the EU limit value (1.15 m/s²)", "h", 1),
     ("paper_rank", "Rank in this load case (paper model)", "", 0),
 )
 #: Columns of comparison.csv / comparison.json rows (the results contract).

@@ -37,6 +37,9 @@ MIN_COHERENCE = 0.8
 #: The seat's band: where a seat's transmissibility is defined by its test (EN 13490: 1-20 Hz) and the
 #: suspension's dynamics lie; above, the measured ratio is the engine's and the cushion's.
 SEAT_BAND_HZ = (0.8, 10.0)
+#: Systematic relative error of an H1 estimate of transient records (leakage of a short ride's spectrum,
+#: the seat's small nonlinearity) added to the coherence's random error, in quadrature.
+H1_BIAS_REL = 0.03
 #: A fit whose reduced chi-square (in the coherence's error units) exceeds this does not describe the
 #: seat as a single suspension: the seat is still used, with a note and its uncertainty scaled.
 MAX_SEAT_CHI2 = 4.0
@@ -182,8 +185,8 @@ def fit_seat(estimate: dict, *, band_hz=SEAT_BAND_HZ, min_coherence: float = MIN
     """Fit ``f_n`` and ``zeta`` to a measured transmissibility (:func:`h1_estimate`).
 
     The residuals are the log-magnitude and the phase differences at the frequencies where the coherence
-    is at least ``min_coherence`` inside ``band_hz``, each divided by the estimate's random error
-    (:func:`_relative_error`); the covariance is the Gauss-Newton one, scaled by the reduced chi-square
+    is at least ``min_coherence`` inside ``band_hz``, each divided by the estimate's error (the random
+    error of :func:`_relative_error` and :data:`H1_BIAS_REL` in quadrature); the covariance is the Gauss-Newton one, scaled by the reduced chi-square
     where that exceeds 1 (errors the coherence does not see: the seat's nonlinearity, a second input).
 
     Raises
@@ -200,7 +203,7 @@ def fit_seat(estimate: dict, *, band_hz=SEAT_BAND_HZ, min_coherence: float = MIN
             f"seat_pad: only {int(use.sum())} frequencies in {band_hz[0]}-{band_hz[1]} Hz with a coherence of "
             f"at least {min_coherence} with the seat base: the seat's transmissibility cannot be fitted.")
     f, H = f[use], H[use]
-    sig = _relative_error(coh[use], estimate["segments"])
+    sig = np.hypot(_relative_error(coh[use], estimate["segments"]), H1_BIAS_REL)
     logm, ph = np.log(np.abs(H)), np.angle(H)
     # start: the magnitude's peak (f_n near it) and its height (|H|max ~ 1 / (2 zeta) for a light seat)
     i = int(np.argmax(np.abs(H)))

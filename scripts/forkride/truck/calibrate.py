@@ -3,11 +3,10 @@
 A ride of the truck folder (:mod:`forkride.truck.folder`) is the truck, on a supplier's tires, driven
 over the ranking's track with a seat-base and (optionally) a seat-pad accelerometer. Per ride:
 
-1. **Speed and alignment.** The ride model (the ranking's: push-only tires riding their identified laws,
-   the configured truck) is run at speeds about the nominal one; the envelope of its seat-base
-   acceleration (3-20 Hz) is correlated with the measured envelope at every lag. The speed and lag of
-   the best correlation (refined between grid points) place the model's run in the record: the bar
-   hits of the front and the rear wheel, ``wheelbase / v`` apart and a pitch apart, set both.
+1. **Speed and alignment** (:mod:`forkride.truck.speed`), from the record alone: the bar hits of the
+   front and the rear wheel, ``wheelbase / v`` apart and a pitch apart, give the true speed, and the
+   first touch on the quiet pre-roll places the model's run (the ranking's: push-only tires riding
+   their identified laws, from rest) in the record.
 2. **Window and band.** The model's evaluation window (from the first bar to the run-out) in the
    record; a record that does not cover it is left out. Both the measured and the model accelerations
    pass through the same zero-phase band-pass of :data:`BAND_HZ` before any a_w is compared: what the
@@ -49,9 +48,8 @@ BAND_HZ = (0.7, 20.0)
 #: The band of the mount fit's band energies, Hz (the body's modes and their bar-passing lines).
 FIT_BAND_HZ = (2.0, 20.0)
 BANDS_PER_OCTAVE = 6
-#: Speeds tried about the nominal (relative span and step); refined between the grid's points.
+#: The true speed is sought within this share of the nominal.
 SPEED_SPAN_REL = 0.08
-SPEED_STEP_REL = 0.01
 #: Refusal and outlier limits.
 MAX_RIDE_ERROR_REL = 0.10
 MAX_PREDICTION_ERROR_REL = 0.20
@@ -60,6 +58,12 @@ MAX_CORRELATION = 0.95
 #: log-scale standard uncertainty above which a parameter is not identified: a log-normal whose standard
 #: deviation exceeds its mean (sqrt(exp(s^2) - 1) > 1)
 MAX_LOG_STD = math.sqrt(math.log(2.0))
+#: Iterations of the mount fit (each with a Jacobian by differences): the parameters in log are wanted to
+#: 0.1 %, far inside their uncertainty.
+MAX_NFEV = 40
+#: Residual (log band energy) beyond which the fit's loss grows linearly, not quadratically: a band of a
+#: chaotic ride (a bouncing wheel) that no truck matches does not pull the truck (scipy's soft_l1).
+ROBUST_SCALE = 0.5
 #: Bounds of the mount values (log fit), SI.
 K_BOUNDS = (2.0e5, 1.0e9)
 C_BOUNDS = (1.0e2, 1.0e6)
@@ -98,15 +102,6 @@ def bandpass(x, fs: float, band=BAND_HZ) -> np.ndarray:
 
     sos = scipy.signal.butter(4, band, "bandpass", fs=fs, output="sos")
     return scipy.signal.sosfiltfilt(sos, np.asarray(x, dtype=float), axis=-1)
-
-
-def envelope(x, fs: float) -> np.ndarray:
-    """Envelope of the bar hits: |analytic signal| of the 3-20 Hz band, smoothed below 4 Hz."""
-    import scipy.signal
-
-    e = np.abs(scipy.signal.hilbert(bandpass(x, fs, (3.0, 20.0)), axis=-1))
-    sos = scipy.signal.butter(2, 4.0, fs=fs, output="sos")
-    return scipy.signal.sosfiltfilt(sos, e, axis=-1)
 
 
 def band_edges_hz(band=FIT_BAND_HZ, per_octave: int = BANDS_PER_OCTAVE) -> np.ndarray:
@@ -248,65 +243,36 @@ def run_samples(model: RideModel, speed: float) -> int:
     return int(math.ceil(track.duration_s(model.spec, speed, model.vehicle.wheelbase_m, model.radii) * model.fs)) + 1
 
 
-def _best_lag(meas, mod):
-    """Normalised cross-correlation of a record with a model run: its largest value and lag."""
-    import scipy.signal
-
-    m = meas - meas.mean()
-    mod = mod - mod.mean()
-    c = scipy.signal.correlate(m, mod, mode="full", method="fft")
-    lags = np.arange(-mod.size + 1, m.size)
-    e2 = np.concatenate([[0.0], np.cumsum(m * m)])  # the record's energy over the model's span at each lag
-    lo = np.clip(lags, 0, m.size)
-    hi = np.clip(lags + mod.size, 0, m.size)
-    rho = c / np.sqrt(np.maximum(e2[hi] - e2[lo], 1e-30) * float(mod @ mod))
-    j = int(np.argmax(rho))
-    return float(rho[j]), int(lags[j])
+def model_touch_s(model: RideModel, speed: float) -> float:
+    """When the front tire first touches the first bar in the model's run (its floor input starts to rise), s."""
+    runs = track.build_runs(model.spec, [speed], model.fs, model.vehicle.wheelbase_m, model.radii)
+    k = int(np.argmax(runs.r[runs.road[0], 0] > 0))
+    # the touch lies between samples k - 1 and k: the input rises linearly from there (first-order hold)
+    return (k - 1) / model.fs + (1.0 / model.fs) * 0.5
 
 
-def _signal(x, fs, kind):
-    return envelope(x, fs) if kind == "envelope" else bandpass(x, fs, (2.0, 20.0))
+def locate(rides: list, measured: dict, model: RideModel) -> None:
+    """Each ride's speed and its place on the model's time axis (in place), from the record alone: the bar
+    hits of the front and the rear wheel (:func:`forkride.truck.speed.estimate_speed`: the hit train of the
+    track's bars at ``wheelbase / v`` and ``pitch / v``, the first touch on the quiet pre-roll). A record
+    that shows no bar train near the nominal speed, or does not cover the window, gets its ``problem``."""
+    from forkride.truck.speed import estimate_speed
 
-
-def locate(rides: list, model: RideModel, mounts: dict | None = None, *, span: float = SPEED_SPAN_REL,
-           step: float = SPEED_STEP_REL, kind: str = "envelope") -> None:
-    """Estimate every ride's speed and lag (in place): the model's seat base (its envelope, or its 2-20 Hz
-    waveform) at a grid of speeds about the ride's current speed (the nominal one at first) correlated
-    with the record's at every lag; the best speed refined by a parabola through its neighbours'
-    correlations, its lag found again at that speed."""
-    grid = np.arange(-span, span + 1e-12, step)
-    centre = [r.speed if math.isfinite(r.speed) else r.speed_nominal for r in rides]
-    cases, speeds, owner = [], [], []
-    for i, r in enumerate(rides):
-        for g in grid:
-            cases.append(r.load_case)
-            speeds.append(centre[i] * (1 + g))
-            owner.append(i)
-    nt = max(run_samples(model, v) for v in speeds)
-    res = model.run(cases, speeds, [mounts] * len(cases), nt)
-    sig = _signal(res.base, model.fs, kind)
-    meas = [_signal(r.base, model.fs, kind) for r in rides]
-    scores = {}
-    for n, i in enumerate(owner):
-        scores.setdefault(i, []).append(_best_lag(meas[i], sig[n, :res.window[n, 1]])[0])
-    for i, r in enumerate(rides):
-        rho = np.array(scores[i])
-        j = int(np.argmax(rho))
-        g = grid[j]
-        if 0 < j < grid.size - 1:
-            y0, y1, y2 = rho[j - 1], rho[j], rho[j + 1]
-            den = y0 - 2 * y1 + y2
-            if den < 0:
-                g = grid[j] + 0.5 * (y0 - y2) / den * step
-        r.speed = float(centre[i] * (1 + g))
-    nt = max(run_samples(model, r.speed) for r in rides)
-    res = model.run([r.load_case for r in rides], [r.speed for r in rides], [mounts] * len(rides), nt)
-    sig = _signal(res.base, model.fs, kind)
-    for n, r in enumerate(rides):
-        r.correlation, r.lag = _best_lag(meas[n], sig[n, :res.window[n, 1]])
-        r.nt = run_samples(model, r.speed)
-        r.window = (int(res.window[n, 0]), int(min(res.window[n, 1], r.nt)))
+    for r in rides:
+        m = measured[r.file]
         r.problem = ""
+        try:
+            est = estimate_speed(m.seat_base, m.fs_hz, spec=model.spec, wheelbase_m=model.vehicle.wheelbase_m,
+                                 radii=model.radii, speed_nominal_m_per_s=m.speed_m_per_s, span_rel=SPEED_SPAN_REL)
+        except ValueError as exc:
+            r.problem = f"{r.file}: seat_base: {exc}"
+            continue
+        r.speed = float(est["speed_m_per_s"])
+        r.correlation = float(est.get("quality", float("nan")))
+        r.lag = int(round((float(est["first_touch_s"]) - model_touch_s(model, r.speed)) * model.fs))
+        r.nt = run_samples(model, r.speed)
+        runs = track.build_runs(model.spec, [r.speed], model.fs, model.vehicle.wheelbase_m, model.radii, nt=r.nt)
+        r.window = (int(runs.window[0, 0]), int(min(runs.window[0, 1], r.nt)))
         if r.lag + r.window[0] < 0:
             r.problem = (f"{r.file}: seat_base: the record starts {(-(r.lag + r.window[0])) / model.fs:.2f} s after "
                          f"the front wheel met the first bar: it does not cover the bars")
@@ -371,15 +337,16 @@ def fit_mounts(rides, model: RideModel, configured: dict, *, start: dict | None 
             r = obj(np.array([]))
             evaluations += obj.evaluations
             return {"values": dict(fixed), "free": [], "log_cov": np.zeros((0, 0)), "rss": float(r @ r),
-                    "residuals": r, "evaluations": evaluations, "not_identified": not_identified}
+                    "residuals": r, "jac": np.zeros((r.size, 0)), "x": np.zeros(0), "fixed": dict(fixed),
+                    "evaluations": evaluations, "not_identified": not_identified}
         lo, hi = _bounds(free)
         if x_start:
             x0 = np.array([math.log(x_start.get(n, configured[n])) for n in free])
         else:
             x0 = _grid_start(obj, free, configured)
         x0 = np.clip(x0, lo + 1e-6, hi - 1e-6)
-        sol = scipy.optimize.least_squares(obj, x0, bounds=(lo, hi), diff_step=0.03, x_scale=1.0,
-                                           xtol=1e-4, ftol=1e-6, max_nfev=60)
+        sol = scipy.optimize.least_squares(obj, x0, bounds=(lo, hi), diff_step=0.02, x_scale=1.0, loss="soft_l1",
+                                           f_scale=ROBUST_SCALE, xtol=1e-6, ftol=1e-6, max_nfev=MAX_NFEV)
         evaluations += obj.evaluations
         dof = max(sol.fun.size - len(free), 1)
         s2 = float(sol.fun @ sol.fun) / dof
@@ -389,28 +356,55 @@ def fit_mounts(rides, model: RideModel, configured: dict, *, start: dict | None 
         if not drop:
             vals = _mounts_from(sol.x, free, fixed)
             return {"values": vals, "free": free, "log_cov": cov, "rss": float(sol.fun @ sol.fun),
-                    "residuals": sol.fun, "evaluations": evaluations, "not_identified": not_identified}
+                    "residuals": sol.fun, "jac": sol.jac, "x": sol.x, "fixed": fixed,
+                    "evaluations": evaluations, "not_identified": not_identified}
         name, reason = drop
         not_identified[name] = reason
         free.remove(name)
         x_start = {n: float(v) for n, v in zip(free + [name], np.exp(sol.x))}
 
 
+#: The start's grid of mount stiffnesses, N/m (per axle; 15 points, a factor 1.32 apart): the band energies
+#: of lightly damped modes make the cost rugged, its basin about 25 % wide in a mount's stiffness.
+GRID_K = tuple(float(x) for x in np.geomspace(2.0e6, 1.0e8, 15))
+#: Runs simulated together in the grid (memory: two accelerations of each run's samples).
+GRID_CHUNK = 600
+
+
+def _grid_costs(obj, points) -> np.ndarray:
+    """The robust cost of every point (a dict of parameter values), its rides simulated in large batches."""
+    rides, n = obj.rides, len(obj.rides)
+    runs = [(g, i) for g in range(len(points)) for i in range(n)]
+    costs = np.zeros(len(points))
+    for lo in range(0, len(runs), GRID_CHUNK):
+        chunk = runs[lo:lo + GRID_CHUNK]
+        res = obj.model.run([rides[i].load_case for _, i in chunk], [rides[i].speed for _, i in chunk],
+                            [points[g] for g, _ in chunk], obj.nt)
+        obj.evaluations += len(chunk) / n
+        e = np.log(np.maximum(band_energies(res.base, obj.model.fs, obj.window[[i for _, i in chunk]], obj.edges),
+                              1e-300))
+        r = e - obj.meas_e[[i for _, i in chunk]]
+        np.add.at(costs, [g for g, _ in chunk], np.sum(2 * (np.sqrt(1 + (r / ROBUST_SCALE) ** 2) - 1), axis=1))
+    return costs
+
+
 def _grid_start(obj, free, configured):
-    """The best of a coarse grid of mount stiffnesses (the damping at its configured value)."""
-    grid = [1.0e6, 3.0e6, 1.0e7, 3.0e7, 1.0e8]
-    kf = [g for g in grid] if "k_bf" in free else [configured["k_bf"]]
-    kr = [g for g in grid] if "k_br" in free else [configured["k_br"]]
-    best, x_best = math.inf, None
-    for a in kf:
-        for b in kr:
-            vals = {**configured, "k_bf": a, "k_br": b}
-            x = np.array([math.log(vals[n]) for n in free])
-            r = obj(x)
-            cost = float(r @ r)
-            if cost < best:
-                best, x_best = cost, x
-    return x_best
+    """The fit's start: the best point of a grid of the two mount stiffnesses over :data:`GRID_K`, the others
+    at their configured values (the cost of lightly damped modes' band energies is rugged, its basin about
+    25 % wide in a mount's stiffness, so a local fit needs a start inside it)."""
+    best = dict(configured)
+
+    def stage(axes):
+        nonlocal best
+        names = [k for k in axes if k in free]
+        if not names:
+            return
+        grids = np.meshgrid(*[axes[k] for k in names], indexing="ij")
+        points = [{**best, **{k: float(g.flat[j]) for k, g in zip(names, grids)}} for j in range(grids[0].size)]
+        best = points[int(np.argmin(_grid_costs(obj, points)))]
+
+    stage({"k_bf": GRID_K, "k_br": GRID_K})
+    return np.array([math.log(best[k]) for k in free])
 
 
 def _unidentified(free, x, std, cov, lo, hi):
@@ -458,13 +452,20 @@ def ride_metrics(rides, model: RideModel, mounts: dict) -> list[dict]:
     return out
 
 
-def fit_seat_on(rides):
-    """The seat fitted to the pooled transmissibility of the rides with a pad channel (or None)."""
+def fit_seat_on(rides, problems: list | None = None):
+    """The seat fitted to the pooled transmissibility of the rides with a pad channel, and that estimate
+    (None, None without a pad channel, or where the pads do not give a seat: its reason then joins
+    ``problems``)."""
     with_pad = [r for r in rides if r.pad is not None]
     if not with_pad:
         return None, None
-    est = seat_mod.h1_estimate([r.base for r in with_pad], [r.pad for r in with_pad], with_pad[0].fs)
-    return seat_mod.fit_seat(est), est
+    try:
+        est = seat_mod.h1_estimate([r.base for r in with_pad], [r.pad for r in with_pad], with_pad[0].fs)
+        return seat_mod.fit_seat(est), est
+    except ValueError as exc:
+        if problems is not None:
+            problems.append(f"seat_pad: {exc}")
+        return None, None
 
 
 def _rel(a, b):
@@ -538,11 +539,11 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     if not rides:
         return refused("rides: no ride can be used" + (f" ({'; '.join(base['problems'])})" if base["problems"] else ""))
     # the seat first: its transmissibility does not depend on the truck
-    seat_fit, _ = fit_seat_on(rides)
+    seat_fit, _ = fit_seat_on(rides, base["problems"])
     model.seat = seat_fit.model if seat_fit is not None else conf_seat_model(conf_seat)
     model.seat_mass_kg = SEAT_MASS_KG if model.seat is not None else 0.0
     start = dict(conf, **({"seat_mass_kg": SEAT_MASS_KG} if model.seat is not None else {}))
-    locate(rides, model, conf)
+    locate(rides, {m.file: m for m in folder.rides}, model)
     for r in rides:
         if r.problem:
             base["problems"].append(r.problem)
@@ -550,9 +551,6 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     if len(rides) < 2:
         return refused(f"rides: {len(rides)} ride(s) cover the bars; the calibration needs at least two")
     fit = fit_mounts(rides, model, start)
-    # the speeds and lags again on the fitted truck, from the waveforms, and the truck fitted again
-    locate(rides, model, fit["values"], span=2.5 * SPEED_STEP_REL, step=SPEED_STEP_REL / 4, kind="waveform")
-    fit = fit_mounts(rides, model, start, start=fit["values"])
     metrics = ride_metrics(rides, model, fit["values"])
     # a ride that disagrees with the others: flagged and left out, the rest fitted again
     errs = np.array([_rel(m["model_seat_base_aw_m_s2"], m["measured_seat_base_aw_m_s2"]) for m in metrics])
@@ -572,21 +570,24 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
         fit = fit_mounts(rides, model, start, start=fit["values"])
         metrics = ride_metrics(rides, model, fit["values"])
 
-    # leave one ride out: the seat and the truck fitted without it predict it
+    # leave one ride out: the seat and the truck fitted without it predict it (the truck by one Gauss-Newton
+    # step from the full fit without the ride's residuals: the fit's Jacobian is at hand, a refit is not)
     loo, jack = [], []
+    nb = fit["residuals"].size // len(rides)
     for i, r in enumerate(rides):
         rest = rides[:i] + rides[i + 1:]
         sf_i, _ = fit_seat_on(rest)
         m_i = replace(model, seat=sf_i.model) if sf_i is not None else model
-        f_i = fit_mounts(rest, m_i, start, start=fit["values"])
-        loo.append(ride_metrics([r], m_i, f_i["values"])[0])
-        jack.append([math.log(f_i["values"][n]) for n in fit["free"]])
+        x_i = _leave_out_step(fit, slice(i * nb, (i + 1) * nb))
+        vals_i = _mounts_from(x_i, fit["free"], fit["fixed"])
+        loo.append(ride_metrics([r], m_i, vals_i)[0])
+        jack.append(list(x_i))
     cov = _covariance(fit, jack)
     rows = []
     for r, m, p in zip(rides, metrics, loo):
         rows.append({"file": r.file, "load_case": r.load_case, "speed_m_per_s": r.speed_nominal,
                      "speed_estimated_m_per_s": round(r.speed, 4), "lag_s": r.lag / model.fs,
-                     "alignment_correlation": r.correlation, **m,
+                     "hit_train_quality": r.correlation, **m,
                      "predicted_seat_base_aw_m_s2": p["model_seat_base_aw_m_s2"],
                      "predicted_seat_pad_aw_m_s2": p["model_seat_pad_aw_m_s2"] if r.pad is not None else None})
         if r.pad is None:
@@ -610,6 +611,20 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     out["reason"] = reason
     out["series"] = _series(rides, model, fit["values"])
     return out
+
+
+def _leave_out_step(fit, rows: slice) -> np.ndarray:
+    """The free parameters (log) fitted without the residual ``rows``: one Gauss-Newton step from the full
+    fit, ``x - (J'J)^-1 J' r`` over the other rows (bounded as the fit)."""
+    x = np.asarray(fit["x"], dtype=float)
+    if x.size == 0:
+        return x
+    keep = np.ones(fit["residuals"].size, dtype=bool)
+    keep[rows] = False
+    J, r = fit["jac"][keep], fit["residuals"][keep]
+    step = np.linalg.lstsq(J, -r, rcond=None)[0]
+    lo, hi = _bounds(fit["free"])
+    return np.clip(x + step, lo, hi)
 
 
 def conf_seat_model(conf_seat):
@@ -716,3 +731,50 @@ def _series(rides, model, mounts) -> dict:
                                    "phase_deg": np.degrees(np.angle(est["H"][keep])).tolist(),
                                    "coherence": est["coherence"][keep].tolist()}
     return out
+
+
+# ---------------------------------------------------------------------------------------------------------
+# one ride, without the tires (the command line's ``forkride ride``)
+
+
+def ride_summary(measured, *, vehicle, ranking) -> dict:
+    """What one measured ride shows by itself: its true speed and first touch from the bar hits, its
+    seat-base and seat-pad a_w over the track's window (first touch to the run-out after the rear wheel
+    left the last bar, after :data:`BAND_HZ`), and the seat fitted to this ride's transmissibility.
+
+    Raises ValueError (one line) where the record shows no bar train near its nominal speed.
+    """
+    from forkride.study import Ranking, Vehicle
+    from forkride.truck.speed import estimate_speed
+
+    vehicle, ranking = Vehicle.coerce(vehicle), Ranking.coerce(ranking)
+    spec = track.from_config(ranking.track)
+    ref = vehicle_radii(ranking)
+    est = estimate_speed(measured.seat_base, measured.fs_hz, spec=spec, wheelbase_m=vehicle.wheelbase_m,
+                         radii=ref, speed_nominal_m_per_s=measured.speed_m_per_s, span_rel=SPEED_SPAN_REL)
+    v, fs = float(est["speed_m_per_s"]), float(measured.fs_hz)
+    edges = track.bar_edges(spec)
+    t0 = float(est["first_touch_s"])
+    t1 = t0 + (edges[-1] - edges[0] + spec.width_m + vehicle.wheelbase_m) / v + spec.run_out_s
+    win = np.array([[int(t0 * fs), min(int(math.ceil(t1 * fs)), measured.seat_base.size)]])
+    out = {"file": measured.file, "load_case": measured.load_case, "speed_m_per_s": measured.speed_m_per_s,
+           "speed_estimated_m_per_s": v, "first_touch_s": t0, "hit_train_quality": est.get("quality"),
+           "window_s": [win[0, 0] / fs, win[0, 1] / fs], "covers_run_out": bool(t1 * fs <= measured.seat_base.size),
+           "seat_base_aw_m_s2": float(weighted_aw(measured.seat_base[None], fs, win)[0]),
+           "seat_pad_aw_m_s2": None, "seat": None, "flags": list(measured.flags)}
+    if measured.seat_pad is not None:
+        out["seat_pad_aw_m_s2"] = float(weighted_aw(measured.seat_pad[None], fs, win)[0])
+        try:
+            sf = seat_mod.fit_seat(seat_mod.h1_estimate([measured.seat_base], [measured.seat_pad], fs))
+            out["seat"] = {"natural_frequency_hz": sf.model.natural_frequency_hz, "natural_frequency_std_hz": sf.std[0],
+                           "damping_ratio": sf.model.damping_ratio, "damping_ratio_std": sf.std[1],
+                           "chi2_reduced": sf.chi2_reduced, "lack_of_fit": sf.lack_of_fit}
+        except ValueError as exc:
+            out["flags"].append(str(exc))
+    return out
+
+
+def vehicle_radii(ranking) -> tuple:
+    """Wheel radii for the bar geometry where no tire is at hand: the paper's Table 1 wheels (0.640 m and
+    0.510 m diameter); the first touch moves by under a millisecond with another solid tire's radius."""
+    return (0.320, 0.255)

@@ -1,0 +1,123 @@
+"""The truck's calibration on its measured rides: its parts against independent results, its refusals, the
+command line's one ride, and the workflow's truck stage end to end."""
+
+import importlib.util
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from forkride.study import Study
+from forkride.truck import calibrate, folder as truck_folder
+
+REPO = Path(__file__).resolve().parents[1]
+STUDY = Study.from_config(yaml.safe_load((REPO / "config.yaml").read_text(encoding="utf-8")))
+
+
+def _demo_truth():
+    """The demo truck's stated constants (scripts/make_demo_data.py), loaded as a module."""
+    spec = importlib.util.spec_from_file_location("make_demo_data", REPO / "scripts" / "make_demo_data.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_leave_out_step_is_the_exact_leave_out_fit_of_a_linear_problem():
+    """For residuals linear in the parameters one Gauss-Newton step from the full fit is the fit without the
+    left-out rows: against numpy's least squares on the remaining rows."""
+    rng = np.random.default_rng(4)
+    A = rng.standard_normal((30, 3))
+    y = A @ np.array([0.5, -1.0, 2.0]) + 0.1 * rng.standard_normal(30)
+    x = np.linalg.lstsq(A, y, rcond=None)[0]
+    fit = {"x": x, "residuals": A @ x - y, "jac": A, "free": ["c_bf", "c_br", "seat_mass_kg"]}
+    fit["x"] = np.clip(fit["x"], -1e9, 1e9)
+    calibrate_bounds = calibrate._bounds
+    calibrate._bounds = lambda free: (np.full(3, -1e9), np.full(3, 1e9))
+    try:
+        step = calibrate._leave_out_step(fit, slice(10, 15))
+    finally:
+        calibrate._bounds = calibrate_bounds
+    keep = np.r_[0:10, 15:30]
+    np.testing.assert_allclose(step, np.linalg.lstsq(A[keep], y[keep], rcond=None)[0], rtol=1e-10, atol=1e-12)
+
+
+def _folder(rides, tires="cushionline"):
+    return truck_folder.TruckFolder(folder="truck", truck="test truck", test_date=None, tires=tires,
+                                    seat_behind_front_axle_m=0.95, seat=None, rides=tuple(rides), problems=())
+
+
+def _fits():
+    tire = {"k_n_per_m": 1.85e6, "c_n_s_per_m": 2370.0, "mass_kg": 58.1, "diameter_m": 0.64}
+    rear = {"k_n_per_m": 1.49e6, "c_n_s_per_m": 1660.0, "mass_kg": 30.0, "diameter_m": 0.51}
+    return {"front": {"tire": tire}, "rear": {"tire": rear}}
+
+
+def test_a_calibration_on_unknown_tires_is_refused_and_keeps_the_configured_truck():
+    out = calibrate.calibrate(_folder([]), _fits(), vehicle=STUDY.vehicle, ranking=STUDY.ranking,
+                              tires_problem="truck/truck.yaml: tires: 'acme' names no supplier folder of raw_data")
+    assert out["status"] == "refused" and "acme" in out["reason"]
+    conf = STUDY.vehicle.mount
+    assert out["parameters"]["mount_k_front_n_per_m"]["value"] == conf.k_front_n_per_m
+    assert out["parameters"]["mount_k_front_n_per_m"]["identified"] is False
+    assert out["evaluation_point"] == "seat_base"  # no seat configured, none measured
+
+
+def test_rides_outside_the_ranking_speeds_or_off_the_bars_are_left_out_with_their_reason():
+    data = truck_folder.read_truck_folder(REPO / "truck", load_cases=STUDY.vehicle.case_ids)
+    ride = data.rides[0]
+    fast = truck_folder.MeasuredRide(**{**ride.__dict__, "file": "fast.csv", "speed_m_per_s": 2.5})
+    n_pre = int(0.5 * ride.fs_hz)  # the record stops before the front wheel meets the first bar
+    short = truck_folder.MeasuredRide(**{**ride.__dict__, "file": "short.csv", "seat_base": ride.seat_base[:n_pre],
+                                         "seat_pad": ride.seat_pad[:n_pre]})
+    out = calibrate.calibrate(_folder([fast, short]), _fits(), vehicle=STUDY.vehicle, ranking=STUDY.ranking)
+    assert out["status"] == "refused"
+    text = " ".join(out["problems"])
+    assert "fast.csv: speed_m_per_s: 2.5 m/s lies outside the ranking's speeds" in text
+    assert "short.csv: seat_base:" in text
+    assert "at least two" in out["reason"]
+
+
+def test_forkride_ride_gives_one_rides_speed_and_seat_as_stated_by_the_demo_truth():
+    demo = _demo_truth()
+    name, _, v_nominal, rel, *_ = demo.TRUCK_RIDES[1]
+    res = subprocess.run([sys.executable, "-m", "forkride.cli", "ride", "truck", name, "--json"], cwd=REPO,
+                         capture_output=True, text=True)
+    assert res.returncode in (0, 3), res.stderr
+    out = json.loads(res.stdout)
+    assert out["speed_estimated_m_per_s"] == pytest.approx(v_nominal * rel, rel=1e-3)
+    assert out["seat"]["natural_frequency_hz"] == pytest.approx(demo.TRUCK_SEAT.natural_frequency_hz, rel=0.05)
+    assert out["seat"]["damping_ratio"] == pytest.approx(demo.TRUCK_SEAT.damping_ratio, rel=0.15)
+    assert 0.2 < out["seat_pad_aw_m_s2"] / out["seat_base_aw_m_s2"] < 0.6  # a suspension seat isolates
+
+
+def test_forkride_ride_names_a_file_that_is_not_a_ride():
+    res = subprocess.run([sys.executable, "-m", "forkride.cli", "ride", "truck", "nope.csv"], cwd=REPO,
+                         capture_output=True, text=True)
+    assert res.returncode == 2
+    assert "nope.csv: file: not a ride of truck.yaml" in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.slow
+def test_the_workflow_runs_the_truck_stage_and_states_the_evaluation_point(demo_run):
+    cal = json.loads((demo_run / "results" / "truck" / "calibration.json").read_text(encoding="utf-8"))
+    assert cal["status"] in ("calibrated", "refused")
+    assert cal["status"] == "calibrated" or cal["reason"]
+    assert set(calibrate.MOUNT_NAMES) <= set(cal["parameters"])
+    names = list(cal["parameters"])
+    if cal["correlation"]:
+        assert np.asarray(cal["correlation"]).shape == (len(names), len(names))
+    for r in cal["rides"]:
+        for key in ("file", "load_case", "speed_m_per_s", "speed_estimated_m_per_s", "measured_seat_base_aw_m_s2",
+                    "model_seat_base_aw_m_s2", "measured_seat_pad_aw_m_s2", "model_seat_pad_aw_m_s2",
+                    "predicted_seat_pad_aw_m_s2"):
+            assert key in r
+    comparison = json.loads((demo_run / "results" / "comparison.json").read_text(encoding="utf-8"))
+    assert comparison["truck"] == ("calibrated" if cal["status"] == "calibrated" else "configured")
+    assert comparison["evaluation_point"] in ("seat_pad", "seat_base")
+    if cal["status"] != "calibrated":  # the configured truck, at the rigid seat point: the ranking as without a truck
+        assert comparison["evaluation_point"] == "seat_base"

@@ -23,7 +23,8 @@ quality = compare.quality_items(manifests, fits, p.refused_folders, rides, as_of
 write_csv(snakemake.output.table, compare.table_columns(table))
 scores = {s: {k: r["score"][k] for k in ("median_m_s2", "p05_m_s2", "p95_m_s2")}
           for s, r in robust.items() if r.get("status") == "evaluated"}
-calibration = read_json(inp.truck) if inp.get("truck") else None
+calibration = inp.get("truck") or None
+calibration = read_json(calibration[0] if isinstance(calibration, list) else calibration) if calibration else None
 evaluated = {s: r for s, r in robust.items() if r.get("status") == "evaluated"}
 points = sorted({r.get("evaluation_point", "seat_base") for r in evaluated.values()}) or ["seat_base"]
 write_json(snakemake.output.summary, {

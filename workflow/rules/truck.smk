@@ -6,7 +6,6 @@ import yaml as _yaml
 
 from forkride.truck.folder import truck_inputs as _truck_inputs
 
-
 TRUCK_DIR = Path(STUDY.truck_data)
 HAS_TRUCK = (TRUCK_DIR / "truck.yaml").is_file()
 TRUCK_CALIBRATION = "results/truck/calibration.json"
@@ -43,7 +42,9 @@ def truck_tire_fits():
     s = truck_tires()
     if s is None or truck_tires_problem():
         return []
-    return expand("results/fits/{supplier}/{position}.json", supplier=s, position=POSITIONS)
+    return expand(
+        "results/fits/{supplier}/{position}.json", supplier=s, position=POSITIONS
+    )
 
 
 def truck_calibration_input(wildcards=None):
@@ -107,5 +108,6 @@ def truck_report_inputs():
     if not HAS_TRUCK:
         return []
     return [TRUCK_CALIBRATION] + [
-        f"results/figures/truck_{k}.svg" for k in ("rides", "spectra", "transmissibility")
+        f"results/figures/truck_{k}.svg"
+        for k in ("rides", "spectra", "transmissibility")
     ]

@@ -370,6 +370,13 @@ def _truck_context(results: Path, figures: Path, comparison: dict, name_of: dict
     out = {"present": cal is not None, "evaluation_point": comparison.get("evaluation_point", "seat_base"),
            "status": comparison.get("truck", "configured"), "calibration": cal or {}, "side": side,
            "figures": {k: _figure(figures / f"truck_{k}.svg", results) for k in ("rides", "spectra", "transmissibility")}}
+    def g3(v):
+        return "–" if not isinstance(v, (int, float)) or isinstance(v, bool) else f"{v:.3g}"
+
+    out["parameter_rows"] = [{"name": n, "unit": v.get("unit", ""), "configured": g3(v.get("configured")),
+                              "value": g3(v.get("value")), "std": g3(v.get("std")),
+                              "identified": bool(v.get("identified")), "note": v.get("note", "")}
+                             for n, v in ((cal or {}).get("parameters") or {}).items()]
     if side:
         out["side_rows"] = [{"supplier": s, "name": name_of.get(s, s), "configured": side["configured"][s],
                              "used": side["used"][s], "configured_rank": side["configured_order"].index(s) + 1,

@@ -36,7 +36,8 @@ def rides(series: dict, path):
             ax.set_ylabel("m/s²")
             ax.set_title(f"{it['file']} ({it['load_case']})", fontsize=8, loc="left")
         axes[-1].set_xlabel("time in the model's run, s")
-        legend_above(axes[0], ncol=4)
+        handles, labels = axes[0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside lower center", ncol=4, frameon=False)
         return save(fig, path)
 
 
@@ -84,13 +85,14 @@ def transmissibility(series: dict, calibration: dict, path):
             return save(fig, path)
         f = np.asarray(tr["f_hz"])
         keep = f > 0
-        ax_m.semilogy(f[keep], np.asarray(tr["magnitude"])[keep], color=MEASURED, lw=0.8, label="measured (H1)")
+        ax_m.plot(f[keep], np.asarray(tr["magnitude"])[keep], color=MEASURED, lw=0.8, label="measured (H1)")
         if "seat_natural_frequency_hz" in par:
             seat = SeatModel(par["seat_natural_frequency_hz"]["value"], par["seat_damping_ratio"]["value"])
-            ax_m.semilogy(f[keep], np.abs(closed_form(seat, f[keep])), color=MODEL, lw=1.0, ls="--",
+            ax_m.plot(f[keep], np.abs(closed_form(seat, f[keep])), color=MODEL, lw=1.0, ls="--",
                           label=f"seat model: {seat.natural_frequency_hz:.2f} Hz, ζ {seat.damping_ratio:.2f}")
         ax_m.axhline(1.0, color="#999999", lw=0.5)
         ax_m.set_ylabel("|pad / base|")
+        ax_m.set_ylim(bottom=0)
         ax_c.plot(f[keep], np.asarray(tr["coherence"])[keep], color=MEASURED, lw=0.8)
         ax_c.axhline(0.8, color="#999999", lw=0.5, ls=":")
         ax_c.set_ylim(0, 1.05)

@@ -367,6 +367,8 @@ def fit_mounts(rides, model: RideModel, configured: dict, *, start: dict | None 
 #: The start's grid of mount stiffnesses, N/m (per axle; 15 points, a factor 1.32 apart): the band energies
 #: of lightly damped modes make the cost rugged, its basin about 25 % wide in a mount's stiffness.
 GRID_K = tuple(float(x) for x in np.geomspace(2.0e6, 1.0e8, 15))
+#: The dampings' grid, factors on the configured values.
+GRID_C_FACTORS = (0.1, 0.3, 1.0, 3.0)
 #: Runs simulated together in the grid (memory: two accelerations of each run's samples).
 GRID_CHUNK = 600
 
@@ -389,9 +391,11 @@ def _grid_costs(obj, points) -> np.ndarray:
 
 
 def _grid_start(obj, free, configured):
-    """The fit's start: the best point of a grid of the two mount stiffnesses over :data:`GRID_K`, the others
-    at their configured values (the cost of lightly damped modes' band energies is rugged, its basin about
-    25 % wide in a mount's stiffness, so a local fit needs a start inside it)."""
+    """The fit's start, by grids in two stages (the cost of lightly damped modes' band energies is rugged, its
+    basin about 25 % wide in a mount's stiffness, so a local fit needs a start inside it): the two mount
+    stiffnesses over :data:`GRID_K`, the others at their configured values; then the two dampings over
+    :data:`GRID_C_FACTORS` of their configured values jointly with the stiffnesses 13 % about the best
+    (a damping moves the modes' best stiffness)."""
     best = dict(configured)
 
     def stage(axes):
@@ -404,6 +408,9 @@ def _grid_start(obj, free, configured):
         best = points[int(np.argmin(_grid_costs(obj, points)))]
 
     stage({"k_bf": GRID_K, "k_br": GRID_K})
+    k = dict(best)
+    stage({**{c: [configured[c] * f for f in GRID_C_FACTORS] for c in ("c_bf", "c_br")},
+           **{n: [k[n] * f for f in (0.87, 1.0, 1.15)] for n in ("k_bf", "k_br")}})
     return np.array([math.log(best[k]) for k in free])
 
 
@@ -433,23 +440,47 @@ def _unidentified(free, x, std, cov, lo, hi):
 # metrics of the rides under a truck and a seat
 
 
+#: Speeds about each ride's estimated one at which the model is also run (relative): the spread of a
+#: bouncing ride's a_w over so small a change is its chaos, within which a measured a_w is met.
+CHAOS_SPEEDS_REL = (-0.004, -0.002, 0.002, 0.004)
+
+
 def ride_metrics(rides, model: RideModel, mounts: dict) -> list[dict]:
-    """Measured and model a_w (seat base, seat pad) of each ride over its window, after :data:`BAND_HZ`."""
-    nt = max(r.nt for r in rides)
-    res = model.run([r.load_case for r in rides], [r.speed for r in rides], [mounts] * len(rides), nt)
+    """Measured and model a_w (seat base, seat pad) of each ride over its window, after :data:`BAND_HZ`, and
+    the model's range over speeds within :data:`CHAOS_SPEEDS_REL` of the estimated one (a wheel that bounces
+    makes a single run chaotic: only that range says what the model holds)."""
+    nt = max(run_samples(model, r.speed * (1 + min(CHAOS_SPEEDS_REL))) for r in rides)
+    rel = (0.0,) + CHAOS_SPEEDS_REL
+    runs = [(i, f) for i in range(len(rides)) for f in rel]
+    res = model.run([rides[i].load_case for i, _ in runs], [rides[i].speed * (1 + f) for i, f in runs],
+                    [mounts] * len(runs), nt)
     out = []
     for n, r in enumerate(rides):
+        rows = [j for j, (i, _) in enumerate(runs) if i == n]
         win = np.array([r.window])
+        wins = np.array([[r.window[0], min(res.window[j, 1], nt)] for j in rows])
+        base = weighted_aw(res.base[rows], model.fs, wins)
         row = {"measured_seat_base_aw_m_s2": float(weighted_aw(r.aligned(r.base)[None], model.fs, win)[0]),
-               "model_seat_base_aw_m_s2": float(weighted_aw(res.base[n, :r.nt][None], model.fs, win)[0]),
-               "measured_seat_pad_aw_m_s2": None, "model_seat_pad_aw_m_s2": None,
-               "lift_off_fraction": float(res.lift_off[n])}
+               "model_seat_base_aw_m_s2": float(base[0]),
+               "model_seat_base_aw_range_m_s2": [float(base.min()), float(base.max())],
+               "measured_seat_pad_aw_m_s2": None, "model_seat_pad_aw_m_s2": None, "model_seat_pad_aw_range_m_s2": None,
+               "lift_off_fraction": float(res.lift_off[rows[0]])}
         if res.pad is not None:
-            row["model_seat_pad_aw_m_s2"] = float(weighted_aw(res.pad[n, :r.nt][None], model.fs, win)[0])
+            pad = weighted_aw(res.pad[rows], model.fs, wins)
+            row["model_seat_pad_aw_m_s2"] = float(pad[0])
+            row["model_seat_pad_aw_range_m_s2"] = [float(pad.min()), float(pad.max())]
         if r.pad is not None:
             row["measured_seat_pad_aw_m_s2"] = float(weighted_aw(r.aligned(r.pad)[None], model.fs, win)[0])
         out.append(row)
     return out
+
+
+def _off_range(measured, rng) -> float | None:
+    """How far ``measured`` lies outside the model's range, relative to it (0 inside), or None."""
+    if measured is None or not rng or not measured:
+        return None
+    lo, hi = rng
+    return max(lo - measured, measured - hi, 0.0) / measured
 
 
 def fit_seat_on(rides, problems: list | None = None):
@@ -466,10 +497,6 @@ def fit_seat_on(rides, problems: list | None = None):
         if problems is not None:
             problems.append(f"seat_pad: {exc}")
         return None, None
-
-
-def _rel(a, b):
-    return abs(a / b - 1.0) if (a is not None and b) else None
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -553,7 +580,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     fit = fit_mounts(rides, model, start)
     metrics = ride_metrics(rides, model, fit["values"])
     # a ride that disagrees with the others: flagged and left out, the rest fitted again
-    errs = np.array([_rel(m["model_seat_base_aw_m_s2"], m["measured_seat_base_aw_m_s2"]) for m in metrics])
+    errs = np.array([_off_range(m["measured_seat_base_aw_m_s2"], m["model_seat_base_aw_range_m_s2"]) for m in metrics])
     worst = int(np.argmax(errs))
     others = np.delete(errs, worst)
     if (len(rides) >= 3 and errs[worst] > MAX_RIDE_ERROR_REL
@@ -570,15 +597,14 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
         fit = fit_mounts(rides, model, start, start=fit["values"])
         metrics = ride_metrics(rides, model, fit["values"])
 
-    # leave one ride out: the seat and the truck fitted without it predict it (the truck by one Gauss-Newton
-    # step from the full fit without the ride's residuals: the fit's Jacobian is at hand, a refit is not)
+    # leave one ride out: the seat and the truck fitted without it predict it (the truck fitted again on the
+    # other rides from the full fit, its free parameters the full fit's)
     loo, jack = [], []
-    nb = fit["residuals"].size // len(rides)
     for i, r in enumerate(rides):
         rest = rides[:i] + rides[i + 1:]
         sf_i, _ = fit_seat_on(rest)
         m_i = replace(model, seat=sf_i.model) if sf_i is not None else model
-        x_i = _leave_out_step(fit, slice(i * nb, (i + 1) * nb))
+        x_i = _refit(rest, m_i, fit)
         vals_i = _mounts_from(x_i, fit["free"], fit["fixed"])
         loo.append(ride_metrics([r], m_i, vals_i)[0])
         jack.append(list(x_i))
@@ -589,7 +615,8 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
                      "speed_estimated_m_per_s": round(r.speed, 4), "lag_s": r.lag / model.fs,
                      "hit_train_quality": r.correlation, **m,
                      "predicted_seat_base_aw_m_s2": p["model_seat_base_aw_m_s2"],
-                     "predicted_seat_pad_aw_m_s2": p["model_seat_pad_aw_m_s2"] if r.pad is not None else None})
+                     "predicted_seat_pad_aw_m_s2": p["model_seat_pad_aw_m_s2"] if r.pad is not None else None,
+                     "predicted_seat_pad_aw_range_m_s2": p["model_seat_pad_aw_range_m_s2"] if r.pad is not None else None})
         if r.pad is None:
             rows[-1]["model_seat_pad_aw_m_s2"] = None
     base["rides"] = rows
@@ -611,6 +638,23 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     out["reason"] = reason
     out["series"] = _series(rides, model, fit["values"])
     return out
+
+
+#: Iterations of a leave-one-out fit, which starts from the full fit.
+LOO_NFEV = 5
+
+
+def _refit(rides, model, fit) -> np.ndarray:
+    """The full fit's free parameters (log) fitted again on ``rides``, from the full fit's values."""
+    import scipy.optimize
+
+    if not fit["free"]:
+        return np.zeros(0)
+    obj = _Objective(rides, model, fit["free"], fit["fixed"])
+    lo, hi = _bounds(fit["free"])
+    sol = scipy.optimize.least_squares(obj, np.clip(fit["x"], lo + 1e-6, hi - 1e-6), bounds=(lo, hi), diff_step=0.02,
+                                       loss="soft_l1", f_scale=ROBUST_SCALE, xtol=1e-6, ftol=1e-6, max_nfev=LOO_NFEV)
+    return sol.x
 
 
 def _leave_out_step(fit, rows: slice) -> np.ndarray:
@@ -647,11 +691,13 @@ def _refusal(rows) -> str:
     bad = []
     for r in rows:
         for kind in ("seat_base", "seat_pad"):
-            e = _rel(r[f"model_{kind}_aw_m_s2"], r[f"measured_{kind}_aw_m_s2"])
+            e = _off_range(r[f"measured_{kind}_aw_m_s2"], r.get(f"model_{kind}_aw_range_m_s2"))
             if e is not None and e > MAX_RIDE_ERROR_REL:
-                bad.append(f"{r['file']}: model {kind.replace('_', '-')} a_w {100 * e:.0f} % off the measured "
-                           f"(limit {100 * MAX_RIDE_ERROR_REL:.0f} %)")
-        e = _rel(r["predicted_seat_pad_aw_m_s2"], r["measured_seat_pad_aw_m_s2"])
+                bad.append(f"{r['file']}: the model's {kind.replace('_', '-')} a_w "
+                           f"({r[f'model_{kind}_aw_range_m_s2'][0]:.3f}-{r[f'model_{kind}_aw_range_m_s2'][1]:.3f} m/s^2 "
+                           f"over speeds within 0.4 %) misses the measured {r[f'measured_{kind}_aw_m_s2']:.3f} by "
+                           f"{100 * e:.0f} % (limit {100 * MAX_RIDE_ERROR_REL:.0f} %)")
+        e = _off_range(r["measured_seat_pad_aw_m_s2"], r.get("predicted_seat_pad_aw_range_m_s2"))
         if e is not None and e > MAX_PREDICTION_ERROR_REL:
             bad.append(f"{r['file']}: the leave-one-out seat-pad a_w {100 * e:.0f} % off the measured "
                        f"(limit {100 * MAX_PREDICTION_ERROR_REL:.0f} %)")

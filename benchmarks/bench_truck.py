@@ -1,0 +1,57 @@
+"""Cost of the truck's calibration against the ranking's, from one run's Snakemake benchmark files.
+
+    python benchmarks/bench_truck.py [RUN ...]     # run folders (default: this folder) in which the workflow ran
+
+The calibration's job (``rule truck``) writes ``results/benchmarks/truck/calibration.tsv``, each supplier's
+ranking job ``results/benchmarks/robust/<supplier>.tsv``. Printed per run: the calibration's CPU, the
+ranking's (the sum over the suppliers' jobs and the reference's), and their ratio (target: at most 1). Runs
+given side by side (e.g. one of this checkout and one of an earlier one, each in its own copy of the
+repository) print the ranking's CPU ratio against the first. Measured on 2026-12-23 (x86_64, 2 shared cores,
+the demo data with its truck folder): the calibration took 14.9 s of CPU, the ranking's seven jobs about
+150 s; the ranking without a calibrated truck rides the configured truck as before (the demo's calibration is
+refused), so its cost is that of before.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+from pathlib import Path
+
+
+def cpu_s(path: Path) -> float:
+    """The cpu_time column of a Snakemake benchmark file (the mean over its repeats), s."""
+    with path.open(encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh, delimiter="\t"))
+    return sum(float(r["cpu_time"]) for r in rows) / max(len(rows), 1)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("runs", nargs="*", default=["."], help="run folders (default: .)")
+    args = ap.parse_args(argv)
+    first = None
+    for run in map(Path, args.runs):
+        bench = run / "results" / "benchmarks"
+        robust = sorted((bench / "robust").glob("*.tsv"))
+        if not robust:
+            print(f"{run}: no ranking benchmark files under {bench / 'robust'}: run the workflow there first")
+            continue
+        ranking = sum(cpu_s(p) for p in robust)
+        truck = bench / "truck" / "calibration.tsv"
+        line = f"{run}: ranking {ranking:.1f} s CPU over {len(robust)} jobs"
+        if truck.is_file():
+            cal = cpu_s(truck)
+            line += f"; calibration {cal:.1f} s CPU, {cal / ranking:.2f} x the ranking's (target <= 1)"
+        else:
+            line += "; no truck calibration in this run"
+        if first is None:
+            first = ranking
+        else:
+            line += f"; ranking {ranking / first:.2f} x the first run's"
+        print(line)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

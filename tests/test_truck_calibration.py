@@ -121,3 +121,41 @@ def test_the_workflow_runs_the_truck_stage_and_states_the_evaluation_point(demo_
     assert comparison["evaluation_point"] in ("seat_pad", "seat_base")
     if cal["status"] != "calibrated":  # the configured truck, at the rigid seat point: the ranking as without a truck
         assert comparison["evaluation_point"] == "seat_base"
+
+
+@pytest.mark.slow
+def test_the_demo_truck_is_recovered_from_its_rides():
+    """The demo truck folder was ridden by the test-track truth (solve_ivp, the seat coupled, a smooth floor, the
+    sensor chain) on cushionline's true tires; calibrated on cushionline's identified tires (fitted here from
+    its drops) it gives back the stated seat and mount stiffnesses, and meets every ride."""
+    from forkride.pipeline.jsonio import write_json
+    from forkride.pipeline.manifest import manifest_record
+    from forkride.pipeline.stages import calibrate_truck, fit_position
+
+    demo = _demo_truth()
+    manifest = json.loads(json.dumps(manifest_record(REPO / "raw_data" / demo.TRUCK_TIRES,
+                                                     REPO / "workflow" / "schemas" / "supplier.schema.yaml",
+                                                     max_file_bytes=STUDY.max_file_bytes), default=str))
+    fits = {}
+    for pos in ("front", "rear"):
+        fits[pos] = fit_position(manifest, pos, reference_tires=STUDY.reference_tires, protocol=STUDY.protocol,
+                                 max_file_bytes=STUDY.max_file_bytes, vehicle=STUDY.vehicle)[0]
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        paths = []
+        for pos, rec in fits.items():
+            p = Path(tmp) / f"{pos}.json"
+            write_json(p, rec, schema="forkride.fit")
+            paths.append(str(p))
+        cal = calibrate_truck(REPO / "truck", paths, vehicle=STUDY.vehicle, ranking=STUDY.ranking,
+                              max_file_bytes=STUDY.max_file_bytes)
+    assert cal["status"] == "calibrated", cal["reason"]
+    par = cal["parameters"]
+    assert par["seat_natural_frequency_hz"]["value"] == pytest.approx(demo.TRUCK_SEAT.natural_frequency_hz, rel=0.05)
+    assert par["seat_damping_ratio"]["value"] == pytest.approx(demo.TRUCK_SEAT.damping_ratio, rel=0.15)
+    assert par["mount_k_front_n_per_m"]["value"] == pytest.approx(demo.TRUCK_MOUNT["k_front_n_per_m"], rel=0.10)
+    assert par["mount_k_rear_n_per_m"]["value"] == pytest.approx(demo.TRUCK_MOUNT["k_rear_n_per_m"], rel=0.10)
+    for r in cal["rides"]:
+        assert r["model_seat_base_aw_m_s2"] == pytest.approx(r["measured_seat_base_aw_m_s2"], rel=0.10), r["file"]
+        assert r["model_seat_pad_aw_m_s2"] == pytest.approx(r["measured_seat_pad_aw_m_s2"], rel=0.12), r["file"]

@@ -367,3 +367,65 @@ def clear_stale_lock():
 
 
 clear_stale_lock()
+
+
+# ---- the truck folder (truck_data): its calibration's inputs, for the truck, ranking and report rules
+
+import yaml as _yaml
+
+from forkride.truck.folder import truck_inputs
+
+TRUCK_DIR = Path(STUDY.truck_data)
+HAS_TRUCK = (TRUCK_DIR / "truck.yaml").is_file()
+TRUCK_CALIBRATION = "results/truck/calibration.json"
+
+
+def truck_tires():
+    """The supplier id named by truck.yaml's ``tires`` (None where truck.yaml cannot say)."""
+    try:
+        return str(
+            _yaml.safe_load((TRUCK_DIR / "truck.yaml").read_text(encoding="utf-8")).get(
+                "tires"
+            )
+        )
+    except Exception:
+        return None
+
+
+def truck_tires_problem():
+    """Why the rides' tires cannot be used: their supplier is absent from raw_data or rejected."""
+    s = truck_tires()
+    if s is None:
+        return ""  # the job reads truck.yaml and says what is wrong with it
+    if s not in SUPPLIERS:
+        return (
+            f"{(TRUCK_DIR / 'truck.yaml').as_posix()}: tires: '{s}' names no supplier folder of "
+            f"{RAW.as_posix()}: the rides' tires are unknown"
+        )
+    if isinstance(MANIFESTS.get(s), InputError):
+        return f"{(TRUCK_DIR / 'truck.yaml').as_posix()}: tires: supplier '{s}' was rejected ({MANIFESTS[s]})"
+    return ""
+
+
+def truck_tire_fits():
+    s = truck_tires()
+    if s is None or truck_tires_problem():
+        return []
+    return expand(
+        "results/fits/{supplier}/{position}.json", supplier=s, position=POSITIONS
+    )
+
+
+def truck_calibration_input(wildcards=None):
+    """The calibration, for the jobs that use it (none without a truck folder)."""
+    return [TRUCK_CALIBRATION] if HAS_TRUCK else []
+
+
+def truck_report_inputs():
+    """What the report reads of the truck (none without a truck folder)."""
+    if not HAS_TRUCK:
+        return []
+    return [TRUCK_CALIBRATION] + [
+        f"results/figures/truck_{k}.svg"
+        for k in ("rides", "spectra", "transmissibility")
+    ]

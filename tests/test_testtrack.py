@@ -1,6 +1,6 @@
 """The test-track truth (forkride.truck.testtrack) against independent results: the 1-DOF seat's
 base-excited transmissibility in closed form, the statics of the truck with its seat, the 4-DOF solve_ivp
-reference of the ranking's checks (forkride.ride.law_reference), the first-order high-pass's corner and
+reference of the ranking's checks (forkride.ride.law.reference), the first-order high-pass's corner and
 the sensor chain's tones; and the truck folder read back by the drop readers."""
 
 from pathlib import Path
@@ -11,7 +11,8 @@ import scipy.signal
 import yaml
 
 from forkride.exports import readers
-from forkride.ride import halfcar, law_reference, track
+from forkride.ride import halfcar, track
+from forkride.ride.law import reference as law_reference
 from forkride.tirelaw import TireLaw, cubic_stiffening, linear
 from forkride.truck import testtrack as tt
 
@@ -111,8 +112,8 @@ def test_static_equilibrium_at_rest_and_the_seat_weight_on_the_axles(case):
 
 
 def test_without_seat_mass_the_seat_base_is_the_4dof_reference():
-    """Point bars (the same first-order hold as law_reference's input): no seat, and a seat of 1 g, give
-    law_reference.reference_run's seat and centre-of-mass accelerations, the loaded truck's bounces too."""
+    """Point bars (the same first-order hold as the law reference's input): no seat, and a seat of 1 g, give
+    the reference_run's seat and centre-of-mass accelerations, the loaded truck's bounces too."""
     p = truck("loaded")
     laws = linear_laws(p)
     fs, v = 1000.0, 0.9

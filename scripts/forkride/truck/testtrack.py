@@ -1,10 +1,10 @@
 """A test-track ride simulator: the truth the truck calibration is tested against, and the demo truck.
 
-Independent of the ranking model (:mod:`forkride.ride.contact`, :mod:`forkride.ride.law_ride`): the
+Independent of the ranking model (:mod:`forkride.ride.contact`, :mod:`forkride.ride.law`): the
 half-car of :func:`forkride.ride.halfcar.paper_matrices` (paper Eq. 8-15) on tires that can only push and
 ride their force laws, with a suspension seat as a fifth degree of freedom, integrated by
 ``scipy.integrate.solve_ivp`` (DOP853, tight tolerances) with a terminal event at every contact switch,
-as :func:`forkride.ride.law_reference.reference_run` does. Seconds per ride: for truths and the demo.
+as :func:`forkride.ride.law.reference.reference_run` does. Seconds per ride: for truths and the demo.
 
 Model
 -----

@@ -29,8 +29,9 @@ over the ranking's track with a seat-base and (optionally) a seat-pad accelerome
    :data:`MAX_RIDE_ERROR_REL`, or whose predictions miss by more than :data:`MAX_PREDICTION_ERROR_REL`,
    is refused with its reason, and the configured truck is used.
 
-The parameters' covariance is the larger (by trace, log scale) of the Gauss-Newton one, scaled by the
-residual variance, and the leave-one-out jackknife's: the rides' disagreement is part of it.
+The parameters' covariance is the largest (by trace, log scale) of the Gauss-Newton one, scaled by the
+residual variance, the sandwich with the rides as clusters (a ride's bands share its errors), and the
+leave-one-out jackknife's: the rides' disagreement is part of it.
 """
 
 from __future__ import annotations
@@ -608,7 +609,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
         vals_i = _mounts_from(x_i, fit["free"], fit["fixed"])
         loo.append(ride_metrics([r], m_i, vals_i)[0])
         jack.append(list(x_i))
-    cov = _covariance(fit, jack)
+    cov = _covariance(fit, jack, len(rides))
     rows = []
     for r, m, p in zip(rides, metrics, loo):
         rows.append({"file": r.file, "load_case": r.load_case, "speed_m_per_s": r.speed_nominal,
@@ -677,14 +678,26 @@ def conf_seat_model(conf_seat):
     return seat_mod.SeatModel(float(conf_seat.natural_frequency_hz), float(conf_seat.damping_ratio))
 
 
-def _covariance(fit, jack):
+def _covariance(fit, jack, rides: int):
+    """The free parameters' covariance (log scale): the largest (by trace) of the Gauss-Newton one (scaled by
+    the residual variance), the rides-as-clusters sandwich (a ride's band residuals share its errors: its
+    chaos, its floor, its speed), and the leave-one-out jackknife."""
     gn = fit["log_cov"]
-    if len(jack) < 3 or not fit["free"]:
+    if not fit["free"]:
         return gn
-    J = np.asarray(jack)
-    n = J.shape[0]
-    cj = (n - 1) / n * (J - J.mean(axis=0)).T @ (J - J.mean(axis=0))
-    return cj if np.trace(cj) > np.trace(gn) else gn
+    out = [gn]
+    J, r = np.asarray(fit["jac"]), np.asarray(fit["residuals"])
+    if rides >= 3 and J.shape[0] == r.size and r.size % rides == 0:
+        nb = r.size // rides
+        bread = np.linalg.pinv(J.T @ J)
+        meat = sum(np.outer(J[i * nb:(i + 1) * nb].T @ r[i * nb:(i + 1) * nb], J[i * nb:(i + 1) * nb].T @ r[i * nb:(i + 1) * nb])
+                   for i in range(rides))
+        out.append(rides / (rides - 1) * bread @ meat @ bread)
+    if len(jack) >= 3:
+        Jk = np.asarray(jack)
+        n = Jk.shape[0]
+        out.append((n - 1) / n * (Jk - Jk.mean(axis=0)).T @ (Jk - Jk.mean(axis=0)))
+    return max(out, key=np.trace)
 
 
 def _refusal(rows) -> str:

@@ -68,7 +68,7 @@ def test_killed_run_resumes_to_identical_results(tmp_path_factory):
     clean = corpus_runs.clean_run(tmp_path_factory)
     assert clean.returncode == 0, clean.stderr[-4000:]
     root = tmp_path_factory.mktemp("interrupted")
-    work = corpus_runs.make_copy(root / "forkride")
+    work = corpus_runs.make_copy(root / "forkride", truck=True)  # as the clean run it is compared with
     t0 = time.monotonic()
     n, killed_at = _kill_mid_way(work, root / "scratch")
     # make sure the kill really happened mid-way: something is missing

@@ -105,7 +105,7 @@ def test_cluster_executor_gives_identical_results(local_run, tmp_path, monkeypat
     grouped: one submission per supplier (the reference tires count as one) and one for the
     parametric study, figures and PDF."""
     work = local_run
-    other = copy_repo(tmp_path / "forkride")
+    other = copy_repo(tmp_path / "forkride", truck=True)  # as the demo run it is compared with
     submit = other / "tests" / "data" / "fake_submit.sh"
     submissions = tmp_path / "submissions.log"
     monkeypatch.setenv("FAKE_SUBMIT_LOG", str(submissions))
@@ -113,7 +113,9 @@ def test_cluster_executor_gives_identical_results(local_run, tmp_path, monkeypat
                     "--jobs", "2", "--latency-wait", "5", "--seconds-between-status-checks", "1")
     assert res.returncode == 0, res.stderr[-4000:]
     scripts = submissions.read_text().splitlines()
-    assert len(scripts) == len(DEMO) + 2, scripts
+    # one per supplier and the reference, the summary group; with the demo's truck folder also the truck's
+    # calibration and each supplier's ranking apart (it waits for the calibration, which waits for fits)
+    assert len(scripts) == 2 * (len(DEMO) + 1) + 2, scripts
     assert sum("snakejob.supplier_" in s for s in scripts) == len(DEMO) + 1
     files = result_files(other)
     assert files == result_files(work)

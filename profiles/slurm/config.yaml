@@ -11,7 +11,8 @@
 # Jobs declare threads, mem_mb and runtime (minutes) in the rules. Each supplier's fits and ride
 # simulations run as one group job (`group: supplier`), the parametric study, figures and PDF as one
 # more (`group: summary`); manifests, provenance and the comparison table are local rules. A study of
-# N suppliers submits N + 2 jobs (the paper's reference tires count as one supplier).
+# N suppliers submits N + 2 jobs (the paper's reference tires count as one supplier); with a truck folder,
+# whose calibration the ranking waits for, 2 N + 2 (docs/deployment.md).
 executor: slurm
 jobs: 100
 latency-wait: 60

@@ -15,8 +15,10 @@ rule robust:
         "results/benchmarks/robust/{supplier}.tsv"
     # the longest jobs of a run: started first, the short ones fill the cores around them
     priority: 10
+    # with a truck folder the ranking waits for the truck's calibration, which waits for its tires' fits:
+    # the ranking's jobs then leave the suppliers' groups (a group may not depend on itself through another job)
     group:
-        "supplier"
+        "supplier" if not HAS_TRUCK else "ranking"
     conda:
         "../envs/forkride.yaml"
     threads: 1

@@ -42,6 +42,8 @@ if HAS_TRUCK:
             transmissibility="results/figures/truck_transmissibility.svg",
         log:
             "logs/truck/figures.log",
+        group:
+            "summary"
         conda:
             "../envs/forkride.yaml"
         threads: 1

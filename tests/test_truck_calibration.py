@@ -26,25 +26,6 @@ def _demo_truth():
     return mod
 
 
-def test_leave_out_step_is_the_exact_leave_out_fit_of_a_linear_problem():
-    """For residuals linear in the parameters one Gauss-Newton step from the full fit is the fit without the
-    left-out rows: against numpy's least squares on the remaining rows."""
-    rng = np.random.default_rng(4)
-    A = rng.standard_normal((30, 3))
-    y = A @ np.array([0.5, -1.0, 2.0]) + 0.1 * rng.standard_normal(30)
-    x = np.linalg.lstsq(A, y, rcond=None)[0]
-    fit = {"x": x, "residuals": A @ x - y, "jac": A, "free": ["c_bf", "c_br", "seat_mass_kg"]}
-    fit["x"] = np.clip(fit["x"], -1e9, 1e9)
-    calibrate_bounds = calibrate._bounds
-    calibrate._bounds = lambda free: (np.full(3, -1e9), np.full(3, 1e9))
-    try:
-        step = calibrate._leave_out_step(fit, slice(10, 15))
-    finally:
-        calibrate._bounds = calibrate_bounds
-    keep = np.r_[0:10, 15:30]
-    np.testing.assert_allclose(step, np.linalg.lstsq(A[keep], y[keep], rcond=None)[0], rtol=1e-10, atol=1e-12)
-
-
 def _folder(rides, tires="cushionline"):
     return truck_folder.TruckFolder(folder="truck", truck="test truck", test_date=None, tires=tires,
                                     seat_behind_front_axle_m=0.95, seat=None, rides=tuple(rides), problems=())

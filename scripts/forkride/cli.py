@@ -353,7 +353,9 @@ def run_ride(args) -> tuple[int, str]:
                          left[0].split(": ", 1)[-1] if left else
                          f"not a ride of truck.yaml (rides: {', '.join(r.file for r in data.rides)})")
     try:
-        out = calibrate.ride_summary(ride, vehicle=study.vehicle, ranking=study.ranking)
+        ref = study.reference_tires
+        out = calibrate.ride_summary(ride, vehicle=study.vehicle, ranking=study.ranking,
+                                     radii=(ref.front.diameter_m / 2, ref.rear.diameter_m / 2))
     except ValueError as exc:
         raise InputError(f"{args.folder}/{args.file}", "seat_base", str(exc)) from None
     status = EXIT_FLAGGED if (out["flags"] or not out["covers_run_out"] or (out["seat"] or {}).get("lack_of_fit")) \

@@ -19,11 +19,10 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
-import yaml
 
 from forkride.errors import InputError
 from forkride.pipeline.dates import parse_iso_date
-from forkride.pipeline.safe_yaml import MAX_YAML_DEPTH, UniqueKeyLoader, flow_depth, schema_validator
+from forkride.pipeline.safe_yaml import load_plain_yaml, schema_validator
 from forkride.textsafe import console_safe, normalise_name, text_flags, visible
 
 #: Supplier ids become folder and file names: lower-case letters, digits, ``_`` and ``-`` (the
@@ -246,19 +245,7 @@ def load_manifest(supplier_dir: str | Path, schema_path: str | Path, *, max_file
         if isinstance(exc, InputError):
             raise
         raise InputError(source, "supplier.yaml", f"cannot be read: {os_reason(exc)}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise InputError(source, "encoding", f"not UTF-8 text (byte {exc.start})") from None
-    if flow_depth(text) > 4 * MAX_YAML_DEPTH:
-        raise InputError(source, "YAML", f"YAML nested deeper than {MAX_YAML_DEPTH} levels (only plain YAML is accepted)")
-    try:
-        data = yaml.load(text, Loader=UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
-    except yaml.YAMLError as exc:
-        problem = getattr(exc, "problem", None) or str(exc)
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark is not None else ""
-        raise InputError(source, "YAML", f"{console_safe(problem)}{where} (only plain YAML is accepted)") from None
+    data = load_plain_yaml(source, raw)
     if not isinstance(data, dict):
         raise InputError(source, "supplier.yaml", "expected a mapping of manifest fields")
     _check_numbers(source, data, [])

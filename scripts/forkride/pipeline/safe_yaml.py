@@ -75,6 +75,31 @@ def _construct_mapping(loader, node, deep=False):
 UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
 
 
+def load_plain_yaml(source: str, raw: bytes):
+    """A manifest's bytes as plain data: UTF-8, nesting bounded, plain YAML only (:class:`UniqueKeyLoader`).
+
+    Raises :class:`forkride.errors.InputError` naming ``source`` and the ``encoding`` or ``YAML`` field.
+    """
+    from forkride.errors import InputError
+    from forkride.textsafe import console_safe
+
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(source, "encoding", f"not UTF-8 text (byte {exc.start})") from None
+    if flow_depth(text) > 4 * MAX_YAML_DEPTH:
+        raise InputError(source, "YAML", f"YAML nested deeper than {MAX_YAML_DEPTH} levels (only plain YAML is accepted)")
+    try:
+        return yaml.load(text, Loader=UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
+    except RecursionError:
+        raise InputError(source, "YAML", "nested too deeply") from None
+    except yaml.YAMLError as exc:
+        problem = getattr(exc, "problem", None) or str(exc)
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark is not None else ""
+        raise InputError(source, "YAML", f"{console_safe(problem)}{where} (only plain YAML is accepted)") from None
+
+
 def schema_validator(schema_path: str | Path):
     """A JSON-schema validator (Draft 2020-12) of the YAML schema at ``schema_path``, parsed once per
     version of the file: the Snakefile loads every supplier's manifest when it builds the jobs, and

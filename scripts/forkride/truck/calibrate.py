@@ -42,7 +42,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from forkride.ride import halfcar, seat as seat_mod, track
+from forkride.ride import seat as seat_mod, track
 
 #: The band the ride model represents, Hz: a_w of model and record are compared after this band-pass.
 BAND_HZ = (0.7, 20.0)
@@ -658,20 +658,6 @@ def _refit(rides, model, fit) -> np.ndarray:
     return sol.x
 
 
-def _leave_out_step(fit, rows: slice) -> np.ndarray:
-    """The free parameters (log) fitted without the residual ``rows``: one Gauss-Newton step from the full
-    fit, ``x - (J'J)^-1 J' r`` over the other rows (bounded as the fit)."""
-    x = np.asarray(fit["x"], dtype=float)
-    if x.size == 0:
-        return x
-    keep = np.ones(fit["residuals"].size, dtype=bool)
-    keep[rows] = False
-    J, r = fit["jac"][keep], fit["residuals"][keep]
-    step = np.linalg.lstsq(J, -r, rcond=None)[0]
-    lo, hi = _bounds(fit["free"])
-    return np.clip(x + step, lo, hi)
-
-
 def conf_seat_model(conf_seat):
     if conf_seat is None:
         return None
@@ -796,10 +782,13 @@ def _series(rides, model, mounts) -> dict:
 # one ride, without the tires (the command line's ``forkride ride``)
 
 
-def ride_summary(measured, *, vehicle, ranking) -> dict:
+def ride_summary(measured, *, vehicle, ranking, radii=(0.320, 0.255)) -> dict:
     """What one measured ride shows by itself: its true speed and first touch from the bar hits, its
     seat-base and seat-pad a_w over the track's window (first touch to the run-out after the rear wheel
     left the last bar, after :data:`BAND_HZ`), and the seat fitted to this ride's transmissibility.
+
+    ``radii``: the front and rear wheels' radii, m, for the bar geometry (default: the paper's Table 1
+    wheels; the first touch moves by under a millisecond with another solid tire's radius).
 
     Raises ValueError (one line) where the record shows no bar train near its nominal speed.
     """
@@ -808,9 +797,8 @@ def ride_summary(measured, *, vehicle, ranking) -> dict:
 
     vehicle, ranking = Vehicle.coerce(vehicle), Ranking.coerce(ranking)
     spec = track.from_config(ranking.track)
-    ref = vehicle_radii(ranking)
     est = estimate_speed(measured.seat_base, measured.fs_hz, spec=spec, wheelbase_m=vehicle.wheelbase_m,
-                         radii=ref, speed_nominal_m_per_s=measured.speed_m_per_s, span_rel=SPEED_SPAN_REL)
+                         radii=tuple(radii), speed_nominal_m_per_s=measured.speed_m_per_s, span_rel=SPEED_SPAN_REL)
     v, fs = float(est["speed_m_per_s"]), float(measured.fs_hz)
     edges = track.bar_edges(spec)
     t0 = float(est["first_touch_s"])
@@ -831,9 +819,3 @@ def ride_summary(measured, *, vehicle, ranking) -> dict:
         except ValueError as exc:
             out["flags"].append(str(exc))
     return out
-
-
-def vehicle_radii(ranking) -> tuple:
-    """Wheel radii for the bar geometry where no tire is at hand: the paper's Table 1 wheels (0.640 m and
-    0.510 m diameter); the first touch moves by under a millisecond with another solid tire's radius."""
-    return (0.320, 0.255)

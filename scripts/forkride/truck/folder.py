@@ -24,14 +24,13 @@ from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
 import numpy as np
-import yaml
 
 from forkride.errors import InputError
 from forkride.exports.readers import ChannelChoiceError, open_export
 from forkride.exports.readers._common import channel_list, select_channel
 from forkride.pipeline.dates import parse_iso_date
 from forkride.pipeline.manifest import _check_numbers, _path_of, os_reason, sha256_file
-from forkride.pipeline.safe_yaml import MAX_YAML_DEPTH, UniqueKeyLoader, flow_depth, schema_validator
+from forkride.pipeline.safe_yaml import load_plain_yaml, schema_validator
 from forkride.textsafe import console_safe, normalise_name, text_flags, visible
 from forkride.truck.clipping import flat_tops
 
@@ -138,21 +137,7 @@ def _read_yaml(folder: Path) -> dict:
         raise
     except (OSError, RuntimeError, ValueError) as exc:
         raise InputError(source, TRUCK_NAME, f"cannot be read: {os_reason(exc)}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise InputError(source, "encoding", f"not UTF-8 text (byte {exc.start})") from None
-    if flow_depth(text) > 4 * MAX_YAML_DEPTH:
-        raise InputError(source, "YAML", f"YAML nested deeper than {MAX_YAML_DEPTH} levels (only plain YAML is accepted)")
-    try:
-        data = yaml.load(text, Loader=UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
-    except RecursionError:
-        raise InputError(source, "YAML", "nested too deeply") from None
-    except yaml.YAMLError as exc:
-        problem = getattr(exc, "problem", None) or str(exc)
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark is not None else ""
-        raise InputError(source, "YAML", f"{console_safe(problem)}{where} (only plain YAML is accepted)") from None
+    data = load_plain_yaml(source, raw)
     if not isinstance(data, dict):
         raise InputError(source, TRUCK_NAME, "expected a mapping of truck fields (truck, tires, rides, ...)")
     _check_numbers(source, data, [])

@@ -135,8 +135,51 @@ def test_the_demo_truck_is_recovered_from_its_rides():
     par = cal["parameters"]
     assert par["seat_natural_frequency_hz"]["value"] == pytest.approx(demo.TRUCK_SEAT.natural_frequency_hz, rel=0.05)
     assert par["seat_damping_ratio"]["value"] == pytest.approx(demo.TRUCK_SEAT.damping_ratio, rel=0.15)
-    assert par["mount_k_front_n_per_m"]["value"] == pytest.approx(demo.TRUCK_MOUNT["k_front_n_per_m"], rel=0.10)
-    assert par["mount_k_rear_n_per_m"]["value"] == pytest.approx(demo.TRUCK_MOUNT["k_rear_n_per_m"], rel=0.10)
-    for r in cal["rides"]:
-        assert r["model_seat_base_aw_m_s2"] == pytest.approx(r["measured_seat_base_aw_m_s2"], rel=0.10), r["file"]
-        assert r["model_seat_pad_aw_m_s2"] == pytest.approx(r["measured_seat_pad_aw_m_s2"], rel=0.12), r["file"]
+    truth = {"mount_k_front_n_per_m": demo.TRUCK_MOUNT["k_front_n_per_m"],
+             "mount_k_rear_n_per_m": demo.TRUCK_MOUNT["k_rear_n_per_m"],
+             "mount_c_front_n_s_per_m": demo.TRUCK_MOUNT["c_front_n_s_per_m"],
+             "mount_c_rear_n_s_per_m": demo.TRUCK_MOUNT["c_rear_n_s_per_m"],
+             "seat_suspended_mass_kg": demo.TRUCK_SEAT.mass_kg,
+             "seat_natural_frequency_hz": demo.TRUCK_SEAT.natural_frequency_hz,
+             "seat_damping_ratio": demo.TRUCK_SEAT.damping_ratio}
+    for name, true in truth.items():
+        # the stated uncertainty covers the truth (a standard uncertainty: within 3 of them)
+        assert abs(par[name]["value"] - true) < 3.0 * par[name]["std"], (name, par[name], true)
+    assert par["mount_k_front_n_per_m"]["value"] == pytest.approx(truth["mount_k_front_n_per_m"], rel=0.05)
+    assert par["mount_k_rear_n_per_m"]["value"] == pytest.approx(truth["mount_k_rear_n_per_m"], rel=0.05)
+    # every ride is met within 5 %, or as well as the true truck and seat meet it (a wheel that bounces is
+    # chaotic: the floor under it moved the measured ride where no model without that floor follows)
+    rides = {r["file"]: r for r in cal["rides"]}
+    true_miss = _true_truck_misses(demo, fits, rides)
+    for f, r in rides.items():
+        for kind, limit in (("seat_base", 0.05), ("seat_pad", 0.05)):
+            miss = abs(r[f"model_{kind}_aw_m_s2"] / r[f"measured_{kind}_aw_m_s2"] - 1)
+            assert miss < max(limit, true_miss[f][kind] + 0.01), (f, kind, miss, true_miss[f])
+        miss = abs(r["predicted_seat_pad_aw_m_s2"] / r["measured_seat_pad_aw_m_s2"] - 1)
+        assert miss < max(0.10, true_miss[f]["seat_pad"] + 0.02), (f, "leave-one-out", miss, true_miss[f])
+    assert sum(max(v.values()) > 0.05 for v in true_miss.values()) <= 1   # the exemption is an exception
+
+
+def _true_truck_misses(demo, fits, rides) -> dict:
+    """How far the ranking model with the true truck and seat (the demo's stated values) misses each ride's
+    measured a_w, relative, at the calibration's estimated speeds."""
+    from forkride.ride import seat as seat_mod, track
+    from forkride.truck import calibrate, folder
+
+    data = folder.read_truck_folder(REPO / "truck", load_cases=STUDY.vehicle.case_ids)
+    front, rear = fits["front"]["tire"], fits["rear"]["tire"]
+    model = calibrate.RideModel(vehicle=STUDY.vehicle, front=front, rear=rear,
+                                spec=track.from_config(STUDY.ranking.track), fs=float(STUDY.ranking.fs_hz),
+                                radii=(front["diameter_m"] / 2, rear["diameter_m"] / 2),
+                                seat_behind_front_axle_m=demo.TRUCK_SEAT_BEHIND_FRONT_AXLE_M,
+                                seat=seat_mod.SeatModel(demo.TRUCK_SEAT.natural_frequency_hz,
+                                                        demo.TRUCK_SEAT.damping_ratio),
+                                seat_mass_kg=demo.TRUCK_SEAT.mass_kg)
+    prepared = [calibrate.prepare_ride(m, model.fs) for m in data.rides if m.file in rides]
+    calibrate.locate(prepared, {m.file: m for m in data.rides}, model)
+    true = {"k_bf": demo.TRUCK_MOUNT["k_front_n_per_m"], "k_br": demo.TRUCK_MOUNT["k_rear_n_per_m"],
+            "c_bf": demo.TRUCK_MOUNT["c_front_n_s_per_m"], "c_br": demo.TRUCK_MOUNT["c_rear_n_s_per_m"]}
+    out = {}
+    for r, m in zip(prepared, calibrate.ride_metrics(prepared, model, true)):
+        out[r.file] = {k: abs(m[f"model_{k}_aw_m_s2"] / m[f"measured_{k}_aw_m_s2"] - 1) for k in ("seat_base", "seat_pad")}
+    return out

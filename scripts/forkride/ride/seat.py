@@ -28,7 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SeatModel", "SeatFit", "transmissibility", "pad_acceleration", "h1_estimate", "fit_seat"]
+__all__ = ["SeatModel", "SeatFit", "transmissibility", "pad_acceleration", "h1_estimate",
+           "estimated_transmissibility", "fit_seat"]
 
 #: Welch segment of the H1 estimate, s (0.25 Hz resolution: a 2 Hz seat resonance over several bins).
 SEGMENT_S = 4.0
@@ -140,7 +141,23 @@ def h1_estimate(bases, pads, fs: float, *, segment_s: float = SEGMENT_S) -> dict
     with np.errstate(invalid="ignore", divide="ignore"):
         H = s_bp / s_bb
         coh = np.abs(s_bp) ** 2 / (s_bb * s_pp)
-    return {"f_hz": f, "H": H, "coherence": np.nan_to_num(coh), "segments": total, "s_bb": s_bb, "s_pp": s_pp}
+    return {"f_hz": f, "H": H, "coherence": np.nan_to_num(coh), "segments": total, "s_bb": s_bb, "s_pp": s_pp,
+            "bases": [np.asarray(b, dtype=float) for b in bases], "fs_hz": float(fs), "segment_s": float(segment_s)}
+
+
+def estimated_transmissibility(model: SeatModel, estimate: dict) -> np.ndarray:
+    """The transmissibility of ``model`` as :func:`h1_estimate` sees it: the H1 estimate of the estimate's
+    own seat-base records and the pads ``model`` makes of them (:func:`pad_acceleration`), at its
+    frequencies.
+
+    A Welch estimate averages ``S_bp`` and ``S_bb`` over its window's bandwidth; where the base's spectrum
+    is steep (a truck's bar hits put their energy above the seat's resonance), that weights each bin's
+    ratio towards the richer side and shifts the measured resonance (about 1 % at 4 s segments). The model
+    passed through the same estimator carries the same shift, so a fit against it does not."""
+    fs = estimate["fs_hz"]
+    pads = [pad_acceleration(model, b, fs) for b in estimate["bases"]]
+    out = h1_estimate(estimate["bases"], pads, fs, segment_s=estimate["segment_s"])
+    return out["H"]
 
 
 @dataclass(frozen=True)
@@ -186,7 +203,9 @@ def fit_seat(estimate: dict, *, band_hz=SEAT_BAND_HZ, min_coherence: float = MIN
 
     The residuals are the log-magnitude and the phase differences at the frequencies where the coherence
     is at least ``min_coherence`` inside ``band_hz``, each divided by the estimate's error (the random
-    error of :func:`_relative_error` and :data:`H1_BIAS_REL` in quadrature); the covariance is the Gauss-Newton one, scaled by the reduced chi-square
+    error of :func:`_relative_error` and :data:`H1_BIAS_REL` in quadrature), against the model as the
+    estimator sees it (:func:`estimated_transmissibility`, where the estimate holds its seat-base records;
+    else the closed form); the covariance is the Gauss-Newton one, scaled by the reduced chi-square
     where that exceeds 1 (errors the coherence does not see: the seat's nonlinearity, a second input).
 
     Raises
@@ -210,8 +229,11 @@ def fit_seat(estimate: dict, *, band_hz=SEAT_BAND_HZ, min_coherence: float = MIN
     z0 = float(np.clip(0.5 / max(np.abs(H[i]), 1.01), 0.05, 0.9))
     x0 = np.array([f[i], z0])
 
+    through = estimate.get("bases") is not None
+
     def resid(x):
-        Hm = transmissibility(SeatModel(float(x[0]), float(x[1])), f)
+        m = SeatModel(float(x[0]), float(x[1]))
+        Hm = estimated_transmissibility(m, estimate)[use] if through else transmissibility(m, f)
         dph = np.angle(Hm / H)
         return np.concatenate([(np.log(np.abs(Hm)) - logm) / sig, dph / sig])
 

@@ -18,7 +18,11 @@ over the ranking's track with a seat-base and (optionally) a seat-pad accelerome
 4. **The mounts.** The four mount values (front and rear stiffness and damping, log scale) minimise the
    log band-energy differences (1/6-octave bands, :data:`FIT_BAND_HZ`) between the model's and the
    measured seat-base acceleration over every ride's window. Band energies do not depend on the phase
-   of a wheel's chaotic bouncing, only on its statistics. Start: the best of a grid of stiffnesses. A
+   of a wheel's chaotic bouncing, only on its statistics; a single run's are chaotic in the parameters
+   where a wheel lifts off, so the fit is a local regression (:func:`_local_model`): runs in a box about
+   the estimate, regressed on the parameters, each band weighted by its scatter about that plane (its
+   chaos) and each ride by its own excess scatter, stepped to the plane's minimum. Starts: the best points
+   of a grid of stiffnesses and then of dampings; of their ends, the one that fits the median ride best. A
    parameter whose uncertainty exceeds its value, that is correlated beyond :data:`MAX_CORRELATION`
    with another, or that runs to its bound is not identified: it is kept at its configured value and
    the others fitted again.
@@ -29,8 +33,8 @@ over the ranking's track with a seat-base and (optionally) a seat-pad accelerome
    :data:`MAX_RIDE_ERROR_REL`, or whose predictions miss by more than :data:`MAX_PREDICTION_ERROR_REL`,
    is refused with its reason, and the configured truck is used.
 
-The parameters' covariance is the largest (by trace, log scale) of the Gauss-Newton one, scaled by the
-residual variance, the sandwich with the rides as clusters (a ride's bands share its errors), and the
+The parameters' covariance is the largest (by trace, log scale) of the Gauss-Newton one of the regression
+(in its weights), scaled by the residual variance where that exceeds one, the sandwich with the rides as clusters (a ride's bands share its errors), and the
 leave-one-out jackknife's: the rides' disagreement is part of it.
 """
 
@@ -59,11 +63,8 @@ MAX_CORRELATION = 0.95
 #: log-scale standard uncertainty above which a parameter is not identified: a log-normal whose standard
 #: deviation exceeds its mean (sqrt(exp(s^2) - 1) > 1)
 MAX_LOG_STD = math.sqrt(math.log(2.0))
-#: Iterations of the mount fit (each with a Jacobian by differences): the parameters in log are wanted to
-#: 0.1 %, far inside their uncertainty.
-MAX_NFEV = 40
-#: Residual (log band energy) beyond which the fit's loss grows linearly, not quadratically: a band of a
-#: chaotic ride (a bouncing wheel) that no truck matches does not pull the truck (scipy's soft_l1).
+#: The start's grid: the residual (log band energy) beyond which its cost grows linearly, not quadratically
+#: (soft L1): a band of a chaotic ride (a bouncing wheel) does not choose the start.
 ROBUST_SCALE = 0.5
 #: Bounds of the mount values (log fit), SI.
 K_BOUNDS = (2.0e5, 1.0e9)
@@ -322,11 +323,10 @@ def _bounds(free):
 def fit_mounts(rides, model: RideModel, configured: dict, *, start: dict | None = None) -> dict:
     """The mount values that match the rides' seat-base band energies (module docstring, step 4).
 
-    Returns ``{"values", "free", "log_cov" (free x free), "rss", "residuals", "evaluations",
+    Returns ``{"values", "free", "log_cov" (free x free), "rss", "residuals" (weighted), "jac" (weighted),
+    "x", "fixed", "local" (the last local model, :func:`_local_model`), "evaluations",
     "not_identified": {name: reason}}``.
     """
-    import scipy.optimize
-
     free = [n for n in configured]
     not_identified = {}
     evaluations = 0
@@ -339,30 +339,151 @@ def fit_mounts(rides, model: RideModel, configured: dict, *, start: dict | None 
             evaluations += obj.evaluations
             return {"values": dict(fixed), "free": [], "log_cov": np.zeros((0, 0)), "rss": float(r @ r),
                     "residuals": r, "jac": np.zeros((r.size, 0)), "x": np.zeros(0), "fixed": dict(fixed),
-                    "evaluations": evaluations, "not_identified": not_identified}
+                    "local": None, "evaluations": evaluations, "not_identified": not_identified}
         lo, hi = _bounds(free)
         if x_start:
-            x0 = np.array([math.log(x_start.get(n, configured[n])) for n in free])
+            starts = [np.array([math.log(x_start.get(n, configured[n])) for n in free])]
         else:
-            x0 = _grid_start(obj, free, configured)
-        x0 = np.clip(x0, lo + 1e-6, hi - 1e-6)
-        sol = scipy.optimize.least_squares(obj, x0, bounds=(lo, hi), diff_step=0.02, x_scale=1.0, loss="soft_l1",
-                                           f_scale=ROBUST_SCALE, xtol=1e-6, ftol=1e-6, max_nfev=MAX_NFEV)
+            starts = _grid_start(obj, free, configured)
+        every = np.arange(len(rides))
+        best = None
+        for x in starts:
+            x, local, scale = _staged_fit(obj, np.clip(x, lo + 1e-6, hi - 1e-6), lo, hi)
+            sw, _, _ = _weighted(local, x, every, None)
+            typical = float(np.median(np.sum((obj(x).reshape(len(rides), -1) * sw) ** 2, axis=1)))
+            if best is None or typical < best[0]:
+                best = (typical, x, local, scale)
+        _, x, local, scale = best
         evaluations += obj.evaluations
-        dof = max(sol.fun.size - len(free), 1)
-        s2 = float(sol.fun @ sol.fun) / dof
-        cov = np.linalg.pinv(sol.jac.T @ sol.jac) * s2
+        sw, r, J = _weighted(local, x, every, scale)
+        dof = max(r.size - len(free), 1)
+        s2 = max(float(r @ r) / dof, 1.0)
+        cov = np.linalg.pinv(J.T @ J) * s2
         std = np.sqrt(np.maximum(np.diag(cov), 0.0))
-        drop = _unidentified(free, sol.x, std, cov, lo, hi)
+        drop = _unidentified(free, x, std, cov, lo, hi)
         if not drop:
-            vals = _mounts_from(sol.x, free, fixed)
-            return {"values": vals, "free": free, "log_cov": cov, "rss": float(sol.fun @ sol.fun),
-                    "residuals": sol.fun, "jac": sol.jac, "x": sol.x, "fixed": fixed,
-                    "evaluations": evaluations, "not_identified": not_identified}
+            vals = _mounts_from(x, free, fixed)
+            return {"values": vals, "free": free, "log_cov": cov, "rss": float(r @ r), "residuals": r, "jac": J,
+                    "x": x, "fixed": fixed, "local": local, "ride_scale": scale, "evaluations": evaluations,
+                    "not_identified": not_identified}
         name, reason = drop
         not_identified[name] = reason
         free.remove(name)
-        x_start = {n: float(v) for n, v in zip(free + [name], np.exp(sol.x))}
+        x_start = {n: float(v) for n, v in zip(free + [name], np.exp(x))}
+
+
+#: The local fit's designs: half-widths (log scale) of the boxes about the current estimate, one stage each.
+#: A bouncing wheel makes a single run's band energies chaotic in the truck's parameters, so no derivative
+#: of one run means anything; a regression of the residuals over a box of runs gives the response the
+#: rides' statistics follow, and its scatter the chaos.
+DESIGN_HALF_WIDTHS = {"k": (0.15, 0.08), "c": (0.15, 0.08), "m": (0.15, 0.08)}
+#: Designs of one stage at most, each about the last one's minimum, until that lies inside the design.
+DESIGN_REPEATS = 2
+#: Runs per design (a Latin hypercube, its centre added).
+DESIGN_POINTS = 40
+DESIGN_SEED = 2631
+#: What a band's log energy holds besides the chaos: the record's noise, its floor, the AC coupling.
+LOG_ENERGY_FLOOR = 0.05
+
+
+#: The local fit's starts: the grid's best points of distinct dampings. Of their ends the one that fits the
+#: median ride best is taken (the rides' chaos makes the cost of a single run rugged, and a grid's best
+#: point can be one that bends the truck towards the one ride no truck meets: a truck is chosen by its
+#: typical ride).
+START_CANDIDATES = 3
+
+
+def _staged_fit(obj, x, lo, hi):
+    """The local designs' stages from ``x``: returns the end, its last local model and the rides' scales."""
+    every = np.arange(len(obj.rides))
+    scale = np.ones(len(obj.rides))
+    designs = 0
+    for stage in range(len(DESIGN_HALF_WIDTHS["k"])):
+        half = np.array([DESIGN_HALF_WIDTHS[_kind(n)][stage] for n in obj.free])
+        for _ in range(DESIGN_REPEATS):
+            local = _local_model(obj, x, half, lo, hi, seed=DESIGN_SEED + designs)
+            designs += 1
+            for _ in range(RIDE_SCALE_ITERATIONS):
+                x = _local_step(local, every, lo, hi, scale)
+                scale = _ride_scale(local, x, every, scale)
+            if np.all(np.abs(x - local.centre) <= half):
+                break   # the minimum lies inside the design: its regression holds there
+    return x, local, scale
+
+
+def _kind(name: str) -> str:
+    return "m" if name == "seat_mass_kg" else name[0]
+
+
+@dataclass(frozen=True)
+class LocalModel:
+    """The rides' log band-energy residuals about ``centre``: ``r(x) = r0 + jac (x - centre)``, with each
+    residual's scatter about that plane (its variance ``var``, the chaos), per ride (rows) and band."""
+
+    centre: np.ndarray    # (p,)
+    r0: np.ndarray        # (rides, bands)
+    jac: np.ndarray       # (rides, bands, p)
+    var: np.ndarray       # (rides, bands)
+    half: np.ndarray      # (p,) the design's half-widths
+
+
+def _local_model(obj, centre, half, lo, hi, *, seed) -> LocalModel:
+    """The residuals of :data:`DESIGN_POINTS` runs in a box of half-width ``half`` about ``centre`` (log
+    scale, within the bounds), regressed on the parameters (ordinary least squares, scipy.linalg.lstsq)."""
+    import scipy.linalg
+    from scipy.stats import qmc
+
+    p = centre.size
+    u = qmc.LatinHypercube(d=p, seed=seed).random(DESIGN_POINTS - 1)
+    X = np.vstack([centre, np.clip(centre + half * (2.0 * u - 1.0), lo, hi)])
+    R = _design_residuals(obj, [_mounts_from(x, obj.free, obj.fixed) for x in X])   # (n, rides, bands)
+    n, nr, nb = R.shape
+    A = np.hstack([np.ones((n, 1)), X - centre])
+    coef, *_ = scipy.linalg.lstsq(A, R.reshape(n, -1))
+    scatter = R.reshape(n, -1) - A @ coef
+    var = (scatter ** 2).sum(axis=0) / max(n - p - 1, 1)
+    return LocalModel(centre=centre, r0=coef[0].reshape(nr, nb), jac=coef[1:].T.reshape(nr, nb, p),
+                      var=var.reshape(nr, nb), half=half)
+
+
+def _weighted(local: LocalModel, x, rows, scale=None):
+    """Weights' square roots, weighted residuals and weighted Jacobian of the rides ``rows`` at ``x``; a ride's
+    variances times its ``scale`` (:func:`_ride_scale`)."""
+    rows = np.asarray(rows)
+    var = local.var[rows] + LOG_ENERGY_FLOOR ** 2
+    if scale is not None:
+        var = var * np.asarray(scale)[rows, None]
+    sw = 1.0 / np.sqrt(var)                                                             # (r, b)
+    r = local.r0[rows] + local.jac[rows] @ (x - local.centre)
+    return sw, (sw * r).ravel(), (sw[..., None] * local.jac[rows]).reshape(-1, local.centre.size)
+
+
+#: Passes of the fit and the rides' variance scales on one local model.
+RIDE_SCALE_ITERATIONS = 4
+
+
+def _ride_scale(local: LocalModel, x, rows, scale) -> np.ndarray:
+    """Each ride's variance scale: its mean squared weighted residual at ``x`` (at least 1). A ride that the
+    model misses by more than its chaos and the floor say (a floor that set off a bouncing wheel's landing,
+    what the model does not hold) weighs in by its own scatter, not by the others'."""
+    out = np.ones(local.r0.shape[0])
+    _, r, _ = _weighted(local, x, rows)
+    ms = (r.reshape(len(rows), -1) ** 2).mean(axis=1)
+    out[np.asarray(rows)] = np.maximum(ms, 1.0)
+    return out
+
+
+def _local_step(local: LocalModel, rows, lo, hi, scale=None) -> np.ndarray:
+    """The weighted least-squares minimum of the local model over the rides ``rows`` within the bounds and
+    twice the design's box (scipy.optimize.lsq_linear)."""
+    import scipy.optimize
+
+    c = local.centre
+    sw, r, J = _weighted(local, c, rows, scale)
+    lo_s = np.maximum(lo, c - 2 * local.half) - c
+    hi_s = np.minimum(hi, c + 2 * local.half) - c
+    step = scipy.optimize.lsq_linear(J, -r, bounds=(lo_s, hi_s)).x
+    return c + step
 
 
 #: The start's grid of mount stiffnesses, N/m (per axle; 15 points, a factor 1.32 apart): the band energies
@@ -374,11 +495,12 @@ GRID_C_FACTORS = (0.1, 0.3, 1.0, 3.0)
 GRID_CHUNK = 600
 
 
-def _grid_costs(obj, points) -> np.ndarray:
-    """The robust cost of every point (a dict of parameter values), its rides simulated in large batches."""
+def _design_residuals(obj, points) -> np.ndarray:
+    """Every point's (a dict of parameter values) log band-energy residuals (points, rides, bands), its
+    rides simulated in large batches."""
     rides, n = obj.rides, len(obj.rides)
     runs = [(g, i) for g in range(len(points)) for i in range(n)]
-    costs = np.zeros(len(points))
+    out = np.zeros((len(points), n, len(obj.edges) - 1))
     for lo in range(0, len(runs), GRID_CHUNK):
         chunk = runs[lo:lo + GRID_CHUNK]
         res = obj.model.run([rides[i].load_case for _, i in chunk], [rides[i].speed for _, i in chunk],
@@ -386,33 +508,49 @@ def _grid_costs(obj, points) -> np.ndarray:
         obj.evaluations += len(chunk) / n
         e = np.log(np.maximum(band_energies(res.base, obj.model.fs, obj.window[[i for _, i in chunk]], obj.edges),
                               1e-300))
-        r = e - obj.meas_e[[i for _, i in chunk]]
-        np.add.at(costs, [g for g, _ in chunk], np.sum(2 * (np.sqrt(1 + (r / ROBUST_SCALE) ** 2) - 1), axis=1))
-    return costs
+        out[[g for g, _ in chunk], [i for _, i in chunk]] = e - obj.meas_e[[i for _, i in chunk]]
+    return out
 
 
-def _grid_start(obj, free, configured):
-    """The fit's start, by grids in two stages (the cost of lightly damped modes' band energies is rugged, its
-    basin about 25 % wide in a mount's stiffness, so a local fit needs a start inside it): the two mount
-    stiffnesses over :data:`GRID_K`, the others at their configured values; then the two dampings over
-    :data:`GRID_C_FACTORS` of their configured values jointly with the stiffnesses 13 % about the best
-    (a damping moves the modes' best stiffness)."""
+def _grid_costs(obj, points) -> np.ndarray:
+    """The robust (soft L1) cost of every point of a grid."""
+    r = _design_residuals(obj, points)
+    return np.sum(2 * (np.sqrt(1 + (r / ROBUST_SCALE) ** 2) - 1), axis=(1, 2))
+
+
+def _grid_start(obj, free, configured) -> list:
+    """The fit's starts (log), best first, by grids in two stages (the cost of lightly damped modes' band
+    energies is rugged, its basin about 25 % wide in a mount's stiffness, so a local fit needs a start inside
+    it): the two mount stiffnesses over :data:`GRID_K`, the others at their configured values; then the two
+    dampings over :data:`GRID_C_FACTORS` of their configured values jointly with the stiffnesses 13 % about
+    the best (a damping moves the modes' best stiffness): its :data:`START_CANDIDATES` best points of
+    distinct dampings."""
     best = dict(configured)
 
     def stage(axes):
         nonlocal best
         names = [k for k in axes if k in free]
         if not names:
-            return
+            return [best]
         grids = np.meshgrid(*[axes[k] for k in names], indexing="ij")
         points = [{**best, **{k: float(g.flat[j]) for k, g in zip(names, grids)}} for j in range(grids[0].size)]
-        best = points[int(np.argmin(_grid_costs(obj, points)))]
+        order = np.argsort(_grid_costs(obj, points), kind="stable")
+        best = points[int(order[0])]
+        return [points[int(j)] for j in order]
 
     stage({"k_bf": GRID_K, "k_br": GRID_K})
     k = dict(best)
-    stage({**{c: [configured[c] * f for f in GRID_C_FACTORS] for c in ("c_bf", "c_br")},
-           **{n: [k[n] * f for f in (0.87, 1.0, 1.15)] for n in ("k_bf", "k_br")}})
-    return np.array([math.log(best[k]) for k in free])
+    ranked = stage({**{c: [configured[c] * f for f in GRID_C_FACTORS] for c in ("c_bf", "c_br")},
+                    **{n: [k[n] * f for f in (0.87, 1.0, 1.15)] for n in ("k_bf", "k_br")}})
+    starts, seen = [], set()
+    for p in ranked:
+        key = tuple(round(p[c], 6) for c in ("c_bf", "c_br") if c in free)
+        if key not in seen:
+            seen.add(key)
+            starts.append(np.array([math.log(p[n]) for n in free]))
+        if len(starts) == START_CANDIDATES:
+            break
+    return starts
 
 
 def _unidentified(free, x, std, cov, lo, hi):
@@ -605,7 +743,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
         rest = rides[:i] + rides[i + 1:]
         sf_i, _ = fit_seat_on(rest)
         m_i = replace(model, seat=sf_i.model) if sf_i is not None else model
-        x_i = _refit(rest, m_i, fit)
+        x_i = _refit([j for j in range(len(rides)) if j != i], fit, _bounds(fit["free"]))
         vals_i = _mounts_from(x_i, fit["free"], fit["fixed"])
         loo.append(ride_metrics([r], m_i, vals_i)[0])
         jack.append(list(x_i))
@@ -641,21 +779,12 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     return out
 
 
-#: Iterations of a leave-one-out fit, which starts from the full fit.
-LOO_NFEV = 5
-
-
-def _refit(rides, model, fit) -> np.ndarray:
-    """The full fit's free parameters (log) fitted again on ``rides``, from the full fit's values."""
-    import scipy.optimize
-
-    if not fit["free"]:
-        return np.zeros(0)
-    obj = _Objective(rides, model, fit["free"], fit["fixed"])
-    lo, hi = _bounds(fit["free"])
-    sol = scipy.optimize.least_squares(obj, np.clip(fit["x"], lo + 1e-6, hi - 1e-6), bounds=(lo, hi), diff_step=0.02,
-                                       loss="soft_l1", f_scale=ROBUST_SCALE, xtol=1e-6, ftol=1e-6, max_nfev=LOO_NFEV)
-    return sol.x
+def _refit(rows, fit, lo_hi) -> np.ndarray:
+    """The full fit's free parameters (log) fitted again on the rides ``rows`` (indices), on the full fit's
+    local model (its regression and its scatter), from its centre."""
+    if not fit["free"] or fit.get("local") is None:
+        return np.asarray(fit["x"])
+    return _local_step(fit["local"], np.asarray(rows), *lo_hi, fit.get("ride_scale"))
 
 
 def conf_seat_model(conf_seat):

@@ -228,7 +228,7 @@ def benchmark(run_dir=".", config=None) -> dict:
     ranking = Ranking.coerce(config["ranking"])
     demo = demo_module()
     tires = true_tires(config, demo)
-    suppliers = list(comp.get("suppliers") or [])
+    suppliers = [s for s in comp.get("suppliers") or [] if s in (comp.get("scores") or {})]  # ranked ones
     unknown = [s for s in suppliers if s not in tires]
     if unknown:
         raise InputError(comp_path, "suppliers", f"not demo suppliers of scripts/make_demo_data.py: {unknown}")

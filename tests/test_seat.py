@@ -174,3 +174,28 @@ def test_the_ranking_model_with_the_seat_matches_the_coupled_truth(progressive):
         a, b = model[lo:n], ref[lo + shift:n + shift]
         assert np.sqrt(np.mean(a * a)) == pytest.approx(np.sqrt(np.mean(b * b)), rel=0.01)
         assert np.corrcoef(a, b)[0, 1] > 0.995
+
+
+def test_fit_seat_on_bar_hits_is_free_of_the_welch_bandwidth_shift():
+    """Bar hits put the base's energy in the body's mode (here 4.5 Hz), above the seat's 1.9 Hz resonance: the
+    base spectrum is steep there, and the 4 s Welch estimate weighs each bin towards its richer side. The fit
+    against the model as the estimator sees it gives the stated seat back within its uncertainty, where a fit
+    of the closed form to the same estimate is pulled below it."""
+    rng = np.random.default_rng(8)
+    fs, true = 200.0, seat.SeatModel(1.9, 0.3)
+    b, a = scipy.signal.iirpeak(4.5, 3.0, fs=fs)   # the body's bounce, lightly damped
+    bases, pads = [], []
+    for n in (16.0, 18.0, 20.0, 22.0):
+        hits = np.zeros(int(n * fs))
+        hits[(np.arange(1.0, n - 6.0, 0.9) * fs).astype(int)] = 40.0   # bars every 0.9 s, then a run-out
+        base = scipy.signal.lfilter(b, a, hits)
+        pad = seat.pad_acceleration(true, base, fs)
+        bases.append(base + 0.01 * rng.standard_normal(base.size))
+        pads.append(pad + 0.01 * rng.standard_normal(base.size))
+    est = seat.h1_estimate(bases, pads, fs)
+    fit = seat.fit_seat(est)
+    assert abs(fit.model.natural_frequency_hz - 1.9) < 3.0 * fit.std[0]
+    assert abs(fit.model.damping_ratio - 0.3) < 3.0 * fit.std[1]
+    assert fit.model.natural_frequency_hz == pytest.approx(1.9, rel=0.005)
+    closed = seat.fit_seat({k: v for k, v in est.items() if k != "bases"})
+    assert abs(closed.model.natural_frequency_hz - 1.9) > abs(fit.model.natural_frequency_hz - 1.9)

@@ -198,7 +198,8 @@ def _relative_error(coherence, segments):
     return np.sqrt(1.0 - g2) / (np.sqrt(g2) * math.sqrt(2.0 * segments))
 
 
-def fit_seat(estimate: dict, *, band_hz=SEAT_BAND_HZ, min_coherence: float = MIN_COHERENCE) -> SeatFit:
+def fit_seat(estimate: dict, *, band_hz=SEAT_BAND_HZ, min_coherence: float = MIN_COHERENCE,
+             start: SeatModel | None = None) -> SeatFit:
     """Fit ``f_n`` and ``zeta`` to a measured transmissibility (:func:`h1_estimate`).
 
     The residuals are the log-magnitude and the phase differences at the frequencies where the coherence
@@ -227,7 +228,7 @@ def fit_seat(estimate: dict, *, band_hz=SEAT_BAND_HZ, min_coherence: float = MIN
     # start: the magnitude's peak (f_n near it) and its height (|H|max ~ 1 / (2 zeta) for a light seat)
     i = int(np.argmax(np.abs(H)))
     z0 = float(np.clip(0.5 / max(np.abs(H[i]), 1.01), 0.05, 0.9))
-    x0 = np.array([f[i], z0])
+    x0 = np.array([f[i], z0]) if start is None else np.array([start.natural_frequency_hz, start.damping_ratio])
 
     through = estimate.get("bases") is not None
 

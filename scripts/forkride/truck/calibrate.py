@@ -622,7 +622,7 @@ def _off_range(measured, rng) -> float | None:
     return max(lo - measured, measured - hi, 0.0) / measured
 
 
-def fit_seat_on(rides, problems: list | None = None):
+def fit_seat_on(rides, problems: list | None = None, start=None):
     """The seat fitted to the pooled transmissibility of the rides with a pad channel, and that estimate
     (None, None without a pad channel, or where the pads do not give a seat: its reason then joins
     ``problems``)."""
@@ -631,7 +631,7 @@ def fit_seat_on(rides, problems: list | None = None):
         return None, None
     try:
         est = seat_mod.h1_estimate([r.base for r in with_pad], [r.pad for r in with_pad], with_pad[0].fs)
-        return seat_mod.fit_seat(est), est
+        return seat_mod.fit_seat(est, start=start), est
     except ValueError as exc:
         if problems is not None:
             problems.append(f"seat_pad: {exc}")
@@ -741,7 +741,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     loo, jack = [], []
     for i, r in enumerate(rides):
         rest = rides[:i] + rides[i + 1:]
-        sf_i, _ = fit_seat_on(rest)
+        sf_i, _ = fit_seat_on(rest, start=seat_fit.model if seat_fit is not None else None)
         m_i = replace(model, seat=sf_i.model) if sf_i is not None else model
         x_i = _refit([j for j in range(len(rides)) if j != i], fit, _bounds(fit["free"]))
         vals_i = _mounts_from(x_i, fit["free"], fit["fixed"])

@@ -275,37 +275,37 @@ def evaluate_supplier(supplier: str, front: dict, rear: dict, sigmas: dict, *, v
     # simulated in large batches: the solver's cost per time step is shared by the runs of a batch.
     runs = [(c, None, s) for c in case_ids for s in range(speeds.size)]
     runs += [(c, i, s) for c in case_ids for i in range(D) for s in range(speeds.size)]
+    # With a seat or a calibrated truck, also the identified tires on the configured truck at the body's
+    # seat point (the paper's evaluation): the ranking's other side, shown beside the one at the seat pad.
+    # Its runs (draw "configured": nominal track, the first draw's floor) ride with the first batch, the
+    # slowest runs, whose record is as long as theirs: they share the solver's passes over time.
+    side = [(c, "configured", s) for c in case_ids for s in range(speeds.size)] if has_seat or calibrated else []
     params_of = {}
     results = {}
     work = {}
     for chunk, nt in _batches(runs, speeds, radii, spec, L, fs):
+        chunk, side = chunk + side, []
         params, laws = [], []
         for c, i, _ in chunk:
             if (c, i) not in params_of:
-                params_of[(c, i)] = _params(vehicle, c, front, rear, f, i, truck_d, conf_seat)
+                params_of[(c, i)] = (_params(vehicle, c, front, rear, f, None) if i == "configured" else
+                                     _params(vehicle, c, front, rear, f, i, truck_d, conf_seat))
             params.append(params_of[(c, i)][0])
             laws.append(params_of[(c, i)][1])
         sp = speeds[[s for *_, s in chunk]]
-        edges = [edges_d[i] if (jitter and i is not None) else nominal_edges for _, i, _ in chunk]
+        drawn = [isinstance(i, int) for _, i, _ in chunk]
+        edges = [edges_d[i] if (jitter and d) else nominal_edges for (_, i, _), d in zip(chunk, drawn)]
         floors = None
         if floors_d is not None:
-            floors = [floors_d[0 if i is None else i] for _, i, _ in chunk]
+            floors = [floors_d[i if d else 0] for (_, i, _), d in zip(chunk, drawn)]
         m = _evaluate(params, spec, sp, fs, radii, rigid, edges, floors, nt,
                       np.array([i is None for _, i, _ in chunk]), work,
                       laws=None if laws[0] is None else laws)
         results.update(zip(chunk, m))
     configured = None
     if has_seat or calibrated:
-        # the identified tires on the configured truck at the body's seat point (the paper's evaluation):
-        # the ranking's other side, shown beside the one at the seat pad
-        configured = {}
-        for case in case_ids:
-            p_l = [_params(vehicle, case, front, rear, f, None) for _ in range(speeds.size)]
-            nt = int(np.ceil(track.duration_s(spec, float(speeds.min()), L, radii) * fs)) + 1
-            m = _evaluate([p for p, _ in p_l], spec, speeds, fs, radii, rigid, [nominal_edges] * speeds.size,
-                          None if floors_d is None else [floors_d[0]] * speeds.size, nt,
-                          np.zeros(speeds.size, dtype=bool), {}, laws=None if p_l[0][1] is None else [lw for _, lw in p_l])
-            configured[case] = [r["a_w_seat_m_s2"] for r in m]
+        configured = {case: [results[(case, "configured", s)]["a_w_seat_m_s2"] for s in range(speeds.size)]
+                      for case in case_ids}
     cases = {}
     for case in case_ids:
         nom = {k: [results[(case, None, s)][k] for s in range(speeds.size)] for k in results[(case, None, 0)]}

@@ -203,6 +203,11 @@ def duration_s(spec: TrackSpec, speed: float, wheelbase_m: float, radii) -> floa
     return (last + spec.width_m / 2 + reach + wheelbase_m) / speed + spec.run_out_s
 
 
+def samples(spec: TrackSpec, speeds, fs: float, wheelbase_m: float, radii) -> int:
+    """Samples per run that hold the slowest run's window (:func:`duration_s`) at ``fs``."""
+    return int(math.ceil(max(duration_s(spec, v, wheelbase_m, radii) for v in speeds) * fs)) + 1
+
+
 def build_runs(spec: TrackSpec, speeds, fs: float, wheelbase_m: float, radii, edges=None,
                floors=None, nt: int | None = None) -> TrackRun:
     """Front and rear floor inputs for runs at ``speeds`` (one per run).
@@ -227,7 +232,7 @@ def build_runs(spec: TrackSpec, speeds, fs: float, wheelbase_m: float, radii, ed
         edges = [bar_edges(spec)] * B
     reach = max(lift_half_length_m(spec, r) for r in radii)
     if nt is None:
-        nt = int(math.ceil(max(duration_s(spec, v, wheelbase_m, radii) for v in speeds) * fs)) + 1
+        nt = samples(spec, speeds, fs, wheelbase_m, radii)
     t = np.arange(nt) / fs
     rows = []
     road = np.zeros(B, dtype=np.int64)

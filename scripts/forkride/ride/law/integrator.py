@@ -220,6 +220,15 @@ def _candidate(d, dd, K, n, C, p):
     return K * np.sign(d) * ad**n + C * ad**p * dd
 
 
+def _pad(a, rows, cols):
+    """``a`` in the top left corner of a zero matrix rows x cols (``a`` itself where it has that shape)."""
+    if a.shape == (rows, cols):
+        return a
+    out = np.zeros((rows, cols))
+    out[:a.shape[0], :a.shape[1]] = a
+    return out
+
+
 def integrate(groups, lawa, ds, r, rd, road, fs, substeps, acc, window, order=None):
     """The ETD2 integration of :func:`simulate_runs_law` (see the module notes).
 
@@ -233,18 +242,20 @@ def integrate(groups, lawa, ds, r, rd, road, fs, substeps, acc, window, order=No
     h = 1.0 / (fs * substeps)
     G, Bm = len(groups), max(sl.stop - sl.start for sl, _ in groups)
     pick = np.array([[min(sl.start + i, sl.stop - 1) for i in range(Bm)] for sl, _ in groups])  # (G, Bm)
+    # a group of fewer coordinates (a half-car without a seat among ones with) is padded with states that
+    # stay zero: zero rows and columns of its matrices
+    N = max(lp["A0"].shape[0] for _, lp in groups)
     mats = {k: [] for k in ("PhiX", "G0X", "G1X", "RzT", "RFT")}
     for _, lp in groups:
         Phi, G0, G1 = _substep_matrices(lp["A0"], lp["B"], h)
         Wxv = lp["Wxv"]
         # [z, x_w, x_w'] after a substep from z and the force: the state and the wheels in one product
-        mats["PhiX"].append(np.hstack([Phi.T, Phi.T @ Wxv]))
-        mats["G0X"].append(np.hstack([G0.T, G0.T @ Wxv]))
-        mats["G1X"].append(np.hstack([G1.T, G1.T @ Wxv]))
-        mats["RzT"].append(lp["Rz"].T)
+        mats["PhiX"].append(np.hstack([_pad(Phi.T, N, N), _pad(Phi.T @ Wxv, N, 4)]))
+        mats["G0X"].append(np.hstack([_pad(G0.T, 2, N), G0.T @ Wxv]))
+        mats["G1X"].append(np.hstack([_pad(G1.T, 2, N), G1.T @ Wxv]))
+        mats["RzT"].append(_pad(lp["Rz"].T, N, lp["Rz"].shape[0]))
         mats["RFT"].append(lp["RF"].T)
     PhiX, G0X, G1X, RzT, RFT = (np.stack(mats[k]) for k in ("PhiX", "G0X", "G1X", "RzT", "RFT"))
-    N = PhiX.shape[1]
     law = _Law(*(lawa[k][pick] for k in ("K", "n", "C", "p")))
     dsg = ds[pick]  # (G, Bm, 2)
     Pg = np.stack([np.broadcast_to(lp["P"], (Bm, 2)) for _, lp in groups])

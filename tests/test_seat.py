@@ -174,3 +174,29 @@ def test_the_ranking_model_with_the_seat_matches_the_coupled_truth(progressive):
         a, b = model[lo:n], ref[lo + shift:n + shift]
         assert np.sqrt(np.mean(a * a)) == pytest.approx(np.sqrt(np.mean(b * b)), rel=0.01)
         assert np.corrcoef(a, b)[0, 1] > 0.995
+
+
+@pytest.mark.parametrize("progressive", [False, True])
+def test_a_batch_of_half_cars_with_and_without_a_seat_rides_each_as_a_batch_of_its_own(progressive):
+    """The ranking rides the configured truck (no seat, 4 coordinates) in the same batch as the seated one
+    (5): the contact solver takes each size by itself, the law integrator pads the smaller half-car with
+    states that stay zero. Every run's response must be that of its own batch."""
+    from dataclasses import replace
+
+    from forkride.ride import runs, track
+    from forkride.tirelaw import TireLaw, linear
+
+    study, seated = _truck()
+    bare = replace(seated, seat_natural_frequency_hz=0.0, seat_damping_ratio=0.0, seat_mass_kg=0.0)
+    spec = replace(track.from_config(study.ranking.track), bars=2, run_out_s=0.5)  # a short record
+    laws = ((TireLaw(K=3e7, n=1.4, C=2500.0, p=0.0), TireLaw(K=2e7, n=1.4, C=1700.0, p=0.0)) if progressive
+            else (linear(seated.k_wf, seated.c_wf), linear(seated.k_wr, seated.c_wr)))
+    fs, radii, speeds = 1000.0, (0.32, 0.255), [0.9, 1.1, 1.0]
+    nt = track.samples(spec, speeds, fs, seated.wheelbase_m, radii)
+    mixed = runs.simulate_runs([seated, seated, bare], spec, speeds, fs, radii, laws=[laws] * 3, nt=nt)
+    alone = [runs.simulate_runs([seated, seated], spec, speeds[:2], fs, radii, laws=[laws] * 2, nt=nt),
+             runs.simulate_runs([bare], spec, speeds[2:], fs, radii, laws=[laws], nt=nt)]
+    assert np.abs(mixed.seat_acc[2]).max() > 0.1  # the bare truck's seat point moves over the bars
+    for name in ("seat_acc", "com_acc", "force_max", "lift_off", "window"):
+        got, want = getattr(mixed, name), np.concatenate([getattr(r, name) for r in alone])
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max(), err_msg=name)

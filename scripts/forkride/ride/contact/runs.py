@@ -5,6 +5,8 @@ speed, builds the floor inputs (:mod:`forkride.ride.track`), solves the unilater
 (:func:`forkride.ride.contact.solver.simulate`) and returns the seat and body accelerations, and the
 largest tire forces and the lift-off share over each run's evaluation window: a
 :class:`forkride.ride.response.TrackResponse`.
+A batch may mix half-cars of different sizes (with and without a seat): each consecutive block of one
+size is solved by itself.
 """
 
 from __future__ import annotations

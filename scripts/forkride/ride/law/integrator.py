@@ -233,17 +233,16 @@ def integrate(groups, lawa, ds, r, rd, road, fs, substeps, acc, window, order=No
     """The ETD2 integration of :func:`simulate_runs_law` (see the module notes).
 
     ``groups``: list of (slice of runs, :func:`linear_parts` dict); runs sorted so each group is a slice.
-    The groups are stacked on a leading axis (padded to the largest with copies of their first run), so
-    that one batched product serves them all. ``r, rd``: floor and right slope per road row,
-    (nt + 1, R, 2); ``road`` (B,) row per run. Writes ``acc`` (B, p, nt) (row ``order[i]`` holds sorted
-    run ``i``); returns the largest force over the window (B, 2) and the off samples (B,).
+    The groups are stacked on a leading axis (padded to the largest with copies of their first run, and a
+    half-car of fewer coordinates, one without a seat among seated ones, with states that stay zero), so
+    that one batched product serves them all. ``r, rd``: floor and right slope per road row, (nt + 1, R, 2);
+    ``road`` (B,) row per run. Writes ``acc`` (B, p, nt) (row ``order[i]`` holds sorted run ``i``); returns
+    the largest force over the window (B, 2) and the off samples (B,).
     """
     B, p_out, nt = acc.shape
     h = 1.0 / (fs * substeps)
     G, Bm = len(groups), max(sl.stop - sl.start for sl, _ in groups)
     pick = np.array([[min(sl.start + i, sl.stop - 1) for i in range(Bm)] for sl, _ in groups])  # (G, Bm)
-    # a group of fewer coordinates (a half-car without a seat among ones with) is padded with states that
-    # stay zero: zero rows and columns of its matrices
     N = max(lp["A0"].shape[0] for _, lp in groups)
     mats = {k: [] for k in ("PhiX", "G0X", "G1X", "RzT", "RFT")}
     for _, lp in groups:

@@ -16,13 +16,18 @@ config.yaml):
     :func:`forkride.pipeline.stages.robust_supplier`).
 
 The tires are the suppliers' fits of a demo run, ``<results>/fits/<supplier>/{front,rear}.json`` (run the
-workflow first, or copy a run's results). The child measures CPU with ``time.process_time`` around the calls
-only (imports excluded) and wall with ``time.perf_counter``; the best of the repeats is printed with the
-ratios b/a and c/a (target for c/a: at most 1.2, issue 28). ``--profile FILE`` also writes a cProfile
-of (c) to FILE (one more, untimed child).
+workflow first, or copy a run's results). The child measures CPU with ``time.process_time`` around the
+calls only (the module imports excluded; the solvers' lazy imports in the first call count alike in every
+variant) and wall with ``time.perf_counter``; the best of the repeats is printed with the ratios b/a and
+c/a (target for c/a: at most 1.2, issue 28). ``--profile FILE`` also writes a cProfile of (c) to FILE
+(one more, untimed child).
 
-Measured on 2026-12-23 (x86_64 AMD EPYC, 2 shared cores; tablone and softgrip, 20 draws, best of 2):
-before the seat's cost was cut, c/a = 1.27-1.36; see the commit that cut it for the figures after.
+Measured on 2026-12-23 (x86_64 AMD EPYC, 2 cores shared with other work, so single figures scatter by
++-20 %; tablone and softgrip, 20 draws, best of 2 per run): with the configured truck's side runs (the
+identified tires at the seat base, beside the seat pad's ranking) in passes of their own, one per load
+case, c/a = 1.35 and 1.71 (b/a 1.00-1.02); with them riding in the first batch, c/a = 1.21, 1.10 and 0.89
+in three runs (b/a 0.90-0.98), 1.11 and 1.07 at best of 3 and 4 (b/a 0.95 and 1.25: the scatter). Without
+a seat every number is as at 966a28e (the scores printed agree).
 """
 
 from __future__ import annotations

@@ -8,8 +8,9 @@ ranking's (the sum over the suppliers' jobs and the reference's), and their rati
 given side by side (e.g. one of this checkout and one of an earlier one, each in its own copy of the
 repository) print the ranking's CPU ratio against the first. Measured on 2026-12-23 (x86_64, 2 shared cores,
 the demo data with its truck folder): the calibration took 14.9 s of CPU, the ranking's seven jobs about
-150 s; the ranking without a calibrated truck rides the configured truck as before (the demo's calibration is
-refused), so its cost is that of before.
+150 s. The demo's calibration is accepted, so its ranking rides the calibrated truck at the seat pad:
+``benchmarks/bench_seat_cost.py`` times that ranking against the one of 966a28e (before the seat) in one run,
+alternating, which is fairer on a shared machine than benchmark files of separate runs.
 """
 
 from __future__ import annotations

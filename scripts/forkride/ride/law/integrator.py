@@ -220,31 +220,41 @@ def _candidate(d, dd, K, n, C, p):
     return K * np.sign(d) * ad**n + C * ad**p * dd
 
 
+def _pad(a, rows, cols):
+    """``a`` in the top left corner of a zero matrix rows x cols (``a`` itself where it has that shape)."""
+    if a.shape == (rows, cols):
+        return a
+    out = np.zeros((rows, cols))
+    out[:a.shape[0], :a.shape[1]] = a
+    return out
+
+
 def integrate(groups, lawa, ds, r, rd, road, fs, substeps, acc, window, order=None):
     """The ETD2 integration of :func:`simulate_runs_law` (see the module notes).
 
     ``groups``: list of (slice of runs, :func:`linear_parts` dict); runs sorted so each group is a slice.
-    The groups are stacked on a leading axis (padded to the largest with copies of their first run), so
-    that one batched product serves them all. ``r, rd``: floor and right slope per road row,
-    (nt + 1, R, 2); ``road`` (B,) row per run. Writes ``acc`` (B, p, nt) (row ``order[i]`` holds sorted
-    run ``i``); returns the largest force over the window (B, 2) and the off samples (B,).
+    The groups are stacked on a leading axis (padded to the largest with copies of their first run, and a
+    half-car of fewer coordinates, one without a seat among seated ones, with states that stay zero), so
+    that one batched product serves them all. ``r, rd``: floor and right slope per road row, (nt + 1, R, 2);
+    ``road`` (B,) row per run. Writes ``acc`` (B, p, nt) (row ``order[i]`` holds sorted run ``i``); returns
+    the largest force over the window (B, 2) and the off samples (B,).
     """
     B, p_out, nt = acc.shape
     h = 1.0 / (fs * substeps)
     G, Bm = len(groups), max(sl.stop - sl.start for sl, _ in groups)
     pick = np.array([[min(sl.start + i, sl.stop - 1) for i in range(Bm)] for sl, _ in groups])  # (G, Bm)
+    N = max(lp["A0"].shape[0] for _, lp in groups)
     mats = {k: [] for k in ("PhiX", "G0X", "G1X", "RzT", "RFT")}
     for _, lp in groups:
         Phi, G0, G1 = _substep_matrices(lp["A0"], lp["B"], h)
         Wxv = lp["Wxv"]
         # [z, x_w, x_w'] after a substep from z and the force: the state and the wheels in one product
-        mats["PhiX"].append(np.hstack([Phi.T, Phi.T @ Wxv]))
-        mats["G0X"].append(np.hstack([G0.T, G0.T @ Wxv]))
-        mats["G1X"].append(np.hstack([G1.T, G1.T @ Wxv]))
-        mats["RzT"].append(lp["Rz"].T)
+        mats["PhiX"].append(np.hstack([_pad(Phi.T, N, N), _pad(Phi.T @ Wxv, N, 4)]))
+        mats["G0X"].append(np.hstack([_pad(G0.T, 2, N), G0.T @ Wxv]))
+        mats["G1X"].append(np.hstack([_pad(G1.T, 2, N), G1.T @ Wxv]))
+        mats["RzT"].append(_pad(lp["Rz"].T, N, lp["Rz"].shape[0]))
         mats["RFT"].append(lp["RF"].T)
     PhiX, G0X, G1X, RzT, RFT = (np.stack(mats[k]) for k in ("PhiX", "G0X", "G1X", "RzT", "RFT"))
-    N = PhiX.shape[1]
     law = _Law(*(lawa[k][pick] for k in ("K", "n", "C", "p")))
     dsg = ds[pick]  # (G, Bm, 2)
     Pg = np.stack([np.broadcast_to(lp["P"], (Bm, 2)) for _, lp in groups])

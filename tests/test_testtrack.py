@@ -111,6 +111,42 @@ def test_static_equilibrium_at_rest_and_the_seat_weight_on_the_axles(case):
     assert mdl.M[4, 4] == SEAT.mass_kg and np.isclose(mdl.M[1, 1], p.body_mass_kg - SEAT.mass_kg)
 
 
+# the state space's transfer function has a numerator coefficient of rounding size, which scipy trims
+@pytest.mark.filterwarnings("ignore::scipy.signal.BadCoefficients")
+def test_two_stage_seat_is_the_base_excited_2dof_in_the_coupled_model():
+    """A driver (45 kg) on a 5 Hz cushion on a 1.9 Hz suspension (30 kg seat top): the seat block of the coupled
+    model (its matrices as solve_ivp rides them, scipy.signal.freqresp of the state space in coordinates
+    relative to the base, base acceleration in, the driver's out) and the class's transmissibility, against
+    the 2-DOF's dynamic stiffness solved directly, [Z1 + Z2 - w^2 m1, -Z2; -Z2, Z2 - w^2 m2] x = [Z1 y, 0]."""
+    seat = tt.TwoStageSeatTruth(natural_frequency_hz=1.9, damping_ratio=0.3, frame_mass_kg=30.0,
+                                driver_mass_kg=45.0, cushion_frequency_hz=5.0, cushion_damping_ratio=0.15)
+    m1, m2, m = 30.0, 45.0, 75.0
+    w1, w2 = 2 * np.pi * 1.9, 2 * np.pi * 5.0
+    k1, c1, k2, c2 = m * w1**2, 2 * 0.3 * m * w1, m2 * w2**2, 2 * 0.15 * m2 * w2
+    f = np.linspace(0.2, 20.0, 200)
+    w = 2 * np.pi * f
+    z1, z2 = k1 + 1j * w * c1, k2 + 1j * w * c2
+    D = np.array([[z1 + z2 - w**2 * m1, -z2], [-z2, z2 - w**2 * m2]]).transpose(2, 0, 1)
+    closed = np.linalg.solve(D, np.stack([z1, np.zeros_like(z1)], axis=-1)[..., None])[:, 1, 0]
+    mdl = tt.coupled_model(truck("loaded"), seat)
+    Ms, Cs, Ks = (a[4:, 4:] for a in (mdl.M, mdl.C0, mdl.K0))
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-np.linalg.solve(Ms, Ks), -np.linalg.solve(Ms, Cs)]])
+    B = np.array([[0.0], [0.0], [-1.0], [-1.0]])  # M z'' + C z' + K z = -M 1 y''
+    _, H = scipy.signal.freqresp(scipy.signal.StateSpace(A, B, A[3:4], [[0.0]]), w)  # x2'' = z2'' + y''
+    np.testing.assert_allclose(H, closed, rtol=1e-9)
+    assert np.array_equal(mdl.Y[2], np.eye(6)[5])  # the seat pad records the driver
+    np.testing.assert_allclose(seat.transmissibility(f), closed, rtol=1e-9)
+    # a second mode: above the suspension's resonance the pad departs from one suspension (SeatTruth's closed form)
+    one = tt.SeatTruth(natural_frequency_hz=1.9, damping_ratio=0.3, mass_kg=m).transmissibility(f)
+    assert np.max(abs(closed / one)[(f > 3) & (f < 10)]) > 1.4
+    # the seat rides on the body at the seat point: a rigid lift stretches nothing, the body lost the seat's mass
+    p = truck("loaded")
+    assert np.allclose(mdl.K0 @ [0.0, 1, 1, 1, 1, 1], 0.0, atol=1e-9 * np.abs(mdl.K0).max())
+    assert np.allclose(mdl.C0 @ [1.0, 0, -p.l_f, p.l_r, p.seat_offset_m, p.seat_offset_m], 0.0,
+                       atol=1e-9 * np.abs(mdl.C0).max())
+    assert np.isclose(mdl.M[1, 1], p.body_mass_kg - m) and np.allclose(np.diag(mdl.M)[4:], [m1, m2])
+
+
 def test_without_seat_mass_the_seat_base_is_the_4dof_reference():
     """Point bars (the same first-order hold as the law reference's input): no seat, and a seat of 1 g, give
     the reference_run's seat and centre-of-mass accelerations, the loaded truck's bounces too."""

@@ -30,7 +30,8 @@ on the fit records of the tires that were on the truck. The cases:
 
 Printed per case: status, reason, flags and the seat fit's reduced chi-square; each parameter's calibrated
 value, std, the truth and ``z = (value - truth) / std``; per ride the measured seat-pad a_w and the model's
-and the leave-one-out prediction's error against it (%, seat base too). Then the CPU time per case
+and the leave-one-out prediction's error against it, and the model's range over speeds near the
+estimated one by which the calibration judges a ride (%, seat base too). Then the CPU time per case
 (simulation and calibration) and the machine. The exit status is 0: the script prints figures.
 """
 
@@ -187,6 +188,13 @@ def _pct(model, measured):
     return f"{100 * (model / measured - 1):+7.1f}"
 
 
+def _span(rng, measured) -> str:
+    """The model's range over speeds near the estimated one (the calibration judges a ride by it), % of measured."""
+    if not rng or measured is None:
+        return f"{'-':>13s}"
+    return f"{100 * (rng[0] / measured - 1):+6.1f}..{100 * (rng[1] / measured - 1):+5.1f}"
+
+
 def report(title: str, out: dict, truth: dict, cpu: dict, reference: dict | None = None) -> dict:
     """Print one case; return its figures (z per parameter, per-ride errors)."""
     print(f"\n== {title}")
@@ -215,7 +223,8 @@ def report(title: str, out: dict, truth: dict, cpu: dict, reference: dict | None
             diffs[name] = d
             row += f" {rp.get('value', float('nan')):12.5g} {d if d is not None else float('nan'):9.3f}"
         print(row)
-    print(f"{'ride':24s} {'meas base':>9s} {'model %':>7s} {'LOO %':>7s} | {'meas pad':>8s} {'model %':>7s} {'LOO %':>7s}")
+    print(f"{'ride':24s} {'meas base':>9s} {'model %':>7s} {'LOO %':>7s} {'range %':>13s} | {'meas pad':>8s} "
+          f"{'model %':>7s} {'LOO %':>7s} {'range %':>13s}")
     rides = []
     for r in out.get("rides", []):
         mb, mp = r.get("measured_seat_base_aw_m_s2"), r.get("measured_seat_pad_aw_m_s2")
@@ -224,11 +233,13 @@ def report(title: str, out: dict, truth: dict, cpu: dict, reference: dict | None
                "pad_loo": r.get("predicted_seat_pad_aw_m_s2"), "base": mb, "pad": mp}
         rides.append(row)
         print(f"{r['file']:24s} {mb if mb is not None else float('nan'):9.3f} {_pct(row['base_model'], mb)} "
-              f"{_pct(row['base_loo'], mb)} | {mp if mp is not None else float('nan'):8.3f} "
-              f"{_pct(row['pad_model'], mp)} {_pct(row['pad_loo'], mp)}")
+              f"{_pct(row['base_loo'], mb)} {_span(r.get('model_seat_base_aw_range_m_s2'), mb)} | "
+              f"{mp if mp is not None else float('nan'):8.3f} {_pct(row['pad_model'], mp)} {_pct(row['pad_loo'], mp)} "
+              f"{_span(r.get('model_seat_pad_aw_range_m_s2'), mp)}")
     print("CPU: " + ", ".join(f"{k} {v:.1f} s" for k, v in cpu.items()))
     return {"status": out["status"], "reason": out.get("reason", ""), "z": zs, "diff_over_std": diffs,
-            "rides": rides, "cpu_s": cpu, "chi2_reduced": sf.get("chi2_reduced")}
+            "rides": rides, "cpu_s": cpu, "chi2_reduced": sf.get("chi2_reduced"),
+            "calibration": {k: v for k, v in out.items() if k != "series"}}
 
 
 def run_case(k: int, config: dict, study: Study, demo, fits_dir: Path, tmp: Path) -> dict:
@@ -275,6 +286,15 @@ def run_case(k: int, config: dict, study: Study, demo, fits_dir: Path, tmp: Path
                   "columns, units and numbers in truck.yaml)", out, truth, cpu, reference=ref)
 
 
+def _plain(x):
+    """numpy values as JSON's (non-finite as null)."""
+    x = np.asarray(x)
+    if x.ndim:
+        return [_plain(v) for v in x]
+    v = x.item()
+    return v if not isinstance(v, float) or math.isfinite(v) else None
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", type=int, nargs="+", default=[1, 2, 3, 4], choices=[1, 2, 3, 4])
@@ -300,8 +320,7 @@ def main(argv=None) -> int:
                 results[k] = {"status": "crash", "reason": f"{type(exc).__name__}: {exc}"}
     print("\nCPU per case: " + "; ".join(f"{k}: {sum(r.get('cpu_s', {}).values()):.0f} s" for k, r in results.items()))
     if args.json:
-        args.json.write_text(json.dumps(results, indent=1, default=lambda x: None if x is None or (
-            isinstance(x, float) and not math.isfinite(x)) else float(x)), encoding="utf-8")
+        args.json.write_text(json.dumps(results, indent=1, default=_plain), encoding="utf-8")
     return 0
 
 

@@ -222,6 +222,14 @@ def test_flat_tops_find_clipping_not_smooth_peaks():
     noisy = hits + np.random.default_rng(1).normal(0.0, 0.02, t.size)
     assert flat_tops(noisy) == []
     assert flat_tops(np.zeros(100)) == []
+    # a sharp crest caught by three samples within 0.1 % (an exporter's resampling of a 1 kHz ride at
+    # 2 kHz gave this one): entered and left by large steps, but it creeps; the same steps onto a held
+    # value are a rail
+    crest = np.array([0.0, 1.2, 2.41, 2.6124, 2.6129, 2.6133, 2.43, 1.1, 0.0, -1.0])
+    assert flat_tops(crest) == []
+    rail = crest.copy()
+    rail[3:6] = 2.6133
+    assert flat_tops(rail) == [(3, 6, 2.6133)]
 
 
 def test_a_clipped_channel_is_read_and_flagged(tmp_path):

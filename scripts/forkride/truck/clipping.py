@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["flat_tops", "CLIP_BAND_REL", "CLIP_MIN_RUN", "CLIP_STEP_BANDS", "CLIP_STEP_SPREAD"]
+__all__ = ["flat_tops", "CLIP_BAND_REL", "CLIP_MIN_RUN", "CLIP_STEP_BANDS", "CLIP_STEP_SPREAD", "CLIP_FLAT_REL"]
 
 #: A flat top: a run of at least CLIP_MIN_RUN samples within CLIP_BAND_REL x max |a| of the record's extreme ...
 CLIP_BAND_REL = 1e-3
@@ -19,6 +19,10 @@ CLIP_MIN_RUN = 3
 #: times the run's own spread: a rail, not the rounded top of a smooth peak.
 CLIP_STEP_BANDS = 2.0
 CLIP_STEP_SPREAD = 5.0
+#: ... and that holds its value: its spread at most CLIP_FLAT_REL x max |a| (a converter's full-scale code, or
+#: a rail with its converter's noise, far below 0.01 %; a sharp crest caught by three samples, as a record
+#: resampled by its exporter shows one, creeps over a few 0.01 %).
+CLIP_FLAT_REL = 1e-4
 
 
 def flat_tops(a, *, band_rel: float = CLIP_BAND_REL, min_run: int = CLIP_MIN_RUN) -> list[tuple[int, int, float]]:
@@ -26,7 +30,8 @@ def flat_tops(a, *, band_rel: float = CLIP_BAND_REL, min_run: int = CLIP_MIN_RUN
 
     A flat top is a run of at least ``min_run`` consecutive samples within ``band_rel`` x max |a| of the
     record's largest (or smallest) value that the record enters and leaves by a step of at least
-    :data:`CLIP_STEP_BANDS` bands and :data:`CLIP_STEP_SPREAD` times the run's own spread. The steps tell a
+    :data:`CLIP_STEP_BANDS` bands and :data:`CLIP_STEP_SPREAD` times the run's own spread, and whose spread
+    is at most :data:`CLIP_FLAT_REL` x max |a|. The steps tell a
     rail from the rounded top of a smooth peak: a sine of frequency f sampled at fs stays within 0.1 % of
     its crest for about 0.014 fs / f samples (7 samples of a 2 Hz seat motion at 1 kHz) but creeps in and
     out of that band by steps of the order of the band itself, while a clipped hit arrives at the rail
@@ -60,6 +65,8 @@ def flat_tops(a, *, band_rel: float = CLIP_BAND_REL, min_run: int = CLIP_MIN_RUN
             if stop - start < min_run:
                 continue
             run = x[start:stop]
+            if float(np.ptp(run)) > CLIP_FLAT_REL * peak:
+                continue   # the run creeps: a crest, not a rail
             steps = ([abs(x[start] - x[start - 1])] if start > 0 else []) + \
                 ([abs(x[stop - 1] - x[stop])] if stop < len(x) else [])
             if not steps or min(steps) >= max(CLIP_STEP_BANDS * band, CLIP_STEP_SPREAD * float(np.ptp(run))):

@@ -103,3 +103,36 @@ def test_bad_arguments_raise_one_line():
         _estimate(np.zeros(1000), -1.0, 0.8)
     with pytest.raises(ValueError, match="'seat_base'"):
         _estimate(np.full(1000, np.nan), 500.0, 0.8)
+
+
+def test_a_bouncing_ride_keeps_its_true_train_over_one_a_few_percent_off():
+    """A loaded ride at 0.776 m/s of a truck on stiffer mounts, its wheels off the floor a fifth of the time:
+    its true train holds the most events but few clear corners, while a train 2 % fast holds the first
+    bars' clear ones only (and scored the higher quality). The train that holds the most events is kept."""
+    import importlib.util
+
+    mod_spec = importlib.util.spec_from_file_location("make_demo_data_bounce", REPO / "scripts" / "make_demo_data.py")
+    demo = importlib.util.module_from_spec(mod_spec)
+    mod_spec.loader.exec_module(demo)
+    vehicle = {**CFG["vehicle"], "seat_behind_front_axle_m": 0.85,
+               "mount": {"k_front_n_per_m": 3.5e7, "k_rear_n_per_m": 8.0e6, "c_front_n_s_per_m": 1.2e4,
+                         "c_rear_n_s_per_m": 9.0e3}}
+    tires = {}
+    for pos, (kf, cf) in demo.DEMO[demo.TRUCK_TIRES][2].items():
+        tires[pos] = {**TIRES[pos], "k_n_per_m": TIRES[pos]["k_n_per_m"] * kf, "c_n_s_per_m": TIRES[pos]["c_n_s_per_m"] * cf}
+    laws = tuple(linear(tires[p]["k_n_per_m"], tires[p]["c_n_s_per_m"]) for p in ("front", "rear"))
+    radii = (tires["front"]["diameter_m"] / 2, tires["rear"]["diameter_m"] / 2)
+    p = halfcar.params_from_config(vehicle, "loaded", TIRES["front"], TIRES["rear"])
+    seed, v, pre, fs = 20261213, 0.8 * 0.97, 2.8, 500.0
+    floor = tt.smooth_floor(*demo.TRUCK_FLOOR_SPAN_M, demo.TRUCK_FLOOR_GD_N0_M3, np.random.default_rng(seed))
+    seat = tt.SeatTruth(natural_frequency_hz=1.6, damping_ratio=0.40, mass_kg=90.0)
+    truth = tt.simulate_test_ride(p, laws, SPEC, v, radii, seat=seat, fs_hz=fs, pre_roll_s=pre,
+                                  run_out_s=demo.TRUCK_RUN_OUT_S, floor=floor, rtol=1e-8, atol=1e-11)
+    sensor = dict(demo.TRUCK_SENSOR)
+    harm = np.asarray(sensor.pop("engine_harmonics"))
+    rng = np.random.default_rng([seed, 3])
+    x = tt.sensor_chain(truth["seat_base"], fs, rng, engine_harmonics=harm,
+                        engine_phase_rad=rng.uniform(0.0, 2 * np.pi, harm.size), **sensor)
+    out = sp.estimate_speed(x, fs, spec=SPEC, wheelbase_m=L, radii=radii, speed_nominal_m_per_s=0.8)
+    assert abs(out["speed_m_per_s"] / v - 1) < 1e-3, out["speed_m_per_s"]
+    assert abs(out["first_touch_s"] - pre) < 5e-3

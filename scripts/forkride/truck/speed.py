@@ -32,8 +32,10 @@ Method
 3. Coarse search: the template of the events above (weights falling with the bar's index, since the
    response grows chaotic after the first hits) is summed over the detector at every start sample, for
    speeds on a grid of :data:`GRID_STEP_REL` over ``speed_nominal (1 +- span_rel)``; the best pair wins.
-4. Refinement, of each of the :data:`CANDIDATES` best local maxima over speed (the one of highest
-   ``quality`` is kept): each event's corner time is the detector's weighted centroid about its peak near the
+4. Refinement, of each of the :data:`CANDIDATES` best local maxima over speed (the one whose fitted
+   train holds the most events, weighted as in the template, is kept, then the one of highest ``quality``:
+   a wheel that bounces leaves few clear corners on the true train, while a train a few % off holds the
+   first bars' clear ones only): each event's corner time is the detector's weighted centroid about its peak near the
    coarse prediction; the times are fitted by weighted least squares with ``1 / v`` common and one
    offset per kind of event (the detector may lag the corner differently for the front and the rear),
    iteratively dropping events more than :data:`OUTLIER_S` off.
@@ -399,11 +401,12 @@ def estimate_speed(seat_base, fs_hz: float, *, spec: track.TrackSpec, wheelbase_
     peaks = scipy.signal.find_peaks(np.where(np.isfinite(best_per_v), best_per_v, -1e300),
                                     distance=max(1, int(round(CANDIDATE_SEP_REL / GRID_STEP_REL))))[0]
     peaks = peaks[np.argsort(best_per_v[peaks])[::-1][:CANDIDATES]] if peaks.size else np.array([a])
-    best = None
+    best, best_key = None, None
     for c in peaks:
         trial = _refine(d, dsn, fs, dist, kind, bar, weight, speeds[c], float(np.argmax(S[c])) / fs, v0, span_rel)
-        if best is None or trial[0] > best[0]:
-            best = trial
+        key = (float(np.sum(weight[trial[3]])), trial[0])   # the train that holds the most events, then the clearest
+        if best is None or key > best_key:
+            best, best_key = trial, key
     quality, v, offs, ok, found, t0_c = best
     if quality < MIN_QUALITY or abs(v / v0 - 1) > span_rel * (1 - 0.5 * GRID_STEP_REL / span_rel) - GRID_STEP_REL:
         raise ValueError(f"The record shows no clear bar train within {100 * span_rel:.3g} % of the nominal "

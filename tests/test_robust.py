@@ -240,6 +240,10 @@ def test_monte_carlo_is_reproducible_and_each_supplier_has_its_own_stream():
     assert a["uncertainty"]["front"]["sigma_k_rel"] == CFG["ranking"]["uncertainty"]["reference_k_rel"]
 
 
+def _ranked_with_scale(job, scale):
+    return job(k_scale=scale)
+
+
 @pytest.mark.slow
 def test_tie_groups_survive_a_5_percent_change_of_every_tire_stiffness(demo_run):
     """The point of the ranking model: k x 0.95 or x 1.05 for every tire (its tangents at every load for a
@@ -253,8 +257,15 @@ def test_tie_groups_survive_a_5_percent_change_of_every_tire_stiffness(demo_run)
     MARGIN = 0.15
     rk = {**CFG["ranking"], "draws": 40}
     t = CFG["ranking"]["tie_probability"]
-    stats = {scale: rank_fit_folder(demo_run / "results" / "fits", vehicle=CFG["vehicle"], ranking=rk,
-                                    k_scale=scale) for scale in (1.0, 0.95, 1.05)}
+    from concurrent.futures import ProcessPoolExecutor
+    from functools import partial
+
+    # the three rankings are independent: one process each, so that both cores work (the numbers are each
+    # process's own, as they would be in turn)
+    scales = (1.0, 0.95, 1.05)
+    job = partial(rank_fit_folder, demo_run / "results" / "fits", vehicle=CFG["vehicle"], ranking=rk)
+    with ProcessPoolExecutor(max_workers=len(scales)) as pool:
+        stats = dict(zip(scales, pool.map(_ranked_with_scale, [job] * len(scales), scales)))
     nominal = stats[1.0]
     order, p_next = nominal["order"], nominal["p_better_than_next"]
     cuts = [j for j in range(1, len(order)) if p_next[order[j - 1]] >= t + MARGIN]

@@ -168,8 +168,26 @@ def truth_score(front: dict, rear: dict, *, vehicle, ranking, seat: SeatModel | 
             "evaluation_point": "seat_base" if seat is None else "seat_pad"}
 
 
+#: Perturbations of the true truck for the truth's own range: every speed 1 % off, both mount dampings 3 %
+#: off (the calibration's uncertainty of a mount damping is 7-14 % on the demo).
+PERTURBATIONS = (("speeds x 0.99", "speed", 0.99), ("speeds x 1.01", "speed", 1.01),
+                 ("mount dampings x 0.97", "damping", 0.97), ("mount dampings x 1.03", "damping", 1.03))
+
+
+def _perturbed(vehicle: dict, ranking: dict):
+    """``(name, vehicle, ranking)`` of each of :data:`PERTURBATIONS`."""
+    for name, kind, f in PERTURBATIONS:
+        if kind == "speed":
+            yield name, vehicle, {**ranking, "speeds_m_per_s": [v * f for v in ranking["speeds_m_per_s"]]}
+        else:
+            m = dict(vehicle["mount"])
+            m["c_front_n_s_per_m"] *= f
+            m["c_rear_n_s_per_m"] *= f
+            yield name, {**vehicle, "mount": m}, ranking
+
+
 def checks(truth: dict, median: dict, p05: dict | None = None, p95: dict | None = None,
-           tolerance_rel: float = TOLERANCE_REL) -> dict:
+           tolerance_rel: float = TOLERANCE_REL, truth_range: dict | None = None) -> dict:
     """Issue 28's checks of a ranking (``median``, and its 90 % interval ``p05``-``p95`` where given)
     against the true scores ``truth`` (supplier -> m/s^2; the suppliers of ``median``).
 
@@ -179,7 +197,10 @@ def checks(truth: dict, median: dict, p05: dict | None = None, p95: dict | None 
         ``error_rel`` (supplier -> median / truth - 1), ``inside`` (supplier -> bool, or None without an
         interval), ``all_inside`` (None without an interval), ``wrong_pairs`` ([a, b]: the truths more than
         ``tolerance_rel`` apart, a better than b in truth, the ranking's median the other way), ``all_within``
-        (every ``|error_rel| <= tolerance_rel``), ``truth_order``, ``ranking_order``.
+        (every ``|error_rel| <= tolerance_rel``), ``truth_order``, ``ranking_order``; with ``truth_range``
+        (supplier -> (low, high): the truth under :data:`PERTURBATIONS`) also ``within_or_in_range``
+        (supplier -> the median within ``tolerance_rel`` of the truth, or inside the truth's own range) and
+        ``all_within_or_in_range``.
     """
     names = sorted(median)
     err = {s: float(median[s] / truth[s] - 1.0) for s in names}
@@ -187,7 +208,12 @@ def checks(truth: dict, median: dict, p05: dict | None = None, p95: dict | None 
     truth_order = sorted(names, key=lambda s: (truth[s], s))
     wrong = [[a, b] for i, a in enumerate(truth_order) for b in truth_order[i + 1:]
              if truth[b] / truth[a] - 1.0 > tolerance_rel and not median[a] < median[b]]
-    return {"error_rel": err, "inside": inside, "all_inside": None if p05 is None else all(inside.values()),
+    extra = {}
+    if truth_range is not None:
+        ok = {s: bool(abs(err[s]) <= tolerance_rel or truth_range[s][0] <= median[s] <= truth_range[s][1])
+              for s in names}
+        extra = {"within_or_in_range": ok, "all_within_or_in_range": all(ok.values())}
+    return {**extra, "error_rel": err, "inside": inside, "all_inside": None if p05 is None else all(inside.values()),
             "wrong_pairs": wrong, "all_within": all(abs(e) <= tolerance_rel for e in err.values()),
             "truth_order": truth_order, "ranking_order": sorted(names, key=lambda s: (median[s], s))}
 
@@ -244,10 +270,18 @@ def benchmark(run_dir=".", config=None) -> dict:
     rows = [s for s in suppliers + [REFERENCE] if s in comp["scores"]]
     truth = {s: truth_score(tires[s]["front"], tires[s]["rear"], vehicle=vehicle, ranking=ranking, seat=seat,
                             seat_mass_kg=seat_mass, rigid=rigid)["score_m_s2"] for s in rows}
+    # the truth's own range: the true truck under perturbations far below the calibration's uncertainty
+    # and a real driver's speed (a score whose wheels bounce is chaotic in them)
+    spread = {s: [truth[s]] for s in rows}
+    for name, veh, rk in _perturbed(vehicle, config["ranking"]):
+        for s in rows:
+            spread[s].append(truth_score(tires[s]["front"], tires[s]["rear"], vehicle=veh, ranking=rk, seat=seat,
+                                         seat_mass_kg=seat_mass, rigid=rigid)["score_m_s2"])
+    truth_range = {s: (min(v), max(v)) for s, v in spread.items()}
     sc = comp["scores"]
     med = {s: float(sc[s]["median_m_s2"]) for s in suppliers}
     calibrated = checks({s: truth[s] for s in suppliers}, med, {s: float(sc[s]["p05_m_s2"]) for s in suppliers},
-                        {s: float(sc[s]["p95_m_s2"]) for s in suppliers})
+                        {s: float(sc[s]["p95_m_s2"]) for s in suppliers}, truth_range=truth_range)
     tc = comp.get("truck_comparison") or {}
     configured = None
     if tc.get("configured"):
@@ -263,7 +297,7 @@ def benchmark(run_dir=".", config=None) -> dict:
     params = {n: {"true": true_par.get(n), "value": p.get("value"), "std": p.get("std"),
                   "configured": p.get("configured"), "unit": p.get("unit", "")}
               for n, p in (cal.get("parameters") or {}).items()}
-    return {"truth": truth, "scores": {s: sc[s] for s in rows}, "suppliers": suppliers,
+    return {"truth": truth, "truth_range": truth_range, "scores": {s: sc[s] for s in rows}, "suppliers": suppliers,
             "truck": comp.get("truck"), "evaluation_point": comp.get("evaluation_point"),
             "calibration": {"status": cal.get("status"), "reason": cal.get("reason", ""), "parameters": params,
                             "seat_behind_front_axle_m": cal.get("seat_behind_front_axle_m"),
@@ -324,6 +358,12 @@ def main(argv=None) -> int:
     print(f"  pairs with truths > 10 % apart ordered wrong: {c['wrong_pairs'] or 'none'}")
     print(f"  every median within 10 % of the truth: {c['all_within']} "
           f"(largest error {_pct(max(c['error_rel'].values(), key=abs))})")
+    print("  the truth's own range (the true truck with " + ", ".join(n for n, *_ in PERTURBATIONS) + "):")
+    for s in r["suppliers"]:
+        lo, hi = r["truth_range"][s]
+        print(f"    {s:12s} {lo:7.4f}-{hi:7.4f} ({_pct(lo / r['truth'][s] - 1)} to {_pct(hi / r['truth'][s] - 1)}); "
+              f"median within 10 % or inside it: {c['within_or_in_range'][s]}")
+    print(f"  every median within 10 % of the truth or inside the truth's own range: {c['all_within_or_in_range']}")
     if r["configured"]:
         k = r["configured"]
         print(f"configured truck, at the body's seat point (truck_comparison.configured, no interval): "

@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 
 from forkride.contracts import REFERENCE
-from forkride.evaluate.iso2631 import EU_ACTION_A8_M_S2, EU_REFERENCE_H
 
 
 COLUMNS = [
@@ -150,9 +149,8 @@ def _robust_case_text(row, ref_row) -> str:
     lift = row.get("lift_off_fraction")
     if _num(lift) and lift > 0:
         text += f", a wheel off the floor {lift:.0%} of the time"
-    hours = EU_REFERENCE_H * (EU_ACTION_A8_M_S2 / med) ** 2 if med > 0 else math.inf
-    text += (f", EU action value ({EU_ACTION_A8_M_S2} m/s²) reached after {hours:.1f} h on this track"
-             if hours < 24 else ", EU action value not reached in a working day")
+    # no time to the EU action value: a seat a_w on a test track compares tires (an emission value in the
+    # manner of an EN 13059 declaration), it is not a daily exposure
     return text
 
 

@@ -32,8 +32,9 @@ Method
 3. Coarse search: the template of the events above (weights falling with the bar's index, since the
    response grows chaotic after the first hits) is summed over the detector at every start sample, for
    speeds on a grid of :data:`GRID_STEP_REL` over ``speed_nominal (1 +- span_rel)``; the best pair wins.
-4. Refinement, of each of the :data:`CANDIDATES` best local maxima over speed (the one whose fitted
-   train holds the most events, weighted as in the template, is kept, then the one of highest ``quality``:
+4. Refinement, of each of the :data:`CANDIDATES` best local maxima over speed (of those whose ``quality``
+   reaches :data:`MIN_QUALITY`, the one whose fitted train holds the most events, weighted as in the
+   template, is kept, then the one of highest ``quality``:
    a wheel that bounces leaves few clear corners on the true train, while a train a few % off holds the
    first bars' clear ones only): each event's corner time is the detector's weighted centroid about its peak near the
    coarse prediction; the times are fitted by weighted least squares with ``1 / v`` common and one
@@ -404,7 +405,8 @@ def estimate_speed(seat_base, fs_hz: float, *, spec: track.TrackSpec, wheelbase_
     best, best_key = None, None
     for c in peaks:
         trial = _refine(d, dsn, fs, dist, kind, bar, weight, speeds[c], float(np.argmax(S[c])) / fs, v0, span_rel)
-        key = (float(np.sum(weight[trial[3]])), trial[0])   # the train that holds the most events, then the clearest
+        # a clear enough train first, then the one that holds the most events, then the clearest
+        key = (trial[0] >= MIN_QUALITY, float(np.sum(weight[trial[3]])), trial[0])
         if best is None or key > best_key:
             best, best_key = trial, key
     quality, v, offs, ok, found, t0_c = best

@@ -22,7 +22,9 @@ over the ranking's track with a seat-base and (optionally) a seat-pad accelerome
    where a wheel lifts off, so the fit is a local regression (:func:`_local_model`): runs in a box about
    the estimate, regressed on the parameters, each band weighted by its scatter about that plane (its
    chaos) and each ride by its own excess scatter, stepped to the plane's minimum. Starts: the best points
-   of a grid of stiffnesses and then of dampings; of their ends, the one that fits the median ride best. A
+   of a grid of stiffnesses and then of dampings; of their ends, the one that fits the median ride best (an
+   end that fits it as well, within a chi-square's scatter, adds its distance to the uncertainty, and a
+   parameter on which it differs by more than its value is not identified). A
    parameter whose uncertainty exceeds its value, that is correlated beyond :data:`MAX_CORRELATION`
    with another, or that runs to its bound is not identified: it is kept at its configured value and
    the others fitted again.
@@ -346,21 +348,24 @@ def fit_mounts(rides, model: RideModel, configured: dict, *, start: dict | None 
         else:
             starts = _grid_start(obj, free, configured)
         every = np.arange(len(rides))
-        best = None
+        ends = []
         for x in starts:
             x, local, scale = _staged_fit(obj, np.clip(x, lo + 1e-6, hi - 1e-6), lo, hi)
             sw, _, _ = _weighted(local, x, every, None)
             typical = float(np.median(np.sum((obj(x).reshape(len(rides), -1) * sw) ** 2, axis=1)))
-            if best is None or typical < best[0]:
-                best = (typical, x, local, scale)
-        _, x, local, scale = best
+            ends.append((typical, x, local, scale))
+        best_cost, x, local, scale = min(ends, key=lambda e: e[0])
+        # ends that fit the median ride as well, within a chi-square's own scatter: the rides cannot choose
+        # between them, so their spread is part of the uncertainty
+        tol = math.sqrt(2.0 * (len(obj.edges) - 1))
+        rivals = [e[1] for e in ends if e[1] is not x and e[0] <= best_cost + tol]
         evaluations += obj.evaluations
         sw, r, J = _weighted(local, x, every, scale)
         dof = max(r.size - len(free), 1)
         s2 = max(float(r @ r) / dof, 1.0)
-        cov = np.linalg.pinv(J.T @ J) * s2
+        cov = np.linalg.pinv(J.T @ J) * s2 + sum((np.outer(e - x, e - x) for e in rivals), np.zeros((len(free),) * 2))
         std = np.sqrt(np.maximum(np.diag(cov), 0.0))
-        drop = _unidentified(free, x, std, cov, lo, hi)
+        drop = _rival_ends(free, x, rivals) or _unidentified(free, x, std, cov, lo, hi)
         if not drop:
             vals = _mounts_from(x, free, fixed)
             return {"values": vals, "free": free, "log_cov": cov, "rss": float(r @ r), "residuals": r, "jac": J,
@@ -369,7 +374,8 @@ def fit_mounts(rides, model: RideModel, configured: dict, *, start: dict | None 
         name, reason = drop
         not_identified[name] = reason
         free.remove(name)
-        x_start = {n: float(v) for n, v in zip(free + [name], np.exp(x))}
+        if start:   # a refit from a given start goes on from where it ended; else from the grid again
+            x_start = {n: float(v) for n, v in zip(free + [name], np.exp(x))}
 
 
 #: The local fit's designs: half-widths (log scale) of the boxes about the current estimate, one stage each.
@@ -551,6 +557,18 @@ def _grid_start(obj, free, configured) -> list:
         if len(starts) == START_CANDIDATES:
             break
     return starts
+
+
+def _rival_ends(free, x, rivals):
+    """The first free parameter on which an end of another start, fitting the median ride as well, differs
+    by more than :data:`MAX_LOG_STD` (log scale), with its reason (or None)."""
+    for e in rivals:
+        worst = int(np.argmax(np.abs(e - x)))
+        if abs(e[worst] - x[worst]) > MAX_LOG_STD:
+            a, b = sorted((math.exp(x[worst]), math.exp(e[worst])))
+            return free[worst], (f"fits from two starts match the rides as well with {a:.3g} and {b:.3g}: "
+                                 f"the rides do not identify it")
+    return None
 
 
 def _unidentified(free, x, std, cov, lo, hi):

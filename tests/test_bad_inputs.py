@@ -609,7 +609,7 @@ def clean(tmp_path_factory):
 @pytest.fixture(scope="module")
 def corpus_run(tmp_path_factory, clean):
     root = tmp_path_factory.mktemp("with-corpus")
-    work = corpus_runs.make_copy(root / "forkride")
+    work = corpus_runs.make_copy(root / "forkride", truck=True)  # as the clean run it is compared with
     bait = root / "bait"
     bait_files = make_corpus.install(work / "raw_data", bait, max_file_mb=CONFIG["max_file_mb"], workflow=True)
     audit = root / "audit.log"

@@ -411,7 +411,7 @@ def _staged_fit(obj, x, lo, hi):
             designs += 1
             for _ in range(RIDE_SCALE_ITERATIONS):
                 x = _local_step(local, every, lo, hi, scale)
-                scale = _ride_scale(local, x, every, scale)
+                scale = _ride_scale(local, x, every)
             if np.all(np.abs(x - local.centre) <= half):
                 break   # the minimum lies inside the design: its regression holds there
     return x, local, scale
@@ -468,7 +468,7 @@ def _weighted(local: LocalModel, x, rows, scale=None):
 RIDE_SCALE_ITERATIONS = 4
 
 
-def _ride_scale(local: LocalModel, x, rows, scale) -> np.ndarray:
+def _ride_scale(local: LocalModel, x, rows) -> np.ndarray:
     """Each ride's variance scale: its mean squared weighted residual at ``x`` (at least 1). A ride that the
     model misses by more than its chaos and the floor say (a floor that set off a bouncing wheel's landing,
     what the model does not hold) weighs in by its own scatter, not by the others'."""

@@ -49,6 +49,10 @@ class HalfCarParams:
         A suspension seat carrying its driver at the seat point (:func:`with_seat`), or none (0, the
         default: the seat point is a rigid point of the body, as in the paper). The body's mass and
         inertia are the whole truck's, seat and driver included.
+    seat_cushion_frequency_hz, seat_cushion_damping_ratio, seat_driver_mass_fraction : float
+        A seat of two stages: the driver (that share of ``seat_mass_kg``) on a cushion of this natural
+        frequency and damping ratio, on the seat top that the suspension carries (:func:`with_seat`); 0,
+        the default: one suspension carrying seat and driver as one mass.
     """
 
     body_mass_kg: float
@@ -69,6 +73,9 @@ class HalfCarParams:
     seat_natural_frequency_hz: float = 0.0
     seat_damping_ratio: float = 0.0
     seat_mass_kg: float = 0.0
+    seat_cushion_frequency_hz: float = 0.0
+    seat_cushion_damping_ratio: float = 0.0
+    seat_driver_mass_fraction: float = 0.0
 
     def __post_init__(self):
         for f in fields(self):
@@ -81,9 +88,12 @@ class HalfCarParams:
             if getattr(self, name) <= 0:
                 raise ValueError(f"The parameter '{name}' must be > 0, got {getattr(self, name)!r}.")
         for name in ("c_wf", "c_wr", "c_bf", "c_br", "seat_natural_frequency_hz", "seat_damping_ratio",
-                     "seat_mass_kg"):
+                     "seat_mass_kg", "seat_cushion_frequency_hz", "seat_cushion_damping_ratio"):
             if getattr(self, name) < 0:
                 raise ValueError(f"The parameter '{name}' must be >= 0, got {getattr(self, name)!r}.")
+        if not 0.0 <= self.seat_driver_mass_fraction < 1.0:
+            raise ValueError(f"The parameter 'seat_driver_mass_fraction' must lie in [0, 1), "
+                             f"got {self.seat_driver_mass_fraction!r}.")
         L = self.wheelbase_m
         if not 0.0 < self.cog_behind_front_axle_m < L:
             raise ValueError(
@@ -98,6 +108,11 @@ class HalfCarParams:
     def has_seat(self) -> bool:
         """A suspension seat is on the body (else the seat point is a rigid point of the body)."""
         return self.seat_mass_kg > 0 and self.seat_natural_frequency_hz > 0
+
+    @property
+    def has_cushion(self) -> bool:
+        """The seat has two stages: the driver on a cushion on the suspended seat top (:func:`with_seat`)."""
+        return self.has_seat and self.seat_cushion_frequency_hz > 0 and self.seat_driver_mass_fraction > 0
 
     @property
     def l_f(self) -> float:
@@ -273,7 +288,8 @@ def build(p: HalfCarParams, rigid: bool = False) -> Model:
 
 
 def with_seat(model: Model, p: HalfCarParams) -> Model:
-    """The model with a suspension seat carrying its driver as one more coordinate, the last.
+    """The model with a suspension seat carrying its driver as one more coordinate, the last (two, where the
+    seat has a cushion stage: the seat top, then the driver).
 
     The seat is a mass ``m_s`` on a spring ``k_s = m_s w_n^2`` and a damper ``c_s = 2 zeta m_s w_n``
     standing on the body point ``y = x_b + e theta`` (``e``: the seat point behind the centre of mass).
@@ -281,6 +297,12 @@ def with_seat(model: Model, p: HalfCarParams) -> Model:
     the body at the seat point (``M_body - m_s y y^T``, the parallel-axis rule), so the static axle loads
     stay the configured lever rule's and a stiff seat gives back the truck without a seat. The seat's
     force acts back on the body's bounce and pitch.
+
+    With a cushion (:attr:`HalfCarParams.has_cushion`), ``m_s`` splits into the seat top
+    ``m_1 = (1 - mu) m_s`` on the suspension and the driver ``m_2 = mu m_s`` on the cushion's spring
+    ``k_2 = m_2 w_2^2`` and damper ``c_2 = 2 zeta_2 m_2 w_2`` (``mu`` the driver's share); the suspension's
+    ``w_n`` and ``zeta`` are those of the whole ``m_s`` with the cushion locked. The seat pad lies between
+    the driver and the cushion: its acceleration is the driver's (the last coordinate).
     """
     n = model.n
     T = np.asarray(model.T, dtype=float)
@@ -288,18 +310,30 @@ def with_seat(model: Model, p: HalfCarParams) -> Model:
     m = float(p.seat_mass_kg)
     w = 2 * math.pi * float(p.seat_natural_frequency_hz)
     k_s, c_s = m * w * w, 2 * float(p.seat_damping_ratio) * m * w
-    M = np.zeros((n + 1, n + 1))
+    extra = 2 if p.has_cushion else 1
+    N = n + extra
+    M = np.zeros((N, N))
     M[:n, :n] = model.M - m * np.outer(y, y)
-    M[n, n] = m
-    v = np.concatenate([-y, [1.0]])
-    K = np.zeros((n + 1, n + 1))
+    K = np.zeros((N, N))
     K[:n, :n] = model.K
-    C = np.zeros((n + 1, n + 1))
+    C = np.zeros((N, N))
     C[:n, :n] = model.C
+    v = np.concatenate([-y, [1.0], np.zeros(extra - 1)])  # suspension: base to the seat top (or the seat)
     K += k_s * np.outer(v, v)
     C += c_s * np.outer(v, v)
-    b = np.vstack([model.b, np.zeros((1, model.b.shape[1]))])
-    Tn = np.hstack([T, np.zeros((4, 1))])
+    if extra == 1:
+        M[n, n] = m
+    else:
+        mu = float(p.seat_driver_mass_fraction)
+        m2 = mu * m
+        w2 = 2 * math.pi * float(p.seat_cushion_frequency_hz)
+        M[n, n], M[n + 1, n + 1] = m - m2, m2
+        u = np.zeros(N)
+        u[n], u[n + 1] = -1.0, 1.0  # cushion: seat top to driver
+        K += m2 * w2 * w2 * np.outer(u, u)
+        C += 2 * float(p.seat_cushion_damping_ratio) * m2 * w2 * np.outer(u, u)
+    b = np.vstack([model.b, np.zeros((extra, model.b.shape[1]))])
+    Tn = np.hstack([T, np.zeros((4, extra))])
     return Model(M, C, K, b, Tn, p, model.rigid, True)
 
 

@@ -6,19 +6,21 @@ base: from seat-base acceleration ``a_b`` to seat-pad acceleration ``a_p``::
     H(s) = (2 zeta w_n s + w_n^2) / (s^2 + 2 zeta w_n s + w_n^2),    w_n = 2 pi f_n
 
 (the same ratio as from base to mass displacement). ``|H| = 1`` at 0 Hz, a resonance near ``f_n``
-(1.5-2.5 Hz for a suspension seat with its driver) and isolation above ``sqrt(2) f_n``.
+(1.5-2.5 Hz for a suspension seat with its driver) and isolation above ``sqrt(2) f_n``. Where the data
+shows more, the driver sits on a cushion of its own dynamics on the suspended seat top: two stages
+(:class:`SeatModel`'s notes), a second resonance of the driver on the foam near 4-6 Hz.
 
 - :func:`transmissibility` is that closed form;
-- :func:`pad_acceleration` drives it with any seat-base acceleration (the ride model's), from rest,
-  exactly for a seat-base acceleration that is linear between samples (first-order hold, scipy.signal);
+- :func:`pad_acceleration` drives it with any seat-base acceleration, from rest, exactly for a seat-base
+  acceleration that is linear between samples (first-order hold, scipy.signal);
 - :func:`h1_estimate` is the measured transmissibility of one or more rides, the H1 estimate
   ``S_bp / S_bb`` with its coherence (scipy.signal.csd and welch, segments pooled over the rides);
-- :func:`fit_seat` fits ``f_n`` and ``zeta`` to it, weighted by the coherence's random error, with each
-  parameter's uncertainty and a lack-of-fit statistic in those error units.
+- :func:`fit_seat` fits the seat to it, weighted by the coherence's random error, with each parameter's
+  uncertainty and a lack-of-fit statistic in those error units: one suspension, or two stages where the
+  single suspension lacks fit and the second stage is significant.
 
-The seat is driven by the body's motion and its load back onto the body is left out (one way): a 75 kg
-seat and driver against a 3.7-4.9 t body. The truth of the truck's tests rides the seat coupled
-(:mod:`forkride.truck.testtrack`); the calibration's tests measure what the one-way seat costs.
+In the ride model the seat is coordinates of the half-car, its load acting back on the body
+(:func:`forkride.ride.halfcar.with_seat`); here it is base-excited, as its test sees it.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SeatModel", "SeatFit", "transmissibility", "pad_acceleration", "h1_estimate",
+__all__ = ["SeatModel", "SeatFit", "PARAMETERS", "transmissibility", "pad_acceleration", "h1_estimate",
            "estimated_transmissibility", "fit_seat"]
 
 #: Welch segment of the H1 estimate, s (0.25 Hz resolution: a 2 Hz seat resonance over several bins).
@@ -48,18 +50,38 @@ MAX_SEAT_CHI2 = 4.0
 
 @dataclass(frozen=True)
 class SeatModel:
-    """A suspension seat carrying its driver (base-excited single degree of freedom).
+    """A suspension seat carrying its driver: one base-excited degree of freedom, or two (the driver on a
+    cushion on the suspended seat top) where the cushion's fields are given.
 
     Attributes
     ----------
     natural_frequency_hz : float
-        ``f_n``, undamped natural frequency, Hz.
+        ``f_n``, undamped natural frequency of the suspension, Hz (of the whole suspended mass, the
+        cushion locked).
     damping_ratio : float
-        ``zeta``.
+        ``zeta``, of the suspension.
+    cushion_frequency_hz, cushion_damping_ratio : float
+        ``f_2`` and ``zeta_2``: the driver on the cushion with the seat top held (0: one stage).
+    driver_mass_fraction : float
+        ``mu``: the driver's share of the suspended mass, on the cushion (0: one stage).
+
+    Notes
+    -----
+    With the suspended mass ``m`` split into the seat top ``m_1 = (1 - mu) m`` and the driver
+    ``m_2 = mu m`` (``k_1 = m w_n^2``, ``c_1 = 2 zeta m w_n``, ``k_2 = m_2 w_2^2``,
+    ``c_2 = 2 zeta_2 m_2 w_2``), from the base ``y`` to the driver ``x_2`` (the seat pad)::
+
+        H(s) = (c_1 s + k_1)(c_2 s + k_2)
+               / ((m_1 s^2 + (c_1 + c_2) s + k_1 + k_2)(m_2 s^2 + c_2 s + k_2) - (c_2 s + k_2)^2)
+
+    which does not depend on ``m``; a stiff cushion gives back the one stage.
     """
 
     natural_frequency_hz: float
     damping_ratio: float
+    cushion_frequency_hz: float = 0.0
+    cushion_damping_ratio: float = 0.0
+    driver_mass_fraction: float = 0.0
 
     def __post_init__(self):
         f, z = self.natural_frequency_hz, self.damping_ratio
@@ -67,16 +89,45 @@ class SeatModel:
             raise ValueError(f"The parameter 'natural_frequency_hz' must be a finite number > 0, got {f!r}.")
         if not (isinstance(z, (int, float)) and math.isfinite(z) and z >= 0):
             raise ValueError(f"The parameter 'damping_ratio' must be a finite number >= 0, got {z!r}.")
+        for name in ("cushion_frequency_hz", "cushion_damping_ratio"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise ValueError(f"The parameter '{name}' must be a finite number >= 0, got {v!r}.")
+        mu = self.driver_mass_fraction
+        if not (isinstance(mu, (int, float)) and math.isfinite(mu) and 0 <= mu < 1):
+            raise ValueError(f"The parameter 'driver_mass_fraction' must lie in [0, 1), got {mu!r}.")
+
+    @property
+    def two_stage(self) -> bool:
+        """The driver sits on a cushion of its own dynamics (two degrees of freedom)."""
+        return self.cushion_frequency_hz > 0 and self.driver_mass_fraction > 0
+
+    def _stages(self):
+        """Per unit suspended mass: ``m_1, c_1, k_1, m_2, c_2, k_2``."""
+        w1, w2 = 2 * math.pi * self.natural_frequency_hz, 2 * math.pi * self.cushion_frequency_hz
+        mu = self.driver_mass_fraction
+        return (1 - mu, 2 * self.damping_ratio * w1, w1 * w1, mu, 2 * self.cushion_damping_ratio * mu * w2,
+                mu * w2 * w2)
 
     def transfer_function(self) -> tuple[np.ndarray, np.ndarray]:
         """Numerator and denominator of ``H(s)`` (highest power first, as scipy.signal takes them)."""
         w = 2 * math.pi * self.natural_frequency_hz
         z = self.damping_ratio
-        return np.array([2 * z * w, w * w]), np.array([1.0, 2 * z * w, w * w])
+        if not self.two_stage:
+            return np.array([2 * z * w, w * w]), np.array([1.0, 2 * z * w, w * w])
+        m1, c1, k1, m2, c2, k2 = self._stages()
+        num = np.polymul([c1, k1], [c2, k2])
+        den = np.polysub(np.polymul([m1, c1 + c2, k1 + k2], [m2, c2, k2]), np.polymul([c2, k2], [c2, k2]))
+        return num / den[0], den / den[0]
 
 
 def transmissibility(seat: SeatModel, f_hz) -> np.ndarray:
     """Complex seat-base to seat-pad transmissibility ``H(j 2 pi f)`` (closed form)."""
+    if seat.two_stage:
+        s = 2j * math.pi * np.asarray(f_hz, dtype=float)
+        m1, c1, k1, m2, c2, k2 = seat._stages()
+        return (c1 * s + k1) * (c2 * s + k2) / ((m1 * s * s + (c1 + c2) * s + k1 + k2) * (m2 * s * s + c2 * s + k2)
+                                                - (c2 * s + k2) ** 2)
     r = np.asarray(f_hz, dtype=float) / seat.natural_frequency_hz
     z = seat.damping_ratio
     return (1 + 2j * z * r) / (1 - r * r + 2j * z * r)
@@ -92,6 +143,10 @@ def pad_acceleration(seat: SeatModel, base_acc, fs: float) -> np.ndarray:
     import scipy.signal
 
     num, den = seat.transfer_function()
+    if seat.two_stage:  # fourth order: as second-order sections (a polynomial in z of poles near 1 is ill-conditioned)
+        Ad, Bd, Cd, Dd, _ = scipy.signal.cont2discrete(scipy.signal.tf2ss(num, den), 1.0 / float(fs), method="foh")
+        sos = scipy.signal.zpk2sos(*scipy.signal.ss2zpk(Ad, Bd, Cd, Dd))
+        return scipy.signal.sosfilt(sos, np.asarray(base_acc, dtype=float), axis=-1)
     bd, ad, _ = scipy.signal.cont2discrete((num, den), 1.0 / float(fs), method="foh")
     return scipy.signal.lfilter(np.ravel(bd), ad, np.asarray(base_acc, dtype=float), axis=-1)
 
@@ -160,6 +215,18 @@ def estimated_transmissibility(model: SeatModel, estimate: dict) -> np.ndarray:
     return out["H"]
 
 
+#: The parameters of a seat of two stages, in :attr:`SeatFit.std`'s order (the first two: one stage).
+PARAMETERS = ("natural_frequency_hz", "damping_ratio", "cushion_frequency_hz", "cushion_damping_ratio",
+              "driver_mass_fraction")
+#: A seat of two stages replaces the single suspension only where the single suspension lacks fit
+#: (:data:`MAX_SEAT_CHI2`) and the second stage's three parameters lower the residual beyond chance: an
+#: F-test on the two fits' residual sums at this significance.
+TWO_STAGE_P = 1e-3
+#: Starts of the cushion (Hz, driver's share) for a seat of two stages: a seated driver on a foam cushion
+#: resonates near 4-6 Hz (ISO 5982's apparent mass), a seat top weighs a third to a half of the whole.
+CUSHION_STARTS = tuple((f, mu) for f in (3.0, 4.5, 6.0, 8.0) for mu in (0.5, 0.7))
+
+
 @dataclass(frozen=True)
 class SeatFit:
     """A seat model fitted to a measured transmissibility.
@@ -167,16 +234,21 @@ class SeatFit:
     Attributes
     ----------
     model : SeatModel
-    std : (float, float)
-        Standard uncertainty of ``f_n`` (Hz) and ``zeta``.
+    std : tuple
+        Standard uncertainty of ``f_n`` (Hz) and ``zeta``, and of a two-stage seat's ``f_2`` (Hz),
+        ``zeta_2`` and ``mu`` (:data:`PARAMETERS`' order).
     correlation : float
-        Correlation of the two.
+        Correlation of ``f_n`` and ``zeta``.
     chi2_reduced : float
         Mean squared residual in the coherence's error units (about 1 where the model holds).
     points : int
         Frequencies used (coherence at least :data:`MIN_COHERENCE` inside :data:`SEAT_BAND_HZ`).
     band_hz : (float, float)
         Lowest and highest frequency used.
+    covariance : ndarray
+        Covariance of the parameters, in ``std``'s order.
+    one_stage_chi2 : float or None
+        Where the fit has two stages: the single suspension's reduced chi-square that it replaced.
     """
 
     model: SeatModel
@@ -185,10 +257,20 @@ class SeatFit:
     chi2_reduced: float
     points: int
     band_hz: tuple
+    covariance: np.ndarray | None = None
+    one_stage_chi2: float | None = None
 
     @property
     def lack_of_fit(self) -> bool:
         return self.chi2_reduced > MAX_SEAT_CHI2
+
+    @property
+    def names(self) -> tuple:
+        """The fitted parameters (:data:`PARAMETERS`), in ``std``'s order."""
+        return PARAMETERS[:len(self.std)]
+
+    def values(self) -> tuple:
+        return tuple(float(getattr(self.model, n)) for n in self.names)
 
 
 def _relative_error(coherence, segments):
@@ -200,7 +282,8 @@ def _relative_error(coherence, segments):
 
 def fit_seat(estimate: dict, *, band_hz=SEAT_BAND_HZ, min_coherence: float = MIN_COHERENCE,
              start: SeatModel | None = None) -> SeatFit:
-    """Fit ``f_n`` and ``zeta`` to a measured transmissibility (:func:`h1_estimate`).
+    """Fit the seat to a measured transmissibility (:func:`h1_estimate`): a single suspension (``f_n``,
+    ``zeta``), and a seat of two stages where the data shows more.
 
     The residuals are the log-magnitude and the phase differences at the frequencies where the coherence
     is at least ``min_coherence`` inside ``band_hz``, each divided by the estimate's error (the random
@@ -209,12 +292,18 @@ def fit_seat(estimate: dict, *, band_hz=SEAT_BAND_HZ, min_coherence: float = MIN
     else the closed form); the covariance is the Gauss-Newton one, scaled by the reduced chi-square
     where that exceeds 1 (errors the coherence does not see: the seat's nonlinearity, a second input).
 
+    Where the single suspension lacks fit (reduced chi-square above :data:`MAX_SEAT_CHI2`), the driver on
+    a cushion is fitted as well (:class:`SeatModel`'s two stages, from the single suspension and
+    :data:`CUSHION_STARTS`, or from ``start`` where that has two stages), and taken where an F-test on the
+    two residual sums gives its three parameters a significance of :data:`TWO_STAGE_P`.
+
     Raises
     ------
     ValueError
         Fewer than four usable frequencies (no seat-pad signal that follows the seat base).
     """
     import scipy.optimize
+    import scipy.stats
 
     f, H, coh = estimate["f_hz"], estimate["H"], estimate["coherence"]
     use = (f >= band_hz[0]) & (f <= band_hz[1]) & (coh >= min_coherence) & np.isfinite(H) & (np.abs(H) > 0)
@@ -224,7 +313,7 @@ def fit_seat(estimate: dict, *, band_hz=SEAT_BAND_HZ, min_coherence: float = MIN
             f"at least {min_coherence} with the seat base: the seat's transmissibility cannot be fitted.")
     f, H = f[use], H[use]
     sig = np.hypot(_relative_error(coh[use], estimate["segments"]), H1_BIAS_REL)
-    logm, ph = np.log(np.abs(H)), np.angle(H)
+    logm = np.log(np.abs(H))
     # start: the magnitude's peak (f_n near it) and its height (|H|max ~ 1 / (2 zeta) for a light seat)
     i = int(np.argmax(np.abs(H)))
     z0 = float(np.clip(0.5 / max(np.abs(H[i]), 1.01), 0.05, 0.9))
@@ -232,19 +321,38 @@ def fit_seat(estimate: dict, *, band_hz=SEAT_BAND_HZ, min_coherence: float = MIN
 
     through = estimate.get("bases") is not None
 
-    def resid(x):
-        m = SeatModel(float(x[0]), float(x[1]))
-        Hm = estimated_transmissibility(m, estimate)[use] if through else transmissibility(m, f)
+    def resid(x, closed=False):
+        m = SeatModel(*(float(v) for v in x))
+        Hm = estimated_transmissibility(m, estimate)[use] if through and not closed else transmissibility(m, f)
         dph = np.angle(Hm / H)
         return np.concatenate([(np.log(np.abs(Hm)) - logm) / sig, dph / sig])
 
-    sol = scipy.optimize.least_squares(resid, x0, bounds=([0.05, 0.0], [50.0, 5.0]), x_scale=[1.0, 0.1],
-                                       xtol=1e-12, ftol=1e-12)
-    dof = max(sol.fun.size - 2, 1)
-    chi2 = float(sol.fun @ sol.fun / dof)
+    def solve(x_start, lo, hi, scale, closed=False):
+        sol = scipy.optimize.least_squares(resid, x_start, bounds=(lo, hi), x_scale=scale, xtol=1e-12, ftol=1e-12,
+                                           kwargs={"closed": closed})
+        dof = max(sol.fun.size - len(x_start), 1)
+        return sol, float(sol.fun @ sol.fun / dof), dof
+
+    sol, chi2, _ = solve(x0, [0.05, 0.0], [50.0, 5.0], [1.0, 0.1])
+    one = None
+    if chi2 > MAX_SEAT_CHI2 and 2 * f.size > 2 * len(PARAMETERS):
+        rss1 = float(sol.fun @ sol.fun)
+        two = ([0.05, 0.0, 0.5, 0.0, 0.02], [50.0, 5.0, 50.0, 5.0, 0.98], [1.0, 0.1, 1.0, 0.1, 0.1])
+        if start is not None and start.two_stage:
+            x2 = np.array([getattr(start, n) for n in PARAMETERS])
+        else:  # the starts on the closed form (cheap), the best of them polished as the estimator sees it
+            x2 = min((solve(np.array([sol.x[0], sol.x[1], fc, 0.2, mu]), *two, closed=True)
+                      for fc, mu in CUSHION_STARTS), key=lambda t: t[1])[0].x
+        best = solve(x2, *two)
+        rss2, dof2 = float(best[0].fun @ best[0].fun), best[2]
+        F = (rss1 - rss2) / 3.0 / max(rss2 / dof2, 1e-300)
+        if rss2 < rss1 and scipy.stats.f.sf(F, 3, dof2) < TWO_STAGE_P:
+            one = chi2
+            sol, chi2 = best[0], best[1]
     J = sol.jac
     cov = np.linalg.pinv(J.T @ J) * max(chi2, 1.0)
     std = np.sqrt(np.diag(cov))
-    rho = float(cov[0, 1] / (std[0] * std[1])) if std.all() else 0.0
-    return SeatFit(model=SeatModel(float(sol.x[0]), float(sol.x[1])), std=(float(std[0]), float(std[1])),
-                   correlation=rho, chi2_reduced=chi2, points=int(f.size), band_hz=(float(f[0]), float(f[-1])))
+    rho = float(cov[0, 1] / (std[0] * std[1])) if std[:2].all() else 0.0
+    return SeatFit(model=SeatModel(*(float(v) for v in sol.x)), std=tuple(float(v) for v in std),
+                   correlation=rho, chi2_reduced=chi2, points=int(f.size), band_hz=(float(f[0]), float(f[-1])),
+                   covariance=cov, one_stage_chi2=one)

@@ -21,7 +21,9 @@ on the fit records of the tires that were on the truck. The cases:
 3. **A seat that is not one suspension**: the demo truck with a
    :class:`forkride.truck.testtrack.TwoStageSeatTruth` (the demo's 1.9 Hz, 0.30 suspension under a 30 kg
    seat top carrying a 45 kg driver on a 5 Hz, 0.15 cushion). Its suspension's frequency and damping are
-   printed as the seat's truth, but a 2-DOF seat has no single one: those z are not a test.
+   printed as the seat's truth: the calibration states them for the whole suspended mass with the cushion
+   locked, as the truth does; where it fits two stages, the cushion's frequency, damping and the driver's
+   share are compared too.
 4. **Other export layouts**: the demo's own rides (``make_demo_data.truck_truth``), calibrated as the demo
    writes them and re-exported as other tools would write them: a CSV with a comment header, the time in
    ms and the channels in g; a tab-separated file resampled to 2 kHz with the rate only in the header; a
@@ -175,11 +177,15 @@ def calibrate(folder: Path, study: Study, fits_dir: Path, tires: str) -> dict:
 
 
 def truth_of(mount: dict, seat) -> dict:
-    """The stated truth under calibration.json's parameter names."""
-    return {"mount_k_front_n_per_m": mount["k_front_n_per_m"], "mount_k_rear_n_per_m": mount["k_rear_n_per_m"],
-            "mount_c_front_n_s_per_m": mount["c_front_n_s_per_m"], "mount_c_rear_n_s_per_m": mount["c_rear_n_s_per_m"],
-            "seat_natural_frequency_hz": seat.natural_frequency_hz, "seat_damping_ratio": seat.damping_ratio,
-            "seat_suspended_mass_kg": seat.mass_kg}
+    """The stated truth under calibration.json's parameter names (a seat of two stages: its cushion too)."""
+    out = {"mount_k_front_n_per_m": mount["k_front_n_per_m"], "mount_k_rear_n_per_m": mount["k_rear_n_per_m"],
+           "mount_c_front_n_s_per_m": mount["c_front_n_s_per_m"], "mount_c_rear_n_s_per_m": mount["c_rear_n_s_per_m"],
+           "seat_natural_frequency_hz": seat.natural_frequency_hz, "seat_damping_ratio": seat.damping_ratio,
+           "seat_suspended_mass_kg": seat.mass_kg}
+    if hasattr(seat, "cushion_frequency_hz"):
+        out.update(seat_cushion_frequency_hz=seat.cushion_frequency_hz, seat_cushion_damping_ratio=seat.cushion_damping_ratio,
+                   seat_driver_mass_fraction=seat.driver_mass_kg / seat.mass_kg)
+    return out
 
 
 def _pct(model, measured):
@@ -203,8 +209,9 @@ def report(title: str, out: dict, truth: dict, cpu: dict, reference: dict | None
         print(f"  note: {line}")
     sf = out.get("seat_fit") or {}
     if sf:
-        print(f"seat fit: reduced chi-square {sf.get('chi2_reduced', float('nan')):.2f} over {sf.get('points')} points "
-              f"in {sf.get('band_hz')} Hz, lack of fit {sf.get('lack_of_fit')}")
+        print(f"seat fit: {sf.get('stages', 1)} stage(s), reduced chi-square {sf.get('chi2_reduced', float('nan')):.2f} "
+              f"over {sf.get('points')} points in {sf.get('band_hz')} Hz, lack of fit {sf.get('lack_of_fit')}"
+              + (f"; one suspension's {sf['one_stage_chi2_reduced']:.1f}" if sf.get("one_stage_chi2_reduced") else ""))
     head = f"{'parameter':28s} {'value':>12s} {'std':>11s} {'truth':>11s} {'z':>7s} {'identified':>10s}"
     if reference is not None:
         head += f" {'demo layout':>12s} {'diff/std':>9s}"

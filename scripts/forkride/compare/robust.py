@@ -80,6 +80,10 @@ def _params(vehicle: Vehicle, case: str, front: dict, rear: dict, f: dict, i: in
                     for tire, pos in ((front, "front"), (rear, "rear")))
 
 
+#: The largest driver's share of a seat's suspended mass that a draw of the calibrated truck takes.
+MAX_DRIVER_SHARE = 0.98
+
+
 class TruckDraws:
     """The calibrated truck (``results/truck/calibration.json``) and its Monte Carlo draws.
 
@@ -93,7 +97,9 @@ class TruckDraws:
     FIELDS = {"mount_k_front_n_per_m": "k_bf", "mount_k_rear_n_per_m": "k_br",
               "mount_c_front_n_s_per_m": "c_bf", "mount_c_rear_n_s_per_m": "c_br",
               "seat_natural_frequency_hz": "seat_natural_frequency_hz", "seat_damping_ratio": "seat_damping_ratio",
-              "seat_suspended_mass_kg": "seat_mass_kg"}
+              "seat_cushion_frequency_hz": "seat_cushion_frequency_hz",
+              "seat_cushion_damping_ratio": "seat_cushion_damping_ratio",
+              "seat_driver_mass_fraction": "seat_driver_mass_fraction", "seat_suspended_mass_kg": "seat_mass_kg"}
 
     def __init__(self, calibration: dict, draws: int, seed: int):
         par = calibration["parameters"]
@@ -125,6 +131,8 @@ class TruckDraws:
         if seat is not None:
             p = with_seat(p, seat)
         vals = {f: self.value(n, i) for n, f in self.FIELDS.items() if n in self.nominal}
+        if "seat_driver_mass_fraction" in vals:  # a share: a log-normal draw must stay below the whole
+            vals["seat_driver_mass_fraction"] = min(vals["seat_driver_mass_fraction"], MAX_DRIVER_SHARE)
         return replace(p, seat_behind_front_axle_m=self.seat_behind_front_axle_m, **vals)
 
 
@@ -145,8 +153,7 @@ def with_seat(p, seat, mass_kg: float | None = None):
 
     from forkride.truck.calibrate import SEAT_MASS_KG
 
-    return replace(p, seat_natural_frequency_hz=seat.natural_frequency_hz, seat_damping_ratio=seat.damping_ratio,
-                   seat_mass_kg=SEAT_MASS_KG if mass_kg is None else float(mass_kg))
+    return replace(p, **seat.halfcar_fields(), seat_mass_kg=SEAT_MASS_KG if mass_kg is None else float(mass_kg))
 
 
 def scaled_tire(tire: dict, k_factor: float, c_factor: float = 1.0) -> dict:

@@ -74,7 +74,7 @@ def spectra(series: dict, path):
 
 def transmissibility(series: dict, calibration: dict, path):
     """The measured seat transmissibility (H1, magnitude and phase) with its coherence, and the model's."""
-    from forkride.ride.seat import SeatModel, transmissibility as closed_form
+    from forkride.ride.seat import PARAMETERS, SeatModel, transmissibility as closed_form
 
     tr = series.get("transmissibility")
     par = calibration.get("parameters") or {}
@@ -87,9 +87,12 @@ def transmissibility(series: dict, calibration: dict, path):
         keep = f > 0
         ax_m.plot(f[keep], np.asarray(tr["magnitude"])[keep], color=MEASURED, lw=0.8, label="measured (H1)")
         if "seat_natural_frequency_hz" in par:
-            seat = SeatModel(par["seat_natural_frequency_hz"]["value"], par["seat_damping_ratio"]["value"])
-            ax_m.plot(f[keep], np.abs(closed_form(seat, f[keep])), color=MODEL, lw=1.0, ls="--",
-                          label=f"seat model: {seat.natural_frequency_hz:.2f} Hz, ζ {seat.damping_ratio:.2f}")
+            seat = SeatModel(*(float(par[f"seat_{n}"]["value"]) for n in PARAMETERS if f"seat_{n}" in par))
+            label = f"seat model: {seat.natural_frequency_hz:.2f} Hz, ζ {seat.damping_ratio:.2f}"
+            if seat.two_stage:
+                label += (f"; cushion {seat.cushion_frequency_hz:.2f} Hz, ζ {seat.cushion_damping_ratio:.2f}, "
+                          f"driver {100 * seat.driver_mass_fraction:.0f} %")
+            ax_m.plot(f[keep], np.abs(closed_form(seat, f[keep])), color=MODEL, lw=1.0, ls="--", label=label)
         ax_m.axhline(1.0, color="#999999", lw=0.5)
         ax_m.set_ylabel("|pad / base|")
         ax_m.set_ylim(bottom=0)

@@ -97,6 +97,14 @@ class SeatModel:
         if not (isinstance(mu, (int, float)) and math.isfinite(mu) and 0 <= mu < 1):
             raise ValueError(f"The parameter 'driver_mass_fraction' must lie in [0, 1), got {mu!r}.")
 
+    def halfcar_fields(self) -> dict:
+        """The seat's fields of :class:`forkride.ride.halfcar.HalfCarParams` (all but its mass)."""
+        return {"seat_natural_frequency_hz": float(self.natural_frequency_hz),
+                "seat_damping_ratio": float(self.damping_ratio),
+                "seat_cushion_frequency_hz": float(self.cushion_frequency_hz),
+                "seat_cushion_damping_ratio": float(self.cushion_damping_ratio),
+                "seat_driver_mass_fraction": float(self.driver_mass_fraction)}
+
     @property
     def two_stage(self) -> bool:
         """The driver sits on a cushion of its own dynamics (two degrees of freedom)."""

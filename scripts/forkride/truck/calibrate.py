@@ -81,9 +81,12 @@ SEAT_MASS_KG = 75.0
 SEAT_MASS_BOUNDS = (5.0, 300.0)
 FIELD_NAMES = {**dict(zip(MOUNT_FIELDS, MOUNT_NAMES)), "seat_mass_kg": "seat_suspended_mass_kg"}
 CONFIG_FIELDS = ("k_front_n_per_m", "k_rear_n_per_m", "c_front_n_s_per_m", "c_rear_n_s_per_m")
-SEAT_NAMES = ("seat_natural_frequency_hz", "seat_damping_ratio")
+#: The seat's parameters in calibration.json: ``seat_`` and the name of :data:`forkride.ride.seat.PARAMETERS`
+#: (the first two for a single suspension, all five for a seat of two stages).
+SEAT_NAMES = tuple(f"seat_{n}" for n in seat_mod.PARAMETERS)
 UNITS = {"seat_suspended_mass_kg": "kg", "mount_k_front_n_per_m": "N/m", "mount_k_rear_n_per_m": "N/m", "mount_c_front_n_s_per_m": "N s/m",
-         "mount_c_rear_n_s_per_m": "N s/m", "seat_natural_frequency_hz": "Hz", "seat_damping_ratio": "1"}
+         "mount_c_rear_n_s_per_m": "N s/m", "seat_natural_frequency_hz": "Hz", "seat_damping_ratio": "1",
+         "seat_cushion_frequency_hz": "Hz", "seat_cushion_damping_ratio": "1", "seat_driver_mass_fraction": "1"}
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -164,8 +167,7 @@ class RideModel:
         mounts = dict(mounts or {})
         m_s = float(mounts.pop("seat_mass_kg", self.seat_mass_kg))
         if self.seat is not None and m_s > 0:
-            p = replace(p, seat_natural_frequency_hz=self.seat.natural_frequency_hz,
-                        seat_damping_ratio=self.seat.damping_ratio, seat_mass_kg=m_s)
+            p = replace(p, **self.seat.halfcar_fields(), seat_mass_kg=m_s)
         if mounts:
             p = replace(p, **mounts)
         return p, laws
@@ -782,13 +784,15 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
            "evaluation_point": "seat_pad" if model.seat is not None else "seat_base",
            "seat_fit": None if seat_fit is None else {
                "chi2_reduced": seat_fit.chi2_reduced, "points": seat_fit.points, "band_hz": list(seat_fit.band_hz),
-               "lack_of_fit": seat_fit.lack_of_fit},
+               "lack_of_fit": seat_fit.lack_of_fit, "stages": 2 if seat_fit.model.two_stage else 1,
+               "one_stage_chi2_reduced": seat_fit.one_stage_chi2},
            "fit": {"band_hz": list(FIT_BAND_HZ), "compare_band_hz": list(BAND_HZ),
                    "bands_per_octave": BANDS_PER_OCTAVE, "rss": fit["rss"], "residuals": int(fit["residuals"].size),
                    "evaluations": fit["evaluations"]},
            "limits": {"max_ride_error_rel": MAX_RIDE_ERROR_REL, "max_prediction_error_rel": MAX_PREDICTION_ERROR_REL}}
     if seat_fit is not None and seat_fit.lack_of_fit:
-        out["flags"].append(f"seat_pad: the transmissibility departs from a single suspension (reduced chi-square "
+        kind = "a seat of two stages" if seat_fit.model.two_stage else "a single suspension"
+        out["flags"].append(f"seat_pad: the transmissibility departs from {kind} (reduced chi-square "
                             f"{seat_fit.chi2_reduced:.1f} > {seat_mod.MAX_SEAT_CHI2}): its uncertainty is scaled")
     reason = _refusal(rows)
     out["status"] = "refused" if reason else "calibrated"
@@ -864,14 +868,14 @@ def _parameters(values, conf, cov, free, not_identified, conf_seat, seat_fit=Non
         out[name] = {"value": v, "std": std, "configured": float(conf[f]), "unit": UNITS[name],
                      "identified": f in free, "note": not_identified.get(f, "" if f in free else "configured")}
     if seat_fit is not None:
-        for name, v, s in zip(SEAT_NAMES, (seat_fit.model.natural_frequency_hz, seat_fit.model.damping_ratio),
-                              seat_fit.std):
-            c = None if conf_seat is None else float(conf_seat.natural_frequency_hz if name.endswith("hz")
-                                                     else conf_seat.damping_ratio)
+        for field, v, s in zip(seat_fit.names, seat_fit.values(), seat_fit.std):
+            name = f"seat_{field}"
+            c = None if conf_seat is None or name not in SEAT_NAMES[:2] else float(
+                conf_seat.natural_frequency_hz if name.endswith("hz") else conf_seat.damping_ratio)
             out[name] = {"value": float(v), "std": float(s), "configured": c, "unit": UNITS[name],
                          "identified": True, "note": ""}
     elif conf_seat is not None:
-        for name in SEAT_NAMES:
+        for name in SEAT_NAMES[:2]:
             c = float(conf_seat.natural_frequency_hz if name.endswith("hz") else conf_seat.damping_ratio)
             out[name] = {"value": c, "std": None, "configured": c, "unit": UNITS[name], "identified": False,
                          "note": "configured (vehicle.seat): no seat-pad channel"}
@@ -891,9 +895,15 @@ def _correlation(params, free, cov, seat_fit) -> list:
                 fa, fb = fields.get(na), fields.get(nb)
                 if fa in free and fb in free:
                     C[a, b] = corr[free.index(fa), free.index(fb)]
-    if seat_fit is not None and all(s in names for s in SEAT_NAMES):
-        a, b = names.index(SEAT_NAMES[0]), names.index(SEAT_NAMES[1])
-        C[a, b] = C[b, a] = seat_fit.correlation
+    if seat_fit is not None:
+        at = [names.index(f"seat_{n}") for n in seat_fit.names]
+        cov = np.asarray(seat_fit.covariance) if seat_fit.covariance is not None else None
+        if cov is None:
+            C[at[0], at[1]] = C[at[1], at[0]] = seat_fit.correlation
+        else:
+            std = np.sqrt(np.maximum(np.diag(cov), 1e-300))
+            C[np.ix_(at, at)] = np.clip(cov / np.outer(std, std), -1.0, 1.0)
+            C[at, at] = 1.0
     return [[round(float(x), 6) for x in row] for row in C]
 
 
@@ -962,7 +972,12 @@ def ride_summary(measured, *, vehicle, ranking, radii=(0.320, 0.255)) -> dict:
             sf = seat_mod.fit_seat(seat_mod.h1_estimate([measured.seat_base], [measured.seat_pad], fs))
             out["seat"] = {"natural_frequency_hz": sf.model.natural_frequency_hz, "natural_frequency_std_hz": sf.std[0],
                            "damping_ratio": sf.model.damping_ratio, "damping_ratio_std": sf.std[1],
-                           "chi2_reduced": sf.chi2_reduced, "lack_of_fit": sf.lack_of_fit}
+                           "chi2_reduced": sf.chi2_reduced, "lack_of_fit": sf.lack_of_fit,
+                           "stages": 2 if sf.model.two_stage else 1}
+            if sf.model.two_stage:
+                for name, v, s in list(zip(sf.names, sf.values(), sf.std))[2:]:
+                    out["seat"][name] = v
+                    out["seat"][f"{name}_std"] = s
         except ValueError as exc:
             out["flags"].append(str(exc))
     return out

@@ -3,7 +3,10 @@ seat on them (docs/truck.md).
 
 - :mod:`forkride.truck.folder`    the truck folder: ``truck.yaml`` and the ride exports, read and validated
 - :mod:`forkride.truck.clipping`  the flat tops of an overloaded channel
+- :mod:`forkride.truck.speed`     a ride's true speed and first touch from its bar hits
 - :mod:`forkride.truck.calibrate` the calibration of the half-car and its seat on the rides
+- :mod:`forkride.truck.mountfit`  the calibration's mount fit: a local regression on the rides' band energies
+- :mod:`forkride.truck.signals`   the calibration's resampling, band-pass, band energies and a_w
 - :mod:`forkride.truck.testtrack` a test-track ride simulator (solve_ivp, the seat coupled) for truths and the demo
 
 Modules are imported from here by name (``from forkride.truck import folder``); nothing is imported

@@ -1,0 +1,403 @@
+"""The truck calibration's mount fit: the half-car's mount values that match the rides' band energies.
+
+The free parameters are the front and rear mount stiffness and damping and, with a seat on the truck, the
+seat's suspended mass, fitted on a log scale within :data:`K_BOUNDS`, :data:`C_BOUNDS` and the seat mass's
+bounds (:func:`fit_mounts`). They minimise the log band-energy differences between the model's and the
+measured seat-base acceleration over every ride's window (1/6-octave bands of
+:data:`forkride.truck.signals.FIT_BAND_HZ`, :func:`forkride.truck.signals.band_energies`).
+
+Band energies do not depend on the phase of a wheel's chaotic bouncing, only on its statistics, but a single
+run's band energies are chaotic in the truck's parameters where a wheel lifts off: no derivative of one run
+means anything. So the fit is a local regression (:func:`_local_model`): :data:`DESIGN_POINTS` runs in a box
+about the estimate (a Latin hypercube, the half-widths of :data:`DESIGN_HALF_WIDTHS`, one stage each) are
+regressed on the parameters (scipy.linalg.lstsq); the regression's plane is the response the rides follow,
+its scatter each band's chaos. The step is the weighted least-squares minimum of that plane within the
+bounds and twice the design's box (scipy.optimize.lsq_linear, :func:`_local_step`), each band weighted by
+its chaos and a floor of :data:`LOG_ENERGY_FLOOR` in log energy (noise, floor, AC coupling), each ride's
+weights scaled by its own excess scatter (:func:`_ride_scale`: a ride whose floor set off a bouncing wheel's
+landing, which the model cannot follow, weighs in by that scatter, not by the others').
+
+Starts (:func:`_grid_start`): the best points of a grid of the two stiffnesses (:data:`GRID_K`), then of the
+dampings (:data:`GRID_C_FACTORS`) jointly with the stiffnesses about the best, simulated in large batches and
+ranked by a robust (soft L1, :data:`ROBUST_SCALE`) cost; the local fit runs from the
+:data:`START_CANDIDATES` best points of distinct dampings. Of their ends, the one that fits the median ride
+best is taken (a grid's best point can bend the truck towards the one ride no truck meets). An end of
+another start that fits the median ride as well, within a chi-square's scatter, adds its distance to the
+uncertainty, and a parameter on which it differs by more than its value (:data:`MAX_LOG_STD`) is not
+identified (:func:`_rival_ends`). A parameter whose uncertainty exceeds its value, that is correlated beyond
+:data:`MAX_CORRELATION` with another, or that runs to its bound is not identified either
+(:func:`_unidentified`): it is kept at its configured value and the others are fitted again (from the grid;
+a fit from a given start goes on from where it ended).
+
+The parameters' covariance (:func:`covariance`) is the largest, by trace, of the Gauss-Newton one of the
+regression (in its weights, scaled by the residual variance where that exceeds one, the rival ends' spread
+added), the sandwich with the rides as clusters (a ride's bands share its errors), and the leave-one-out
+jackknife's of the fit again without each ride (:func:`refit`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from forkride.truck.signals import band_edges_hz, band_energies
+
+#: Correlation beyond which two parameters are not identified apart: the less certain one is not identified.
+MAX_CORRELATION = 0.95
+#: log-scale standard uncertainty above which a parameter is not identified: a log-normal whose standard
+#: deviation exceeds its mean (sqrt(exp(s^2) - 1) > 1)
+MAX_LOG_STD = math.sqrt(math.log(2.0))
+#: The start's grid: the residual (log band energy) beyond which its cost grows linearly, not quadratically
+#: (soft L1): a band of a chaotic ride (a bouncing wheel) does not choose the start.
+ROBUST_SCALE = 0.5
+#: Bounds of the mount values (log fit), SI.
+K_BOUNDS = (2.0e5, 1.0e9)
+C_BOUNDS = (1.0e2, 1.0e6)
+
+
+def mounts_from(x, free, fixed) -> dict:
+    """The parameter values of the log-scale point ``x`` of the ``free`` parameters, the ``fixed`` ones added."""
+    vals = dict(fixed)
+    for name, v in zip(free, np.exp(x)):
+        vals[name] = float(v)
+    return vals
+
+
+class _Objective:
+    """Log band-energy residuals of the rides for the free mount values (log scale)."""
+
+    def __init__(self, rides, model, free, fixed):
+        self.rides, self.model, self.free, self.fixed = rides, model, free, fixed
+        self.edges = band_edges_hz()
+        self.nt = max(r.nt for r in rides)
+        win = np.array([r.window for r in rides])
+        meas = np.stack([np.pad(r.aligned(r.base), (0, self.nt - r.nt)) for r in rides])
+        self.window = win
+        self.meas_e = np.log(band_energies(meas, model.fs, win, self.edges))
+        self.evaluations = 0
+
+    def __call__(self, x):
+        res = self.model.run([r.load_case for r in self.rides], [r.speed for r in self.rides],
+                             [mounts_from(x, self.free, self.fixed)] * len(self.rides), self.nt)
+        self.evaluations += 1
+        e = np.log(np.maximum(band_energies(res.base, self.model.fs, self.window, self.edges), 1e-300))
+        return (e - self.meas_e).ravel()
+
+
+def bounds(free, seat_mass_bounds) -> tuple[np.ndarray, np.ndarray]:
+    """The log-scale lower and upper bounds of the ``free`` parameters: :data:`K_BOUNDS` for a stiffness,
+    :data:`C_BOUNDS` for a damping, ``seat_mass_bounds`` (kg) for ``seat_mass_kg``."""
+    b = [seat_mass_bounds if n == "seat_mass_kg" else K_BOUNDS if n.startswith("k") else C_BOUNDS for n in free]
+    return np.log([x[0] for x in b]), np.log([x[1] for x in b])
+
+
+def fit_mounts(rides, model, configured: dict, *, names: dict, seat_mass_bounds,
+               start: dict | None = None) -> dict:
+    """The mount values that match the rides' seat-base band energies (module docstring).
+
+    ``rides`` are located :class:`forkride.truck.calibrate.Ride` objects, ``model`` the
+    :class:`forkride.truck.calibrate.RideModel` that runs them; ``configured`` holds the free parameters'
+    configured values (their fields: ``k_bf``, ``k_br``, ``c_bf``, ``c_br``, and ``seat_mass_kg`` with a
+    seat), kept where the rides do not identify them; ``start`` a start instead of the grid's. ``names``
+    maps a field to its name in the calibration record (the reasons name the other parameter of a
+    correlation by it); ``seat_mass_bounds`` are the seat mass's bounds, kg (:func:`bounds`).
+
+    Returns ``{"values", "free", "log_cov" (free x free), "rss", "residuals" (weighted), "jac" (weighted),
+    "x", "fixed", "local" (the last local model, :func:`_local_model`), "evaluations",
+    "not_identified": {name: reason}}``.
+    """
+    free = [n for n in configured]
+    not_identified = {}
+    evaluations = 0
+    x_start = dict(start or {})
+    while True:
+        fixed = {n: configured[n] for n in configured if n not in free}
+        obj = _Objective(rides, model, free, fixed)
+        if not free:
+            r = obj(np.array([]))
+            evaluations += obj.evaluations
+            return {"values": dict(fixed), "free": [], "log_cov": np.zeros((0, 0)), "rss": float(r @ r),
+                    "residuals": r, "jac": np.zeros((r.size, 0)), "x": np.zeros(0), "fixed": dict(fixed),
+                    "local": None, "evaluations": evaluations, "not_identified": not_identified}
+        lo, hi = bounds(free, seat_mass_bounds)
+        if x_start:
+            starts = [np.array([math.log(x_start.get(n, configured[n])) for n in free])]
+        else:
+            starts = _grid_start(obj, free, configured)
+        every = np.arange(len(rides))
+        ends = []
+        for x in starts:
+            x, local, scale = _staged_fit(obj, np.clip(x, lo + 1e-6, hi - 1e-6), lo, hi)
+            sw, _, _ = _weighted(local, x, every, None)
+            typical = float(np.median(np.sum((obj(x).reshape(len(rides), -1) * sw) ** 2, axis=1)))
+            ends.append((typical, x, local, scale))
+        best_cost, x, local, scale = min(ends, key=lambda e: e[0])
+        # ends that fit the median ride as well, within a chi-square's own scatter: the rides cannot choose
+        # between them, so their spread is part of the uncertainty
+        tol = math.sqrt(2.0 * (len(obj.edges) - 1))
+        rivals = [e[1] for e in ends if e[1] is not x and e[0] <= best_cost + tol]
+        evaluations += obj.evaluations
+        sw, r, J = _weighted(local, x, every, scale)
+        dof = max(r.size - len(free), 1)
+        s2 = max(float(r @ r) / dof, 1.0)
+        cov = np.linalg.pinv(J.T @ J) * s2 + sum((np.outer(e - x, e - x) for e in rivals), np.zeros((len(free),) * 2))
+        std = np.sqrt(np.maximum(np.diag(cov), 0.0))
+        drop = _rival_ends(free, x, rivals) or _unidentified(free, x, std, cov, lo, hi, names)
+        if not drop:
+            vals = mounts_from(x, free, fixed)
+            return {"values": vals, "free": free, "log_cov": cov, "rss": float(r @ r), "residuals": r, "jac": J,
+                    "x": x, "fixed": fixed, "local": local, "ride_scale": scale, "evaluations": evaluations,
+                    "not_identified": not_identified}
+        name, reason = drop
+        not_identified[name] = reason
+        free.remove(name)
+        if start:   # a refit from a given start goes on from where it ended; else from the grid again
+            x_start = {n: float(v) for n, v in zip(free + [name], np.exp(x))}
+
+
+#: The local fit's designs: half-widths (log scale) of the boxes about the current estimate, one stage each.
+#: A bouncing wheel makes a single run's band energies chaotic in the truck's parameters, so no derivative
+#: of one run means anything; a regression of the residuals over a box of runs gives the response the
+#: rides' statistics follow, and its scatter the chaos.
+DESIGN_HALF_WIDTHS = {"k": (0.15, 0.08), "c": (0.15, 0.08), "m": (0.15, 0.08)}
+#: Designs of one stage at most, each about the last one's minimum, until that lies inside the design.
+DESIGN_REPEATS = 2
+#: Runs per design (a Latin hypercube, its centre added).
+DESIGN_POINTS = 40
+DESIGN_SEED = 2631
+#: What a band's log energy holds besides the chaos: the record's noise, its floor, the AC coupling.
+LOG_ENERGY_FLOOR = 0.05
+
+
+#: The local fit's starts: the grid's best points of distinct dampings. Of their ends the one that fits the
+#: median ride best is taken (the rides' chaos makes the cost of a single run rugged, and a grid's best
+#: point can be one that bends the truck towards the one ride no truck meets: a truck is chosen by its
+#: typical ride).
+START_CANDIDATES = 3
+
+
+def _staged_fit(obj, x, lo, hi):
+    """The local designs' stages from ``x``: returns the end, its last local model and the rides' scales."""
+    every = np.arange(len(obj.rides))
+    scale = np.ones(len(obj.rides))
+    designs = 0
+    for stage in range(len(DESIGN_HALF_WIDTHS["k"])):
+        half = np.array([DESIGN_HALF_WIDTHS[_kind(n)][stage] for n in obj.free])
+        for _ in range(DESIGN_REPEATS):
+            local = _local_model(obj, x, half, lo, hi, seed=DESIGN_SEED + designs)
+            designs += 1
+            for _ in range(RIDE_SCALE_ITERATIONS):
+                x = _local_step(local, every, lo, hi, scale)
+                scale = _ride_scale(local, x, every)
+            if np.all(np.abs(x - local.centre) <= half):
+                break   # the minimum lies inside the design: its regression holds there
+    return x, local, scale
+
+
+def _kind(name: str) -> str:
+    return "m" if name == "seat_mass_kg" else name[0]
+
+
+@dataclass(frozen=True)
+class LocalModel:
+    """The rides' log band-energy residuals about ``centre``: ``r(x) = r0 + jac (x - centre)``, with each
+    residual's scatter about that plane (its variance ``var``, the chaos), per ride (rows) and band."""
+
+    centre: np.ndarray    # (p,)
+    r0: np.ndarray        # (rides, bands)
+    jac: np.ndarray       # (rides, bands, p)
+    var: np.ndarray       # (rides, bands)
+    half: np.ndarray      # (p,) the design's half-widths
+
+
+def _local_model(obj, centre, half, lo, hi, *, seed) -> LocalModel:
+    """The residuals of :data:`DESIGN_POINTS` runs in a box of half-width ``half`` about ``centre`` (log
+    scale, within the bounds), regressed on the parameters (ordinary least squares, scipy.linalg.lstsq)."""
+    import scipy.linalg
+    from scipy.stats import qmc
+
+    p = centre.size
+    u = qmc.LatinHypercube(d=p, seed=seed).random(DESIGN_POINTS - 1)
+    X = np.vstack([centre, np.clip(centre + half * (2.0 * u - 1.0), lo, hi)])
+    R = _design_residuals(obj, [mounts_from(x, obj.free, obj.fixed) for x in X])   # (n, rides, bands)
+    n, nr, nb = R.shape
+    A = np.hstack([np.ones((n, 1)), X - centre])
+    coef, *_ = scipy.linalg.lstsq(A, R.reshape(n, -1))
+    scatter = R.reshape(n, -1) - A @ coef
+    var = (scatter ** 2).sum(axis=0) / max(n - p - 1, 1)
+    return LocalModel(centre=centre, r0=coef[0].reshape(nr, nb), jac=coef[1:].T.reshape(nr, nb, p),
+                      var=var.reshape(nr, nb), half=half)
+
+
+def _weighted(local: LocalModel, x, rows, scale=None):
+    """Weights' square roots, weighted residuals and weighted Jacobian of the rides ``rows`` at ``x``; a ride's
+    variances times its ``scale`` (:func:`_ride_scale`)."""
+    rows = np.asarray(rows)
+    var = local.var[rows] + LOG_ENERGY_FLOOR ** 2
+    if scale is not None:
+        var = var * np.asarray(scale)[rows, None]
+    sw = 1.0 / np.sqrt(var)                                                             # (r, b)
+    r = local.r0[rows] + local.jac[rows] @ (x - local.centre)
+    return sw, (sw * r).ravel(), (sw[..., None] * local.jac[rows]).reshape(-1, local.centre.size)
+
+
+#: Passes of the fit and the rides' variance scales on one local model.
+RIDE_SCALE_ITERATIONS = 4
+
+
+def _ride_scale(local: LocalModel, x, rows) -> np.ndarray:
+    """Each ride's variance scale: its mean squared weighted residual at ``x`` (at least 1). A ride that the
+    model misses by more than its chaos and the floor say (a floor that set off a bouncing wheel's landing,
+    what the model does not hold) weighs in by its own scatter, not by the others'."""
+    out = np.ones(local.r0.shape[0])
+    _, r, _ = _weighted(local, x, rows)
+    ms = (r.reshape(len(rows), -1) ** 2).mean(axis=1)
+    out[np.asarray(rows)] = np.maximum(ms, 1.0)
+    return out
+
+
+def _local_step(local: LocalModel, rows, lo, hi, scale=None) -> np.ndarray:
+    """The weighted least-squares minimum of the local model over the rides ``rows`` within the bounds and
+    twice the design's box (scipy.optimize.lsq_linear)."""
+    import scipy.optimize
+
+    c = local.centre
+    sw, r, J = _weighted(local, c, rows, scale)
+    lo_s = np.maximum(lo, c - 2 * local.half) - c
+    hi_s = np.minimum(hi, c + 2 * local.half) - c
+    step = scipy.optimize.lsq_linear(J, -r, bounds=(lo_s, hi_s)).x
+    return c + step
+
+
+#: The start's grid of mount stiffnesses, N/m (per axle; 15 points, a factor 1.32 apart): the band energies
+#: of lightly damped modes make the cost rugged, its basin about 25 % wide in a mount's stiffness.
+GRID_K = tuple(float(x) for x in np.geomspace(2.0e6, 1.0e8, 15))
+#: The dampings' grid, factors on the configured values.
+GRID_C_FACTORS = (0.1, 0.3, 1.0, 3.0)
+#: Runs simulated together in the grid (memory: two accelerations of each run's samples).
+GRID_CHUNK = 600
+
+
+def _design_residuals(obj, points) -> np.ndarray:
+    """Every point's (a dict of parameter values) log band-energy residuals (points, rides, bands), its
+    rides simulated in large batches."""
+    rides, n = obj.rides, len(obj.rides)
+    runs = [(g, i) for g in range(len(points)) for i in range(n)]
+    out = np.zeros((len(points), n, len(obj.edges) - 1))
+    for lo in range(0, len(runs), GRID_CHUNK):
+        chunk = runs[lo:lo + GRID_CHUNK]
+        res = obj.model.run([rides[i].load_case for _, i in chunk], [rides[i].speed for _, i in chunk],
+                            [points[g] for g, _ in chunk], obj.nt)
+        obj.evaluations += len(chunk) / n
+        e = np.log(np.maximum(band_energies(res.base, obj.model.fs, obj.window[[i for _, i in chunk]], obj.edges),
+                              1e-300))
+        out[[g for g, _ in chunk], [i for _, i in chunk]] = e - obj.meas_e[[i for _, i in chunk]]
+    return out
+
+
+def _grid_costs(obj, points) -> np.ndarray:
+    """The robust (soft L1) cost of every point of a grid."""
+    r = _design_residuals(obj, points)
+    return np.sum(2 * (np.sqrt(1 + (r / ROBUST_SCALE) ** 2) - 1), axis=(1, 2))
+
+
+def _grid_start(obj, free, configured) -> list:
+    """The fit's starts (log), best first, by grids in two stages (the cost of lightly damped modes' band
+    energies is rugged, its basin about 25 % wide in a mount's stiffness, so a local fit needs a start inside
+    it): the two mount stiffnesses over :data:`GRID_K`, the others at their configured values; then the two
+    dampings over :data:`GRID_C_FACTORS` of their configured values jointly with the stiffnesses 13 % about
+    the best (a damping moves the modes' best stiffness): its :data:`START_CANDIDATES` best points of
+    distinct dampings."""
+    best = dict(configured)
+
+    def stage(axes):
+        nonlocal best
+        names = [k for k in axes if k in free]
+        if not names:
+            return [best]
+        grids = np.meshgrid(*[axes[k] for k in names], indexing="ij")
+        points = [{**best, **{k: float(g.flat[j]) for k, g in zip(names, grids)}} for j in range(grids[0].size)]
+        order = np.argsort(_grid_costs(obj, points), kind="stable")
+        best = points[int(order[0])]
+        return [points[int(j)] for j in order]
+
+    stage({"k_bf": GRID_K, "k_br": GRID_K})
+    k = dict(best)
+    ranked = stage({**{c: [configured[c] * f for f in GRID_C_FACTORS] for c in ("c_bf", "c_br")},
+                    **{n: [k[n] * f for f in (0.87, 1.0, 1.15)] for n in ("k_bf", "k_br")}})
+    starts, seen = [], set()
+    for p in ranked:
+        key = tuple(round(p[c], 6) for c in ("c_bf", "c_br") if c in free)
+        if key not in seen:
+            seen.add(key)
+            starts.append(np.array([math.log(p[n]) for n in free]))
+        if len(starts) == START_CANDIDATES:
+            break
+    return starts
+
+
+def _rival_ends(free, x, rivals):
+    """The first free parameter on which an end of another start, fitting the median ride as well, differs
+    by more than :data:`MAX_LOG_STD` (log scale), with its reason (or None)."""
+    for e in rivals:
+        worst = int(np.argmax(np.abs(e - x)))
+        if abs(e[worst] - x[worst]) > MAX_LOG_STD:
+            a, b = sorted((math.exp(x[worst]), math.exp(e[worst])))
+            return free[worst], (f"fits from two starts match the rides as well with {a:.3g} and {b:.3g}: "
+                                 f"the rides do not identify it")
+    return None
+
+
+def _unidentified(free, x, std, cov, lo, hi, names):
+    """The first free parameter the rides do not identify, with its reason (or None); ``names`` are the
+    parameters' names in the record (:func:`fit_mounts`)."""
+    for i, n in enumerate(free):
+        if x[i] <= lo[i] + 1e-3 or x[i] >= hi[i] - 1e-3:
+            return n, f"runs to its bound ({math.exp(x[i]):.3g}): the rides do not bound it"
+    worst = int(np.argmax(std))
+    if std[worst] > MAX_LOG_STD:
+        rel = math.sqrt(math.expm1(min(float(std[worst]), 5.0) ** 2))
+        return free[worst], (f"uncertainty {'over 1e5' if std[worst] >= 5.0 else f'{100 * rel:.0f}'} % of its value: "
+                             f"the rides do not identify it")
+    if len(free) > 1:
+        corr = cov / np.outer(std, std)
+        np.fill_diagonal(corr, 0.0)
+        i, j = np.unravel_index(int(np.argmax(np.abs(corr))), corr.shape)
+        if abs(corr[i, j]) > MAX_CORRELATION:
+            k = i if std[i] >= std[j] else j
+            other = free[j if k == i else i]
+            return free[k], (f"correlation {corr[i, j]:+.3f} with {names[other]}: "
+                             f"the rides identify only their combination")
+    return None
+
+
+def refit(rows, fit, lo_hi) -> np.ndarray:
+    """The full fit's free parameters (log) fitted again on the rides ``rows`` (indices), on the full fit's
+    local model (its regression and its scatter), from its centre; ``lo_hi`` the bounds (:func:`bounds`)."""
+    if not fit["free"] or fit.get("local") is None:
+        return np.asarray(fit["x"])
+    return _local_step(fit["local"], np.asarray(rows), *lo_hi, fit.get("ride_scale"))
+
+
+def covariance(fit, jack, rides: int):
+    """The free parameters' covariance (log scale): the largest (by trace) of the Gauss-Newton one (scaled by
+    the residual variance), the rides-as-clusters sandwich (a ride's band residuals share its errors: its
+    chaos, its floor, its speed), and the leave-one-out jackknife."""
+    gn = fit["log_cov"]
+    if not fit["free"]:
+        return gn
+    out = [gn]
+    J, r = np.asarray(fit["jac"]), np.asarray(fit["residuals"])
+    if rides >= 3 and J.shape[0] == r.size and r.size % rides == 0:
+        nb = r.size // rides
+        bread = np.linalg.pinv(J.T @ J)
+        meat = sum(np.outer(J[i * nb:(i + 1) * nb].T @ r[i * nb:(i + 1) * nb], J[i * nb:(i + 1) * nb].T @ r[i * nb:(i + 1) * nb])
+                   for i in range(rides))
+        out.append(rides / (rides - 1) * bread @ meat @ bread)
+    if len(jack) >= 3:
+        Jk = np.asarray(jack)
+        n = Jk.shape[0]
+        out.append((n - 1) / n * (Jk - Jk.mean(axis=0)).T @ (Jk - Jk.mean(axis=0)))
+    return max(out, key=np.trace)

@@ -15,6 +15,7 @@ from forkride.ride import halfcar, track
 from forkride.ride.law import reference as law_reference
 from forkride.tirelaw import TireLaw, cubic_stiffening, linear
 from forkride.truck import testtrack as tt
+from forkride.truck.testtrack.ride import _Floor
 
 CFG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
 TIRES = CFG["reference_tires"]
@@ -240,7 +241,7 @@ def test_rolling_bars_in_closed_form_are_the_ranking_tracks_wheel_centre_path():
     sp = spec(bars=3)
     edges = track.bar_edges(sp)
     v, L, pre = 0.9, 1.354, 1.2
-    fl = tt._Floor(sp, edges, v, RADII, L, pre, 1000.0, None, t_end=6.0)
+    fl = _Floor(sp, edges, v, RADII, L, pre, 1000.0, None, t_end=6.0)
     t = np.linspace(0.0, 6.0, 60001)
     cuts = np.concatenate([[0.0], fl.breaks, [6.0]])
     r, rd = np.empty((2, t.size)), np.empty((2, t.size))

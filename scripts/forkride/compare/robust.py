@@ -148,10 +148,10 @@ def seat_of(vehicle: Vehicle):
 def with_seat(p, seat, mass_kg: float | None = None):
     """The half-car ``p`` with the suspension seat ``seat`` (a :class:`forkride.ride.seat.SeatModel`) coupled to
     its body at the seat point, of suspended mass ``mass_kg`` (default
-    :data:`forkride.truck.calibrate.SEAT_MASS_KG`)."""
+    :data:`forkride.truck.parameters.SEAT_MASS_KG`)."""
     from dataclasses import replace
 
-    from forkride.truck.calibrate import SEAT_MASS_KG
+    from forkride.truck.parameters import SEAT_MASS_KG
 
     return replace(p, **seat.halfcar_fields(), seat_mass_kg=SEAT_MASS_KG if mass_kg is None else float(mass_kg))
 

@@ -7,6 +7,7 @@ seat on them (docs/truck.md).
 - :mod:`forkride.truck.calibrate` the calibration of the half-car and its seat on the rides
 - :mod:`forkride.truck.mountfit`  the calibration's mount fit: a local regression on the rides' band energies
 - :mod:`forkride.truck.signals`   the calibration's resampling, band-pass, band energies and a_w
+- :mod:`forkride.truck.parameters` the calibration's parameters: names, half-car fields, units, the seat mass
 - :mod:`forkride.truck.testtrack` a test-track ride simulator (solve_ivp, the seat coupled) for truths and the demo
 
 Modules are imported from here by name (``from forkride.truck import folder``); nothing is imported

@@ -14,9 +14,10 @@ over the ranking's track with a seat-base and (optionally) a seat-pad accelerome
    coupling's drift below) is not compared.
 3. **The seat** (:mod:`forkride.ride.seat`): the H1 transmissibility from seat base to seat pad of all
    rides with a pad channel, pooled, and a suspension seat (natural frequency, damping ratio) fitted to
-   it with its uncertainty. The model's seat pad is that seat driven by the model's seat base.
+   it with its uncertainty, or a seat of two stages (the driver on a cushion) where the data shows one.
+   The model's seat pad is that seat, coordinates of the half-car, driven by the model's body.
 4. **The mounts** (:mod:`forkride.truck.mountfit`). The four mount values (front and rear stiffness and
-   damping, log scale) minimise the log band-energy differences (1/6-octave bands, :data:`FIT_BAND_HZ`)
+   damping, log scale) and the seat's suspended mass minimise the log band-energy differences (1/6-octave bands, :data:`FIT_BAND_HZ`)
    between the model's and the measured seat-base acceleration over every ride's window. Band energies
    do not depend on the phase of a wheel's chaotic bouncing, only on its statistics; a single run's are
    chaotic in the parameters where a wheel lifts off, so the fit is a local regression: runs in a box
@@ -50,6 +51,8 @@ import numpy as np
 
 from forkride.ride import seat as seat_mod, track
 from forkride.truck import mountfit
+from forkride.truck.parameters import (CONFIG_FIELDS, FIELD_NAMES, MOUNT_FIELDS, MOUNT_NAMES,  # noqa: F401
+                                       SEAT_MASS_BOUNDS, SEAT_MASS_KG, SEAT_NAMES, UNITS)
 from forkride.truck.signals import BAND_HZ, BANDS_PER_OCTAVE, FIT_BAND_HZ, bandpass, resample, weighted_aw
 
 #: The true speed is sought within this share of the nominal.
@@ -58,22 +61,6 @@ SPEED_SPAN_REL = 0.08
 MAX_RIDE_ERROR_REL = 0.10
 MAX_PREDICTION_ERROR_REL = 0.20
 OUTLIER_FACTOR = 3.0
-
-MOUNT_NAMES = ("mount_k_front_n_per_m", "mount_k_rear_n_per_m", "mount_c_front_n_s_per_m",
-               "mount_c_rear_n_s_per_m")
-MOUNT_FIELDS = ("k_bf", "k_br", "c_bf", "c_br")
-#: The seat's suspended mass (the seat top and the driver's share on it), kg: its start and, where the
-#: rides do not identify it, its value. Its load on the body moves the body's lightly damped modes.
-SEAT_MASS_KG = 75.0
-SEAT_MASS_BOUNDS = (5.0, 300.0)
-FIELD_NAMES = {**dict(zip(MOUNT_FIELDS, MOUNT_NAMES)), "seat_mass_kg": "seat_suspended_mass_kg"}
-CONFIG_FIELDS = ("k_front_n_per_m", "k_rear_n_per_m", "c_front_n_s_per_m", "c_rear_n_s_per_m")
-#: The seat's parameters in calibration.json: ``seat_`` and the name of :data:`forkride.ride.seat.PARAMETERS`
-#: (the first two for a single suspension, all five for a seat of two stages).
-SEAT_NAMES = tuple(f"seat_{n}" for n in seat_mod.PARAMETERS)
-UNITS = {"seat_suspended_mass_kg": "kg", "mount_k_front_n_per_m": "N/m", "mount_k_rear_n_per_m": "N/m", "mount_c_front_n_s_per_m": "N s/m",
-         "mount_c_rear_n_s_per_m": "N s/m", "seat_natural_frequency_hz": "Hz", "seat_damping_ratio": "1",
-         "seat_cushion_frequency_hz": "Hz", "seat_cushion_damping_ratio": "1", "seat_driver_mass_fraction": "1"}
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -366,7 +353,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     rides = [r for r in rides if not r.problem]
     if len(rides) < 2:
         return refused(f"rides: {len(rides)} ride(s) cover the bars; the calibration needs at least two")
-    fit = mountfit.fit_mounts(rides, model, start, names=FIELD_NAMES, seat_mass_bounds=SEAT_MASS_BOUNDS)
+    fit = mountfit.fit_mounts(rides, model, start)
     metrics = ride_metrics(rides, model, fit["values"])
     # a ride that disagrees with the others: flagged and left out, the rest fitted again
     errs = np.array([_off_range(m["measured_seat_base_aw_m_s2"], m["model_seat_base_aw_range_m_s2"]) for m in metrics])
@@ -383,7 +370,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
         seat_fit, _ = fit_seat_on(rides)
         if seat_fit is not None:
             model.seat = seat_fit.model
-        fit = mountfit.fit_mounts(rides, model, start, names=FIELD_NAMES, seat_mass_bounds=SEAT_MASS_BOUNDS, start=fit["values"])
+        fit = mountfit.fit_mounts(rides, model, start, start=fit["values"])
         metrics = ride_metrics(rides, model, fit["values"])
 
     # leave one ride out: the seat and the truck fitted without it predict it (the truck fitted again on the
@@ -393,7 +380,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
         rest = rides[:i] + rides[i + 1:]
         sf_i, _ = fit_seat_on(rest, start=seat_fit.model if seat_fit is not None else None)
         m_i = replace(model, seat=sf_i.model) if sf_i is not None else model
-        x_i = mountfit.refit([j for j in range(len(rides)) if j != i], fit, mountfit.bounds(fit["free"], SEAT_MASS_BOUNDS))
+        x_i = mountfit.refit([j for j in range(len(rides)) if j != i], fit, mountfit.bounds(fit["free"]))
         vals_i = mountfit.mounts_from(x_i, fit["free"], fit["fixed"])
         loo.append(ride_metrics([r], m_i, vals_i)[0])
         jack.append(list(x_i))

@@ -43,6 +43,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from forkride.truck.signals import band_edges_hz, band_energies
+from forkride.truck.parameters import FIELD_NAMES, SEAT_MASS_BOUNDS
 
 #: Correlation beyond which two parameters are not identified apart: the less certain one is not identified.
 MAX_CORRELATION = 0.95
@@ -86,23 +87,20 @@ class _Objective:
         return (e - self.meas_e).ravel()
 
 
-def bounds(free, seat_mass_bounds) -> tuple[np.ndarray, np.ndarray]:
+def bounds(free) -> tuple[np.ndarray, np.ndarray]:
     """The log-scale lower and upper bounds of the ``free`` parameters: :data:`K_BOUNDS` for a stiffness,
-    :data:`C_BOUNDS` for a damping, ``seat_mass_bounds`` (kg) for ``seat_mass_kg``."""
-    b = [seat_mass_bounds if n == "seat_mass_kg" else K_BOUNDS if n.startswith("k") else C_BOUNDS for n in free]
+    :data:`C_BOUNDS` for a damping, :data:`forkride.truck.parameters.SEAT_MASS_BOUNDS` for ``seat_mass_kg``."""
+    b = [SEAT_MASS_BOUNDS if n == "seat_mass_kg" else K_BOUNDS if n.startswith("k") else C_BOUNDS for n in free]
     return np.log([x[0] for x in b]), np.log([x[1] for x in b])
 
 
-def fit_mounts(rides, model, configured: dict, *, names: dict, seat_mass_bounds,
-               start: dict | None = None) -> dict:
+def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> dict:
     """The mount values that match the rides' seat-base band energies (module docstring).
 
     ``rides`` are located :class:`forkride.truck.calibrate.Ride` objects, ``model`` the
     :class:`forkride.truck.calibrate.RideModel` that runs them; ``configured`` holds the free parameters'
     configured values (their fields: ``k_bf``, ``k_br``, ``c_bf``, ``c_br``, and ``seat_mass_kg`` with a
-    seat), kept where the rides do not identify them; ``start`` a start instead of the grid's. ``names``
-    maps a field to its name in the calibration record (the reasons name the other parameter of a
-    correlation by it); ``seat_mass_bounds`` are the seat mass's bounds, kg (:func:`bounds`).
+    seat), kept where the rides do not identify them; ``start`` a start instead of the grid's.
 
     Returns ``{"values", "free", "log_cov" (free x free), "rss", "residuals" (weighted), "jac" (weighted),
     "x", "fixed", "local" (the last local model, :func:`_local_model`), "evaluations",
@@ -121,7 +119,7 @@ def fit_mounts(rides, model, configured: dict, *, names: dict, seat_mass_bounds,
             return {"values": dict(fixed), "free": [], "log_cov": np.zeros((0, 0)), "rss": float(r @ r),
                     "residuals": r, "jac": np.zeros((r.size, 0)), "x": np.zeros(0), "fixed": dict(fixed),
                     "local": None, "evaluations": evaluations, "not_identified": not_identified}
-        lo, hi = bounds(free, seat_mass_bounds)
+        lo, hi = bounds(free)
         if x_start:
             starts = [np.array([math.log(x_start.get(n, configured[n])) for n in free])]
         else:
@@ -144,7 +142,7 @@ def fit_mounts(rides, model, configured: dict, *, names: dict, seat_mass_bounds,
         s2 = max(float(r @ r) / dof, 1.0)
         cov = np.linalg.pinv(J.T @ J) * s2 + sum((np.outer(e - x, e - x) for e in rivals), np.zeros((len(free),) * 2))
         std = np.sqrt(np.maximum(np.diag(cov), 0.0))
-        drop = _rival_ends(free, x, rivals) or _unidentified(free, x, std, cov, lo, hi, names)
+        drop = _rival_ends(free, x, rivals) or _unidentified(free, x, std, cov, lo, hi)
         if not drop:
             vals = mounts_from(x, free, fixed)
             return {"values": vals, "free": free, "log_cov": cov, "rss": float(r @ r), "residuals": r, "jac": J,
@@ -350,7 +348,7 @@ def _rival_ends(free, x, rivals):
     return None
 
 
-def _unidentified(free, x, std, cov, lo, hi, names):
+def _unidentified(free, x, std, cov, lo, hi):
     """The first free parameter the rides do not identify, with its reason (or None); ``names`` are the
     parameters' names in the record (:func:`fit_mounts`)."""
     for i, n in enumerate(free):
@@ -368,7 +366,7 @@ def _unidentified(free, x, std, cov, lo, hi, names):
         if abs(corr[i, j]) > MAX_CORRELATION:
             k = i if std[i] >= std[j] else j
             other = free[j if k == i else i]
-            return free[k], (f"correlation {corr[i, j]:+.3f} with {names[other]}: "
+            return free[k], (f"correlation {corr[i, j]:+.3f} with {FIELD_NAMES[other]}: "
                              f"the rides identify only their combination")
     return None
 

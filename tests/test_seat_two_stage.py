@@ -135,3 +135,42 @@ def test_the_ranking_model_with_two_stages_matches_the_coupled_truth(progressive
         a, b = model[lo:n], ref[lo + shift:n + shift]
         assert np.sqrt(np.mean(a * a)) == pytest.approx(np.sqrt(np.mean(b * b)), rel=0.01)
         assert np.corrcoef(a, b)[0, 1] > 0.995
+
+
+def test_a_seat_of_two_stages_in_the_calibration_record_and_the_rankings_truck_draws():
+    """The record states the five seat parameters with the fit's uncertainties and its correlation block (the
+    covariance normalised); the ranking's draws of that record ride a half-car whose seat has two stages, and
+    their log-normal spread is the record's."""
+    from forkride.compare.robust import TruckDraws
+    from forkride.ride import halfcar
+    from forkride.truck import calibrate
+
+    fit = seat.fit_seat(_records(TRUTH, np.random.default_rng(2)))
+    assert fit.model.two_stage
+    values = {"k_bf": 2e7, "k_br": 5e6, "c_bf": 2e4, "c_br": 5e3, "seat_mass_kg": 75.0}
+    free = list(values)
+    cov = np.diag([0.02, 0.01, 0.1, 0.1, 0.05]) ** 2
+    par = calibrate._parameters(values, values, cov, free, {}, None, fit)
+    names = [f"seat_{n}" for n in seat.PARAMETERS]
+    assert all(n in par for n in names)
+    for n, v, s in zip(names, fit.values(), fit.std):
+        assert par[n]["value"] == v and par[n]["std"] == s and par[n]["unit"] == calibrate.UNITS[n]
+    corr = np.asarray(calibrate._correlation(par, free, cov, fit))
+    at = [list(par).index(n) for n in names]
+    std = np.sqrt(np.diag(fit.covariance))
+    np.testing.assert_allclose(corr[np.ix_(at, at)], fit.covariance / np.outer(std, std), atol=1e-6)
+    assert np.all(np.linalg.eigvalsh(corr) > -1e-9)
+    # the ranking's draws
+    cal = {"parameters": par, "correlation": corr.tolist(), "seat_behind_front_axle_m": 0.95}
+    draws = TruckDraws(cal, 400, 7)
+    p0 = halfcar.HalfCarParams(body_mass_kg=3720.0, pitch_inertia_kg_m2=2500.0, cog_behind_front_axle_m=0.52,
+                               wheelbase_m=1.354, front_wheel_mass_kg=60.0, rear_wheel_mass_kg=40.0, k_wf=1e6,
+                               c_wf=2e3, k_wr=8e5, c_wr=1.5e3, k_bf=1e8, k_br=1e8, c_bf=2e4, c_br=2e4,
+                               seat_behind_front_axle_m=0.5)
+    p = draws.apply(p0, None)
+    assert p.has_cushion and p.seat_cushion_frequency_hz == pytest.approx(fit.model.cushion_frequency_hz)
+    assert halfcar.build(p).n == 6
+    j = draws.names.index("seat_cushion_frequency_hz")
+    rel = fit.std[2] / fit.model.cushion_frequency_hz
+    assert np.std(np.log(draws.factors[:, j])) == pytest.approx(np.sqrt(np.log1p(rel**2)), rel=0.15)
+    assert all(draws.apply(p0, i).seat_driver_mass_fraction < 1.0 for i in range(400))

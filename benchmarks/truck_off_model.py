@@ -3,7 +3,7 @@
 Run, from the repository, with the fit records of a run's tires in ``results/fits/`` (each supplier's
 ``front.json`` and ``rear.json``, as the workflow's fit rules write them)::
 
-    python benchmarks/truck_off_model.py [--cases 1 2 3 4] [--fits results/fits] [--config config.yaml]
+    python benchmarks/truck_off_model.py [--cases 1 2 3 4 5] [--fits results/fits] [--config config.yaml]
 
 Each case writes a truck folder into a temporary folder, from a STATED truck and seat ridden by the
 test-track truth (:func:`forkride.truck.testtrack.simulate_test_ride`, solve_ivp, the seat coupled, over the
@@ -29,6 +29,9 @@ on the fit records of the tires that were on the truck. The cases:
    ms and the channels in g; a tab-separated file resampled to 2 kHz with the rate only in the header; a
    CSV of unnamed, unit-less columns, the pad first, with truck.yaml giving ``units`` and the channels by
    number. Every parameter is compared with the demo layout's, in units of its std.
+
+5. **Without the floor**: the demo's truck, seat and tires ridden without the demo's smooth floor (the sensor
+   chain only), so that the model lacks nothing the rides hold but the integrator.
 
 Printed per case: status, reason, flags and the seat fit's reduced chi-square; each parameter's calibrated
 value, std, the truth and ``z = (value - truth) / std``; per ride the measured seat-pad a_w and the model's
@@ -104,12 +107,14 @@ def true_tires(config: dict, demo, supplier: str) -> tuple[tuple, tuple]:
     return tuple(laws), tuple(radii)
 
 
-def ride_truth(config: dict, demo, *, mount: dict, seat, seat_x_m: float, laws, radii, seed: int = SEED) -> list:
+def ride_truth(config: dict, demo, *, mount: dict, seat, seat_x_m: float, laws, radii, seed: int = SEED,
+               floor: bool = True) -> list:
     """The six rides of ``make_demo_data.TRUCK_RIDES`` on a stated truck, seat and tires, recorded through
     the demo's sensor chain (``make_demo_data.truck_truth`` with the truck, seat and tires as parameters)."""
     vehicle = {**config["vehicle"], "mount": mount, "seat_behind_front_axle_m": seat_x_m}
     spec = track.from_config(config["ranking"]["track"])
-    floor = testtrack.smooth_floor(*demo.TRUCK_FLOOR_SPAN_M, demo.TRUCK_FLOOR_GD_N0_M3, np.random.default_rng(seed))
+    floor = (testtrack.smooth_floor(*demo.TRUCK_FLOOR_SPAN_M, demo.TRUCK_FLOOR_GD_N0_M3, np.random.default_rng(seed))
+             if floor else None)
     ref = config["reference_tires"]
     rides = []
     for i, (name, case, v, rel, pre, fmt, fs, pad_first) in enumerate(demo.TRUCK_RIDES):
@@ -253,17 +258,17 @@ def run_case(k: int, config: dict, study: Study, demo, fits_dir: Path, tmp: Path
     seat_x = float(demo.TRUCK_SEAT_BEHIND_FRONT_AXLE_M)
     write = dict(truck_name="TCM 25 counterbalance truck, off-model case (fictional)", test_date="2026-12-23")
     cpu = {}
-    if k in (1, 2, 3):
+    if k in (1, 2, 3, 5):
         mount, seat, tires = dict(demo.TRUCK_MOUNT), demo.TRUCK_SEAT, demo.TRUCK_TIRES
         if k == 1:
             mount, seat, seat_x = MOVED_MOUNT, MOVED_SEAT, MOVED_SEAT_BEHIND_FRONT_AXLE_M
         elif k == 2:
             tires = PROGRESSIVE_TIRES
-        else:
+        elif k == 3:
             seat = TWO_STAGE_SEAT
         laws, radii = true_tires(config, demo, tires)
         t0 = time.process_time()
-        rides = ride_truth(config, demo, mount=mount, seat=seat, seat_x_m=seat_x, laws=laws, radii=radii)
+        rides = ride_truth(config, demo, mount=mount, seat=seat, seat_x_m=seat_x, laws=laws, radii=radii, floor=k != 5)
         folder = tmp / f"case{k}"
         testtrack.write_truck_folder(folder, rides, tires=tires, seat_behind_front_axle_m=seat_x, **write)
         cpu["simulation"] = time.process_time() - t0
@@ -273,7 +278,8 @@ def run_case(k: int, config: dict, study: Study, demo, fits_dir: Path, tmp: Path
         title = {1: "1. moved truck (mounts, seat 1.6 Hz / 0.40 / 90 kg at 0.85 m; cushionline)",
                  2: f"2. another tire on the truck ({tires}, progressive; the demo truck and seat)",
                  3: "3. a seat that is not one suspension (the demo truck; 1.9 Hz / 0.30 suspension, 30 kg top, "
-                    "45 kg driver on a 5 Hz / 0.15 cushion)"}[k]
+                    "45 kg driver on a 5 Hz / 0.15 cushion)",
+                 5: "5. the demo truck and seat without the demo's floor (the sensor chain only)"}[k]
         return report(title, out, truth_of(mount, seat), cpu)
     t0 = time.process_time()
     rides = demo.truck_truth(config, SEED)
@@ -304,7 +310,7 @@ def _plain(x):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", type=int, nargs="+", default=[1, 2, 3, 4], choices=[1, 2, 3, 4])
+    ap.add_argument("--cases", type=int, nargs="+", default=[1, 2, 3, 4, 5], choices=[1, 2, 3, 4, 5])
     ap.add_argument("--fits", type=Path, default=ROOT / "results" / "fits", help="the fit records' folder")
     ap.add_argument("--config", type=Path, default=ROOT / "config.yaml")
     ap.add_argument("--json", type=Path, help="also write the figures to this file")

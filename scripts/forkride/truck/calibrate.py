@@ -259,8 +259,10 @@ def locate(rides: list, measured: dict, model: RideModel) -> None:
     """Each ride's speed and its place on the model's time axis (in place), from the record alone: the bar
     hits of the front and the rear wheel (:func:`forkride.truck.speed.estimate_speed`: the hit train of the
     track's bars at ``wheelbase / v`` and ``pitch / v``, the first touch on the quiet pre-roll). A record
-    that shows no bar train near the nominal speed, or does not cover the window, gets its ``problem``."""
+    that shows no bar train near the nominal speed, shows bars the track does not have
+    (:func:`forkride.truck.trackcheck.other_track`), or does not cover the window, gets its ``problem``."""
     from forkride.truck.speed import estimate_speed
+    from forkride.truck.trackcheck import other_track
 
     for r in rides:
         m = measured[r.file]
@@ -270,6 +272,11 @@ def locate(rides: list, measured: dict, model: RideModel) -> None:
                                  radii=model.radii, speed_nominal_m_per_s=m.speed_m_per_s, span_rel=SPEED_SPAN_REL)
         except ValueError as exc:
             r.problem = f"{r.file}: seat_base: {exc}"
+            continue
+        other = other_track(m.seat_base, m.fs_hz, est, spec=model.spec, wheelbase_m=model.vehicle.wheelbase_m,
+                            radii=model.radii, speed_nominal_m_per_s=m.speed_m_per_s, span_rel=SPEED_SPAN_REL)
+        if other:
+            r.problem = f"{r.file}: seat_base: {other}"
             continue
         r.speed = float(est["speed_m_per_s"])
         r.correlation = float(est.get("quality", float("nan")))

@@ -51,7 +51,8 @@ peak of at least :data:`STRONG`) within :data:`OUTLIER_S` of the fitted train an
 such events among the later half of the bars (a train at a wrong speed matches the first bars only).
 Below :data:`MIN_QUALITY` the record is refused. Limits: a search span centred far (some 15-20 %) from
 the true speed can lock onto a partial match of quality up to about 0.4; the demo rides' true trains
-score 0.45-0.85.
+score 0.45-0.85. The configured train is fitted wherever it fits best, even to a record of another track
+(over more bars, or at another pitch): :mod:`forkride.truck.trackcheck` looks for the train the record shows.
 """
 
 from __future__ import annotations
@@ -66,7 +67,7 @@ import scipy.signal
 
 from forkride.ride import track
 
-__all__ = ["estimate_speed", "event_distances_m"]
+__all__ = ["corner_detector", "estimate_speed", "event_distances_m"]
 
 #: Seconds at the record's start taken as quiet (the truck at rest) to find the engine's tone.
 QUIET_S = 0.9
@@ -197,6 +198,18 @@ def _detector(y: np.ndarray, fs: float) -> np.ndarray:
     out[:edge] = 0.0
     out[out.size - edge:] = 0.0
     return out
+
+
+def corner_detector(seat_base, fs_hz: float) -> tuple[np.ndarray, float | None]:
+    """The detector of step 2 (module docstring) over the record, and the engine's tone it was cleaned of.
+
+    Returns ``(d, f0)``: the corners' size over its running median at every sample (zero over the first
+    and last :data:`EDGE_S`), and the engine's fundamental, Hz (None where no clear line was found).
+    """
+    x = np.asarray(seat_base, dtype=float)
+    fs = float(fs_hz)
+    f0 = _tone_hz(x, fs)
+    return _detector(_clean(x, fs, f0), fs), f0
 
 
 def _scores(ds: np.ndarray, fs: float, dist: np.ndarray, weight: np.ndarray, speeds: np.ndarray):
@@ -384,9 +397,7 @@ def estimate_speed(seat_base, fs_hz: float, *, spec: track.TrackSpec, wheelbase_
         raise ValueError(f"The record ({x.size / fs:.3g} s) is shorter than the bar train takes at "
                          f"{v0 * (1 - span_rel):.3g} m/s ({span_s:.3g} s): it cannot cover the bars.")
 
-    f0 = _tone_hz(x, fs)
-    y = _clean(x, fs, f0)
-    d = _detector(y, fs)
+    d, f0 = corner_detector(x, fs)
     ds = scipy.ndimage.gaussian_filter1d(d, SMOOTH_S * fs)
     dsn = scipy.ndimage.gaussian_filter1d(d, 0.5 * CENTROID_S * fs)
 

@@ -162,8 +162,12 @@ TRUCK_RIDES = (
 )
 
 
-def truck_truth(config: dict, seed: int) -> list[dict]:
-    """The demo truck's rides as simulated (true accelerations) and as recorded (through the sensor chain)."""
+def truck_truth(config: dict, seed: int, *, rides=TRUCK_RIDES, run_out_s: float = TRUCK_RUN_OUT_S,
+                tolerances: tuple = (1e-10, 1e-13)) -> list[dict]:
+    """The demo truck's rides as simulated (true accelerations) and as recorded (through the sensor chain).
+
+    ``rides``: a selection of :data:`TRUCK_RIDES` (each keeps its own noise draws); ``run_out_s``: the settling
+    recorded after the rear tire leaves the last bar; ``tolerances``: the solver's ``(rtol, atol)``."""
     reference_tires = config["reference_tires"]
     vehicle = {**config["vehicle"], "mount": TRUCK_MOUNT, "seat_behind_front_axle_m": TRUCK_SEAT_BEHIND_FRONT_AXLE_M}
     tires = {}
@@ -175,11 +179,14 @@ def truck_truth(config: dict, seed: int) -> list[dict]:
     spec = track.from_config(config["ranking"]["track"])
     rng = np.random.default_rng(seed)
     floor = testtrack.smooth_floor(*TRUCK_FLOOR_SPAN_M, TRUCK_FLOOR_GD_N0_M3, rng)  # one floor, every ride
-    rides = []
+    out = []
     for i, (name, case, v, rel, pre, fmt, fs, pad_first) in enumerate(TRUCK_RIDES):
+        if (name, case, v, rel, pre, fmt, fs, pad_first) not in tuple(rides):
+            continue
         params = halfcar.params_from_config(vehicle, case, tires["front"], tires["rear"])
         truth = testtrack.simulate_test_ride(params, laws, spec, v * rel, radii, seat=TRUCK_SEAT, fs_hz=fs,
-                                             pre_roll_s=pre, run_out_s=TRUCK_RUN_OUT_S, floor=floor)
+                                             pre_roll_s=pre, run_out_s=run_out_s, floor=floor,
+                                             rtol=tolerances[0], atol=tolerances[1])
         ride_rng = np.random.default_rng([seed, i])
         sensor = dict(TRUCK_SENSOR)
         harm = np.asarray(sensor.pop("engine_harmonics"))
@@ -190,17 +197,18 @@ def truck_truth(config: dict, seed: int) -> list[dict]:
         H = TRUCK_SEAT.transmissibility(sensor["engine_hz"] * np.arange(1, harm.size + 1))
         pad = testtrack.sensor_chain(truth["seat_pad"], fs, ride_rng, engine_harmonics=harm * np.abs(H),
                                      engine_phase_rad=phase + np.angle(H), **sensor)
-        rides.append({"file": name, "load_case": case, "speed_m_per_s": v, "true_speed_m_per_s": v * rel,
-                      "pre_roll_s": pre, "fmt": fmt, "fs_hz": fs, "pad_first": pad_first, "by_number": pad_first,
-                      "seat_base": base, "seat_pad": pad, "truth": truth})
-    return rides
+        out.append({"file": name, "load_case": case, "speed_m_per_s": v, "true_speed_m_per_s": v * rel,
+                    "pre_roll_s": pre, "fmt": fmt, "fs_hz": fs, "pad_first": pad_first, "by_number": pad_first,
+                    "seat_base": base, "seat_pad": pad, "truth": truth})
+    return out
 
 
-def write_truck(root: Path, config: dict, seed: int) -> list[dict]:
-    """Write the demo truck folder (truck.yaml and its rides) into ``root``; returns the rides."""
+def write_truck(root: Path, config: dict, seed: int, **kwargs) -> list[dict]:
+    """Write the demo truck folder (truck.yaml and its rides) into ``root``; returns the rides. ``kwargs``:
+    those of :func:`truck_truth` (a selection of the rides, a shorter run-out, looser tolerances)."""
     if root.exists():
         shutil.rmtree(root)
-    rides = truck_truth(config, seed)
+    rides = truck_truth(config, seed, **kwargs)
     testtrack.write_truck_folder(root, rides, truck_name="TCM 25 counterbalance truck, demo unit (fictional)",
                                  tires=TRUCK_TIRES, seat_behind_front_axle_m=TRUCK_SEAT_BEHIND_FRONT_AXLE_M,
                                  seat_text="Mechanical suspension seat, driver 78 kg (fictional)",

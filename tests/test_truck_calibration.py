@@ -85,9 +85,11 @@ def test_forkride_ride_names_a_file_that_is_not_a_ride():
 
 @pytest.mark.slow
 def test_the_workflow_runs_the_truck_stage_and_states_the_evaluation_point(demo_run):
+    """The test copies' truck folder was ridden over their track (tests/workflow_utils.py): every ride is
+    used and the truck calibrated; the ranking is at the seat pad."""
     cal = json.loads((demo_run / "results" / "truck" / "calibration.json").read_text(encoding="utf-8"))
-    assert cal["status"] in ("calibrated", "refused")
-    assert cal["status"] == "calibrated" or cal["reason"]
+    assert cal["status"] == "calibrated", (cal["reason"], cal["problems"])
+    assert cal["problems"] == []
     assert set(calibrate.MOUNT_NAMES) <= set(cal["parameters"])
     names = list(cal["parameters"])
     if cal["correlation"]:
@@ -98,10 +100,8 @@ def test_the_workflow_runs_the_truck_stage_and_states_the_evaluation_point(demo_
                     "predicted_seat_pad_aw_m_s2"):
             assert key in r
     comparison = json.loads((demo_run / "results" / "comparison.json").read_text(encoding="utf-8"))
-    assert comparison["truck"] == ("calibrated" if cal["status"] == "calibrated" else "configured")
-    assert comparison["evaluation_point"] in ("seat_pad", "seat_base")
-    if cal["status"] != "calibrated":  # the configured truck, at the rigid seat point: the ranking as without a truck
-        assert comparison["evaluation_point"] == "seat_base"
+    assert comparison["truck"] == "calibrated"
+    assert comparison["evaluation_point"] == "seat_pad"
 
 
 @pytest.mark.slow

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import atexit
 import filecmp
+import importlib.util
 import os
 import re
 import shutil
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -33,12 +36,44 @@ def light_ranking(config_path: Path) -> None:
     config_path.write_text(yaml.safe_dump(cfg, sort_keys=False, allow_unicode=True), encoding="utf-8")
 
 
+#: The test copies' truck folder: the demo truck's rides at TEST_RANKING's speeds, ridden over its track (the
+#: demo truck folder crosses config.yaml's 8 bars, and a ride over another track than ranking.track is
+#: refused), with a run-out of 2.5 s (the track's is 1.5 s) and looser solver tolerances than the demo's.
+TEST_TRUCK = {"rides": ("unloaded_095.csv", "unloaded_110.txt", "loaded_095.uff", "loaded_110.csv"),
+              "run_out_s": 2.5, "tolerances": (1e-8, 1e-11)}
+_TRUCK: dict = {}
+
+
+def light_truck() -> Path:
+    """The truck folder of :data:`TEST_TRUCK`, written by scripts/make_demo_data.py once per process (some
+    10 s) into a temporary folder removed at exit."""
+    if "path" not in _TRUCK:
+        import yaml
+
+        spec = importlib.util.spec_from_file_location("make_demo_data_light", REPO / "scripts" / "make_demo_data.py")
+        demo = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(demo)
+        cfg = yaml.safe_load((REPO / "config.yaml").read_text(encoding="utf-8"))
+        cfg.setdefault("ranking", {}).update(TEST_RANKING)
+        root = Path(tempfile.mkdtemp(prefix="forkride-test-truck-"))
+        atexit.register(shutil.rmtree, root, ignore_errors=True)
+        rides = [r for r in demo.TRUCK_RIDES if r[0] in TEST_TRUCK["rides"]]
+        demo.write_truck(root / "truck", cfg, seed=20261213,  # make_demo_data.py's default seed
+                         rides=rides, run_out_s=TEST_TRUCK["run_out_s"],
+                         tolerances=TEST_TRUCK["tolerances"])
+        _TRUCK["path"] = root / "truck"
+    return _TRUCK["path"]
+
+
 def copy_repo(dest: Path, *, raw_data: bool = True, full_ranking: bool = False, truck: bool = False) -> Path:
-    """Copy the workflow, config and (optionally) the demo data to ``dest``. The demo truck folder only
-    where ``truck`` is set: its calibration is tested on the clean demo run, the other runs skip its cost."""
+    """Copy the workflow, config and (optionally) the demo data to ``dest``. A truck folder only where
+    ``truck`` is set: its calibration is tested on the clean demo run, the other runs skip its cost. It is
+    the demo's with ``full_ranking`` (config.yaml's track), else :func:`light_truck` (the test copies')."""
     shutil.copytree(REPO, dest, ignore=_IGNORE, symlinks=True)
-    if not truck and (dest / "truck").exists():
+    if (dest / "truck").exists() and not (truck and full_ranking):
         shutil.rmtree(dest / "truck")
+    if truck and not full_ranking:
+        shutil.copytree(light_truck(), dest / "truck")
     if not raw_data:
         shutil.rmtree(dest / "raw_data")
         (dest / "raw_data").mkdir()

@@ -151,3 +151,16 @@ def test_a_record_of_noise_and_the_engine_shows_no_other_track(demo):
     rec = trackcheck.record_train(quiet, ride.fs_hz, est, spec=SPEC, wheelbase_m=L, radii=RADII,
                                   speed_nominal_m_per_s=ride.speed_m_per_s)
     assert rec["finding"] == "" and rec["other_bars"] < trackcheck.OTHER_BARS
+
+
+def test_forkride_ride_flags_a_ride_over_another_track(demo):
+    """The command line's one-ride summary runs the same check: a demo ride (8 bars) against a 3-bar track is
+    flagged with the line, and against its own track it is not."""
+    vehicle = Study.from_config(CFG).vehicle
+    ride = next(m for m in demo.rides if m.file == "unloaded_095.csv")
+    three = {**CFG["ranking"], "track": {**CFG["ranking"]["track"], "bars": 3}}
+    flagged = calibrate.ride_summary(ride, vehicle=vehicle, ranking=three, radii=RADII)
+    lines = [f for f in flagged["flags"] if "another track" in f]
+    assert len(lines) == 1 and lines[0].startswith("unloaded_095.csv: seat_base: the record shows 8 bar hits")
+    own = calibrate.ride_summary(ride, vehicle=vehicle, ranking=CFG["ranking"], radii=RADII)
+    assert not [f for f in own["flags"] if "another track" in f]

@@ -354,12 +354,13 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     model.seat_mass_kg = SEAT_MASS_KG if model.seat is not None else 0.0
     start = dict(conf, **({"seat_mass_kg": SEAT_MASS_KG} if model.seat is not None else {}))
     locate(rides, {m.file: m for m in folder.rides}, model)
-    for r in rides:
-        if r.problem:
-            base["problems"].append(r.problem)
+    left_out = [r.problem for r in rides if r.problem]
+    base["problems"].extend(left_out)
     rides = [r for r in rides if not r.problem]
     if len(rides) < 2:
-        return refused(f"rides: {len(rides)} ride(s) cover the bars; the calibration needs at least two")
+        why = f" (left out: {'; '.join(left_out)})" if left_out else ""
+        return refused(f"rides: {len(rides)} ride(s) on the configured track's bars; the calibration needs at "
+                       f"least two{why}")
     fit = mountfit.fit_mounts(rides, model, start)
     metrics = ride_metrics(rides, model, fit["values"])
     # a ride that disagrees with the others: flagged and left out, the rest fitted again
@@ -534,7 +535,8 @@ def _series(rides, model, mounts) -> dict:
 
 
 def ride_summary(measured, *, vehicle, ranking, radii=(0.320, 0.255)) -> dict:
-    """What one measured ride shows by itself: its true speed and first touch from the bar hits, its
+    """What one measured ride shows by itself: its true speed and first touch from the bar hits (a flag where
+    the record shows bars the configured track does not have, :func:`forkride.truck.trackcheck.other_track`), its
     seat-base and seat-pad a_w over the track's window (first touch to the run-out after the rear wheel
     left the last bar, after :data:`BAND_HZ`), and the seat fitted to this ride's transmissibility.
 
@@ -550,7 +552,11 @@ def ride_summary(measured, *, vehicle, ranking, radii=(0.320, 0.255)) -> dict:
     spec = track.from_config(ranking.track)
     est = estimate_speed(measured.seat_base, measured.fs_hz, spec=spec, wheelbase_m=vehicle.wheelbase_m,
                          radii=tuple(radii), speed_nominal_m_per_s=measured.speed_m_per_s, span_rel=SPEED_SPAN_REL)
+    from forkride.truck.trackcheck import other_track
+
     v, fs = float(est["speed_m_per_s"]), float(measured.fs_hz)
+    other = other_track(measured.seat_base, fs, est, spec=spec, wheelbase_m=vehicle.wheelbase_m, radii=tuple(radii),
+                        speed_nominal_m_per_s=measured.speed_m_per_s, span_rel=SPEED_SPAN_REL)
     edges = track.bar_edges(spec)
     t0 = float(est["first_touch_s"])
     t1 = t0 + (edges[-1] - edges[0] + spec.width_m + vehicle.wheelbase_m) / v + spec.run_out_s
@@ -559,7 +565,8 @@ def ride_summary(measured, *, vehicle, ranking, radii=(0.320, 0.255)) -> dict:
            "speed_estimated_m_per_s": v, "first_touch_s": t0, "hit_train_quality": est.get("quality"),
            "window_s": [win[0, 0] / fs, win[0, 1] / fs], "covers_run_out": bool(t1 * fs <= measured.seat_base.size),
            "seat_base_aw_m_s2": float(weighted_aw(measured.seat_base[None], fs, win)[0]),
-           "seat_pad_aw_m_s2": None, "seat": None, "flags": list(measured.flags)}
+           "seat_pad_aw_m_s2": None, "seat": None,
+           "flags": list(measured.flags) + ([f"{measured.file}: seat_base: {other}"] if other else [])}
     if measured.seat_pad is not None:
         out["seat_pad_aw_m_s2"] = float(weighted_aw(measured.seat_pad[None], fs, win)[0])
         try:

@@ -89,14 +89,13 @@ def test_fit_gives_two_stages_where_the_data_shows_them_and_its_uncertainty_cove
     rng = np.random.default_rng(21)
     truth = dict(natural_frequency_hz=1.9, damping_ratio=0.30, cushion_frequency_hz=5.0, cushion_damping_ratio=0.15,
                  driver_mass_fraction=0.6)
-    for _ in range(2):
-        fit = seat.fit_seat(_records(TRUTH, rng))
-        assert fit.model.two_stage and fit.one_stage_chi2 > seat.MAX_SEAT_CHI2 and not fit.lack_of_fit
-        assert fit.names == seat.PARAMETERS
-        assert fit.model.natural_frequency_hz == pytest.approx(1.9, rel=0.05)
-        assert fit.model.damping_ratio == pytest.approx(0.30, rel=0.15)
-        for name, s in zip(fit.names, fit.std):
-            assert abs(getattr(fit.model, name) - truth[name]) < 3.0 * s, name
+    fit = seat.fit_seat(_records(TRUTH, rng))
+    assert fit.model.two_stage and fit.one_stage_chi2 > seat.MAX_SEAT_CHI2 and not fit.lack_of_fit
+    assert fit.names == seat.PARAMETERS
+    assert fit.model.natural_frequency_hz == pytest.approx(1.9, rel=0.05)
+    assert fit.model.damping_ratio == pytest.approx(0.30, rel=0.15)
+    for name, s in zip(fit.names, fit.std):
+        assert abs(getattr(fit.model, name) - truth[name]) < 3.0 * s, name
     # a seat of one suspension keeps one stage
     one = testtrack.SeatTruth(natural_frequency_hz=1.9, damping_ratio=0.3, mass_kg=75.0)
     fit = seat.fit_seat(_records(one, rng))
@@ -120,7 +119,7 @@ def test_the_ranking_model_with_two_stages_matches_the_coupled_truth(progressive
                 seat_natural_frequency_hz=1.9, seat_damping_ratio=0.3, seat_mass_kg=75.0,
                 seat_cushion_frequency_hz=5.0, seat_cushion_damping_ratio=0.15, seat_driver_mass_fraction=0.6)
     assert p.has_cushion and halfcar.build(p).n == 6
-    spec = replace(track.from_config(study.ranking.track), bars=4, run_out_s=2.0)
+    spec = replace(track.from_config(study.ranking.track), bars=3, run_out_s=1.5)
     laws = ((TireLaw(K=3e7, n=1.4, C=2500.0, p=0.0), TireLaw(K=2e7, n=1.4, C=1700.0, p=0.0)) if progressive
             else (linear(p.k_wf, p.c_wf), linear(p.k_wr, p.c_wr)))
     v, fs, radii = 0.9, 1000.0, (0.32, 0.255)

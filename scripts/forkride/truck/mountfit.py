@@ -150,9 +150,10 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
                     "not_identified": not_identified}
         name, reason = drop
         not_identified[name] = reason
+        ended = {n: float(v) for n, v in zip(free, np.exp(x))}
         free.remove(name)
         if start:   # a refit from a given start goes on from where it ended; else from the grid again
-            x_start = {n: float(v) for n, v in zip(free + [name], np.exp(x))}
+            x_start = ended
 
 
 #: The local fit's designs: half-widths (log scale) of the boxes about the current estimate, one stage each.

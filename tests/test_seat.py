@@ -149,22 +149,20 @@ def test_a_stiff_light_seat_gives_back_the_truck_without_a_seat():
     assert ones @ seated.M @ ones == pytest.approx(p.body_mass_kg + p.front_wheel_mass_kg + p.rear_wheel_mass_kg)
 
 
-@pytest.mark.parametrize("progressive", [False, True])
-def test_the_ranking_model_with_the_seat_matches_the_coupled_truth(progressive):
-    """The seat as a coordinate of the ranking's half-car (exact contact solver; law integrator) against the
-    test-track truth, an independent solve_ivp of the same coupled truck, over the bars."""
-    from forkride.ride import runs, track
+def _assert_matches_the_coupled_truth(p, spec, seat_truth, progressive):
+    """The ranking's half-car ``p`` (exact contact solver for linear tires; law integrator for progressive
+    ones) against the test-track truth of the same truck carrying ``seat_truth``, an independent solve_ivp of
+    the coupled truck, over the bars: seat-base and seat-pad r.m.s. within 1 %, correlation above 0.995."""
+    from forkride.ride import runs
     from forkride.tirelaw import TireLaw, linear
     from forkride.truck import testtrack
 
-    study, p = _truck()
-    spec = track.from_config(study.ranking.track)
     laws = ((TireLaw(K=3e7, n=1.4, C=2500.0, p=0.0), TireLaw(K=2e7, n=1.4, C=1700.0, p=0.0)) if progressive
             else (linear(p.k_wf, p.c_wf), linear(p.k_wr, p.c_wr)))
     v, fs, radii = 0.9, 1000.0, (0.32, 0.255)
     res = runs.simulate_runs([p], spec, [v], fs, radii, laws=[laws], rows=("base", "pad"))
-    truth = testtrack.simulate_test_ride(p, laws, spec, v, radii, seat=testtrack.SeatTruth(1.9, 0.3, 75.0),
-                                         fs_hz=fs, pre_roll_s=1.0, run_out_s=spec.run_out_s)
+    truth = testtrack.simulate_test_ride(p, laws, spec, v, radii, seat=seat_truth, fs_hz=fs, pre_roll_s=1.0,
+                                         run_out_s=spec.run_out_s)
     lo, hi = res.window[0]
     # the truth starts its clock at the first touch of the bar's corner: align on the first motion
     first = lambda x: int(np.argmax(np.abs(x) > 1e-6 * np.abs(x).max()))  # noqa: E731
@@ -174,6 +172,35 @@ def test_the_ranking_model_with_the_seat_matches_the_coupled_truth(progressive):
         a, b = model[lo:n], ref[lo + shift:n + shift]
         assert np.sqrt(np.mean(a * a)) == pytest.approx(np.sqrt(np.mean(b * b)), rel=0.01)
         assert np.corrcoef(a, b)[0, 1] > 0.995
+
+
+@pytest.mark.parametrize("progressive", [False, True])
+def test_the_ranking_model_with_the_seat_matches_the_coupled_truth(progressive):
+    """The seat as a coordinate of the ranking's half-car against the coupled test-track truth."""
+    from forkride.ride import track
+    from forkride.truck import testtrack
+
+    study, p = _truck()
+    _assert_matches_the_coupled_truth(p, track.from_config(study.ranking.track),
+                                      testtrack.SeatTruth(1.9, 0.3, 75.0), progressive)
+
+
+@pytest.mark.parametrize("progressive", [False, True])
+def test_the_ranking_model_with_two_stages_matches_the_coupled_truth(progressive):
+    """A seat of two stages (a 45 kg driver on a 5 Hz cushion on the 1.9 Hz suspension's 30 kg seat top) as
+    two coordinates of the ranking's half-car against the coupled test-track truth, over three bars."""
+    from dataclasses import replace
+
+    from forkride.ride import halfcar, track
+    from forkride.truck import testtrack
+
+    study, p = _truck()
+    p = replace(p, seat_cushion_frequency_hz=5.0, seat_cushion_damping_ratio=0.15, seat_driver_mass_fraction=0.6)
+    assert p.has_cushion and halfcar.build(p).n == 6
+    truth = testtrack.TwoStageSeatTruth(natural_frequency_hz=1.9, damping_ratio=0.30, frame_mass_kg=30.0,
+                                        driver_mass_kg=45.0, cushion_frequency_hz=5.0, cushion_damping_ratio=0.15)
+    spec = replace(track.from_config(study.ranking.track), bars=3, run_out_s=1.5)
+    _assert_matches_the_coupled_truth(p, spec, truth, progressive)
 
 
 def test_fit_seat_on_bar_hits_is_free_of_the_welch_bandwidth_shift():

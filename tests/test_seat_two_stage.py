@@ -1,10 +1,10 @@
 """A seat of two stages (the driver on a cushion on the suspended seat top) against independent results:
-its closed form against the 2-DOF's dynamic stiffness solved directly, its pad filter against solve_ivp, its
-fit against records made through the state space of the seat's own masses and elements, and the ranking's
-half-car carrying it against the coupled test-track truth (solve_ivp)."""
+its closed form against the 2-DOF's dynamic stiffness solved directly, its pad filter against the seat's own
+state space applied by FFT, its fit against records made through that state space, and its place in the
+calibration record and the ranking's draws. The half-car carrying it against the coupled test-track truth
+(solve_ivp) is in tests/test_seat.py, beside the single suspension's."""
 
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,7 +13,6 @@ import scipy.signal
 from forkride.ride import seat
 from forkride.truck import testtrack
 
-REPO = Path(__file__).resolve().parents[1]
 TRUTH = testtrack.TwoStageSeatTruth(natural_frequency_hz=1.9, damping_ratio=0.30, frame_mass_kg=30.0,
                                     driver_mass_kg=45.0, cushion_frequency_hz=5.0, cushion_damping_ratio=0.15)
 MODEL = seat.SeatModel(1.9, 0.30, cushion_frequency_hz=5.0, cushion_damping_ratio=0.15, driver_mass_fraction=0.6)
@@ -100,40 +99,6 @@ def test_fit_gives_two_stages_where_the_data_shows_them_and_its_uncertainty_cove
     one = testtrack.SeatTruth(natural_frequency_hz=1.9, damping_ratio=0.3, mass_kg=75.0)
     fit = seat.fit_seat(_records(one, rng))
     assert not fit.model.two_stage and fit.one_stage_chi2 is None and len(fit.std) == 2
-
-
-@pytest.mark.parametrize("progressive", [False, True])
-def test_the_ranking_model_with_two_stages_matches_the_coupled_truth(progressive):
-    """The two-stage seat as two coordinates of the ranking's half-car (exact contact solver; law integrator)
-    against the test-track truth, an independent solve_ivp of the same coupled truck, over the bars."""
-    import yaml
-
-    from forkride.ride import halfcar, runs, track
-    from forkride.study import Study
-    from forkride.tirelaw import TireLaw, linear
-
-    study = Study.from_config(yaml.safe_load((REPO / "config.yaml").read_text()))
-    ref = study.reference_tires.as_dict()
-    p = halfcar.params_from_config(study.vehicle, "unloaded", ref["front"], ref["rear"])
-    p = replace(p, k_bf=2e7, k_br=5e6, c_bf=2e4, c_br=5e3, seat_behind_front_axle_m=0.95,
-                seat_natural_frequency_hz=1.9, seat_damping_ratio=0.3, seat_mass_kg=75.0,
-                seat_cushion_frequency_hz=5.0, seat_cushion_damping_ratio=0.15, seat_driver_mass_fraction=0.6)
-    assert p.has_cushion and halfcar.build(p).n == 6
-    spec = replace(track.from_config(study.ranking.track), bars=3, run_out_s=1.5)
-    laws = ((TireLaw(K=3e7, n=1.4, C=2500.0, p=0.0), TireLaw(K=2e7, n=1.4, C=1700.0, p=0.0)) if progressive
-            else (linear(p.k_wf, p.c_wf), linear(p.k_wr, p.c_wr)))
-    v, fs, radii = 0.9, 1000.0, (0.32, 0.255)
-    res = runs.simulate_runs([p], spec, [v], fs, radii, laws=[laws], rows=("base", "pad"))
-    truth = testtrack.simulate_test_ride(p, laws, spec, v, radii, seat=TRUTH, fs_hz=fs, pre_roll_s=1.0,
-                                         run_out_s=spec.run_out_s)
-    lo, hi = res.window[0]
-    first = lambda x: int(np.argmax(np.abs(x) > 1e-6 * np.abs(x).max()))  # noqa: E731
-    shift = first(truth["seat_base"]) - first(res.seat_acc[0])
-    n = min(hi, truth["seat_base"].size - shift)
-    for model, ref in ((res.seat_acc[0], truth["seat_base"]), (res.com_acc[0], truth["seat_pad"])):
-        a, b = model[lo:n], ref[lo + shift:n + shift]
-        assert np.sqrt(np.mean(a * a)) == pytest.approx(np.sqrt(np.mean(b * b)), rel=0.01)
-        assert np.corrcoef(a, b)[0, 1] > 0.995
 
 
 def test_a_seat_of_two_stages_in_the_calibration_record_and_the_rankings_truck_draws():

@@ -343,7 +343,7 @@ def fit_seat(estimate: dict, *, band_hz=SEAT_BAND_HZ, min_coherence: float = MIN
 
     sol, chi2, _ = solve(x0, [0.05, 0.0], [50.0, 5.0], [1.0, 0.1])
     one = None
-    if chi2 > MAX_SEAT_CHI2 and 2 * f.size > 2 * len(PARAMETERS):
+    if chi2 > MAX_SEAT_CHI2 and f.size > len(PARAMETERS):
         rss1 = float(sol.fun @ sol.fun)
         two = ([0.05, 0.0, 0.5, 0.0, 0.02], [50.0, 5.0, 50.0, 5.0, 0.98], [1.0, 0.1, 1.0, 0.1, 0.1])
         if start is not None and start.two_stage:

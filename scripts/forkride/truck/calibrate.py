@@ -23,12 +23,14 @@ over the ranking's track with a seat-base and (optionally) a seat-pad accelerome
    chaotic in the parameters where a wheel lifts off, so the fit is a local regression: runs in a box
    about the estimate, regressed on the parameters, each band weighted by its scatter about that plane
    (its chaos) and each ride by its own excess scatter, stepped to the plane's minimum. Starts: the best
-   points of a grid of stiffnesses and then of dampings; of their ends, the one that fits the median ride
-   best (an end that fits it as well, within a chi-square's scatter, adds its distance to the
+   points of a grid of stiffnesses and then of dampings; of their ends, the one whose regression fits every
+   ride but the worst best (an end within a chi-square's scatter of it adds its distance to the
    uncertainty, and a parameter on which it differs by more than its value is not identified). A
    parameter whose uncertainty exceeds its value, that is correlated beyond
    :data:`forkride.truck.mountfit.MAX_CORRELATION` with another, or that runs to its bound is not
-   identified: it is kept at its configured value and the others fitted again.
+   identified: it is kept at its configured value and the others fitted again, unless the rides then fit
+   worse by more than a chi-square's scatter (they reject the configured value: it stays fitted, with its
+   uncertainty and a note).
 5. **Validation.** Each ride is predicted by the truck and the seat fitted without it (leave one ride
    out). A ride whose seat-base a_w the fitted model misses by more than :data:`OUTLIER_FACTOR` times the
    others' median error (and by more than :data:`MAX_RIDE_ERROR_REL`) disagrees with the others: flagged
@@ -404,7 +406,8 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
         if r.pad is None:
             rows[-1]["model_seat_pad_aw_m_s2"] = None
     base["rides"] = rows
-    params = _parameters(fit["values"], start, cov, fit["free"], fit["not_identified"], conf_seat, seat_fit)
+    params = _parameters(fit["values"], start, cov, fit["free"], {**fit["not_identified"], **fit.get("weak", {})},
+                         conf_seat, seat_fit)
     out = {**base, "parameters": params, "correlation": _correlation(params, fit["free"], cov, seat_fit),
            "evaluation_point": "seat_pad" if model.seat is not None else "seat_base",
            "seat_fit": None if seat_fit is None else {
@@ -449,7 +452,9 @@ def _refusal(rows) -> str:
     return "; ".join(bad)
 
 
-def _parameters(values, conf, cov, free, not_identified, conf_seat, seat_fit=None) -> dict:
+def _parameters(values, conf, cov, free, notes, conf_seat, seat_fit=None) -> dict:
+    """The record's parameters; ``notes`` each mount parameter's reason where the rides do not identify it
+    (held at its configured value) or identify it only weakly (fitted, its configured value rejected)."""
     out = {}
     free = free or []
     for f in values:
@@ -461,7 +466,7 @@ def _parameters(values, conf, cov, free, not_identified, conf_seat, seat_fit=Non
             s = math.sqrt(max(cov[i, i], 0.0))
             std = v * math.sqrt(math.expm1(min(s, 5.0) ** 2))
         out[name] = {"value": v, "std": std, "configured": float(conf[f]), "unit": UNITS[name],
-                     "identified": f in free, "note": not_identified.get(f, "" if f in free else "configured")}
+                     "identified": f in free, "note": notes.get(f, "" if f in free else "configured")}
     if seat_fit is not None:
         for field, v, s in zip(seat_fit.names, seat_fit.values(), seat_fit.std):
             name = f"seat_{field}"

@@ -20,14 +20,19 @@ landing, which the model cannot follow, weighs in by that scatter, not by the ot
 Starts (:func:`_grid_start`): the best points of a grid of the two stiffnesses (:data:`GRID_K`), then of the
 dampings (:data:`GRID_C_FACTORS`) jointly with the stiffnesses about the best, simulated in large batches and
 ranked by a robust (soft L1, :data:`ROBUST_SCALE`) cost; the local fit runs from the
-:data:`START_CANDIDATES` best points of distinct dampings. Of their ends, the one that fits the median ride
-best is taken (a grid's best point can bend the truck towards the one ride no truck meets). An end of
-another start that fits the median ride as well, within a chi-square's scatter, adds its distance to the
-uncertainty, and a parameter on which it differs by more than its value (:data:`MAX_LOG_STD`) is not
-identified (:func:`_rival_ends`). A parameter whose uncertainty exceeds its value, that is correlated beyond
+:data:`START_CANDIDATES` best points of distinct dampings, of which the :data:`STARTS_KEPT` of least cost after
+the first stage of designs go on (:func:`_local_fits`). Of their ends, the one of least cost is taken
+(:func:`end_costs`: the chi-square of each end's regression plane in the ends' pooled variances, over every
+ride but the worst, so that a truck is chosen by its typical rides and not bent towards the one ride no truck
+meets). An end of another start within a chi-square's scatter of it adds its distance to the uncertainty, and
+a parameter on which it differs by more than its value (:data:`MAX_LOG_STD`) is not identified
+(:func:`_rival_ends`). A parameter whose uncertainty exceeds its value, that is correlated beyond
 :data:`MAX_CORRELATION` with another, or that runs to its bound is not identified either
 (:func:`_unidentified`): it is kept at its configured value and the others are fitted again (from the grid;
-a fit from a given start goes on from where it ended).
+a fit from a given start goes on from where it ended). Where the rides then fit worse than before by more
+than a chi-square's scatter, they reject the configured value: the parameter stays fitted, with its large
+uncertainty and a note saying so (the fit's ``weak``), and is not held at a value the rides exclude (which
+would bend the others).
 
 The parameters' covariance (:func:`covariance`) is the largest, by trace, of the Gauss-Newton one of the
 regression (in its weights, scaled by the residual variance where that exceeds one, the rival ends' spread
@@ -104,10 +109,12 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
 
     Returns ``{"values", "free", "log_cov" (free x free), "rss", "residuals" (weighted), "jac" (weighted),
     "x", "fixed", "local" (the last local model, :func:`_local_model`), "evaluations",
-    "not_identified": {name: reason}}``.
+    "not_identified": {name: reason} (held at the configured value), "weak": {name: reason} (a parameter
+    the rules above would hold, fitted because the rides reject its configured value)}``.
     """
     free = [n for n in configured]
-    not_identified = {}
+    not_identified, weak = {}, {}
+    held = None          # the fit before the last drop
     evaluations = 0
     x_start = dict(start or {})
     while True:
@@ -118,38 +125,49 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
             evaluations += obj.evaluations
             return {"values": dict(fixed), "free": [], "log_cov": np.zeros((0, 0)), "rss": float(r @ r),
                     "residuals": r, "jac": np.zeros((r.size, 0)), "x": np.zeros(0), "fixed": dict(fixed),
-                    "local": None, "evaluations": evaluations, "not_identified": not_identified}
+                    "local": None, "evaluations": evaluations, "not_identified": not_identified, "weak": weak}
         lo, hi = bounds(free)
         if x_start:
             starts = [np.array([math.log(x_start.get(n, configured[n])) for n in free])]
         else:
             starts = _grid_start(obj, free, configured)
         every = np.arange(len(rides))
-        ends = []
-        for x in starts:
-            x, local, scale = _staged_fit(obj, np.clip(x, lo + 1e-6, hi - 1e-6), lo, hi)
-            sw, _, _ = _weighted(local, x, every, None)
-            typical = float(np.median(np.sum((obj(x).reshape(len(rides), -1) * sw) ** 2, axis=1)))
-            ends.append((typical, x, local, scale))
-        best_cost, x, local, scale = min(ends, key=lambda e: e[0])
-        # ends that fit the median ride as well, within a chi-square's own scatter: the rides cannot choose
-        # between them, so their spread is part of the uncertainty
-        tol = math.sqrt(2.0 * (len(obj.edges) - 1))
-        rivals = [e[1] for e in ends if e[1] is not x and e[0] <= best_cost + tol]
+        ends = _local_fits(obj, starts, lo, hi)
+        costs, tol = end_costs([e.local for e in ends], [e.x for e in ends])
+        best = int(np.argmin(costs))
+        x, local, scale = ends[best].x, ends[best].local, ends[best].scale
         evaluations += obj.evaluations
+        if held is not None:
+            # the fit before the last drop against this one, the dropped parameter at its configured value:
+            # where the rides fit worse there by more than a chi-square's scatter, they reject that value,
+            # and the parameter stays free with its (large) uncertainty
+            worse = rejected(held["local"], held["x"], local, x)
+            if worse:
+                name = held["dropped"]
+                del not_identified[name]
+                held["weak"][name] = (f"{held['reason']}, but held at its configured value the rides fit worse "
+                                      f"(chi-square +{worse[0]:.0f}, beyond {worse[1]:.0f}): it stays fitted "
+                                      f"with its uncertainty")
+                held["evaluations"] = evaluations
+                held["not_identified"] = not_identified
+                return {k: v for k, v in held.items() if k not in ("dropped", "reason")}
+        # ends that fit the rides as well, within a chi-square's own scatter: the rides cannot choose between
+        # them, so their spread is part of the uncertainty
+        rivals = [e.x for j, e in enumerate(ends) if j != best and costs[j] <= costs[best] + tol]
         sw, r, J = _weighted(local, x, every, scale)
         dof = max(r.size - len(free), 1)
         s2 = max(float(r @ r) / dof, 1.0)
         cov = np.linalg.pinv(J.T @ J) * s2 + sum((np.outer(e - x, e - x) for e in rivals), np.zeros((len(free),) * 2))
         std = np.sqrt(np.maximum(np.diag(cov), 0.0))
         drop = _rival_ends(free, x, rivals) or _unidentified(free, x, std, cov, lo, hi)
+        result = {"values": mounts_from(x, free, fixed), "free": list(free), "log_cov": cov, "rss": float(r @ r),
+                  "residuals": r, "jac": J, "x": x, "fixed": fixed, "local": local, "ride_scale": scale,
+                  "evaluations": evaluations, "not_identified": dict(not_identified), "weak": dict(weak)}
         if not drop:
-            vals = mounts_from(x, free, fixed)
-            return {"values": vals, "free": free, "log_cov": cov, "rss": float(r @ r), "residuals": r, "jac": J,
-                    "x": x, "fixed": fixed, "local": local, "ride_scale": scale, "evaluations": evaluations,
-                    "not_identified": not_identified}
+            return result
         name, reason = drop
         not_identified[name] = reason
+        held = {**result, "dropped": name, "reason": reason}
         ended = {n: float(v) for n, v in zip(free, np.exp(x))}
         free.remove(name)
         if start:   # a refit from a given start goes on from where it ended; else from the grid again
@@ -170,29 +188,78 @@ DESIGN_SEED = 2631
 LOG_ENERGY_FLOOR = 0.05
 
 
-#: The local fit's starts: the grid's best points of distinct dampings. Of their ends the one that fits the
-#: median ride best is taken (the rides' chaos makes the cost of a single run rugged, and a grid's best
-#: point can be one that bends the truck towards the one ride no truck meets: a truck is chosen by its
-#: typical ride).
-START_CANDIDATES = 3
+#: The local fit's starts: the grid's best points of distinct dampings. Of their ends the one of least
+#: :func:`end_costs` is taken (the rides' chaos makes the cost of a single run rugged: the grid's few best
+#: points can all lie outside the basin of the truck, and a grid's best point can be one that bends the
+#: truck towards the one ride no truck meets).
+START_CANDIDATES = 6
+#: Starts that go on after the first stage of designs (:func:`_local_fits`).
+STARTS_KEPT = 3
 
 
-def _staged_fit(obj, x, lo, hi):
-    """The local designs' stages from ``x``: returns the end, its last local model and the rides' scales."""
+@dataclass
+class _Run:
+    """A local fit under way: its estimate, last local model, rides' scales and designs so far."""
+
+    x: np.ndarray
+    local: "LocalModel | None" = None
+    scale: np.ndarray | None = None
+    designs: int = 0
+
+
+def _stage(obj, run: _Run, stage: int, lo, hi) -> _Run:
+    """One stage of the local designs (:data:`DESIGN_HALF_WIDTHS`) from ``run``'s estimate: designs about the
+    last one's minimum until it lies inside the design, :data:`DESIGN_REPEATS` at most."""
     every = np.arange(len(obj.rides))
-    scale = np.ones(len(obj.rides))
-    designs = 0
-    for stage in range(len(DESIGN_HALF_WIDTHS["k"])):
-        half = np.array([DESIGN_HALF_WIDTHS[_kind(n)][stage] for n in obj.free])
-        for _ in range(DESIGN_REPEATS):
-            local = _local_model(obj, x, half, lo, hi, seed=DESIGN_SEED + designs)
-            designs += 1
-            for _ in range(RIDE_SCALE_ITERATIONS):
-                x = _local_step(local, every, lo, hi, scale)
-                scale = _ride_scale(local, x, every)
-            if np.all(np.abs(x - local.centre) <= half):
-                break   # the minimum lies inside the design: its regression holds there
-    return x, local, scale
+    x, scale, designs = run.x, (np.ones(len(obj.rides)) if run.scale is None else run.scale), run.designs
+    half = np.array([DESIGN_HALF_WIDTHS[_kind(n)][stage] for n in obj.free])
+    for _ in range(DESIGN_REPEATS):
+        local = _local_model(obj, x, half, lo, hi, seed=DESIGN_SEED + designs)
+        designs += 1
+        for _ in range(RIDE_SCALE_ITERATIONS):
+            x = _local_step(local, every, lo, hi, scale)
+            scale = _ride_scale(local, x, every)
+        if np.all(np.abs(x - local.centre) <= half):
+            break   # the minimum lies inside the design: its regression holds there
+    return _Run(x, local, scale, designs)
+
+
+def _local_fits(obj, starts, lo, hi) -> list[_Run]:
+    """The local fits from ``starts`` (log), every stage of :data:`DESIGN_HALF_WIDTHS`; of more than
+    :data:`STARTS_KEPT` starts, the :data:`STARTS_KEPT` of least :func:`end_costs` after the first stage go
+    on (the first stage's wide designs settle a start in its basin; the later ones refine it)."""
+    runs = [_stage(obj, _Run(np.clip(x, lo + 1e-6, hi - 1e-6)), 0, lo, hi) for x in starts]
+    if len(runs) > STARTS_KEPT:
+        costs, _ = end_costs([r.local for r in runs], [r.x for r in runs])
+        runs = [runs[j] for j in sorted(np.argsort(costs, kind="stable")[:STARTS_KEPT])]
+    for stage in range(1, len(DESIGN_HALF_WIDTHS["k"])):
+        runs = [_stage(obj, r, stage, lo, hi) for r in runs]
+    return runs
+
+
+def end_costs(locals_, xs) -> tuple[np.ndarray, float]:
+    """The ends' costs and the scatter within which two costs do not differ: each end's chi-square of its
+    local model's plane at the end (the response the rides' statistics follow, not one chaotic run), in
+    the ends' pooled variances (an end's own chaos does not excuse its misfit), summed over the rides but
+    the worst one (a truck is chosen by its typical rides, not by the one ride no truck meets, such as a
+    wheel bouncing off the floor). The scatter is a chi-square's, sqrt(2 dof), over the rides summed."""
+    var = np.mean([lm.var for lm in locals_], axis=0) + LOG_ENERGY_FLOOR ** 2      # (rides, bands)
+    rides, bands = var.shape
+    kept = rides - 1 if rides >= 3 else rides
+    costs = []
+    for lm, x in zip(locals_, xs):
+        plane = lm.r0 + lm.jac @ (np.asarray(x) - lm.centre)
+        per_ride = np.sort(np.sum(plane ** 2 / var, axis=1))
+        costs.append(float(per_ride[:kept].sum()))
+    return np.array(costs), math.sqrt(2.0 * kept * bands)
+
+
+def rejected(free_local, free_x, held_local, held_x) -> tuple[float, float] | None:
+    """Whether the rides reject the fit of a parameter held at its configured value against the fit with it
+    free (:func:`end_costs` of the two): ``(chi-square increase, its scatter)`` where the increase exceeds
+    the scatter, else None."""
+    (c_free, c_held), tol = end_costs([free_local, held_local], [free_x, held_x])
+    return (c_held - c_free, tol) if c_held > c_free + tol else None
 
 
 def _kind(name: str) -> str:

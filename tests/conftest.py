@@ -33,3 +33,22 @@ def demo_run(tmp_path_factory):
     run = sys.modules[name].clean_run(tmp_path_factory)
     assert run.returncode == 0, run.stderr[-4000:]
     return run.work
+
+
+#: The modules whose tests run the demo workflow themselves or compare with its run.
+WORKFLOW_MODULES = {"test_bad_inputs", "test_interrupt", "test_workflow"}
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_xdist_make_scheduler(config, log):
+    """pytest-xdist's scheduler for ``make test`` (one process per core): every module keeps to one process
+    (its module fixtures are made once), and the modules that run the demo workflow or compare with its run
+    (:data:`WORKFLOW_MODULES`) share one (a process makes that run once)."""
+    from xdist.scheduler import LoadScopeScheduling
+
+    class ModuleGroups(LoadScopeScheduling):
+        def _split_scope(self, nodeid: str) -> str:
+            path = nodeid.split("::", 1)[0]
+            return "workflow" if Path(path).stem in WORKFLOW_MODULES else path
+
+    return ModuleGroups(config, log)

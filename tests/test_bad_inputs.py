@@ -606,10 +606,27 @@ def clean(tmp_path_factory):
     return run
 
 
+def _good_supplier_files(work: Path, demo: list) -> dict:
+    """Every result file of the ``demo`` suppliers' own jobs (their manifests, fits, rides, rankings, figures
+    and benchmarks) and of the truck's calibration, with its modification time."""
+    files = [p for p in (work / "results").rglob("*") if p.is_file()
+             and (any(part in demo for part in p.relative_to(work / "results").parts)
+                  or any(p.name.startswith(f"{s}.") for s in demo) or "truck" in p.relative_to(work).parts)]
+    return {str(p.relative_to(work)): p.stat().st_mtime_ns for p in files}
+
+
 @pytest.fixture(scope="module")
 def corpus_run(tmp_path_factory, clean):
+    """The corpus added to the clean run's copy: a second copy holds the clean run's results and Snakemake's
+    records of them, and the workflow runs again with the corpus in raw_data/. A bad supplier must not make
+    any good supplier's job run again (their inputs did not change), and the aggregates (the comparison, the
+    quality record, the report) are made again with every supplier."""
     root = tmp_path_factory.mktemp("with-corpus")
     work = corpus_runs.make_copy(root / "forkride", truck=True)  # as the clean run it is compared with
+    shutil.copytree(clean.work / "results", work / "results", dirs_exist_ok=True)
+    shutil.copytree(clean.work / ".snakemake" / "metadata", work / ".snakemake" / "metadata")
+    demo = corpus_runs.demo_suppliers(work)
+    before = _good_supplier_files(work, demo)
     bait = root / "bait"
     bait_files = make_corpus.install(work / "raw_data", bait, max_file_mb=CONFIG["max_file_mb"], workflow=True)
     audit = root / "audit.log"
@@ -617,6 +634,7 @@ def corpus_run(tmp_path_factory, clean):
     run = corpus_runs.snakemake(work, "--cores", "2", scratch=root / "scratch", audit_log=audit, timeout=1500)
     run.bait_files = bait_files
     run.bait_dir = bait
+    run.good_before, run.good_after = before, _good_supplier_files(work, demo)
     return run
 
 
@@ -630,11 +648,16 @@ def test_run_with_corpus_succeeds(corpus_run):
 
 @pytest.mark.slow
 def test_good_suppliers_unchanged_by_bad_inputs(clean, corpus_run):
-    """Every demo supplier's manifest, fits and ride results are byte-identical to the clean run;
-    its tire k, c and every metric are equal."""
+    """No job of a demo supplier or of the truck runs again when the corpus is added, and every demo
+    supplier's manifest, fits, ride and ranking results are still the clean run's; its tire k, c and every
+    metric are equal, and so are its rows of the comparison, made again with the corpus."""
     assert corpus_run.returncode == 0, corpus_run.stderr[-4000:]
     demo = corpus_runs.demo_suppliers(clean.work)
     assert demo
+    before, after = corpus_run.good_before, corpus_run.good_after
+    assert len(before) > 10 * len(demo)
+    assert sorted(after) == sorted(before)
+    assert [f for f in before if after[f] != before[f]] == []   # not written again
     differ = []
     for s in demo:
         files = [f"results/manifests/{s}.json"]

@@ -244,8 +244,16 @@ def _ranked_with_scale(job, scale):
     return job(k_scale=scale)
 
 
+@pytest.fixture(scope="module")
+def demo_fits(tmp_path_factory):
+    """The demo suppliers' fit records, fitted in this process (as the workflow's fit rules write them)."""
+    from workflow_utils import fit_records
+
+    return fit_records(tmp_path_factory.mktemp("fits"))
+
+
 @pytest.mark.slow
-def test_tie_groups_survive_a_5_percent_change_of_every_tire_stiffness(demo_run):
+def test_tie_groups_survive_a_5_percent_change_of_every_tire_stiffness(demo_fits):
     """The point of the ranking model: k x 0.95 or x 1.05 for every tire (its tangents at every load for a
     progressive tire) reverses no pair of suppliers the ranking separates, keeps every clear boundary
     between groups and splits no clear tie (reduced Monte Carlo: 40 draws; benchmarks/robust_stability.py
@@ -263,7 +271,7 @@ def test_tie_groups_survive_a_5_percent_change_of_every_tire_stiffness(demo_run)
     # the three rankings are independent: one process each, so that both cores work (the numbers are each
     # process's own, as they would be in turn)
     scales = (1.0, 0.95, 1.05)
-    job = partial(rank_fit_folder, demo_run / "results" / "fits", vehicle=CFG["vehicle"], ranking=rk)
+    job = partial(rank_fit_folder, demo_fits, vehicle=CFG["vehicle"], ranking=rk)
     with ProcessPoolExecutor(max_workers=len(scales)) as pool:
         stats = dict(zip(scales, pool.map(_ranked_with_scale, [job] * len(scales), scales)))
     nominal = stats[1.0]

@@ -1,5 +1,5 @@
 """The truck's calibration on its measured rides: its parts against independent results, its refusals, the
-command line's one ride, and the workflow's truck stage end to end."""
+command line's one ride (the workflow's truck stage end to end: tests/test_workflow.py)."""
 
 import importlib.util
 import json
@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
+import workflow_utils
 from forkride.study import Study
 from forkride.truck import calibrate, folder as truck_folder
 
@@ -84,53 +85,20 @@ def test_forkride_ride_names_a_file_that_is_not_a_ride():
 
 
 @pytest.mark.slow
-def test_the_workflow_runs_the_truck_stage_and_states_the_evaluation_point(demo_run):
-    """The test copies' truck folder was ridden over their track (tests/workflow_utils.py): every ride is
-    used and the truck calibrated; the ranking is at the seat pad."""
-    cal = json.loads((demo_run / "results" / "truck" / "calibration.json").read_text(encoding="utf-8"))
-    assert cal["status"] == "calibrated", (cal["reason"], cal["problems"])
-    assert cal["problems"] == []
-    assert set(calibrate.MOUNT_NAMES) <= set(cal["parameters"])
-    names = list(cal["parameters"])
-    if cal["correlation"]:
-        assert np.asarray(cal["correlation"]).shape == (len(names), len(names))
-    for r in cal["rides"]:
-        for key in ("file", "load_case", "speed_m_per_s", "speed_estimated_m_per_s", "measured_seat_base_aw_m_s2",
-                    "model_seat_base_aw_m_s2", "measured_seat_pad_aw_m_s2", "model_seat_pad_aw_m_s2",
-                    "predicted_seat_pad_aw_m_s2"):
-            assert key in r
-    comparison = json.loads((demo_run / "results" / "comparison.json").read_text(encoding="utf-8"))
-    assert comparison["truck"] == "calibrated"
-    assert comparison["evaluation_point"] == "seat_pad"
-
-
-@pytest.mark.slow
 def test_the_demo_truck_is_recovered_from_its_rides():
     """The demo truck folder was ridden by the test-track truth (solve_ivp, the seat coupled, a smooth floor, the
     sensor chain) on cushionline's true tires; calibrated on cushionline's identified tires (fitted here from
     its drops) it gives back the stated seat and mount stiffnesses, and meets every ride."""
-    from forkride.pipeline.jsonio import write_json
-    from forkride.pipeline.manifest import manifest_record
-    from forkride.pipeline.stages import calibrate_truck, fit_position
-
-    demo = _demo_truth()
-    manifest = json.loads(json.dumps(manifest_record(REPO / "raw_data" / demo.TRUCK_TIRES,
-                                                     REPO / "workflow" / "schemas" / "supplier.schema.yaml",
-                                                     max_file_bytes=STUDY.max_file_bytes), default=str))
-    fits = {}
-    for pos in ("front", "rear"):
-        fits[pos] = fit_position(manifest, pos, reference_tires=STUDY.reference_tires, protocol=STUDY.protocol,
-                                 max_file_bytes=STUDY.max_file_bytes, vehicle=STUDY.vehicle)[0]
     import tempfile
 
+    from forkride.pipeline.stages import calibrate_truck
+
+    demo = _demo_truth()
     with tempfile.TemporaryDirectory() as tmp:
-        paths = []
-        for pos, rec in fits.items():
-            p = Path(tmp) / f"{pos}.json"
-            write_json(p, rec, schema="forkride.fit")
-            paths.append(str(p))
-        cal = calibrate_truck(REPO / "truck", paths, vehicle=STUDY.vehicle, ranking=STUDY.ranking,
-                              max_file_bytes=STUDY.max_file_bytes)
+        records = workflow_utils.fit_records(Path(tmp), [demo.TRUCK_TIRES]) / demo.TRUCK_TIRES
+        fits = {pos: json.loads((records / f"{pos}.json").read_text(encoding="utf-8")) for pos in ("front", "rear")}
+        cal = calibrate_truck(REPO / "truck", [str(records / "front.json"), str(records / "rear.json")],
+                              vehicle=STUDY.vehicle, ranking=STUDY.ranking, max_file_bytes=STUDY.max_file_bytes)
     assert cal["status"] == "calibrated", cal["reason"]
     par = cal["parameters"]
     assert par["seat_natural_frequency_hz"]["value"] == pytest.approx(demo.TRUCK_SEAT.natural_frequency_hz, rel=0.05)

@@ -1,13 +1,15 @@
 """The workflow end to end on a temporary copy of the demo data: outputs, incremental re-runs,
-byte-identical results, and the same results through a cluster executor."""
+byte-identical results, the same results through a cluster executor, and the truck's stage."""
 
 import json
 import os
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from forkride.truck.parameters import MOUNT_NAMES
 from workflow_utils import REPO, copy_repo, differing, planned_jobs, result_files, snakemake
 
 pytestmark = pytest.mark.slow
@@ -120,3 +122,23 @@ def test_cluster_executor_gives_identical_results(local_run, tmp_path, monkeypat
     files = result_files(other)
     assert files == result_files(work)
     assert differing(work, other, files) == []
+
+
+def test_the_workflow_runs_the_truck_stage_and_states_the_evaluation_point(demo_run):
+    """The test copies' truck folder was ridden over their track (tests/workflow_utils.py): every ride is
+    used and the truck calibrated; the ranking is at the seat pad."""
+    cal = json.loads((demo_run / "results" / "truck" / "calibration.json").read_text(encoding="utf-8"))
+    assert cal["status"] == "calibrated", (cal["reason"], cal["problems"])
+    assert cal["problems"] == []
+    assert set(MOUNT_NAMES) <= set(cal["parameters"])
+    names = list(cal["parameters"])
+    if cal["correlation"]:
+        assert np.asarray(cal["correlation"]).shape == (len(names), len(names))
+    for r in cal["rides"]:
+        for key in ("file", "load_case", "speed_m_per_s", "speed_estimated_m_per_s", "measured_seat_base_aw_m_s2",
+                    "model_seat_base_aw_m_s2", "measured_seat_pad_aw_m_s2", "model_seat_pad_aw_m_s2",
+                    "predicted_seat_pad_aw_m_s2"):
+            assert key in r
+    comparison = json.loads((demo_run / "results" / "comparison.json").read_text(encoding="utf-8"))
+    assert comparison["truck"] == "calibrated"
+    assert comparison["evaluation_point"] == "seat_pad"

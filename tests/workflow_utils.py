@@ -5,6 +5,7 @@ from __future__ import annotations
 import atexit
 import filecmp
 import importlib.util
+import json
 import os
 import re
 import shutil
@@ -63,6 +64,30 @@ def light_truck() -> Path:
                          tolerances=TEST_TRUCK["tolerances"])
         _TRUCK["path"] = root / "truck"
     return _TRUCK["path"]
+
+
+def fit_records(dest: Path, suppliers=None) -> Path:
+    """The fit records (``<supplier>/front.json`` and ``rear.json``, as the workflow's fit rules write them)
+    of the repository's demo suppliers (or of ``suppliers``), fitted in this process into ``dest``."""
+    import yaml
+
+    from forkride.pipeline.jsonio import write_json
+    from forkride.pipeline.manifest import manifest_record
+    from forkride.pipeline.stages import fit_position
+    from forkride.study import Study
+
+    study = Study.from_config(yaml.safe_load((REPO / "config.yaml").read_text(encoding="utf-8")))
+    schema = REPO / "workflow" / "schemas" / "supplier.schema.yaml"
+    raw = REPO / "raw_data"
+    for name in suppliers or sorted(p.name for p in raw.iterdir() if (p / "supplier.yaml").is_file()):
+        manifest = json.loads(json.dumps(manifest_record(raw / name, schema, max_file_bytes=study.max_file_bytes),
+                                         default=str))
+        for pos in ("front", "rear"):
+            rec = fit_position(manifest, pos, reference_tires=study.reference_tires, protocol=study.protocol,
+                               max_file_bytes=study.max_file_bytes, vehicle=study.vehicle)[0]
+            (dest / name).mkdir(parents=True, exist_ok=True)
+            write_json(dest / name / f"{pos}.json", rec, schema="forkride.fit")
+    return dest
 
 
 def copy_repo(dest: Path, *, raw_data: bool = True, full_ranking: bool = False, truck: bool = False) -> Path:

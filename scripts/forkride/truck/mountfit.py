@@ -405,7 +405,7 @@ def _grid_start(obj, free, configured) -> list:
 
 
 def _rival_ends(free, x, rivals):
-    """The first free parameter on which an end of another start, fitting the median ride as well, differs
+    """The first free parameter on which an end of another start, fitting the rides as well, differs
     by more than :data:`MAX_LOG_STD` (log scale), with its reason (or None)."""
     for e in rivals:
         worst = int(np.argmax(np.abs(e - x)))

@@ -1,12 +1,13 @@
-"""The mount fit's choice between ends and its test of a held parameter, on local models built by hand."""
+"""The mount fit's choice between ends and its test of a held parameter (forkride.truck.localfit), on local
+models built by hand."""
 
 import math
 
 import numpy as np
 import pytest
 
-from forkride.truck import mountfit
-from forkride.truck.mountfit import LOG_ENERGY_FLOOR, LocalModel
+from forkride.truck import localfit
+from forkride.truck.localfit import LOG_ENERGY_FLOOR, LocalModel
 
 RIDES, BANDS = 5, 20
 
@@ -29,7 +30,7 @@ def test_an_end_is_costed_by_its_plane_over_every_ride_but_the_worst():
     one_bad = _local(r0)
     # a plane with a slope: its value at the end, not at its centre, is costed
     sloped = _local(0.0, jac=np.full((RIDES, BANDS, 1), 1.0))
-    costs, tol = mountfit.end_costs([flat, one_bad, sloped], [np.zeros(1), np.zeros(1), np.array([0.1])])
+    costs, tol = localfit.end_costs([flat, one_bad, sloped], [np.zeros(1), np.zeros(1), np.array([0.1])])
     assert costs[0] == pytest.approx((RIDES - 1) * per_ride)
     assert costs[1] == pytest.approx((RIDES - 1) * per_ride)   # the worst ride left out
     assert costs[2] == pytest.approx((RIDES - 1) * per_ride)
@@ -42,7 +43,7 @@ def test_an_end_does_not_excuse_its_misfit_by_its_own_chaos():
     # its design hardly scattered: in pooled variances B fits better, as its residuals are smaller
     a = _local(0.3, var=0.3 ** 2)
     b = _local(0.1, var=0.0)
-    costs, _ = mountfit.end_costs([a, b], [np.zeros(1), np.zeros(1)])
+    costs, _ = localfit.end_costs([a, b], [np.zeros(1), np.zeros(1)])
     pooled = (0.3 ** 2 + 0.0) / 2 + LOG_ENERGY_FLOOR ** 2
     assert costs[0] == pytest.approx((RIDES - 1) * BANDS * 0.3 ** 2 / pooled)
     assert costs[1] == pytest.approx((RIDES - 1) * BANDS * 0.1 ** 2 / pooled)
@@ -58,7 +59,7 @@ def test_a_held_parameter_is_rejected_only_beyond_the_chi_square_scatter():
     free = _local(0.0)
     tol = math.sqrt(2 * (RIDES - 1) * BANDS)
     d_edge = LOG_ENERGY_FLOOR * math.sqrt(tol / ((RIDES - 1) * BANDS))
-    assert mountfit.rejected(free, np.zeros(1), _local(0.9 * d_edge), np.zeros(1)) is None
-    worse = mountfit.rejected(free, np.zeros(1), _local(1.1 * d_edge), np.zeros(1))
+    assert localfit.rejected(free, np.zeros(1), _local(0.9 * d_edge), np.zeros(1)) is None
+    worse = localfit.rejected(free, np.zeros(1), _local(1.1 * d_edge), np.zeros(1))
     assert worse is not None
     assert worse[0] == pytest.approx(1.21 * tol) and worse[1] == pytest.approx(tol)

@@ -6,9 +6,9 @@ The calibration's job (``rule truck``) writes ``results/benchmarks/truck/calibra
 ranking job ``results/benchmarks/robust/<supplier>.tsv``. Printed per run: the calibration's CPU, the
 ranking's (the sum over the suppliers' jobs and the reference's), and their ratio (target: at most 1). Runs
 given side by side (e.g. one of this checkout and one of an earlier one, each in its own copy of the
-repository) print the ranking's CPU ratio against the first. Measured on 2026-12-23 (x86_64, 2 shared cores,
-the demo data with its truck folder): the calibration took 14.9 s of CPU, the ranking's seven jobs about
-150 s. The demo's calibration is accepted, so its ranking rides the calibrated truck at the seat pad:
+repository) print the ranking's CPU ratio against the first. Measured on 2026-12-24 (x86_64, 2 cores, a fresh
+clone's ``make report`` on the demo data with its truck folder): the calibration took 75.2 s of CPU, the
+ranking's seven jobs 283.9 s (0.26 x; the two suppliers with progressive tires take 104 s each). The demo's calibration is accepted, so its ranking rides the calibrated truck at the seat pad:
 ``benchmarks/bench_seat_cost.py`` times that ranking against the one of 966a28e (before the seat) in one run,
 alternating, which is fairer on a shared machine than benchmark files of separate runs.
 """

@@ -1,10 +1,13 @@
 """A run killed mid-way (SIGKILL of the whole process group) and started again completes with
-results byte-identical to an uninterrupted run, and leaves no partial file behind."""
+results byte-identical to an uninterrupted run, and leaves no partial file behind. The run starts from
+the clean run's results without two suppliers' and without the truck's calibration and the rankings
+(:data:`REDO`), so that it is killed while those jobs run."""
 
 from __future__ import annotations
 
 import importlib.util
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -30,17 +33,33 @@ def _load(name: str):
 
 corpus_runs = _load("corpus_runs")
 
-#: Kill once this many per-supplier result files exist (the PDF must not exist yet).
+#: Kill once this many new per-supplier result files exist (the PDF must not exist yet).
 KILL_AFTER_RESULTS = 4
+#: The suppliers whose results the run makes again, and the results folders it makes again for all: the
+#: truck's calibration and the rankings (each waits for the calibration), then everything after them.
+REDO = ("duraroll", "tablone")
+REDO_FOLDERS = ("truck", "robust")
 
 
 def _partial_results(work: Path) -> list[Path]:
     return [p for p in (work / "results").rglob("*.json") if {"fits", "ride"} & set(p.parts)]
 
 
-def _kill_mid_way(work: Path, scratch: Path, timeout: float = 600) -> tuple[int, float]:
-    """Start the workflow, SIGKILL its process group once some results exist; returns how many
-    result files existed and when (s)."""
+def _seed(work: Path, clean: Path) -> set:
+    """The clean run's results and Snakemake's records of them in ``work``, without :data:`REDO`'s; returns
+    the per-supplier result files left."""
+    shutil.copytree(clean / "results", work / "results")
+    shutil.copytree(clean / ".snakemake" / "metadata", work / ".snakemake" / "metadata")
+    for p in [p for p in (work / "results").rglob("*") if p.is_file()]:
+        parts = p.relative_to(work / "results").parts
+        if parts[0] in REDO_FOLDERS or any(x in REDO or x.split(".")[0] in REDO for x in parts):
+            p.unlink()
+    return set(_partial_results(work))
+
+
+def _kill_mid_way(work: Path, scratch: Path, seeded: set, timeout: float = 600) -> tuple[int, float]:
+    """Start the workflow, SIGKILL its process group once some new results exist; returns how many
+    new result files existed and when (s)."""
     proc = subprocess.Popen([sys.executable, "-m", "snakemake", "--cores", "2"], cwd=work,
                             env=corpus_runs.run_env(scratch), stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
@@ -49,7 +68,7 @@ def _kill_mid_way(work: Path, scratch: Path, timeout: float = 600) -> tuple[int,
         while time.monotonic() - t0 < timeout:
             if proc.poll() is not None:
                 pytest.fail("the run finished before it could be interrupted")
-            n = len(_partial_results(work))
+            n = len(set(_partial_results(work)) - seeded)
             if n >= KILL_AFTER_RESULTS:
                 assert not (work / "reports" / "forkride-report.pdf").exists()
                 os.killpg(proc.pid, signal.SIGKILL)
@@ -69,8 +88,10 @@ def test_killed_run_resumes_to_identical_results(tmp_path_factory):
     assert clean.returncode == 0, clean.stderr[-4000:]
     root = tmp_path_factory.mktemp("interrupted")
     work = corpus_runs.make_copy(root / "forkride", truck=True)  # as the clean run it is compared with
+    seeded = _seed(work, clean.work)
+    assert seeded and not (work / "results" / "truck" / "calibration.json").exists()
     t0 = time.monotonic()
-    n, killed_at = _kill_mid_way(work, root / "scratch")
+    n, killed_at = _kill_mid_way(work, root / "scratch", seeded)
     # make sure the kill really happened mid-way: something is missing
     assert not (work / "reports" / "forkride-report.pdf").exists()
     problems = []

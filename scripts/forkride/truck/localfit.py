@@ -40,7 +40,6 @@ def mounts_from(x, free, fixed) -> dict:
     return vals
 
 
-
 #: The local fit's designs: half-widths (log scale) of the boxes about the current estimate, one stage each.
 #: A bouncing wheel makes a single run's band energies chaotic in the truck's parameters, so no derivative
 #: of one run means anything; a regression of the residuals over a box of runs gives the response the
@@ -53,11 +52,8 @@ DESIGN_POINTS = 40
 DESIGN_SEED = 2631
 #: What a band's log energy holds besides the chaos: the record's noise, its floor, the AC coupling.
 LOG_ENERGY_FLOOR = 0.05
-
-
 #: Starts that go on after the first stage of designs (:func:`local_fits`).
 STARTS_KEPT = 3
-
 
 
 @dataclass

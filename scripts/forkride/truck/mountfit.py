@@ -37,10 +37,11 @@ jackknife's of the fit again without each ride (:func:`refit`).
 from __future__ import annotations
 
 import math
+
 import numpy as np
 
-from forkride.truck.localfit import (design_residuals, end_costs, local_fits, local_step, mounts_from,  # noqa: F401
-                                     rejected, weighted)
+from forkride.truck.localfit import (design_residuals, end_costs, local_fits, local_step, mounts_from, rejected,
+                                     weighted)
 from forkride.truck.parameters import FIELD_NAMES, SEAT_MASS_BOUNDS
 from forkride.truck.signals import band_edges_hz, band_energies
 
@@ -94,12 +95,12 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
     seat), kept where the rides do not identify them; ``start`` a start instead of the grid's.
 
     Returns ``{"values", "free", "log_cov" (free x free), "rss", "residuals" (weighted), "jac" (weighted),
-    "x", "fixed", "local" (the last local model, :func:`_local_model`), "evaluations",
+    "x", "fixed", "local" (the last local model, :func:`forkride.truck.localfit.local_model`), "evaluations",
     "not_identified": {name: reason} (held at the configured value), "weak": {name: reason} (a parameter
     the rules above would hold, fitted because the rides reject its configured value)}``.
     """
     free = [n for n in configured]
-    not_identified, weak = {}, {}
+    not_identified = {}
     held = None          # the fit before the last drop
     evaluations = 0
     x_start = dict(start or {})
@@ -111,7 +112,7 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
             evaluations += obj.evaluations
             return {"values": dict(fixed), "free": [], "log_cov": np.zeros((0, 0)), "rss": float(r @ r),
                     "residuals": r, "jac": np.zeros((r.size, 0)), "x": np.zeros(0), "fixed": dict(fixed),
-                    "local": None, "evaluations": evaluations, "not_identified": not_identified, "weak": weak}
+                    "local": None, "evaluations": evaluations, "not_identified": not_identified, "weak": {}}
         lo, hi = bounds(free)
         if x_start:
             starts = [np.array([math.log(x_start.get(n, configured[n])) for n in free])]
@@ -129,14 +130,10 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
             # and the parameter stays free with its (large) uncertainty
             worse = rejected(held["local"], held["x"], local, x)
             if worse:
-                name = held["dropped"]
-                del not_identified[name]
-                held["weak"][name] = (f"{held['reason']}, but held at its configured value the rides fit worse "
-                                      f"(chi-square +{worse[0]:.0f}, beyond {worse[1]:.0f}): it stays fitted "
-                                      f"with its uncertainty")
-                held["evaluations"] = evaluations
-                held["not_identified"] = not_identified
-                return {k: v for k, v in held.items() if k not in ("dropped", "reason")}
+                name, reason = held.pop("dropped"), held.pop("reason")
+                note = (f"{reason}, but held at its configured value the rides fit worse (chi-square "
+                        f"+{worse[0]:.0f}, beyond {worse[1]:.0f}): it stays fitted with its uncertainty")
+                return {**held, "weak": {name: note}, "evaluations": evaluations}
         # ends that fit the rides as well, within a chi-square's own scatter: the rides cannot choose between
         # them, so their spread is part of the uncertainty
         rivals = [e.x for j, e in enumerate(ends) if j != best and costs[j] <= costs[best] + tol]
@@ -148,7 +145,7 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
         drop = _rival_ends(free, x, rivals) or _unidentified(free, x, std, cov, lo, hi)
         result = {"values": mounts_from(x, free, fixed), "free": list(free), "log_cov": cov, "rss": float(r @ r),
                   "residuals": r, "jac": J, "x": x, "fixed": fixed, "local": local, "ride_scale": scale,
-                  "evaluations": evaluations, "not_identified": dict(not_identified), "weak": dict(weak)}
+                  "evaluations": evaluations, "not_identified": dict(not_identified), "weak": {}}
         if not drop:
             return result
         name, reason = drop

@@ -107,19 +107,19 @@ def test_a_seat_of_two_stages_in_the_calibration_record_and_the_rankings_truck_d
     their log-normal spread is the record's."""
     from forkride.compare.robust import TruckDraws
     from forkride.ride import halfcar
-    from forkride.truck import calibrate
+    from forkride.truck import parameters, record
 
     fit = seat.fit_seat(_records(TRUTH, np.random.default_rng(2)))
     assert fit.model.two_stage
     values = {"k_bf": 2e7, "k_br": 5e6, "c_bf": 2e4, "c_br": 5e3, "seat_mass_kg": 75.0}
     free = list(values)
     cov = np.diag([0.02, 0.01, 0.1, 0.1, 0.05]) ** 2
-    par = calibrate._parameters(values, values, cov, free, {}, None, fit)
+    par = record.parameters(values, values, cov, free, {}, None, fit)
     names = [f"seat_{n}" for n in seat.PARAMETERS]
     assert all(n in par for n in names)
     for n, v, s in zip(names, fit.values(), fit.std):
-        assert par[n]["value"] == v and par[n]["std"] == s and par[n]["unit"] == calibrate.UNITS[n]
-    corr = np.asarray(calibrate._correlation(par, free, cov, fit))
+        assert par[n]["value"] == v and par[n]["std"] == s and par[n]["unit"] == parameters.UNITS[n]
+    corr = np.asarray(record.correlation(par, free, cov, fit))
     at = [list(par).index(n) for n in names]
     std = np.sqrt(np.diag(fit.covariance))
     np.testing.assert_allclose(corr[np.ix_(at, at)], fit.covariance / np.outer(std, std), atol=1e-6)

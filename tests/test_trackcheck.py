@@ -15,7 +15,7 @@ import yaml
 
 from forkride.ride import track
 from forkride.study import Study
-from forkride.truck import calibrate, speed, trackcheck
+from forkride.truck import calibrate, rides, speed, trackcheck
 from forkride.truck.folder import TruckFolder, read_truck_folder
 from workflow_utils import TEST_RANKING
 
@@ -159,8 +159,8 @@ def test_forkride_ride_flags_a_ride_over_another_track(demo):
     vehicle = Study.from_config(CFG).vehicle
     ride = next(m for m in demo.rides if m.file == "unloaded_095.csv")
     three = {**CFG["ranking"], "track": {**CFG["ranking"]["track"], "bars": 3}}
-    flagged = calibrate.ride_summary(ride, vehicle=vehicle, ranking=three, radii=RADII)
+    flagged = rides.ride_summary(ride, vehicle=vehicle, ranking=three, radii=RADII)
     lines = [f for f in flagged["flags"] if "another track" in f]
     assert len(lines) == 1 and lines[0].startswith("unloaded_095.csv: seat_base: the record shows 8 bar hits")
-    own = calibrate.ride_summary(ride, vehicle=vehicle, ranking=CFG["ranking"], radii=RADII)
+    own = rides.ride_summary(ride, vehicle=vehicle, ranking=CFG["ranking"], radii=RADII)
     assert not [f for f in own["flags"] if "another track" in f]

@@ -132,22 +132,22 @@ def _true_truck_misses(demo, fits, rides) -> dict:
     """How far the ranking model with the true truck and seat (the demo's stated values) misses each ride's
     measured a_w, relative, at the calibration's estimated speeds."""
     from forkride.ride import seat as seat_mod, track
-    from forkride.truck import calibrate, folder
+    from forkride.truck import folder, rides as truck_rides
 
     data = folder.read_truck_folder(REPO / "truck", load_cases=STUDY.vehicle.case_ids)
     front, rear = fits["front"]["tire"], fits["rear"]["tire"]
-    model = calibrate.RideModel(vehicle=STUDY.vehicle, front=front, rear=rear,
+    model = truck_rides.RideModel(vehicle=STUDY.vehicle, front=front, rear=rear,
                                 spec=track.from_config(STUDY.ranking.track), fs=float(STUDY.ranking.fs_hz),
                                 radii=(front["diameter_m"] / 2, rear["diameter_m"] / 2),
                                 seat_behind_front_axle_m=demo.TRUCK_SEAT_BEHIND_FRONT_AXLE_M,
                                 seat=seat_mod.SeatModel(demo.TRUCK_SEAT.natural_frequency_hz,
                                                         demo.TRUCK_SEAT.damping_ratio),
                                 seat_mass_kg=demo.TRUCK_SEAT.mass_kg)
-    prepared = [calibrate.prepare_ride(m, model.fs) for m in data.rides if m.file in rides]
-    calibrate.locate(prepared, {m.file: m for m in data.rides}, model)
+    prepared = [truck_rides.prepare_ride(m, model.fs) for m in data.rides if m.file in rides]
+    truck_rides.locate(prepared, {m.file: m for m in data.rides}, model)
     true = {"k_bf": demo.TRUCK_MOUNT["k_front_n_per_m"], "k_br": demo.TRUCK_MOUNT["k_rear_n_per_m"],
             "c_bf": demo.TRUCK_MOUNT["c_front_n_s_per_m"], "c_br": demo.TRUCK_MOUNT["c_rear_n_s_per_m"]}
     out = {}
-    for r, m in zip(prepared, calibrate.ride_metrics(prepared, model, true)):
+    for r, m in zip(prepared, truck_rides.ride_metrics(prepared, model, true)):
         out[r.file] = {k: abs(m[f"model_{k}_aw_m_s2"] / m[f"measured_{k}_aw_m_s2"] - 1) for k in ("seat_base", "seat_pad")}
     return out

@@ -337,7 +337,7 @@ def run_ride(args) -> tuple[int, str]:
     import yaml
 
     from forkride.study import Study
-    from forkride.truck import calibrate, folder as truck
+    from forkride.truck import folder as truck, rides as truck_rides
 
     config = _find(args.config, "config.yaml")
     try:
@@ -354,7 +354,7 @@ def run_ride(args) -> tuple[int, str]:
                          f"not a ride of truck.yaml (rides: {', '.join(r.file for r in data.rides)})")
     try:
         ref = study.reference_tires
-        out = calibrate.ride_summary(ride, vehicle=study.vehicle, ranking=study.ranking,
+        out = truck_rides.ride_summary(ride, vehicle=study.vehicle, ranking=study.ranking,
                                      radii=(ref.front.diameter_m / 2, ref.rear.diameter_m / 2))
     except ValueError as exc:
         raise InputError(f"{args.folder}/{args.file}", "seat_base", str(exc)) from None

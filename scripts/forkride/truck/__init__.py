@@ -5,6 +5,8 @@ seat on them (docs/truck.md).
 - :mod:`forkride.truck.clipping`  the flat tops of an overloaded channel
 - :mod:`forkride.truck.speed`     a ride's true speed and first touch from its bar hits
 - :mod:`forkride.truck.calibrate` the calibration of the half-car and its seat on the rides
+- :mod:`forkride.truck.rides`     the ride model and the rides placed against it, their a_w; one ride by itself
+- :mod:`forkride.truck.record`    the calibration record's parameters, correlation and time series
 - :mod:`forkride.truck.mountfit`  the calibration's mount fit: a local regression on the rides' band energies
 - :mod:`forkride.truck.signals`   the calibration's resampling, band-pass, band energies and a_w
 - :mod:`forkride.truck.parameters` the calibration's parameters: names, half-car fields, units, the seat mass

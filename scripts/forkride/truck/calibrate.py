@@ -46,226 +46,20 @@ leave-one-out jackknife's: the rides' disagreement is part of it.
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
 from forkride.ride import seat as seat_mod, track
-from forkride.truck import mountfit
-from forkride.truck.parameters import (CONFIG_FIELDS, FIELD_NAMES, MOUNT_FIELDS, MOUNT_NAMES,  # noqa: F401
-                                       SEAT_MASS_BOUNDS, SEAT_MASS_KG, SEAT_NAMES, UNITS)
-from forkride.truck.signals import BAND_HZ, BANDS_PER_OCTAVE, FIT_BAND_HZ, bandpass, resample, weighted_aw
+from forkride.truck import mountfit, record
+from forkride.truck.parameters import CONFIG_FIELDS, MOUNT_FIELDS, SEAT_MASS_KG
+from forkride.truck.rides import RideModel, locate, off_range, prepare_ride, ride_metrics
+from forkride.truck.signals import BAND_HZ, BANDS_PER_OCTAVE, FIT_BAND_HZ
 
-#: The true speed is sought within this share of the nominal.
-SPEED_SPAN_REL = 0.08
 #: Refusal and outlier limits.
 MAX_RIDE_ERROR_REL = 0.10
 MAX_PREDICTION_ERROR_REL = 0.20
 OUTLIER_FACTOR = 3.0
-
-
-# ---------------------------------------------------------------------------------------------------------
-# the ride model
-
-
-@dataclass
-class RideModel:
-    """What the ride model needs besides the truck's parameters: the tires as the load cases take them,
-    the track, the rate and the wheels' radii."""
-
-    vehicle: object          # forkride.study.Vehicle
-    front: dict              # the tires' fit records' "tire"
-    rear: dict
-    spec: track.TrackSpec
-    fs: float
-    radii: tuple
-    seat_behind_front_axle_m: float
-    seat: seat_mod.SeatModel | None = None
-    seat_mass_kg: float = 0.0
-
-    def params(self, case: str, mounts: dict | None = None) -> tuple:
-        """The half-car of a load case (its seat point the seat base's, the seat on it where known) and its
-        tire laws (or None). ``mounts`` may also hold ``seat_mass_kg``."""
-        from forkride.compare.robust import _params
-
-        p, laws = _params(self.vehicle, case, self.front, self.rear, {}, None)
-        p = replace(p, seat_behind_front_axle_m=self.seat_behind_front_axle_m)
-        mounts = dict(mounts or {})
-        m_s = float(mounts.pop("seat_mass_kg", self.seat_mass_kg))
-        if self.seat is not None and m_s > 0:
-            p = replace(p, **self.seat.halfcar_fields(), seat_mass_kg=m_s)
-        if mounts:
-            p = replace(p, **mounts)
-        return p, laws
-
-    def run(self, cases, speeds, mounts_list, nt: int):
-        """Seat-base accelerations (B, nt), windows (B, 2), lift-off shares (B,) and, with a seat, the
-        seat-pad accelerations (B, nt) (else None) of runs (case, speed, mounts) from rest."""
-        from forkride.ride import runs
-
-        ps, laws = [], []
-        for case, m in zip(cases, mounts_list):
-            p, lw = self.params(case, m)
-            ps.append(p)
-            laws.append(lw)
-        law_arg = None if all(lw is None for lw in laws) else [
-            lw if lw is not None else _linear_laws(p) for lw, p in zip(laws, ps)]
-        seat = ps[0].has_seat
-        res = runs.simulate_runs(ps, self.spec, np.asarray(speeds, dtype=float), self.fs, self.radii,
-                                 laws=law_arg, nt=nt, rows=("base", "pad" if seat else "com"))
-        return ModelRuns(base=res.seat_acc.copy(), pad=res.com_acc.copy() if seat else None,
-                         window=res.window.copy(), lift_off=res.lift_off.copy())
-
-
-@dataclass(frozen=True)
-class ModelRuns:
-    """Seat-base and (with a seat) seat-pad accelerations (B, nt), windows (B, 2) and lift-off shares."""
-
-    base: np.ndarray
-    pad: np.ndarray | None
-    window: np.ndarray
-    lift_off: np.ndarray
-
-
-def _linear_laws(p):
-    from forkride.tirelaw import linear
-
-    return (linear(p.k_wf, p.c_wf), linear(p.k_wr, p.c_wr))
-
-
-# ---------------------------------------------------------------------------------------------------------
-# rides
-
-
-@dataclass
-class Ride:
-    """One measured ride placed against the model."""
-
-    file: str
-    load_case: str
-    speed_nominal: float
-    base: np.ndarray               # measured, at the model's rate
-    pad: np.ndarray | None
-    fs: float
-    speed: float = float("nan")    # estimated
-    lag: int = 0                   # record sample of the model's sample 0
-    correlation: float = float("nan")
-    nt: int = 0                    # model samples
-    window: tuple = (0, 0)         # the model's evaluation window, model samples
-    problem: str = ""
-
-    def aligned(self, x) -> np.ndarray:
-        """The record ``x`` on the model's time axis (zeros where the record does not reach)."""
-        out = np.zeros(self.nt)
-        lo, hi = max(0, -self.lag), min(self.nt, x.size - self.lag)
-        if hi > lo:
-            out[lo:hi] = x[lo + self.lag:hi + self.lag]
-        return out
-
-
-def prepare_ride(measured, fs_model: float) -> Ride:
-    """A :class:`forkride.truck.folder.MeasuredRide` at the model's rate."""
-    base = resample(measured.seat_base, measured.fs_hz, fs_model)
-    pad = None if measured.seat_pad is None else resample(measured.seat_pad, measured.fs_hz, fs_model)
-    return Ride(file=measured.file, load_case=measured.load_case, speed_nominal=float(measured.speed_m_per_s),
-                base=base, pad=pad, fs=fs_model)
-
-
-def run_samples(model: RideModel, speed: float) -> int:
-    return int(math.ceil(track.duration_s(model.spec, speed, model.vehicle.wheelbase_m, model.radii) * model.fs)) + 1
-
-
-def model_touch_s(model: RideModel, speed: float) -> float:
-    """When the front tire first touches the first bar in the model's run (its floor input starts to rise), s."""
-    runs = track.build_runs(model.spec, [speed], model.fs, model.vehicle.wheelbase_m, model.radii)
-    k = int(np.argmax(runs.r[runs.road[0], 0] > 0))
-    # the touch lies between samples k - 1 and k: the input rises linearly from there (first-order hold)
-    return (k - 1) / model.fs + (1.0 / model.fs) * 0.5
-
-
-def locate(rides: list, measured: dict, model: RideModel) -> None:
-    """Each ride's speed and its place on the model's time axis (in place), from the record alone: the bar
-    hits of the front and the rear wheel (:func:`forkride.truck.speed.estimate_speed`: the hit train of the
-    track's bars at ``wheelbase / v`` and ``pitch / v``, the first touch on the quiet pre-roll). A record
-    that shows no bar train near the nominal speed, shows bars the track does not have
-    (:func:`forkride.truck.trackcheck.other_track`), or does not cover the window, gets its ``problem``."""
-    from forkride.truck.speed import estimate_speed
-    from forkride.truck.trackcheck import other_track
-
-    for r in rides:
-        m = measured[r.file]
-        r.problem = ""
-        try:
-            est = estimate_speed(m.seat_base, m.fs_hz, spec=model.spec, wheelbase_m=model.vehicle.wheelbase_m,
-                                 radii=model.radii, speed_nominal_m_per_s=m.speed_m_per_s, span_rel=SPEED_SPAN_REL)
-        except ValueError as exc:
-            r.problem = f"{r.file}: seat_base: {exc}"
-            continue
-        other = other_track(m.seat_base, m.fs_hz, est, spec=model.spec, wheelbase_m=model.vehicle.wheelbase_m,
-                            radii=model.radii, speed_nominal_m_per_s=m.speed_m_per_s, span_rel=SPEED_SPAN_REL)
-        if other:
-            r.problem = f"{r.file}: seat_base: {other}"
-            continue
-        r.speed = float(est["speed_m_per_s"])
-        r.correlation = float(est.get("quality", float("nan")))
-        r.lag = int(round((float(est["first_touch_s"]) - model_touch_s(model, r.speed)) * model.fs))
-        r.nt = run_samples(model, r.speed)
-        runs = track.build_runs(model.spec, [r.speed], model.fs, model.vehicle.wheelbase_m, model.radii, nt=r.nt)
-        r.window = (int(runs.window[0, 0]), int(min(runs.window[0, 1], r.nt)))
-        if r.lag + r.window[0] < 0:
-            r.problem = (f"{r.file}: seat_base: the record starts {(-(r.lag + r.window[0])) / model.fs:.2f} s after "
-                         f"the front wheel met the first bar: it does not cover the bars")
-        elif r.lag + r.window[1] > r.base.size:
-            r.problem = (f"{r.file}: seat_base: the record ends {(r.lag + r.window[1] - r.base.size) / model.fs:.2f} s "
-                         f"before the truck settled after the last bar: it does not cover the run-out")
-
-
-# ---------------------------------------------------------------------------------------------------------
-# metrics of the rides under a truck and a seat
-
-
-#: Speeds about each ride's estimated one at which the model is also run (relative): the spread of a
-#: bouncing ride's a_w over so small a change is its chaos, within which a measured a_w is met.
-CHAOS_SPEEDS_REL = (-0.004, -0.002, 0.002, 0.004)
-
-
-def ride_metrics(rides, model: RideModel, mounts: dict) -> list[dict]:
-    """Measured and model a_w (seat base, seat pad) of each ride over its window, after :data:`BAND_HZ`, and
-    the model's range over speeds within :data:`CHAOS_SPEEDS_REL` of the estimated one (a wheel that bounces
-    makes a single run chaotic: only that range says what the model holds)."""
-    nt = max(run_samples(model, r.speed * (1 + min(CHAOS_SPEEDS_REL))) for r in rides)
-    rel = (0.0,) + CHAOS_SPEEDS_REL
-    runs = [(i, f) for i in range(len(rides)) for f in rel]
-    res = model.run([rides[i].load_case for i, _ in runs], [rides[i].speed * (1 + f) for i, f in runs],
-                    [mounts] * len(runs), nt)
-    out = []
-    for n, r in enumerate(rides):
-        rows = [j for j, (i, _) in enumerate(runs) if i == n]
-        win = np.array([r.window])
-        wins = np.array([[r.window[0], min(res.window[j, 1], nt)] for j in rows])
-        base = weighted_aw(res.base[rows], model.fs, wins)
-        row = {"measured_seat_base_aw_m_s2": float(weighted_aw(r.aligned(r.base)[None], model.fs, win)[0]),
-               "model_seat_base_aw_m_s2": float(base[0]),
-               "model_seat_base_aw_range_m_s2": [float(base.min()), float(base.max())],
-               "measured_seat_pad_aw_m_s2": None, "model_seat_pad_aw_m_s2": None, "model_seat_pad_aw_range_m_s2": None,
-               "lift_off_fraction": float(res.lift_off[rows[0]])}
-        if res.pad is not None:
-            pad = weighted_aw(res.pad[rows], model.fs, wins)
-            row["model_seat_pad_aw_m_s2"] = float(pad[0])
-            row["model_seat_pad_aw_range_m_s2"] = [float(pad.min()), float(pad.max())]
-        if r.pad is not None:
-            row["measured_seat_pad_aw_m_s2"] = float(weighted_aw(r.aligned(r.pad)[None], model.fs, win)[0])
-        out.append(row)
-    return out
-
-
-def _off_range(measured, rng) -> float | None:
-    """How far ``measured`` lies outside the model's range, relative to it (0 inside), or None."""
-    if measured is None or not rng or not measured:
-        return None
-    lo, hi = rng
-    return max(lo - measured, measured - hi, 0.0) / measured
 
 
 def fit_seat_on(rides, problems: list | None = None, start=None):
@@ -324,7 +118,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
 
     def refused(reason):
         return {**base, "status": "refused", "reason": reason,
-                "parameters": _parameters(conf, conf, None, None, {}, conf_seat), "correlation": [],
+                "parameters": record.parameters(conf, conf, None, None, {}, conf_seat), "correlation": [],
                 "evaluation_point": "seat_pad" if conf_seat is not None else "seat_base"}
 
     if tires_problem:
@@ -366,7 +160,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     fit = mountfit.fit_mounts(rides, model, start)
     metrics = ride_metrics(rides, model, fit["values"])
     # a ride that disagrees with the others: flagged and left out, the rest fitted again
-    errs = np.array([_off_range(m["measured_seat_base_aw_m_s2"], m["model_seat_base_aw_range_m_s2"]) for m in metrics])
+    errs = np.array([off_range(m["measured_seat_base_aw_m_s2"], m["model_seat_base_aw_range_m_s2"]) for m in metrics])
     worst = int(np.argmax(errs))
     others = np.delete(errs, worst)
     if (len(rides) >= 3 and errs[worst] > MAX_RIDE_ERROR_REL
@@ -406,9 +200,9 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
         if r.pad is None:
             rows[-1]["model_seat_pad_aw_m_s2"] = None
     base["rides"] = rows
-    params = _parameters(fit["values"], start, cov, fit["free"], {**fit["not_identified"], **fit.get("weak", {})},
+    params = record.parameters(fit["values"], start, cov, fit["free"], {**fit["not_identified"], **fit.get("weak", {})},
                          conf_seat, seat_fit)
-    out = {**base, "parameters": params, "correlation": _correlation(params, fit["free"], cov, seat_fit),
+    out = {**base, "parameters": params, "correlation": record.correlation(params, fit["free"], cov, seat_fit),
            "evaluation_point": "seat_pad" if model.seat is not None else "seat_base",
            "seat_fit": None if seat_fit is None else {
                "chi2_reduced": seat_fit.chi2_reduced, "points": seat_fit.points, "band_hz": list(seat_fit.band_hz),
@@ -425,7 +219,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     reason = _refusal(rows)
     out["status"] = "refused" if reason else "calibrated"
     out["reason"] = reason
-    out["series"] = _series(rides, model, fit["values"])
+    out["series"] = record.series(rides, model, fit["values"])
     return out
 
 
@@ -439,151 +233,14 @@ def _refusal(rows) -> str:
     bad = []
     for r in rows:
         for kind in ("seat_base", "seat_pad"):
-            e = _off_range(r[f"measured_{kind}_aw_m_s2"], r.get(f"model_{kind}_aw_range_m_s2"))
+            e = off_range(r[f"measured_{kind}_aw_m_s2"], r.get(f"model_{kind}_aw_range_m_s2"))
             if e is not None and e > MAX_RIDE_ERROR_REL:
                 bad.append(f"{r['file']}: the model's {kind.replace('_', '-')} a_w "
                            f"({r[f'model_{kind}_aw_range_m_s2'][0]:.3f}-{r[f'model_{kind}_aw_range_m_s2'][1]:.3f} m/s^2 "
                            f"over speeds within 0.4 %) misses the measured {r[f'measured_{kind}_aw_m_s2']:.3f} by "
                            f"{100 * e:.0f} % (limit {100 * MAX_RIDE_ERROR_REL:.0f} %)")
-        e = _off_range(r["measured_seat_pad_aw_m_s2"], r.get("predicted_seat_pad_aw_range_m_s2"))
+        e = off_range(r["measured_seat_pad_aw_m_s2"], r.get("predicted_seat_pad_aw_range_m_s2"))
         if e is not None and e > MAX_PREDICTION_ERROR_REL:
             bad.append(f"{r['file']}: the leave-one-out seat-pad a_w {100 * e:.0f} % off the measured "
                        f"(limit {100 * MAX_PREDICTION_ERROR_REL:.0f} %)")
     return "; ".join(bad)
-
-
-def _parameters(values, conf, cov, free, notes, conf_seat, seat_fit=None) -> dict:
-    """The record's parameters; ``notes`` each mount parameter's reason where the rides do not identify it
-    (held at its configured value) or identify it only weakly (fitted, its configured value rejected)."""
-    out = {}
-    free = free or []
-    for f in values:
-        name = FIELD_NAMES[f]
-        v = float(values[f])
-        std = None
-        if cov is not None and f in free:
-            i = free.index(f)
-            s = math.sqrt(max(cov[i, i], 0.0))
-            std = v * math.sqrt(math.expm1(min(s, 5.0) ** 2))
-        out[name] = {"value": v, "std": std, "configured": float(conf[f]), "unit": UNITS[name],
-                     "identified": f in free, "note": notes.get(f, "" if f in free else "configured")}
-    if seat_fit is not None:
-        for field, v, s in zip(seat_fit.names, seat_fit.values(), seat_fit.std):
-            name = f"seat_{field}"
-            c = None if conf_seat is None or name not in SEAT_NAMES[:2] else float(
-                conf_seat.natural_frequency_hz if name.endswith("hz") else conf_seat.damping_ratio)
-            out[name] = {"value": float(v), "std": float(s), "configured": c, "unit": UNITS[name],
-                         "identified": True, "note": ""}
-    elif conf_seat is not None:
-        for name in SEAT_NAMES[:2]:
-            c = float(conf_seat.natural_frequency_hz if name.endswith("hz") else conf_seat.damping_ratio)
-            out[name] = {"value": c, "std": None, "configured": c, "unit": UNITS[name], "identified": False,
-                         "note": "configured (vehicle.seat): no seat-pad channel"}
-    return out
-
-
-def _correlation(params, free, cov, seat_fit) -> list:
-    names = list(params)
-    n = len(names)
-    C = np.eye(n)
-    fields = {v: k for k, v in FIELD_NAMES.items()}
-    if cov is not None and len(free) > 1:
-        std = np.sqrt(np.maximum(np.diag(cov), 1e-300))
-        corr = cov / np.outer(std, std)
-        for a, na in enumerate(names):
-            for b, nb in enumerate(names):
-                fa, fb = fields.get(na), fields.get(nb)
-                if fa in free and fb in free:
-                    C[a, b] = corr[free.index(fa), free.index(fb)]
-    if seat_fit is not None:
-        at = [names.index(f"seat_{n}") for n in seat_fit.names]
-        cov = np.asarray(seat_fit.covariance) if seat_fit.covariance is not None else None
-        if cov is None:
-            C[at[0], at[1]] = C[at[1], at[0]] = seat_fit.correlation
-        else:
-            std = np.sqrt(np.maximum(np.diag(cov), 1e-300))
-            C[np.ix_(at, at)] = np.clip(cov / np.outer(std, std), -1.0, 1.0)
-            C[at, at] = 1.0
-    return [[round(float(x), 6) for x in row] for row in C]
-
-
-def _series(rides, model, mounts) -> dict:
-    """Time series (decimated to 200 Hz) of every ride over its window and the seat's transmissibility."""
-    nt = max(r.nt for r in rides)
-    res = model.run([r.load_case for r in rides], [r.speed for r in rides], [mounts] * len(rides), nt)
-    step = max(int(round(model.fs / 200.0)), 1)
-    out = {"rides": []}
-    for n, r in enumerate(rides):
-        lo, hi = r.window
-        lo = max(lo - int(0.5 * model.fs), 0)
-        mb = bandpass(res.base[n, :r.nt], model.fs)
-        item = {"file": r.file, "load_case": r.load_case, "t0_s": lo / model.fs, "dt_s": step / model.fs,
-                "measured_seat_base": bandpass(r.aligned(r.base), model.fs)[lo:hi:step].tolist(),
-                "model_seat_base": mb[lo:hi:step].tolist()}
-        if res.pad is not None:
-            item["model_seat_pad"] = bandpass(res.pad[n, :r.nt], model.fs)[lo:hi:step].tolist()
-        if r.pad is not None:
-            item["measured_seat_pad"] = bandpass(r.aligned(r.pad), model.fs)[lo:hi:step].tolist()
-        out["rides"].append(item)
-    with_pad = [r for r in rides if r.pad is not None]
-    if with_pad:
-        est = seat_mod.h1_estimate([r.base for r in with_pad], [r.pad for r in with_pad], model.fs)
-        keep = est["f_hz"] <= 20.0
-        out["transmissibility"] = {"f_hz": est["f_hz"][keep].tolist(), "magnitude": np.abs(est["H"][keep]).tolist(),
-                                   "phase_deg": np.degrees(np.angle(est["H"][keep])).tolist(),
-                                   "coherence": est["coherence"][keep].tolist()}
-    return out
-
-
-# ---------------------------------------------------------------------------------------------------------
-# one ride, without the tires (the command line's ``forkride ride``)
-
-
-def ride_summary(measured, *, vehicle, ranking, radii=(0.320, 0.255)) -> dict:
-    """What one measured ride shows by itself: its true speed and first touch from the bar hits (a flag where
-    the record shows bars the configured track does not have, :func:`forkride.truck.trackcheck.other_track`), its
-    seat-base and seat-pad a_w over the track's window (first touch to the run-out after the rear wheel
-    left the last bar, after :data:`BAND_HZ`), and the seat fitted to this ride's transmissibility.
-
-    ``radii``: the front and rear wheels' radii, m, for the bar geometry (default: the paper's Table 1
-    wheels; the first touch moves by under a millisecond with another solid tire's radius).
-
-    Raises ValueError (one line) where the record shows no bar train near its nominal speed.
-    """
-    from forkride.study import Ranking, Vehicle
-    from forkride.truck.speed import estimate_speed
-
-    vehicle, ranking = Vehicle.coerce(vehicle), Ranking.coerce(ranking)
-    spec = track.from_config(ranking.track)
-    est = estimate_speed(measured.seat_base, measured.fs_hz, spec=spec, wheelbase_m=vehicle.wheelbase_m,
-                         radii=tuple(radii), speed_nominal_m_per_s=measured.speed_m_per_s, span_rel=SPEED_SPAN_REL)
-    from forkride.truck.trackcheck import other_track
-
-    v, fs = float(est["speed_m_per_s"]), float(measured.fs_hz)
-    other = other_track(measured.seat_base, fs, est, spec=spec, wheelbase_m=vehicle.wheelbase_m, radii=tuple(radii),
-                        speed_nominal_m_per_s=measured.speed_m_per_s, span_rel=SPEED_SPAN_REL)
-    edges = track.bar_edges(spec)
-    t0 = float(est["first_touch_s"])
-    t1 = t0 + (edges[-1] - edges[0] + spec.width_m + vehicle.wheelbase_m) / v + spec.run_out_s
-    win = np.array([[int(t0 * fs), min(int(math.ceil(t1 * fs)), measured.seat_base.size)]])
-    out = {"file": measured.file, "load_case": measured.load_case, "speed_m_per_s": measured.speed_m_per_s,
-           "speed_estimated_m_per_s": v, "first_touch_s": t0, "hit_train_quality": est.get("quality"),
-           "window_s": [win[0, 0] / fs, win[0, 1] / fs], "covers_run_out": bool(t1 * fs <= measured.seat_base.size),
-           "seat_base_aw_m_s2": float(weighted_aw(measured.seat_base[None], fs, win)[0]),
-           "seat_pad_aw_m_s2": None, "seat": None,
-           "flags": list(measured.flags) + ([f"{measured.file}: seat_base: {other}"] if other else [])}
-    if measured.seat_pad is not None:
-        out["seat_pad_aw_m_s2"] = float(weighted_aw(measured.seat_pad[None], fs, win)[0])
-        try:
-            sf = seat_mod.fit_seat(seat_mod.h1_estimate([measured.seat_base], [measured.seat_pad], fs))
-            out["seat"] = {"natural_frequency_hz": sf.model.natural_frequency_hz, "natural_frequency_std_hz": sf.std[0],
-                           "damping_ratio": sf.model.damping_ratio, "damping_ratio_std": sf.std[1],
-                           "chi2_reduced": sf.chi2_reduced, "lack_of_fit": sf.lack_of_fit,
-                           "stages": 2 if sf.model.two_stage else 1}
-            if sf.model.two_stage:
-                for name, v, s in list(zip(sf.names, sf.values(), sf.std))[2:]:
-                    out["seat"][name] = v
-                    out["seat"][f"{name}_std"] = s
-        except ValueError as exc:
-            out["flags"].append(str(exc))
-    return out

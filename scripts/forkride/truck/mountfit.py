@@ -89,8 +89,8 @@ def bounds(free) -> tuple[np.ndarray, np.ndarray]:
 def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> dict:
     """The mount values that match the rides' seat-base band energies (module docstring).
 
-    ``rides`` are located :class:`forkride.truck.calibrate.Ride` objects, ``model`` the
-    :class:`forkride.truck.calibrate.RideModel` that runs them; ``configured`` holds the free parameters'
+    ``rides`` are located :class:`forkride.truck.rides.Ride` objects, ``model`` the
+    :class:`forkride.truck.rides.RideModel` that runs them; ``configured`` holds the free parameters'
     configured values (their fields: ``k_bf``, ``k_br``, ``c_bf``, ``c_br``, and ``seat_mass_kg`` with a
     seat), kept where the rides do not identify them; ``start`` a start instead of the grid's.
 

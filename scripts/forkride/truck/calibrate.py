@@ -51,7 +51,7 @@ from dataclasses import replace
 import numpy as np
 
 from forkride.ride import seat as seat_mod, track
-from forkride.truck import mountfit, record
+from forkride.truck import mountfit, record, tirespread
 from forkride.truck.parameters import CONFIG_FIELDS, MOUNT_FIELDS, SEAT_MASS_KG
 from forkride.truck.rides import RideModel, locate, off_range, prepare_ride, ride_metrics
 from forkride.truck.signals import BAND_HZ, BANDS_PER_OCTAVE, FIT_BAND_HZ
@@ -80,6 +80,13 @@ def fit_seat_on(rides, problems: list | None = None, start=None):
 
 # ---------------------------------------------------------------------------------------------------------
 # the calibration
+
+
+def tire_sigmas(fits: dict, ranking) -> dict:
+    """The tires' uncertainty as the ranking draws them (:func:`forkride.compare.uncertainty.tire_uncertainty`)."""
+    from forkride.compare.uncertainty import tire_uncertainty
+
+    return {pos: tire_uncertainty(fits[pos], ranking.uncertainty) for pos in ("front", "rear")}
 
 
 def configured_mounts(vehicle) -> dict:
@@ -188,7 +195,11 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
         vals_i = mountfit.mounts_from(x_i, fit["free"], fit["fixed"])
         loo.append(ride_metrics([r], m_i, vals_i)[0])
         jack.append(list(x_i))
-    cov = mountfit.covariance(fit, jack, len(rides))
+    cov_rides = mountfit.covariance(fit, jack, len(rides))
+    # the tires' identification uncertainty, carried through the fit: the mounts are in series with them
+    cov_tires = tirespread.tire_covariance(mountfit.Objective(rides, model, fit["free"], fit["fixed"]), fit,
+                                           tire_sigmas(fits, ranking))
+    cov = cov_rides + cov_tires
     rows = []
     for r, m, p in zip(rides, metrics, loo):
         rows.append({"file": r.file, "load_case": r.load_case, "speed_m_per_s": r.speed_nominal,
@@ -201,7 +212,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
             rows[-1]["model_seat_pad_aw_m_s2"] = None
     base["rides"] = rows
     params = record.parameters(fit["values"], start, cov, fit["free"], {**fit["not_identified"], **fit.get("weak", {})},
-                         conf_seat, seat_fit)
+                               conf_seat, seat_fit, cov_tires=cov_tires)
     out = {**base, "parameters": params, "correlation": record.correlation(params, fit["free"], cov, seat_fit),
            "evaluation_point": "seat_pad" if model.seat is not None else "seat_base",
            "seat_fit": None if seat_fit is None else {

@@ -196,16 +196,18 @@ def local_step(local: LocalModel, rows, lo, hi, scale=None) -> np.ndarray:
     return c + step
 
 
-def design_residuals(obj, points) -> np.ndarray:
+def design_residuals(obj, points, tire_factors=None) -> np.ndarray:
     """Every point's (a dict of parameter values) log band-energy residuals (points, rides, bands), its
-    rides simulated in large batches."""
+    rides simulated in large batches; each point's tires scaled by its ``tire_factors`` where given (a list
+    of :meth:`forkride.truck.rides.RideModel.params`'s factors, one per point)."""
     rides, n = obj.rides, len(obj.rides)
     runs = [(g, i) for g in range(len(points)) for i in range(n)]
     out = np.zeros((len(points), n, len(obj.edges) - 1))
     for lo in range(0, len(runs), CHUNK):
         chunk = runs[lo:lo + CHUNK]
         res = obj.model.run([rides[i].load_case for _, i in chunk], [rides[i].speed for _, i in chunk],
-                            [points[g] for g, _ in chunk], obj.nt)
+                            [points[g] for g, _ in chunk], obj.nt,
+                            None if tire_factors is None else [tire_factors[g] for g, _ in chunk])
         obj.evaluations += len(chunk) / n
         e = np.log(np.maximum(band_energies(res.base, obj.model.fs, obj.window[[i for _, i in chunk]], obj.edges),
                               1e-300))

@@ -58,7 +58,7 @@ K_BOUNDS = (2.0e5, 1.0e9)
 C_BOUNDS = (1.0e2, 1.0e6)
 
 
-class _Objective:
+class Objective:
     """Log band-energy residuals of the rides for the free mount values (log scale)."""
 
     def __init__(self, rides, model, free, fixed):
@@ -106,7 +106,7 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
     x_start = dict(start or {})
     while True:
         fixed = {n: configured[n] for n in configured if n not in free}
-        obj = _Objective(rides, model, free, fixed)
+        obj = Objective(rides, model, free, fixed)
         if not free:
             r = obj(np.array([]))
             evaluations += obj.evaluations

@@ -12,34 +12,45 @@ from forkride.truck.parameters import FIELD_NAMES, SEAT_NAMES, UNITS
 from forkride.truck.signals import bandpass
 
 
-def parameters(values, conf, cov, free, notes, conf_seat, seat_fit=None) -> dict:
+def parameters(values, conf, cov, free, notes, conf_seat, seat_fit=None, cov_tires=None) -> dict:
     """The record's parameters; ``notes`` each mount parameter's reason where the rides do not identify it
-    (held at its configured value) or identify it only weakly (fitted, its configured value rejected)."""
+    (held at its configured value) or identify it only weakly (fitted, its configured value rejected).
+    ``cov`` is the free parameters' whole covariance (log scale), ``cov_tires`` the tires' part of it
+    (:mod:`forkride.truck.tirespread`): a fitted parameter's ``std_tires`` is the standard uncertainty that
+    part alone gives."""
     out = {}
     free = free or []
     for f in values:
         name = FIELD_NAMES[f]
         v = float(values[f])
-        std = None
+        std = std_tires = None
         if cov is not None and f in free:
             i = free.index(f)
-            s = math.sqrt(max(cov[i, i], 0.0))
-            std = v * math.sqrt(math.expm1(min(s, 5.0) ** 2))
-        out[name] = {"value": v, "std": std, "configured": float(conf[f]), "unit": UNITS[name],
-                     "identified": f in free, "note": notes.get(f, "" if f in free else "configured")}
+            std = _std(v, cov[i, i])
+            std_tires = _std(v, cov_tires[i, i]) if cov_tires is not None else None
+        out[name] = {"value": v, "std": std, "std_tires": std_tires, "configured": float(conf[f]),
+                     "unit": UNITS[name], "identified": f in free,
+                     "note": notes.get(f, "" if f in free else "configured")}
     if seat_fit is not None:
         for field, v, s in zip(seat_fit.names, seat_fit.values(), seat_fit.std):
             name = f"seat_{field}"
             c = None if conf_seat is None or name not in SEAT_NAMES[:2] else float(
                 conf_seat.natural_frequency_hz if name.endswith("hz") else conf_seat.damping_ratio)
-            out[name] = {"value": float(v), "std": float(s), "configured": c, "unit": UNITS[name],
-                         "identified": True, "note": ""}
+            out[name] = {"value": float(v), "std": float(s), "std_tires": 0.0, "configured": c,
+                         "unit": UNITS[name], "identified": True, "note": ""}
     elif conf_seat is not None:
         for name in SEAT_NAMES[:2]:
             c = float(conf_seat.natural_frequency_hz if name.endswith("hz") else conf_seat.damping_ratio)
-            out[name] = {"value": c, "std": None, "configured": c, "unit": UNITS[name], "identified": False,
+            out[name] = {"value": c, "std": None, "std_tires": None, "configured": c, "unit": UNITS[name],
+                         "identified": False,
                          "note": "configured (vehicle.seat): no seat-pad channel"}
     return out
+
+
+def _std(value: float, log_var: float) -> float:
+    """The standard deviation of a log-normal of median ``value`` and log variance ``log_var``."""
+    s = math.sqrt(max(float(log_var), 0.0))
+    return value * math.sqrt(math.expm1(min(s, 5.0) ** 2))
 
 
 def correlation(params, free, cov, seat_fit) -> list:

@@ -43,12 +43,18 @@ class RideModel:
     seat: seat_mod.SeatModel | None = None
     seat_mass_kg: float = 0.0
 
-    def params(self, case: str, mounts: dict | None = None) -> tuple:
+    def params(self, case: str, mounts: dict | None = None, tire_factors: dict | None = None) -> tuple:
         """The half-car of a load case (its seat point the seat base's, the seat on it where known) and its
-        tire laws (or None). ``mounts`` may also hold ``seat_mass_kg``."""
+        tire laws (or None). ``mounts`` may also hold ``seat_mass_kg``; ``tire_factors`` (``front_k``,
+        ``front_c``, ``rear_k``, ``rear_c``) scale the tires' stiffness and damping as a draw of the
+        ranking's Monte Carlo does (:func:`forkride.compare.robust.law_draw`)."""
         from forkride.compare.robust import _params
 
-        p, laws = _params(self.vehicle, case, self.front, self.rear, {}, None)
+        if tire_factors:
+            p, laws = _params(self.vehicle, case, self.front, self.rear,
+                              {k: [float(v)] for k, v in tire_factors.items()}, 0)
+        else:
+            p, laws = _params(self.vehicle, case, self.front, self.rear, {}, None)
         p = replace(p, seat_behind_front_axle_m=self.seat_behind_front_axle_m)
         mounts = dict(mounts or {})
         m_s = float(mounts.pop("seat_mass_kg", self.seat_mass_kg))
@@ -58,14 +64,15 @@ class RideModel:
             p = replace(p, **mounts)
         return p, laws
 
-    def run(self, cases, speeds, mounts_list, nt: int):
+    def run(self, cases, speeds, mounts_list, nt: int, tire_factors: list | None = None):
         """Seat-base accelerations (B, nt), windows (B, 2), lift-off shares (B,) and, with a seat, the
-        seat-pad accelerations (B, nt) (else None) of runs (case, speed, mounts) from rest."""
+        seat-pad accelerations (B, nt) (else None) of runs (case, speed, mounts) from rest; each run's tires
+        scaled by its ``tire_factors`` where given (:meth:`params`)."""
         from forkride.ride import runs
 
         ps, laws = [], []
-        for case, m in zip(cases, mounts_list):
-            p, lw = self.params(case, m)
+        for case, m, tf in zip(cases, mounts_list, tire_factors or [None] * len(cases)):
+            p, lw = self.params(case, m, tf)
             ps.append(p)
             laws.append(lw)
         law_arg = None if all(lw is None for lw in laws) else [

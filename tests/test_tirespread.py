@@ -124,3 +124,36 @@ def test_no_free_parameter_or_no_tire_uncertainty_adds_nothing(problem):
     np.testing.assert_array_equal(tirespread.tire_covariance(obj, fit, none), np.zeros((3, 3)))
     held = {**fit, "free": [], "local": None}
     assert tirespread.tire_covariance(obj, held, SIGMAS).shape == (0, 0)
+
+
+def test_the_rankings_truck_draws_the_tires_part_from_that_suppliers_own_draws():
+    """The calibrated truck's draws spread as the calibration says (its stds and correlation), and the part
+    of that spread due to the tires the rides were driven on is that supplier's own tire draws through the
+    calibration's log response: regressed on them, a truck draw's log values give the response back."""
+    from forkride.compare.robust import TruckDraws, draw_factors, supplier_seed
+
+    G = np.array([[-4.0, 0.0, -0.5, 0.0], [-0.3, 0.0, -3.0, 0.2]])
+    S = tirespread.tire_log_covariance(SIGMAS)
+    rides = np.array([[0.02 ** 2, 0.3 * 0.02 * 0.03], [0.3 * 0.02 * 0.03, 0.03 ** 2]])
+    cov = rides + G @ S @ G.T
+    sd = np.sqrt(np.diag(cov))
+    value = {"mount_k_front_n_per_m": 2e7, "mount_k_rear_n_per_m": 5e6}
+    par = {n: {"value": v, "std": v * np.sqrt(np.expm1(s ** 2))} for (n, v), s in zip(value.items(), sd)}
+    cal = {"parameters": par, "correlation": (cov / np.outer(sd, sd)).tolist(), "seat_behind_front_axle_m": 0.95,
+           "tires_sensitivity": {"supplier": "acme", "factors": list(tirespread.FACTORS), "sigmas": SIGMAS,
+                                 "log_response": dict(zip(value, G.tolist()))}}
+    n, seed = 40000, 5
+    draws = TruckDraws(cal, n, seed)
+    z = np.log(draws.factors)
+    np.testing.assert_allclose(np.sqrt(np.diag(np.cov(z.T))), sd, rtol=0.02)
+    np.testing.assert_allclose(np.corrcoef(z.T)[0, 1], cov[0, 1] / (sd[0] * sd[1]), atol=0.02)
+    f = draw_factors(SIGMAS, n, np.random.default_rng(supplier_seed(seed, "acme")))
+    phi = np.log(np.column_stack([f[k] for k in tirespread.FACTORS]))
+    on = [0, 1, 2]    # the rear damping has no uncertainty
+    coef, *_ = np.linalg.lstsq(np.hstack([np.ones((n, 1)), phi[:, on]]), z, rcond=None)
+    np.testing.assert_allclose(coef[1:].T, G[:, on], atol=0.05 * np.abs(G).max())
+    # without the response, the same spread, from the truck's own stream alone
+    plain = TruckDraws({**cal, "tires_sensitivity": None}, n, seed)
+    zp = np.log(plain.factors)
+    np.testing.assert_allclose(np.sqrt(np.diag(np.cov(zp.T))), sd, rtol=0.02)
+    assert abs(np.corrcoef(zp[:, 0], phi[:, 0])[0, 1]) < 0.03

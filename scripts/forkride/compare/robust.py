@@ -92,6 +92,13 @@ class TruckDraws:
     ``truck``): every supplier's draw ``i`` rides the same truck, so that the truck's uncertainty is
     shared by all suppliers and cancels in their paired comparison. A parameter the rides do not
     identify is kept at its configured value (no spread).
+
+    The calibration's uncertainty holds the part of the tires the rides were driven on
+    (``tires_sensitivity``, :mod:`forkride.truck.tirespread`): a tire identified stiff makes the fit find
+    the mounts soft. That part is drawn from that supplier's own tire draws (its stream, as
+    :func:`evaluate_supplier` draws them) through the calibration's log response to them, the rest from the
+    truck's stream: the truck's spread is the calibration's for every supplier, and the supplier whose
+    tires were on the truck rides, in each draw, the truck those tires would have given.
     """
 
     FIELDS = {"mount_k_front_n_per_m": "k_bf", "mount_k_rear_n_per_m": "k_br",
@@ -110,14 +117,33 @@ class TruckDraws:
         if corr.shape != (len(names), len(names)):
             corr = np.eye(len(names))
         cov = corr * np.outer(sig, sig)
+        G, tires = self._tires_response(calibration, names)
+        if G is not None:
+            from forkride.truck.tirespread import tire_log_covariance
+
+            cov = cov - G @ tire_log_covariance(tires["sigmas"]) @ G.T   # the rides' own part
         w, V = np.linalg.eigh(cov)  # a square root that takes a singular (unidentified) row
         root = V * np.sqrt(np.clip(w, 0.0, None))
         rng = np.random.default_rng(np.random.SeedSequence([int(seed), zlib.crc32(b"truck")]))
         z = rng.standard_normal((draws, len(names))) @ root.T
+        if G is not None:
+            f = draw_factors(tires["sigmas"], draws, np.random.default_rng(supplier_seed(seed, tires["supplier"])))
+            z = z + np.log(np.column_stack([f[k] for k in tires["factors"]])) @ G.T
         self.names = names
         self.nominal = {n: float(par[n]["value"]) for n in names}
         self.factors = np.exp(z)
         self.seat_behind_front_axle_m = float(calibration["seat_behind_front_axle_m"])
+
+    @staticmethod
+    def _tires_response(calibration: dict, names: list):
+        """The calibration's log response of each parameter (rows in the order of ``names``) to the tires'
+        log factors, and its ``tires_sensitivity``; (None, None) where it has none."""
+        tires = calibration.get("tires_sensitivity") or {}
+        resp = tires.get("log_response") or {}
+        if not resp or not tires.get("supplier"):
+            return None, None
+        width = len(tires["factors"])
+        return np.array([resp.get(n, [0.0] * width) for n in names], dtype=float), tires
 
     def value(self, name: str, i: int | None) -> float:
         v = self.nominal[name]

@@ -197,8 +197,9 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
         jack.append(list(x_i))
     cov_rides = mountfit.covariance(fit, jack, len(rides))
     # the tires' identification uncertainty, carried through the fit: the mounts are in series with them
-    cov_tires = tirespread.tire_covariance(mountfit.Objective(rides, model, fit["free"], fit["fixed"]), fit,
-                                           tire_sigmas(fits, ranking))
+    sigmas = tire_sigmas(fits, ranking)
+    G, S = tirespread.sensitivity(mountfit.Objective(rides, model, fit["free"], fit["fixed"]), fit, sigmas)
+    cov_tires = G @ S @ G.T
     cov = cov_rides + cov_tires
     rows = []
     for r, m, p in zip(rides, metrics, loo):
@@ -214,6 +215,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
     params = record.parameters(fit["values"], start, cov, fit["free"], {**fit["not_identified"], **fit.get("weak", {})},
                                conf_seat, seat_fit, cov_tires=cov_tires)
     out = {**base, "parameters": params, "correlation": record.correlation(params, fit["free"], cov, seat_fit),
+           "tires_sensitivity": record.tires_sensitivity(folder.tires, sigmas, fit["free"], G),
            "evaluation_point": "seat_pad" if model.seat is not None else "seat_base",
            "seat_fit": None if seat_fit is None else {
                "chi2_reduced": seat_fit.chi2_reduced, "points": seat_fit.points, "band_hz": list(seat_fit.band_hz),

@@ -47,6 +47,19 @@ def parameters(values, conf, cov, free, notes, conf_seat, seat_fit=None, cov_tir
     return out
 
 
+def tires_sensitivity(supplier: str, sigmas: dict, free, G) -> dict:
+    """The record's ``tires_sensitivity``: the supplier whose tires were on the truck, their uncertainty as
+    the ranking draws them, and each fitted parameter's log response to their log factors (``G`` of
+    :func:`forkride.truck.tirespread.sensitivity`, in the order of ``factors``). The ranking draws the truck
+    with that response to the same supplier's draws (:class:`forkride.compare.robust.TruckDraws`)."""
+    from forkride.truck.tirespread import FACTORS
+
+    return {"supplier": supplier, "factors": list(FACTORS),
+            "sigmas": {pos: {k: float(sigmas[pos].get(k) or 0.0) for k in ("sigma_k_rel", "sigma_c_rel", "correlation")}
+                       for pos in ("front", "rear")},
+            "log_response": {FIELD_NAMES[f]: [float(x) for x in G[i]] for i, f in enumerate(free)}}
+
+
 def _std(value: float, log_var: float) -> float:
     """The standard deviation of a log-normal of median ``value`` and log variance ``log_var``."""
     s = math.sqrt(max(float(log_var), 0.0))

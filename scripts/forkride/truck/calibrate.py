@@ -41,7 +41,9 @@ over the ranking's track with a seat-base and (optionally) a seat-pad accelerome
 The parameters' covariance (:func:`forkride.truck.mountfit.covariance`) is the largest (by trace, log
 scale) of the Gauss-Newton one of the regression (in its weights), scaled by the residual variance where
 that exceeds one, the sandwich with the rides as clusters (a ride's bands share its errors), and the
-leave-one-out jackknife's: the rides' disagreement is part of it.
+leave-one-out jackknife's: the rides' disagreement is part of it. To it is added the part of the tires'
+identification uncertainty (:mod:`forkride.truck.tirespread`): the mounts are in series with the tires the
+rides were driven on.
 """
 
 from __future__ import annotations

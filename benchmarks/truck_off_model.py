@@ -34,7 +34,10 @@ on the fit records of the tires that were on the truck. The cases:
    chain only), so that the model lacks nothing the rides hold but the integrator.
 
 Printed per case: status, reason, flags and the seat fit's reduced chi-square; each parameter's calibrated
-value, std, the truth and ``z = (value - truth) / std``; per ride the measured seat-pad a_w and the model's
+value, std, the truth and ``z = (value - truth) / std``, and ``z'``, the same with the std these rides call
+for: the rides here are ridden on the very tires that were dropped, so the configured transfer from drop to
+rolling tire (``ranking.uncertainty.transfer_*``), which the std holds (docs/truck.md), is taken out of its
+tires' part; per ride the measured seat-pad a_w and the model's
 and the leave-one-out prediction's error against it, and the model's range over speeds near the
 estimated one by which the calibration judges a ride (%, seat base too). Then the CPU time per case
 (simulation and calibration) and the machine. The exit status is 0: the script prints figures.
@@ -206,7 +209,25 @@ def _span(rng, measured) -> str:
     return f"{100 * (rng[0] / measured - 1):+6.1f}..{100 * (rng[1] / measured - 1):+5.1f}"
 
 
-def report(title: str, out: dict, truth: dict, cpu: dict, reference: dict | None = None) -> dict:
+def std_without_transfer(out: dict, name: str, transfer: tuple) -> float | None:
+    """A parameter's std with the configured transfer (k, c: relative) taken out of its tires' part."""
+    from forkride.truck.tirespread import tire_log_covariance
+
+    p, ts = out["parameters"][name], out.get("tires_sensitivity") or {}
+    G = (ts.get("log_response") or {}).get(name)
+    if not p.get("std") or G is None:
+        return p.get("std")
+    v = p["value"]
+    log_var = math.log1p((p["std"] / v) ** 2) - math.log1p(((p.get("std_tires") or 0.0) / v) ** 2)
+    S = tire_log_covariance(ts["sigmas"])
+    d = np.diag_indices(4)
+    S[d] = np.maximum(S[d] - np.array([transfer[0], transfer[1]] * 2) ** 2, 0.0)
+    G = np.asarray(G)
+    return v * math.sqrt(math.expm1(max(log_var, 0.0) + float(G @ S @ G)))
+
+
+def report(title: str, out: dict, truth: dict, cpu: dict, reference: dict | None = None,
+           transfer: tuple = (0.0, 0.0)) -> dict:
     """Print one case; return its figures (z per parameter, per-ride errors)."""
     print(f"\n== {title}")
     print(f"status: {out['status']}" + (f"; reason: {out['reason']}" if out.get("reason") else ""))
@@ -217,18 +238,21 @@ def report(title: str, out: dict, truth: dict, cpu: dict, reference: dict | None
         print(f"seat fit: {sf.get('stages', 1)} stage(s), reduced chi-square {sf.get('chi2_reduced', float('nan')):.2f} "
               f"over {sf.get('points')} points in {sf.get('band_hz')} Hz, lack of fit {sf.get('lack_of_fit')}"
               + (f"; one suspension's {sf['one_stage_chi2_reduced']:.1f}" if sf.get("one_stage_chi2_reduced") else ""))
-    head = f"{'parameter':28s} {'value':>12s} {'std':>11s} {'truth':>11s} {'z':>7s} {'identified':>10s}"
+    head = f"{'parameter':28s} {'value':>12s} {'std':>11s} {'truth':>11s} {'z':>7s} {chr(122) + chr(39):>7s} {'identified':>10s}"
     if reference is not None:
         head += f" {'demo layout':>12s} {'diff/std':>9s}"
     print(head)
-    zs, diffs = {}, {}
+    zs, zs1, diffs = {}, {}, {}
     for name, p in out.get("parameters", {}).items():
         v, s, tr = p.get("value"), p.get("std"), truth.get(name)
         z = (v - tr) / s if (v is not None and s and tr is not None) else None
+        s1 = std_without_transfer(out, name, transfer) if out.get("status") == "calibrated" else None
+        z1 = (v - tr) / s1 if (v is not None and s1 and tr is not None) else None
         zs[name] = z
+        zs1[name] = z1
         row = (f"{name:28s} {v:12.5g} {s if s is not None else float('nan'):11.3g} "
                f"{tr if tr is not None else float('nan'):11.4g} {z if z is not None else float('nan'):7.2f} "
-               f"{str(p.get('identified')):>10s}")
+               f"{z1 if z1 is not None else float('nan'):7.2f} {str(p.get('identified')):>10s}")
         if reference is not None:
             rp = reference["parameters"].get(name, {})
             d = (v - rp["value"]) / rp["std"] if rp.get("std") else None
@@ -249,9 +273,15 @@ def report(title: str, out: dict, truth: dict, cpu: dict, reference: dict | None
               f"{mp if mp is not None else float('nan'):8.3f} {_pct(row['pad_model'], mp)} {_pct(row['pad_loo'], mp)} "
               f"{_span(r.get('model_seat_pad_aw_range_m_s2'), mp)}")
     print("CPU: " + ", ".join(f"{k} {v:.1f} s" for k, v in cpu.items()))
-    return {"status": out["status"], "reason": out.get("reason", ""), "z": zs, "diff_over_std": diffs,
+    return {"status": out["status"], "reason": out.get("reason", ""), "z": zs, "z_without_transfer": zs1,
+            "diff_over_std": diffs,
             "rides": rides, "cpu_s": cpu, "chi2_reduced": sf.get("chi2_reduced"),
             "calibration": {k: v for k, v in out.items() if k != "series"}}
+
+
+def _transfer(study: Study) -> tuple:
+    u = study.ranking.uncertainty
+    return (u.rel("transfer_k"), u.rel("transfer_c"))
 
 
 def run_case(k: int, config: dict, study: Study, demo, fits_dir: Path, tmp: Path) -> dict:
@@ -280,7 +310,7 @@ def run_case(k: int, config: dict, study: Study, demo, fits_dir: Path, tmp: Path
                  3: "3. a seat that is not one suspension (the demo truck; 1.9 Hz / 0.30 suspension, 30 kg top, "
                     "45 kg driver on a 5 Hz / 0.15 cushion)",
                  5: "5. the demo truck and seat without the demo's floor (the sensor chain only)"}[k]
-        return report(title, out, truth_of(mount, seat), cpu)
+        return report(title, out, truth_of(mount, seat), cpu, transfer=_transfer(study))
     t0 = time.process_time()
     rides = demo.truck_truth(config, SEED)
     demo_folder, other = tmp / "case4_demo", tmp / "case4_other"
@@ -294,9 +324,10 @@ def run_case(k: int, config: dict, study: Study, demo, fits_dir: Path, tmp: Path
     out = calibrate(other, study, fits_dir, demo.TRUCK_TIRES)
     cpu["calibration (other layouts)"] = time.process_time() - t0
     truth = truth_of(demo.TRUCK_MOUNT, demo.TRUCK_SEAT)
-    report("4a. the demo's rides as the demo writes them (reference of 4b)", ref, truth, {})
+    report("4a. the demo's rides as the demo writes them (reference of 4b)", ref, truth, {}, transfer=_transfer(study))
     return report("4b. the demo's rides re-exported (ms + g + comment header; 2 kHz, rate in header; unnamed "
-                  "columns, units and numbers in truck.yaml)", out, truth, cpu, reference=ref)
+                  "columns, units and numbers in truck.yaml)", out, truth, cpu, reference=ref,
+                  transfer=_transfer(study))
 
 
 def _plain(x):

@@ -375,6 +375,7 @@ def _truck_context(results: Path, figures: Path, comparison: dict, name_of: dict
 
     out["parameter_rows"] = [{"name": n, "unit": v.get("unit", ""), "configured": g3(v.get("configured")),
                               "value": g3(v.get("value")), "std": g3(v.get("std")),
+                              "std_tires": g3(v.get("std_tires")) if v.get("std_tires") else "",
                               "identified": bool(v.get("identified")), "note": v.get("note", "")}
                              for n, v in ((cal or {}).get("parameters") or {}).items()]
     if side:

@@ -28,9 +28,12 @@ def parameters(values, conf, cov, free, notes, conf_seat, seat_fit=None, cov_tir
             i = free.index(f)
             std = _std(v, cov[i, i])
             std_tires = _std(v, cov_tires[i, i]) if cov_tires is not None else None
+        note = notes.get(f, "" if f in free else "configured")
+        if not note and std_tires is not None and std > v:
+            note = (f"the rides identify it on the tires' identified laws ({_rel(v, cov[i, i] - cov_tires[i, i])} "
+                    f"uncertain), the tires' own uncertainty (in series) makes it {_rel(v, cov[i, i])}")
         out[name] = {"value": v, "std": std, "std_tires": std_tires, "configured": float(conf[f]),
-                     "unit": UNITS[name], "identified": f in free,
-                     "note": notes.get(f, "" if f in free else "configured")}
+                     "unit": UNITS[name], "identified": f in free, "note": note}
     if seat_fit is not None:
         for field, v, s in zip(seat_fit.names, seat_fit.values(), seat_fit.std):
             name = f"seat_{field}"
@@ -58,6 +61,11 @@ def tires_sensitivity(supplier: str, sigmas: dict, free, G) -> dict:
             "sigmas": {pos: {k: float(sigmas[pos].get(k) or 0.0) for k in ("sigma_k_rel", "sigma_c_rel", "correlation")}
                        for pos in ("front", "rear")},
             "log_response": {FIELD_NAMES[f]: [float(x) for x in G[i]] for i, f in enumerate(free)}}
+
+
+def _rel(value: float, log_var: float) -> str:
+    """A log-normal's standard deviation relative to its median, as text."""
+    return f"{100 * _std(value, log_var) / value:.0f} %"
 
 
 def _std(value: float, log_var: float) -> float:

@@ -47,7 +47,8 @@ def parameters(values, conf, cov, free, notes, conf_seat, seat_fit=None, cov_tir
             out[name] = {"value": c, "std": None, "std_tires": None, "configured": c, "unit": UNITS[name],
                          "identified": False,
                          "note": "configured (vehicle.seat): no seat-pad channel"}
-    return out
+    # in the order the record's file lists them (its keys sorted): the correlation follows this order
+    return dict(sorted(out.items()))
 
 
 def tires_sensitivity(supplier: str, sigmas: dict, free, G) -> dict:
@@ -75,6 +76,9 @@ def _std(value: float, log_var: float) -> float:
 
 
 def correlation(params, free, cov, seat_fit) -> list:
+    """The parameters' correlation matrix, in the order of ``params`` (:func:`parameters`: the order of the
+    record's file); ``cov`` the free mount parameters' (log scale, the order of ``free``), the seat's block
+    from ``seat_fit``."""
     names = list(params)
     n = len(names)
     C = np.eye(n)

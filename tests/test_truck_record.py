@@ -1,0 +1,46 @@
+"""The calibration record as the ranking reads it back from its file: the correlation matrix is in the order
+of the file's parameters (forkride.truck.record), so the ranking's truck draws (forkride.compare.robust
+.TruckDraws) correlate the parameters the calibration correlated."""
+
+import json
+
+import numpy as np
+
+from forkride.compare.robust import TruckDraws
+from forkride.pipeline.jsonio import dumps
+from forkride.truck import record
+
+FREE = ["k_bf", "k_br", "c_bf", "c_br", "seat_mass_kg"]
+VALUES = {"k_bf": 2.0e7, "k_br": 5.0e6, "c_bf": 2.0e4, "c_br": 5.0e3, "seat_mass_kg": 75.0}
+STD = np.array([0.02, 0.03, 0.10, 0.30, 0.15])
+
+
+def _cov():
+    corr = np.eye(5)
+    corr[0, 1] = corr[1, 0] = 0.5           # the two mount stiffnesses
+    corr[3, 4] = corr[4, 3] = -0.9          # the rear mount damping and the seat's mass
+    return corr * np.outer(STD, STD)
+
+
+def test_the_ranking_draws_the_correlation_of_the_file_it_reads():
+    cov = _cov()
+    params = record.parameters(VALUES, VALUES, cov, FREE, {}, None)
+    corr = record.correlation(params, FREE, cov, None)
+    text = dumps({"parameters": params, "correlation": corr, "seat_behind_front_axle_m": 0.95})
+    read = json.loads(text)
+    assert list(read["parameters"]) == sorted(read["parameters"])
+    draws = TruckDraws(read, 40000, 3)
+    z = np.log(draws.factors)
+    at = {n: draws.names.index(n) for n in draws.names}
+    c = np.corrcoef(z.T)
+
+    def rho(a, b):
+        return c[at[a], at[b]]
+
+    assert abs(rho("mount_c_rear_n_s_per_m", "seat_suspended_mass_kg") + 0.9) < 0.01
+    assert abs(rho("mount_k_front_n_per_m", "mount_k_rear_n_per_m") - 0.5) < 0.02
+    assert abs(rho("mount_k_front_n_per_m", "seat_suspended_mass_kg")) < 0.02
+    assert abs(rho("mount_c_front_n_s_per_m", "mount_c_rear_n_s_per_m")) < 0.02
+    for n, s in zip(FREE, STD):
+        name = record.FIELD_NAMES[n]
+        np.testing.assert_allclose(z[:, at[name]].std(), s, rtol=0.02)

@@ -362,6 +362,19 @@ def build_context(results_dir, config, *, figures_dir=None, source_date_epoch=No
     }
 
 
+#: The truck section's order of the calibration's parameters (the record lists them sorted): the mounts,
+#: the seat's mass, the seat's dynamics; any other after them.
+TRUCK_PARAMETER_ORDER = ("mount_k_front_n_per_m", "mount_k_rear_n_per_m", "mount_c_front_n_s_per_m",
+                         "mount_c_rear_n_s_per_m", "seat_suspended_mass_kg", "seat_natural_frequency_hz",
+                         "seat_damping_ratio", "seat_cushion_frequency_hz", "seat_cushion_damping_ratio",
+                         "seat_driver_mass_fraction")
+
+
+def _truck_order(parameters: dict) -> list:
+    rank = {n: i for i, n in enumerate(TRUCK_PARAMETER_ORDER)}
+    return sorted(parameters.items(), key=lambda kv: (rank.get(kv[0], len(rank)), kv[0]))
+
+
 def _truck_context(results: Path, figures: Path, comparison: dict, name_of: dict) -> dict:
     """The truck section: the calibration (or why there is none), its figures and the side-by-side
     ranking on the configured and on the used truck."""
@@ -377,7 +390,7 @@ def _truck_context(results: Path, figures: Path, comparison: dict, name_of: dict
                               "value": g3(v.get("value")), "std": g3(v.get("std")),
                               "std_tires": g3(v.get("std_tires")) if v.get("std_tires") else "",
                               "identified": bool(v.get("identified")), "note": v.get("note", "")}
-                             for n, v in ((cal or {}).get("parameters") or {}).items()]
+                             for n, v in _truck_order((cal or {}).get("parameters") or {})]
     if side:
         out["side_rows"] = [{"supplier": s, "name": name_of.get(s, s), "configured": side["configured"][s],
                              "used": side["used"][s], "configured_rank": side["configured_order"].index(s) + 1,

@@ -12,7 +12,7 @@ from forkride import exports
 from forkride.cli import main
 from forkride.contracts import AccelerationRecord
 from forkride.errors import InputError
-from forkride.truck import folder as tf
+from forkride.truck import folder as tf, foldercheck as fc
 from forkride.truck.clipping import flat_tops
 
 REPO = Path(__file__).resolve().parents[1]
@@ -104,7 +104,7 @@ def test_a_valid_folder_reads_every_ride_in_si(truck):
     for r in t.rides:
         assert r.fs_hz == FS and len(r.seat_base) == len(T) and r.duration_s == pytest.approx(6.0) and r.flags == ()
     assert {r.load_case for r in t.rides} == {"loaded", "unloaded"}
-    assert tf.truck_folder_problems(truck, load_cases=LOAD_CASES, suppliers=["cushionline", "tablone"]) == []
+    assert fc.truck_folder_problems(truck, load_cases=LOAD_CASES, suppliers=["cushionline", "tablone"]) == []
     assert tf.truck_inputs(truck) == [f"{truck.as_posix()}/{n}" for n in
                                       ("truck.yaml", "unloaded_080.csv", "loaded_080.uff", "unloaded_120.csv",
                                        "loaded_120.txt")]
@@ -141,7 +141,7 @@ def test_a_bad_truck_yaml_raises_one_line(truck, monkeypatch, case, expected):
         tf.read_truck_folder("truck", load_cases=LOAD_CASES)
     assert str(err.value) == expected and "\n" not in str(err.value)
     ride_lines = ["truck/gone.csv: file: file not found"] if case == "nothing readable" else []
-    assert tf.truck_folder_problems("truck", load_cases=LOAD_CASES, suppliers=["cushionline"]) == ride_lines + [expected]
+    assert fc.truck_folder_problems("truck", load_cases=LOAD_CASES, suppliers=["cushionline"]) == ride_lines + [expected]
 
 
 def _two_records_of_different_length(d):
@@ -184,14 +184,14 @@ def test_a_bad_ride_is_left_out_with_its_line(truck, monkeypatch, ride, make, ex
     y.write_text(y.read_text() + ride)
     t = tf.read_truck_folder("truck", load_cases=LOAD_CASES)
     assert len(t.rides) == 4 and t.problems == (expected,)
-    assert tf.truck_folder_problems("truck", load_cases=LOAD_CASES, suppliers=["cushionline"]) == [expected]
+    assert fc.truck_folder_problems("truck", load_cases=LOAD_CASES, suppliers=["cushionline"]) == [expected]
 
 
 def test_tires_naming_an_absent_supplier_is_a_problem(truck):
-    lines = tf.truck_folder_problems(truck, load_cases=LOAD_CASES, suppliers=["softgrip", "tablone"])
+    lines = fc.truck_folder_problems(truck, load_cases=LOAD_CASES, suppliers=["softgrip", "tablone"])
     assert lines == [f"{truck.as_posix()}/truck.yaml: tires: 'cushionline' names no accepted supplier of raw_data "
                      "(raw_data holds softgrip, tablone): the rides' tires are unknown and the calibration is refused"]
-    assert tf.check_truck_folder(truck, load_cases=LOAD_CASES, suppliers=[])["status"] == "refused"
+    assert fc.check_truck_folder(truck, load_cases=LOAD_CASES, suppliers=[])["status"] == "refused"
 
 
 def test_no_seat_pad_anywhere_is_a_note_not_a_problem(tmp_path):
@@ -199,7 +199,7 @@ def test_no_seat_pad_anywhere_is_a_note_not_a_problem(tmp_path):
     d.mkdir()
     exports.write_delimited(d / "ride.csv", AccelerationRecord(t=T, a=BASE, fs=FS))
     (d / "truck.yaml").write_text(TRUCK_HEAD + _ride("ride.csv"))
-    report = tf.check_truck_folder(d, load_cases=LOAD_CASES, suppliers=["cushionline"])
+    report = fc.check_truck_folder(d, load_cases=LOAD_CASES, suppliers=["cushionline"])
     assert report["problems"] == [] and report["status"] == "warning"
     assert report["notes"] == [f"{d.as_posix()}/truck.yaml: channels.seat_pad: no ride has a seat-pad channel: the "
                                "seat cannot be identified; the ranking is at the seat base unless vehicle.seat of "
@@ -244,7 +244,7 @@ def test_a_clipped_channel_is_read_and_flagged(tmp_path):
     assert t.problems == () and len(ride.flags) == 1
     assert ride.flags[0].startswith(f"{d.as_posix()}/ride.csv: channels.seat_base: clipping or overload of 'floor Z': ")
     assert "at +1 m/s^2 and -1 m/s^2" in ride.flags[0] and ride.flags[0].endswith("the calibration leaves this ride out")
-    assert tf.truck_folder_problems(d, load_cases=LOAD_CASES, suppliers=["cushionline"]) == list(ride.flags)
+    assert fc.truck_folder_problems(d, load_cases=LOAD_CASES, suppliers=["cushionline"]) == list(ride.flags)
 
 
 # -- forkride check <truck folder> ---------------------------------------------------------------

@@ -311,7 +311,7 @@ def _check_truck(args, folder: Path) -> tuple[int, str]:
     import yaml
 
     from forkride.study import resolve_data_folder
-    from forkride.truck import folder as truck
+    from forkride.truck import foldercheck as truck
 
     config = _find(args.config, "config.yaml")
     try:

@@ -2,6 +2,7 @@
 seat on them (docs/truck.md).
 
 - :mod:`forkride.truck.folder`    the truck folder: ``truck.yaml`` and the ride exports, read and validated
+- :mod:`forkride.truck.foldercheck` what ``forkride check`` and the workflow report of a truck folder
 - :mod:`forkride.truck.clipping`  the flat tops of an overloaded channel
 - :mod:`forkride.truck.speed`     a ride's true speed and first touch from its bar hits
 - :mod:`forkride.truck.calibrate` the calibration of the half-car and its seat on the rides

@@ -5,6 +5,7 @@ seat on them (docs/truck.md).
 - :mod:`forkride.truck.foldercheck` what ``forkride check`` and the workflow report of a truck folder
 - :mod:`forkride.truck.clipping`  the flat tops of an overloaded channel
 - :mod:`forkride.truck.speed`     a ride's true speed and first touch from its bar hits
+- :mod:`forkride.truck.corners`   the bar hits' detector: where the seat base's acceleration turns a corner
 - :mod:`forkride.truck.calibrate` the calibration of the half-car and its seat on the rides
 - :mod:`forkride.truck.rides`     the ride model and the rides placed against it, their a_w; one ride by itself
 - :mod:`forkride.truck.record`    the calibration record's parameters, correlation and time series

@@ -7,7 +7,7 @@ over the others. This module looks for the train the record shows, whatever the 
 
 Method
 ------
-1. Clear hits: the peaks of :func:`forkride.truck.speed.corner_detector` (smoothed as the estimator's
+1. Clear hits: the peaks of :func:`forkride.truck.corners.corner_detector` (smoothed as the estimator's
    corner search smooths it) of at least :data:`forkride.truck.speed.STRONG`, the highest within
    :data:`NMS_S` (the detector's side lobes about a corner are left out).
 2. A train: bars ``i`` whose four events (front touch and landing, rear touch and landing,
@@ -50,7 +50,7 @@ import scipy.ndimage
 import scipy.signal
 
 from forkride.ride import track
-from forkride.truck import speed
+from forkride.truck import corners, speed
 
 __all__ = ["record_train", "other_track"]
 
@@ -82,7 +82,7 @@ SAME_PITCH_REL = 0.02
 
 def _clear_hits(seat_base, fs: float) -> np.ndarray:
     """Times of the clear hits (method, step 1), s."""
-    d, _ = speed.corner_detector(seat_base, fs)
+    d, _ = corners.corner_detector(seat_base, fs)
     dsn = scipy.ndimage.gaussian_filter1d(d, 0.5 * speed.CENTROID_S * fs)
     peaks, _ = scipy.signal.find_peaks(dsn, height=speed.STRONG, distance=max(1, int(round(NMS_S * fs))))
     return peaks / fs
@@ -113,7 +113,7 @@ def _reach(a, beta, t_end) -> np.ndarray:
 def _held(hits, q, t_end, reach=REACH_S) -> np.ndarray:
     """Events held per bar, ``-1`` for a bar the record does not cover."""
     c = np.isfinite(_nearest(hits, q, reach)).sum(axis=-1)
-    return np.where((q.max(axis=-1) < t_end) & (q.min(axis=-1) > speed.EDGE_S), c, -1)
+    return np.where((q.max(axis=-1) < t_end) & (q.min(axis=-1) > corners.EDGE_S), c, -1)
 
 
 def _gain(c: np.ndarray) -> float:
@@ -213,7 +213,7 @@ def record_train(seat_base, fs_hz: float, estimate: dict, *, spec: track.TrackSp
     x = np.asarray(seat_base, dtype=float)
     fs = float(fs_hz)
     hits = _clear_hits(x, fs)
-    t_end = x.size / fs - speed.EDGE_S
+    t_end = x.size / fs - corners.EDGE_S
     offsets = speed.event_distances_m(dataclasses.replace(spec, bars=1), wheelbase_m, radii)[0]
     n, pitch = spec.bars, spec.spacing_m
 
@@ -223,7 +223,7 @@ def record_train(seat_base, fs_hz: float, estimate: dict, *, spec: track.TrackSp
     trains = [est, _refine(hits, *est, offsets, t_end, pitch_m=pitch)]
     a, alpha, beta = max(trains, key=lambda tr: _gain(_held(hits, _events(*tr, offsets, range(n)), t_end)))
     # more bars at its pitch: before its first and after its last, as far as the record covers (step 3)
-    before = int(math.ceil((a - speed.EDGE_S) / beta))
+    before = int(math.ceil((a - corners.EDGE_S) / beta))
     idx = np.arange(-before, n + len(_reach(a + n * beta, beta, t_end)))
     q = _events(a, alpha, beta, offsets, idx)
     held = _held(hits, q, t_end)

@@ -15,7 +15,7 @@ suspension seat carrying the driver (``TRUCK_SEAT``: 1.90 Hz, damping ratio 0.30
 reference tires, ``PROGRESSIVE`` laws). A supplier's true score is the ranking's score of a draw (the
 median of the seat-pad a_w over the ranking's speeds and load cases, nominal track;
 :mod:`forkride.compare.robust`) with its true tire laws on the true truck, by the ranking's own model
-(:func:`forkride.compare.robust._params` for the half-car of a run, :func:`forkride.compare.robust.with_seat`
+(:func:`forkride.compare.robust._params` for the half-car of a run, :func:`forkride.compare.truckdraws.with_seat`
 for the seat coupled to the body, :func:`forkride.compare.robust._evaluate` for
 :func:`forkride.ride.runs.simulate_runs` and the ISO 2631-1 a_w); no draws. It differs from the ranking
 only in the tires and the truck. A position a supplier did not test (europneu's rear) is the reference tire
@@ -47,7 +47,7 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
-from forkride.compare import robust  # noqa: E402
+from forkride.compare import robust, truckdraws  # noqa: E402
 from forkride.errors import InputError  # noqa: E402
 from forkride.ride import halfcar, track  # noqa: E402
 from forkride.ride.seat import SeatModel  # noqa: E402
@@ -133,7 +133,7 @@ def truth_score(front: dict, rear: dict, *, vehicle, ranking, seat: SeatModel | 
     Every load case of ``vehicle`` at every speed of ``ranking`` over its nominal track, by the ranking's
     model: the half-car of :func:`forkride.compare.robust._params` (the tires at the case's operating
     point, their laws where they have one), the seat coupled to the body at the vehicle's seat point
-    (:func:`forkride.compare.robust.with_seat`, suspended mass ``seat_mass_kg``), the runs and their a_w
+    (:func:`forkride.compare.truckdraws.with_seat`, suspended mass ``seat_mass_kg``), the runs and their a_w
     by :func:`forkride.compare.robust._evaluate`. Without a seat the a_w is the body's seat point's.
 
     Returns
@@ -152,7 +152,7 @@ def truth_score(front: dict, rear: dict, *, vehicle, ranking, seat: SeatModel | 
     params_of = {}
     for case in vehicle.case_ids:
         p, laws = robust._params(vehicle, case, front, rear, {}, None)
-        params_of[case] = (p if seat is None else robust.with_seat(p, seat, seat_mass_kg), laws)
+        params_of[case] = (p if seat is None else truckdraws.with_seat(p, seat, seat_mass_kg), laws)
     aw = {}
     work = {}
     for chunk, nt in robust._batches(runs, speeds, radii, spec, vehicle.wheelbase_m, fs):

@@ -158,7 +158,7 @@ def test_repeat_and_fit_correlations_combine_by_the_summed_covariance():
 def test_correlated_draws_have_the_stated_correlation_and_keep_the_independent_stream():
     sig = {"front": {"sigma_k_rel": 0.05, "sigma_c_rel": 0.12, "correlation": 0.7},
            "rear": {"sigma_k_rel": 0.04, "sigma_c_rel": 0.10}}
-    f = robust.draw_factors(sig, 20000, np.random.default_rng(3))
+    f = uncertainty.draw_factors(sig, 20000, np.random.default_rng(3))
     lk, lc = np.log(f["front_k"]), np.log(f["front_c"])
     # sampling error of r: (1 - rho^2) / sqrt(N) = 0.004
     assert np.corrcoef(lk, lc)[0, 1] == pytest.approx(0.7, abs=0.02)
@@ -199,9 +199,9 @@ def test_rank_probabilities_and_the_tie_rule():
 
 
 def test_supplier_streams_are_independent_of_the_other_suppliers():
-    a = np.random.default_rng(robust.supplier_seed(5, "tablone")).standard_normal(3)
-    b = np.random.default_rng(robust.supplier_seed(5, "tablone")).standard_normal(3)
-    c = np.random.default_rng(robust.supplier_seed(5, "softgrip")).standard_normal(3)
+    a = np.random.default_rng(uncertainty.supplier_seed(5, "tablone")).standard_normal(3)
+    b = np.random.default_rng(uncertainty.supplier_seed(5, "tablone")).standard_normal(3)
+    c = np.random.default_rng(uncertainty.supplier_seed(5, "softgrip")).standard_normal(3)
     np.testing.assert_array_equal(a, b)
     assert not np.allclose(a, c)
 

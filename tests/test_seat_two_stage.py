@@ -105,7 +105,7 @@ def test_a_seat_of_two_stages_in_the_calibration_record_and_the_rankings_truck_d
     """The record states the five seat parameters with the fit's uncertainties and its correlation block (the
     covariance normalised); the ranking's draws of that record ride a half-car whose seat has two stages, and
     their log-normal spread is the record's."""
-    from forkride.compare.robust import TruckDraws
+    from forkride.compare.truckdraws import TruckDraws
     from forkride.ride import halfcar
     from forkride.truck import parameters, record
 

@@ -130,7 +130,8 @@ def test_the_rankings_truck_draws_the_tires_part_from_that_suppliers_own_draws()
     """The calibrated truck's draws spread as the calibration says (its stds and correlation), and the part
     of that spread due to the tires the rides were driven on is that supplier's own tire draws through the
     calibration's log response: regressed on them, a truck draw's log values give the response back."""
-    from forkride.compare.robust import TruckDraws, draw_factors, supplier_seed
+    from forkride.compare.truckdraws import TruckDraws
+    from forkride.compare.uncertainty import draw_factors, supplier_seed
 
     G = np.array([[-4.0, 0.0, -0.5, 0.0], [-0.3, 0.0, -3.0, 0.2]])
     S = tirespread.tire_log_covariance(SIGMAS)

@@ -1,12 +1,12 @@
 """The calibration record as the ranking reads it back from its file: the correlation matrix is in the order
-of the file's parameters (forkride.truck.record), so the ranking's truck draws (forkride.compare.robust
-.TruckDraws) correlate the parameters the calibration correlated."""
+of the file's parameters (forkride.truck.record), so the ranking's truck draws (forkride.compare
+.truckdraws.TruckDraws) correlate the parameters the calibration correlated."""
 
 import json
 
 import numpy as np
 
-from forkride.compare.robust import TruckDraws
+from forkride.compare.truckdraws import TruckDraws
 from forkride.pipeline.jsonio import dumps
 from forkride.truck import record
 

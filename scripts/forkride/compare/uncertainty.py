@@ -29,12 +29,15 @@ measures their joint behaviour), and the tire's correlation is that of the summe
 
     rho = sum(rho_part u_k,part u_c,part) / (u_k u_c),
 
-which :func:`forkride.compare.robust.draw_factors` gives to the Monte Carlo's k and c draws.
+which :func:`draw_factors` gives to the Monte Carlo's k and c draws.
 """
 
 from __future__ import annotations
 
 import math
+import zlib
+
+import numpy as np
 
 PARAMETERS = ("k", "c")
 INDEPENDENT_METHODS = ("waveform", "impacts")
@@ -163,3 +166,26 @@ def _law_uncertainty(fit: dict, settings) -> dict:
     rho_fit = [r for r in rho_fit if r is not None and math.isfinite(r)]
     return _with_correlation(out, {"fit": sum(rho_fit) / len(rho_fit) if rho_fit else 0.0,
                                    "repeat": rec.get("kc_correlation") if n >= 2 else None})
+
+
+def supplier_seed(seed: int, supplier: str) -> np.random.SeedSequence:
+    """The supplier's own stream: adding or removing another supplier does not change its draws."""
+    return np.random.SeedSequence([int(seed), zlib.crc32(supplier.encode("utf-8"))])
+
+
+def draw_factors(sigmas: dict, draws: int, rng: np.random.Generator) -> dict:
+    """Log-normal factors (median 1) on each tire parameter, shape (draws,) per ``{pos}_{k|c}``.
+
+    A position's k and c deviates are correlated by its ``correlation`` (0 where absent):
+    ``z_c = rho z_k + sqrt(1 - rho^2) e``, from the same normal numbers in the same order as
+    independent draws, so that uncorrelated tires draw what they always drew."""
+    out = {}
+    for pos in ("front", "rear"):
+        rho = float(sigmas[pos].get("correlation") or 0.0)
+        z_k = rng.standard_normal(draws)
+        z_c = rng.standard_normal(draws)
+        if rho:
+            z_c = rho * z_k + np.sqrt(1.0 - rho * rho) * z_c
+        out[f"{pos}_k"] = np.exp(float(sigmas[pos]["sigma_k_rel"]) * z_k)
+        out[f"{pos}_c"] = np.exp(float(sigmas[pos]["sigma_c_rel"]) * z_c)
+    return out

@@ -55,7 +55,7 @@ def tires_sensitivity(supplier: str, sigmas: dict, free, G) -> dict:
     """The record's ``tires_sensitivity``: the supplier whose tires were on the truck, their uncertainty as
     the ranking draws them, and each fitted parameter's log response to their log factors (``G`` of
     :func:`forkride.truck.tirespread.sensitivity`, in the order of ``factors``). The ranking draws the truck
-    with that response to the same supplier's draws (:class:`forkride.compare.robust.TruckDraws`)."""
+    with that response to the same supplier's draws (:class:`forkride.compare.truckdraws.TruckDraws`)."""
     from forkride.truck.tirespread import FACTORS
 
     return {"supplier": supplier, "factors": list(FACTORS),

@@ -38,7 +38,7 @@ FACTORS = ("front_k", "front_c", "rear_k", "rear_c")
 def tire_log_covariance(sigmas: dict) -> np.ndarray:
     """The tires' log-scale covariance (4 x 4, the order of :data:`FACTORS`) from their uncertainty
     (``{"front": {"sigma_k_rel", "sigma_c_rel", "correlation"}, "rear": {...}}``, as the ranking draws
-    them: :func:`forkride.compare.robust.draw_factors`)."""
+    them: :func:`forkride.compare.uncertainty.draw_factors`)."""
     S = np.zeros((4, 4))
     for j, pos in enumerate(("front", "rear")):
         s = sigmas.get(pos) or {}

@@ -8,6 +8,9 @@
 # reason: a substring of the reason; field: the InputError field.
 # test_time: made by make_corpus.install() (symlinks, sparse files), not committed.
 # unit_only: a variant of another case, left out of workflow runs (install(workflow=True)).
+# A supplier refused at its manifest takes the same path through the workflow whatever
+# the reason: its run holds one of each kind (schema, YAML safety, encoding, size and
+# symlinks, numbers), the rest are unit only.
 cases:
   raw_data/zz-bad-files/front_good.csv:
     case: zz-bad-files:front_good.csv
@@ -705,6 +708,7 @@ cases:
     format: manifest
     what: unknown top-level field
     field: (top level)
+    unit_only: true
   raw_data/zz-m-extra-position-field/supplier.yaml:
     case: zz-m-extra-position-field
     supplier: zz-m-extra-position-field
@@ -724,6 +728,7 @@ cases:
     format: manifest
     what: mass as text with unit
     field: positions.front.mass_kg
+    unit_only: true
   raw_data/zz-m-files-not-list/supplier.yaml:
     case: zz-m-files-not-list
     supplier: zz-m-files-not-list
@@ -753,6 +758,7 @@ cases:
     format: manifest
     what: position 'middle'
     field: positions
+    unit_only: true
   raw_data/zz-m-no-positions/supplier.yaml:
     case: zz-m-no-positions
     supplier: zz-m-no-positions
@@ -762,6 +768,7 @@ cases:
     format: manifest
     what: no tested tire at all
     field: positions
+    unit_only: true
   raw_data/zz-m-bad-units/supplier.yaml:
     case: zz-m-bad-units
     supplier: zz-m-bad-units
@@ -771,6 +778,7 @@ cases:
     format: manifest
     what: manifest unit not in the allowed list
     field: positions.front.units
+    unit_only: true
   raw_data/zz-m-python-tag/supplier.yaml:
     case: zz-m-python-tag
     supplier: zz-m-python-tag
@@ -789,6 +797,7 @@ cases:
     format: manifest
     what: custom !include tag
     field: YAML
+    unit_only: true
   raw_data/zz-m-duplicate-key/supplier.yaml:
     case: zz-m-duplicate-key
     supplier: zz-m-duplicate-key
@@ -798,6 +807,7 @@ cases:
     format: manifest
     what: manufacturer given twice
     field: YAML
+    unit_only: true
   raw_data/zz-m-not-utf8/supplier.yaml:
     case: zz-m-not-utf8
     supplier: zz-m-not-utf8
@@ -816,6 +826,7 @@ cases:
     format: manifest
     what: a PNG image saved as supplier.yaml
     field: encoding
+    unit_only: true
   raw_data/zz-m-empty/supplier.yaml:
     case: zz-m-empty
     supplier: zz-m-empty
@@ -825,6 +836,7 @@ cases:
     format: manifest
     what: empty manifest
     field: supplier.yaml
+    unit_only: true
   raw_data/zz-m-list/supplier.yaml:
     case: zz-m-list
     supplier: zz-m-list
@@ -844,6 +856,7 @@ cases:
     format: manifest
     what: YAML syntax error
     field: YAML
+    unit_only: true
   raw_data/zz-m-alias-bomb/supplier.yaml:
     case: zz-m-alias-bomb
     supplier: zz-m-alias-bomb
@@ -894,6 +907,7 @@ cases:
     format: manifest
     what: notes nested 3,000 levels deep (RecursionError)
     field: YAML
+    unit_only: true
   raw_data/zz-m-deep-block/supplier.yaml:
     case: zz-m-deep-block
     supplier: zz-m-deep-block
@@ -933,6 +947,7 @@ cases:
     format: manifest
     what: 'a YAML mapping key that is a list (TypeError: unhashable)'
     field: YAML
+    unit_only: true
   raw_data/zz-m-map-key/supplier.yaml:
     case: zz-m-map-key
     supplier: zz-m-map-key
@@ -971,6 +986,7 @@ cases:
     format: manifest
     what: 'mass_kg: .nan (was ''ufunc isfinite not supported'')'
     field: positions.front.mass_kg
+    unit_only: true
   raw_data/zz-m-inf-height/supplier.yaml:
     case: zz-m-inf-height
     supplier: zz-m-inf-height
@@ -1000,6 +1016,7 @@ cases:
     format: manifest
     what: manufacturer name of three spaces
     field: manufacturer
+    unit_only: true
   raw_data/zz-m-invisible-name/supplier.yaml:
     case: zz-m-invisible-name
     supplier: zz-m-invisible-name

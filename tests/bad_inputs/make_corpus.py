@@ -475,7 +475,12 @@ positions:
 
 
 def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
-    """Suppliers whose manifest is bad: each is rejected as a whole, nothing of it is read."""
+    """Suppliers whose manifest is bad: each is rejected as a whole, nothing of it is read.
+
+    Every one is refused by :func:`load_manifest` in the unit tests. A supplier refused at its manifest takes
+    the same path through the workflow whatever the reason (seven jobs that pass its refusal on), so the
+    workflow runs hold one of each kind: the schema, YAML that must not run, the encoding, the alias bomb,
+    no manifest, the symlink and the size cap, a number that fails a later job; the rest are unit only."""
 
     def supplier(sid, text: str | bytes, *, reason, field, what, export=False, test_time=False, unit_only=False):
         d = root / sid
@@ -496,12 +501,12 @@ def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
         what="position without files", unit_only=True)
     supplier("zz-m-extra-field", "manufacturer: Extra\nwebsite: http://127.0.0.1:9/\n" + GOOD_POSITION,
              field="(top level)", reason="Additional properties are not allowed",
-             what="unknown top-level field")
+             what="unknown top-level field", unit_only=True)
     supplier("zz-m-extra-position-field", "manufacturer: Extra\n" + GOOD_POSITION.replace(
         "    size: 7.00-12\n", "    size: 7.00-12\n    pressure_bar: 9\n"), field="positions.front",
         reason="Additional properties are not allowed", what="unknown field in a position", unit_only=True)
     supplier("zz-m-wrong-type", "manufacturer: Typo\n" + GOOD_POSITION.replace("58.1", "'58.1 kg'"),
-             field="positions.front.mass_kg", reason="is not of type 'number'", what="mass as text with unit")
+             field="positions.front.mass_kg", reason="is not of type 'number'", what="mass as text with unit", unit_only=True)
     supplier("zz-m-files-not-list", "manufacturer: Typo\n" + GOOD_POSITION.replace(
         "[front_drop1.uff]", "front_drop1.uff"), field="positions.front.files",
         reason="is not of type 'array'", what="files as a string, not a list", unit_only=True)
@@ -509,28 +514,28 @@ def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
              field="positions.front.mass_kg", reason="less than or equal to the minimum",
              what="negative mass", unit_only=True)
     supplier("zz-m-unknown-position", "manufacturer: Middle\n" + GOOD_POSITION.replace("front:", "middle:"),
-             field="positions", reason="'middle' was unexpected", what="position 'middle'")
+             field="positions", reason="'middle' was unexpected", what="position 'middle'", unit_only=True)
     supplier("zz-m-no-positions", "manufacturer: Nothing\npositions: {}\n", field="positions",
-             reason="should be non-empty", what="no tested tire at all")
+             reason="should be non-empty", what="no tested tire at all", unit_only=True)
     supplier("zz-m-bad-units", "manufacturer: Units\n" + GOOD_POSITION.replace(
         "    files:", "    units: furlong/s^2\n    files:"), field="positions.front.units",
-        reason="is not one of", what="manifest unit not in the allowed list")
+        reason="is not one of", what="manifest unit not in the allowed list", unit_only=True)
     supplier("zz-m-python-tag", "manufacturer: !!python/object/apply:os.system ['touch PWNED']\n"
              + GOOD_POSITION, field="YAML", reason="could not determine a constructor",
              what="!!python/object/apply tag (code execution if loaded unsafely)")
     supplier("zz-m-custom-tag", "manufacturer: !include /etc/passwd\n" + GOOD_POSITION, field="YAML",
-             reason="could not determine a constructor", what="custom !include tag")
+             reason="could not determine a constructor", what="custom !include tag", unit_only=True)
     supplier("zz-m-duplicate-key", "manufacturer: First\nmanufacturer: Second\n" + GOOD_POSITION,
-             field="YAML", reason="duplicate key", what="manufacturer given twice")
+             field="YAML", reason="duplicate key", what="manufacturer given twice", unit_only=True)
     supplier("zz-m-not-utf8", ("manufacturer: Gummiwerk Müller\nnotes: Prüfstand 2\n" + GOOD_POSITION)
              .encode("latin-1"), field="encoding", reason="not UTF-8", what="Latin-1 manifest")
     supplier("zz-m-binary", b"\x89PNG\r\n\x1a\n" + bytes(rng.integers(0, 256, 400, dtype=np.uint8)),
-             field="encoding", reason="not UTF-8", what="a PNG image saved as supplier.yaml")
-    supplier("zz-m-empty", b"", field="supplier.yaml", reason="expected a mapping", what="empty manifest")
+             field="encoding", reason="not UTF-8", what="a PNG image saved as supplier.yaml", unit_only=True)
+    supplier("zz-m-empty", b"", field="supplier.yaml", reason="expected a mapping", what="empty manifest", unit_only=True)
     supplier("zz-m-list", "- manufacturer: Listy\n- positions: {}\n", field="supplier.yaml",
              reason="expected a mapping", what="a YAML list, not a mapping", unit_only=True)
     supplier("zz-m-unclosed", "manufacturer: [unclosed\n" + GOOD_POSITION, field="YAML",
-             reason="only plain YAML", what="YAML syntax error")
+             reason="only plain YAML", what="YAML syntax error", unit_only=True)
     supplier("zz-m-alias-bomb", alias_bomb(ALIAS_BOMB_LEVELS), field="",
              reason=["alias", "anchor", "is not of type 'string'"],
              what=f"YAML alias expansion ('billion laughs', 10^{ALIAS_BOMB_LEVELS} strings from a few hundred "
@@ -544,7 +549,7 @@ def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
 
     # structure: bounded YAML, keys that are text; none of it may stop the run
     supplier("zz-m-deep-notes", "manufacturer: Deep\nnotes: " + "[" * 3000 + "]" * 3000 + "\n" + GOOD_POSITION,
-             field="YAML", reason="nested deeper than", what="notes nested 3,000 levels deep (RecursionError)")
+             field="YAML", reason="nested deeper than", what="notes nested 3,000 levels deep (RecursionError)", unit_only=True)
     supplier("zz-m-deep-block", "manufacturer: Deep\nnotes:\n" + "".join(
         " " * i + f"l{i}:\n" for i in range(1, 400)) + GOOD_POSITION, field="YAML", reason="nested deeper than",
         what="block mappings nested 400 levels deep", unit_only=True)
@@ -554,7 +559,7 @@ def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
              reason="nested deeper than", what="20,000 unclosed brackets (quadratic in the YAML scanner)",
              unit_only=True)
     supplier("zz-m-list-key", "manufacturer: Keys\n? [front, rear]\n: both\n" + GOOD_POSITION, field="YAML",
-             reason="mapping key is a list", what="a YAML mapping key that is a list (TypeError: unhashable)")
+             reason="mapping key is a list", what="a YAML mapping key that is a list (TypeError: unhashable)", unit_only=True)
     supplier("zz-m-map-key", "manufacturer: Keys\n? {a: 1}\n: x\n" + GOOD_POSITION, field="YAML",
              reason="mapping key is a mapping", what="a YAML mapping key that is a mapping", unit_only=True)
     supplier("zz-m-int-key", "manufacturer: Keys\n1: one\n" + GOOD_POSITION, field="YAML",
@@ -565,7 +570,7 @@ def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
         reason="not a finite number", what="diameter_m: .nan (passes the bounds, fails the ride job)")
     supplier("zz-m-nan-mass", "manufacturer: NaN Mass\n" + GOOD_POSITION.replace("58.1", ".nan"),
              field="positions.front.mass_kg", reason="not a finite number",
-             what="mass_kg: .nan (was 'ufunc isfinite not supported')")
+             what="mass_kg: .nan (was 'ufunc isfinite not supported')", unit_only=True)
     supplier("zz-m-inf-height", "manufacturer: Inf\n" + GOOD_POSITION.replace("0.25", "-.inf"),
              field="positions.front.drop_height_m", reason="not a finite number", what="drop_height_m: -.inf",
              unit_only=True)
@@ -574,7 +579,7 @@ def write_manifest_cases(root: Path, rng: np.random.Generator) -> None:
         what="fs_hz: 1.0e+999 (reads as infinity)", unit_only=True)
     # text: blank names
     supplier("zz-m-blank-name", "manufacturer: '   '\n" + GOOD_POSITION, field="manufacturer", reason="is blank",
-             what="manufacturer name of three spaces")
+             what="manufacturer name of three spaces", unit_only=True)
     supplier("zz-m-invisible-name", 'manufacturer: "\\u200b\\u2060 "\n' + GOOD_POSITION, field="manufacturer",
              reason="is blank", what="manufacturer name of zero-width characters only", unit_only=True)
     supplier("zz-m-blank-model", "manufacturer: Blank Model\n" + GOOD_POSITION.replace("model: Plain", "model: ' '"),
@@ -990,7 +995,10 @@ def build() -> None:
               "# keep their results.\n"
               "# reason: a substring of the reason; field: the InputError field.\n"
               "# test_time: made by make_corpus.install() (symlinks, sparse files), not committed.\n"
-              "# unit_only: a variant of another case, left out of workflow runs (install(workflow=True)).\n")
+              "# unit_only: a variant of another case, left out of workflow runs (install(workflow=True)).\n"
+              "# A supplier refused at its manifest takes the same path through the workflow whatever\n"
+              "# the reason: its run holds one of each kind (schema, YAML safety, encoding, size and\n"
+              "# symlinks, numbers), the rest are unit only.\n")
     EXPECTED.write_text(header + yaml.safe_dump({"cases": expected}, sort_keys=False, allow_unicode=True,
                                                 width=120), encoding="utf-8")
     README.write_text(readme(), encoding="utf-8")

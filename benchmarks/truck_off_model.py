@@ -4,6 +4,7 @@ Run, from the repository, with the fit records of a run's tires in ``results/fit
 ``front.json`` and ``rear.json``, as the workflow's fit rules write them)::
 
     python benchmarks/truck_off_model.py [--cases 1 2 3 4 5] [--fits results/fits] [--config config.yaml]
+                                         [--seeds 20261213 1 2 3]
 
 Each case writes a truck folder into a temporary folder, from a STATED truck and seat ridden by the
 test-track truth (:func:`forkride.truck.testtrack.simulate_test_ride`, solve_ivp, the seat coupled, over the
@@ -41,6 +42,12 @@ tires' part; per ride the measured seat-pad a_w and the model's
 and the leave-one-out prediction's error against it, and the model's range over speeds near the
 estimated one by which the calibration judges a ride (%, seat base too). Then the CPU time per case
 (simulation and calibration) and the machine. The exit status is 0: the script prints figures.
+
+With ``--seeds``, every case is ridden once per seed: the sensor's noise, the engine's phase and the floor
+are the seed's, and with a seed other than the demo's (:data:`SEED`) every ride's true speed moves by up to
+:data:`SEED_SPEED_REL` and its pre-roll by up to 0.3 s. Per case, each parameter's scatter over the seeds
+is printed against its mean stated std and its rides' part (``sd/rides``: about 1 where that part is honest),
+with every seed's z.
 """
 
 from __future__ import annotations
@@ -73,6 +80,9 @@ ROOT = Path(__file__).resolve().parents[1]
 #: The seed of make_demo_data's default run: the same floor, pre-rolls and sensor draws as the demo truck.
 SEED = 20261213
 G = 9.80665
+#: With a seed other than :data:`SEED`, each ride's true speed moves by up to this much (uniform) and its
+#: pre-roll by up to 0.3 s, beside the sensor's noise and the engine's phase, and the floor where it has one.
+SEED_SPEED_REL = 0.01
 
 MOVED_MOUNT = {"k_front_n_per_m": 3.5e7, "k_rear_n_per_m": 8.0e6, "c_front_n_s_per_m": 1.2e4,
                "c_rear_n_s_per_m": 9.0e3}
@@ -120,7 +130,10 @@ def ride_truth(config: dict, demo, *, mount: dict, seat, seat_x_m: float, laws, 
              if floor else None)
     ref = config["reference_tires"]
     rides = []
+    moved = np.random.default_rng([seed, 2631]) if seed != SEED else None
     for i, (name, case, v, rel, pre, fmt, fs, pad_first) in enumerate(demo.TRUCK_RIDES):
+        if moved is not None:  # another seed: the driver held every ride's speed and start otherwise too
+            rel, pre = rel * (1.0 + moved.uniform(-SEED_SPEED_REL, SEED_SPEED_REL)), pre + moved.uniform(-0.3, 0.3)
         params = halfcar.params_from_config(vehicle, case, ref["front"], ref["rear"])  # its tires play no part
         truth = testtrack.simulate_test_ride(params, laws, spec, v * rel, radii, seat=seat, fs_hz=fs, pre_roll_s=pre,
                                              run_out_s=demo.TRUCK_RUN_OUT_S, floor=floor)
@@ -284,7 +297,7 @@ def _transfer(study: Study) -> tuple:
     return (u.rel("transfer_k"), u.rel("transfer_c"))
 
 
-def run_case(k: int, config: dict, study: Study, demo, fits_dir: Path, tmp: Path) -> dict:
+def run_case(k: int, config: dict, study: Study, demo, fits_dir: Path, tmp: Path, seed: int = SEED) -> dict:
     seat_x = float(demo.TRUCK_SEAT_BEHIND_FRONT_AXLE_M)
     write = dict(truck_name="TCM 25 counterbalance truck, off-model case (fictional)", test_date="2026-12-23")
     cpu = {}
@@ -298,8 +311,9 @@ def run_case(k: int, config: dict, study: Study, demo, fits_dir: Path, tmp: Path
             seat = TWO_STAGE_SEAT
         laws, radii = true_tires(config, demo, tires)
         t0 = time.process_time()
-        rides = ride_truth(config, demo, mount=mount, seat=seat, seat_x_m=seat_x, laws=laws, radii=radii, floor=k != 5)
-        folder = tmp / f"case{k}"
+        rides = ride_truth(config, demo, mount=mount, seat=seat, seat_x_m=seat_x, laws=laws, radii=radii, floor=k != 5,
+                           seed=seed)
+        folder = tmp / f"case{k}_{seed}"
         testtrack.write_truck_folder(folder, rides, tires=tires, seat_behind_front_axle_m=seat_x, **write)
         cpu["simulation"] = time.process_time() - t0
         t0 = time.process_time()
@@ -312,8 +326,8 @@ def run_case(k: int, config: dict, study: Study, demo, fits_dir: Path, tmp: Path
                  5: "5. the demo truck and seat without the demo's floor (the sensor chain only)"}[k]
         return report(title, out, truth_of(mount, seat), cpu, transfer=_transfer(study))
     t0 = time.process_time()
-    rides = demo.truck_truth(config, SEED)
-    demo_folder, other = tmp / "case4_demo", tmp / "case4_other"
+    rides = demo.truck_truth(config, seed)
+    demo_folder, other = tmp / f"case4_demo_{seed}", tmp / f"case4_other_{seed}"
     testtrack.write_truck_folder(demo_folder, rides, tires=demo.TRUCK_TIRES, seat_behind_front_axle_m=seat_x, **write)
     reexport(other, rides, tires=demo.TRUCK_TIRES, seat_x_m=seat_x)
     cpu["simulation"] = time.process_time() - t0
@@ -328,6 +342,30 @@ def run_case(k: int, config: dict, study: Study, demo, fits_dir: Path, tmp: Path
     return report("4b. the demo's rides re-exported (ms + g + comment header; 2 kHz, rate in header; unnamed "
                   "columns, units and numbers in truck.yaml)", out, truth, cpu, reference=ref,
                   transfer=_transfer(study))
+
+
+def scatter(k: int, runs: list, transfer: tuple) -> None:
+    """Case ``k`` over its seeds: per parameter, the values' mean and sample standard deviation against the
+    mean stated std (with and without the transfer) and its rides' part (the std without ``std_tires``:
+    the seeds move the rides, not the tires' fits), and the z of every seed. Where the rides' part is
+    honest, the values scatter by about it (``sd/rides`` about 1)."""
+    done = [r for r in runs if r.get("status") == "calibrated"]
+    print(f"\n== case {k} over {len(runs)} seeds: {len(done)} calibrated")
+    if len(done) < 2:
+        return
+    print(f"{'parameter':28s} {'mean':>11s} {'sd(values)':>11s} {'mean std':>11s} {chr(122) + chr(39) + ' std':>11s} "
+          f"{'rides std':>11s} {'sd/rides':>8s}  z per seed")
+    for name in done[0]["calibration"]["parameters"]:
+        vals = [r["calibration"]["parameters"][name]["value"] for r in done]
+        stds = [r["calibration"]["parameters"][name]["std"] or float("nan") for r in done]
+        s1 = [std_without_transfer(r["calibration"], name, transfer) or float("nan") for r in done]
+        rides = [math.sqrt(max((r["calibration"]["parameters"][name]["std"] or 0.0) ** 2
+                               - (r["calibration"]["parameters"][name].get("std_tires") or 0.0) ** 2, 0.0))
+                 for r in done]
+        sd = float(np.std(vals, ddof=1))
+        zs = " ".join(f"{r['z'].get(name) if r['z'].get(name) is not None else float('nan'):5.1f}" for r in done)
+        print(f"{name:28s} {np.mean(vals):11.4g} {sd:11.3g} {np.mean(stds):11.3g} {np.mean(s1):11.3g} "
+              f"{np.mean(rides):11.3g} {sd / np.mean(rides) if np.mean(rides) else float('nan'):8.2f}  {zs}")
 
 
 def _plain(x):
@@ -345,6 +383,10 @@ def main(argv=None) -> int:
     ap.add_argument("--fits", type=Path, default=ROOT / "results" / "fits", help="the fit records' folder")
     ap.add_argument("--config", type=Path, default=ROOT / "config.yaml")
     ap.add_argument("--json", type=Path, help="also write the figures to this file")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[SEED],
+                    help="ride every case once per seed (sensor noise, engine phase, floor; with a seed other "
+                         "than the demo's, true speeds and pre-rolls moved too) and print the parameters' scatter "
+                         "over the seeds against their stated std")
     args = ap.parse_args(argv)
     config = yaml.safe_load(args.config.read_text(encoding="utf-8"))
     study = Study.from_config(config)
@@ -354,14 +396,20 @@ def main(argv=None) -> int:
     results = {}
     with tempfile.TemporaryDirectory(prefix="truck_off_model_") as tmp:
         for k in args.cases:
-            try:
-                results[k] = run_case(k, config, study, demo, args.fits, Path(tmp))
-            except Exception as exc:  # a crash is a finding: print it and go on with the next case
-                import traceback
+            for seed in args.seeds:
+                key = k if len(args.seeds) == 1 else f"{k}/{seed}"
+                if len(args.seeds) > 1:
+                    print(f"\n#### seed {seed}")
+                try:
+                    results[key] = run_case(k, config, study, demo, args.fits, Path(tmp), seed=seed)
+                except Exception as exc:  # a crash is a finding: print it and go on with the next case
+                    import traceback
 
-                print(f"\n== case {k}: CRASH {type(exc).__name__}: {exc}")
-                traceback.print_exc(file=sys.stdout)
-                results[k] = {"status": "crash", "reason": f"{type(exc).__name__}: {exc}"}
+                    print(f"\n== case {k}: CRASH {type(exc).__name__}: {exc}")
+                    traceback.print_exc(file=sys.stdout)
+                    results[key] = {"status": "crash", "reason": f"{type(exc).__name__}: {exc}"}
+            if len(args.seeds) > 1:
+                scatter(k, [results[f"{k}/{seed}"] for seed in args.seeds], transfer=_transfer(study))
     print("\nCPU per case: " + "; ".join(f"{k}: {sum(r.get('cpu_s', {}).values()):.0f} s" for k, r in results.items()))
     if args.json:
         args.json.write_text(json.dumps(results, indent=1, default=_plain), encoding="utf-8")

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from forkride.contracts import REFERENCE
-from forkride.report import figures, style, supplier_figures
+from forkride.report import figures, kcmap, style, supplier_figures
 
 SVG = "{http://www.w3.org/2000/svg}"
 
@@ -147,18 +147,18 @@ def test_kc_map_orientation_markers_and_shape_check(tmp_path):
     k = np.linspace(0.5e6, 4e6, 7)
     c = np.linspace(500, 4000, 5)
     aw = 0.2 + 0.1 * (k[:, None] / 1e6) + 0.0 * c[None, :]
-    markers = figures.tire_markers(_comparison())
+    markers = kcmap.tire_markers(_comparison())
     assert {m["supplier"] for m in markers} == {"acme", "bolt", "cerium", REFERENCE}
     assert all(m["color"] == style.supplier_colors(_comparison()["supplier"])[m["supplier"]][0] for m in markers)
-    figures.kc_map({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": aw}, tmp_path / "kc.svg", markers=markers)
+    kcmap.kc_map({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": aw}, tmp_path / "kc.svg", markers=markers)
     labels = _texts(tmp_path / "kc.svg")
     assert "tire stiffness k [MN/m]" in labels and "tire damping c [kN·s/m]" in labels
     assert "seat a_w [m/s²]" in labels and "front tire" in labels and "acme" in labels
     # a_w given as [c][k] is recognised by its shape
-    figures.kc_map({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": aw.T}, tmp_path / "kcT.svg", markers=[])
-    assert figures._kc_grid({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": aw.T})[2].shape == (7, 5)
+    kcmap.kc_map({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": aw.T}, tmp_path / "kcT.svg", markers=[])
+    assert kcmap._kc_grid({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": aw.T})[2].shape == (7, 5)
     with pytest.raises(ValueError, match="a_w has shape"):
-        figures.kc_map({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": np.ones((3, 3))}, tmp_path / "x.svg", markers=[])
+        kcmap.kc_map({"k_n_per_m": k, "c_n_s_per_m": c, "a_w": np.ones((3, 3))}, tmp_path / "x.svg", markers=[])
 
 
 def test_parametric_sweep_labels_each_factor(tmp_path):
@@ -213,8 +213,8 @@ def test_figures_of_read_tables_equal_those_of_dataframes(tmp_path, ride_frames)
         supplier_figures.ride_time_history(tables["ts"], tmp_path / f"t_{kind}.svg", title="acme: no load")
         supplier_figures.ride_spectrum(tables["spec"], tmp_path / f"s_{kind}.svg", title="spectrum")
         figures.aw_by_supplier(tables["comparison"], tmp_path / f"aw_{kind}.svg", case_order=["unloaded"])
-        figures.kc_map({"k_n_per_m": [1e6, 3e6], "c_n_s_per_m": [1e3, 4e3], "a_w": [[0.4, 0.5], [0.6, 0.8]]},
-                       tmp_path / f"kc_{kind}.svg", markers=figures.tire_markers(tables["comparison"]))
+        kcmap.kc_map({"k_n_per_m": [1e6, 3e6], "c_n_s_per_m": [1e3, 4e3], "a_w": [[0.4, 0.5], [0.6, 0.8]]},
+                       tmp_path / f"kc_{kind}.svg", markers=kcmap.tire_markers(tables["comparison"]))
     for name in ("t", "s", "aw", "kc"):
         assert (tmp_path / f"{name}_light.svg").read_bytes() == (tmp_path / f"{name}_heavy.svg").read_bytes(), name
     # the load cases in the given order (the table's is loaded, unloaded)

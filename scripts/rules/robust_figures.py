@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from forkride.contracts import REFERENCE
-from forkride.report import figures, robust_figures, style
+from forkride.report import kcmap, robust_figures, style
 from forkride.pipeline.jsonio import read_json, read_table
 from forkride.pipeline.stages import configure_logging
 
@@ -20,4 +20,4 @@ robust_figures.rank_probabilities(comparison["ranking"], comparison["rank_probab
 robust_figures.aw_vs_speed(robust, list(p.cases), p.case_labels, names, out.aw_vs_speed)
 kc = dict(read_json(inp.kc_map))
 kc["label"] = "ranking model"
-figures.kc_map(kc, out.kc_map, markers=figures.tire_markers(read_table(inp.table)))
+kcmap.kc_map(kc, out.kc_map, markers=kcmap.tire_markers(read_table(inp.table)))

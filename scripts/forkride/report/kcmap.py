@@ -1,6 +1,6 @@
 """The report's k x c map: seat a_w over tire stiffness and damping, with every supplier's tires marked.
 
-:func:`kc_map` draws ``parametric.json``'s ``kc_map`` (or the ranking model's, ``robust_map.json``) as a
+:func:`kc_map` draws ``parametric.json``'s ``kc_map`` (or the ranking model's, ``robust_kc_map.json``) as a
 filled contour, with the EU action value's contour where the map crosses it; :func:`tire_markers` gives
 the markers of a comparison's tires, keyed by rank and coloured as in the other figures
 (:mod:`forkride.report.figures`).

@@ -29,7 +29,8 @@ measures their joint behaviour), and the tire's correlation is that of the summe
 
     rho = sum(rho_part u_k,part u_c,part) / (u_k u_c),
 
-which :func:`draw_factors` gives to the Monte Carlo's k and c draws.
+which :func:`draw_factors` gives to the Monte Carlo's k and c draws, each supplier from its own stream
+(:func:`supplier_seed`).
 """
 
 from __future__ import annotations

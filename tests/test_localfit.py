@@ -63,3 +63,115 @@ def test_a_held_parameter_is_rejected_only_beyond_the_chi_square_scatter():
     worse = localfit.rejected(free, np.zeros(1), _local(1.1 * d_edge), np.zeros(1))
     assert worse is not None
     assert worse[0] == pytest.approx(1.21 * tol) and worse[1] == pytest.approx(tol)
+
+
+# --------------------------------------------------------------------------------------------- #
+# the parameters' covariance with a ride's chaos correlated across its bands (forkride.truck.mountfit)
+
+
+def _chaos_fit(rho: float, seed: int = 4):
+    """A fit at the centre of a local model of three parameters, whose rides' band scatter has variance 0.04
+    and correlation ``rho`` between any two bands of a ride (a ride's common shock), the floor on top."""
+    from forkride.truck.localfit import weighted
+
+    rng = np.random.default_rng(seed)
+    p = 3
+    jac = rng.normal(0.0, 1.0, (RIDES, BANDS, p)) * np.linspace(0.2, 1.0, BANDS)[None, :, None]
+    var = 0.04
+    cov = var * (rho * np.ones((BANDS, BANDS)) + (1.0 - rho) * np.eye(BANDS))
+    local = LocalModel(centre=np.zeros(p), r0=np.zeros((RIDES, BANDS)), jac=jac, var=np.full((RIDES, BANDS), var),
+                       half=np.full(p, 0.1), chaos_cov=np.repeat(cov[None], RIDES, axis=0))
+    scale = np.linspace(1.0, 2.0, RIDES)   # each ride's variance scale, as the fit's passes set it
+    sw, r, J = weighted(local, local.centre, np.arange(RIDES), scale)
+    fit = {"free": ["a", "b", "c"], "x": local.centre, "local": local, "ride_scale": scale, "jac": J,
+           "residuals": r, "log_cov": np.linalg.pinv(J.T @ J), "rival_cov": np.zeros((p, p))}
+    return fit, cov, scale
+
+
+@pytest.mark.parametrize("rho", [0.0, 0.6, 0.95])
+def test_the_chaos_covariance_is_the_spread_of_the_fits_weighted_least_squares_over_correlated_bands(rho):
+    """Against a Monte Carlo: band errors drawn with the stated covariance (the floor and each ride's scale
+    added, as the fit weighs them), the fit's weighted least-squares step solved for each draw; the spread
+    of those steps is the covariance. With independent bands it is the Gauss-Newton one."""
+    from forkride.truck import mountfit
+    from forkride.truck.localfit import weighted
+
+    fit, cov, scale = _chaos_fit(rho)
+    got = mountfit.chaos_covariance(fit)
+    local = fit["local"]
+    rng = np.random.default_rng(11)
+    n = 20000
+    steps = np.empty((n, 3))
+    root = np.linalg.cholesky(cov + LOG_ENERGY_FLOOR ** 2 * np.eye(BANDS))
+    for k in range(n):
+        e = (rng.standard_normal((RIDES, BANDS)) @ root.T) * np.sqrt(scale)[:, None]
+        drawn = LocalModel(centre=local.centre, r0=e, jac=local.jac, var=local.var, half=local.half)
+        sw, r, J = weighted(drawn, drawn.centre, np.arange(RIDES), scale)
+        steps[k] = -np.linalg.lstsq(J, r, rcond=None)[0]
+    mc = np.cov(steps.T)
+    np.testing.assert_allclose(np.sqrt(np.diag(got)), np.sqrt(np.diag(mc)), rtol=0.03)
+    np.testing.assert_allclose(got, mc, atol=0.05 * np.max(np.abs(mc)))
+    if rho == 0.0:
+        np.testing.assert_allclose(got, fit["log_cov"], rtol=1e-9)
+
+
+def test_bands_that_move_together_hold_less_than_independent_ones():
+    """One parameter that moves every band of a ride alike: a shock common to the ride's bands is not averaged
+    out over them, and the parameter's variance is (1 + (b - 1) rho') times the Gauss-Newton one of
+    independent bands (b bands, rho' their correlation with the floor's variance added), in closed form."""
+    from forkride.truck import mountfit
+    from forkride.truck.localfit import weighted
+
+    rho, var = 0.6, 0.04
+    cov = var * (rho * np.ones((BANDS, BANDS)) + (1.0 - rho) * np.eye(BANDS))
+    local = LocalModel(centre=np.zeros(1), r0=np.zeros((RIDES, BANDS)), jac=np.full((RIDES, BANDS, 1), 0.7),
+                       var=np.full((RIDES, BANDS), var), half=np.full(1, 0.1),
+                       chaos_cov=np.repeat(cov[None], RIDES, axis=0))
+    sw, r, J = weighted(local, local.centre, np.arange(RIDES))
+    fit = {"free": ["a"], "x": local.centre, "local": local, "ride_scale": None, "jac": J, "residuals": r,
+           "log_cov": np.linalg.pinv(J.T @ J)}
+    rho_floor = rho * var / (var + LOG_ENERGY_FLOOR ** 2)
+    assert mountfit.chaos_covariance(fit)[0, 0] / fit["log_cov"][0, 0] == pytest.approx(1 + (BANDS - 1) * rho_floor,
+                                                                                        rel=1e-9)
+
+
+def test_the_local_model_estimates_the_scatters_covariance_across_a_rides_bands(monkeypatch):
+    """The regression's scatter of runs whose every band of a ride shares one shock (a bouncing wheel's
+    landings) gives that covariance back, within its sampling error over the design's runs."""
+    rng = np.random.default_rng(5)
+    nr, nb, p = 2, 8, 2
+    slope = rng.normal(0.0, 1.0, (nr, nb, p))
+    sd_common, sd_own = 0.3, 0.1
+
+    def fake_design(obj, points, tire_factors=None):
+        x = np.array([[math.log(pt["a"]), math.log(pt["b"])] for pt in points])
+        shock = rng.normal(0.0, sd_common, (len(points), nr, 1)) + rng.normal(0.0, sd_own, (len(points), nr, nb))
+        return np.einsum("rbp,np->nrb", slope, x) + shock
+
+    monkeypatch.setattr(localfit, "design_residuals", fake_design)
+    monkeypatch.setattr(localfit, "DESIGN_POINTS", 4000)
+
+    class Obj:
+        free, fixed = ["a", "b"], {}
+
+    local = localfit.local_model(Obj(), np.zeros(p), np.full(p, 1.0), np.full(p, -5.0), np.full(p, 5.0), seed=1)
+    truth = sd_common ** 2 * np.ones((nb, nb)) + sd_own ** 2 * np.eye(nb)
+    for i in range(nr):
+        np.testing.assert_allclose(local.chaos_cov[i], truth, atol=0.012)
+    np.testing.assert_allclose(local.var, np.einsum("iaa->ia", local.chaos_cov))
+    np.testing.assert_allclose(local.jac, slope, atol=0.03)
+
+
+def test_the_envelope_gives_each_parameter_its_largest_variance_and_stays_a_covariance():
+    """Of two estimates that each find another parameter uncertain, each parameter takes its larger variance;
+    the correlation is the larger one's (by trace); the result is positive semi-definite."""
+    from forkride.truck.mountfit import envelope
+
+    a = np.array([[4.0, 1.2, 0.0], [1.2, 1.0, 0.3], [0.0, 0.3, 0.25]])   # trace 5.25
+    b = np.array([[1.0, 0.0, 0.0], [0.0, 3.0, -0.9], [0.0, -0.9, 0.36]])  # trace 4.36
+    got = envelope([a, b])
+    np.testing.assert_allclose(np.diag(got), [4.0, 3.0, 0.36])
+    sd = np.sqrt(np.diag(got))
+    np.testing.assert_allclose(got / np.outer(sd, sd), a / np.outer(np.sqrt(np.diag(a)), np.sqrt(np.diag(a))))
+    assert np.linalg.eigvalsh(got).min() > -1e-12
+    np.testing.assert_allclose(envelope([a]), a)

@@ -38,10 +38,12 @@ over the ranking's track with a seat-base and (optionally) a seat-pad accelerome
    :data:`MAX_RIDE_ERROR_REL`, or whose predictions miss by more than :data:`MAX_PREDICTION_ERROR_REL`,
    is refused with its reason, and the configured truck is used.
 
-The parameters' covariance (:func:`forkride.truck.mountfit.covariance`) is the largest (by trace, log
-scale) of the Gauss-Newton one of the regression (in its weights), scaled by the residual variance where
-that exceeds one, the sandwich with the rides as clusters (a ride's bands share its errors), and the
-leave-one-out jackknife's: the rides' disagreement is part of it. To it is added the part of the tires'
+The parameters' covariance (:func:`forkride.truck.mountfit.covariance`, log scale) gives each parameter the
+largest variance of four estimates, with the correlations of the largest by trace: the Gauss-Newton one of
+the regression (in its weights), scaled by the residual variance where that exceeds one, the same with each
+ride's chaos correlated across its bands (a bouncing wheel moves a ride's bands together), the sandwich with
+the rides as clusters (a ride's bands share its errors), and the leave-one-out jackknife's: the rides'
+disagreement is part of it. To it is added the part of the tires'
 identification uncertainty (:mod:`forkride.truck.tirespread`): the mounts are in series with the tires the
 rides were driven on.
 """

@@ -135,6 +135,9 @@ class LocalModel:
     jac: np.ndarray       # (rides, bands, p)
     var: np.ndarray       # (rides, bands)
     half: np.ndarray      # (p,) the design's half-widths
+    #: (rides, bands, bands): the scatter's covariance across each ride's bands (its diagonal ``var``); a
+    #: bouncing wheel's chaos moves a ride's bands together. None where not estimated.
+    chaos_cov: np.ndarray | None = None
 
 
 def local_model(obj, centre, half, lo, hi, *, seed) -> LocalModel:
@@ -150,10 +153,11 @@ def local_model(obj, centre, half, lo, hi, *, seed) -> LocalModel:
     n, nr, nb = R.shape
     A = np.hstack([np.ones((n, 1)), X - centre])
     coef, *_ = scipy.linalg.lstsq(A, R.reshape(n, -1))
-    scatter = R.reshape(n, -1) - A @ coef
-    var = (scatter ** 2).sum(axis=0) / max(n - p - 1, 1)
+    scatter = (R.reshape(n, -1) - A @ coef).reshape(n, nr, nb)
+    dof = max(n - p - 1, 1)
+    chaos_cov = np.einsum("nia,nib->iab", scatter, scatter) / dof
     return LocalModel(centre=centre, r0=coef[0].reshape(nr, nb), jac=coef[1:].T.reshape(nr, nb, p),
-                      var=var.reshape(nr, nb), half=half)
+                      var=np.einsum("iaa->ia", chaos_cov).copy(), half=half, chaos_cov=chaos_cov)
 
 
 def weighted(local: LocalModel, x, rows, scale=None):

@@ -65,6 +65,106 @@ def test_a_held_parameter_is_rejected_only_beyond_the_chi_square_scatter():
     assert worse[0] == pytest.approx(1.21 * tol) and worse[1] == pytest.approx(tol)
 
 
+def test_an_end_is_costed_on_a_design_of_its_own_not_on_the_plane_it_minimised(monkeypatch):
+    """An end is the minimum of its last design's regression plane, and a step may take it up to twice that
+    design's half-width from its centre: a plane under-reaches a curved response there, and its cost is
+    optimistic. The end's check design, about the end itself, costs the mean response there, up to its
+    intercept's sampling variance; the ends of several starts are compared on it."""
+    rng = np.random.default_rng(11)
+    sd, curv = 0.05, 4.0
+    slope = np.linspace(0.5, 1.5, BANDS)[None, :] * np.ones((RIDES, 1))
+
+    x_end = 0.0
+
+    def mean_response(x):                      # residuals (rides, bands), convex in the one parameter
+        return 0.35 + slope * (x - x_end) + curv * (x - x_end) ** 2
+
+    def fake_design(obj, points, tire_factors=None):
+        x = np.array([math.log(pt["k"]) for pt in points])
+        return np.stack([mean_response(v) for v in x]) + rng.normal(0.0, sd, (len(points), RIDES, BANDS))
+
+    monkeypatch.setattr(localfit, "design_residuals", fake_design)
+
+    class Obj:
+        free, fixed, rides = ["k"], {}, [None] * RIDES
+
+    lo, hi = np.array([-5.0]), np.array([5.0])
+    half = np.array([localfit.DESIGN_HALF_WIDTHS["k"][0]])
+    v = np.full((RIDES, BANDS), sd ** 2 + LOG_ENERGY_FLOOR ** 2)
+
+    def cost(r):
+        return np.sort(np.sum(r ** 2 / v, axis=1))[:RIDES - 1].sum()
+
+    x = np.array([x_end])
+    centre = x - 2 * half                      # a step goes as far as twice the half-width from its design
+    last = localfit.local_model(Obj(), centre, half, lo, hi, seed=1)
+    check = localfit.check_model(Obj(), x, half, lo, hi)
+    assert np.array_equal(check.centre, x)
+    true = cost(mean_response(float(x[0])))
+    own = cost(last.r0 + last.jac @ (x - last.centre))
+    # the plane misses the curvature by curv (4 - 1/3) half^2 in every band: analytic, for a uniform design
+    under = curv * (4.0 - 1.0 / 3.0) * half[0] ** 2
+    assert own == pytest.approx(cost(mean_response(float(x[0])) - under), abs=0.1 * true)
+    assert own < 0.2 * true
+    # the check about the end: the mean response there, its box's own average of the curvature
+    # (curv half^2 / 3) added, up to its intercept's sampling error
+    assert cost(check.r0) == pytest.approx(cost(mean_response(float(x[0])) + curv * half[0] ** 2 / 3), rel=0.1)
+    assert cost(check.r0) == pytest.approx(true, rel=0.25)
+    # a run of the stages ends with its check about its end
+    run = localfit._stage(Obj(), localfit._Run(np.zeros(1)), 0, lo, hi)
+    assert np.array_equal(run.check.centre, run.x)
+
+
+def _profile(monkeypatch, slope_k, slope_c, sd=0.05, seed=3):
+    """The profile rivals of an end at the truth of a response linear in two parameters (log), with noise."""
+    from forkride.truck import mountfit
+
+    rng = np.random.default_rng(seed)
+    names = ["k_bf", "c_bf"]
+
+    def fake_design(obj, points, tire_factors=None):
+        x = np.array([[math.log(pt[n]) for n in names] for pt in points])
+        mean = (0.03 + slope_k[None] * (x[:, None, None, 0] - math.log(2e7))
+                + slope_c[None] * (x[:, None, None, 1] - math.log(2e4)))
+        return mean + rng.normal(0.0, sd, (len(points), RIDES, BANDS))
+
+    monkeypatch.setattr(localfit, "design_residuals", fake_design)
+
+    class Obj:
+        free, fixed, rides = names, {}, [None] * RIDES
+
+    lo, hi = mountfit.bounds(names)
+    x = np.array([math.log(2e7), math.log(2e4)])
+    half = np.array([localfit.DESIGN_HALF_WIDTHS["k"][-1], localfit.DESIGN_HALF_WIDTHS["c"][-1]])
+    check = localfit.check_model(Obj(), x, half, lo, hi)
+    return x, mountfit._profile_rivals(Obj(), x, check, None, lo, hi)
+
+
+def test_a_parameter_the_rides_do_not_see_has_rivals_a_factor_of_two_either_way(monkeypatch):
+    from forkride.truck import mountfit
+
+    slope = np.linspace(1.0, 3.0, BANDS)[None, :] * np.ones((RIDES, 1))
+    # the damping moves no band: both sides of its profile fit as well; the stiffness is fitted again there
+    x, rivals = _profile(monkeypatch, slope, np.zeros((RIDES, BANDS)))
+    assert len(rivals) == 2
+    moved = sorted(float(r[1] - x[1]) for r in rivals)
+    assert moved == pytest.approx([-mountfit.PROFILE_STEP, mountfit.PROFILE_STEP])
+    assert all(abs(r[0] - x[0]) < 0.02 for r in rivals)
+    # their spread makes the damping's log std exceed MAX_LOG_STD: it is not identified
+    spread = sum(np.outer(r - x, r - x) for r in rivals)
+    free, std = ["k_bf", "c_bf"], np.sqrt(np.diag(spread))
+    lo, hi = mountfit.bounds(free)
+    assert mountfit._unidentified(free, x, std, spread + 1e-9 * np.eye(2), lo, hi)[0] == "c_bf"
+
+
+def test_a_parameter_the_rides_see_has_no_rival_on_its_profile(monkeypatch):
+    slope = np.linspace(1.0, 3.0, BANDS)[None, :] * np.ones((RIDES, 1))
+    # a factor of two in the damping moves every band by 0.14 in log energy, alternately up and down (no
+    # stiffness makes up for it): far beyond the scatter; a factor of two in the stiffness more so
+    x, rivals = _profile(monkeypatch, slope, 0.2 * (-1.0) ** np.arange(BANDS)[None, :] * np.ones((RIDES, 1)))
+    assert rivals == []
+
+
 # --------------------------------------------------------------------------------------------- #
 # the parameters' covariance with a ride's chaos correlated across its bands (forkride.truck.mountfit)
 

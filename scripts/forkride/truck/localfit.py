@@ -54,6 +54,8 @@ DESIGN_SEED = 2631
 LOG_ENERGY_FLOOR = 0.05
 #: Starts that go on after the first stage of designs (:func:`local_fits`).
 STARTS_KEPT = 3
+#: The check designs' seeds (:func:`check_model`), apart from the fits' (:data:`DESIGN_SEED`).
+CHECK_SEED = 4991
 
 
 @dataclass
@@ -64,6 +66,8 @@ class _Run:
     local: "LocalModel | None" = None
     scale: np.ndarray | None = None
     designs: int = 0
+    #: a design of its own about ``x`` (:func:`check_model`), by which the ends are compared
+    check: "LocalModel | None" = None
 
 
 def _stage(obj, run: _Run, stage: int, lo, hi) -> _Run:
@@ -80,16 +84,29 @@ def _stage(obj, run: _Run, stage: int, lo, hi) -> _Run:
             scale = ride_scale(local, x, every)
         if np.all(np.abs(x - local.centre) <= half):
             break   # the minimum lies inside the design: its regression holds there
-    return _Run(x, local, scale, designs)
+    return _Run(x, local, scale, designs, check_model(obj, x, half, lo, hi, designs))
+
+
+def check_model(obj, x, half, lo, hi, designs: int = 0) -> "LocalModel":
+    """A design of its own about the end ``x`` (half-width ``half``, seed :data:`CHECK_SEED` on), by which the
+    ends of several starts are compared (:func:`end_costs`).
+
+    An end is the minimum of its last design's regression plane, and that minimum lies where the plane's own
+    errors (the chaos of its few runs) happen to be low: the plane's cost there is optimistic, by more than
+    the costs of two ends differ (on a bouncing ride, by three times a chi-square's scatter). The regression
+    of runs drawn afresh about the end, at its centre, is the rides' mean response there, with none of that
+    selection in it."""
+    return local_model(obj, np.asarray(x), half, lo, hi, seed=CHECK_SEED + designs)
 
 
 def local_fits(obj, starts, lo, hi) -> list[_Run]:
     """The local fits from ``starts`` (log), every stage of :data:`DESIGN_HALF_WIDTHS`; of more than
-    :data:`STARTS_KEPT` starts, the :data:`STARTS_KEPT` of least :func:`end_costs` after the first stage go
-    on (the first stage's wide designs settle a start in its basin; the later ones refine it)."""
+    :data:`STARTS_KEPT` starts, the :data:`STARTS_KEPT` of least :func:`end_costs` (on their check designs,
+    :func:`check_model`) after the first stage go on (the first stage's wide designs settle a start in its
+    basin; the later ones refine it). Each run ends with its check design about its end."""
     runs = [_stage(obj, _Run(np.clip(x, lo + 1e-6, hi - 1e-6)), 0, lo, hi) for x in starts]
     if len(runs) > STARTS_KEPT:
-        costs, _ = end_costs([r.local for r in runs], [r.x for r in runs])
+        costs, _ = end_costs([r.check for r in runs], [r.x for r in runs])
         runs = [runs[j] for j in sorted(np.argsort(costs, kind="stable")[:STARTS_KEPT])]
     for stage in range(1, len(DESIGN_HALF_WIDTHS["k"])):
         runs = [_stage(obj, r, stage, lo, hi) for r in runs]
@@ -115,7 +132,7 @@ def end_costs(locals_, xs) -> tuple[np.ndarray, float]:
 
 def rejected(free_local, free_x, held_local, held_x) -> tuple[float, float] | None:
     """Whether the rides reject the fit of a parameter held at its configured value against the fit with it
-    free (:func:`end_costs` of the two): ``(chi-square increase, its scatter)`` where the increase exceeds
+    free (:func:`end_costs` of the two, each on its check design, :func:`check_model`): ``(chi-square increase, its scatter)`` where the increase exceeds
     the scatter, else None."""
     (c_free, c_held), tol = end_costs([free_local, held_local], [free_x, held_x])
     return (c_held - c_free, tol) if c_held > c_free + tol else None

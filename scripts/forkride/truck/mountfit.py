@@ -16,11 +16,15 @@ dampings (:data:`GRID_C_FACTORS`) jointly with the stiffnesses about the best, s
 ranked by a robust (soft L1, :data:`ROBUST_SCALE`) cost; the local fit runs from the
 :data:`START_CANDIDATES` best points of distinct dampings, of which the :data:`STARTS_KEPT` of least cost after
 the first stage of designs go on (:func:`forkride.truck.localfit.local_fits`). Of their ends, the one of least cost is taken
-(:func:`forkride.truck.localfit.end_costs`: the chi-square of each end's regression plane in the ends' pooled variances, over every
-ride but the worst, so that a truck is chosen by its typical rides and not bent towards the one ride no truck
-meets). An end of another start within a chi-square's scatter of it adds its distance to the uncertainty, and
+(:func:`forkride.truck.localfit.end_costs`: the chi-square of the rides' mean response at each end, in the ends' pooled variances,
+over every ride but the worst, so that a truck is chosen by its typical rides and not bent towards the one
+ride no truck meets). The mean response at an end is the regression of a design of its own about it
+(:func:`forkride.truck.localfit.check_model`), not the plane the end minimised: that plane's cost is
+optimistic there, by more than two ends' costs differ. An end of another start within a chi-square's scatter of it adds its distance to the uncertainty, and
 a parameter on which it differs by more than its value (:data:`MAX_LOG_STD`) is not identified
-(:func:`_rival_ends`). A parameter whose uncertainty exceeds its value, that is correlated beyond
+(:func:`_rival_ends`). So does a point of the rides' profile, each parameter a factor of two either way and
+the others fitted again, that fits as well (:func:`_profile_rivals`): a few starts sample a rugged cost's
+basins sparsely. A parameter whose uncertainty exceeds its value, that is correlated beyond
 :data:`MAX_CORRELATION` with another, or that runs to its bound is not identified either
 (:func:`_unidentified`): it is kept at its configured value and the others are fitted again (from the grid;
 a fit from a given start goes on from where it ended). Where the rides then fit worse than before by more
@@ -43,8 +47,8 @@ import math
 
 import numpy as np
 
-from forkride.truck.localfit import (design_residuals, end_costs, local_fits, local_step, mounts_from, rejected,
-                                     weighted)
+from forkride.truck.localfit import (DESIGN_HALF_WIDTHS, check_model, design_residuals, end_costs, local_fits,
+                                     local_step, mounts_from, rejected, weighted)
 from forkride.truck.parameters import FIELD_NAMES, SEAT_MASS_BOUNDS
 from forkride.truck.signals import band_edges_hz, band_energies
 
@@ -124,15 +128,15 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
             starts = _grid_start(obj, free, configured)
         every = np.arange(len(rides))
         ends = local_fits(obj, starts, lo, hi)
-        costs, tol = end_costs([e.local for e in ends], [e.x for e in ends])
+        costs, tol = end_costs([e.check for e in ends], [e.x for e in ends])
         best = int(np.argmin(costs))
-        x, local, scale = ends[best].x, ends[best].local, ends[best].scale
+        x, local, scale, check = ends[best].x, ends[best].local, ends[best].scale, ends[best].check
         evaluations += obj.evaluations
         if held is not None:
             # the fit before the last drop against this one, the dropped parameter at its configured value:
             # where the rides fit worse there by more than a chi-square's scatter, they reject that value,
             # and the parameter stays free with its (large) uncertainty
-            worse = rejected(held["local"], held["x"], local, x)
+            worse = rejected(held["check"], held["x"], check, x)
             if worse:
                 name, reason = held.pop("dropped"), held.pop("reason")
                 note = (f"{reason}, but held at its configured value the rides fit worse (chi-square "
@@ -141,6 +145,8 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
         # ends that fit the rides as well, within a chi-square's own scatter: the rides cannot choose between
         # them, so their spread is part of the uncertainty
         rivals = [e.x for j, e in enumerate(ends) if j != best and costs[j] <= costs[best] + tol]
+        # the profile: a factor of two along each parameter, the others fitted again, that fits as well
+        rivals += _profile_rivals(obj, x, check, scale, lo, hi)
         sw, r, J = weighted(local, x, every, scale)
         dof = max(r.size - len(free), 1)
         s2 = max(float(r @ r) / dof, 1.0)
@@ -150,7 +156,7 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
         drop = _rival_ends(free, x, rivals) or _unidentified(free, x, std, cov, lo, hi)
         result = {"values": mounts_from(x, free, fixed), "free": list(free), "log_cov": cov, "rss": float(r @ r),
                   "residuals": r, "jac": J, "x": x, "fixed": fixed, "local": local, "ride_scale": scale,
-                  "rival_cov": rival_cov,
+                  "rival_cov": rival_cov, "check": check,
                   "evaluations": evaluations, "not_identified": dict(not_identified), "weak": {}}
         if not drop:
             return result
@@ -214,6 +220,54 @@ def _grid_start(obj, free, configured) -> list:
         if len(starts) == START_CANDIDATES:
             break
     return starts
+
+
+#: The profile's step (log scale, :func:`_profile_rivals`): a factor of two on one parameter.
+PROFILE_STEP = math.log(2.0)
+
+
+def _profile_rivals(obj, x, check, scale, lo, hi) -> list:
+    """The points of the rides' profile that fit them as well as the end ``x`` (its check design ``check``).
+
+    The ends of a few starts sample a rugged cost's basins sparsely, and the local regression's uncertainty
+    describes the basin a fit ends in, not the others: a mount damping that only a bouncing ride responds to
+    can fit the rides as well at twice or half its value, where no start ended. So each free parameter is
+    moved by :data:`PROFILE_STEP` either way (within its bounds), the others are fitted again on a check
+    design about that point (:func:`forkride.truck.localfit.check_model`, the weighted least-squares minimum
+    of its plane) and the rides' mean response is costed on a check design about the refitted point
+    (:func:`forkride.truck.localfit.end_costs`, with the end's). A point within a chi-square's scatter of the
+    end is a rival: its distance adds to the uncertainty, and where both sides of a parameter fit as well,
+    its uncertainty exceeds its value (:func:`_unidentified`)."""
+    import scipy.optimize
+
+    free = obj.free
+    if not free:
+        return []
+    half = np.array([DESIGN_HALF_WIDTHS["m" if n == "seat_mass_kg" else n[0]][-1] for n in free])
+    every = np.arange(len(obj.rides))
+    points, models = [], []
+    for j in range(len(free)):
+        for sign in (-1.0, 1.0):
+            p = np.array(x, dtype=float)
+            p[j] += sign * PROFILE_STEP
+            if not lo[j] < p[j] < hi[j]:
+                continue
+            k = len(points)
+            there = check_model(obj, p, half, lo, hi, 100 + 2 * k)
+            others = [i for i in range(len(free)) if i != j]
+            if others:
+                sw, r, J = weighted(there, p, every, scale)
+                o = np.array(others)
+                box_lo = np.maximum(lo[o], p[o] - 2 * half[o]) - p[o]
+                box_hi = np.minimum(hi[o], p[o] + 2 * half[o]) - p[o]
+                p[o] += scipy.optimize.lsq_linear(J[:, o], -r, bounds=(box_lo, box_hi)).x
+                there = check_model(obj, p, half, lo, hi, 101 + 2 * k)
+            points.append(p)
+            models.append(there)
+    if not points:
+        return []
+    costs, tol = end_costs([check] + models, [np.asarray(x)] + points)
+    return [p for p, c in zip(points, costs[1:]) if c <= costs[0] + tol]
 
 
 def _rival_ends(free, x, rivals):

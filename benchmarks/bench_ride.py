@@ -27,7 +27,7 @@ import scipy.integrate  # noqa: E402
 import scipy.signal  # noqa: E402
 import yaml  # noqa: E402
 
-from forkride.ride import halfcar
+from forkride.ride import halfcar, modal
 from forkride.evaluate import iso2631
 from forkride.compare import parametric
 from forkride.ride import road
@@ -51,7 +51,7 @@ def best_of(fn, repeat=5):
 def xi_system(m):
     """``xi = [q, q' - M^-1 B_c r]``: displacement-only inputs, the form lsim needs."""
     Minv = np.linalg.inv(m.M)
-    A, _ = halfcar.state_matrices(m)
+    A, _ = modal.state_matrices(m)
     G = Minv @ m.b[:, :2]
     Bxi = np.vstack([G, Minv @ (m.b[:, 2:] - m.C @ G)])
     return A, Bxi, G

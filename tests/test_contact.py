@@ -10,7 +10,7 @@ import scipy.optimize
 import yaml
 
 from forkride.ride import contact
-from forkride.ride import halfcar
+from forkride.ride import halfcar, modal
 from forkride.evaluate import iso2631
 from forkride.ride import solvers
 
@@ -171,7 +171,7 @@ def test_linear_limit_equals_from_rest_sampled(rigid):
     assert np.abs(x - ref["x"]).max() <= 1e-9 * np.abs(ref["x"]).max()
     assert np.abs(res.acc[0] - ref["xdd"]).max() <= 1e-9 * np.abs(ref["xdd"]).max()
     dyn = res.force[0] - res.force[0, :, :1]
-    tf = halfcar.outputs(p, ref["x"], ref["xd"], ref["xdd"], r, right_slope(r, fs))
+    tf = modal.outputs(p, ref["x"], ref["xd"], ref["xdd"], r, right_slope(r, fs))
     ref_f = np.vstack([tf["tire_force_front"], tf["tire_force_rear"]])
     assert np.abs(dyn - ref_f).max() <= 1e-9 * np.abs(ref_f).max()
 

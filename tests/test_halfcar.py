@@ -9,7 +9,7 @@ import pytest
 import scipy.linalg
 import yaml
 
-from forkride.ride import halfcar
+from forkride.ride import halfcar, modal
 from forkride.ride import solvers
 
 CFG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
@@ -78,7 +78,7 @@ def test_modes_are_eigenvalues_of_the_paper_pencil(case):
     lam = scipy.linalg.eig(-B_bar, A_bar, right=False)
     lam = lam[lam.imag > 0]
     ref = np.sort(np.abs(lam)) / (2 * np.pi)
-    modes = halfcar.modes(halfcar.four_dof(p))
+    modes = modal.modes(halfcar.four_dof(p))
     got = np.array([m.natural_frequency_hz for m in modes])
     np.testing.assert_allclose(got, ref, rtol=1e-9)
     M, C, K, _ = halfcar.paper_matrices(p)
@@ -94,14 +94,14 @@ def test_undamped_frequencies_are_the_generalised_eigenvalues_of_K_and_M():
     p = p.with_tires(c_wf=0.0, c_wr=0.0)
     M, _, K, _ = halfcar.paper_matrices(p)
     w2 = scipy.linalg.eigh(K, M, eigvals_only=True)
-    got = [m.natural_frequency_hz for m in halfcar.modes(halfcar.four_dof(p))]
+    got = [m.natural_frequency_hz for m in modal.modes(halfcar.four_dof(p))]
     np.testing.assert_allclose(got, np.sqrt(w2) / (2 * np.pi), rtol=1e-9)
-    assert all(abs(m.damping_ratio) < 1e-9 for m in halfcar.modes(halfcar.four_dof(p)))
+    assert all(abs(m.damping_ratio) < 1e-9 for m in modal.modes(halfcar.four_dof(p)))
 
 
 def test_body_modes_are_lightly_damped_near_5_hz():
     # Domain notes section 4: damping of the body modes about 2 %; the paper's peak is in 4-5 Hz.
-    body = halfcar.modes(halfcar.four_dof(params()))[:2]
+    body = modal.modes(halfcar.four_dof(params()))[:2]
     assert all(3.0 < m.natural_frequency_hz < 6.0 and 0.005 < m.damping_ratio < 0.04 for m in body)
 
 
@@ -133,9 +133,9 @@ def test_four_dof_converges_to_rigid_limit():
     assert all(e2 < e1 for e1, e2 in zip(errs, errs[1:]))
     assert 8.0 < errs[-2] / errs[-1] < 12.0  # first order in 1/k
     assert errs[-1] < 1e-3
-    f4 = [m.natural_frequency_hz for m in halfcar.modes(halfcar.four_dof(params(k_front_n_per_m=1e10,
-                                                                                 k_rear_n_per_m=1e10)))[:2]]
-    fr = [m.natural_frequency_hz for m in halfcar.modes(rigid)]
+    f4 = [m.natural_frequency_hz for m in modal.modes(halfcar.four_dof(params(k_front_n_per_m=1e10,
+                                                                               k_rear_n_per_m=1e10)))[:2]]
+    fr = [m.natural_frequency_hz for m in modal.modes(rigid)]
     np.testing.assert_allclose(f4, fr, rtol=1e-3)
 
 
@@ -143,7 +143,7 @@ def test_seat_output_includes_pitch():
     p = params()
     x = np.zeros(4)
     xdd = np.array([1.0, 0.0, 0.0, 0.0])  # pure pitch acceleration, 1 rad/s^2
-    out = halfcar.outputs(p, x, x, xdd, np.zeros(2), np.zeros(2))
+    out = modal.outputs(p, x, x, xdd, np.zeros(2), np.zeros(2))
     assert out["body_com_acc"] == 0.0
     assert out["seat_acc"] == pytest.approx(p.seat_behind_front_axle_m - p.cog_behind_front_axle_m)
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-from forkride.ride import halfcar
+from forkride.ride import halfcar, modal
 from forkride.evaluate import iso2631
 from forkride.compare import parametric
 from forkride.ride import road
@@ -59,7 +59,7 @@ def test_map_point_equals_weighted_time_series():
     t = np.arange(int(60 * fs)) / fs
     m = halfcar.four_dof(p)
     ss = solvers.steady_state(m, rd, t)
-    seat = halfcar.outputs(p, ss["x"], ss["xd"], ss["xdd"], ss["r"], ss["rd"])["seat_acc"]
+    seat = modal.outputs(p, ss["x"], ss["xd"], ss["xdd"], ss["r"], ss["rd"])["seat_acc"]
     aw = iso2631.apply_weighting(seat, fs, "Wk")
     mid = (t > 15) & (t < 45)
     assert kc["a_w_m_s2"][0, 0] == pytest.approx(np.sqrt(np.mean(aw[mid] ** 2)), rel=5e-3)

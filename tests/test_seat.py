@@ -131,12 +131,12 @@ def _truck(seat=True):
 def test_a_stiff_light_seat_gives_back_the_truck_without_a_seat():
     from dataclasses import replace
 
-    from forkride.ride import halfcar
+    from forkride.ride import halfcar, modal
 
     _, p = _truck(seat=False)
-    bare = halfcar.modes(halfcar.build(p))
-    stiff = halfcar.modes(halfcar.build(replace(p, seat_natural_frequency_hz=400.0, seat_damping_ratio=0.05,
-                                                seat_mass_kg=1e-3)))
+    bare = modal.modes(halfcar.build(p))
+    stiff = modal.modes(halfcar.build(replace(p, seat_natural_frequency_hz=400.0, seat_damping_ratio=0.05,
+                                              seat_mass_kg=1e-3)))
     body = [m.natural_frequency_hz for m in bare][:2]
     np.testing.assert_allclose([m.natural_frequency_hz for m in stiff][:2], body, rtol=1e-5)
     # the seat's mass is taken out of the body: the static axle loads are the configured lever rule's

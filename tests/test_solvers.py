@@ -8,7 +8,7 @@ import scipy.integrate
 import scipy.signal
 import yaml
 
-from forkride.ride import halfcar
+from forkride.ride import halfcar, modal
 from forkride.ride import road
 from forkride.ride import solvers
 
@@ -146,7 +146,7 @@ def test_from_rest_sampled_is_exact_for_held_input(hold):
 
 
 def test_discretise_zoh_matches_scipy_cont2discrete():
-    A, B = halfcar.state_matrices(model())
+    A, B = modal.state_matrices(model())
     Ad, B0, B1 = solvers.discretise(A, B, 1e-3, "zoh")
     ref = scipy.signal.cont2discrete((A, B, np.eye(8), np.zeros((8, 4))), 1e-3, method="zoh")
     np.testing.assert_allclose(Ad, ref[0], atol=1e-12)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from forkride.evaluate.iso2631 import harmonic_a_w
-from forkride.ride import halfcar
+from forkride.ride import halfcar, modal
 from forkride.ride.solvers import harmonic_solve
 
 
@@ -153,14 +153,14 @@ def _sweep(p, rd, t, solver, factors, kind, rigid):
         else:
             sol = solvers.from_rest_harmonic(m, rd, t)
             Q = harmonic_solve(m.M, m.C, m.K, m.b, rd.omegas, rd.phasors())
-        out = halfcar.outputs(q, sol["x"], sol["xd"], sol["xdd"], sol["r"], sol["rd"])
+        out = modal.outputs(q, sol["x"], sol["xd"], sol["xdd"], sol["r"], sol["rd"])
         cols[f"com_acc_{kind}x{fac:g}_m_s2"] = out["body_com_acc"]
         rows.append({
             "factor": float(fac),
             "k_front_n_per_m": q.k_wf, "k_rear_n_per_m": q.k_wr,
             "c_front_n_s_per_m": q.c_wf, "c_rear_n_s_per_m": q.c_wr,
-            "com_a_w_m_s2": float(harmonic_a_w(halfcar.point_harmonics(m, Q, rd.omegas, 0.0), rd.omegas)),
-            "seat_a_w_m_s2": float(harmonic_a_w(halfcar.point_harmonics(m, Q, rd.omegas, q.seat_offset_m),
+            "com_a_w_m_s2": float(harmonic_a_w(modal.point_harmonics(m, Q, rd.omegas, 0.0), rd.omegas)),
+            "seat_a_w_m_s2": float(harmonic_a_w(modal.point_harmonics(m, Q, rd.omegas, q.seat_offset_m),
                                                 rd.omegas)),
             "com_peak_abs_m_s2": float(np.max(np.abs(out["body_com_acc"]))),
         })

@@ -3,6 +3,7 @@
 The truck and its inputs:
 
 - :mod:`forkride.ride.halfcar`  the 4-DOF half-car and its rigid-mount limit
+- :mod:`forkride.ride.modal`    its first-order form, damped modes and physical outputs
 - :mod:`forkride.ride.road`     obstacle-track inputs (paper Eq. 16 and beyond)
 - :mod:`forkride.ride.track`    the ranking model's finite test track (bars, ISO 8608 floor, geometry)
 

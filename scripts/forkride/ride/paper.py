@@ -13,7 +13,7 @@ from functools import cached_property
 
 import numpy as np
 
-from forkride.ride import halfcar, solvers
+from forkride.ride import halfcar, modal, solvers
 from forkride.ride import road as road_mod
 from forkride.study import Analysis, Road, Vehicle
 
@@ -55,8 +55,8 @@ class Response:
 
     @cached_property
     def outputs(self) -> dict:
-        """:func:`forkride.ride.halfcar.outputs` of the response (accelerations, tire forces)."""
-        return halfcar.outputs(self.params, self.x, self.xd, self.xdd, self.r, self.rd)
+        """:func:`forkride.ride.modal.outputs` of the response (accelerations, tire forces)."""
+        return modal.outputs(self.params, self.x, self.xd, self.xdd, self.r, self.rd)
 
     @property
     def seat_acc(self) -> np.ndarray:
@@ -79,11 +79,11 @@ class Response:
     def line_accelerations(self, offset_m: float) -> np.ndarray:
         """Complex steady-state acceleration amplitudes per harmonic of the body point ``offset_m``
         behind the centre of mass."""
-        return halfcar.point_harmonics(self.model, self.Q, self.road.omegas, offset_m)
+        return modal.point_harmonics(self.model, self.Q, self.road.omegas, offset_m)
 
     @cached_property
     def modes(self) -> list:
-        return halfcar.modes(self.model)
+        return modal.modes(self.model)
 
 
 def simulate(vehicle: Vehicle, load_case: str, front: dict, rear: dict, road: Road, analysis: Analysis) -> Response:

@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from forkride.ride.halfcar import Model, state_matrices
+from forkride.ride.halfcar import Model
+from forkride.ride.modal import state_matrices
 
 
 def harmonic_solve(M, C, K, b, omegas, R) -> np.ndarray:

@@ -2,6 +2,8 @@
 
 - :mod:`forkride.ride.law.integrator`  the ranking's integrator (exponential trapezoidal rule, vectorised
   over runs): :func:`simulate_runs_law` -> :class:`forkride.ride.response.TrackResponse`
+- :mod:`forkride.ride.law.substep`  one substep of it: the substep's matrices, the tires' force, the
+  equivalent linear force where a tire touches or lifts off
 - :mod:`forkride.ride.law.reference`  the same model by ``scipy.integrate.solve_ivp`` with contact
   events, for checks (not imported here: import it as ``from forkride.ride.law import reference``)
 

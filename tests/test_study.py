@@ -11,6 +11,7 @@ import pytest
 import yaml
 
 from forkride import study as st
+from forkride.sections import Section
 from forkride.study import Study
 
 REPO = Path(__file__).resolve().parents[1]
@@ -38,7 +39,7 @@ def _section_keys(cls, path=""):
     for f in dataclasses.fields(cls):
         p = f"{path}.{f.name}" if path else f.name
         tp = hints[f.name]
-        if isinstance(tp, type) and issubclass(tp, st.Section):
+        if isinstance(tp, type) and issubclass(tp, Section):
             out |= _section_keys(tp, p)
         elif typing.get_origin(tp) is dict:
             out |= _section_keys(typing.get_args(tp)[1], f"{p}.*")

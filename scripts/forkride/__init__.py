@@ -11,8 +11,9 @@ Subpackages in the order the data flows, raw exports to the PDF:
 - :mod:`forkride.pipeline`  workflow glue: manifests, stages, quality, provenance, JSON I/O
 
 Shared by all: :mod:`forkride.contracts` (the records the stages exchange), :mod:`forkride.study`
-(the validated config.yaml as one typed object, a dataclass per section) and :mod:`forkride.errors`
-(the one exception type for bad input). :mod:`forkride.cli` is the command line.
+(the validated config.yaml as one typed object, a dataclass per section, each a
+:class:`forkride.sections.Section`) and :mod:`forkride.errors` (the one exception type for bad input).
+:mod:`forkride.cli` is the command line.
 """
 
 __version__ = "0.1.0"

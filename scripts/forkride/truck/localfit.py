@@ -52,8 +52,10 @@ DESIGN_POINTS = 40
 DESIGN_SEED = 2631
 #: What a band's log energy holds besides the chaos: the record's noise, its floor, the AC coupling.
 LOG_ENERGY_FLOOR = 0.05
-#: Starts that go on after the first stage of designs (:func:`local_fits`).
-STARTS_KEPT = 3
+#: Starts that go on after the first stage of designs (:func:`local_fits`): every one of the mount fit's six.
+#: On the demo's rides, the start that ends nearest the true truck is not among the three best after the first
+#: stage's check designs: with three kept, the fit ended in another basin.
+STARTS_KEPT = 6
 #: The check designs' seeds (:func:`check_model`), apart from the fits' (:data:`DESIGN_SEED`).
 CHECK_SEED = 4991
 

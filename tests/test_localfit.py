@@ -117,7 +117,7 @@ def test_an_end_is_costed_on_a_design_of_its_own_not_on_the_plane_it_minimised(m
 
 def _profile(monkeypatch, slope_k, slope_c, sd=0.05, seed=3):
     """The profile rivals of an end at the truth of a response linear in two parameters (log), with noise."""
-    from forkride.truck import mountfit
+    from forkride.truck import mountfit, profile
 
     rng = np.random.default_rng(seed)
     names = ["k_bf", "c_bf"]
@@ -137,18 +137,18 @@ def _profile(monkeypatch, slope_k, slope_c, sd=0.05, seed=3):
     x = np.array([math.log(2e7), math.log(2e4)])
     half = np.array([localfit.DESIGN_HALF_WIDTHS["k"][-1], localfit.DESIGN_HALF_WIDTHS["c"][-1]])
     check = localfit.check_model(Obj(), x, half, lo, hi)
-    return x, mountfit._profile_rivals(Obj(), x, check, None, lo, hi)
+    return x, profile.profile_rivals(Obj(), x, check, None, lo, hi)
 
 
 def test_a_parameter_the_rides_do_not_see_has_rivals_a_factor_of_two_either_way(monkeypatch):
-    from forkride.truck import mountfit
+    from forkride.truck import mountfit, profile
 
     slope = np.linspace(1.0, 3.0, BANDS)[None, :] * np.ones((RIDES, 1))
     # the damping moves no band: both sides of its profile fit as well; the stiffness is fitted again there
     x, rivals = _profile(monkeypatch, slope, np.zeros((RIDES, BANDS)))
     assert len(rivals) == 2
     moved = sorted(float(r[1] - x[1]) for r in rivals)
-    assert moved == pytest.approx([-mountfit.PROFILE_STEP, mountfit.PROFILE_STEP])
+    assert moved == pytest.approx([-profile.PROFILE_STEP, profile.PROFILE_STEP])
     assert all(abs(r[0] - x[0]) < 0.02 for r in rivals)
     # their spread makes the damping's log std exceed MAX_LOG_STD: it is not identified
     spread = sum(np.outer(r - x, r - x) for r in rivals)

@@ -23,7 +23,7 @@ ride no truck meets). The mean response at an end is the regression of a design 
 optimistic there, by more than two ends' costs differ. An end of another start within a chi-square's scatter of it adds its distance to the uncertainty, and
 a parameter on which it differs by more than its value (:data:`MAX_LOG_STD`) is not identified
 (:func:`_rival_ends`). So does a point of the rides' profile, each parameter a factor of two either way and
-the others fitted again, that fits as well (:func:`_profile_rivals`): a few starts sample a rugged cost's
+the others fitted again, that fits as well (:func:`forkride.truck.profile.profile_rivals`): a few starts sample a rugged cost's
 basins sparsely. A parameter whose uncertainty exceeds its value, that is correlated beyond
 :data:`MAX_CORRELATION` with another, or that runs to its bound is not identified either
 (:func:`_unidentified`): it is kept at its configured value and the others are fitted again (from the grid;
@@ -47,9 +47,10 @@ import math
 
 import numpy as np
 
-from forkride.truck.localfit import (DESIGN_HALF_WIDTHS, check_model, design_residuals, end_costs, local_fits,
-                                     local_step, mounts_from, rejected, weighted)
+from forkride.truck.localfit import (design_residuals, end_costs, local_fits, local_step, mounts_from, rejected,
+                                     weighted)
 from forkride.truck.parameters import FIELD_NAMES, SEAT_MASS_BOUNDS
+from forkride.truck.profile import profile_rivals
 from forkride.truck.signals import band_edges_hz, band_energies
 
 #: Correlation beyond which two parameters are not identified apart: the less certain one is not identified.
@@ -69,7 +70,7 @@ class Objective:
     """Log band-energy residuals of the rides for the free mount values (log scale)."""
 
     def __init__(self, rides, model, free, fixed):
-        self.rides, self.model, self.free, self.fixed = rides, model, free, fixed
+        self.rides, self.model, self.free, self.fixed = rides, model, list(free), fixed
         self.edges = band_edges_hz()
         self.nt = max(r.nt for r in rides)
         win = np.array([r.window for r in rides])
@@ -110,6 +111,7 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
     free = [n for n in configured]
     not_identified = {}
     held = None          # the fit before the last drop
+    held_ctx = None      # what its profile needs (:func:`_profiled`)
     evaluations = 0
     x_start = dict(start or {})
     while True:
@@ -139,30 +141,42 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
             worse = rejected(held["check"], held["x"], check, x)
             if worse:
                 name, reason = held.pop("dropped"), held.pop("reason")
+                if not held_ctx["profiled"]:    # the fit kept: its profile's rivals added
+                    n0 = held_ctx["obj"].evaluations
+                    held.update(_profiled(held_ctx))
+                    evaluations += held_ctx["obj"].evaluations - n0
                 note = (f"{reason}, but held at its configured value the rides fit worse (chi-square "
                         f"+{worse[0]:.0f}, beyond {worse[1]:.0f}): it stays fitted with its uncertainty")
                 return {**held, "weak": {name: note}, "evaluations": evaluations}
         # ends that fit the rides as well, within a chi-square's own scatter: the rides cannot choose between
         # them, so their spread is part of the uncertainty
         rivals = [e.x for j, e in enumerate(ends) if j != best and costs[j] <= costs[best] + tol]
-        # the profile: a factor of two along each parameter, the others fitted again, that fits as well
-        rivals += _profile_rivals(obj, x, check, scale, lo, hi)
         sw, r, J = weighted(local, x, every, scale)
         dof = max(r.size - len(free), 1)
         s2 = max(float(r @ r) / dof, 1.0)
-        rival_cov = sum((np.outer(e - x, e - x) for e in rivals), np.zeros((len(free),) * 2))
-        cov = np.linalg.pinv(J.T @ J) * s2 + rival_cov
-        std = np.sqrt(np.maximum(np.diag(cov), 0.0))
-        drop = _rival_ends(free, x, rivals) or _unidentified(free, x, std, cov, lo, hi)
-        result = {"values": mounts_from(x, free, fixed), "free": list(free), "log_cov": cov, "rss": float(r @ r),
+        ctx = {"obj": obj, "x": x, "check": check, "scale": scale, "lo": lo, "hi": hi,
+               "gn": np.linalg.pinv(J.T @ J) * s2, "rivals": rivals, "profiled": False}
+        spread = _spread(ctx)
+        std = np.sqrt(np.maximum(np.diag(spread["log_cov"]), 0.0))
+        drop = _rival_ends(free, x, rivals) or _unidentified(free, x, std, spread["log_cov"], lo, hi)
+        if not drop:
+            # the profile (two designs a point, so only for a fit that no other rule drops): a factor of two
+            # along each parameter, the others fitted again, that fits as well is a rival too
+            n0 = obj.evaluations
+            spread = _profiled(ctx)
+            evaluations += obj.evaluations - n0
+            std = np.sqrt(np.maximum(np.diag(spread["log_cov"]), 0.0))
+            drop = _rival_ends(free, x, ctx["rivals"]) or _unidentified(free, x, std, spread["log_cov"], lo, hi)
+        result = {"values": mounts_from(x, free, fixed), "free": list(free), **spread, "rss": float(r @ r),
                   "residuals": r, "jac": J, "x": x, "fixed": fixed, "local": local, "ride_scale": scale,
-                  "rival_cov": rival_cov, "check": check,
+                  "check": check,
                   "evaluations": evaluations, "not_identified": dict(not_identified), "weak": {}}
         if not drop:
             return result
         name, reason = drop
         not_identified[name] = reason
         held = {**result, "dropped": name, "reason": reason}
+        held_ctx = ctx
         ended = {n: float(v) for n, v in zip(free, np.exp(x))}
         free.remove(name)
         if start:   # a refit from a given start goes on from where it ended; else from the grid again
@@ -222,52 +236,20 @@ def _grid_start(obj, free, configured) -> list:
     return starts
 
 
-#: The profile's step (log scale, :func:`_profile_rivals`): a factor of two on one parameter.
-PROFILE_STEP = math.log(2.0)
+def _spread(ctx) -> dict:
+    """The Gauss-Newton covariance with the rivals' spread added (``log_cov``) and that spread (``rival_cov``)."""
+    x = ctx["x"]
+    rival_cov = sum((np.outer(e - x, e - x) for e in ctx["rivals"]), np.zeros(ctx["gn"].shape))
+    return {"log_cov": ctx["gn"] + rival_cov, "rival_cov": rival_cov}
 
 
-def _profile_rivals(obj, x, check, scale, lo, hi) -> list:
-    """The points of the rides' profile that fit them as well as the end ``x`` (its check design ``check``).
-
-    The ends of a few starts sample a rugged cost's basins sparsely, and the local regression's uncertainty
-    describes the basin a fit ends in, not the others: a mount damping that only a bouncing ride responds to
-    can fit the rides as well at twice or half its value, where no start ended. So each free parameter is
-    moved by :data:`PROFILE_STEP` either way (within its bounds), the others are fitted again on a check
-    design about that point (:func:`forkride.truck.localfit.check_model`, the weighted least-squares minimum
-    of its plane) and the rides' mean response is costed on a check design about the refitted point
-    (:func:`forkride.truck.localfit.end_costs`, with the end's). A point within a chi-square's scatter of the
-    end is a rival: its distance adds to the uncertainty, and where both sides of a parameter fit as well,
-    its uncertainty exceeds its value (:func:`_unidentified`)."""
-    import scipy.optimize
-
-    free = obj.free
-    if not free:
-        return []
-    half = np.array([DESIGN_HALF_WIDTHS["m" if n == "seat_mass_kg" else n[0]][-1] for n in free])
-    every = np.arange(len(obj.rides))
-    points, models = [], []
-    for j in range(len(free)):
-        for sign in (-1.0, 1.0):
-            p = np.array(x, dtype=float)
-            p[j] += sign * PROFILE_STEP
-            if not lo[j] < p[j] < hi[j]:
-                continue
-            k = len(points)
-            there = check_model(obj, p, half, lo, hi, 100 + 2 * k)
-            others = [i for i in range(len(free)) if i != j]
-            if others:
-                sw, r, J = weighted(there, p, every, scale)
-                o = np.array(others)
-                box_lo = np.maximum(lo[o], p[o] - 2 * half[o]) - p[o]
-                box_hi = np.minimum(hi[o], p[o] + 2 * half[o]) - p[o]
-                p[o] += scipy.optimize.lsq_linear(J[:, o], -r, bounds=(box_lo, box_hi)).x
-                there = check_model(obj, p, half, lo, hi, 101 + 2 * k)
-            points.append(p)
-            models.append(there)
-    if not points:
-        return []
-    costs, tol = end_costs([check] + models, [np.asarray(x)] + points)
-    return [p for p, c in zip(points, costs[1:]) if c <= costs[0] + tol]
+def _profiled(ctx) -> dict:
+    """:func:`_spread` with the profile's rivals (:func:`forkride.truck.profile.profile_rivals`) added to ``ctx``'s, once."""
+    if not ctx["profiled"]:
+        ctx["rivals"] = ctx["rivals"] + profile_rivals(ctx["obj"], ctx["x"], ctx["check"], ctx["scale"],
+                                                        ctx["lo"], ctx["hi"])
+        ctx["profiled"] = True
+    return _spread(ctx)
 
 
 def _rival_ends(free, x, rivals):

@@ -13,9 +13,9 @@ import math
 
 import numpy as np
 
-from forkride.truck.localfit import DESIGN_HALF_WIDTHS, check_model, end_costs, weighted
+from forkride.truck.localfit import DESIGN_HALF_WIDTHS, _kind, check_model, end_costs, weighted
 
-#: The profile's step (log scale, :func:`_profile_rivals`): a factor of two on one parameter.
+#: The profile's step (log scale, :func:`profile_rivals`): a factor of two on one parameter.
 PROFILE_STEP = math.log(2.0)
 
 
@@ -36,7 +36,7 @@ def profile_rivals(obj, x, check, scale, lo, hi) -> list:
     free = obj.free
     if not free:
         return []
-    half = np.array([DESIGN_HALF_WIDTHS["m" if n == "seat_mass_kg" else n[0]][-1] for n in free])
+    half = np.array([DESIGN_HALF_WIDTHS[_kind(n)][-1] for n in free])   # the last stage's design
     every = np.arange(len(obj.rides))
     points, models = [], []
     for j in range(len(free)):
@@ -49,7 +49,7 @@ def profile_rivals(obj, x, check, scale, lo, hi) -> list:
             there = check_model(obj, p, half, lo, hi, 100 + 2 * k)
             others = [i for i in range(len(free)) if i != j]
             if others:
-                sw, r, J = weighted(there, p, every, scale)
+                _, r, J = weighted(there, p, every, scale)
                 o = np.array(others)
                 box_lo = np.maximum(lo[o], p[o] - 2 * half[o]) - p[o]
                 box_hi = np.minimum(hi[o], p[o] + 2 * half[o]) - p[o]

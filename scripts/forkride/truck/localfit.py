@@ -72,9 +72,10 @@ class _Run:
     check: "LocalModel | None" = None
 
 
-def _stage(obj, run: _Run, stage: int, lo, hi) -> _Run:
+def _stage(obj, run: _Run, stage: int, lo, hi, check: bool = True) -> _Run:
     """One stage of the local designs (:data:`DESIGN_HALF_WIDTHS`) from ``run``'s estimate: designs about the
-    last one's minimum until it lies inside the design, :data:`DESIGN_REPEATS` at most."""
+    last one's minimum until it lies inside the design, :data:`DESIGN_REPEATS` at most; with ``check``, the
+    check design about its end (:func:`check_model`)."""
     every = np.arange(len(obj.rides))
     x, scale, designs = run.x, (np.ones(len(obj.rides)) if run.scale is None else run.scale), run.designs
     half = np.array([DESIGN_HALF_WIDTHS[_kind(n)][stage] for n in obj.free])
@@ -86,7 +87,7 @@ def _stage(obj, run: _Run, stage: int, lo, hi) -> _Run:
             scale = ride_scale(local, x, every)
         if np.all(np.abs(x - local.centre) <= half):
             break   # the minimum lies inside the design: its regression holds there
-    return _Run(x, local, scale, designs, check_model(obj, x, half, lo, hi, designs))
+    return _Run(x, local, scale, designs, check_model(obj, x, half, lo, hi, designs) if check else None)
 
 
 def check_model(obj, x, half, lo, hi, designs: int = 0) -> "LocalModel":
@@ -106,12 +107,15 @@ def local_fits(obj, starts, lo, hi) -> list[_Run]:
     :data:`STARTS_KEPT` starts, the :data:`STARTS_KEPT` of least :func:`end_costs` (on their check designs,
     :func:`check_model`) after the first stage go on (the first stage's wide designs settle a start in its
     basin; the later ones refine it). Each run ends with its check design about its end."""
-    runs = [_stage(obj, _Run(np.clip(x, lo + 1e-6, hi - 1e-6)), 0, lo, hi) for x in starts]
-    if len(runs) > STARTS_KEPT:
+    stages = len(DESIGN_HALF_WIDTHS["k"])
+    choose = len(starts) > STARTS_KEPT          # a check design after the first stage only to choose by
+    runs = [_stage(obj, _Run(np.clip(x, lo + 1e-6, hi - 1e-6)), 0, lo, hi, check=choose or stages == 1)
+            for x in starts]
+    if choose:
         costs, _ = end_costs([r.check for r in runs], [r.x for r in runs])
         runs = [runs[j] for j in sorted(np.argsort(costs, kind="stable")[:STARTS_KEPT])]
-    for stage in range(1, len(DESIGN_HALF_WIDTHS["k"])):
-        runs = [_stage(obj, r, stage, lo, hi) for r in runs]
+    for stage in range(1, stages):
+        runs = [_stage(obj, r, stage, lo, hi, check=stage == stages - 1) for r in runs]
     return runs
 
 

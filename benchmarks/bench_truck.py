@@ -7,8 +7,9 @@ ranking job ``results/benchmarks/robust/<supplier>.tsv``. Printed per run: the c
 ranking's (the sum over the suppliers' jobs and the reference's), and their ratio (target: at most 1). Runs
 given side by side (e.g. one of this checkout and one of an earlier one, each in its own copy of the
 repository) print the ranking's CPU ratio against the first. Measured on 2026-12-24 (x86_64, 2 cores, a fresh
-clone's ``make report`` on the demo data with its truck folder): the calibration took 75.2 s of CPU, the
-ranking's seven jobs 283.9 s (0.26 x; the two suppliers with progressive tires take 104 s each). The demo's calibration is accepted, so its ranking rides the calibrated truck at the seat pad:
+clone's ``make report`` on the demo data with its truck folder): the calibration took 151.0 s of CPU, the
+ranking's seven jobs 343.6 s (0.44 x). Before the mount fit compared its ends on check designs and costed
+its profile, the calibration took 75.2 s against the ranking's 283.9 s (0.26 x) on another such run. The demo's calibration is accepted, so its ranking rides the calibrated truck at the seat pad:
 ``benchmarks/bench_seat_cost.py`` times that ranking against the one of 966a28e (before the seat) in one run,
 alternating, which is fairer on a shared machine than benchmark files of separate runs.
 """

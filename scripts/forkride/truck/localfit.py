@@ -138,8 +138,8 @@ def end_costs(locals_, xs) -> tuple[np.ndarray, float]:
 
 def rejected(free_local, free_x, held_local, held_x) -> tuple[float, float] | None:
     """Whether the rides reject the fit of a parameter held at its configured value against the fit with it
-    free (:func:`end_costs` of the two, each on its check design, :func:`check_model`): ``(chi-square increase, its scatter)`` where the increase exceeds
-    the scatter, else None."""
+    free (:func:`end_costs` of the two, each on its check design, :func:`check_model`): ``(chi-square
+    increase, its scatter)`` where the increase exceeds the scatter, else None."""
     (c_free, c_held), tol = end_costs([free_local, held_local], [free_x, held_x])
     return (c_held - c_free, tol) if c_held > c_free + tol else None
 
@@ -210,17 +210,21 @@ def ride_scale(local: LocalModel, x, rows) -> np.ndarray:
     return out
 
 
-def local_step(local: LocalModel, rows, lo, hi, scale=None) -> np.ndarray:
+def local_step(local: LocalModel, rows, lo, hi, scale=None, moving=None) -> np.ndarray:
     """The weighted least-squares minimum of the local model over the rides ``rows`` within the bounds and
-    twice the design's box (scipy.optimize.lsq_linear)."""
+    twice the design's box (scipy.optimize.lsq_linear); ``moving`` the indices of the parameters that step
+    (every one by default; the others stay at the centre)."""
     import scipy.optimize
 
     c = local.centre
-    sw, r, J = weighted(local, c, rows, scale)
-    lo_s = np.maximum(lo, c - 2 * local.half) - c
-    hi_s = np.minimum(hi, c + 2 * local.half) - c
-    step = scipy.optimize.lsq_linear(J, -r, bounds=(lo_s, hi_s)).x
-    return c + step
+    m = np.arange(c.size) if moving is None else np.asarray(moving)
+    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    _, r, J = weighted(local, c, rows, scale)
+    lo_s = np.maximum(lo[m], c[m] - 2 * local.half[m]) - c[m]
+    hi_s = np.minimum(hi[m], c[m] + 2 * local.half[m]) - c[m]
+    out = np.array(c, dtype=float)
+    out[m] += scipy.optimize.lsq_linear(J[:, m], -r, bounds=(lo_s, hi_s)).x
+    return out
 
 
 def design_residuals(obj, points, tire_factors=None) -> np.ndarray:

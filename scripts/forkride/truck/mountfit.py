@@ -14,17 +14,18 @@ means anything. So the fit steps on a local regression of runs in a box about th
 Starts (:func:`_grid_start`): the best points of a grid of the two stiffnesses (:data:`GRID_K`), then of the
 dampings (:data:`GRID_C_FACTORS`) jointly with the stiffnesses about the best, simulated in large batches and
 ranked by a robust (soft L1, :data:`ROBUST_SCALE`) cost; the local fit runs from the
-:data:`START_CANDIDATES` best points of distinct dampings, of which the :data:`STARTS_KEPT` of least cost after
-the first stage of designs go on (:func:`forkride.truck.localfit.local_fits`). Of their ends, the one of least cost is taken
-(:func:`forkride.truck.localfit.end_costs`: the chi-square of the rides' mean response at each end, in the ends' pooled variances,
-over every ride but the worst, so that a truck is chosen by its typical rides and not bent towards the one
-ride no truck meets). The mean response at an end is the regression of a design of its own about it
-(:func:`forkride.truck.localfit.check_model`), not the plane the end minimised: that plane's cost is
-optimistic there, by more than two ends' costs differ. An end of another start within a chi-square's scatter of it adds its distance to the uncertainty, and
-a parameter on which it differs by more than its value (:data:`MAX_LOG_STD`) is not identified
-(:func:`_rival_ends`). So does a point of the rides' profile, each parameter a factor of two either way and
-the others fitted again, that fits as well (:func:`forkride.truck.profile.profile_rivals`): a few starts sample a rugged cost's
-basins sparsely. A parameter whose uncertainty exceeds its value, that is correlated beyond
+:data:`START_CANDIDATES` best points of distinct dampings, of which the :data:`STARTS_KEPT` of least cost
+after the first stage of designs go on (:func:`forkride.truck.localfit.local_fits`). Of their ends, the one
+of least cost is taken (:func:`forkride.truck.localfit.end_costs`: the chi-square of the rides' mean
+response at each end, in the ends' pooled variances, over every ride but the worst, so that a truck is
+chosen by its typical rides and not bent towards the one ride no truck meets). The mean response at an end
+is the regression of a design of its own about it (:func:`forkride.truck.localfit.check_model`), not the
+plane the end minimised: that plane's cost is optimistic there, by more than two ends' costs differ. An end
+of another start within a chi-square's scatter of it adds its distance to the uncertainty, and a parameter
+on which it differs by more than its value (:data:`MAX_LOG_STD`) is not identified (:func:`_rival_ends`).
+So does a point of the rides' profile, each parameter a factor of two either way and the others fitted
+again, that fits as well (:func:`forkride.truck.profile.profile_rivals`): a few starts sample a rugged
+cost's basins sparsely. A parameter whose uncertainty exceeds its value, that is correlated beyond
 :data:`MAX_CORRELATION` with another, or that runs to its bound is not identified either
 (:func:`_unidentified`): it is kept at its configured value and the others are fitted again (from the grid;
 a fit from a given start goes on from where it ended). Where the rides then fit worse than before by more
@@ -157,16 +158,14 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
         ctx = {"obj": obj, "x": x, "check": check, "scale": scale, "lo": lo, "hi": hi,
                "gn": np.linalg.pinv(J.T @ J) * s2, "rivals": rivals, "profiled": False}
         spread = _spread(ctx)
-        std = np.sqrt(np.maximum(np.diag(spread["log_cov"]), 0.0))
-        drop = _rival_ends(free, x, rivals) or _unidentified(free, x, std, spread["log_cov"], lo, hi)
+        drop = _dropped(ctx, free, spread)
         if not drop:
             # the profile (two designs a point, so only for a fit that no other rule drops): a factor of two
             # along each parameter, the others fitted again, that fits as well is a rival too
             n0 = obj.evaluations
             spread = _profiled(ctx)
             evaluations += obj.evaluations - n0
-            std = np.sqrt(np.maximum(np.diag(spread["log_cov"]), 0.0))
-            drop = _rival_ends(free, x, ctx["rivals"]) or _unidentified(free, x, std, spread["log_cov"], lo, hi)
+            drop = _dropped(ctx, free, spread)
         result = {"values": mounts_from(x, free, fixed), "free": list(free), **spread, "rss": float(r @ r),
                   "residuals": r, "jac": J, "x": x, "fixed": fixed, "local": local, "ride_scale": scale,
                   "check": check,
@@ -244,12 +243,21 @@ def _spread(ctx) -> dict:
 
 
 def _profiled(ctx) -> dict:
-    """:func:`_spread` with the profile's rivals (:func:`forkride.truck.profile.profile_rivals`) added to ``ctx``'s, once."""
+    """:func:`_spread` with the profile's rivals (:func:`forkride.truck.profile.profile_rivals`) added to
+    ``ctx``'s, once."""
     if not ctx["profiled"]:
         ctx["rivals"] = ctx["rivals"] + profile_rivals(ctx["obj"], ctx["x"], ctx["check"], ctx["scale"],
                                                         ctx["lo"], ctx["hi"])
         ctx["profiled"] = True
     return _spread(ctx)
+
+
+def _dropped(ctx, free, spread):
+    """The first free parameter that a rival end (:func:`_rival_ends`) or the uncertainty ``spread["log_cov"]``
+    (:func:`_unidentified`) says the rides do not identify, with its reason (or None)."""
+    cov = spread["log_cov"]
+    std = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    return _rival_ends(free, ctx["x"], ctx["rivals"]) or _unidentified(free, ctx["x"], std, cov, ctx["lo"], ctx["hi"])
 
 
 def _rival_ends(free, x, rivals):

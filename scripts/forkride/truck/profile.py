@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from forkride.truck.localfit import DESIGN_HALF_WIDTHS, _kind, check_model, end_costs, weighted
+from forkride.truck.localfit import DESIGN_HALF_WIDTHS, _kind, check_model, end_costs, local_step
 
 #: The profile's step (log scale, :func:`profile_rivals`): a factor of two on one parameter.
 PROFILE_STEP = math.log(2.0)
@@ -31,8 +31,6 @@ def profile_rivals(obj, x, check, scale, lo, hi) -> list:
     (:func:`forkride.truck.localfit.end_costs`, with the end's). A point within a chi-square's scatter of the
     end is a rival: its distance adds to the uncertainty, and where both sides of a parameter fit as well,
     its uncertainty exceeds its value (:func:`forkride.truck.mountfit._unidentified`)."""
-    import scipy.optimize
-
     free = obj.free
     if not free:
         return []
@@ -48,12 +46,8 @@ def profile_rivals(obj, x, check, scale, lo, hi) -> list:
             k = len(points)
             there = check_model(obj, p, half, lo, hi, 100 + 2 * k)
             others = [i for i in range(len(free)) if i != j]
-            if others:
-                _, r, J = weighted(there, p, every, scale)
-                o = np.array(others)
-                box_lo = np.maximum(lo[o], p[o] - 2 * half[o]) - p[o]
-                box_hi = np.minimum(hi[o], p[o] + 2 * half[o]) - p[o]
-                p[o] += scipy.optimize.lsq_linear(J[:, o], -r, bounds=(box_lo, box_hi)).x
+            if others:   # the others fitted again on the plane there, as a local fit's step
+                p = local_step(there, every, lo, hi, scale, moving=others)
                 there = check_model(obj, p, half, lo, hi, 101 + 2 * k)
             points.append(p)
             models.append(there)

@@ -2,7 +2,7 @@
 # fonts; see README). Each installs what it needs into .venv, one line per step; pip's output goes
 # to .venv/install.log.
 #   make report      run the pipeline on raw_data/ -> reports/forkride-report.pdf (installs only what that needs)
-#   make test        the whole test suite, one process per core (CORES), about 17 minutes on 2 cores (the workflow end to end included)
+#   make test        the whole test suite, one process per core (CORES), about 13 minutes on 2 cores (the workflow end to end included)
 #   make test-fast   the tests that do not run the workflow, under 2 minutes
 PYTHON ?= python3
 VENV ?= .venv
@@ -41,7 +41,7 @@ report: $(VENV)/.installed-workflow
 	@$(BIN)/snakemake --cores $(CORES)
 
 test: install
-	@echo "forkride: the whole test suite in $(CORES) processes: about 17 minutes on 2 cores (make test-fast: under 2 minutes)"
+	@echo "forkride: the whole test suite in $(CORES) processes: about 13 minutes on 2 cores (make test-fast: under 2 minutes)"
 	$(BIN)/python -m pytest -n $(CORES)
 
 test-fast: install

@@ -204,7 +204,7 @@ def _choose(source: str, export, key: str, choice) -> int:
     """0-based index of the channel ``channels.<key>`` names (None: the file's only acceleration channel)."""
     try:
         return select_channel(source, export.channels, choice)
-    except ChannelChoiceError as exc:
+    except ChannelChoiceError:
         held = [c for c in export.channels if c.candidate]
         raise InputError(source, f"channels.{key}", f"{len(held)} acceleration channels and none chosen: "
                          f"{channel_list(held)}; name the seat base (and the seat pad) under the ride's "

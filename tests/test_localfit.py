@@ -275,3 +275,52 @@ def test_the_envelope_gives_each_parameter_its_largest_variance_and_stays_a_cova
     np.testing.assert_allclose(got / np.outer(sd, sd), a / np.outer(np.sqrt(np.diag(a)), np.sqrt(np.diag(a))))
     assert np.linalg.eigvalsh(got).min() > -1e-12
     np.testing.assert_allclose(envelope([a]), a)
+
+
+# --------------------------------------------------------------------------------------------- #
+# the mount fit's rules after a weak parameter (forkride.truck.mountfit.fit_mounts)
+
+
+def test_a_weak_parameter_does_not_shelter_another_that_the_rides_do_not_identify(monkeypatch):
+    """The fit's first drop (the rear damping, on which one rival end differs by a factor 2.3) is rejected:
+    held at its configured value, the rides fit worse. The fit before that drop is judged again, the rear
+    damping exempt: another rival end fits as well with a front damping ten times smaller, so the front damping
+    is not identified and keeps its configured value; the rear damping stays fitted, weak."""
+    from types import SimpleNamespace
+
+    from forkride.truck import mountfit
+
+    names = ["k_bf", "k_br", "c_bf", "c_br", "seat_mass_kg"]
+    configured = {"k_bf": 1e8, "k_br": 1e8, "c_bf": 2e4, "c_br": 2e4, "seat_mass_kg": 75.0}
+    truth = dict(zip(names, (2e7, 5e6, 1.8e4, 7.4e3, 58.0)))
+
+    class Obj:
+        def __init__(self, rides, model, free, fixed):
+            self.free, self.fixed, self.evaluations = list(free), dict(fixed), 0
+
+    def ends_of(obj, starts, lo, hi):
+        x0 = np.log([truth[n] for n in obj.free])
+        end = lambda dx: SimpleNamespace(x=x0 + np.asarray(dx, float), local=None, scale=None,
+                                         check=tuple(obj.free))
+        if obj.free == names:   # the best end, a rival in the rear damping, a rival in the front damping
+            return [end(np.zeros(5)), end([0, 0, 0.31, -0.85, 0.3]), end([0, 0, -2.3, 0, 0.1])]
+        return [end(np.zeros(len(obj.free)))]
+
+    def weighted(local, x, rides, scale):
+        return None, np.zeros(120), 10.0 * np.eye(120, x.size)
+
+    monkeypatch.setattr(mountfit, "Objective", Obj)
+    monkeypatch.setattr(mountfit, "_grid_start", lambda obj, free, conf: [np.zeros(len(free))])
+    monkeypatch.setattr(mountfit, "local_fits", ends_of)
+    monkeypatch.setattr(mountfit, "end_costs", lambda checks, xs: (np.arange(len(xs), dtype=float), 5.0))
+    monkeypatch.setattr(mountfit, "weighted", weighted)
+    monkeypatch.setattr(mountfit, "profile_rivals", lambda *a: [])
+    # the rides reject the rear damping's configured value, not the front's
+    monkeypatch.setattr(mountfit, "rejected",
+                        lambda held_check, held_x, check, x: (480.0, 14.0) if "c_br" not in check else None)
+    fit = mountfit.fit_mounts([None] * 6, None, configured)
+    assert list(fit["weak"]) == ["c_br"] and "fit worse" in fit["weak"]["c_br"]
+    assert list(fit["not_identified"]) == ["c_bf"] and "1.8e+03 and 1.8e+04" in fit["not_identified"]["c_bf"]
+    assert fit["free"] == ["k_bf", "k_br", "c_br", "seat_mass_kg"]
+    assert fit["values"]["c_bf"] == configured["c_bf"]
+    assert fit["values"]["c_br"] == pytest.approx(truth["c_br"])

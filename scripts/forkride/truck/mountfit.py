@@ -31,7 +31,9 @@ cost's basins sparsely. A parameter whose uncertainty exceeds its value, that is
 a fit from a given start goes on from where it ended). Where the rides then fit worse than before by more
 than a chi-square's scatter, they reject the configured value: the parameter stays fitted, with its large
 uncertainty and a note saying so (the fit's ``weak``), and is not held at a value the rides exclude (which
-would bend the others).
+would bend the others); the other parameters are then judged again by the same rules, the weak one exempt
+(its correlations are drawn with it), so that a weak parameter does not shelter another the rides do not
+identify.
 
 The parameters' covariance (:func:`covariance`) gives each parameter the largest variance of four estimates,
 with the correlations of the largest by trace (:func:`envelope`): the Gauss-Newton one of the regression (in
@@ -106,13 +108,12 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
     Returns ``{"values", "free", "log_cov" (free x free), "rss", "residuals" (weighted), "jac" (weighted),
     "x", "fixed", "local" (the last local model, :func:`forkride.truck.localfit.local_model`), "ride_scale",
     "rival_cov" (the rival ends' spread, log scale, part of ``log_cov``), "evaluations",
-    "not_identified": {name: reason} (held at the configured value), "weak": {name: reason} (a parameter
-    the rules above would hold, fitted because the rides reject its configured value)}``.
+    "not_identified": {name: reason} (held at the configured value), "weak": {name: reason} (parameters
+    the rules above would hold, fitted because the rides reject their configured values)}``.
     """
     free = [n for n in configured]
-    not_identified = {}
-    held = None          # the fit before the last drop
-    held_ctx = None      # what its profile needs (:func:`_profiled`)
+    not_identified, weak = {}, {}
+    held = None          # the fit before the last drop, and what its profile needs (:func:`_profiled`)
     evaluations = 0
     x_start = dict(start or {})
     while True:
@@ -129,54 +130,45 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
             starts = [np.array([math.log(x_start.get(n, configured[n])) for n in free])]
         else:
             starts = _grid_start(obj, free, configured)
-        every = np.arange(len(rides))
         ends = local_fits(obj, starts, lo, hi)
         costs, tol = end_costs([e.check for e in ends], [e.x for e in ends])
         best = int(np.argmin(costs))
-        x, local, scale, check = ends[best].x, ends[best].local, ends[best].scale, ends[best].check
         evaluations += obj.evaluations
+        # ends that fit the rides as well, within a chi-square's own scatter: the rides cannot choose between
+        # them, so their spread is part of the uncertainty
+        ctx = _context(obj, ends[best], [e.x for j, e in enumerate(ends) if j != best and costs[j] <= costs[best] + tol],
+                       len(rides), lo, hi)
+        ctx.update(free=list(free), fixed=fixed, not_identified=dict(not_identified))
         if held is not None:
             # the fit before the last drop against this one, the dropped parameter at its configured value:
             # where the rides fit worse there by more than a chi-square's scatter, they reject that value,
-            # and the parameter stays free with its (large) uncertainty
-            worse = rejected(held["check"], held["x"], check, x)
+            # and the parameter stays free with its (large) uncertainty; the fit before the drop is judged
+            # again, that parameter exempt from the rules
+            worse = rejected(held["check"], held["x"], ctx["check"], ctx["x"])
             if worse:
-                name, reason = held.pop("dropped"), held.pop("reason")
-                if not held_ctx["profiled"]:    # the fit kept: its profile's rivals added
-                    n0 = held_ctx["obj"].evaluations
-                    held.update(_profiled(held_ctx))
-                    evaluations += held_ctx["obj"].evaluations - n0
-                note = (f"{reason}, but held at its configured value the rides fit worse (chi-square "
-                        f"+{worse[0]:.0f}, beyond {worse[1]:.0f}): it stays fitted with its uncertainty")
-                return {**held, "weak": {name: note}, "evaluations": evaluations}
-        # ends that fit the rides as well, within a chi-square's own scatter: the rides cannot choose between
-        # them, so their spread is part of the uncertainty
-        rivals = [e.x for j, e in enumerate(ends) if j != best and costs[j] <= costs[best] + tol]
-        sw, r, J = weighted(local, x, every, scale)
-        dof = max(r.size - len(free), 1)
-        s2 = max(float(r @ r) / dof, 1.0)
-        ctx = {"obj": obj, "x": x, "check": check, "scale": scale, "lo": lo, "hi": hi,
-               "gn": np.linalg.pinv(J.T @ J) * s2, "rivals": rivals, "profiled": False}
+                name, reason = held["dropped"]
+                weak[name] = (f"{reason}, but held at its configured value the rides fit worse (chi-square "
+                              f"+{worse[0]:.0f}, beyond {worse[1]:.0f}): it stays fitted with its uncertainty")
+                ctx = held
+                free, not_identified = list(ctx["free"]), dict(ctx["not_identified"])
         spread = _spread(ctx)
-        drop = _dropped(ctx, free, spread)
+        drop = _dropped(ctx, spread, weak)
         if not drop:
             # the profile (two designs a point, so only for a fit that no other rule drops): a factor of two
             # along each parameter, the others fitted again, that fits as well is a rival too
-            n0 = obj.evaluations
+            n0 = ctx["obj"].evaluations
             spread = _profiled(ctx)
-            evaluations += obj.evaluations - n0
-            drop = _dropped(ctx, free, spread)
-        result = {"values": mounts_from(x, free, fixed), "free": list(free), **spread, "rss": float(r @ r),
-                  "residuals": r, "jac": J, "x": x, "fixed": fixed, "local": local, "ride_scale": scale,
-                  "check": check,
-                  "evaluations": evaluations, "not_identified": dict(not_identified), "weak": {}}
+            evaluations += ctx["obj"].evaluations - n0
+            drop = _dropped(ctx, spread, weak)
         if not drop:
-            return result
+            return {"values": mounts_from(ctx["x"], free, ctx["fixed"]), "free": list(free), **spread,
+                    "rss": float(ctx["r"] @ ctx["r"]), "residuals": ctx["r"], "jac": ctx["J"], "x": ctx["x"],
+                    "fixed": ctx["fixed"], "local": ctx["local"], "ride_scale": ctx["scale"], "check": ctx["check"],
+                    "evaluations": evaluations, "not_identified": dict(not_identified), "weak": dict(weak)}
         name, reason = drop
         not_identified[name] = reason
-        held = {**result, "dropped": name, "reason": reason}
-        held_ctx = ctx
-        ended = {n: float(v) for n, v in zip(free, np.exp(x))}
+        held = {**ctx, "dropped": drop}
+        ended = {n: float(v) for n, v in zip(free, np.exp(ctx["x"]))}
         free.remove(name)
         if start:   # a refit from a given start goes on from where it ended; else from the grid again
             x_start = ended
@@ -235,6 +227,16 @@ def _grid_start(obj, free, configured) -> list:
     return starts
 
 
+def _context(obj, end, rivals, n_rides: int, lo, hi) -> dict:
+    """What the judgment of a fit's end (:func:`_dropped`) and its profile need: the end, the local
+    regression's weighted residuals and Jacobian there, its Gauss-Newton covariance (scaled by the residual
+    variance where that exceeds one) and the rival ends (log)."""
+    sw, r, J = weighted(end.local, end.x, np.arange(n_rides), end.scale)
+    s2 = max(float(r @ r) / max(r.size - end.x.size, 1), 1.0)
+    return {"obj": obj, "x": end.x, "local": end.local, "scale": end.scale, "check": end.check, "lo": lo,
+            "hi": hi, "r": r, "J": J, "gn": np.linalg.pinv(J.T @ J) * s2, "rivals": rivals, "profiled": False}
+
+
 def _spread(ctx) -> dict:
     """The Gauss-Newton covariance with the rivals' spread added (``log_cov``) and that spread (``rival_cov``)."""
     x = ctx["x"]
@@ -252,40 +254,49 @@ def _profiled(ctx) -> dict:
     return _spread(ctx)
 
 
-def _dropped(ctx, free, spread):
-    """The first free parameter that a rival end (:func:`_rival_ends`) or the uncertainty ``spread["log_cov"]``
+def _dropped(ctx, spread, exempt=()):
+    """The first free parameter, of those not in ``exempt`` (the weak ones: the rides reject their configured
+    values), that a rival end (:func:`_rival_ends`) or the uncertainty ``spread["log_cov"]``
     (:func:`_unidentified`) says the rides do not identify, with its reason (or None)."""
     cov = spread["log_cov"]
     std = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    return _rival_ends(free, ctx["x"], ctx["rivals"]) or _unidentified(free, ctx["x"], std, cov, ctx["lo"], ctx["hi"])
+    free, x = ctx["free"], ctx["x"]
+    return (_rival_ends(free, x, ctx["rivals"], exempt)
+            or _unidentified(free, x, std, cov, ctx["lo"], ctx["hi"], exempt))
 
 
-def _rival_ends(free, x, rivals):
-    """The first free parameter on which an end of another start, fitting the rides as well, differs
-    by more than :data:`MAX_LOG_STD` (log scale), with its reason (or None)."""
+def _rival_ends(free, x, rivals, exempt=()):
+    """The first free parameter not in ``exempt`` on which an end of another start, fitting the rides as
+    well, differs by more than :data:`MAX_LOG_STD` (log scale), with its reason (or None)."""
+    judged = np.array([n not in exempt for n in free])
     for e in rivals:
-        worst = int(np.argmax(np.abs(e - x)))
-        if abs(e[worst] - x[worst]) > MAX_LOG_STD:
+        d = np.where(judged, np.abs(np.asarray(e) - x), 0.0)
+        worst = int(np.argmax(d))
+        if d[worst] > MAX_LOG_STD:
             a, b = sorted((math.exp(x[worst]), math.exp(e[worst])))
             return free[worst], (f"fits from two starts match the rides as well with {a:.3g} and {b:.3g}: "
                                  f"the rides do not identify it")
     return None
 
 
-def _unidentified(free, x, std, cov, lo, hi):
-    """The first free parameter the rides do not identify, with its reason (or None); ``names`` are the
-    parameters' names in the record (:func:`fit_mounts`)."""
+def _unidentified(free, x, std, cov, lo, hi, exempt=()):
+    """The first free parameter not in ``exempt`` that the rides do not identify, with its reason (or
+    None): it runs to its bound, its uncertainty exceeds its value, or it is correlated beyond
+    :data:`MAX_CORRELATION` with another that is not exempt (an exempt one's correlations are drawn with it)."""
+    judged = np.array([n not in exempt for n in free])
     for i, n in enumerate(free):
-        if x[i] <= lo[i] + 1e-3 or x[i] >= hi[i] - 1e-3:
+        if judged[i] and (x[i] <= lo[i] + 1e-3 or x[i] >= hi[i] - 1e-3):
             return n, f"runs to its bound ({math.exp(x[i]):.3g}): the rides do not bound it"
-    worst = int(np.argmax(std))
-    if std[worst] > MAX_LOG_STD:
-        rel = math.sqrt(math.expm1(min(float(std[worst]), 5.0) ** 2))
-        return free[worst], (f"uncertainty {'over 1e5' if std[worst] >= 5.0 else f'{100 * rel:.0f}'} % of its value: "
+    s = np.where(judged, std, 0.0)
+    worst = int(np.argmax(s))
+    if s[worst] > MAX_LOG_STD:
+        rel = math.sqrt(math.expm1(min(float(s[worst]), 5.0) ** 2))
+        return free[worst], (f"uncertainty {'over 1e5' if s[worst] >= 5.0 else f'{100 * rel:.0f}'} % of its value: "
                              f"the rides do not identify it")
     if len(free) > 1:
         corr = cov / np.outer(std, std)
         np.fill_diagonal(corr, 0.0)
+        corr = np.where(np.outer(judged, judged), corr, 0.0)
         i, j = np.unravel_index(int(np.argmax(np.abs(corr))), corr.shape)
         if abs(corr[i, j]) > MAX_CORRELATION:
             k = i if std[i] >= std[j] else j

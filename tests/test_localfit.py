@@ -324,3 +324,7 @@ def test_a_weak_parameter_does_not_shelter_another_that_the_rides_do_not_identif
     assert fit["free"] == ["k_bf", "k_br", "c_br", "seat_mass_kg"]
     assert fit["values"]["c_bf"] == configured["c_bf"]
     assert fit["values"]["c_br"] == pytest.approx(truth["c_br"])
+    # the range the ranking draws it over: from the rival end ten times smaller to twice its configured value
+    # (the end, 1.8e4, and its own std of 0.1 in the log lie inside)
+    assert list(fit["ranges"]) == ["c_bf"]
+    assert fit["ranges"]["c_bf"] == pytest.approx((truth["c_bf"] * math.exp(-2.3), 2.0 * configured["c_bf"]))

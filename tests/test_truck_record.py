@@ -44,3 +44,39 @@ def test_the_ranking_draws_the_correlation_of_the_file_it_reads():
     for n, s in zip(FREE, STD):
         name = record.FIELD_NAMES[n]
         np.testing.assert_allclose(z[:, at[name]].std(), s, rtol=0.02)
+
+
+def test_a_parameter_the_rides_do_not_identify_is_drawn_log_uniform_over_its_range_apart_from_the_others():
+    """The front mount damping held at its configured 2e4 (not identified), with the range the rides allow:
+    its draws are log-uniform over that range (Kolmogorov-Smirnov against the uniform distribution of the log)
+    and uncorrelated with the others, whose draws are those of the record without it, to the last bit."""
+    from scipy import stats
+
+    free = [n for n in FREE if n != "c_bf"]
+    keep = [FREE.index(n) for n in free]
+    cov = _cov()[np.ix_(keep, keep)]
+    span = (2.5e3, 4.0e4)
+    params = record.parameters(VALUES, VALUES, cov, free, {"c_bf": "the rides do not identify it"}, None,
+                               ranges={"c_bf": span})
+    corr = record.correlation(params, free, cov, None)
+    held = params["mount_c_front_n_s_per_m"]
+    assert held["identified"] is False and held["value"] == VALUES["c_bf"] and held["range"] == list(span)
+    assert "log-uniform over 2.5e+03-4e+04" in held["note"]
+    read = json.loads(dumps({"parameters": params, "correlation": corr, "seat_behind_front_axle_m": 0.95}))
+    draws = TruckDraws(read, 20000, 3)
+    c_bf = np.array([draws.value("mount_c_front_n_s_per_m", i) for i in range(20000)])
+    assert span[0] <= c_bf.min() and c_bf.max() <= span[1]
+    u = (np.log(c_bf) - np.log(span[0])) / (np.log(span[1]) - np.log(span[0]))
+    assert stats.kstest(u, "uniform").pvalue > 0.01
+    assert draws.value("mount_c_front_n_s_per_m", None) == VALUES["c_bf"]
+    z = np.log(draws.factors)
+    j = draws.names.index("mount_c_front_n_s_per_m")
+    assert np.abs(np.corrcoef(z.T)[j, [k for k in range(len(draws.names)) if k != j]]).max() < 0.03
+    # the others as without a range (the held parameter drawn from a stream of its own)
+    no_range = json.loads(dumps({"parameters": {n: {k: v for k, v in p.items() if k != "range"}
+                                                for n, p in params.items()},
+                                 "correlation": corr, "seat_behind_front_axle_m": 0.95}))
+    plain = TruckDraws(no_range, 20000, 3)
+    assert np.all(plain.factors[:, j] == 1.0)
+    others = [k for k in range(len(draws.names)) if k != j]
+    assert np.array_equal(plain.factors[:, others], draws.factors[:, others])

@@ -28,7 +28,9 @@ class TruckDraws:
     calibration's standard uncertainties and correlation, from the truck's own stream (seed and the name
     ``truck``): every supplier's draw ``i`` rides the same truck, so that the truck's uncertainty is
     shared by all suppliers and cancels in their paired comparison. A parameter the rides do not
-    identify is kept at its configured value (no spread).
+    identify keeps its configured value as the nominal and is drawn log-uniform over the range the rides
+    allow (its ``range``, :func:`forkride.truck.mountfit.fit_mounts`), apart from the others and from a
+    stream of its own (seed, ``truck`` and its name); a record without one keeps it at that value.
 
     The calibration's uncertainty holds the part of the tires the rides were driven on
     (``tires_sensitivity``, :mod:`forkride.truck.tirespread`): a tire identified stiff makes the fit find
@@ -67,6 +69,13 @@ class TruckDraws:
         if G is not None:
             f = draw_factors(tires["sigmas"], draws, np.random.default_rng(supplier_seed(seed, tires["supplier"])))
             z = z + np.log(np.column_stack([f[k] for k in tires["factors"]])) @ G.T
+        for j, n in enumerate(names):
+            span = par[n].get("range")
+            if not par[n].get("identified", True) and span and par[n]["value"] > 0:
+                u = np.random.default_rng(np.random.SeedSequence([int(seed), zlib.crc32(b"truck"),
+                                                                  zlib.crc32(n.encode())])).random(draws)
+                lo, hi = math.log(float(span[0])), math.log(float(span[1]))
+                z[:, j] = lo + (hi - lo) * u - math.log(float(par[n]["value"]))
         self.names = names
         self.nominal = {n: float(par[n]["value"]) for n in names}
         self.factors = np.exp(z)

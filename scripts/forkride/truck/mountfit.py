@@ -53,7 +53,7 @@ import numpy as np
 from forkride.truck.localfit import (design_residuals, end_costs, local_fits, local_step, mounts_from, rejected,
                                      weighted)
 from forkride.truck.parameters import FIELD_NAMES, SEAT_MASS_BOUNDS
-from forkride.truck.profile import profile_rivals
+from forkride.truck.profile import PROFILE_STEP, profile_rivals
 from forkride.truck.signals import band_edges_hz, band_energies
 
 #: Correlation beyond which two parameters are not identified apart: the less certain one is not identified.
@@ -108,11 +108,12 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
     Returns ``{"values", "free", "log_cov" (free x free), "rss", "residuals" (weighted), "jac" (weighted),
     "x", "fixed", "local" (the last local model, :func:`forkride.truck.localfit.local_model`), "ride_scale",
     "rival_cov" (the rival ends' spread, log scale, part of ``log_cov``), "evaluations",
-    "not_identified": {name: reason} (held at the configured value), "weak": {name: reason} (parameters
-    the rules above would hold, fitted because the rides reject their configured values)}``.
+    "not_identified": {name: reason} (held at the configured value), "ranges": {name: (low, high)} (each
+    one's range that the rides allow, :func:`_allowed_range`), "weak": {name: reason} (parameters the rules
+    above would hold, fitted because the rides reject their configured values)}``.
     """
     free = [n for n in configured]
-    not_identified, weak = {}, {}
+    not_identified, weak, ranges = {}, {}, {}
     held = None          # the fit before the last drop, and what its profile needs (:func:`_profiled`)
     evaluations = 0
     x_start = dict(start or {})
@@ -124,7 +125,8 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
             evaluations += obj.evaluations
             return {"values": dict(fixed), "free": [], "log_cov": np.zeros((0, 0)), "rss": float(r @ r),
                     "residuals": r, "jac": np.zeros((r.size, 0)), "x": np.zeros(0), "fixed": dict(fixed),
-                    "local": None, "evaluations": evaluations, "not_identified": not_identified, "weak": {}}
+                    "local": None, "evaluations": evaluations, "not_identified": not_identified,
+                    "ranges": ranges, "weak": {}}
         lo, hi = bounds(free)
         if x_start:
             starts = [np.array([math.log(x_start.get(n, configured[n])) for n in free])]
@@ -138,7 +140,7 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
         # them, so their spread is part of the uncertainty
         ctx = _context(obj, ends[best], [e.x for j, e in enumerate(ends) if j != best and costs[j] <= costs[best] + tol],
                        len(rides), lo, hi)
-        ctx.update(free=list(free), fixed=fixed, not_identified=dict(not_identified))
+        ctx.update(free=list(free), fixed=fixed, not_identified=dict(not_identified), ranges=dict(ranges))
         if held is not None:
             # the fit before the last drop against this one, the dropped parameter at its configured value:
             # where the rides fit worse there by more than a chi-square's scatter, they reject that value,
@@ -150,7 +152,7 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
                 weak[name] = (f"{reason}, but held at its configured value the rides fit worse (chi-square "
                               f"+{worse[0]:.0f}, beyond {worse[1]:.0f}): it stays fitted with its uncertainty")
                 ctx = held
-                free, not_identified = list(ctx["free"]), dict(ctx["not_identified"])
+                free, not_identified, ranges = list(ctx["free"]), dict(ctx["not_identified"]), dict(ctx["ranges"])
         spread = _spread(ctx)
         drop = _dropped(ctx, spread, weak)
         if not drop:
@@ -164,9 +166,11 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
             return {"values": mounts_from(ctx["x"], free, ctx["fixed"]), "free": list(free), **spread,
                     "rss": float(ctx["r"] @ ctx["r"]), "residuals": ctx["r"], "jac": ctx["J"], "x": ctx["x"],
                     "fixed": ctx["fixed"], "local": ctx["local"], "ride_scale": ctx["scale"], "check": ctx["check"],
-                    "evaluations": evaluations, "not_identified": dict(not_identified), "weak": dict(weak)}
+                    "evaluations": evaluations, "not_identified": dict(not_identified), "ranges": dict(ranges),
+                    "weak": dict(weak)}
         name, reason = drop
         not_identified[name] = reason
+        ranges[name] = _allowed_range(ctx, name, configured[name])
         held = {**ctx, "dropped": drop}
         ended = {n: float(v) for n, v in zip(free, np.exp(ctx["x"]))}
         free.remove(name)
@@ -235,6 +239,18 @@ def _context(obj, end, rivals, n_rides: int, lo, hi) -> dict:
     s2 = max(float(r @ r) / max(r.size - end.x.size, 1), 1.0)
     return {"obj": obj, "x": end.x, "local": end.local, "scale": end.scale, "check": end.check, "lo": lo,
             "hi": hi, "r": r, "J": J, "gn": np.linalg.pinv(J.T @ J) * s2, "rivals": rivals, "profiled": False}
+
+
+def _allowed_range(ctx, name: str, configured: float) -> tuple[float, float]:
+    """The range of a parameter that the rides do not identify, as the ranking draws it (log-uniform): the
+    hull of the end and its local regression's standard uncertainty either way, every rival end or profile
+    point that fits the rides as well, and at least a factor of two (the profile's step, the finest it
+    resolves) either way of the configured value; within the parameter's bounds."""
+    i = ctx["free"].index(name)
+    x, s = float(ctx["x"][i]), math.sqrt(max(float(ctx["gn"][i, i]), 0.0))
+    c = math.log(configured)
+    points = [c - PROFILE_STEP, c + PROFILE_STEP, x - s, x + s] + [float(e[i]) for e in ctx["rivals"]]
+    return (math.exp(max(min(points), float(ctx["lo"][i]))), math.exp(min(max(points), float(ctx["hi"][i]))))
 
 
 def _spread(ctx) -> dict:

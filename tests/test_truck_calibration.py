@@ -111,8 +111,16 @@ def test_the_demo_truck_is_recovered_from_its_rides():
              "seat_natural_frequency_hz": demo.TRUCK_SEAT.natural_frequency_hz,
              "seat_damping_ratio": demo.TRUCK_SEAT.damping_ratio}
     for name, true in truth.items():
-        # the stated uncertainty covers the truth (a standard uncertainty: within 3 of them)
-        assert abs(par[name]["value"] - true) < 3.0 * par[name]["std"], (name, par[name], true)
+        if par[name]["identified"]:
+            # the stated uncertainty covers the truth (a standard uncertainty: within 3 of them)
+            assert abs(par[name]["value"] - true) < 3.0 * par[name]["std"], (name, par[name], true)
+        else:
+            # kept at its configured value; the range the ranking draws it over holds the truth
+            assert par[name]["value"] == par[name]["configured"], (name, par[name])
+            assert par[name]["range"][0] <= true <= par[name]["range"][1], (name, par[name], true)
+    # the seat and the mount stiffnesses are identified
+    assert all(par[n]["identified"] for n in ("seat_natural_frequency_hz", "seat_damping_ratio",
+                                              "mount_k_front_n_per_m", "mount_k_rear_n_per_m"))
     assert par["mount_k_front_n_per_m"]["value"] == pytest.approx(truth["mount_k_front_n_per_m"], rel=0.05)
     assert par["mount_k_rear_n_per_m"]["value"] == pytest.approx(truth["mount_k_rear_n_per_m"], rel=0.05)
     # every ride is met within 5 %, or as well as the true truck and seat meet it (a wheel that bounces is

@@ -37,7 +37,7 @@ $(VENV)/bin/python:
 	@$(PYTHON) -m venv $(VENV)
 
 report: $(VENV)/.installed-workflow
-	@echo "forkride: running the workflow on raw_data/ with $(CORES) cores (about 6 minutes for the demo data on 2 cores, the truck's calibration included)"
+	@echo "forkride: running the workflow on raw_data/ with $(CORES) cores (the demo data: about 6 minutes on 2 cores, the truck's calibration included)"
 	@$(BIN)/snakemake --cores $(CORES)
 
 test: install

@@ -166,7 +166,7 @@ def test_a_parameter_the_rides_see_has_no_rival_on_its_profile(monkeypatch):
 
 
 # --------------------------------------------------------------------------------------------- #
-# the parameters' covariance with a ride's chaos correlated across its bands (forkride.truck.mountfit)
+# the parameters' covariance with a ride's chaos correlated across its bands (forkride.truck.mountcov)
 
 
 def _chaos_fit(rho: float, seed: int = 4):
@@ -193,11 +193,11 @@ def test_the_chaos_covariance_is_the_spread_of_the_fits_weighted_least_squares_o
     """Against a Monte Carlo: band errors drawn with the stated covariance (the floor and each ride's scale
     added, as the fit weighs them), the fit's weighted least-squares step solved for each draw; the spread
     of those steps is the covariance. With independent bands it is the Gauss-Newton one."""
-    from forkride.truck import mountfit
+    from forkride.truck import mountcov
     from forkride.truck.localfit import weighted
 
     fit, cov, scale = _chaos_fit(rho)
-    got = mountfit.chaos_covariance(fit)
+    got = mountcov.chaos_covariance(fit)
     local = fit["local"]
     rng = np.random.default_rng(11)
     n = 20000
@@ -219,7 +219,7 @@ def test_bands_that_move_together_hold_less_than_independent_ones():
     """One parameter that moves every band of a ride alike: a shock common to the ride's bands is not averaged
     out over them, and the parameter's variance is (1 + (b - 1) rho') times the Gauss-Newton one of
     independent bands (b bands, rho' their correlation with the floor's variance added), in closed form."""
-    from forkride.truck import mountfit
+    from forkride.truck import mountcov
     from forkride.truck.localfit import weighted
 
     rho, var = 0.6, 0.04
@@ -231,7 +231,7 @@ def test_bands_that_move_together_hold_less_than_independent_ones():
     fit = {"free": ["a"], "x": local.centre, "local": local, "ride_scale": None, "jac": J, "residuals": r,
            "log_cov": np.linalg.pinv(J.T @ J)}
     rho_floor = rho * var / (var + LOG_ENERGY_FLOOR ** 2)
-    assert mountfit.chaos_covariance(fit)[0, 0] / fit["log_cov"][0, 0] == pytest.approx(1 + (BANDS - 1) * rho_floor,
+    assert mountcov.chaos_covariance(fit)[0, 0] / fit["log_cov"][0, 0] == pytest.approx(1 + (BANDS - 1) * rho_floor,
                                                                                         rel=1e-9)
 
 
@@ -265,7 +265,7 @@ def test_the_local_model_estimates_the_scatters_covariance_across_a_rides_bands(
 def test_the_envelope_gives_each_parameter_its_largest_variance_and_stays_a_covariance():
     """Of two estimates that each find another parameter uncertain, each parameter takes its larger variance;
     the correlation is the larger one's (by trace); the result is positive semi-definite."""
-    from forkride.truck.mountfit import envelope
+    from forkride.truck.mountcov import envelope
 
     a = np.array([[4.0, 1.2, 0.0], [1.2, 1.0, 0.3], [0.0, 0.3, 0.25]])   # trace 5.25
     b = np.array([[1.0, 0.0, 0.0], [0.0, 3.0, -0.9], [0.0, -0.9, 0.36]])  # trace 4.36

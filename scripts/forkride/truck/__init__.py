@@ -10,6 +10,7 @@ seat on them (docs/truck.md).
 - :mod:`forkride.truck.rides`     the ride model and the rides placed against it, their a_w; one ride by itself
 - :mod:`forkride.truck.record`    the calibration record's parameters, correlation and time series
 - :mod:`forkride.truck.mountfit`  the calibration's mount fit: a local regression on the rides' band energies
+- :mod:`forkride.truck.mountcov`  the mount fit's uncertainty: the parameters' covariance from four estimates
 - :mod:`forkride.truck.profile`   the mount fit's profile: values a factor of two away that fit the rides as well
 - :mod:`forkride.truck.signals`   the calibration's resampling, band-pass, band energies and a_w
 - :mod:`forkride.truck.parameters` the calibration's parameters: names, half-car fields, units, the seat mass

@@ -38,7 +38,7 @@ over the ranking's track with a seat-base and (optionally) a seat-pad accelerome
    :data:`MAX_RIDE_ERROR_REL`, or whose predictions miss by more than :data:`MAX_PREDICTION_ERROR_REL`,
    is refused with its reason, and the configured truck is used.
 
-The parameters' covariance (:func:`forkride.truck.mountfit.covariance`, log scale) gives each parameter the
+The parameters' covariance (:func:`forkride.truck.mountcov.covariance`, log scale) gives each parameter the
 largest variance of four estimates, with the correlations of the largest by trace: the Gauss-Newton one of
 the regression (in its weights), scaled by the residual variance where that exceeds one, the same with each
 ride's chaos correlated across its bands (a bouncing wheel moves a ride's bands together), the sandwich with
@@ -55,7 +55,7 @@ from dataclasses import replace
 import numpy as np
 
 from forkride.ride import seat as seat_mod, track
-from forkride.truck import mountfit, record, tirespread
+from forkride.truck import mountcov, mountfit, record, tirespread
 from forkride.truck.parameters import CONFIG_FIELDS, MOUNT_FIELDS, SEAT_MASS_KG
 from forkride.truck.rides import RideModel, locate, off_range, prepare_ride, ride_metrics
 from forkride.truck.signals import BAND_HZ, BANDS_PER_OCTAVE, FIT_BAND_HZ
@@ -199,7 +199,7 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
         vals_i = mountfit.mounts_from(x_i, fit["free"], fit["fixed"])
         loo.append(ride_metrics([r], m_i, vals_i)[0])
         jack.append(list(x_i))
-    cov_rides = mountfit.covariance(fit, jack, len(rides))
+    cov_rides = mountcov.covariance(fit, jack, len(rides))
     # the tires' identification uncertainty, carried through the fit: the mounts are in series with them
     sigmas = tire_sigmas(fits, ranking)
     G, S = tirespread.sensitivity(mountfit.Objective(rides, model, fit["free"], fit["fixed"]), fit, sigmas)

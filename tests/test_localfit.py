@@ -318,6 +318,13 @@ def test_a_weak_parameter_does_not_shelter_another_that_the_rides_do_not_identif
     # the rides reject the rear damping's configured value, not the front's
     monkeypatch.setattr(mountfit, "rejected",
                         lambda held_check, held_x, check, x: (480.0, 14.0) if "c_br" not in check else None)
+    traced = []
+
+    def valley(obj, x, held_at, ends, scale, lo, hi):
+        traced.append((obj.free, dict(obj.fixed), held_at, list(ends)))
+        return {n: [0.1, 0.2] for n in obj.free[:-1]}
+
+    monkeypatch.setattr(mountfit, "valley_slopes", valley)
     fit = mountfit.fit_mounts([None] * 6, None, configured)
     assert list(fit["weak"]) == ["c_br"] and "fit worse" in fit["weak"]["c_br"]
     assert list(fit["not_identified"]) == ["c_bf"] and "1.8e+03 and 1.8e+04" in fit["not_identified"]["c_bf"]
@@ -328,3 +335,56 @@ def test_a_weak_parameter_does_not_shelter_another_that_the_rides_do_not_identif
     # (the end, 1.8e4, and its own std of 0.1 in the log lie inside)
     assert list(fit["ranges"]) == ["c_bf"]
     assert fit["ranges"]["c_bf"] == pytest.approx((truth["c_bf"] * math.exp(-2.3), 2.0 * configured["c_bf"]))
+    # its valley is traced once, about the final fit with it free again, from its configured value to the
+    # ends of that range; the fitted parameters' slopes are the ranking's
+    [(free, fixed, held_at, ends)] = traced
+    assert free == ["k_bf", "k_br", "c_br", "seat_mass_kg", "c_bf"] and "c_bf" not in fixed
+    assert held_at == pytest.approx(math.log(configured["c_bf"]))
+    assert ends == pytest.approx(list(np.log(fit["ranges"]["c_bf"])))
+    assert fit["slopes"] == {"c_bf": {n: [0.1, 0.2] for n in fit["free"]}}
+
+
+
+def test_the_fitted_parameters_follow_a_held_one_along_the_rides_valley(monkeypatch):
+    """A held parameter's valley (forkride.truck.profile.valley_slopes) against the refit itself: on rides
+    whose log band-energy residuals are linear in the log parameters, r = A x - y (6 rides x 20 bands), the
+    seat's mass moved from its configured 75 kg to each end of its range (37.5 and 150 kg) and the three
+    fitted parameters fitted again by scipy's least_squares. The valley's passes (designs of the real local
+    regression, each step within twice its box) reach the refit where one step could not: the rear mount
+    stiffness moves 0.55 in the log, beyond one pass's 0.30."""
+    from types import SimpleNamespace
+
+    from scipy.optimize import least_squares
+
+    from forkride.truck import localfit
+    from forkride.truck.mountfit import bounds
+    from forkride.truck.profile import valley_slopes
+
+    rng = np.random.default_rng(5)
+    names = ["k_bf", "k_br", "c_bf", "seat_mass_kg"]
+    A = rng.standard_normal((120, 4))
+    A[:, 3] = -0.8 * A[:, 1] + 0.1 * A[:, 0] + 0.01 * rng.standard_normal(120)   # a heavier seat, a stiffer rear
+    x_true = np.log([2e7, 5e6, 2e4, 75.0])
+    y = A @ x_true + 0.02 * rng.standard_normal(120)
+
+    def residuals(obj, points):
+        X = np.log([[p[n] for n in obj.free] for p in points])
+        obj.evaluations += len(points)
+        return (X @ A.T - y).reshape(len(points), 6, 20)
+
+    monkeypatch.setattr(localfit, "design_residuals", residuals)
+    obj = SimpleNamespace(rides=[None] * 6, free=names, fixed={}, evaluations=0)
+    h0 = math.log(75.0)
+
+    def refit(h):
+        return least_squares(lambda f: A @ np.append(f, h) - y, x_true[:3], xtol=1e-15, ftol=1e-15, gtol=1e-15).x
+
+    x = refit(h0)
+    ends = np.log([37.5, 150.0])
+    got = valley_slopes(obj, x, h0, ends, np.ones(6), *bounds(names))
+    assert list(got) == names[:3]
+    for side, end in enumerate(ends):
+        want = (refit(end) - x) / (end - h0)
+        np.testing.assert_allclose([got[n][side] for n in names[:3]], want, atol=1e-6)
+    assert abs(got["k_br"][1] * math.log(2.0)) > 0.5
+    assert obj.evaluations == 2 * 3 * localfit.DESIGN_POINTS

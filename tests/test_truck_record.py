@@ -80,3 +80,47 @@ def test_a_parameter_the_rides_do_not_identify_is_drawn_log_uniform_over_its_ran
     assert np.all(plain.factors[:, j] == 1.0)
     others = [k for k in range(len(draws.names)) if k != j]
     assert np.array_equal(plain.factors[:, others], draws.factors[:, others])
+
+
+
+def test_the_fitted_parameters_are_drawn_along_a_held_ones_valley():
+    """The seat's mass held (not identified) where the rides correlated it -0.9 with the rear mount damping
+    (the covariance of the fit before its drop, ``_cov``). The calibration holds the rest at the conditional
+    covariance (the seat mass fixed) and gives the rear damping's log response to the seat mass, below and
+    above its configured value: the Gaussian's regression slope Sigma_fh / Sigma_hh below, half of it above
+    (a valley that bends). The ranking's draws then regress on the held one's log draw with those slopes, on
+    each side, with the conditional spread about them, and the parameters it does not move are drawn as
+    without the response, to the last bit."""
+    full = _cov()
+    h = FREE.index("seat_mass_kg")
+    free = [n for n in FREE if n != "seat_mass_kg"]
+    keep = [FREE.index(n) for n in free]
+    beta = full[keep, h] / full[h, h]
+    cond = full[np.ix_(keep, keep)] - np.outer(full[keep, h], full[keep, h]) / full[h, h]
+    c = free.index("c_br")
+    span = (40.0, 140.0)
+    slopes = {"seat_mass_kg": {n: [float(b), 0.5 * float(b)] for n, b in zip(free, beta)}}
+    params = record.parameters(VALUES, VALUES, cond, free, {"seat_mass_kg": "held"}, None,
+                               ranges={"seat_mass_kg": span}, slopes=slopes)
+    held = params["seat_suspended_mass_kg"]
+    assert held["log_response"]["mount_c_rear_n_s_per_m"] == [beta[c], 0.5 * beta[c]]
+    assert held["note"].endswith("with mount_c_rear_n_s_per_m (log slopes -1.80 below, -0.90 above) following it")
+    corr = record.correlation(params, free, cond, None)
+    read = json.loads(dumps({"parameters": params, "correlation": corr, "seat_behind_front_axle_m": 0.95}))
+    draws = TruckDraws(read, 40000, 3)
+    z = np.log(draws.factors)
+    zh = z[:, draws.names.index("seat_suspended_mass_kg")]
+    zc = z[:, draws.names.index("mount_c_rear_n_s_per_m")]
+    for side, want in ((zh < 0, beta[c]), (zh >= 0, 0.5 * beta[c])):
+        slope, icpt = np.polyfit(zh[side], zc[side], 1)
+        assert abs(slope - want) < 0.05 and abs(icpt) < 0.01
+        resid = zc[side] - want * zh[side]
+        np.testing.assert_allclose(resid.std(), np.sqrt(cond[c, c]), rtol=0.03)
+    # the held one's own draws are the same as without the response; so are the parameters it does not move
+    plain = TruckDraws(json.loads(dumps({"parameters": {n: {k: v for k, v in p.items() if k != "log_response"}
+                                                            for n, p in params.items()},
+                                         "correlation": corr, "seat_behind_front_axle_m": 0.95})), 40000, 3)
+    moved = draws.names.index("mount_c_rear_n_s_per_m")
+    rest = [k for k in range(len(draws.names)) if k != moved]
+    assert np.array_equal(plain.factors[:, rest], draws.factors[:, rest])
+    assert not np.allclose(plain.factors[:, moved], draws.factors[:, moved])

@@ -29,8 +29,11 @@ class TruckDraws:
     ``truck``): every supplier's draw ``i`` rides the same truck, so that the truck's uncertainty is
     shared by all suppliers and cancels in their paired comparison. A parameter the rides do not
     identify keeps its configured value as the nominal and is drawn log-uniform over the range the rides
-    allow (its ``range``, :func:`forkride.truck.mountfit.fit_mounts`), apart from the others and from a
-    stream of its own (seed, ``truck`` and its name); a record without one keeps it at that value.
+    allow (its ``range``, :func:`forkride.truck.mountfit.fit_mounts`), from a stream of its own (seed,
+    ``truck`` and its name); a record without one keeps it at that value. The fitted parameters follow it
+    along the rides' valley: each moves by its ``log_response`` to the held one times the held one's log
+    draw (the others fitted again with it moved), so that a drawn truck fits the rides as the calibrated
+    one does; their own spread about that is the calibration's, which holds the held ones at their values.
 
     The calibration's uncertainty holds the part of the tires the rides were driven on
     (``tires_sensitivity``, :mod:`forkride.truck.tirespread`): a tire identified stiff makes the fit find
@@ -69,6 +72,7 @@ class TruckDraws:
         if G is not None:
             f = draw_factors(tires["sigmas"], draws, np.random.default_rng(supplier_seed(seed, tires["supplier"])))
             z = z + np.log(np.column_stack([f[k] for k in tires["factors"]])) @ G.T
+        held = []
         for j, n in enumerate(names):
             span = par[n].get("range")
             if not par[n].get("identified", True) and span and par[n]["value"] > 0:
@@ -76,6 +80,11 @@ class TruckDraws:
                                                                   zlib.crc32(n.encode())])).random(draws)
                 lo, hi = math.log(float(span[0])), math.log(float(span[1]))
                 z[:, j] = lo + (hi - lo) * u - math.log(float(par[n]["value"]))
+                held.append(j)
+        for j in held:   # the fitted parameters follow each held one along the rides' valley
+            for m, (below, above) in (par[names[j]].get("log_response") or {}).items():
+                if m in names and par[m].get("identified", True):
+                    z[:, names.index(m)] += np.where(z[:, j] < 0.0, float(below), float(above)) * z[:, j]
         self.names = names
         self.nominal = {n: float(par[n]["value"]) for n in names}
         self.factors = np.exp(z)

@@ -217,7 +217,8 @@ def calibrate(folder, fits: dict, *, vehicle, ranking, tires_problem: str = "") 
             rows[-1]["model_seat_pad_aw_m_s2"] = None
     base["rides"] = rows
     params = record.parameters(fit["values"], start, cov, fit["free"], {**fit["not_identified"], **fit.get("weak", {})},
-                               conf_seat, seat_fit, cov_tires=cov_tires, ranges=fit.get("ranges"))
+                               conf_seat, seat_fit, cov_tires=cov_tires, ranges=fit.get("ranges"),
+                               slopes=fit.get("slopes"))
     out = {**base, "parameters": params, "correlation": record.correlation(params, fit["free"], cov, seat_fit),
            "tires_sensitivity": record.tires_sensitivity(folder.tires, sigmas, fit["free"], G),
            "evaluation_point": "seat_pad" if model.seat is not None else "seat_base",

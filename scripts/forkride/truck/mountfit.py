@@ -28,7 +28,9 @@ again, that fits as well (:func:`forkride.truck.profile.profile_rivals`): a few 
 cost's basins sparsely. A parameter whose uncertainty exceeds its value, that is correlated beyond
 :data:`MAX_CORRELATION` with another, or that runs to its bound is not identified either
 (:func:`_unidentified`): it is kept at its configured value and the others are fitted again (from the grid;
-a fit from a given start goes on from where it ended). Where the rides then fit worse than before by more
+a fit from a given start goes on from where it ended). The ranking draws it over the range the rides allow
+(:func:`_allowed_range`), the fitted parameters following it along the rides' valley
+(:func:`forkride.truck.profile.valley_slopes`: the final fit with it at each end of that range). Where the rides then fit worse than before by more
 than a chi-square's scatter, they reject the configured value: the parameter stays fitted, with its large
 uncertainty and a note saying so (the fit's ``weak``), and is not held at a value the rides exclude (which
 would bend the others); the other parameters are then judged again by the same rules, the weak one exempt
@@ -47,7 +49,7 @@ import numpy as np
 from forkride.truck.localfit import (design_residuals, end_costs, local_fits, local_step, mounts_from, rejected,
                                      weighted)
 from forkride.truck.parameters import FIELD_NAMES, SEAT_MASS_BOUNDS
-from forkride.truck.profile import PROFILE_STEP, profile_rivals
+from forkride.truck.profile import PROFILE_STEP, profile_rivals, valley_slopes
 from forkride.truck.signals import band_edges_hz, band_energies
 
 #: Correlation beyond which two parameters are not identified apart: the less certain one is not identified.
@@ -103,8 +105,12 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
     "x", "fixed", "local" (the last local model, :func:`forkride.truck.localfit.local_model`), "ride_scale",
     "rival_cov" (the rival ends' spread, log scale, part of ``log_cov``), "evaluations",
     "not_identified": {name: reason} (held at the configured value), "ranges": {name: (low, high)} (each
-    one's range that the rides allow, :func:`_allowed_range`), "weak": {name: reason} (parameters the rules
-    above would hold, fitted because the rides reject their configured values)}``.
+    one's range that the rides allow, :func:`_allowed_range`), "slopes": {name: {fitted: [below, above]}}
+    (the log response of the fitted parameters to each held one along the rides' valley, from its configured
+    value to each end of its range, :func:`forkride.truck.profile.valley_slopes`: the ranking draws them
+    with it),
+    "weak": {name: reason} (parameters the rules above would hold, fitted because the rides reject their
+    configured values)}``.
     """
     free = [n for n in configured]
     not_identified, weak, ranges = {}, {}, {}
@@ -120,7 +126,7 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
             return {"values": dict(fixed), "free": [], "log_cov": np.zeros((0, 0)), "rss": float(r @ r),
                     "residuals": r, "jac": np.zeros((r.size, 0)), "x": np.zeros(0), "fixed": dict(fixed),
                     "local": None, "evaluations": evaluations, "not_identified": not_identified,
-                    "ranges": ranges, "weak": {}}
+                    "ranges": ranges, "slopes": {n: {} for n in not_identified}, "weak": {}}
         lo, hi = bounds(free)
         if x_start:
             starts = [np.array([math.log(x_start.get(n, configured[n])) for n in free])]
@@ -157,11 +163,18 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
             evaluations += ctx["obj"].evaluations - n0
             drop = _dropped(ctx, spread, weak)
         if not drop:
+            slopes = {}
+            for h in not_identified:   # the fitted parameters along each held one's valley
+                names = list(free) + [h]
+                obj_h = Objective(rides, model, names, {n: v for n, v in ctx["fixed"].items() if n != h})
+                slopes[h] = valley_slopes(obj_h, ctx["x"], math.log(configured[h]), np.log(ranges[h]),
+                                          ctx["scale"], *bounds(names))
+                evaluations += obj_h.evaluations
             return {"values": mounts_from(ctx["x"], free, ctx["fixed"]), "free": list(free), **spread,
                     "rss": float(ctx["r"] @ ctx["r"]), "residuals": ctx["r"], "jac": ctx["J"], "x": ctx["x"],
                     "fixed": ctx["fixed"], "local": ctx["local"], "ride_scale": ctx["scale"], "check": ctx["check"],
                     "evaluations": evaluations, "not_identified": dict(not_identified), "ranges": dict(ranges),
-                    "weak": dict(weak)}
+                    "slopes": slopes, "weak": dict(weak)}
         name, reason = drop
         not_identified[name] = reason
         ranges[name] = _allowed_range(ctx, name, configured[name])

@@ -1,5 +1,6 @@
 """The rides' profile about the mount fit's end: values of each parameter a factor of two away that fit the
-rides as well (:func:`profile_rivals`), the others fitted again.
+rides as well (:func:`profile_rivals`), the others fitted again; and the valley along a parameter the rides
+do not identify (:func:`valley_slopes`), by which the ranking draws the fitted ones with it.
 
 The mount fit (:mod:`forkride.truck.mountfit`) runs from a few starts, and the ends of a few starts sample a
 rugged cost's basins sparsely; the local regression's uncertainty (:mod:`forkride.truck.localfit`) describes
@@ -55,3 +56,34 @@ def profile_rivals(obj, x, check, scale, lo, hi) -> list:
         return []
     costs, tol = end_costs([check] + models, [np.asarray(x)] + points)
     return [p for p, c in zip(points, costs[1:]) if c <= costs[0] + tol]
+
+
+#: The valley's passes (:func:`valley_slopes`): a design about the point and the others' step on its plane,
+#: each within twice its box (the first stage's, then the last's).
+VALLEY_STAGES = (0, 0, 1)
+
+
+def valley_slopes(obj, x, held_at: float, ends, scale, lo, hi) -> dict:
+    """The rides' valley along a parameter they do not identify: how the fitted parameters follow it.
+
+    ``obj`` is the mount fit's objective with the held parameter free, last; ``x`` the fitted parameters'
+    end (log) with it held at ``held_at`` (log); ``ends`` the two ends (log) of its range. At each end, the
+    others are fitted again with it there: :data:`VALLEY_STAGES` passes of a design about the point
+    (:func:`forkride.truck.localfit.check_model`) and the others' weighted least-squares step on its plane
+    (:func:`forkride.truck.localfit.local_step`). Returns each fitted parameter's log slopes
+    ``{name: [below, above]}``: its log move over the held one's, to the lower end and to the upper."""
+    fitted = obj.free[:-1]
+    every = np.arange(len(obj.rides))
+    out = {n: [0.0, 0.0] for n in fitted}
+    for side, end in enumerate(ends):
+        dh = float(end) - held_at
+        if abs(dh) < 1e-9:
+            continue
+        p = np.append(np.asarray(x, dtype=float), float(end))
+        for k, stage in enumerate(VALLEY_STAGES):
+            half = np.array([DESIGN_HALF_WIDTHS[_kind(n)][stage] for n in obj.free])
+            there = check_model(obj, p, half, lo, hi, 300 + 10 * side + k)
+            p = local_step(there, every, lo, hi, scale, moving=list(range(len(fitted))))
+        for i, n in enumerate(fitted):
+            out[n][side] = float(p[i] - x[i]) / dh
+    return out

@@ -12,13 +12,16 @@ from forkride.truck.parameters import FIELD_NAMES, SEAT_NAMES, UNITS
 from forkride.truck.signals import bandpass
 
 
-def parameters(values, conf, cov, free, notes, conf_seat, seat_fit=None, cov_tires=None, ranges=None) -> dict:
+def parameters(values, conf, cov, free, notes, conf_seat, seat_fit=None, cov_tires=None, ranges=None,
+               slopes=None) -> dict:
     """The record's parameters; ``notes`` each mount parameter's reason where the rides do not identify it
     (held at its configured value) or identify it only weakly (fitted, its configured value rejected).
     ``cov`` is the free parameters' whole covariance (log scale), ``cov_tires`` the tires' part of it
     (:mod:`forkride.truck.tirespread`): a fitted parameter's ``std_tires`` is the standard uncertainty that
     part alone gives. ``ranges`` holds, for a parameter the rides do not identify, the range they allow
-    (:func:`forkride.truck.mountfit.fit_mounts`): the record's ``range``, which the ranking draws it over."""
+    (:func:`forkride.truck.mountfit.fit_mounts`): the record's ``range``, which the ranking draws it over;
+    ``slopes`` each fitted parameter's log response to it (the fit's ``slopes``): the record's
+    ``log_response``, by the fitted parameters' record names, with which the ranking draws them."""
     out = {}
     free = free or []
     for f in values:
@@ -34,11 +37,20 @@ def parameters(values, conf, cov, free, notes, conf_seat, seat_fit=None, cov_tir
             note = (f"the rides identify it on the tires' identified laws ({_rel(v, cov[i, i] - cov_tires[i, i])} "
                     f"uncertain), the tires' own uncertainty (in series) makes it {_rel(v, cov[i, i])}")
         span = (ranges or {}).get(f) if f not in free else None
+        follow = ({g: [float(b) for b in bs] for g, bs in ((slopes or {}).get(f) or {}).items()}
+                  if span is not None else {})
         if span is not None:
             note = f"{note}; the ranking draws it log-uniform over {span[0]:.3g}-{span[1]:.3g}"
+            moved = [f"{FIELD_NAMES[g]} (log slopes {b[0]:+.2f} below, {b[1]:+.2f} above)"
+                     for g, b in follow.items() if max(abs(b[0]), abs(b[1])) >= 0.1]
+            if moved:
+                note = f"{note}, with {', '.join(moved)} following it"
+        extra = {}
+        if span is not None:
+            extra["range"] = [float(span[0]), float(span[1])]
+            extra["log_response"] = {FIELD_NAMES[g]: b for g, b in follow.items()}
         out[name] = {"value": v, "std": std, "std_tires": std_tires, "configured": float(conf[f]),
-                     "unit": UNITS[name], "identified": f in free, "note": note,
-                     **({"range": [float(span[0]), float(span[1])]} if span is not None else {})}
+                     "unit": UNITS[name], "identified": f in free, "note": note, **extra}
     if seat_fit is not None:
         for field, v, s in zip(seat_fit.names, seat_fit.values(), seat_fit.std):
             name = f"seat_{field}"

@@ -327,6 +327,8 @@ def test_a_weak_parameter_does_not_shelter_another_that_the_rides_do_not_identif
     monkeypatch.setattr(mountfit, "valley_slopes", valley)
     fit = mountfit.fit_mounts([None] * 6, None, configured)
     assert list(fit["weak"]) == ["c_br"] and "fit worse" in fit["weak"]["c_br"]
+    # its reason is that of the fit in which the front damping was still free, and its note says so
+    assert fit["weak"]["c_br"].endswith("(judged with mount_c_front_n_s_per_m free, since held)")
     assert list(fit["not_identified"]) == ["c_bf"] and "1.8e+03 and 1.8e+04" in fit["not_identified"]["c_bf"]
     assert fit["free"] == ["k_bf", "k_br", "c_br", "seat_mass_kg"]
     assert fit["values"]["c_bf"] == configured["c_bf"]

@@ -114,6 +114,7 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
     """
     free = [n for n in configured]
     not_identified, weak, ranges = {}, {}, {}
+    weak_before = {}     # each weak parameter: the parameters held when it was judged
     held = None          # the fit before the last drop, and what its profile needs (:func:`_profiled`)
     evaluations = 0
     x_start = dict(start or {})
@@ -149,6 +150,7 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
             worse = rejected(held["check"], held["x"], ctx["check"], ctx["x"])
             if worse:
                 name, reason = held["dropped"]
+                weak_before[name] = set(held["not_identified"])
                 weak[name] = (f"{reason}, but held at its configured value the rides fit worse (chi-square "
                               f"+{worse[0]:.0f}, beyond {worse[1]:.0f}): it stays fitted with its uncertainty")
                 ctx = held
@@ -163,6 +165,10 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
             evaluations += ctx["obj"].evaluations - n0
             drop = _dropped(ctx, spread, weak)
         if not drop:
+            for w in weak:   # a weak parameter's reason is of the fit before the later holds
+                later = [FIELD_NAMES[n] for n in not_identified if n not in weak_before[w]]
+                if later and "since held" not in weak[w]:
+                    weak[w] = f"{weak[w]} (judged with {', '.join(later)} free, since held)"
             slopes = {}
             for h in not_identified:   # the fitted parameters along each held one's valley
                 names = list(free) + [h]

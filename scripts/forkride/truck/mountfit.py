@@ -30,12 +30,12 @@ cost's basins sparsely. A parameter whose uncertainty exceeds its value, that is
 (:func:`_unidentified`): it is kept at its configured value and the others are fitted again (from the grid;
 a fit from a given start goes on from where it ended). The ranking draws it over the range the rides allow
 (:func:`_allowed_range`), the fitted parameters following it along the rides' valley
-(:func:`forkride.truck.profile.valley_slopes`: the final fit with it at each end of that range). Where,
-held at its configured value, the rides fit worse than before by more than a chi-square's scatter, they
-reject that value: the parameter stays fitted, with its large uncertainty and a note saying so (the fit's ``weak``), and is not held
-at a value the rides exclude (which would bend the others); the other parameters are then judged again by
-the same rules, the weak one exempt (its correlations are drawn with it), so that a weak parameter does not
-shelter another the rides do not identify.
+(:func:`forkride.truck.profile.valley_slopes`: the final fit with it at each end of that range). Where, held
+at its configured value, the rides fit worse than before by more than a chi-square's scatter, they reject that
+value: the parameter stays fitted, with its large uncertainty and a note saying so (the fit's ``weak``), and
+is not held at a value the rides exclude (which would bend the others); the other parameters are then judged
+again by the same rules, the weak one exempt (its correlations are drawn with it), so that a weak parameter
+does not shelter another the rides do not identify.
 
 The parameters' uncertainty from the fit: :mod:`forkride.truck.mountcov`.
 """

@@ -2,7 +2,7 @@
 # fonts; see README). Each installs what it needs into .venv, one line per step; pip's output goes
 # to .venv/install.log.
 #   make report      run the pipeline on raw_data/ -> reports/forkride-report.pdf (installs only what that needs)
-#   make test        the whole test suite, one process per core (CORES), about 13 minutes on 2 cores (the workflow end to end included)
+#   make test        the whole test suite, one process per core (CORES), 13-16 minutes on 2 cores (the workflow end to end included)
 #   make test-fast   the tests that do not run the workflow, under 2 minutes
 PYTHON ?= python3
 VENV ?= .venv
@@ -37,11 +37,11 @@ $(VENV)/bin/python:
 	@$(PYTHON) -m venv $(VENV)
 
 report: $(VENV)/.installed-workflow
-	@echo "forkride: running the workflow on raw_data/ with $(CORES) cores (the demo data: about 6 minutes on 2 cores, the truck's calibration included)"
+	@echo "forkride: running the workflow on raw_data/ with $(CORES) cores (the demo data: 6-10 minutes on 2 cores, the truck's calibration included)"
 	@$(BIN)/snakemake --cores $(CORES)
 
 test: install
-	@echo "forkride: the whole test suite in $(CORES) processes: about 13 minutes on 2 cores (make test-fast: under 2 minutes)"
+	@echo "forkride: the whole test suite in $(CORES) processes: 13-16 minutes on 2 cores (make test-fast: under 2 minutes)"
 	$(BIN)/python -m pytest -n $(CORES)
 
 test-fast: install

@@ -27,7 +27,9 @@ Measured on 2026-12-23 (x86_64 AMD EPYC, 2 cores shared with other work, so sing
 identified tires at the seat base, beside the seat pad's ranking) in passes of their own, one per load
 case, c/a = 1.35 and 1.71 (b/a 1.00-1.02); with them riding in the first batch, c/a = 1.21, 1.10 and 0.89
 in three runs (b/a 0.90-0.98), 1.11 and 1.07 at best of 3 and 4 (b/a 0.95 and 1.25: the scatter). Without
-a seat every number is as at 966a28e (the scores printed agree).
+a seat every number is as at 966a28e (the scores printed agree). On 2026-12-24, with the held parameters
+drawn along their valleys (the same machine; load 1.46 during the first round): c/a = 1.188 (CPU) and
+1.179 (wall), b/a 1.144, at best of 2.
 """
 
 from __future__ import annotations

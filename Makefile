@@ -3,7 +3,7 @@
 # to .venv/install.log.
 #   make report      run the pipeline on raw_data/ -> reports/forkride-report.pdf (installs only what that needs)
 #   make test        the whole test suite, one process per core (CORES), 13-16 minutes on 2 cores (the workflow end to end included)
-#   make test-fast   the tests that do not run the workflow, under 2 minutes
+#   make test-fast   the tests that do not run the workflow, about 3-4 minutes on 2 cores
 PYTHON ?= python3
 VENV ?= .venv
 CORES ?= 2
@@ -41,12 +41,12 @@ report: $(VENV)/.installed-workflow
 	@$(BIN)/snakemake --cores $(CORES)
 
 test: install
-	@echo "forkride: the whole test suite in $(CORES) processes: 13-16 minutes on 2 cores (make test-fast: under 2 minutes)"
+	@echo "forkride: the whole test suite in $(CORES) processes: 13-16 minutes on 2 cores (make test-fast: about 3-4 minutes)"
 	$(BIN)/python -m pytest -n $(CORES)
 
 test-fast: install
-	@echo "forkride: the tests that do not run the workflow (pytest -m 'not slow'): under 2 minutes"
-	$(BIN)/python -m pytest -m "not slow"
+	@echo "forkride: the tests that do not run the workflow (pytest -m 'not slow') in $(CORES) processes: about 3-4 minutes on 2 cores"
+	$(BIN)/python -m pytest -n $(CORES) -m "not slow"
 
 lint: install
 	$(BIN)/snakefmt --check Snakefile workflow/rules

@@ -10,8 +10,9 @@ repository) print the ranking's CPU ratio against the first. Measured on 2026-12
 clone's ``make report`` on the demo data with its truck folder), with the valleys of the two held parameters
 traced (twelve more designs of 40 runs, three at each end of each range: 6340 evaluations against 5860): the calibration took 225.0 s of
 CPU, the ranking's seven jobs 284.1 s (0.79 x), on a run in which the machine was slow (the calibration's
-test, side by side with the code before the valleys, took 250 s against 242 s). Before, with the fit judging the other parameters
-again after a weak one (two more fits on the demo, each with a parameter held): the calibration took 165.0 s
+test, side by side with the code before the valleys, took 250 s against 242 s). Before, with the fit judging
+the other parameters again after a weak one (two more fits on the demo, each with a parameter held): the
+calibration took 165.0 s
 of CPU, the ranking's seven jobs 223.0 s (0.74 x). Before that change, 151.0 s against 343.6 s (0.44 x) on
 another such run: the ranking's CPU differs between runs on this machine by more than the calibration's
 change, so the ratio is a bound, not a constant. Before the mount fit compared its ends on check designs and costed

@@ -166,7 +166,7 @@ def fit_mounts(rides, model, configured: dict, *, start: dict | None = None) -> 
         if not drop:
             for w in weak:   # a weak parameter's reason is of the fit before the later holds
                 later = [FIELD_NAMES[n] for n in not_identified if n not in weak_before[w]]
-                if later and "since held" not in weak[w]:
+                if later:
                     weak[w] = f"{weak[w]} (judged with {', '.join(later)} free, since held)"
             slopes = {}
             for h in not_identified:   # the fitted parameters along each held one's valley

@@ -37,18 +37,16 @@ def parameters(values, conf, cov, free, notes, conf_seat, seat_fit=None, cov_tir
             note = (f"the rides identify it on the tires' identified laws ({_rel(v, cov[i, i] - cov_tires[i, i])} "
                     f"uncertain), the tires' own uncertainty (in series) makes it {_rel(v, cov[i, i])}")
         span = (ranges or {}).get(f) if f not in free else None
-        follow = ({g: [float(b) for b in bs] for g, bs in ((slopes or {}).get(f) or {}).items()}
-                  if span is not None else {})
+        extra = {}
         if span is not None:
+            follow = {g: [float(b) for b in bs] for g, bs in ((slopes or {}).get(f) or {}).items()}
             note = f"{note}; the ranking draws it log-uniform over {span[0]:.3g}-{span[1]:.3g}"
             moved = [f"{FIELD_NAMES[g]} (log slopes {b[0]:+.2f} below, {b[1]:+.2f} above)"
                      for g, b in follow.items() if max(abs(b[0]), abs(b[1])) >= 0.1]
             if moved:
                 note = f"{note}, with {', '.join(moved)} following it"
-        extra = {}
-        if span is not None:
-            extra["range"] = [float(span[0]), float(span[1])]
-            extra["log_response"] = {FIELD_NAMES[g]: b for g, b in follow.items()}
+            extra = {"range": [float(span[0]), float(span[1])],
+                     "log_response": {FIELD_NAMES[g]: b for g, b in follow.items()}}
         out[name] = {"value": v, "std": std, "std_tires": std_tires, "configured": float(conf[f]),
                      "unit": UNITS[name], "identified": f in free, "note": note, **extra}
     if seat_fit is not None:

@@ -8,15 +8,16 @@ ranking's (the sum over the suppliers' jobs and the reference's), and their rati
 given side by side (e.g. one of this checkout and one of an earlier one, each in its own copy of the
 repository) print the ranking's CPU ratio against the first. Measured on 2026-12-24 (x86_64, 2 cores, a fresh
 clone's ``make report`` on the demo data with its truck folder), with the valleys of the two held parameters
-traced (twelve more designs of 40 runs, three at each end of each range: 6340 evaluations against 5860): the calibration took 225.0 s of
-CPU, the ranking's seven jobs 284.1 s (0.79 x), on a run in which the machine was slow (the calibration's
-test, side by side with the code before the valleys, took 250 s against 242 s). Before, with the fit judging
-the other parameters again after a weak one (two more fits on the demo, each with a parameter held): the
-calibration took 165.0 s
-of CPU, the ranking's seven jobs 223.0 s (0.74 x). Before that change, 151.0 s against 343.6 s (0.44 x) on
-another such run: the ranking's CPU differs between runs on this machine by more than the calibration's
-change, so the ratio is a bound, not a constant. Before the mount fit compared its ends on check designs and costed
-its profile, the calibration took 75.2 s against the ranking's 283.9 s (0.26 x) on another such run. The demo's calibration is accepted, so its ranking rides the calibrated truck at the seat pad:
+traced (twelve more designs of 40 runs, three at each end of each range: 6340 evaluations against 5860): the
+calibration took 225.0 s of CPU, the ranking's seven jobs 284.1 s (0.79 x), on a run in which the machine was
+slow (the calibration's test, side by side with the code before the valleys, took 250 s against 242 s).
+Before, with the fit judging the other parameters again after a weak one (two more fits on the demo, each with
+a parameter held): the calibration took 165.0 s of CPU, the ranking's seven jobs 223.0 s (0.74 x). Before that
+change, 151.0 s against 343.6 s (0.44 x) on another such run: the ranking's CPU differs between runs on this
+machine by more than the calibration's change, so the ratio is a bound, not a constant. Before the mount fit
+compared its ends on check designs and costed its profile, the calibration took 75.2 s against the ranking's
+283.9 s (0.26 x) on another such run. The demo's calibration is accepted, so its ranking rides the calibrated
+truck at the seat pad:
 ``benchmarks/bench_seat_cost.py`` times that ranking against the one of 966a28e (before the seat) in one run,
 alternating, which is fairer on a shared machine than benchmark files of separate runs.
 """
